@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""Developer tasks with nothing but Python ≥ 3.11: set up a virtual environment and run a job.
+
+    python3 dev.py demo     # set up, then run the main job on the bundled example mission
+    python3 dev.py test     # set up, then lint (ruff) and run the test suite (pytest)
+    python3 dev.py bench    # set up, then run the benchmark scripts (timings, no pass/fail)
+
+The environment lives in ``.venv`` (or ``$BARETETHER_VENV``) and is reinstalled when
+``pyproject.toml`` changes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+VENV = Path(os.environ.get("BARETETHER_VENV", ROOT / ".venv"))
+BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
+DEMO_MISSION = ROOT / "examples" / "betsma_manual.toml"
+
+
+def run(*args: str | Path) -> None:
+    print("+", " ".join(map(str, args)), flush=True)
+    code = subprocess.call([str(a) for a in args], cwd=ROOT)
+    if code:
+        sys.exit(code)
+
+
+def setup() -> None:
+    """Create the virtual environment and install the package with its test extras."""
+    stamp = VENV / ".baretether-installed"
+    want = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
+    if stamp.exists() and stamp.read_text() == want:
+        return
+    if not (BIN / "python").exists():
+        print(f"+ creating virtual environment {VENV}", flush=True)
+        venv.EnvBuilder(with_pip=True).create(VENV)
+    run(BIN / "python", "-m", "pip", "install", "--quiet", "--upgrade", "pip")
+    run(BIN / "python", "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[test]")
+    stamp.write_text(want)
+
+
+def demo() -> None:
+    run(BIN / "baretether", "validate", DEMO_MISSION)
+
+
+def test() -> None:
+    run(BIN / "ruff", "check", ROOT)
+    run(BIN / "python", "-m", "pytest", *sys.argv[2:])
+
+
+def bench() -> None:
+    for script in sorted((ROOT / "benchmarks").glob("bench_*.py")):
+        run(BIN / "python", script)
+
+
+TASKS = {"demo": demo, "test": test, "bench": bench, "setup": lambda: None}
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2 or sys.argv[1] not in TASKS:
+        sys.exit(f"usage: python3 dev.py {{{'|'.join(TASKS)}}}")
+    setup()
+    TASKS[sys.argv[1]]()

@@ -1,0 +1,733 @@
+"""The mission file: schema (pydantic v2), TOML in and out, ``--set`` overrides, validation.
+
+A mission file is TOML with the sections ``[satellite]``, ``[tether]``, ``[orbit]``, ``[epoch]``,
+``[models]``, ``[numerics]``, ``[other_systems]`` and ``[optimization]``; together they hold every
+input of BETsMA's optimization and deorbiting modules (manual §0.6.2). Keys carry their unit in
+their name (``length_km``, ``hc_potential_drop_V``); inside the code everything is SI, through the
+``*_m``/``*_s`` properties of the sections.
+
+Every field has a range; unknown keys are errors (a typo must not be silently ignored). All user
+errors come out as one :class:`~baretether.errors.MissionError`.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from collections.abc import Iterable, Mapping
+from datetime import UTC, date, datetime, time
+from pathlib import Path
+from typing import Any, Literal
+
+import tomli_w
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+
+from baretether.constants import EARTH_RADIUS_M, SATELLITE_AREA_TO_MASS_M2_KG
+from baretether.environment.solar import SOLAR_LEVELS, SolarActivity
+from baretether.errors import MissionError, Problem
+from baretether.materials import CONDUCTIVE_MATERIALS, PEEK_DENSITY_KG_M3, ConductiveMaterial
+
+EPOCH_MIN = datetime(1900, 1, 1, tzinfo=UTC)
+EPOCH_MAX = datetime(2030, 1, 1, tzinfo=UTC)
+"""Mission start range: the span of the IGRF-14 coefficients (1900–2030) that ``ppigrf`` ships."""
+
+ALTITUDE_MIN_KM = 100.0
+ALTITUDE_MAX_KM = 2000.0
+"""Altitude range: NASA-91 and the IRI topside are defined up to 2000 km."""
+
+DEBRIS_MODELS = (
+    "nasa91",
+    "power-law",
+    "table",
+    "meteoroids",
+    "nasa91+meteoroids",
+    "power-law+meteoroids",
+    "table+meteoroids",
+)
+"""Flux models by name: a debris model, meteoroids alone, or a debris model plus meteoroids."""
+
+DEFAULT_STEP = {"dromo": 0.1, "circular": 3600.0}
+"""Default integration step: Δσ = 0.1 rad for DROMO (manual §0.8.2), Δt = 1 h for circular."""
+STEP_RANGE = {"dromo": (1e-4, 1.0), "circular": (1.0, 10 * 86400.0)}
+
+
+def _field(default: Any = ..., *, unit: str = "", doc: str = "", **constraints: Any) -> Any:
+    """A schema field with its unit (shown by ``baretether validate``) and its documentation."""
+    return Field(default, description=doc, json_schema_extra={"unit": unit}, **constraints)
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class Satellite(_Section):
+    """The host satellite."""
+
+    mass_kg: float = _field(unit="kg", doc="Satellite mass M_S", gt=0, le=1e5)
+    frontal_area_m2: float | None = _field(
+        None,
+        unit="m²",
+        doc="Satellite frontal area for air drag; default A/M = 0.01 m²/kg (manual eq. 12)",
+        gt=0,
+        le=1e4,
+    )
+
+    @property
+    def area_m2(self) -> float:
+        """Frontal area [m²], the given one or the manual's A/M = 0.01 m²/kg default."""
+        if self.frontal_area_m2 is not None:
+            return self.frontal_area_m2
+        return SATELLITE_AREA_TO_MASS_M2_KG * self.mass_kg
+
+
+class Tether(_Section):
+    """The conductive bare tape, its contactor and the inert segment (manual §0.3, Fig. 1)."""
+
+    length_km: float = _field(unit="km", doc="Conductive length L", gt=0, le=100)
+    width_cm: float = _field(unit="cm", doc="Tape width w", gt=0, le=100)
+    thickness_um: float = _field(unit="µm", doc="Tape thickness h", gt=0, le=1e4)
+    material: str = _field(
+        "aluminium",
+        doc="Conductor: a built-in name ('aluminium') or 'custom' with density and conductivity",
+    )
+    density_kg_m3: float | None = _field(
+        None, unit="kg/m³", doc="Conductor density (material = 'custom' only)", gt=0, le=3e4
+    )
+    conductivity_S_m: float | None = _field(
+        None, unit="S/m", doc="Conductor conductivity (material = 'custom' only)", gt=0, le=1e9
+    )
+    hollow_cathodes: Literal[1, 2] = _field(
+        1, doc="Hollow cathodes: 1 (current one way only) or 2 (one at each end, either way)"
+    )
+    hc_potential_drop_V: float = _field(
+        20.0, unit="V", doc="Hollow-cathode potential drop |ΔV_HC| (manual §0.8.1)", ge=0, le=1e4
+    )
+    inert_length_ratio: float = _field(
+        0.2,
+        doc="Inert (non-conductive) length over conductive length L_i/L (manual §0.8.2)",
+        ge=0,
+        le=100,
+    )
+    inert_density_kg_m3: float = _field(
+        PEEK_DENSITY_KG_M3,
+        unit="kg/m³",
+        doc="Inert tether density (PEEK, manual §0.8.2)",
+        gt=0,
+        le=3e4,
+    )
+    inert_width_cm: float | None = _field(
+        None, unit="cm", doc="Inert tape width; default: the conductive width", gt=0, le=100
+    )
+    inert_thickness_um: float | None = _field(
+        None, unit="µm", doc="Inert tape thickness; default: the conductive thickness", gt=0, le=1e4
+    )
+
+    @field_validator("material")
+    @classmethod
+    def _known_material(cls, value: str) -> str:
+        allowed = [*CONDUCTIVE_MATERIALS, "custom"]
+        if value not in allowed:
+            raise ValueError(f"must be one of {', '.join(map(repr, allowed))}")
+        return value
+
+    @model_validator(mode="after")
+    def _check(self) -> Tether:
+        custom = {"density_kg_m3": self.density_kg_m3, "conductivity_S_m": self.conductivity_S_m}
+        if self.material == "custom":
+            missing = [k for k, v in custom.items() if v is None]
+            if missing:
+                raise ValueError(f"material = 'custom' needs {' and '.join(missing)}")
+        else:
+            given = [k for k, v in custom.items() if v is not None]
+            if given:
+                raise ValueError(
+                    f"{' and '.join(given)} may be given only with material = 'custom' "
+                    f"(material {self.material!r} has its own)"
+                )
+        if self.thickness_um * 1e-6 > self.width_cm * 1e-2:
+            raise ValueError(
+                f"thickness_um = {self.thickness_um} µm is larger than width_cm = "
+                f"{self.width_cm} cm: a tape is thinner than it is wide"
+            )
+        if self.inert_thickness_m > self.inert_width_m:
+            raise ValueError("the inert tape is thicker than it is wide")
+        return self
+
+    @property
+    def length_m(self) -> float:
+        return self.length_km * 1e3
+
+    @property
+    def width_m(self) -> float:
+        return self.width_cm * 1e-2
+
+    @property
+    def thickness_m(self) -> float:
+        return self.thickness_um * 1e-6
+
+    @property
+    def inert_length_m(self) -> float:
+        return self.inert_length_ratio * self.length_m
+
+    @property
+    def inert_width_m(self) -> float:
+        return (self.inert_width_cm if self.inert_width_cm is not None else self.width_cm) * 1e-2
+
+    @property
+    def inert_thickness_m(self) -> float:
+        um = self.inert_thickness_um if self.inert_thickness_um is not None else self.thickness_um
+        return um * 1e-6
+
+    @property
+    def conductor(self) -> ConductiveMaterial:
+        """The conductor's density and conductivity, built-in or custom."""
+        if self.material == "custom":
+            assert self.density_kg_m3 is not None and self.conductivity_S_m is not None
+            return ConductiveMaterial("custom", self.density_kg_m3, self.conductivity_S_m)
+        return CONDUCTIVE_MATERIALS[self.material]
+
+    @property
+    def conductive_mass_kg(self) -> float:
+        """Mass of the conductive tape m_c = ρ L w h."""
+        return self.conductor.density_kg_m3 * self.length_m * self.width_m * self.thickness_m
+
+
+_ANGLE = {"unit": "deg", "ge": 0.0, "lt": 360.0}
+
+
+class Orbit(_Section):
+    """Initial orbit: circular (``altitude_km``) or elliptical (``apogee_altitude_km`` and
+    ``eccentricity``), and the final altitude that ends the deorbit."""
+
+    altitude_km: float | None = _field(
+        None,
+        unit="km",
+        doc="Initial altitude of a circular orbit",
+        ge=ALTITUDE_MIN_KM,
+        le=ALTITUDE_MAX_KM,
+    )
+    apogee_altitude_km: float | None = _field(
+        None,
+        unit="km",
+        doc="Initial apogee altitude r_a − R_E of an elliptical orbit",
+        ge=ALTITUDE_MIN_KM,
+        le=ALTITUDE_MAX_KM,
+    )
+    eccentricity: float | None = _field(
+        None, doc="Initial eccentricity (with apogee_altitude_km)", ge=0.0, lt=1.0
+    )
+    final_altitude_km: float = _field(
+        350.0,
+        unit="km",
+        doc="Final (perigee) altitude ending the deorbit (manual §0.6.2.2)",
+        ge=ALTITUDE_MIN_KM,
+        le=ALTITUDE_MAX_KM,
+    )
+    inclination_deg: float = _field(unit="deg", doc="Inclination i", ge=0.0, le=180.0)
+    raan_deg: float = _field(0.0, doc="Right ascension of the ascending node Ω", **_ANGLE)
+    arg_perigee_deg: float = _field(0.0, doc="Argument of perigee ω", **_ANGLE)
+    true_anomaly_deg: float = _field(0.0, doc="True anomaly ν", **_ANGLE)
+
+    @model_validator(mode="after")
+    def _check(self) -> Orbit:
+        if (self.altitude_km is None) == (self.apogee_altitude_km is None):
+            raise ValueError(
+                "give exactly one of altitude_km (circular orbit) or apogee_altitude_km "
+                "(with eccentricity)"
+            )
+        if self.altitude_km is not None and self.eccentricity not in (None, 0.0):
+            raise ValueError(
+                f"eccentricity = {self.eccentricity} goes with apogee_altitude_km; an orbit given "
+                "by altitude_km is circular"
+            )
+        if self.apogee_altitude_km is not None and self.eccentricity is None:
+            raise ValueError("apogee_altitude_km needs eccentricity")
+        if self.final_altitude_km >= self.initial_altitude_km:
+            raise ValueError(
+                f"final_altitude_km = {self.final_altitude_km} km must be below the initial "
+                f"altitude {self.initial_altitude_km} km"
+            )
+        if self.perigee_altitude_km <= self.final_altitude_km:
+            raise ValueError(
+                f"the initial perigee altitude {self.perigee_altitude_km:.1f} km (from "
+                f"eccentricity = {self.eccentricity}) must be above final_altitude_km = "
+                f"{self.final_altitude_km} km"
+            )
+        return self
+
+    @property
+    def e(self) -> float:
+        """Initial eccentricity (0 for a circular orbit)."""
+        return self.eccentricity or 0.0
+
+    @property
+    def initial_altitude_km(self) -> float:
+        """Initial (apogee) altitude [km]."""
+        value = self.altitude_km if self.altitude_km is not None else self.apogee_altitude_km
+        assert value is not None
+        return value
+
+    @property
+    def semi_major_axis_m(self) -> float:
+        """a = r_a / (1 + e) (manual §0.6.2.2)."""
+        return (EARTH_RADIUS_M + self.initial_altitude_km * 1e3) / (1.0 + self.e)
+
+    @property
+    def perigee_altitude_km(self) -> float:
+        return (self.semi_major_axis_m * (1.0 - self.e) - EARTH_RADIUS_M) / 1e3
+
+    @property
+    def final_altitude_m(self) -> float:
+        return self.final_altitude_km * 1e3
+
+    @property
+    def inclination_rad(self) -> float:
+        return math.radians(self.inclination_deg)
+
+    @property
+    def prograde(self) -> bool:
+        """Prograde (i < 90°): tether deployed upward; retrograde: downward (manual Fig. 1)."""
+        return self.inclination_deg < 90.0
+
+
+class Epoch(_Section):
+    """Start of the mission."""
+
+    start: datetime = _field(
+        unit="UTC", doc="Start of the deorbit, ISO 8601 (UTC unless an offset is given)"
+    )
+
+    @field_validator("start", mode="before")
+    @classmethod
+    def _parse(cls, value: Any) -> datetime:
+        if isinstance(value, str):
+            try:
+                value = datetime.fromisoformat(value.strip().replace("z", "Z"))
+            except ValueError:
+                raise ValueError(
+                    "must be an ISO 8601 date-time such as 2013-01-01T00:00:00Z"
+                ) from None
+        if isinstance(value, date) and not isinstance(value, datetime):
+            value = datetime.combine(value, time(0, 0))
+        if not isinstance(value, datetime):
+            raise ValueError("must be an ISO 8601 date-time such as 2013-01-01T00:00:00Z")
+        try:
+            value = value.replace(tzinfo=UTC) if value.tzinfo is None else value.astimezone(UTC)
+        except (OverflowError, ValueError):
+            raise ValueError("is outside the representable date range") from None
+        if not EPOCH_MIN <= value < EPOCH_MAX:
+            raise ValueError(
+                f"must be from {EPOCH_MIN:%Y-%m-%d} to before {EPOCH_MAX:%Y-%m-%d} "
+                "(the span of the IGRF-14 coefficients)"
+            )
+        return value
+
+
+class Models(_Section):
+    """Which environment and current models to use, and the solar activity they see."""
+
+    magnetic: Literal["dipole", "eccentric-dipole", "igrf"] = _field(
+        "igrf", doc="Geomagnetic field model (manual §0.4.2.1; IGRF-14 from ppigrf)"
+    )
+    current: Literal["short-circuit", "oml", "beyond-oml", "insulated"] = _field(
+        "oml", doc="Tether current model (manual §0.4.3)"
+    )
+    debris: Literal[DEBRIS_MODELS] = _field(  # type: ignore[valid-type]
+        "nasa91", doc="Debris/meteoroid flux model (physics-notes §3)"
+    )
+    debris_table: str | None = _field(
+        None, doc="Flux table file for debris = 'table' (CSV or MASTER-8 cumulative diameter)"
+    )
+    drag: bool = _field(True, doc="Air drag on satellite and tether (manual eq. 12)")
+    j2: bool = _field(True, doc="J2 perturbation (manual eq. 13)")
+    solar_activity: Literal["low", "mean", "high"] | None = _field(
+        None, doc="Named solar activity level (default 'mean'; see baretether.environment.solar)"
+    )
+    f107: float | None = _field(
+        None,
+        unit="sfu",
+        doc="Daily F10.7 solar flux (with ap, instead of solar_activity)",
+        ge=50.0,
+        le=400.0,
+    )
+    f107a: float | None = _field(
+        None, unit="sfu", doc="81-day average F10.7; default: f107", ge=50.0, le=400.0
+    )
+    ap: float | None = _field(None, doc="Daily Ap geomagnetic index (with f107)", ge=0.0, le=400.0)
+
+    @field_validator("debris_table")
+    @classmethod
+    def _resolve_table(cls, value: str | None, info: ValidationInfo) -> str | None:
+        if value is None:
+            return None
+        base = (info.context or {}).get("base_dir")
+        path = Path(value).expanduser()
+        if not path.is_absolute() and base is not None:
+            path = Path(base) / path
+        return str(path.resolve())
+
+    @model_validator(mode="after")
+    def _check(self) -> Models:
+        uses_table = self.debris.startswith("table")
+        if uses_table and self.debris_table is None:
+            raise ValueError(f"debris = {self.debris!r} needs debris_table (a file path)")
+        if not uses_table and self.debris_table is not None:
+            raise ValueError(
+                f"debris_table is used only with debris = 'table' (not {self.debris!r})"
+            )
+        if uses_table and self.debris_table is not None and not Path(self.debris_table).is_file():
+            raise ValueError(f"debris_table {self.debris_table!r} is not a readable file")
+        numeric = [k for k in ("f107", "f107a", "ap") if getattr(self, k) is not None]
+        if numeric and self.solar_activity is not None:
+            raise ValueError(
+                f"give either solar_activity = {self.solar_activity!r} or {', '.join(numeric)}, "
+                "not both"
+            )
+        if numeric and (self.f107 is None or self.ap is None):
+            raise ValueError("f107 and ap go together: give both (f107a is optional)")
+        return self
+
+    @property
+    def solar(self) -> SolarActivity:
+        """The solar indices: the named level's, or the given f107/f107a/ap."""
+        if self.f107 is not None and self.ap is not None:
+            f107a = self.f107a if self.f107a is not None else self.f107
+            return SolarActivity(f107=self.f107, f107a=f107a, ap=self.ap)
+        return SOLAR_LEVELS[self.solar_activity or "mean"]
+
+
+class Numerics(_Section):
+    """Integrator settings (manual §0.6.2.2, 'Numerical Parameters')."""
+
+    integrator: Literal["circular", "dromo"] = _field(
+        "dromo", doc="'circular' (orbit-averaged dH/dt) or 'dromo' (full perturbed motion)"
+    )
+    step: float | None = _field(
+        None,
+        doc="Step: Δσ [rad] for dromo (default 0.1), Δt [s] for circular (default 3600)",
+        gt=0.0,
+    )
+    tolerance: float | None = _field(
+        None,
+        doc="Relative tolerance: when given, an adaptive embedded scheme replaces fixed RK4",
+        ge=1e-14,
+        le=1e-2,
+    )
+    stop: Literal["perigee", "time"] = _field(
+        "perigee", doc="Stop at the final (perigee) altitude or after max_days"
+    )
+    max_days: float = _field(
+        9131.25, unit="days", doc="Longest simulated time (default 25 years)", gt=0.0, le=36525.0
+    )
+    save_every: int = _field(5, doc="Save one point every N steps", ge=1, le=1_000_000)
+
+    @model_validator(mode="after")
+    def _check(self) -> Numerics:
+        if self.step is None:
+            # Written into __dict__ so that the filled-in default does not count as user-set.
+            self.__dict__["step"] = DEFAULT_STEP[self.integrator]
+        low, high = STEP_RANGE[self.integrator]
+        if not low <= self.step <= high:
+            unit = "rad (Δσ)" if self.integrator == "dromo" else "s (Δt)"
+            raise ValueError(
+                f"step = {self.step} is out of range for integrator = {self.integrator!r}: "
+                f"allowed {low:g} to {high:g} {unit}"
+            )
+        return self
+
+
+class OtherSystems(_Section):
+    """Inputs of the power-system mass estimate (manual §0.6.2.2, 'Other Systems')."""
+
+    bus_voltage_V: float = _field(50.0, unit="V", doc="Satellite bus voltage", gt=0.0, le=1e4)
+    battery_charge_rate: float = _field(
+        5.0, doc="Battery charge rate (dimensionless, manual §0.8.2)", gt=0.0, le=100.0
+    )
+
+
+class ParameterRange(_Section):
+    """A grid of values of one varied tether parameter: min, max and step, in its unit."""
+
+    min: float = Field(gt=0.0)
+    max: float = Field(gt=0.0)
+    step: float = Field(gt=0.0)
+
+    @model_validator(mode="after")
+    def _check(self) -> ParameterRange:
+        if self.max < self.min:
+            raise ValueError(f"max = {self.max} is below min = {self.min}")
+        if (self.max - self.min) / self.step > 10_000:
+            raise ValueError("more than 10000 grid points: use a larger step")
+        return self
+
+    def values(self) -> list[float]:
+        """The grid values from min to max inclusive (the last one if within 1e-9 steps)."""
+        n = math.floor((self.max - self.min) / self.step + 1e-9) + 1
+        return [self.min + k * self.step for k in range(n)]
+
+
+OPTIMIZATION_KEYS = {"length": "length_km", "width": "width_cm", "thickness": "thickness_um"}
+
+
+class Optimization(_Section):
+    """BETsMA's optimization analysis: 0, 1 or 2 varied tether parameters (manual §0.6.2.1)."""
+
+    parameters: list[Literal["length", "width", "thickness"]] = _field(
+        default_factory=list, doc="Varied parameters: none, one or two of length/width/thickness"
+    )
+    length_km: ParameterRange | None = _field(None, unit="km", doc="Length grid")
+    width_cm: ParameterRange | None = _field(None, unit="cm", doc="Width grid")
+    thickness_um: ParameterRange | None = _field(None, unit="µm", doc="Thickness grid")
+    target_cut_probability: float = _field(
+        0.03, doc="Target cut probability N_c (the manual's 'risk', §0.8)", gt=0.0, lt=1.0
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> Optimization:
+        if len(self.parameters) > 2:
+            raise ValueError(f"parameters = {self.parameters}: at most two may vary")
+        if len(set(self.parameters)) != len(self.parameters):
+            raise ValueError(f"parameters = {self.parameters} repeats a parameter")
+        for name in self.parameters:
+            key = OPTIMIZATION_KEYS[name]
+            if getattr(self, key) is None:
+                raise ValueError(
+                    f"parameter {name!r} varies but has no range: add {key} = "
+                    "{min = ..., max = ..., step = ...}"
+                )
+        return self
+
+
+class Mission(BaseModel):
+    """A whole mission file, resolved: every default filled in, every range checked."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+    satellite: Satellite
+    tether: Tether
+    orbit: Orbit
+    epoch: Epoch
+    models: Models = Field(default_factory=Models)
+    numerics: Numerics = Field(default_factory=Numerics)
+    other_systems: OtherSystems = Field(default_factory=OtherSystems)
+    optimization: Optimization = Field(default_factory=Optimization)
+
+    @model_validator(mode="after")
+    def _check(self) -> Mission:
+        opt = self.optimization
+        widths = (
+            opt.width_cm.values()
+            if "width" in opt.parameters and opt.width_cm
+            else [self.tether.width_cm]
+        )
+        thicknesses = (
+            opt.thickness_um.values()
+            if "thickness" in opt.parameters and opt.thickness_um
+            else [self.tether.thickness_um]
+        )
+        if max(thicknesses) * 1e-6 > min(widths) * 1e-2:
+            raise ValueError(
+                f"the optimization grid has a thickness {max(thicknesses)} µm larger than a "
+                f"width {min(widths)} cm"
+            )
+        return self
+
+
+# ------------------------------------------------------------------------------------------------
+# Loading, overrides and writing
+
+
+def load_mission(path: str | Path, overrides: Iterable[str] = ()) -> Mission:
+    """Read, override and validate a mission file; any user error is a :class:`MissionError`."""
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MissionError(source, [Problem("", "file not found")]) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MissionError(source, [Problem("", f"cannot be read ({exc})")]) from None
+    return mission_from_toml(text, source=source, overrides=overrides, base_dir=path.parent)
+
+
+def mission_from_toml(
+    text: str,
+    *,
+    source: str = "<string>",
+    overrides: Iterable[str] = (),
+    base_dir: str | Path | None = None,
+) -> Mission:
+    """Validate a mission given as TOML text (see :func:`load_mission`)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise MissionError(source, [Problem("", f"is not valid TOML: {exc}")]) from None
+    data = apply_overrides(data, overrides)
+    return mission_from_dict(data, source=source, base_dir=base_dir)
+
+
+def mission_from_dict(
+    data: Mapping[str, Any], *, source: str = "<dict>", base_dir: str | Path | None = None
+) -> Mission:
+    """Validate a mission given as nested dictionaries (the parsed TOML)."""
+    context = {"base_dir": str(base_dir) if base_dir is not None else None}
+    try:
+        return Mission.model_validate(data, context=context)
+    except ValidationError as exc:
+        raise MissionError(source, [_problem(err) for err in exc.errors()]) from None
+
+
+def parse_override(item: str) -> tuple[list[str], Any]:
+    """Split ``section.key=value`` into its key path and a TOML-typed value.
+
+    The value is read as a TOML value (``3.5``, ``true``, ``[\"length\"]``,
+    ``2013-01-01T00:00:00Z``); anything that is not valid TOML is taken as a bare string
+    (``models.debris=nasa91``).
+    """
+    key, sep, raw = item.partition("=")
+    path = [part.strip() for part in key.split(".")]
+    if not sep or len(path) < 2 or not all(path):
+        raise MissionError(
+            "--set",
+            [
+                Problem(
+                    key.strip(),
+                    "must look like section.key=value (e.g. tether.length_km=3)",
+                    item,
+                    True,
+                )
+            ],
+        )
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return path, value
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
+    """A copy of ``data`` with each ``section.key=value`` override set (validated later)."""
+    result = _deep_copy(data)
+    for item in overrides:
+        path, value = parse_override(item)
+        node: dict[str, Any] = result
+        for depth, part in enumerate(path[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                where = ".".join(path[: depth + 1])
+                raise MissionError(
+                    "--set", [Problem(where, "is a value, not a section", child, True)]
+                )
+            node = child
+        node[path[-1]] = value
+    return result
+
+
+def mission_to_dict(mission: Mission) -> dict[str, Any]:
+    """The resolved mission as plain TOML-ready dictionaries (None fields left out)."""
+    return mission.model_dump(mode="python", exclude_none=True)
+
+
+def mission_to_toml(mission: Mission) -> str:
+    """The resolved mission as a TOML document that loads back to an equal mission."""
+    header = "# baretether mission, resolved: every default filled in\n\n"
+    return header + tomli_w.dumps(mission_to_dict(mission))
+
+
+def _deep_copy(data: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: _deep_copy(v) if isinstance(v, Mapping) else v for k, v in data.items()}
+
+
+# ------------------------------------------------------------------------------------------------
+# Turning pydantic's errors into short user messages
+
+
+def _problem(err: Mapping[str, Any]) -> Problem:
+    loc = tuple(str(part) for part in err.get("loc", ()))
+    kind = err.get("type", "")
+    ctx = err.get("ctx") or {}
+    has_value = kind != "missing" and "input" in err
+    value = err.get("input")
+    unit = _unit_of(loc)
+    suffix = f" ({unit})" if unit and unit != "UTC" else ""
+    bounds = {
+        "greater_than": ("must be >", "gt"),
+        "greater_than_equal": ("must be ≥", "ge"),
+        "less_than": ("must be <", "lt"),
+        "less_than_equal": ("must be ≤", "le"),
+    }
+    if kind in bounds:
+        words, key = bounds[kind]
+        message = f"{words} {ctx.get(key)}{suffix}"
+    elif kind == "missing":
+        message = "is required" + (f" ({unit})" if unit else "")
+    elif kind == "extra_forbidden":
+        allowed = _allowed_keys(loc[:-1])
+        close = difflib.get_close_matches(loc[-1], allowed, n=1) if loc else []
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        message = f"unknown key{hint} Allowed here: {', '.join(allowed)}"
+    elif kind == "literal_error":
+        message = "must be one of " + str(ctx.get("expected", ""))
+    elif kind in ("float_type", "float_parsing", "finite_number"):
+        message = f"must be a finite number{suffix}"
+    elif kind in ("int_type", "int_parsing", "int_from_float"):
+        message = "must be an integer"
+    elif kind in ("bool_type", "bool_parsing"):
+        message = "must be true or false"
+    elif kind in ("string_type",):
+        message = "must be a string"
+    elif kind in ("model_type", "model_attributes_type", "dict_type"):
+        message = "must be a table (a [section] or {key = value, ...})"
+    elif kind in ("list_type",):
+        message = "must be a list"
+    elif kind == "value_error":
+        message = str(ctx.get("error", err.get("msg", "")))
+        has_value = False  # our own messages quote the values they talk about
+    else:
+        message = str(err.get("msg", kind))
+    return Problem(".".join(loc), message, value, has_value)
+
+
+def _model_at(loc: tuple[str, ...]) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = Mission
+    for part in loc:
+        if model is None or part not in model.model_fields:
+            return None
+        annotation = model.model_fields[part].annotation
+        model = _model_in(annotation)
+    return model
+
+
+def _model_in(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()):
+        found = _model_in(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _allowed_keys(loc: tuple[str, ...]) -> list[str]:
+    model = _model_at(loc)
+    return list(model.model_fields) if model is not None else []
+
+
+def _unit_of(loc: tuple[str, ...]) -> str:
+    if not loc:
+        return ""
+    model = _model_at(loc[:-1])
+    if model is None or loc[-1] not in model.model_fields:
+        return ""
+    extra = model.model_fields[loc[-1]].json_schema_extra
+    return str(extra.get("unit", "")) if isinstance(extra, dict) else ""

@@ -1,0 +1,1 @@
+"""Bundled example mission files (read with ``importlib.resources``)."""

@@ -1,0 +1,1 @@
+"""Tether physics: electrics (OML current collection), survival, masses, stability, forces."""

@@ -1,0 +1,24 @@
+"""Shared test fixtures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from baretether.cli import example_text
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture
+def manual_toml() -> str:
+    """The BETsMA manual's example mission (§0.8) as TOML text."""
+    return example_text("betsma_manual")
+
+
+@pytest.fixture
+def manual_file(tmp_path: Path, manual_toml: str) -> Path:
+    path = tmp_path / "mission.toml"
+    path.write_text(manual_toml)
+    return path

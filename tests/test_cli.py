@@ -1,0 +1,100 @@
+"""Command line: exit codes and messages for user errors, example, validate, --set."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from baretether.cli import app
+from baretether.config import mission_from_toml
+
+runner = CliRunner()
+
+
+def test_help() -> None:
+    result = runner.invoke(app, ["--help"])
+    assert result.exit_code == 0
+    assert "validate" in result.output and "example" in result.output
+
+
+def test_example_to_stdout_is_valid_toml() -> None:
+    result = runner.invoke(app, ["example"])
+    assert result.exit_code == 0
+    assert tomllib.loads(result.stdout)["satellite"]["mass_kg"] == 500.0
+
+
+def test_example_to_file(tmp_path: Path) -> None:
+    target = tmp_path / "m.toml"
+    assert runner.invoke(app, ["example", "cryosat", "-o", str(target)]).exit_code == 0
+    assert tomllib.loads(target.read_text())["orbit"]["inclination_deg"] == 92.0
+    again = runner.invoke(app, ["example", "cryosat", "-o", str(target)])
+    assert again.exit_code == 2 and "exists" in again.output
+
+
+def test_unknown_example() -> None:
+    result = runner.invoke(app, ["example", "apollo"])
+    assert result.exit_code == 2 and "apollo" in result.output
+
+
+def test_validate_prints_resolved_values(manual_file: Path) -> None:
+    result = runner.invoke(app, ["validate", str(manual_file), "--set", "tether.length_km=3.1"])
+    assert result.exit_code == 0, result.output
+    assert "valid" in result.output and "3.1" in result.output
+    assert "[tether]" in result.output and "µm" in result.output
+
+
+def test_validate_toml_round_trips(manual_file: Path) -> None:
+    result = runner.invoke(app, ["validate", str(manual_file), "--toml"])
+    assert result.exit_code == 0
+    mission_from_toml(result.stdout)
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--set", "tether.width_cm=0"], "tether.width_cm = 0: must be > 0"),
+        (["--set", "orbit.inclination_deg=200"], "orbit.inclination_deg = 200"),
+        (["--set", "tether.widht_cm=2"], "did you mean 'width_cm'"),
+        (["--set", "tether.width_cm"], "section.key=value"),
+        (["--set", "satellite.mass_kg=[1,2]"], "satellite.mass_kg"),
+    ],
+)
+def test_user_errors_exit_2_with_message(manual_file: Path, args: list[str], words: str) -> None:
+    result = runner.invoke(app, ["validate", str(manual_file), *args])
+    assert result.exit_code == 2
+    assert words in result.output
+    assert "Traceback" not in result.output
+
+
+def test_syntax_error_and_missing_file(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[tether\nlength_km = 1\n")
+    result = runner.invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2 and "bad.toml" in result.output and "TOML" in result.output
+    result = runner.invoke(app, ["validate", str(tmp_path / "none.toml")])
+    assert result.exit_code == 2 and "file not found" in result.output
+
+
+def test_console_script_exit_code(manual_file: Path) -> None:
+    """The installed entry point, as a user runs it: exit code 2 and no traceback on stderr."""
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "baretether.cli",
+            "validate",
+            str(manual_file),
+            "--set",
+            "orbit.eccentricity=2",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert "orbit.eccentricity = 2" in proc.stderr and "Traceback" not in proc.stderr

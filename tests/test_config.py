@@ -1,0 +1,199 @@
+"""Mission file schema: examples, defaults, ranges, cross-field checks, overrides, round trip.
+
+Sources: the BETsMA manual's example (§0.8, Tables 1-2) for the example file's values, and the
+issue's list of cross-field rules.
+"""
+
+from __future__ import annotations
+
+import math
+from datetime import UTC, datetime
+from pathlib import Path
+
+import pytest
+
+from baretether.cli import EXAMPLES, example_text
+from baretether.config import load_mission, mission_from_toml, mission_to_toml
+from baretether.constants import EARTH_RADIUS_M
+from baretether.errors import MissionError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _error(text: str, *overrides: str) -> MissionError:
+    with pytest.raises(MissionError) as info:
+        mission_from_toml(text, source="m.toml", overrides=overrides)
+    return info.value
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_examples_load_from_package_and_repo(name: str) -> None:
+    packaged = mission_from_toml(example_text(name))
+    in_repo = load_mission(ROOT / "examples" / f"{name}.toml")
+    assert packaged == in_repo
+
+
+def test_manual_example_values(manual_toml: str) -> None:
+    """The manual's Table 1-2 inputs, and its m_c/M_s = 0.74 % (Table 2) from ρLwh/M_s."""
+    m = mission_from_toml(manual_toml)
+    assert m.satellite.mass_kg == 500.0
+    assert (m.tether.length_m, m.tether.width_m, m.tether.thickness_m) == pytest.approx(
+        (2750.0, 0.01, 50e-6)
+    )
+    assert m.orbit.inclination_deg == 71.0 and m.orbit.e == 0.005
+    assert m.epoch.start == datetime(2013, 1, 1, tzinfo=UTC)
+    assert round(100 * m.tether.conductive_mass_kg / m.satellite.mass_kg, 2) == 0.74
+    # r_a = (1 + e) a (manual §0.6.2.2)
+    assert m.orbit.semi_major_axis_m * 1.005 == pytest.approx(EARTH_RADIUS_M + 800e3)
+    assert m.satellite.area_m2 == pytest.approx(5.0)  # A/M = 0.01 m²/kg (manual eq. 12)
+    assert m.orbit.prograde
+
+
+def test_defaults_are_filled(manual_toml: str) -> None:
+    """Defaults: the manual's A/M and step values, 'mean' solar activity, inert = conductive."""
+    m = mission_from_toml(manual_toml)
+    assert m.numerics.tolerance is None and m.numerics.max_days == pytest.approx(25 * 365.25)
+    minimal = """
+    [satellite]
+    mass_kg = 100
+    [tether]
+    length_km = 1
+    width_cm = 2
+    thickness_um = 40
+    [orbit]
+    altitude_km = 700
+    inclination_deg = 98
+    [epoch]
+    start = "2020-06-01T12:00:00"
+    """
+    m = mission_from_toml(minimal)
+    assert m.numerics.integrator == "dromo" and m.numerics.step == 0.1
+    assert m.models.solar.f107 == 140.0
+    assert m.tether.inert_width_m == pytest.approx(0.02)
+    assert m.epoch.start.tzinfo is not None  # naive times are UTC
+    assert not m.orbit.prograde
+
+
+@pytest.mark.parametrize(
+    ("override", "field", "words"),
+    [
+        ("tether.width_cm=-1", "tether.width_cm", "must be > 0"),
+        ("tether.thickness_um=0", "tether.thickness_um", "must be > 0"),
+        ("orbit.inclination_deg=181", "orbit.inclination_deg", "≤ 180"),
+        ("orbit.eccentricity=1.0", "orbit.eccentricity", "< 1"),
+        ('satellite.mass_kg="heavy"', "satellite.mass_kg", "number"),
+        ("tether.hollow_cathodes=3", "tether.hollow_cathodes", "one of"),
+        ("models.magnetic=igrf11", "models.magnetic", "one of"),
+        ("models.drag=1", "models.drag", "true or false"),
+        ("numerics.save_every=2.5", "numerics.save_every", "integer"),
+        ("tether.lenght_km=3", "tether.lenght_km", "did you mean 'length_km'"),
+        ("orbit.final_altitude_km=900", "orbit", "final_altitude_km = 900"),
+        ("orbit.final_altitude_km=750", "orbit", "perigee"),
+        ("tether.width_cm=0.004", "tether", "larger than width_cm"),
+        ('epoch.start="yesterday"', "epoch.start", "ISO 8601"),
+        ("epoch.start=1850-01-01T00:00:00Z", "epoch.start", "1900"),
+        ("tether.material=copper", "tether.material", "'aluminium'"),
+        ("tether.density_kg_m3=8900", "tether", "custom"),
+        ("models.debris=table", "models", "debris_table"),
+        ("models.f107=150", "models", "not both"),
+        ("numerics.step=5.0", "numerics", "out of range"),
+        ('optimization.parameters=["length","width","thickness"]', "optimization", "at most two"),
+        ('optimization.parameters=["thickness"]', "optimization", "no range"),
+        ("bogus.key=1", "bogus", "unknown key"),
+    ],
+)
+def test_bad_values_name_the_field(manual_toml: str, override: str, field: str, words: str) -> None:
+    error = _error(manual_toml, override)
+    text = str(error)
+    assert text.startswith("m.toml:")
+    assert any(p.field == field for p in error.problems), text
+    assert words in text
+
+
+def test_value_is_quoted(manual_toml: str) -> None:
+    text = str(_error(manual_toml, "tether.width_cm=-3.5"))
+    assert "tether.width_cm = -3.5" in text and "(cm)" in text
+
+
+def test_missing_required_field() -> None:
+    text = str(_error("[satellite]\nmass_kg = 10\n"))
+    for name in ("tether", "orbit", "epoch"):
+        assert f"{name}: is required" in text
+
+
+def test_toml_syntax_error_names_line() -> None:
+    text = str(_error("[satellite]\nmass_kg = = 3\n"))
+    assert "not valid TOML" in text and "line 2" in text
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    with pytest.raises(MissionError, match="file not found"):
+        load_mission(tmp_path / "nope.toml")
+
+
+def test_bad_override_syntax(manual_toml: str) -> None:
+    assert "section.key=value" in str(_error(manual_toml, "tether.length_km"))
+    assert "not a section" in str(_error(manual_toml, "tether.length_km.x=3"))
+
+
+def test_override_applies_and_is_typed(manual_toml: str) -> None:
+    m = mission_from_toml(
+        manual_toml,
+        overrides=[
+            "tether.length_km=3.5",
+            "models.debris=nasa91+meteoroids",
+            "models.drag=true",
+            "epoch.start=2015-03-01T06:00:00+02:00",
+            'optimization.parameters=["length"]',
+        ],
+    )
+    assert m.tether.length_km == 3.5
+    assert m.models.debris == "nasa91+meteoroids" and m.models.drag is True
+    assert m.epoch.start == datetime(2015, 3, 1, 4, 0, tzinfo=UTC)
+    assert m.optimization.parameters == ["length"]
+
+
+def test_custom_material(manual_toml: str) -> None:
+    m = mission_from_toml(
+        manual_toml,
+        overrides=[
+            "tether.material=custom",
+            "tether.density_kg_m3=8960",
+            "tether.conductivity_S_m=5.96e7",
+        ],
+    )
+    assert m.tether.conductor.conductivity_S_m == 5.96e7
+    assert m.tether.conductive_mass_kg == pytest.approx(8960 * 2750 * 0.01 * 50e-6)
+
+
+def test_debris_table_path_resolved_against_mission_file(tmp_path: Path, manual_toml: str) -> None:
+    (tmp_path / "flux.csv").write_text("# placeholder\n")
+    path = tmp_path / "m.toml"
+    path.write_text(manual_toml)
+    m = load_mission(path, ["models.debris=table", "models.debris_table=flux.csv"])
+    assert m.models.debris_table == str((tmp_path / "flux.csv").resolve())
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_round_trip(name: str) -> None:
+    m = mission_from_toml(example_text(name))
+    again = mission_from_toml(mission_to_toml(m))
+    assert again == m
+    assert mission_to_toml(again) == mission_to_toml(m)
+
+
+def test_round_trip_with_numeric_solar_and_custom_fields(manual_toml: str) -> None:
+    text = manual_toml.replace('solar_activity = "mean"', "f107 = 120.5\nap = 9")
+    m = mission_from_toml(
+        text, overrides=["tether.inert_width_cm=0.5", "satellite.frontal_area_m2=3"]
+    )
+    assert m.models.solar.f107a == 120.5
+    assert mission_from_toml(mission_to_toml(m)) == m
+
+
+def test_grid_values() -> None:
+    from baretether.config import ParameterRange
+
+    r = ParameterRange(min=0.5, max=5.5, step=0.25)
+    values = r.values()
+    assert len(values) == 21 and values[0] == 0.5 and math.isclose(values[-1], 5.5)
