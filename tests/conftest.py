@@ -22,3 +22,11 @@ def manual_file(tmp_path: Path, manual_toml: str) -> Path:
     path = tmp_path / "mission.toml"
     path.write_text(manual_toml)
     return path
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _isolated_cache(tmp_path_factory: pytest.TempPathFactory) -> None:
+    """Tests build their own caches (current tables, ...) instead of using the user's."""
+    import os
+
+    os.environ["BARETETHER_CACHE"] = str(tmp_path_factory.mktemp("cache"))

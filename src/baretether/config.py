@@ -35,6 +35,9 @@ from baretether.constants import EARTH_RADIUS_M, SATELLITE_AREA_TO_MASS_M2_KG
 from baretether.environment.solar import SOLAR_LEVELS, SolarActivity
 from baretether.errors import MissionError, Problem
 from baretether.materials import CONDUCTIVE_MATERIALS, PEEK_DENSITY_KG_M3, ConductiveMaterial
+from baretether.physics.plasma import (
+    DEFAULT_ANODE_RADIUS_M,
+)
 
 EPOCH_MIN = datetime(1900, 1, 1, tzinfo=UTC)
 EPOCH_MAX = datetime(2030, 1, 1, tzinfo=UTC)
@@ -129,6 +132,13 @@ class Tether(_Section):
     )
     inert_thickness_um: float | None = _field(
         None, unit="µm", doc="Inert tape thickness; default: the conductive thickness", gt=0, le=1e4
+    )
+    anode_radius_m: float = _field(
+        DEFAULT_ANODE_RADIUS_M,
+        unit="m",
+        doc="Spherical anode radius for current = 'insulated' (default: TSS-1R's 0.8 m)",
+        gt=0,
+        le=100,
     )
 
     @field_validator("material")

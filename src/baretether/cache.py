@@ -1,0 +1,58 @@
+"""On-disk cache for expensive set-up (current tables, ionosphere grids, ...).
+
+Each entry is an ``.npz`` file named by the SHA-256 of its inputs (a JSON-able dict that includes
+a version string of the code that builds it), under ``$BARETETHER_CACHE`` or the user cache folder
+(``$XDG_CACHE_HOME/baretether``, default ``~/.cache/baretether``). Entries are written atomically,
+so concurrent workers never read a half-written file; a corrupt entry is rebuilt.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import zipfile
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baretether.io.atomic import write_bytes_atomic
+
+
+def cache_dir() -> Path:
+    """The cache folder (created on first use)."""
+    base = os.environ.get("BARETETHER_CACHE")
+    if base:
+        path = Path(base)
+    else:
+        xdg = os.environ.get("XDG_CACHE_HOME")
+        path = (Path(xdg) if xdg else Path.home() / ".cache") / "baretether"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def cache_key(kind: str, inputs: Mapping[str, Any]) -> str:
+    """A stable file stem for ``inputs`` (sorted JSON, SHA-256)."""
+    text = json.dumps({"kind": kind, **inputs}, sort_keys=True, default=str)
+    return f"{kind}-{hashlib.sha256(text.encode()).hexdigest()[:20]}"
+
+
+def cached_arrays(
+    kind: str, inputs: Mapping[str, Any], build: Callable[[], Mapping[str, np.ndarray]]
+) -> dict[str, np.ndarray]:
+    """Load the arrays cached for (kind, inputs), or build, store and return them."""
+    path = cache_dir() / f"{cache_key(kind, inputs)}.npz"
+    if path.exists():
+        try:
+            with np.load(path) as data:
+                return {name: data[name] for name in data.files}
+        except (OSError, ValueError, zipfile.BadZipFile, EOFError):
+            path.unlink(missing_ok=True)  # corrupt: rebuild below
+    arrays = {name: np.asarray(value) for name, value in build().items()}
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    write_bytes_atomic(path, buffer.getvalue())
+    return arrays

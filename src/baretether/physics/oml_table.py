@@ -1,0 +1,298 @@
+"""Fast path for propagation: the bare-tether solution from cached tables, in numba.
+
+The exact solver (:mod:`baretether.physics.oml`) costs ~20 µs a point; a propagation needs the
+current at every force evaluation. The anodic segment depends on one number only, c = 1 − i_B,
+so the fast path tabulates three smooth functions of v = c^{1/3} ∈ [0, 1]:
+
+    G(v) = ξ_B / φ_A,   H(v) = ∫₀^{ξ_B} i dξ / (φ_A q),   K(v) = ∫₀^{ξ_B} ξ i dξ / (ξ_B Q),
+
+Q = ∫₀^{ξ_B} i dξ,
+
+with q = φ_A^{3/2} = 1 − c². All three are analytic on [0, 1]: near saturation ξ_B has the
+expansion 4φ_A^{1/4} − C c^{1/3} + O(c), regular in v; near zero current they are analytic in
+q = 1 − v⁶ (G → 1, H → 3/10, K → 9/14). A look-up solves the scalar equation
+
+    h(v) = φ_A(v) G(v) + φ_C / v³ − ξ_L = 0
+
+by bracketed Newton iterations (:func:`_solve_root`), started from a 2-D table of the root over
+(ln ξ_L, (φ_C/ξ_L)^{1/3}), and then assembles i_av, i_B, φ_A, ξ_B, f_e in closed form. All
+interpolation is cubic Lagrange on uniform grids. Outside ξ_L ∈ [1e-4, 1e4]: below, the
+short-tether self-similarity (i ∝ ξ_L^{3/2}, φ ∝ ξ_L at fixed φ_C/ξ_L); above, the root is still
+solved exactly, only its starting guess is clamped.
+
+The tables are built once (~2 s) and cached on disk (:mod:`baretether.cache`). The measured
+error against the exact solver is printed by ``benchmarks/bench_oml.py`` and bounded in
+``tests/physics/test_oml_table.py``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+from numba import njit
+
+from baretether.cache import cached_arrays
+from baretether.physics.oml import SATURATION_LENGTH, anodic_integrals, solve_c
+
+TABLE_VERSION = "oml-table-3"
+N_V = 2049
+X_MIN, X_MAX, N_X = math.log(1e-4), math.log(1e4), 185
+Z_MIN, Z_MAX, N_Z = 0.0, 1.0, 257  # the guess table's second axis: y = (φ_C/ξ_L)^{1/3}
+
+I_AV, I_B, PHI_A, XI_B, F_E = range(5)
+"""Indices of the quantities in a look-up result."""
+
+# Limits at v = 1 (zero current): G = 1, H = 3/10, K = 9/14 (short-tether profile
+# i ∝ 1 − (1 − ξ/ξ_B)^{3/2}).
+_LIMITS_AT_ZERO_CURRENT = (1.0, 0.3, 9.0 / 14.0)
+
+
+@dataclass(frozen=True)
+class OMLTable:
+    """Cached tables: ``anodic[k, j]`` = (G, H, K)(v_j) on v ∈ [0, 1]; ``root[ix, iz]`` = v."""
+
+    anodic: np.ndarray
+    root: np.ndarray
+    x0: float
+    dx: float
+    z0: float
+    dz: float
+
+    def lookup(
+        self, length_ratio: float, hc_drop_ratio: float
+    ) -> tuple[float, float, float, float, float]:
+        """(i_av, i_B, φ_A, ξ_B, f_e) at one point (see :func:`lookup_oml`)."""
+        return lookup_oml(
+            self.anodic,
+            self.root,
+            self.x0,
+            self.dx,
+            self.z0,
+            self.dz,
+            float(length_ratio),
+            float(hc_drop_ratio),
+        )
+
+    def kernel_args(self) -> tuple[np.ndarray, np.ndarray, float, float, float, float]:
+        """The table arguments of :func:`lookup_oml`, for use inside other numba kernels."""
+        return self.anodic, self.root, self.x0, self.dx, self.z0, self.dz
+
+
+def build_anodic_table(n_v: int = N_V) -> np.ndarray:
+    """(G, H, K) on a uniform grid of v = c^{1/3} ∈ [0, 1], from the exact quadrature."""
+    out = np.empty((3, n_v))
+    for j, v in enumerate(np.linspace(0.0, 1.0, n_v)):
+        c = v**3
+        i_B = 1.0 - c
+        q = i_B * (2.0 - i_B)
+        if q <= 0.0:
+            out[:, j] = _LIMITS_AT_ZERO_CURRENT
+            continue
+        phi_A = q ** (2.0 / 3.0)
+        xi_B, charge, moment = anodic_integrals(c, q, True)
+        out[0, j] = xi_B / phi_A
+        out[1, j] = charge / (phi_A * q)
+        out[2, j] = moment / (xi_B * charge)
+    return out
+
+
+def build_root_table(n_x: int = N_X, n_z: int = N_Z) -> np.ndarray:
+    """The root v = c^{1/3} over (ln ξ_L, y = (φ_C/ξ_L)^{1/3}): the look-up's starting guess.
+
+    The cube root in y keeps v ≈ (φ_C/(ξ_L − 4))^{1/3} smooth near the saturated edge φ_C → 0.
+    """
+    out = np.empty((n_x, n_z))
+    for ix, x in enumerate(np.linspace(X_MIN, X_MAX, n_x)):
+        xi_L = math.exp(x)
+        for iz, y in enumerate(np.linspace(Z_MIN, Z_MAX, n_z)):
+            root = solve_c(xi_L, xi_L * y**3)
+            out[ix, iz] = 1.0 if root is None else root[0] ** (1.0 / 3.0)
+    return out
+
+
+@cache
+def oml_table() -> OMLTable:
+    """The cached tables (built and stored on first use)."""
+    inputs = {
+        "version": TABLE_VERSION,
+        "v": N_V,
+        "x": [X_MIN, X_MAX, N_X],
+        "z": [Z_MIN, Z_MAX, N_Z],
+    }
+    arrays = cached_arrays(
+        "oml", inputs, lambda: {"anodic": build_anodic_table(), "root": build_root_table()}
+    )
+    return OMLTable(
+        anodic=np.ascontiguousarray(arrays["anodic"]),
+        root=np.ascontiguousarray(arrays["root"]),
+        x0=X_MIN,
+        dx=(X_MAX - X_MIN) / (N_X - 1),
+        z0=Z_MIN,
+        dz=(Z_MAX - Z_MIN) / (N_Z - 1),
+    )
+
+
+@njit(cache=True, inline="always")
+def _stencil(t: float, n: int) -> tuple[int, float, float, float, float]:
+    """First node and cubic Lagrange weights for fractional grid position t (clamped)."""
+    i = min(max(int(math.floor(t)) - 1, 0), n - 4)
+    s = t - (i + 1)
+    w0 = -s * (s - 1.0) * (s - 2.0) / 6.0
+    w1 = (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0
+    w2 = -(s + 1.0) * s * (s - 2.0) / 2.0
+    w3 = (s + 1.0) * s * (s - 1.0) / 6.0
+    return i, w0, w1, w2, w3
+
+
+@njit(cache=True, inline="always")
+def _stencil_derivative(t: float, n: int) -> tuple[float, float, float, float]:
+    """d/dt of the cubic Lagrange weights of :func:`_stencil`."""
+    i = min(max(int(math.floor(t)) - 1, 0), n - 4)
+    s = t - (i + 1)
+    d0 = -(3.0 * s * s - 6.0 * s + 2.0) / 6.0
+    d1 = (3.0 * s * s - 4.0 * s - 1.0) / 2.0
+    d2 = -(3.0 * s * s - 2.0 * s - 2.0) / 2.0
+    d3 = (3.0 * s * s - 1.0) / 6.0
+    return d0, d1, d2, d3
+
+
+@njit(cache=True)
+def _anodic_at(anodic: np.ndarray, k: int, v: float) -> float:
+    n = anodic.shape[1]
+    i, w0, w1, w2, w3 = _stencil(v * (n - 1), n)
+    return w0 * anodic[k, i] + w1 * anodic[k, i + 1] + w2 * anodic[k, i + 2] + w3 * anodic[k, i + 3]
+
+
+@njit(cache=True)
+def _length_and_slope(anodic: np.ndarray, v: float) -> tuple[float, float]:
+    """ξ_B(v) = φ_A(v) G(v) and dξ_B/dv, v = c^{1/3}."""
+    n = anodic.shape[1]
+    t = v * (n - 1)
+    i, w0, w1, w2, w3 = _stencil(t, n)
+    d0, d1, d2, d3 = _stencil_derivative(t, n)
+    a0, a1, a2, a3 = anodic[0, i], anodic[0, i + 1], anodic[0, i + 2], anodic[0, i + 3]
+    g = w0 * a0 + w1 * a1 + w2 * a2 + w3 * a3
+    dg = (d0 * a0 + d1 * a1 + d2 * a2 + d3 * a3) * (n - 1)
+    v3 = v * v * v
+    q = 1.0 - v3 * v3
+    if q <= 0.0:
+        return 0.0, -1e300
+    cbrt_q = q ** (1.0 / 3.0)
+    phi_A = cbrt_q * cbrt_q
+    return phi_A * g, -4.0 * v3 * v * v / cbrt_q * g + phi_A * dg
+
+
+@njit(cache=True)
+def _solve_root(anodic: np.ndarray, v: float, xi_L: float, phi_C: float) -> float:
+    """The root v of the bare-tether equation, by bracketed Newton iterations from ``v``.
+
+    With φ_C > 0 the unknown is c = v³ and the residual g(c) = φ_C − c (ξ_L − ξ_B), nearly
+    linear in c even at the saturation corner; with φ_C = 0 (ξ_L < 4) it is v and
+    h(v) = ξ_B − ξ_L. Both residuals decrease monotonically on the bracket [0, 1].
+    """
+    if phi_C > 0.0:
+        lo, hi, x = 0.0, 1.0, v * v * v
+        for _ in range(100):
+            cv = x ** (1.0 / 3.0)
+            xi_B, dxi_dv = _length_and_slope(anodic, cv)
+            res = phi_C - x * (xi_L - xi_B)
+            if res == 0.0:
+                break
+            if res > 0.0:
+                lo = x
+            else:
+                hi = x
+            slope = -(xi_L - xi_B) + cv * dxi_dv / 3.0  # dg/dc, with c dξ_B/dc = (v/3) dξ_B/dv
+            x_new = x - res / slope if slope < 0.0 else -1.0
+            if not lo <= x_new <= hi:
+                x_new = 0.5 * (lo + hi)
+            done = abs(x_new - x) <= 1e-6 * min(x, 1.0 - x) + 1e-300
+            x = x_new
+            if done:
+                break
+        return x ** (1.0 / 3.0)
+    lo, hi, x = 0.0, 1.0, v
+    for _ in range(100):
+        xi_B, dxi_dv = _length_and_slope(anodic, x)
+        res = xi_B - xi_L
+        if res == 0.0:
+            break
+        if res > 0.0:
+            lo = x
+        else:
+            hi = x
+        x_new = x - res / dxi_dv if dxi_dv < 0.0 else -1.0
+        if not lo <= x_new <= hi:
+            x_new = 0.5 * (lo + hi)
+        done = abs(x_new - x) <= 1e-6 * min(x, 1.0 - x) + 1e-300
+        x = x_new
+        if done:
+            break
+    return x
+
+
+@njit(cache=True)
+def _root_guess(
+    root: np.ndarray, x0: float, dx: float, z0: float, dz: float, x: float, z: float
+) -> float:
+    n_x, n_z = root.shape
+    xc = min(max(x, x0), x0 + dx * (n_x - 1))
+    zc = min(max(z, z0), z0 + dz * (n_z - 1))
+    ix, a0, a1, a2, a3 = _stencil((xc - x0) / dx, n_x)
+    iz, b0, b1, b2, b3 = _stencil((zc - z0) / dz, n_z)
+    acc = 0.0
+    for p in range(4):
+        ap = a0 if p == 0 else (a1 if p == 1 else (a2 if p == 2 else a3))
+        r = ix + p
+        acc += ap * (
+            b0 * root[r, iz] + b1 * root[r, iz + 1] + b2 * root[r, iz + 2] + b3 * root[r, iz + 3]
+        )
+    return min(max(acc, 0.0), 1.0)
+
+
+@njit(cache=True)
+def lookup_oml(
+    anodic: np.ndarray,
+    root: np.ndarray,
+    x0: float,
+    dx: float,
+    z0: float,
+    dz: float,
+    xi_L: float,
+    phi_C: float,
+) -> tuple[float, float, float, float, float]:
+    """(i_av, i_B, φ_A, ξ_B, f_e) for ξ_L = L/L* > 0 and φ_C = |ΔV_HC|/(E_m L*) ≥ 0.
+
+    No current (zeros, f_e = 1/2) when φ_C ≥ ξ_L. Never NaN for finite inputs.
+    """
+    if not (phi_C < xi_L and xi_L > 0.0):
+        return 0.0, 0.0, 0.0, 0.0, 0.5
+    x_min = x0
+    scale = 1.0
+    if math.log(xi_L) < x_min:
+        # short-tether self-similarity: solve at ξ_min with the same φ_C/ξ_L, then rescale
+        scale = xi_L / math.exp(x_min)
+        phi_C = phi_C / scale
+        xi_L = xi_L / scale
+    if phi_C == 0.0 and xi_L >= SATURATION_LENGTH:
+        v = 0.0
+    else:
+        y = (phi_C / xi_L) ** (1.0 / 3.0)
+        v = _root_guess(root, x0, dx, z0, dz, math.log(xi_L), y)
+        v = _solve_root(anodic, v, xi_L, phi_C)
+    c = v * v * v
+    i_B = 1.0 - c
+    q = i_B * (2.0 - i_B)
+    if q <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.5
+    phi_A = q ** (2.0 / 3.0)
+    xi_B = phi_A * _anodic_at(anodic, 0, v)
+    charge = phi_A * q * _anodic_at(anodic, 1, v)
+    moment = xi_B * charge * _anodic_at(anodic, 2, v)
+    total = charge + i_B * (xi_L - xi_B)
+    moment += i_B * (xi_L - xi_B) * (xi_L + xi_B) / 2.0
+    s15 = scale**1.5
+    return (total / xi_L * s15, i_B * s15, phi_A * scale, xi_B * scale, moment / (xi_L * total))
