@@ -355,7 +355,9 @@ class Models(_Section):
         "nasa91", doc="Debris/meteoroid flux model (physics-notes §3)"
     )
     debris_table: str | None = _field(
-        None, doc="Flux table file for debris = 'table' (CSV or MASTER-8 cumulative diameter)"
+        None,
+        doc="Flux table for debris = 'table' (CSV, or a manifest of MASTER-8 files), or the "
+        "(n0, n1, δ*, F*) table for 'power-law' (without one: fitted to NASA-91)",
     )
     drag: bool = _field(True, doc="Air drag on satellite and tether (manual eq. 12)")
     j2: bool = _field(True, doc="J2 perturbation (manual eq. 13)")
@@ -388,13 +390,15 @@ class Models(_Section):
     @model_validator(mode="after")
     def _check(self) -> Models:
         uses_table = self.debris.startswith("table")
+        takes_table = uses_table or self.debris.startswith("power-law")
         if uses_table and self.debris_table is None:
             raise ValueError(f"debris = {self.debris!r} needs debris_table (a file path)")
-        if not uses_table and self.debris_table is not None:
+        if not takes_table and self.debris_table is not None:
             raise ValueError(
-                f"debris_table is used only with debris = 'table' (not {self.debris!r})"
+                f"debris_table is used only with debris = 'table' or 'power-law' "
+                f"(not {self.debris!r})"
             )
-        if uses_table and self.debris_table is not None and not Path(self.debris_table).is_file():
+        if takes_table and self.debris_table is not None and not Path(self.debris_table).is_file():
             raise ValueError(f"debris_table {self.debris_table!r} is not a readable file")
         numeric = [k for k in ("f107", "f107a", "ap") if getattr(self, k) is not None]
         if numeric and self.solar_activity is not None:
