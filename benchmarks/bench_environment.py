@@ -28,7 +28,7 @@ def bench_igrf() -> None:
 
 
 def bench_ionosphere() -> None:
-    from baretether.environment.ionosphere import IonosphereGrid, ionosphere_lookup
+    from baretether.environment.ionosphere import IonosphereGrid
 
     start = datetime(2013, 1, 1, tzinfo=UTC)
     with tempfile.TemporaryDirectory() as folder:
@@ -53,7 +53,6 @@ def bench_ionosphere() -> None:
     t0 = time.perf_counter()
     _loop_ne(args, t, lat, lon, alt)
     print(f"n_e look-up:               {n / (time.perf_counter() - t0):10.3g} /s")
-    del ionosphere_lookup
 
 
 def _loop_ne(args, t, lat, lon, alt):

@@ -100,6 +100,10 @@ def test_defaults_are_filled(manual_toml: str) -> None:
         ('optimization.parameters=["length","width","thickness"]', "optimization", "at most two"),
         ('optimization.parameters=["thickness"]', "optimization", "no range"),
         ("bogus.key=1", "bogus", "unknown key"),
+        ("models.topside=chapman", "models.topside", "one of"),
+        ('models.space_weather_file="nofile.csv"', "models", "not a readable file"),
+        ("models.electron_temperature_K=50", "models.electron_temperature_K", "≥ 100"),
+        ("tether.anode_radius_m=0", "tether.anode_radius_m", "> 0"),
     ],
 )
 def test_bad_values_name_the_field(manual_toml: str, override: str, field: str, words: str) -> None:

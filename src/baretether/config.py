@@ -37,6 +37,8 @@ from baretether.errors import MissionError, Problem
 from baretether.materials import CONDUCTIVE_MATERIALS, PEEK_DENSITY_KG_M3, ConductiveMaterial
 from baretether.physics.plasma import (
     DEFAULT_ANODE_RADIUS_M,
+    DEFAULT_ELECTRON_TEMPERATURE_K,
+    DEFAULT_ION_TEMPERATURE_K,
 )
 
 EPOCH_MIN = datetime(1900, 1, 1, tzinfo=UTC)
@@ -375,8 +377,28 @@ class Models(_Section):
         None, unit="sfu", doc="81-day average F10.7; default: f107", ge=50.0, le=400.0
     )
     ap: float | None = _field(None, doc="Daily Ap geomagnetic index (with f107)", ge=0.0, le=400.0)
+    space_weather_file: str | None = _field(
+        None, doc="CelesTrak space-weather CSV for historical daily F10.7/Ap (instead of a level)"
+    )
+    topside: Literal["iri", "nequick2"] = _field(
+        "iri", doc="Ionosphere topside: IRI-2016's formula on PyIRI's peak, or PyIRI's own"
+    )
+    electron_temperature_K: float = _field(
+        DEFAULT_ELECTRON_TEMPERATURE_K,
+        unit="K",
+        doc="T_e for beyond-oml and insulated (PyIRI has none; see physics.plasma)",
+        ge=100.0,
+        le=20000.0,
+    )
+    ion_temperature_K: float = _field(
+        DEFAULT_ION_TEMPERATURE_K,
+        unit="K",
+        doc="T_i (reported; see physics.plasma)",
+        ge=100.0,
+        le=20000.0,
+    )
 
-    @field_validator("debris_table")
+    @field_validator("debris_table", "space_weather_file")
     @classmethod
     def _resolve_table(cls, value: str | None, info: ValidationInfo) -> str | None:
         if value is None:
@@ -401,6 +423,15 @@ class Models(_Section):
         if takes_table and self.debris_table is not None and not Path(self.debris_table).is_file():
             raise ValueError(f"debris_table {self.debris_table!r} is not a readable file")
         numeric = [k for k in ("f107", "f107a", "ap") if getattr(self, k) is not None]
+        if self.space_weather_file is not None:
+            if numeric or self.solar_activity is not None:
+                raise ValueError(
+                    "space_weather_file replaces solar_activity and f107/ap: give one of them"
+                )
+            if not Path(self.space_weather_file).is_file():
+                raise ValueError(
+                    f"space_weather_file {self.space_weather_file!r} is not a readable file"
+                )
         if numeric and self.solar_activity is not None:
             raise ValueError(
                 f"give either solar_activity = {self.solar_activity!r} or {', '.join(numeric)}, "

@@ -32,6 +32,24 @@ from baretether.environment.time import corotation_velocity, seconds_since_j2000
 NMAX = 13
 
 
+def _recursion_coefficients(nmax: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Constants of the Schmidt recursions, computed once: K1[n, m] = (2n−1)/√(n²−m²),
+    K2[n, m] = √(((n−1)²−m²)/(n²−m²)), F[n] = √((2n−1)/(2n))."""
+    k1 = np.zeros((nmax + 1, nmax + 1))
+    k2 = np.zeros((nmax + 1, nmax + 1))
+    f = np.zeros(nmax + 1)
+    for n in range(1, nmax + 1):
+        f[n] = math.sqrt((2.0 * n - 1.0) / (2.0 * n))
+        for m in range(n):
+            k1[n, m] = (2.0 * n - 1.0) / math.sqrt(n * n - m * m)
+            if m <= n - 2:
+                k2[n, m] = math.sqrt(((n - 1.0) ** 2 - m * m) / (n * n - m * m))
+    return k1, k2, f
+
+
+_K1, _K2, _F = _recursion_coefficients(NMAX)
+
+
 @cache
 def igrf_coefficients() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(epochs [s since J2000], g, h) of IGRF-14 from ppigrf's file; g, h [T] have shape
@@ -109,13 +127,13 @@ def _synthesize(
             P[1, 1] = st
             dP[1, 1] = ct
         else:
-            f = math.sqrt((2.0 * n - 1.0) / (2.0 * n))
+            f = _F[n]
             P[n, n] = f * st * P[n - 1, n - 1]
             dP[n, n] = f * (ct * P[n - 1, n - 1] + st * dP[n - 1, n - 1])
         for m in range(n):
-            k1 = (2.0 * n - 1.0) / math.sqrt(n * n - m * m)
+            k1 = _K1[n, m]
             if n >= 2 and m <= n - 2:
-                k2 = math.sqrt(((n - 1.0) ** 2 - m * m) / (n * n - m * m))
+                k2 = _K2[n, m]
                 P[n, m] = k1 * ct * P[n - 1, m] - k2 * P[n - 2, m]
                 dP[n, m] = k1 * (ct * dP[n - 1, m] - st * P[n - 1, m]) - k2 * dP[n - 2, m]
             else:
