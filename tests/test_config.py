@@ -101,7 +101,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
         ('optimization.parameters=["thickness"]', "optimization", "no range"),
         ("bogus.key=1", "bogus", "unknown key"),
         ("models.topside=chapman", "models.topside", "one of"),
-        ('models.space_weather_file="nofile.csv"', "models", "not a readable file"),
+        ('models.space_weather_file="nofile.csv"', "models", "replaces solar_activity"),
         ("models.electron_temperature_K=50", "models.electron_temperature_K", "≥ 100"),
         ("tether.anode_radius_m=0", "tether.anode_radius_m", "> 0"),
     ],
@@ -201,3 +201,8 @@ def test_grid_values() -> None:
     r = ParameterRange(min=0.5, max=5.5, step=0.25)
     values = r.values()
     assert len(values) == 21 and values[0] == 0.5 and math.isclose(values[-1], 5.5)
+
+
+def test_space_weather_file_must_exist(manual_toml: str) -> None:
+    text = manual_toml.replace('solar_activity = "mean"', 'space_weather_file = "nofile.csv"')
+    assert "not a readable file" in str(_error(text))
