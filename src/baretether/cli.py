@@ -173,6 +173,147 @@ def _derived_table(mission: Mission) -> Table:
     return table
 
 
+def _parse_scan(spec: str) -> tuple[str, list[float]]:
+    """``section.key=START:STOP:STEP`` → (key, values), inclusive of STOP."""
+    key, sep, rng = spec.partition("=")
+    parts = rng.split(":")
+    try:
+        start, stop, step = (float(x) for x in parts)
+    except ValueError:
+        fail(f"--scan {spec!r}: must look like section.key=START:STOP:STEP")
+    if not sep or "." not in key or step <= 0 or stop < start:
+        fail(
+            f"--scan {spec!r}: must look like section.key=START:STOP:STEP with STEP > 0 and "
+            "STOP ≥ START"
+        )
+    n = int((stop - start) / step + 1e-9) + 1
+    if n > 1000:
+        fail(f"--scan {spec!r}: {n} values; at most 1000")
+    return key.strip(), [start + k * step for k in range(n)]
+
+
+@app.command()
+def deorbit(
+    mission_file: MissionArg,
+    set_: SetOption = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Run folder (default: the next in --project).")
+    ] = None,
+    project: Annotated[
+        Path, typer.Option("--project", help="Project folder holding numbered runs.")
+    ] = Path("baretether-runs"),
+    scan: Annotated[
+        str | None,
+        typer.Option(
+            "--scan",
+            help="One-parameter scan, e.g. tether.length_km=2:4:0.5.",
+            metavar="SECTION.KEY=START:STOP:STEP",
+        ),
+    ] = None,
+) -> None:
+    """Simulate the deorbit of the mission (circular model or DROMO) into a run folder."""
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    from baretether.io import results
+    from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.summary import deorbit_summary
+
+    mission = read_mission(mission_file, set_)
+    cases: list[tuple[str | None, list[str]]] = [(None, list(set_ or []))]
+    if scan:
+        key, values = _parse_scan(scan)
+        cases = [(f"{key}={v:g}", [*(set_ or []), f"{key}={v!r}"]) for v in values]
+        for _, overrides in cases:  # validate every case before computing any
+            read_mission(mission_file, overrides)
+    folder = out if out is not None else results.new_run_folder(project, "run")
+    folder.mkdir(parents=True, exist_ok=True)
+    results.write_mission(folder, mission)
+    results.append_log(folder, f"deorbit {mission_file} {' '.join(set_ or [])}")
+    rows = []
+    interrupted = False
+    with Progress(
+        SpinnerColumn(),
+        TextColumn("{task.description}"),
+        TextColumn("{task.fields[days]:8.1f} simulated days"),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+    ) as bar:
+        for k, (label, overrides) in enumerate(cases):
+            case = read_mission(mission_file, overrides)
+            task = bar.add_task(label or case.numerics.integrator, total=None, days=0.0)
+            result = run_deorbit(case, progress=lambda d, task=task: bar.update(task, days=d))
+            summary = deorbit_summary(case, result)
+            summary["versions"] = results.model_versions()
+            if label is None:
+                results.write_history(folder, result.columns)
+                results.write_summary(folder, summary)
+            else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
+                results.write_text_atomic(
+                    folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
+                )
+            rows.append((label, summary))
+            results.append_log(
+                folder,
+                f"{label or 'case'}: {result.status}, {summary['deorbit_time_days']:.2f} days",
+            )
+            if result.status == "interrupted":
+                interrupted = True
+                break
+    if scan:
+        _write_scan_table(folder, rows, interrupted)
+    for label, summary in rows:
+        _print_summary(label, summary)
+    out_msg = f"run folder: {folder}" + (
+        " (interrupted: partial results kept)" if interrupted else ""
+    )
+    err.print(out_msg)
+    if interrupted:
+        raise typer.Exit(code=130)
+
+
+def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:
+    from baretether.io import results
+
+    keys = [
+        "deorbit_time_days",
+        "cut_probability",
+        "conductive_mass_ratio",
+        "max_current_A",
+        "max_voltage_V",
+        "status",
+    ]
+    lines = ["parameter," + ",".join(keys)]
+    for label, summary in rows:
+        lines.append(f"{label}," + ",".join(str(summary[k]) for k in keys))
+    results.write_text_atomic(folder / "scan.csv", "\n".join(lines) + "\n")
+    results.write_summary(
+        folder,
+        {
+            "scan": [dict(parameter=label, **{k: s[k] for k in keys}) for label, s in rows],
+            "status": "interrupted" if interrupted else "complete",
+        },
+    )
+
+
+def _print_summary(label: str | None, summary: dict) -> None:
+    table = Table(title=label or "deorbit", title_justify="left", show_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    rows = [
+        ("status", summary["status"]),
+        ("deorbit time", f"{summary['deorbit_time_days']:.1f} days"),
+        ("cut probability N_c", f"{100 * summary['cut_probability']:.2f} %"),
+        ("conductive tape m_c/M_s", f"{100 * summary['conductive_mass_ratio']:.3f} %"),
+        ("max current", f"{summary['max_current_A']:.3f} A"),
+        ("max anode voltage", f"{summary['max_voltage_V']:.1f} V"),
+        ("inclination change", f"{summary['inclination_change_deg']:+.3f} deg"),
+    ]
+    for row in rows:
+        table.add_row(*row)
+    out.print(table)
+
+
 def main() -> None:
     """Console-script entry point."""
     app()

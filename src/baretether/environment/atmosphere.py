@@ -17,14 +17,16 @@ fitted by least squares to the global, day-averaged MSIS profile for one solar a
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from datetime import UTC, datetime, timedelta
+from datetime import UTC, date, datetime, timedelta
 
 import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
 from baretether.environment.ionosphere import _axis
+from baretether.environment.solar import SolarActivity
 from baretether.environment.time import seconds_since_j2000
 
 GRID_VERSION = "atmosphere-1"
@@ -81,6 +83,7 @@ class AtmosphereTable:
         ap: float,
         end: datetime | None = None,
         *,
+        solar_at: Callable[[date], SolarActivity] | None = None,
         date_step_days: float = 10.0,
         dut_h: float = 2.0,
         dalt_km: float = 10.0,
@@ -101,6 +104,9 @@ class AtmosphereTable:
         layers = []
         for k in range(n_dates):
             day = day0 + timedelta(days=round(k * date_step_days))
+            if solar_at is not None:  # daily indices from a space-weather file
+                level = solar_at(day.date())
+                f107, f107a, ap = level.f107, level.f107a, level.ap
             inputs = {
                 "version": GRID_VERSION,
                 "day": day.date().isoformat(),
@@ -113,7 +119,9 @@ class AtmosphereTable:
                 "lon": dlon_deg,
             }
 
-            def build_day(day: datetime = day) -> dict[str, np.ndarray]:
+            def build_day(
+                day: datetime = day, f107: float = f107, f107a: float = f107a, ap: float = ap
+            ) -> dict[str, np.ndarray]:
                 times = np.array(
                     [np.datetime64(day.replace(tzinfo=None) + timedelta(hours=u)) for u in uts]
                 )

@@ -29,6 +29,7 @@ PyIRI has no temperatures: see :mod:`baretether.physics.plasma` for the T_e/T_i 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, timedelta
 
@@ -126,7 +127,6 @@ class IonosphereGrid:
     dlat: float
     lon0: float  # rad (0); longitude is periodic
     dlon: float
-    f107: float
     topside: str
 
     @classmethod
@@ -134,7 +134,7 @@ class IonosphereGrid:
         cls,
         start: datetime,
         end: datetime,
-        f107: float,
+        f107: float | Callable[[date], float],
         *,
         topside: str = "iri",
         date_step_days: float = 30.0,
@@ -159,19 +159,20 @@ class IonosphereGrid:
         layers = []
         for k in range(n_dates):
             day = day0 + timedelta(days=round(k * date_step_days))
+            f107_day = float(f107(day)) if callable(f107) else float(f107)
             inputs = {
                 "version": GRID_VERSION,
                 "day": day.isoformat(),
-                "f107": f107,
+                "f107": f107_day,
                 "topside": topside,
                 "lat": dlat_deg,
                 "lon": dlon_deg,
                 "alt": [alt_min_km, alt_max_km, dalt_km],
             }
 
-            def build_day(day: date = day) -> dict[str, np.ndarray]:
+            def build_day(day: date = day, f107_day: float = f107_day) -> dict[str, np.ndarray]:
                 ne = density_profiles(
-                    day, f107, uts, lat_grid.ravel(), lon_grid.ravel(), alts, topside
+                    day, f107_day, uts, lat_grid.ravel(), lon_grid.ravel(), alts, topside
                 )
                 ne = ne.reshape(uts.size, alts.size, lats.size, lons.size)
                 return {"ln_ne": np.log(ne).astype(np.float32)}
@@ -188,7 +189,6 @@ class IonosphereGrid:
             dlat=math.radians(dlat_deg),
             lon0=0.0,
             dlon=math.radians(dlon_deg),
-            f107=f107,
             topside=topside,
         )
 

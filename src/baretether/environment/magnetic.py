@@ -317,6 +317,24 @@ def _dipole(pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float) -> 
     return out
 
 
+@njit(cache=True)
+def _dipole_point(
+    pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float
+) -> tuple[float, float, float]:
+    """:func:`_dipole` at one point (offset[:3] is the centre; extra entries are ignored)."""
+    a = IGRF_REFERENCE_RADIUS_M
+    d0, d1, d2 = pos[0] - offset[0], pos[1] - offset[1], pos[2] - offset[2]
+    rd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    u0, u1, u2 = d0 / rd, d1 / rd, d2 / rd
+    dot = u_m[0] * u0 + u_m[1] * u1 + u_m[2] * u2
+    scale = b0 * (a / rd) ** 3
+    return (
+        scale * (3.0 * dot * u0 - u_m[0]),
+        scale * (3.0 * dot * u1 - u_m[1]),
+        scale * (3.0 * dot * u2 - u_m[2]),
+    )
+
+
 MAGNETIC_MODELS = {"igrf": IGRF, "dipole": Dipole, "eccentric-dipole": EccentricDipole}
 
 

@@ -167,18 +167,41 @@ def state_to_elements(
     (sin i < 1e-11): Ω = 0 and ω is measured from the x axis (the manual's DROMO convention,
     §0.7.3: 'DROMO sets Ω = 0 for equatorial orbits').
     """
-    r = np.asarray(r, dtype=float)
-    v = np.asarray(v, dtype=float)
-    rn, vn = np.linalg.norm(r), np.linalg.norm(v)
-    h = np.cross(r, v)
-    hn = np.linalg.norm(h)
-    e_vec = np.cross(v, h) / mu - r / rn
-    e = float(np.linalg.norm(e_vec))
-    energy = vn * vn / 2.0 - mu / rn
-    a = -mu / (2.0 * energy)
+    return _elements(np.asarray(r, dtype=float), np.asarray(v, dtype=float), mu)
+
+
+@njit(cache=True)
+def elements_of_states(r: np.ndarray, v: np.ndarray, mu: float = MU_EARTH_M3_S2) -> np.ndarray:
+    """:func:`state_to_elements` for many states: rows (a, e, i, Ω, ω, ν)."""
+    out = np.empty((r.shape[0], 6))
+    for k in range(r.shape[0]):
+        out[k, 0], out[k, 1], out[k, 2], out[k, 3], out[k, 4], out[k, 5] = _elements(r[k], v[k], mu)
+    return out
+
+
+@njit(cache=True)
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    out = np.empty(3)
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+    return out
+
+
+@njit(cache=True)
+def _elements(
+    r: np.ndarray, v: np.ndarray, mu: float
+) -> tuple[float, float, float, float, float, float]:
+    rn = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
+    vn = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+    h = _cross(r, v)
+    hn = math.sqrt(h[0] ** 2 + h[1] ** 2 + h[2] ** 2)
+    e_vec = _cross(v, h) / mu - r / rn
+    e = math.sqrt(e_vec[0] ** 2 + e_vec[1] ** 2 + e_vec[2] ** 2)
+    a = -mu / (2.0 * (vn * vn / 2.0 - mu / rn))
     i = math.acos(max(-1.0, min(1.0, h[2] / hn)))
     node = np.array([-h[1], h[0], 0.0])
-    nn = np.linalg.norm(node)
+    nn = math.sqrt(node[0] ** 2 + node[1] ** 2)
     tiny = 1e-11
     if nn / hn < tiny:
         raan = 0.0
@@ -186,14 +209,13 @@ def state_to_elements(
     else:
         node_dir = node / nn
         raan = math.atan2(node_dir[1], node_dir[0])
-    # in-plane reference axes: the node and its 90° rotation in the orbit plane
     k = h / hn
-    q = np.cross(k, node_dir)
+    q = _cross(k, node_dir)
     if e < tiny:
         argp = 0.0
         nu = math.atan2(np.dot(r, q), np.dot(r, node_dir))
     else:
         argp = math.atan2(np.dot(e_vec, q), np.dot(e_vec, node_dir))
-        nu = math.atan2(np.dot(np.cross(e_vec, r), k) / e, np.dot(e_vec, r) / e)
+        nu = math.atan2(np.dot(_cross(e_vec, r), k) / e, np.dot(e_vec, r) / e)
     two_pi = 2.0 * math.pi
     return a, e, i, raan % two_pi, argp % two_pi, nu % two_pi

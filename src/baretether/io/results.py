@@ -1,0 +1,115 @@
+"""Run folders and their files: resolved mission, history table, summary, log.
+
+A project folder (default ``./baretether-runs``) holds numbered runs (``run_0001`` for deorbits,
+``opt_0001`` for optimizations); a number is never reused, so nothing is overwritten. Every file
+is written atomically (:mod:`baretether.io.atomic`).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+from datetime import UTC, datetime
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baretether.config import Mission, mission_to_toml
+from baretether.io.atomic import write_text_atomic
+
+__all__ = ["write_text_atomic"]  # re-exported for callers writing extra run files
+
+DEFAULT_PROJECT = Path("baretether-runs")
+
+
+def new_run_folder(project: Path, prefix: str = "run") -> Path:
+    """Create and return the next free ``<prefix>_NNNN`` folder in ``project``."""
+    project.mkdir(parents=True, exist_ok=True)
+    numbers = [
+        int(p.name.split("_")[-1])
+        for p in project.glob(f"{prefix}_[0-9][0-9][0-9][0-9]")
+        if p.name.split("_")[-1].isdigit()
+    ]
+    n = max(numbers, default=0) + 1
+    while True:
+        folder = project / f"{prefix}_{n:04d}"
+        try:
+            folder.mkdir()  # atomic: two processes never get the same folder
+            return folder
+        except FileExistsError:
+            n += 1
+
+
+def model_versions() -> dict[str, str]:
+    """Versions of baretether and the packages behind its models."""
+    out = {}
+    for name in ("baretether", "numpy", "scipy", "numba", "ppigrf", "PyIRI", "pymsis"):
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def history_csv(columns: dict[str, np.ndarray]) -> str:
+    """The history as CSV text: a header of column names (units in the names), then rows."""
+    names = list(columns)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(names)
+    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    for row in data:
+        writer.writerow([f"{x:.10g}" for x in row])
+    return buffer.getvalue()
+
+
+def write_history(folder: Path, columns: dict[str, np.ndarray]) -> None:
+    """history.csv, and history.parquet when pyarrow is installed."""
+    write_text_atomic(folder / "history.csv", history_csv(columns))
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        return
+    table = pa.table({k: np.asarray(v, dtype=float) for k, v in columns.items()})
+    tmp = folder / ".history.parquet.tmp"
+    pq.write_table(table, tmp)
+    os.replace(tmp, folder / "history.parquet")
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, datetime):
+        return value.isoformat()
+    return value
+
+
+def write_summary(folder: Path, summary: dict[str, Any]) -> None:
+    write_text_atomic(folder / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n")
+
+
+def write_mission(folder: Path, mission: Mission) -> None:
+    write_text_atomic(folder / "mission.toml", mission_to_toml(mission))
+
+
+def append_log(folder: Path, line: str) -> None:
+    """Append a time-stamped line to run.log (appends are not atomic, nothing depends on them)."""
+    stamp = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    with open(folder / "run.log", "a", encoding="utf-8") as handle:
+        handle.write(f"{stamp} {line}\n")
+
+
+def read_summary(folder: Path) -> dict[str, Any]:
+    return json.loads((folder / "summary.json").read_text(encoding="utf-8"))

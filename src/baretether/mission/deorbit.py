@@ -1,0 +1,170 @@
+"""Deorbit drivers: run DROMO or the circular model for a mission, in chunks, into a history.
+
+Chunks let the driver show progress in simulated days, extend the environment window, rebuild
+the cut-rate table when the inclination drifts by 0.5°, and stop cleanly on Ctrl-C keeping what was
+computed (the result is then marked ``interrupted``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from baretether.config import Mission
+from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.environment.time import elements_of_states
+from baretether.mission import dromo as dr
+from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
+from baretether.mission.perturbations import DIAGNOSTIC_NAMES
+
+Progress = Callable[[float], None]
+"""Called with the simulated days so far."""
+
+CHUNK_STEPS = 20_000
+
+
+@dataclass
+class DeorbitResult:
+    """A deorbit history (columns by name, SI-with-unit-in-name) and how it ended."""
+
+    columns: dict[str, np.ndarray]
+    status: str  # "final-altitude", "time-limit", "interrupted"
+    integrator: str
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def deorbit_time_days(self) -> float:
+        return float(self.columns["time_days"][-1])
+
+    @property
+    def cut_probability(self) -> float:
+        return float(self.columns["cut_probability"][-1])
+
+
+def run_deorbit(
+    mission: Mission, progress: Progress | None = None, context: MissionContext | None = None
+) -> DeorbitResult:
+    """Simulate the whole deorbit with the mission's integrator."""
+    if mission.numerics.integrator == "circular":
+        from baretether.mission.circular import run_circular
+
+        return run_circular(mission, progress=progress, context=context)
+    return run_dromo(mission, progress=progress, context=context)
+
+
+def run_dromo(
+    mission: Mission, progress: Progress | None = None, context: MissionContext | None = None
+) -> DeorbitResult:
+    """The non-averaged deorbit (manual §0.4.1.4) with DROMO."""
+    m = mission
+    ctx = context or MissionContext.build(m, window_days=_first_window_days(m))
+    r0, v0 = ctx.initial_state()
+    sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
+    tolerance = m.numerics.tolerance or 0.0
+    h = m.numerics.step if tolerance == 0.0 else 0.05
+    t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
+    stop_on_perigee = m.orbit.e > 0.0
+    rows: list[np.ndarray] = [_initial_row(ctx, sigma, y, L_c, V_c)]
+    steps, status = 0, dr.STATUS_CHUNK
+    incl_ref = ctx.cut_inclination_rad
+    notes: list[str] = []
+    try:
+        while True:
+            hist = np.zeros((CHUNK_STEPS // m.numerics.save_every + 2, dr.N_HIST))
+            sigma, h, status, steps, n = dr.propagate(
+                sigma,
+                y,
+                h,
+                tolerance,
+                CHUNK_STEPS,
+                m.numerics.save_every,
+                steps,
+                L_c,
+                V_c,
+                ctx.t0,
+                ctx.params,
+                ctx.env,
+                stop_on_perigee,
+                ctx.final_radius_m,
+                t_stop,
+                ctx.window_end,
+                incl_ref,
+                INCLINATION_UPDATE_RAD,
+                hist,
+                True,
+            )
+            rows.append(hist[:n].copy())
+            t_now = ctx.t0 + y[0] * L_c / V_c
+            if progress:
+                progress((t_now - ctx.t0) / SECONDS_PER_DAY)
+            if status in (dr.STATUS_FINAL_ALTITUDE, dr.STATUS_TIME):
+                break
+            if status == dr.STATUS_WINDOW:
+                ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
+            elif status == dr.STATUS_INCLINATION:
+                incl_ref = math.acos(min(1.0, max(-1.0, dr.frame(y[4:8])[2, 2])))
+                ctx.update_inclination(incl_ref)
+                notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
+    except KeyboardInterrupt:
+        status = -1
+    label = {dr.STATUS_FINAL_ALTITUDE: "final-altitude", dr.STATUS_TIME: "time-limit"}.get(
+        status, "interrupted"
+    )
+    return DeorbitResult(_dromo_columns(np.vstack(rows), ctx), label, "dromo", notes)
+
+
+def _first_window_days(m: Mission) -> float:
+    return min(m.numerics.max_days, 120.0) + 1.0
+
+
+def _initial_row(
+    ctx: MissionContext, sigma: float, y: np.ndarray, L_c: float, V_c: float
+) -> np.ndarray:
+    """The history row at t₀ (the kernel saves only after steps)."""
+    from baretether.mission.perturbations import N_DIAG, evaluate
+
+    row = np.zeros((1, dr.N_HIST))
+    r, v = dr.dromo_to_state(sigma, y, L_c, V_c)
+    diag = np.zeros(N_DIAG)
+    evaluate(ctx.t0, r, v, ctx.params, np.zeros((4, 14, 14)), ctx.env, diag)
+    row[0, dr.HIST_T] = ctx.t0
+    row[0, dr.HIST_SIGMA] = sigma
+    row[0, dr.HIST_R : dr.HIST_R + 3] = r
+    row[0, dr.HIST_V : dr.HIST_V + 3] = v
+    row[0, dr.HIST_DIAG :] = diag
+    return row
+
+
+def _dromo_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
+    """Named history columns from the kernel's rows (elements computed here, in Python)."""
+    t = hist[:, dr.HIST_T]
+    r = hist[:, dr.HIST_R : dr.HIST_R + 3]
+    v = hist[:, dr.HIST_V : dr.HIST_V + 3]
+    elements = elements_of_states(np.ascontiguousarray(r), np.ascontiguousarray(v))
+    radius = np.linalg.norm(r, axis=1)
+    radial_speed = np.einsum("ij,ij->i", r, v) / radius
+    cols: dict[str, np.ndarray] = {
+        "time_s": t - ctx.t0,
+        "time_days": (t - ctx.t0) / SECONDS_PER_DAY,
+        "semi_major_axis_km": elements[:, 0] / 1e3,
+        "eccentricity": elements[:, 1],
+        "inclination_deg": np.degrees(elements[:, 2]),
+        "raan_deg": np.degrees(elements[:, 3]),
+        "arg_perigee_deg": np.degrees(elements[:, 4]),
+        "true_anomaly_deg": np.degrees(elements[:, 5]),
+        "perigee_altitude_km": (elements[:, 0] * (1 - elements[:, 1]) - EARTH_RADIUS_M) / 1e3,
+        "cut_probability": hist[:, dr.HIST_NC],
+        "time_step_s": hist[:, dr.HIST_STEP],
+        "dr_dt_m_s": radial_speed,
+    }
+    for k, name in enumerate(DIAGNOSTIC_NAMES):
+        cols[name] = hist[:, dr.HIST_DIAG + k]
+    cols["altitude_km"] = (radius - EARTH_RADIUS_M) / 1e3
+    cols["B_nT"] = np.linalg.norm(
+        np.column_stack([cols["B_x_nT"], cols["B_y_nT"], cols["B_z_nT"]]), axis=1
+    )
+    cols["current_flows"] = (np.abs(cols["I_av_A"]) > 0).astype(float)
+    return cols

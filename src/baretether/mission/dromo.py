@@ -1,0 +1,290 @@
+"""DROMO: the perturbed two-body problem in DROMO variables, integrated in σ (numba).
+
+Peláez, Hedo & Rodríguez de Andrés, Celest. Mech. Dyn. Astron. 97 (2007); Urrutxua,
+Sanjurjo-Rivo & Peláez, CMDA 124 (2016); BETsMA manual eqs. 20–29; physics-notes §4.
+
+Units: lengths in L_c = |r₀|, velocities in V_c = √(μ/L_c), time τ = ω_c t with ω_c = V_c/L_c,
+accelerations in μ/L_c². State y = (τ, ζ₁, ζ₂, ζ₃, η₁, η₂, η₃, η₄, N_c) against σ:
+
+    dτ/dσ = 1/(ζ₃³ s²),  s = 1 + ζ₁ cos σ + ζ₂ sin σ,  ã = a/(s³ ζ₃⁴)
+    dζ₁/dσ = s ã_x sin σ + ã_y (ζ₁ + (1 + s) cos σ)
+    dζ₂/dσ = −s ã_x cos σ + ã_y (ζ₂ + (1 + s) sin σ)
+    dζ₃/dσ = −ζ₃ ã_y
+    dη₁/dσ = ½ ã_z (η₄ cos σ − η₃ sin σ),   dη₂/dσ = ½ ã_z (η₃ cos σ + η₄ sin σ)
+    dη₃/dσ = −½ ã_z (η₂ cos σ − η₁ sin σ),  dη₄/dσ = −½ ã_z (η₁ cos σ + η₂ sin σ)
+
+with (x, y, z) the radial, transverse and normal directions. η is the (Hamilton, scalar-last)
+quaternion of the ideal frame [u₁ u₂ k] (these η equations are q̇ = ½ q ⊗ (ã_z r̂ in the ideal
+frame), which fixes the convention). Back to Cartesian: r = 1/(ζ₃² s), r̂ = cos σ u₁ + sin σ u₂,
+v = ζ₃(ζ₁ sin σ − ζ₂ cos σ) r̂ + ζ₃ s ĵ, ĵ = −sin σ u₁ + cos σ u₂. N_c, the accumulated cut
+probability, rides along: dN_c/dσ = L ṅ_c dt/dσ.
+
+Integrators: fixed-step RK4 in σ (BETsMA's, ``step`` = Δσ) and adaptive Dormand–Prince 5(4) with
+a mixed tolerance (absolute = relative = ``tolerance``) on the DROMO elements.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from baretether.constants import MU_EARTH_M3_S2, SECONDS_PER_YEAR
+from baretether.mission.perturbations import D_CUT_RATE, N_DIAG, P_LENGTH, evaluate
+
+N_STATE = 9
+HIST_T, HIST_SIGMA, HIST_R, HIST_V, HIST_NC, HIST_STEP, HIST_DIAG = 0, 1, 2, 5, 8, 9, 10
+N_HIST = HIST_DIAG + N_DIAG
+STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_TIME, STATUS_INCLINATION, STATUS_WINDOW = range(5)
+
+
+@njit(cache=True)
+def frame(eta: np.ndarray) -> np.ndarray:
+    """Columns u₁, u₂, k of the ideal frame from the quaternion η (scalar η₄)."""
+    x, y, z, w = eta[0], eta[1], eta[2], eta[3]
+    R = np.empty((3, 3))
+    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[0, 1] = 2.0 * (x * y - z * w)
+    R[0, 2] = 2.0 * (x * z + y * w)
+    R[1, 0] = 2.0 * (x * y + z * w)
+    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[1, 2] = 2.0 * (y * z - x * w)
+    R[2, 0] = 2.0 * (x * z - y * w)
+    R[2, 1] = 2.0 * (y * z + x * w)
+    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return R
+
+
+def quaternion_of(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
+    tr = np.trace(R)
+    if tr > 0:
+        s = 2.0 * math.sqrt(tr + 1.0)
+        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
+        q = [0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s]
+    elif R[1, 1] > R[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
+        q = [(R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s]
+    else:
+        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
+        q = [(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s]
+    q = np.array(q)
+    return q / np.linalg.norm(q)
+
+
+def state_to_dromo(r: np.ndarray, v: np.ndarray) -> tuple[float, np.ndarray, float, float]:
+    """(σ₀, y₀, L_c, V_c) from a GEI state [m, m/s] (physics-notes §4); τ₀ = 0, N_c = 0."""
+    L_c = float(np.linalg.norm(r))
+    V_c = math.sqrt(MU_EARTH_M3_S2 / L_c)
+    rr, vv = np.asarray(r) / L_c, np.asarray(v) / V_c
+    h = np.cross(rr, vv)
+    k = h / np.linalg.norm(h)
+    r_hat = rr / np.linalg.norm(rr)
+    e = np.cross(vv, h) - r_hat
+    ecc = float(np.linalg.norm(e))
+    u1 = e / ecc if ecc > 1e-12 else r_hat
+    if ecc <= 1e-12:
+        ecc = 0.0
+    u2 = np.cross(k, u1)
+    sigma0 = math.atan2(float(np.dot(r_hat, u2)), float(np.dot(r_hat, u1)))
+    y = np.zeros(N_STATE)
+    y[1], y[2], y[3] = ecc, 0.0, 1.0 / float(np.linalg.norm(h))
+    y[4:8] = quaternion_of(np.column_stack([u1, u2, k]))
+    return sigma0, y, L_c, V_c
+
+
+@njit(cache=True)
+def dromo_to_state(
+    sigma: float, y: np.ndarray, L_c: float, V_c: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """GEI (r [m], v [m/s]) from DROMO variables."""
+    R = frame(y[4:8])
+    c, s_ = math.cos(sigma), math.sin(sigma)
+    s = 1.0 + y[1] * c + y[2] * s_
+    r_hat = c * R[:, 0] + s_ * R[:, 1]
+    j_hat = -s_ * R[:, 0] + c * R[:, 1]
+    rn = 1.0 / (y[3] * y[3] * s)
+    radial = y[3] * (y[1] * s_ - y[2] * c)
+    transverse = y[3] * s
+    return rn * L_c * r_hat, V_c * (radial * r_hat + transverse * j_hat)
+
+
+@njit(cache=True)
+def rhs(
+    sigma: float,
+    y: np.ndarray,
+    L_c: float,
+    V_c: float,
+    t_origin: float,
+    p: np.ndarray,
+    work: np.ndarray,
+    env,
+    diag: np.ndarray,
+    perturbed: bool,
+) -> np.ndarray:
+    """dy/dσ (module doc); also fills ``diag`` at this state."""
+    z1, z2, z3 = y[1], y[2], y[3]
+    c, s_ = math.cos(sigma), math.sin(sigma)
+    s = 1.0 + z1 * c + z2 * s_
+    dy = np.zeros(N_STATE)
+    dtau = 1.0 / (z3 * z3 * z3 * s * s)
+    dy[0] = dtau
+    if not perturbed:
+        return dy
+    omega_c = V_c / L_c
+    t = t_origin + y[0] / omega_c
+    r, v = dromo_to_state(sigma, y, L_c, V_c)
+    a = evaluate(t, r, v, p, work, env, diag)
+    R = frame(y[4:8])
+    r_hat = c * R[:, 0] + s_ * R[:, 1]
+    j_hat = -s_ * R[:, 0] + c * R[:, 1]
+    scale = L_c * L_c / MU_EARTH_M3_S2 / (s * s * s * z3 * z3 * z3 * z3)
+    ax = (a[0] * r_hat[0] + a[1] * r_hat[1] + a[2] * r_hat[2]) * scale
+    ay = (a[0] * j_hat[0] + a[1] * j_hat[1] + a[2] * j_hat[2]) * scale
+    az = (a[0] * R[0, 2] + a[1] * R[1, 2] + a[2] * R[2, 2]) * scale
+    e1, e2, e3, e4 = y[4], y[5], y[6], y[7]
+    dy[1] = s * ax * s_ + ay * (z1 + (1.0 + s) * c)
+    dy[2] = -s * ax * c + ay * (z2 + (1.0 + s) * s_)
+    dy[3] = -z3 * ay
+    dy[4] = 0.5 * az * (e4 * c - e3 * s_)
+    dy[5] = 0.5 * az * (e3 * c + e4 * s_)
+    dy[6] = -0.5 * az * (e2 * c - e1 * s_)
+    dy[7] = -0.5 * az * (e1 * c + e2 * s_)
+    dy[8] = p[P_LENGTH] * diag[D_CUT_RATE] / SECONDS_PER_YEAR * dtau / omega_c
+    return dy
+
+
+# Dormand–Prince 5(4) tableau (Dormand & Prince, J. Comput. Appl. Math. 6, 1980)
+_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_A = np.array(
+    [
+        [0, 0, 0, 0, 0, 0],
+        [1 / 5, 0, 0, 0, 0, 0],
+        [3 / 40, 9 / 40, 0, 0, 0, 0],
+        [44 / 45, -56 / 15, 32 / 9, 0, 0, 0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0, 0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0],
+        [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ]
+)
+_B5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
+_B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+
+
+@njit(cache=True)
+def _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
+    k1 = rhs(sigma, y, L_c, V_c, t0, p, work, env, diag, perturbed)
+    k2 = rhs(sigma + 0.5 * h, y + 0.5 * h * k1, L_c, V_c, t0, p, work, env, diag, perturbed)
+    k3 = rhs(sigma + 0.5 * h, y + 0.5 * h * k2, L_c, V_c, t0, p, work, env, diag, perturbed)
+    k4 = rhs(sigma + h, y + h * k3, L_c, V_c, t0, p, work, env, diag, perturbed)
+    return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@njit(cache=True)
+def _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
+    """One Dormand–Prince step: (5th-order solution, error estimate vector)."""
+    k = np.zeros((7, N_STATE))
+    for i in range(7):
+        yi = y.copy()
+        for j in range(i):
+            yi += h * _A[i, j] * k[j]
+        k[i] = rhs(sigma + _C[i] * h, yi, L_c, V_c, t0, p, work, env, diag, perturbed)
+    y5 = y.copy()
+    err = np.zeros(N_STATE)
+    for i in range(7):
+        y5 += h * _B5[i] * k[i]
+        err += h * (_B5[i] - _B4[i]) * k[i]
+    return y5, err
+
+
+@njit(cache=True)
+def propagate(
+    sigma: float,
+    y: np.ndarray,
+    h: float,
+    tolerance: float,
+    max_steps: int,
+    save_every: int,
+    steps_done: int,
+    L_c: float,
+    V_c: float,
+    t_origin: float,
+    p: np.ndarray,
+    env,
+    stop_on_perigee: bool,
+    r_stop: float,
+    t_stop: float,
+    t_window: float,
+    incl_ref: float,
+    incl_tol: float,
+    hist: np.ndarray,
+    perturbed: bool,
+) -> tuple[float, float, int, int, int]:
+    """Advance up to ``max_steps`` accepted steps; fill ``hist`` every ``save_every`` steps.
+
+    Fixed RK4 when ``tolerance`` ≤ 0, else adaptive Dormand–Prince. ``y`` is updated in place.
+    Returns (σ, h, status, steps_done, rows saved); status is one of the STATUS_* codes.
+    """
+    work = np.zeros((4, 14, 14))
+    diag = np.zeros(N_DIAG)
+    omega_c = V_c / L_c
+    n_saved = 0
+    status = STATUS_CHUNK
+    for _ in range(max_steps):
+        if tolerance > 0.0:
+            while True:
+                y_new, err = _dopri(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
+                norm = 0.0
+                for i in range(8):
+                    sc = tolerance * (1.0 + max(abs(y[i]), abs(y_new[i])))
+                    norm = max(norm, abs(err[i]) / sc)
+                if norm <= 1.0:
+                    sigma += h
+                    h *= min(5.0, max(0.2, 0.9 * norm**-0.2)) if norm > 0 else 5.0
+                    break
+                h *= max(0.2, 0.9 * norm**-0.25)
+        else:
+            y_new = _rk4(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
+            sigma += h
+        qn = math.sqrt(y_new[4] ** 2 + y_new[5] ** 2 + y_new[6] ** 2 + y_new[7] ** 2)
+        y_new[4:8] /= qn  # keep η a unit quaternion
+        y[:] = y_new
+        steps_done += 1
+        t = t_origin + y[0] / omega_c
+        ecc = math.sqrt(y[1] ** 2 + y[2] ** 2)
+        s = 1.0 + y[1] * math.cos(sigma) + y[2] * math.sin(sigma)
+        radius = L_c / (y[3] ** 2 * (1.0 + ecc)) if stop_on_perigee else L_c / (y[3] ** 2 * s)
+        R = frame(y[4:8])
+        incl = math.acos(min(1.0, max(-1.0, R[2, 2])))
+        if radius <= r_stop:
+            status = STATUS_FINAL_ALTITUDE
+        elif t >= t_stop:
+            status = STATUS_TIME
+        elif t >= t_window:
+            status = STATUS_WINDOW
+        elif abs(incl - incl_ref) > incl_tol:
+            status = STATUS_INCLINATION
+        if (steps_done % save_every == 0 or status != STATUS_CHUNK) and n_saved < hist.shape[0]:
+            rhs(sigma, y, L_c, V_c, t_origin, p, work, env, diag, True)
+            r, v = dromo_to_state(sigma, y, L_c, V_c)
+            row = hist[n_saved]
+            row[HIST_T] = t
+            row[HIST_SIGMA] = sigma
+            row[HIST_R : HIST_R + 3] = r
+            row[HIST_V : HIST_V + 3] = v
+            row[HIST_NC] = y[8]
+            row[HIST_STEP] = h / omega_c * (dtau_dsigma(sigma, y))
+            row[HIST_DIAG : HIST_DIAG + N_DIAG] = diag
+            n_saved += 1
+        if status != STATUS_CHUNK:
+            break
+    return sigma, h, status, steps_done, n_saved
+
+
+@njit(cache=True)
+def dtau_dsigma(sigma: float, y: np.ndarray) -> float:
+    s = 1.0 + y[1] * math.cos(sigma) + y[2] * math.sin(sigma)
+    return 1.0 / (y[3] ** 3 * s * s)

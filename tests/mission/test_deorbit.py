@@ -1,0 +1,124 @@
+"""Whole deorbits: circular model against DROMO, outputs, CLI, interruption.
+
+Measured on the manual's example made circular (800 km, 71°, 2013, 2.75 km × 1 cm × 50 µm, one
+cathode, IGRF, PyIRI with the IRI-2016 topside, NASA-91): DROMO 167.3 days, circular model 153.5
+days (9.0 % apart; DROMO's inclination rises by 2.4° during the deorbit, lowering E_m, which the
+circular model, at constant inclination, does not see).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from baretether.cli import app, example_text
+from baretether.config import mission_from_toml
+from baretether.mission.deorbit import run_deorbit
+from baretether.mission.summary import deorbit_summary
+
+CIRCULAR = ["orbit.apogee_altitude_km=800.0", "orbit.eccentricity=0.0"]
+
+
+@pytest.fixture(scope="module")
+def circular_runs():
+    text = example_text("betsma_manual")
+    dromo = run_deorbit(mission_from_toml(text, overrides=CIRCULAR))
+    circ_mission = mission_from_toml(
+        text, overrides=[*CIRCULAR, 'numerics.integrator="circular"', "numerics.step=3600.0"]
+    )
+    return dromo, run_deorbit(circ_mission), circ_mission
+
+
+def test_circular_model_agrees_with_dromo(circular_runs) -> None:
+    dromo, circular, _ = circular_runs
+    assert dromo.status == circular.status == "final-altitude"
+    assert circular.deorbit_time_days == pytest.approx(dromo.deorbit_time_days, rel=0.10)
+    assert circular.cut_probability == pytest.approx(dromo.cut_probability, rel=0.15)
+
+
+def test_history_and_summary(circular_runs) -> None:
+    dromo, circular, mission = circular_runs
+    for result in (dromo, circular):
+        cols = result.columns
+        assert np.all(np.diff(cols["time_s"]) > 0)
+        assert cols["altitude_km"][-1] == pytest.approx(350.0, abs=15.0)
+        assert np.all(np.diff(cols["cut_probability"]) >= -1e-15)
+        for name in (
+            "n_e_m3",
+            "E_m_V_m",
+            "B_nT",
+            "i_av",
+            "I_av_A",
+            "L_star_m",
+            "I_max_A",
+            "V_max_V",
+            "f_e",
+            "semi_major_axis_km",
+            "inclination_deg",
+        ):
+            assert np.all(np.isfinite(cols[name])), name
+    summary = deorbit_summary(mission, circular)
+    for key in (
+        "deorbit_time_days",
+        "cut_probability",
+        "conductive_mass_ratio",
+        "max_current_A",
+        "max_voltage_V",
+    ):
+        assert key in summary
+    assert summary["conductive_mass_ratio"] == pytest.approx(0.007425)
+
+
+def test_interrupt_keeps_partial_history() -> None:
+    mission = mission_from_toml(
+        example_text("betsma_manual"),
+        overrides=[*CIRCULAR, 'numerics.integrator="circular"', "numerics.step=3600.0"],
+    )
+    calls = []
+
+    def progress(days: float) -> None:
+        calls.append(days)
+        if days > 20.0:
+            raise KeyboardInterrupt
+
+    result = run_deorbit(mission, progress=progress)
+    assert result.status == "interrupted"
+    assert 20.0 < result.deorbit_time_days < 60.0 and len(result.columns["time_s"]) > 10
+
+
+def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
+    runner = CliRunner()
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    args = [
+        "deorbit",
+        str(path),
+        "--project",
+        str(tmp_path / "runs"),
+        "--set",
+        'numerics.integrator="circular"',
+        "--set",
+        "numerics.step=3600.0",
+    ]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    folder = tmp_path / "runs" / "run_0001"
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["status"] == "final-altitude" and summary["versions"]["PyIRI"]
+    header = (folder / "history.csv").read_text().splitlines()[0].split(",")
+    assert "time_days" in header and "I_av_A" in header
+    mission_from_toml((folder / "mission.toml").read_text())  # the resolved mission reloads
+    result = runner.invoke(app, [*args, "--scan", "tether.length_km=2.5:3.0:0.5"])
+    assert result.exit_code == 0, result.output
+    folder = tmp_path / "runs" / "run_0002"
+    scan = (folder / "scan.csv").read_text().splitlines()
+    assert len(scan) == 3 and scan[1].startswith("tether.length_km=2.5")
+    assert (folder / "history_0000.csv").exists() and (folder / "history_0001.csv").exists()
+    bad = runner.invoke(app, [*args, "--scan", "tether.length_km=3:2:0.5"])
+    assert bad.exit_code == 2 and "STOP" in bad.output
+    bad = runner.invoke(app, [*args, "--scan", "tether.length_km=-1:1:1"])
+    assert bad.exit_code == 2 and "tether.length_km" in bad.output
