@@ -29,6 +29,7 @@ import json
 import math
 
 import numpy as np
+from numba import njit
 
 from baretether.cache import cached_arrays
 from baretether.config import Mission, mission_to_dict
@@ -161,64 +162,159 @@ def run_circular(
             nodes.append(rows["rows"])
         return nodes[k]
 
-    def field_at(t: float, h: float, column: int) -> float:
-        x = (t - ctx.t0) / (DATE_STEP_DAYS * SECONDS_PER_DAY)
-        k = int(math.floor(x))
-        w = x - k
-        low = np.interp(h, altitudes, node(k)[:, column])
-        if w == 0.0:
-            return float(low)
-        high = np.interp(h, altitudes, node(k + 1)[:, column])
-        return float((1.0 - w) * low + w * high)
-
-    year0 = ctx.params[pt.P_YEAR0]
-    length = m.tether.length_m
-
-    def rates(t: float, y: np.ndarray) -> np.ndarray:
-        year = year0 + (t - ctx.t0) / (365.25 * SECONDS_PER_DAY)
-        cut_alts, cut_years, cut_log = ctx.env[12:15]
-        cut_rate = cut_rate_kernel(cut_alts, cut_years, cut_log, y[0], year)
-        return np.array([field_at(t, y[0], 0), length * cut_rate / (365.25 * SECONDS_PER_DAY)])
-
     dt = m.numerics.step
     t = ctx.t0
     y = np.array([h0, 0.0])
     t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
-    saved_t, saved_y = [t], [y.copy()]
+    node_dt = DATE_STEP_DAYS * SECONDS_PER_DAY
+    saved: list[np.ndarray] = [np.array([[t, y[0], y[1]]])]
     status = "time-limit"
     steps = 0
     try:
         while t < t_stop:
-            k1 = rates(t, y)
-            k2 = rates(t + dt / 2, y + dt / 2 * k1)
-            k3 = rates(t + dt / 2, y + dt / 2 * k2)
-            k4 = rates(t + dt, y + dt * k3)
-            y_new = y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-            steps += 1
-            if y_new[0] <= hf:
-                # the crossing, by linear interpolation inside the last step
-                frac = (y[0] - hf) / (y[0] - y_new[0])
-                t, y = t + frac * dt, y + frac * (y_new - y)
-                saved_t.append(t)
-                saved_y.append(y.copy())
+            # date nodes covering the next 30 days (computed, or read from the cache, on demand)
+            k_last = int((t - ctx.t0) // node_dt) + 7
+            node(k_last)
+            table = np.ascontiguousarray(np.stack(nodes[: k_last + 1]))
+            cut_alts, cut_years, cut_log = ctx.env[12:15]
+            t_limit = min(t_stop, ctx.t0 + (k_last - 1) * node_dt)
+            rows = np.zeros((int((t_limit - t) / dt) // m.numerics.save_every + 3, 3))
+            t, code, steps, n = _integrate(
+                t,
+                y,
+                dt,
+                t_limit,
+                hf,
+                table,
+                ctx.t0,
+                node_dt,
+                altitudes,
+                cut_alts,
+                cut_years,
+                cut_log,
+                float(ctx.params[pt.P_YEAR0]),
+                m.tether.length_m,
+                m.numerics.save_every,
+                steps,
+                rows,
+            )
+            saved.append(rows[:n])
+            if progress:
+                progress((t - ctx.t0) / SECONDS_PER_DAY)
+            if code == 1:
                 status = "final-altitude"
                 break
-            t, y = t + dt, y_new
-            if steps % m.numerics.save_every == 0:
-                saved_t.append(t)
-                saved_y.append(y.copy())
-                if progress and steps % (20 * m.numerics.save_every) == 0:
-                    progress((t - ctx.t0) / SECONDS_PER_DAY)
     except KeyboardInterrupt:
         status = "interrupted"
-    if progress and status != "interrupted":
-        progress((t - ctx.t0) / SECONDS_PER_DAY)
-    if saved_t[-1] != t:
-        saved_t.append(t)
-        saved_y.append(y.copy())
-    return DeorbitResult(
-        _columns(np.array(saved_t), np.array(saved_y), ctx, field_at), status, "circular"
-    )
+    history = np.vstack(saved)
+    if history[-1, 0] != t:
+        history = np.vstack([history, [[t, y[0], y[1]]]])
+
+    def field_at(times: np.ndarray, heights: np.ndarray, column: int) -> np.ndarray:
+        x = (times - ctx.t0) / node_dt
+        k = np.floor(x).astype(int)
+        w = x - k
+        out = np.empty(times.size)
+        for j in np.unique(k):
+            sel = k == j
+            low = np.interp(heights[sel], altitudes, node(j)[:, column])
+            high = np.interp(heights[sel], altitudes, node(j + 1)[:, column])
+            out[sel] = (1.0 - w[sel]) * low + w[sel] * high
+        return out
+
+    return DeorbitResult(_columns(history[:, 0], history[:, 1:], ctx, field_at), status, "circular")
+
+
+@njit(cache=True)
+def _rates(t, y, table, t0, node_dt, altitudes, cut_alts, cut_years, cut_log, year0, length):
+    """(dH/dt, dN_c/dt): G_av interpolated in (t, H), and L ṅ_c(H, year)."""
+    x = (t - t0) / node_dt
+    k = min(int(math.floor(x)), table.shape[0] - 2)
+    w = x - k
+    h = y[0]
+    low = np.interp(h, altitudes, table[k, :, 0])
+    high = np.interp(h, altitudes, table[k + 1, :, 0])
+    year = year0 + (t - t0) / (365.25 * 86400.0)
+    out = np.empty(2)
+    out[0] = (1.0 - w) * low + w * high
+    out[1] = length * cut_rate_kernel(cut_alts, cut_years, cut_log, h, year) / (365.25 * 86400.0)
+    return out
+
+
+@njit(cache=True)
+def _integrate(
+    t,
+    y,
+    dt,
+    t_limit,
+    hf,
+    table,
+    t0,
+    node_dt,
+    altitudes,
+    cut_alts,
+    cut_years,
+    cut_log,
+    year0,
+    length,
+    save_every,
+    steps,
+    rows,
+):
+    """RK4 in time until H ≤ H_f (code 1, crossing interpolated in the last step) or
+    t ≥ t_limit (code 0); y updated in place, rows (t, H, N_c) every ``save_every`` steps."""
+    n = 0
+    while t < t_limit - 1e-9:
+        h = min(dt, t_limit - t)
+        k1 = _rates(
+            t, y, table, t0, node_dt, altitudes, cut_alts, cut_years, cut_log, year0, length
+        )
+        y2 = y + h / 2 * k1
+        k2 = _rates(
+            t + h / 2,
+            y2,
+            table,
+            t0,
+            node_dt,
+            altitudes,
+            cut_alts,
+            cut_years,
+            cut_log,
+            year0,
+            length,
+        )
+        y3 = y + h / 2 * k2
+        k3 = _rates(
+            t + h / 2,
+            y3,
+            table,
+            t0,
+            node_dt,
+            altitudes,
+            cut_alts,
+            cut_years,
+            cut_log,
+            year0,
+            length,
+        )
+        y4 = y + h * k3
+        k4 = _rates(
+            t + h, y4, table, t0, node_dt, altitudes, cut_alts, cut_years, cut_log, year0, length
+        )
+        y_new = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        steps += 1
+        if y_new[0] <= hf:
+            frac = (y[0] - hf) / (y[0] - y_new[0])
+            t = t + frac * h
+            y[:] = y + frac * (y_new - y)
+            rows[n, 0], rows[n, 1], rows[n, 2] = t, y[0], y[1]
+            return t, 1, steps, n + 1
+        t += h
+        y[:] = y_new
+        if steps % save_every == 0 and n < rows.shape[0]:
+            rows[n, 0], rows[n, 1], rows[n, 2] = t, y[0], y[1]
+            n += 1
+    return t, 0, steps, n
 
 
 def _columns(t: np.ndarray, y: np.ndarray, ctx: MissionContext, field_at) -> dict[str, np.ndarray]:
@@ -230,10 +326,7 @@ def _columns(t: np.ndarray, y: np.ndarray, ctx: MissionContext, field_at) -> dic
     u = math.radians(m.orbit.arg_perigee_deg + m.orbit.true_anomaly_deg) + np.concatenate(
         [[0.0], np.cumsum(0.5 * (n[1:] + n[:-1]) * np.diff(t))]
     )
-    fields = {
-        name: np.array([field_at(tk, hk, j) for tk, hk in zip(t, h, strict=True)])
-        for j, name in enumerate(NODE_FIELDS)
-    }
+    fields = {name: field_at(t, h, j) for j, name in enumerate(NODE_FIELDS)}
     cols = {
         "time_s": t - ctx.t0,
         "time_days": (t - ctx.t0) / SECONDS_PER_DAY,
