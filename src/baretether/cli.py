@@ -246,8 +246,12 @@ def deorbit(
             summary = deorbit_summary(case, result)
             summary["versions"] = results.model_versions()
             if label is None:
+                from baretether.io.plots import plot_mass_budget
+                from baretether.mission.summary import budget_for
+
                 results.write_history(folder, result.columns)
                 results.write_summary(folder, summary)
+                plot_mass_budget(budget_for(case, result), folder / "mass")
             else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
                 results.write_text_atomic(
                     folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
@@ -308,6 +312,12 @@ def _print_summary(label: str | None, summary: dict) -> None:
         ("max current", f"{summary['max_current_A']:.3f} A"),
         ("max anode voltage", f"{summary['max_voltage_V']:.1f} V"),
         ("inclination change", f"{summary['inclination_change_deg']:+.3f} deg"),
+        (
+            "tether system mass",
+            f"{summary['tether_system_mass_kg']:.2f} kg "
+            f"({100 * summary['tether_system_mass_ratio']:.2f} %)",
+        ),
+        ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
     ]
     for row in rows:
         table.add_row(*row)

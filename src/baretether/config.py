@@ -520,6 +520,27 @@ class ParameterRange(_Section):
         return [self.min + k * self.step for k in range(n)]
 
 
+def _masses_section() -> type[BaseModel]:
+    """[masses]: the coefficients of baretether.physics.masses.MassLaws, each overridable."""
+    from dataclasses import fields as dataclass_fields
+
+    from pydantic import create_model
+
+    from baretether.physics.masses import MassLaws
+
+    spec = {
+        f.name: (
+            float,
+            _field(f.default, doc="mass-law coefficient (physics.masses)", ge=0.0, le=1e4),
+        )
+        for f in dataclass_fields(MassLaws)
+    }
+    return create_model("Masses", __base__=_Section, __doc__=_masses_section.__doc__, **spec)
+
+
+Masses = _masses_section()
+
+
 OPTIMIZATION_KEYS = {"length": "length_km", "width": "width_cm", "thickness": "thickness_um"}
 
 
@@ -565,6 +586,7 @@ class Mission(BaseModel):
     numerics: Numerics = Field(default_factory=Numerics)
     other_systems: OtherSystems = Field(default_factory=OtherSystems)
     optimization: Optimization = Field(default_factory=Optimization)
+    masses: Masses = Field(default_factory=Masses)  # type: ignore[valid-type]
 
     @model_validator(mode="after")
     def _check(self) -> Mission:

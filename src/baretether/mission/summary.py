@@ -9,6 +9,12 @@ import numpy as np
 
 from baretether.config import Mission
 from baretether.mission.deorbit import DeorbitResult
+from baretether.physics.masses import MassBudget, MassLaws, mass_budget
+from baretether.physics.stability import (
+    MassDistribution,
+    dipole_moment_T_m3,
+    stability_indicators,
+)
 
 
 def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
@@ -43,4 +49,74 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "points": int(len(c["time_s"])),
         "notes": list(result.notes),
     }
+    budget = budget_for(mission, result)
+    summary["masses"] = budget.as_dict()
+    summary["tether_system_mass_kg"] = budget.total
+    summary["tether_system_mass_ratio"] = budget.fraction
+    summary["stability"] = add_stability_columns(mission, result, budget)
     return summary
+
+
+def current_on_time_s(result: DeorbitResult) -> float:
+    """Time with current flowing: ∫ (current flows) dt over the history."""
+    c = result.columns
+    flows = c["current_flows"] if "current_flows" in c else c["current_fraction"]
+    return float(np.trapezoid(flows, c["time_s"]))
+
+
+def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
+    t = mission.tether
+    inert = t.inert_density_kg_m3 * t.inert_length_m * t.inert_width_m * t.inert_thickness_m
+    laws = MassLaws(**mission.masses.model_dump())
+    return mass_budget(
+        satellite_kg=mission.satellite.mass_kg,
+        conductive_kg=t.conductive_mass_kg,
+        inert_kg=inert,
+        hollow_cathodes=t.hollow_cathodes,
+        current_on_time_s=current_on_time_s(result),
+        max_current_A=float(np.max(result.columns["I_max_A"])),
+        max_voltage_V=float(np.max(result.columns["V_max_V"])),
+        bus_voltage_V=mission.other_systems.bus_voltage_V,
+        battery_charge_rate=mission.other_systems.battery_charge_rate,
+        laws=laws,
+    )
+
+
+def add_stability_columns(
+    mission: Mission, result: DeorbitResult, budget: MassBudget
+) -> dict[str, Any]:
+    """Add f̂, ε_i and Γ to the history (manual eqs. 57–64); return the stability summary."""
+    c = result.columns
+    t = mission.tether
+    dist = MassDistribution(
+        satellite_kg=mission.satellite.mass_kg,
+        tether_kg=budget.conductive_tether + budget.inert_tether,
+        end_mass_kg=budget.deployer,
+        conductive_length_m=t.length_m,
+        inert_length_m=t.inert_length_m,
+    )
+    I_star = t.conductor.conductivity_S_m * np.abs(c["E_m_V_m"]) * t.width_m * t.thickness_m
+    f_hat, eps, gamma = stability_indicators(
+        dist,
+        I_star,
+        c["i_av"],
+        c["f_e"],
+        c["semi_major_axis_km"] * 1e3,
+        np.radians(c["inclination_deg"]),
+        dipole_moment_T_m3(mission.epoch.start),
+    )
+    c["f_hat"] = f_hat
+    c["epsilon_i"] = eps
+    c["growth_rate_1_s"] = gamma
+    flowing = c["i_av"] > 0
+    f_e_mean = float(np.mean(c["f_e"][flowing])) if np.any(flowing) else 0.5
+    return {
+        "cos2_phi": dist.cos2_phi,
+        "moment_of_inertia_kg_m2": dist.moment_of_inertia,
+        "mean_f_e": f_e_mean,
+        "mean_f_hat": dist.cos2_phi - f_e_mean,
+        "self_balanced": abs(dist.cos2_phi - f_e_mean) < 0.01,
+        "balancing_end_mass_kg": dist.balancing_end_mass(f_e_mean),
+        "max_abs_growth_rate_1_s": float(np.max(np.abs(gamma))),
+        "max_abs_epsilon_i": float(np.max(np.abs(eps))),
+    }
