@@ -6,6 +6,7 @@ anything else that goes wrong is a bug and keeps its traceback.
 
 from __future__ import annotations
 
+import json
 import sys
 from importlib import resources
 from pathlib import Path
@@ -28,7 +29,7 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-out = Console()
+console = Console()
 err = Console(stderr=True)
 
 EXAMPLES = ("betsma_manual", "cryosat")
@@ -71,7 +72,7 @@ def _root(
     ] = False,
 ) -> None:
     if version:
-        out.print(f"baretether {__version__}")
+        console.print(f"baretether {__version__}")
         raise typer.Exit()
 
 
@@ -112,10 +113,10 @@ def validate(
     if toml:
         sys.stdout.write(mission_to_toml(mission))
         return
-    out.print(f"[bold]{mission_file}[/]: valid")
+    console.print(f"[bold]{mission_file}[/]: valid")
     for section_name in Mission.model_fields:
-        out.print(_section_table(mission, section_name))
-    out.print(_derived_table(mission))
+        console.print(_section_table(mission, section_name))
+    console.print(_derived_table(mission))
 
 
 # Values that a missing key stands for, shown instead of an empty cell.
@@ -276,6 +277,80 @@ def deorbit(
         raise typer.Exit(code=130)
 
 
+@app.command()
+def optimize(
+    mission_file: MissionArg,
+    set_: SetOption = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Run folder (default: the next in --project).")
+    ] = None,
+    project: Annotated[
+        Path, typer.Option("--project", help="Project folder holding numbered runs.")
+    ] = Path("baretether-runs"),
+    risk: Annotated[
+        float | None,
+        typer.Option(
+            "--risk", help="Target cut probability (default: the mission's).", min=1e-6, max=0.999
+        ),
+    ] = None,
+    then_deorbit: Annotated[
+        bool, typer.Option("--then-deorbit", help="Deorbit with the chosen geometry.")
+    ] = False,
+) -> None:
+    """Find the tape geometry minimizing Π = N_c · m_c/M_s (BETsMA's optimization module)."""
+    from baretether.design.optimize import optimize as run_optimize
+    from baretether.io import results
+    from baretether.io.plots import plot_design
+
+    mission = read_mission(mission_file, set_)
+    folder = out if out is not None else results.new_run_folder(project, "opt")
+    folder.mkdir(parents=True, exist_ok=True)
+    results.write_mission(folder, mission)
+    results.append_log(folder, f"optimize {mission_file} {' '.join(set_ or [])}")
+    with err.status("evaluating the design grid ..."):
+        result = run_optimize(mission, risk=risk)
+    results.write_text_atomic(folder / "designs.csv", results.history_csv(result.table))
+    optimum = dict(
+        result.optimum,
+        notes=result.notes,
+        versions=results.model_versions(),
+        f_tau=result.profiles.f_tau.tolist(),
+        altitudes_km=(result.profiles.altitudes_m / 1e3).tolist(),
+    )
+    results.write_text_atomic(
+        folder / "optimum.json", json.dumps(results._jsonable(optimum), indent=2) + "\n"
+    )
+    plot_design(result, folder)
+    table = Table(title="optimum", title_justify="left", show_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    o = result.optimum
+    if "optimal_L_over_h23" not in o:
+        fail(f"optimization failed: {o.get('error')}")
+    table.add_row("optimal L/h^(2/3)", f"{o['optimal_L_over_h23']:.4g} m^(1/3)")
+    table.add_row("target N_c", f"{100 * o['target_cut_probability']:.2f} %")
+    table.add_row("length", f"{o['length_km']:.3f} km")
+    table.add_row(
+        "width",
+        f"{o['width_cm']:.3f} cm"
+        + ("" if o["design"]["meets_target"] else " (target not reachable)"),
+    )
+    table.add_row("thickness", f"{o['thickness_um']:.1f} µm")
+    table.add_row("deorbit time", f"{o['deorbit_time_days']:.1f} days")
+    table.add_row("cut probability", f"{100 * o['cut_probability']:.2f} %")
+    table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
+    console.print(table)
+    err.print(f"run folder: {folder}")
+    if then_deorbit:
+        chosen = [
+            *(set_ or []),
+            f"tether.length_km={o['length_km']!r}",
+            f"tether.width_cm={o['width_cm']!r}",
+            f"tether.thickness_um={o['thickness_um']!r}",
+        ]
+        deorbit(mission_file, set_=chosen, out=None, project=project, scan=None)
+
+
 def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:
     from baretether.io import results
 
@@ -321,7 +396,7 @@ def _print_summary(label: str | None, summary: dict) -> None:
     ]
     for row in rows:
         table.add_row(*row)
-    out.print(table)
+    console.print(table)
 
 
 def main() -> None:

@@ -53,3 +53,77 @@ def plot_mass_budget(budget: MassBudget, stem: Path) -> list[Path]:
     )
     ax.grid(True, axis="y", alpha=0.3)
     return _save(fig, stem)
+
+
+def plot_design(result, stem_dir: Path) -> list[Path]:
+    """The manual's Figs. 12–14 for an optimization: Π and m_c/M_s·t_d against L/h^{2/3} for
+    each width, and the design diagram (t_d, m_c/M_s, N_c over L/h^{2/3} and w)."""
+    import numpy as np
+
+    t = result.table
+    opt = result.optimum
+    h_um = opt.get("thickness_um", float(result.thicknesses_um[0]))
+    sel = t["thickness_um"] == h_um
+    x_opt = opt.get("optimal_L_over_h23")
+    paths: list[Path] = []
+    for key, label, name in (
+        ("Pi", r"$\Pi = N_c\, m_c/M_s$", "design_pi"),
+        ("mass_ratio_x_time", r"$m_c/M_s \times t_d$ [days]", "design_mass_time"),
+    ):
+        fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+        for w in result.widths_cm:
+            rows = sel & (t["width_cm"] == w)
+            ax.plot(t["L_over_h23"][rows], t[key][rows], label=f"w = {w:g} cm")
+        if x_opt:
+            ax.axvline(x_opt, color="k", ls="--", lw=1, label="optimum")
+        ax.set_xlabel(r"$L/h^{2/3}$ [m$^{1/3}$]" + f"   (h = {h_um:g} µm)")
+        ax.set_ylabel(label)
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+        if len(result.widths_cm) <= 16:
+            ax.legend(fontsize=7, ncol=2)
+        paths += _save(fig, stem_dir / name)
+    if len(result.widths_cm) > 1 and len(result.lengths_km) > 1:
+        xs = np.unique(t["L_over_h23"][sel])
+        ws = result.widths_cm
+        grid = {
+            k: np.array(
+                [
+                    [t[k][sel & (t["width_cm"] == w) & (t["L_over_h23"] == x)][0] for x in xs]
+                    for w in ws
+                ]
+            )
+            for k in ("deorbit_time_days", "conductive_mass_ratio", "cut_probability")
+        }
+
+        def levels(values: np.ndarray) -> np.ndarray:
+            """Log-spaced levels over the lower 80 % of the values (the long tail of short
+            tethers would otherwise take every level)."""
+            finite = values[np.isfinite(values) & (values > 0)]
+            lo, hi = np.min(finite), np.percentile(finite, 80)
+            return np.unique(np.round(np.geomspace(lo * 1.05, hi, 7), 3))
+
+        fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
+        c1 = ax.contour(
+            xs, ws, grid["deorbit_time_days"], levels=levels(grid["deorbit_time_days"]), colors="C0"
+        )
+        ax.clabel(c1, fmt="%.0f d", fontsize=7)
+        c2 = ax.contour(
+            xs, ws, 100 * grid["conductive_mass_ratio"], levels=8, colors="C2", linestyles="dotted"
+        )
+        ax.clabel(c2, fmt="%.2f %%", fontsize=7)
+        nc = 100 * grid["cut_probability"]
+        c3 = ax.contour(xs, ws, nc, levels=levels(nc), colors="C3", linestyles="dashed")
+        ax.clabel(c3, fmt="N_c %.2g %%", fontsize=7)
+        target = opt.get("target_cut_probability")
+        if target:
+            ax.contour(xs, ws, grid["cut_probability"], levels=[target], colors="k", linewidths=2)
+        if x_opt:
+            ax.axvline(x_opt, color="k", ls="--", lw=1)
+        if "width_cm" in opt and x_opt:
+            ax.plot([x_opt], [opt["width_cm"]], "ko")
+        ax.set_xlabel(r"$L/h^{2/3}$ [m$^{1/3}$]")
+        ax.set_ylabel("width w [cm]")
+        ax.set_title("Design diagram: deorbit time (solid), m_c/M_s (dotted), N_c (dashed)")
+        paths += _save(fig, stem_dir / "design_diagram")
+    return paths

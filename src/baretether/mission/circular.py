@@ -80,34 +80,41 @@ def _node_key(mission: Mission) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def node_rows(ctx: MissionContext, t_node: float, altitudes_m: np.ndarray) -> np.ndarray:
-    """Averaged rates and diagnostics at each altitude for the day starting at ``t_node``:
-    array (len(altitudes), len(NODE_FIELDS))."""
+def orbit_day_samples(
+    ctx: MissionContext, t_node: float, altitude_m: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(times, r, v) of the averaging samples at one altitude: N_PHASE points around the
+    circular orbit × N_ROTATION times across the day starting at ``t_node`` (module doc)."""
     m = ctx.mission
     raan = math.radians(m.orbit.raan_deg) + _raan_rate(m) * (t_node - ctx.t0)
     i = m.orbit.inclination_rad
     u = np.linspace(0.0, 2.0 * math.pi, N_PHASE, endpoint=False)
     hours = np.arange(N_ROTATION) * (86400.0 / N_ROTATION)
     cO, sO, ci, si = math.cos(raan), math.sin(raan), math.cos(i), math.sin(i)
-    # unit vectors of the orbit plane: node direction and its in-plane normal
-    p_hat = np.array([cO, sO, 0.0])
-    q_hat = np.array([-sO * ci, cO * ci, si])
+    p_hat = np.array([cO, sO, 0.0])  # ascending node
+    q_hat = np.array([-sO * ci, cO * ci, si])  # 90° ahead in the orbit plane
+    ts = np.repeat(t_node + hours, N_PHASE)
+    uu = np.tile(u, N_ROTATION)
+    a = EARTH_RADIUS_M + altitude_m
+    speed = math.sqrt(MU_EARTH_M3_S2 / a)
+    rs = a * (np.cos(uu)[:, None] * p_hat + np.sin(uu)[:, None] * q_hat)
+    vs = speed * (-np.sin(uu)[:, None] * p_hat + np.cos(uu)[:, None] * q_hat)
+    return ts, np.ascontiguousarray(rs), np.ascontiguousarray(vs)
+
+
+def node_rows(ctx: MissionContext, t_node: float, altitudes_m: np.ndarray) -> np.ndarray:
+    """Averaged rates and diagnostics at each altitude for the day starting at ``t_node``:
+    array (len(altitudes), len(NODE_FIELDS))."""
     params = ctx.params.copy()
     params[pt.P_J2] = 0.0
     out = np.empty((altitudes_m.size, len(NODE_FIELDS)))
     n = N_PHASE * N_ROTATION
-    ts = np.repeat(t_node + hours, N_PHASE)
-    uu = np.tile(u, N_ROTATION)
     acc = np.empty((n, 3))
     diag = np.empty((n, pt.N_DIAG))
     for k, h in enumerate(altitudes_m):
         a = EARTH_RADIUS_M + h
-        speed = math.sqrt(MU_EARTH_M3_S2 / a)
-        rs = a * (np.cos(uu)[:, None] * p_hat + np.sin(uu)[:, None] * q_hat)
-        vs = speed * (-np.sin(uu)[:, None] * p_hat + np.cos(uu)[:, None] * q_hat)
-        pt.evaluate_batch(
-            ts, np.ascontiguousarray(rs), np.ascontiguousarray(vs), params, ctx.env, acc, diag
-        )
+        ts, rs, vs = orbit_day_samples(ctx, t_node, h)
+        pt.evaluate_batch(ts, rs, vs, params, ctx.env, acc, diag)
         power = np.einsum("ij,ij->i", acc, vs)
         flows = np.abs(diag[:, pt.D_IAV]) > 0
         finite_lstar = np.where(np.isfinite(diag[:, pt.D_LSTAR]), diag[:, pt.D_LSTAR], np.nan)

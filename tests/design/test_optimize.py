@@ -1,0 +1,133 @@
+"""Optimization module (baretether.design.optimize).
+
+Sources: the BETsMA manual's §0.8.1 example (optimal L/h^{2/3} = 2.06e6 m^{1/3}; 3 % risk at
+L = 2.75 km, w = 1 cm, t_d = 168 days, m_c/M_s = 0.74 %); the properties Sanmartín & Khan state
+for Π (independent of M_s; very weak dependence on h at fixed L/h^{2/3} and w; steep rise for small
+s^{1/3}, flat for large). Measured here: optimal L/h^{2/3} = 2.05e6 m^{1/3}; the 3 % design
+L = 2.78 km, w = 0.98 cm, t_d = 191 days, m_c/M_s = 0.736 %.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from baretether.cli import example_text
+from baretether.config import mission_from_toml
+from baretether.design.optimize import optimize
+
+
+@pytest.fixture(scope="module")
+def manual():
+    return optimize(mission_from_toml(example_text("betsma_manual")))
+
+
+def test_manual_example(manual) -> None:
+    o = manual.optimum
+    assert o["optimal_L_over_h23"] == pytest.approx(2.06e6, rel=0.10)
+    assert not o["optimum_at_grid_edge"]
+    assert o["design"]["meets_target"] and o["cut_probability"] == pytest.approx(0.03)
+    assert o["length_km"] == pytest.approx(2.75, rel=0.1)
+    assert o["width_cm"] == pytest.approx(1.0, rel=0.2)
+    t = manual.table
+    row = np.flatnonzero((t["length_km"] == 2.75) & (t["width_cm"] == 1.0))[0]
+    assert t["conductive_mass_ratio"][row] == pytest.approx(
+        2700 * 2750 * 0.01 * 50e-6 / 500, rel=1e-12
+    )
+    assert 0.85 < manual.profiles.f_tau.min() <= manual.profiles.f_tau.max() <= 1.0
+
+
+def test_pi_shape(manual) -> None:
+    """Π rises steeply to the left of the optimum and varies little to its right."""
+    t = manual.table
+    w = t["width_cm"] == 1.0
+    pi = t["Pi"][w]
+    k = int(np.argmin(pi))
+    # measured: 3.9× at L = 0.5 km (L/h^{2/3} = 3.7e5), 1.17× at L = 5.5 km (4.1e6)
+    assert pi[0] / pi[k] > 3.0
+    assert pi[-1] / pi[k] < 1.3
+
+
+def test_pi_independent_of_satellite_mass() -> None:
+    text = example_text("betsma_manual")
+    a = optimize(mission_from_toml(text, overrides=['optimization.parameters=["length"]']))
+    b = optimize(
+        mission_from_toml(
+            text, overrides=['optimization.parameters=["length"]', "satellite.mass_kg=1000.0"]
+        )
+    )
+    assert np.allclose(a.table["Pi"], b.table["Pi"], rtol=1e-10)
+    assert np.allclose(2 * a.table["deorbit_time_days"], b.table["deorbit_time_days"], rtol=1e-10)
+
+
+def test_pi_weakly_depends_on_thickness() -> None:
+    """At fixed L/h^{2/3} and w, Π changes little with h (paper §V)."""
+    text = example_text("betsma_manual")
+    pis = []
+    for h in (40.0, 50.0, 60.0):
+        x = np.array([1.5e6, 2.0e6, 3.0e6])
+        L_km = x * (h * 1e-6) ** (2 / 3) / 1e3
+        overrides = [
+            f"tether.thickness_um={h}",
+            "optimization.parameters=[]",
+            "tether.width_cm=1.5",
+        ]
+        values = []
+        for length in L_km:
+            res = optimize(
+                mission_from_toml(text, overrides=[*overrides, f"tether.length_km={length}"])
+            )
+            values.append(res.table["Pi"][0])
+        pis.append(values)
+    pis = np.array(pis)
+    spread = pis.max(axis=0) / pis.min(axis=0)
+    assert np.all(spread < 1.3), spread
+
+
+def test_two_cathodes_always_flow() -> None:
+    res = optimize(
+        mission_from_toml(
+            example_text("cryosat"),
+            overrides=["tether.hollow_cathodes=2", "optimization.parameters=[]"],
+        )
+    )
+    assert np.all(res.profiles.f_tau == 1.0)
+
+
+def test_cli_optimize_then_deorbit(tmp_path) -> None:
+    import json
+
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    runner = CliRunner()
+    result = runner.invoke(
+        app,
+        [
+            "optimize",
+            str(path),
+            "--project",
+            str(tmp_path / "p"),
+            "--risk",
+            "0.02",
+            "--then-deorbit",
+            "--set",
+            'numerics.integrator="circular"',
+            "--set",
+            "numerics.step=3600.0",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    optimum = json.loads((tmp_path / "p" / "opt_0001" / "optimum.json").read_text())
+    assert optimum["target_cut_probability"] == 0.02 and optimum["optimal_L_over_h23"] > 0
+    for name in ("designs.csv", "design_pi.png", "design_mass_time.svg", "design_diagram.png"):
+        assert (tmp_path / "p" / "opt_0001" / name).exists()
+    run = json.loads((tmp_path / "p" / "run_0001" / "summary.json").read_text())
+    chosen = mission_from_toml((tmp_path / "p" / "run_0001" / "mission.toml").read_text())
+    assert chosen.tether.width_cm == pytest.approx(optimum["width_cm"])
+    assert run["status"] == "final-altitude"
+    bad = runner.invoke(app, ["optimize", str(path), "--risk", "2"])
+    assert bad.exit_code == 2
