@@ -351,6 +351,167 @@ def optimize(
         deorbit(mission_file, set_=chosen, out=None, project=project, scan=None)
 
 
+RunArg = Annotated[Path, typer.Argument(help="A run folder (e.g. baretether-runs/run_0001).")]
+
+
+def _run_folder(path: Path) -> Path:
+    if not (path / "mission.toml").exists():
+        fail(f"{path} is not a baretether run folder (no mission.toml)")
+    return path
+
+
+@app.command()
+def runs(
+    project: Annotated[Path, typer.Option("--project", help="Project folder.")] = Path(
+        "baretether-runs"
+    ),
+) -> None:
+    """List the runs of a project with their key numbers."""
+    from baretether.io.results import list_runs
+
+    table = Table(title=str(project), title_justify="left", show_edge=False)
+    for name in (
+        "run",
+        "status",
+        "integrator",
+        "deorbit [days]",
+        "N_c [%]",
+        "m_c/M_s [%]",
+        "I_max [A]",
+    ):
+        table.add_column(name)
+    for folder in list_runs(project):
+        summary = folder / "summary.json"
+        optimum = folder / "optimum.json"
+        if summary.exists():
+            s = json.loads(summary.read_text())
+            if "scan" in s:
+                table.add_row(folder.name, f"scan of {len(s['scan'])}", "", "", "", "", "")
+                continue
+            table.add_row(
+                folder.name,
+                s["status"],
+                s["integrator"],
+                f"{s['deorbit_time_days']:.1f}",
+                f"{100 * s['cut_probability']:.2f}",
+                f"{100 * s['conductive_mass_ratio']:.3f}",
+                f"{s['max_current_A']:.2f}",
+            )
+        elif optimum.exists():
+            o = json.loads(optimum.read_text())
+            table.add_row(
+                folder.name,
+                "optimization",
+                "",
+                f"{o.get('deorbit_time_days', float('nan')):.1f}",
+                f"{100 * o.get('cut_probability', float('nan')):.2f}",
+                f"{100 * o.get('conductive_mass_ratio', float('nan')):.3f}",
+                "",
+            )
+        else:
+            table.add_row(folder.name, "incomplete", "", "", "", "", "")
+    console.print(table)
+
+
+@app.command()
+def show(run: RunArg) -> None:
+    """Print a run's summary as a table."""
+    folder = _run_folder(run)
+    path = (
+        folder / "summary.json" if (folder / "summary.json").exists() else folder / "optimum.json"
+    )
+    if not path.exists():
+        fail(f"{folder} has no summary (the run did not finish writing)")
+    data = json.loads(path.read_text())
+    table = Table(title=folder.name, title_justify="left", show_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    for key, value in data.items():
+        if isinstance(value, dict):
+            for sub, v in value.items():
+                table.add_row(f"{key}.{sub}", f"{v:.6g}" if isinstance(v, float) else str(v))
+        elif not isinstance(value, list):
+            table.add_row(key, f"{value:.6g}" if isinstance(value, float) else str(value))
+    console.print(table)
+
+
+@app.command()
+def plot(
+    run: Annotated[list[Path], typer.Argument(help="One or more run folders (overlaid).")],
+    type_: Annotated[
+        str | None,
+        typer.Option(
+            "--type",
+            help="elements, orbit, environment, electrical, mass or stability (default: all).",
+        ),
+    ] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Folder for the figures.")] = None,
+) -> None:
+    """Draw the diagnostic figures of deorbit runs (PNG and SVG), or a scan's summary."""
+    from baretether.io.plots import PLOT_TYPES, plot_runs, plot_scan
+    from baretether.io.results import read_history, read_summary
+
+    folders = [_run_folder(p) for p in run]
+    kinds = PLOT_TYPES if type_ is None else (type_,)
+    if type_ is not None and type_ not in PLOT_TYPES:
+        fail(f"--type {type_!r}: must be one of {', '.join(PLOT_TYPES)}")
+    target = out or folders[0]
+    target.mkdir(parents=True, exist_ok=True)
+    written = []
+    first = read_summary(folders[0]) if (folders[0] / "summary.json").exists() else {}
+    if "scan" in first:
+        parameter = first["scan"][0]["parameter"].split("=")[0]
+        written += plot_scan(first["scan"], parameter, target / "scan")
+    else:
+        data = []
+        for folder in folders:
+            if not (folder / "history.csv").exists():
+                fail(
+                    f"{folder} has no history.csv (an optimization run? its figures are "
+                    "written by optimize)"
+                )
+            data.append((folder.name, read_history(folder), read_summary(folder)))
+        suffix = "" if len(folders) == 1 else "_compare"
+        for kind in kinds:
+            written += plot_runs(data, kind, target / f"{kind}{suffix}")
+    for path in written:
+        err.print(f"wrote {path}")
+
+
+@app.command()
+def report(run: RunArg) -> None:
+    """Write report.html: inputs, key numbers and all figures, in one self-contained page."""
+    from baretether.io.plots import PLOT_TYPES, plot_runs
+    from baretether.io.report import html_report
+    from baretether.io.results import read_history, read_summary
+
+    folder = _run_folder(run)
+    figures = sorted(folder.glob("*.png"))
+    if (folder / "history.csv").exists() and (folder / "summary.json").exists():
+        data = [(folder.name, read_history(folder), read_summary(folder))]
+        figures = []
+        for kind in PLOT_TYPES:
+            figures += plot_runs(data, kind, folder / kind)
+        figures += sorted(p for p in folder.glob("design*.png"))
+    from baretether.io.atomic import write_text_atomic
+
+    path = write_text_atomic(folder / "report.html", html_report(folder, figures))
+    err.print(f"wrote {path}")
+
+
+@app.command()
+def export(run: RunArg) -> None:
+    """Write F_Orbit_0000.dat, BETsMA's text layout of a deorbit run (manual §0.6.2.2)."""
+    from baretether.io.atomic import write_text_atomic
+    from baretether.io.export import betsma_export
+
+    folder = _run_folder(run)
+    if not (folder / "history.csv").exists():
+        fail(f"{folder} has no deorbit history to export")
+    path = write_text_atomic(folder / "F_Orbit_0000.dat", betsma_export(folder))
+    err.print(f"wrote {path}")
+
+
 def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:
     from baretether.io import results
 

@@ -127,3 +127,201 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
         ax.set_title("Design diagram: deorbit time (solid), m_c/M_s (dotted), N_c (dashed)")
         paths += _save(fig, stem_dir / "design_diagram")
     return paths
+
+
+PLOT_TYPES = ("elements", "orbit", "environment", "electrical", "mass", "stability")
+"""The manual's six diagnostic types (§0.6.2.2 item 7(d))."""
+
+_PANELS = {
+    "elements": [
+        ("semi_major_axis_km", "a [km]", 1.0),
+        ("eccentricity", "e", 1.0),
+        ("inclination_deg", "i [deg]", 1.0),
+        ("raan_deg", "Ω [deg]", 1.0),
+        ("arg_perigee_deg", "ω [deg]", 1.0),
+        ("perigee_altitude_km", "perigee altitude [km]", 1.0),
+    ],
+    "environment": [
+        ("n_e_m3", "n_e [m⁻³]", 1.0),
+        ("B_nT", "|B| [nT]", 1.0),
+        ("E_m_V_m", "E_m [V/km]", 1e3),
+        ("air_density_kg_m3", "ρ_air [kg/m³]", 1.0),
+    ],
+    "electrical": [
+        ("i_av", "i_av", 1.0),
+        ("I_av_A", "|I_av| [mA]", 1e3),
+        ("I_max_A", "I_max [mA]", 1e3),
+        ("V_max_V", "V_max [V]", 1.0),
+        ("L_star_m", "L* [km]", 1e-3),
+        ("anodic_length_m", "L_AB [km]", 1e-3),
+    ],
+    "stability": [
+        ("f_e", "f_e", 1.0),
+        ("epsilon_i", "ε_i", 1.0),
+        ("growth_rate_1_s", "Γ [1/s]", 1.0),
+    ],
+}
+_LOG = {"n_e_m3", "air_density_kg_m3"}
+
+
+def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list[Path]:
+    """One diagnostic figure for one or several runs overlaid. ``runs`` holds (label, history
+    columns, summary) for each run; x axis in days."""
+    import numpy as np
+
+    if kind not in PLOT_TYPES:
+        raise ValueError(f"plot type {kind!r}: must be one of {', '.join(PLOT_TYPES)}")
+    if kind == "mass":
+        return _plot_masses(runs, stem)
+    if kind == "orbit":
+        return _plot_orbit(runs, stem)
+    panels = _PANELS[kind]
+    cols = 3 if len(panels) > 4 else 2
+    rows = -(-len(panels) // cols)
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False, constrained_layout=True
+    )
+    for ax, (name, label, scale) in zip(axes.flat, panels, strict=False):
+        for k, (run_label, h, _) in enumerate(runs):
+            if name not in h:
+                continue
+            y = (np.abs(h[name]) if name == "I_av_A" else h[name]) * scale
+            days = h["time_days"]
+            color = f"C{k}"
+            if days.size > 20 * max(days[-1], 1.0):
+                # a propagated history oscillates within each orbit: show it faintly, and its
+                # daily mean (and maximum, for the peak quantities) on top
+                ax.plot(days, y, lw=0.3, alpha=0.25, color=color)
+                day, mean, peak = _daily(days, y)
+                ax.plot(day, mean, lw=1.4, color=color, label=f"{run_label} daily mean")
+                if name in ("I_max_A", "V_max_V"):
+                    ax.plot(day, peak, lw=0.9, ls="--", color=color, label=f"{run_label} max")
+            else:
+                ax.plot(days, y, lw=1.2, color=color, label=run_label)
+        ax.set_xlabel("time [days]")
+        ax.set_ylabel(label)
+        if name in _LOG and any(np.any(h.get(name, np.zeros(1)) > 0) for _, h, _ in runs):
+            ax.set_yscale("log")
+        elif name == "air_density_kg_m3":
+            ax.text(0.5, 0.5, "air drag off", transform=ax.transAxes, ha="center", color="0.5")
+        ax.grid(True, alpha=0.3)
+    for ax in list(axes.flat)[len(panels) :]:
+        ax.set_visible(False)
+    if len(runs) > 1:
+        axes.flat[0].legend(fontsize=8)
+    fig.suptitle(
+        {
+            "elements": "Orbital elements",
+            "environment": "Environment along the orbit",
+            "electrical": "Tether electrical quantities",
+            "stability": "Dynamic stability indicators",
+        }[kind]
+    )
+    return _save(fig, stem)
+
+
+def _daily(days, y):
+    """Daily means and maxima of a history column."""
+    import numpy as np
+
+    bins = np.floor(days).astype(int)
+    keys, index = np.unique(bins, return_inverse=True)
+    mean = np.bincount(index, weights=y) / np.bincount(index)
+    peak = np.full(keys.size, -np.inf)
+    np.maximum.at(peak, index, y)
+    return keys + 0.5, mean, peak
+
+
+def _plot_orbit(runs, stem: Path) -> list[Path]:
+    fig, (ax1, ax2) = plt.subplots(
+        1, 2, figsize=(11, 4.2), constrained_layout=True, gridspec_kw={"width_ratios": [1.6, 1]}
+    )
+    import numpy as np
+
+    for k, (label, h, _) in enumerate(runs):
+        color = f"C{k}"
+        if "latitude_deg" in h:
+            first = h["time_days"] <= 1.0
+            lon = h["longitude_deg"][first].copy()
+            lat = h["latitude_deg"][first]
+            lon[1:][np.abs(np.diff(lon)) > 180.0] = np.nan  # no lines across the date line
+            ax1.plot(lon, lat, lw=0.8, color=color, label=label)
+        ax2.plot(
+            h["time_days"],
+            h["altitude_km"],
+            lw=0.3,
+            alpha=0.35,
+            color=color,
+            label=f"{label} altitude",
+        )
+        ax2.plot(
+            h["time_days"], h["perigee_altitude_km"], lw=1.2, color=color, label=f"{label} perigee"
+        )
+    ax1.set_xlim(-180, 180)
+    ax1.set_ylim(-90, 90)
+    ax1.set_xlabel("longitude [deg]")
+    ax1.set_ylabel("latitude [deg]")
+    ax1.set_title(
+        "ground track, first day"
+        + (
+            ""
+            if any("latitude_deg" in h for _, h, _ in runs)
+            else " (not kept by the circular model)"
+        )
+    )
+    ax1.grid(True, alpha=0.3)
+    ax2.set_xlabel("time [days]")
+    ax2.set_ylabel("altitude [km]")
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=7)
+    return _save(fig, stem)
+
+
+def _plot_masses(runs, stem: Path) -> list[Path]:
+    import numpy as np
+
+    keys = [
+        ("conductive_tether_kg", "conductive\ntether"),
+        ("inert_tether_kg", "inert\ntether"),
+        ("deployer_kg", "deployer"),
+        ("hollow_cathode_wet_kg", "hollow\ncathode"),
+        ("power_system_kg", "power\nsystem"),
+        ("tether_system_kg", "total"),
+    ]
+    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    width = 0.8 / max(len(runs), 1)
+    x = np.arange(len(keys))
+    for k, (label, _, summary) in enumerate(runs):
+        masses = summary.get("masses", {})
+        values = [masses.get(key, 0.0) for key, _ in keys]
+        bars = ax.bar(x + k * width - 0.4 + width / 2, values, width, label=label)
+        for bar, value in zip(bars, values, strict=True):
+            ax.annotate(
+                f"{value:.2f}",
+                (bar.get_x() + bar.get_width() / 2, bar.get_height()),
+                ha="center",
+                va="bottom",
+                fontsize=8,
+            )
+    ax.set_xticks(x, [name for _, name in keys])
+    ax.set_ylabel("mass [kg]")
+    ax.set_title("Tether system masses")
+    ax.grid(True, axis="y", alpha=0.3)
+    if len(runs) > 1:
+        ax.legend(fontsize=8)
+    return _save(fig, stem)
+
+
+def plot_scan(rows: list[dict], parameter: str, stem: Path) -> list[Path]:
+    """Deorbit time and cut probability against the scanned parameter."""
+    values = [float(r["parameter"].split("=")[-1]) for r in rows]
+    fig, ax1 = plt.subplots(figsize=(6.5, 4.0), constrained_layout=True)
+    ax1.plot(values, [r["deorbit_time_days"] for r in rows], "o-", color="C0")
+    ax1.set_xlabel(parameter)
+    ax1.set_ylabel("deorbit time [days]", color="C0")
+    ax2 = ax1.twinx()
+    ax2.plot(values, [100 * r["cut_probability"] for r in rows], "s--", color="C3")
+    ax2.set_ylabel("cut probability [%]", color="C3")
+    ax1.grid(True, alpha=0.3)
+    ax1.set_title(f"Scan over {parameter}")
+    return _save(fig, stem)

@@ -113,3 +113,19 @@ def append_log(folder: Path, line: str) -> None:
 
 def read_summary(folder: Path) -> dict[str, Any]:
     return json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+
+
+def read_history(folder: Path, name: str = "history.csv") -> dict[str, np.ndarray]:
+    """The history columns of a run, by name (as written by :func:`write_history`)."""
+    path = Path(folder) / name
+    with open(path, encoding="utf-8") as handle:
+        header = handle.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {key: data[:, k] for k, key in enumerate(header)}
+
+
+def list_runs(project: Path) -> list[Path]:
+    """Run folders of a project (deorbit and optimization), in order."""
+    if not project.is_dir():
+        return []
+    return sorted(p for p in project.iterdir() if p.is_dir() and p.name[:4] in ("run_", "opt_"))

@@ -1,0 +1,138 @@
+"""BETsMA-compatible text export of a deorbit run: the ``F_Orbit_0000.dat`` layout of the manual
+§0.6.2.2: the number of points N_p, then N_p rows of the 30 documented columns, then the summary
+row of 28 columns. Columns baretether does not compute are written as 0 (numerical error [9]);
+temperatures [21–22] are the mission's T_i, T_e in eV (PyIRI has none).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from baretether.config import mission_from_toml
+from baretether.constants import BOLTZMANN_J_K, ELEMENTARY_CHARGE_C
+from baretether.io.results import read_history, read_summary
+from baretether.physics.masses import XENON_MG_PER_S_PER_SCCM
+
+HISTORY_COLUMNS = (
+    "time_s",
+    "semi_major_axis_km",
+    "eccentricity",
+    "inclination_deg",
+    "raan_deg",
+    "arg_perigee_deg",
+    "true_anomaly_deg",
+    "cut_probability",
+    "numerical_error",
+    "time_step_s",
+    "xenon_mass_kg",
+    "altitude_km",
+    "dr_dt_m_s",
+    "n_e_m3",
+    "E_m_V_m",
+    "B_x_nT",
+    "B_y_nT",
+    "B_z_nT",
+    "i_av",
+    "I_av_A",
+    "T_i_eV",
+    "T_e_eV",
+    "L_star_m",
+    "air_density_kg_m3",
+    "oml_efficiency",
+    "I_max_A",
+    "V_max_V",
+    "anodic_fraction",
+    "f_e",
+    "growth_rate_1_s",
+)
+"""The manual's 30 history columns [1]–[30], in order."""
+
+SUMMARY_COLUMNS = (
+    "satellite_kg",
+    "tether_system_kg",
+    "tether_system_percent",
+    "conductive_tether_kg",
+    "inert_tether_kg",
+    "power_system_kg",
+    "deployer_kg",
+    "hollow_cathode_wet_kg",
+    "deorbit_time_s",
+    "max_current_A",
+    "cut_probability",
+    "max_voltage_V",
+    "altitude_change_km",
+    "eccentricity_change",
+    "inclination_change_deg",
+    "raan_change_deg",
+    "arg_perigee_change_deg",
+    "hollow_cathode_dry_kg",
+    "hollow_cathode_wet_kg",
+    "batteries_kg",
+    "converter_kg",
+    "harvester_kg",
+    "power_supply_kg",
+    "power_dump_kg",
+    "power_enclosure_kg",
+    "reel_kg",
+    "outer_shell_kg",
+    "deployer_electronics_kg",
+)
+"""The manual's 28 summary columns [1]–[28], in order."""
+
+
+def betsma_export(folder: Path) -> str:
+    """The F_Orbit text of a deorbit run folder."""
+    folder = Path(folder)
+    h = read_history(folder)
+    s = read_summary(folder)
+    mission = mission_from_toml((folder / "mission.toml").read_text(encoding="utf-8"))
+    n = h["time_s"].size
+    zeros = np.zeros(n)
+    flows = h.get("current_flows", h.get("current_fraction", zeros))
+    on_time = np.concatenate(
+        [[0.0], np.cumsum(0.5 * (flows[1:] + flows[:-1]) * np.diff(h["time_s"]))]
+    )
+    xenon = mission.masses.hc_flow_sccm * XENON_MG_PER_S_PER_SCCM * 1e-6 * on_time
+    to_ev = BOLTZMANN_J_K / ELEMENTARY_CHARGE_C
+    b = h.get("B_nT", zeros)
+    derived = {
+        "numerical_error": zeros,
+        "xenon_mass_kg": xenon,
+        "B_x_nT": h.get("B_x_nT", b),  # the circular model keeps |B| only
+        "B_y_nT": h.get("B_y_nT", zeros),
+        "B_z_nT": h.get("B_z_nT", zeros),
+        "T_i_eV": np.full(n, mission.models.ion_temperature_K * to_ev),
+        "T_e_eV": np.full(n, mission.models.electron_temperature_K * to_ev),
+        "anodic_fraction": h.get("anodic_length_m", zeros) / mission.tether.length_m,
+        "growth_rate_1_s": h.get("growth_rate_1_s", zeros),
+    }
+    columns = [derived.get(name, h.get(name, zeros)) for name in HISTORY_COLUMNS]
+    masses = dict(s.get("masses", {}))
+    masses["tether_system_percent"] = 100.0 * masses.get("tether_system_fraction", 0.0)
+    summary_values = {
+        **masses,
+        **{
+            k: s[k]
+            for k in (
+                "deorbit_time_s",
+                "max_current_A",
+                "cut_probability",
+                "max_voltage_V",
+                "altitude_change_km",
+                "eccentricity_change",
+                "inclination_change_deg",
+                "raan_change_deg",
+                "arg_perigee_change_deg",
+            )
+            if k in s
+        },
+    }
+    lines = [str(n)]
+    data = np.column_stack(columns)
+    lines += [" ".join(f"{x:.8E}" for x in row) for row in data]
+    lines.append(
+        " ".join(f"{float(summary_values.get(k, 0.0) or 0.0):.8E}" for k in SUMMARY_COLUMNS)
+    )
+    return "\n".join(lines) + "\n"

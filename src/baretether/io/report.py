@@ -1,0 +1,63 @@
+"""A self-contained HTML report of a run: inputs, key numbers and every figure (embedded)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+
+def html_report(folder: Path, figures: list[Path]) -> str:
+    """The report page of a run folder (figures embedded as base64 PNG)."""
+    folder = Path(folder)
+    summary_path = folder / "summary.json"
+    if summary_path.exists():
+        summary = json.loads(summary_path.read_text())
+    else:
+        summary = json.loads((folder / "optimum.json").read_text())
+    mission = (folder / "mission.toml").read_text()
+    rows = "".join(
+        f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(_fmt(v))}</td></tr>"
+        for k, v in summary.items()
+        if not isinstance(v, dict | list)
+    )
+    nested = "".join(
+        f"<h3>{html.escape(k)}</h3><table>"
+        + "".join(
+            f"<tr><th>{html.escape(str(a))}</th><td>{html.escape(_fmt(b))}</td></tr>"
+            for a, b in v.items()
+        )
+        + "</table>"
+        for k, v in summary.items()
+        if isinstance(v, dict)
+    )
+    images = "".join(
+        f'<figure><img alt="{html.escape(p.stem)}" src="data:image/png;base64,'
+        f'{base64.b64encode(p.read_bytes()).decode()}"><figcaption>{html.escape(p.stem)}'
+        f"</figcaption></figure>"
+        for p in figures
+        if p.suffix == ".png"
+    )
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>baretether run {html.escape(folder.name)}</title>
+<style>
+body {{ font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }}
+table {{ border-collapse: collapse; margin-bottom: 1em; }}
+th, td {{ border-bottom: 1px solid #ddd; padding: 3px 10px; text-align: left; }}
+th {{ font-weight: 600; color: #444; }}
+pre {{ background: #f6f6f6; padding: 1em; overflow-x: auto; font-size: 85%; }}
+figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }}
+</style></head><body>
+<h1>baretether run {html.escape(folder.name)}</h1>
+<h2>Key numbers</h2><table>{rows}</table>{nested}
+<h2>Figures</h2>{images}
+<h2>Mission (resolved)</h2><pre>{html.escape(mission)}</pre>
+</body></html>
+"""
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)

@@ -1,0 +1,114 @@
+"""Run folders, plots, report and the BETsMA export (baretether.io).
+
+Source for the export layout: the manual's §0.6.2.2 item 7(a)ii (N_p, then rows of the 30
+documented history columns, then a 28-column summary row).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from baretether.cli import app, example_text
+from baretether.io.export import HISTORY_COLUMNS, SUMMARY_COLUMNS
+from baretether.io.plots import PLOT_TYPES
+from baretether.io.results import (
+    history_csv,
+    new_run_folder,
+    read_history,
+    read_summary,
+    write_history,
+    write_summary,
+)
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def run_folder(tmp_path_factory) -> Path:
+    base = tmp_path_factory.mktemp("project")
+    mission = base / "m.toml"
+    mission.write_text(example_text("betsma_manual"))
+    result = runner.invoke(
+        app,
+        [
+            "deorbit",
+            str(mission),
+            "--project",
+            str(base / "runs"),
+            "--set",
+            "numerics.max_days=10",
+            "--set",
+            "numerics.stop=time",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    return base / "runs" / "run_0001"
+
+
+def test_round_trip(tmp_path: Path) -> None:
+    cols = {"time_s": np.array([0.0, 1.5, 3.25]), "I_av_A": np.array([0.1, 0.2, 1e-7])}
+    folder = new_run_folder(tmp_path, "run")
+    assert folder.name == "run_0001" and new_run_folder(tmp_path, "run").name == "run_0002"
+    write_history(folder, cols)
+    write_summary(folder, {"x": 1.5, "nan": float("nan"), "nested": {"a": [1, 2]}})
+    back = read_history(folder)
+    assert set(back) == set(cols)
+    assert all(np.allclose(back[k], cols[k], rtol=1e-9) for k in cols)
+    assert read_summary(folder) == {"x": 1.5, "nan": None, "nested": {"a": [1, 2]}}
+    assert history_csv(cols).splitlines()[0] == "time_s,I_av_A"
+
+
+def test_deorbit_run_reloads(run_folder: Path) -> None:
+    summary = read_summary(run_folder)
+    history = read_history(run_folder)
+    assert summary["status"] == "time-limit"
+    assert summary["deorbit_time_days"] == pytest.approx(history["time_days"][-1], rel=1e-8)
+    assert summary["points"] == history["time_s"].size
+
+
+def test_export_layout(run_folder: Path) -> None:
+    assert runner.invoke(app, ["export", str(run_folder)]).exit_code == 0
+    lines = (run_folder / "F_Orbit_0000.dat").read_text().splitlines()
+    n = int(lines[0])
+    assert len(HISTORY_COLUMNS) == 30 and len(SUMMARY_COLUMNS) == 28
+    assert len(lines) == n + 2
+    assert all(len(line.split()) == 30 for line in lines[1:-1])
+    assert len(lines[-1].split()) == 28
+    first = [float(x) for x in lines[1].split()]
+    assert first[0] == 0.0 and first[3] == pytest.approx(71.0)  # time, inclination
+    last_summary = [float(x) for x in lines[-1].split()]
+    assert last_summary[0] == 500.0  # satellite mass
+
+
+def test_plots_every_type(run_folder: Path) -> None:
+    result = runner.invoke(app, ["plot", str(run_folder)])
+    assert result.exit_code == 0, result.output
+    for kind in PLOT_TYPES:
+        for ext in ("png", "svg"):
+            path = run_folder / f"{kind}.{ext}"
+            assert path.exists() and path.stat().st_size > 5000, path
+    bad = runner.invoke(app, ["plot", str(run_folder), "--type", "bogus"])
+    assert bad.exit_code == 2 and "mass" in bad.output
+
+
+def test_overlay_report_runs_show(run_folder: Path) -> None:
+    result = runner.invoke(app, ["plot", str(run_folder), str(run_folder), "--type", "elements"])
+    assert result.exit_code == 0 and (run_folder / "elements_compare.png").exists()
+    assert runner.invoke(app, ["report", str(run_folder)]).exit_code == 0
+    page = (run_folder / "report.html").read_text()
+    assert page.count("data:image/png;base64,") >= 6 and "deorbit_time_days" in page
+    listing = runner.invoke(app, ["runs", "--project", str(run_folder.parent)])
+    assert listing.exit_code == 0 and "run_0001" in listing.output
+    shown = runner.invoke(app, ["show", str(run_folder)])
+    assert shown.exit_code == 0 and "cut_probability" in shown.output
+    missing = runner.invoke(app, ["show", str(run_folder.parent / "nope")])
+    assert missing.exit_code == 2 and "not a baretether run folder" in missing.output
+
+
+def test_summary_is_valid_json(run_folder: Path) -> None:
+    json.loads((run_folder / "summary.json").read_text())
