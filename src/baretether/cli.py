@@ -7,6 +7,7 @@ anything else that goes wrong is a bug and keeps its traceback.
 from __future__ import annotations
 
 import json
+import os
 import sys
 from importlib import resources
 from pathlib import Path
@@ -16,6 +17,7 @@ import typer
 from pydantic import BaseModel
 from rich.console import Console
 from rich.markup import escape
+from rich.progress import TextColumn
 from rich.table import Table
 
 from baretether import __version__
@@ -510,6 +512,232 @@ def export(run: RunArg) -> None:
         fail(f"{folder} has no deorbit history to export")
     path = write_text_atomic(folder / "F_Orbit_0000.dat", betsma_export(folder))
     err.print(f"wrote {path}")
+
+
+def _executor(workers: int, scheduler: str | None, dask_local: int | None):
+    """(executor, closer): a process pool, or a Dask cluster's executor."""
+    if scheduler or dask_local:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            fail("Dask is not installed: pip install 'baretether[dask]'")
+        if scheduler:
+            client = Client(scheduler)
+            return client.get_executor(), client.close
+        cluster = LocalCluster(
+            n_workers=dask_local,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        )
+        client = Client(cluster)
+
+        def close() -> None:
+            client.close()
+            cluster.close()
+
+        return client.get_executor(), close
+    if workers <= 1:
+        return None, lambda: None  # run the cases one by one in this process
+    from concurrent.futures import ProcessPoolExecutor
+
+    pool = ProcessPoolExecutor(max_workers=workers)
+    return pool, pool.shutdown
+
+
+def _run_many(
+    kind: str,
+    mission_file: Path,
+    mission,
+    cases,
+    keys,
+    out,
+    project,
+    workers,
+    scheduler,
+    dask_local,
+    resume,
+    deadline_years,
+) -> None:
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    from baretether.io import results
+    from baretether.io.plots import plot_scan_results
+    from baretether.mission import scan as sc
+
+    if out is not None:
+        folder = out
+    elif resume:
+        previous = sorted(project.glob(f"{kind}_[0-9][0-9][0-9][0-9]"))
+        if not previous:
+            fail(f"--resume: no {kind}_NNNN folder in {project} to resume")
+        folder = previous[-1]
+    else:
+        folder = results.new_run_folder(project, kind)
+    folder.mkdir(parents=True, exist_ok=True)
+    if resume and (folder / "mission.toml").exists():
+        saved = (folder / "mission.toml").read_text()
+        if saved != __import__("baretether.config", fromlist=["x"]).mission_to_toml(mission):
+            fail(f"--resume: {folder} holds a different mission; resume with the same file")
+    results.write_mission(folder, mission)
+    text = mission_file.read_text(encoding="utf-8")
+    base_dir = str(mission_file.resolve().parent)
+    with err.status("building the environment caches ..."):
+        sc.prewarm(mission)
+    executor, close = _executor(workers, scheduler, dask_local)
+    interrupted = False
+    try:
+        with Progress(
+            TextColumn(kind),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            console=err,
+            transient=True,
+        ) as bar:
+            task = bar.add_task(kind, total=len(cases))
+            rows = sc.run_cases(
+                cases,
+                text,
+                base_dir,
+                folder,
+                executor,
+                progress=lambda done, total: bar.update(task, completed=done),
+                resume=resume,
+            )
+    except KeyboardInterrupt:
+        interrupted = True
+        rows = sc.collect(folder)
+    finally:
+        close()
+    names = ["case", *keys, *sc.ROW_KEYS]
+    lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]
+    results.write_text_atomic(folder / "cases.csv", "\n".join(lines) + "\n")
+    stats = sc.statistics(rows, deadline_years) if rows else {"cases": 0}
+    stats.update(
+        kind=kind,
+        parameters=keys,
+        complete=len(rows) == len(cases) and not interrupted,
+        total_cases=len(cases),
+        versions=results.model_versions(),
+    )
+    results.write_summary(folder, stats)
+    if rows:
+        plot_scan_results(rows, keys if kind == "scan" else [], folder)
+    table = Table(
+        title=f"{kind}: {len(rows)} of {len(cases)} cases", title_justify="left", show_edge=False
+    )
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    for key, value in stats.items():
+        if key == "versions":
+            continue
+        if isinstance(value, dict):
+            table.add_row(key, ", ".join(f"{k} {v:.4g}" for k, v in value.items()))
+        elif isinstance(value, float):
+            table.add_row(key, f"{value:.4g}")
+    console.print(table)
+    err.print(f"folder: {folder}" + (" (interrupted: rerun with --resume)" if interrupted else ""))
+    if interrupted:
+        raise typer.Exit(code=130)
+
+
+CPU_COUNT = os.cpu_count() or 1
+WorkersOption = Annotated[int, typer.Option("--workers", help="Local worker processes.", min=1)]
+SchedulerOption = Annotated[
+    str | None, typer.Option("--scheduler", help="Dask scheduler, tcp://host:port.")
+]
+DaskLocalOption = Annotated[
+    int | None, typer.Option("--dask-local", min=1, help="Start a Dask LocalCluster of N.")
+]
+ResumeOption = Annotated[bool, typer.Option("--resume", help="Continue an interrupted run.")]
+DeadlineOption = Annotated[
+    float | None,
+    typer.Option("--deadline-years", min=0.0, help="Deadline for the compliance verdict."),
+]
+
+
+@app.command("scan")
+def scan_command(
+    mission_file: MissionArg,
+    param: Annotated[list[str], typer.Option("--param", help="KEY=START:STOP:STEP (1 or 2).")],
+    set_: SetOption = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Scan folder.")] = None,
+    project: Annotated[Path, typer.Option("--project")] = Path("baretether-runs"),
+    workers: WorkersOption = CPU_COUNT,
+    scheduler: SchedulerOption = None,
+    dask_local: DaskLocalOption = None,
+    resume: ResumeOption = False,
+    deadline_years: DeadlineOption = None,
+) -> None:
+    """One- or two-parameter deorbit scan over any mission keys."""
+    from baretether.mission.scan import grid_cases
+
+    mission = read_mission(mission_file, set_)
+    if not 1 <= len(param) <= 2:
+        fail(f"--param given {len(param)} times: one or two parameters")
+    params = [_parse_scan(p) for p in param]
+    cases = grid_cases(set_ or [], params)
+    for case in cases:  # every case must be a valid mission before any is computed
+        read_mission(mission_file, list(case.overrides))
+    _run_many(
+        "scan",
+        mission_file,
+        mission,
+        cases,
+        [k for k, _ in params],
+        out,
+        project,
+        workers,
+        scheduler,
+        dask_local,
+        resume,
+        deadline_years,
+    )
+
+
+@app.command("montecarlo")
+def montecarlo_command(
+    mission_file: MissionArg,
+    samples: Annotated[
+        int, typer.Option("--samples", help="Number of cases.", min=1, max=100000)
+    ] = 100,
+    set_: SetOption = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Monte Carlo folder.")] = None,
+    project: Annotated[Path, typer.Option("--project")] = Path("baretether-runs"),
+    workers: WorkersOption = CPU_COUNT,
+    scheduler: SchedulerOption = None,
+    dask_local: DaskLocalOption = None,
+    resume: ResumeOption = False,
+    deadline_years: DeadlineOption = None,
+) -> None:
+    """Monte Carlo deorbits over the mission's [uncertainty] distributions (fixed seed)."""
+    from baretether.mission.scan import montecarlo_cases
+
+    mission = read_mission(mission_file, set_)
+    if not mission.uncertainty.vary:
+        fail(
+            f"{mission_file}: [uncertainty.vary] is empty; declare distributions, e.g. "
+            '"satellite.mass_kg" = {distribution = "normal", mean = 500, std = 20}'
+        )
+    cases = montecarlo_cases(mission, set_ or [], samples)
+    for case in cases[: min(len(cases), 200)]:
+        read_mission(mission_file, list(case.overrides))
+    _run_many(
+        "mc",
+        mission_file,
+        mission,
+        cases,
+        list(mission.uncertainty.vary),
+        out,
+        project,
+        workers,
+        scheduler,
+        dask_local,
+        resume,
+        deadline_years,
+    )
 
 
 def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:

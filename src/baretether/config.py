@@ -377,6 +377,12 @@ class Models(_Section):
         None, unit="sfu", doc="81-day average F10.7; default: f107", ge=50.0, le=400.0
     )
     ap: float | None = _field(None, doc="Daily Ap geomagnetic index (with f107)", ge=0.0, le=400.0)
+    debris_flux_scale: float = _field(
+        1.0, doc="Factor on the debris/meteoroid flux (Monte Carlo uncertainty)", ge=0.0, le=100.0
+    )
+    solar_flux_scale: float = _field(
+        1.0, doc="Factor on F10.7 and F10.7a (Monte Carlo uncertainty)", gt=0.0, le=5.0
+    )
     space_weather_file: str | None = _field(
         None, doc="CelesTrak space-weather CSV for historical daily F10.7/Ap (instead of a level)"
     )
@@ -443,11 +449,14 @@ class Models(_Section):
 
     @property
     def solar(self) -> SolarActivity:
-        """The solar indices: the named level's, or the given f107/f107a/ap."""
+        """The solar indices: the named level's, or the given f107/f107a/ap (× solar_flux_scale)."""
         if self.f107 is not None and self.ap is not None:
             f107a = self.f107a if self.f107a is not None else self.f107
-            return SolarActivity(f107=self.f107, f107a=f107a, ap=self.ap)
-        return SOLAR_LEVELS[self.solar_activity or "mean"]
+            level = SolarActivity(f107=self.f107, f107a=f107a, ap=self.ap)
+        else:
+            level = SOLAR_LEVELS[self.solar_activity or "mean"]
+        k = self.solar_flux_scale
+        return SolarActivity(f107=k * level.f107, f107a=k * level.f107a, ap=level.ap)
 
 
 class Numerics(_Section):
@@ -541,6 +550,59 @@ def _masses_section() -> type[BaseModel]:
 Masses = _masses_section()
 
 
+class Distribution(_Section):
+    """One uncertain input: ``uniform``/``loguniform`` (min, max), ``normal`` (mean, std), or
+    ``uniform-date`` (min, max as ISO 8601 date-times)."""
+
+    distribution: Literal["uniform", "loguniform", "normal", "uniform-date"]
+    min: float | str | None = None
+    max: float | str | None = None
+    mean: float | None = None
+    std: float | None = Field(None, gt=0.0)
+
+    @model_validator(mode="after")
+    def _check(self) -> Distribution:
+        if self.distribution == "normal":
+            if self.mean is None or self.std is None:
+                raise ValueError("distribution 'normal' needs mean and std")
+        elif self.distribution == "uniform-date":
+            for name in ("min", "max"):
+                value = getattr(self, name)
+                try:
+                    datetime.fromisoformat(str(value).replace("z", "Z"))
+                except ValueError:
+                    raise ValueError(f"{name} = {value!r} must be an ISO 8601 date-time") from None
+        else:
+            if not isinstance(self.min, float | int) or not isinstance(self.max, float | int):
+                raise ValueError(f"distribution {self.distribution!r} needs numeric min and max")
+            if self.max <= self.min or (self.distribution == "loguniform" and self.min <= 0):
+                raise ValueError("needs min < max (and min > 0 for 'loguniform')")
+        return self
+
+
+class Uncertainty(_Section):
+    """[uncertainty]: the Monte Carlo inputs, each a distribution for a ``section.key``."""
+
+    seed: int = _field(12345, doc="Random seed (the same seed gives the same sample)", ge=0)
+    vary: dict[str, Distribution] = _field(
+        default_factory=dict, doc='Distributions by mission key, e.g. "satellite.mass_kg"'
+    )
+
+    @field_validator("vary")
+    @classmethod
+    def _keys(cls, value: dict[str, Distribution]) -> dict[str, Distribution]:
+        for key in value:
+            section, _, name = key.partition(".")
+            model = Mission.model_fields.get(section) if "Mission" in globals() else None
+            if (
+                not name
+                or section in ("uncertainty",)
+                or (model is not None and name not in _model_in(model.annotation).model_fields)
+            ):
+                raise ValueError(f"{key!r} is not a mission key (section.key)")
+        return value
+
+
 OPTIMIZATION_KEYS = {"length": "length_km", "width": "width_cm", "thickness": "thickness_um"}
 
 
@@ -587,6 +649,7 @@ class Mission(BaseModel):
     other_systems: OtherSystems = Field(default_factory=OtherSystems)
     optimization: Optimization = Field(default_factory=Optimization)
     masses: Masses = Field(default_factory=Masses)  # type: ignore[valid-type]
+    uncertainty: Uncertainty = Field(default_factory=Uncertainty)
 
     @model_validator(mode="after")
     def _check(self) -> Mission:

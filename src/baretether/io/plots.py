@@ -325,3 +325,49 @@ def plot_scan(rows: list[dict], parameter: str, stem: Path) -> list[Path]:
     ax1.grid(True, alpha=0.3)
     ax1.set_title(f"Scan over {parameter}")
     return _save(fig, stem)
+
+
+def plot_scan_results(rows: list[dict], keys: list[str], stem_dir: Path) -> list[Path]:
+    """Histograms (Monte Carlo, or any scan), curves (one parameter) and a map (two)."""
+    import numpy as np
+
+    paths: list[Path] = []
+    t = np.array([r["deorbit_time_days"] for r in rows])
+    nc = np.array([100 * r["cut_probability"] for r in rows])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+    a1.hist(t, bins=min(30, max(5, len(rows) // 3)), color="C0")
+    a1.set_xlabel("deorbit time [days]")
+    a2.hist(nc, bins=min(30, max(5, len(rows) // 3)), color="C3")
+    a2.set_xlabel("cut probability [%]")
+    for ax in (a1, a2):
+        ax.set_ylabel("cases")
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{len(rows)} cases")
+    paths += _save(fig, stem_dir / "histograms")
+    if len(keys) == 1:
+        x = np.array([r[keys[0]] for r in rows], dtype=float)
+        order = np.argsort(x)
+        fig, ax1 = plt.subplots(figsize=(6.5, 4.0), constrained_layout=True)
+        ax1.plot(x[order], t[order], "o-", color="C0")
+        ax1.set_xlabel(keys[0])
+        ax1.set_ylabel("deorbit time [days]", color="C0")
+        ax2 = ax1.twinx()
+        ax2.plot(x[order], nc[order], "s--", color="C3")
+        ax2.set_ylabel("cut probability [%]", color="C3")
+        ax1.grid(True, alpha=0.3)
+        paths += _save(fig, stem_dir / "scan_curve")
+    elif len(keys) == 2:
+        xs = np.unique([r[keys[0]] for r in rows])
+        ys = np.unique([r[keys[1]] for r in rows])
+        grid = np.full((ys.size, xs.size), np.nan)
+        for r in rows:
+            grid[np.searchsorted(ys, r[keys[1]]), np.searchsorted(xs, r[keys[0]])] = r[
+                "deorbit_time_days"
+            ]
+        fig, ax = plt.subplots(figsize=(6.5, 4.8), constrained_layout=True)
+        mesh = ax.pcolormesh(xs, ys, grid, shading="nearest", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label="deorbit time [days]")
+        ax.set_xlabel(keys[0])
+        ax.set_ylabel(keys[1])
+        paths += _save(fig, stem_dir / "scan_map")
+    return paths

@@ -46,7 +46,13 @@ def _solar_source(mission: Mission):
     models = mission.models
     if models.space_weather_file:
         sw = read_space_weather_csv(models.space_weather_file)
-        return sw.at
+        k = models.solar_flux_scale
+
+        def scaled(day):
+            level = sw.at(day)
+            return SolarActivity(f107=k * level.f107, f107a=k * level.f107a, ap=level.ap)
+
+        return scaled
     level = models.solar
     return lambda _day: level
 
@@ -101,7 +107,12 @@ class MissionContext:
         p[pt.P_LORENTZ] = 1.0
         solar = _solar_source(m)
         mean_level: SolarActivity = solar(start.date())
-        flux = build_flux_model(m.models.debris, m.models.debris_table, mean_level.f107a)
+        flux = build_flux_model(
+            m.models.debris,
+            m.models.debris_table,
+            mean_level.f107a,
+            scale=m.models.debris_flux_scale,
+        )
         ctx = cls(
             mission=m,
             params=p,

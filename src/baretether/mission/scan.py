@@ -1,0 +1,187 @@
+"""Scans and Monte Carlo: lists of independent deorbit cases mapped over an executor.
+
+A case is the mission file plus ``--set`` overrides; :func:`run_case` (a plain top-level function,
+so it pickles) loads it, runs the deorbit and returns one table row. The same code serves a local
+process pool and a Dask cluster (``distributed.Client.get_executor()`` gives the same
+``concurrent.futures`` interface). Environment caches live on disk (:mod:`baretether.cache`) and
+are shared by every worker; :func:`prewarm` builds the base mission's before the cases start, so
+no worker rebuilds them. Each finished case is written at once as ``cases/case_NNNN.json``
+(atomically), so an interrupted scan resumes (``resume=True``) without computing a case twice.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+from collections.abc import Callable, Iterable
+from concurrent.futures import Executor, as_completed
+from dataclasses import dataclass
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baretether.config import Mission, mission_from_toml
+from baretether.io.atomic import write_text_atomic
+
+ROW_KEYS = (
+    "deorbit_time_days",
+    "cut_probability",
+    "survival_probability",
+    "conductive_mass_ratio",
+    "tether_system_mass_ratio",
+    "max_current_A",
+    "max_voltage_V",
+    "status",
+)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One case: its number, the overrides that define it and the input values (for the table)."""
+
+    index: int
+    overrides: tuple[str, ...]
+    inputs: dict[str, Any]
+
+
+def grid_cases(base: Iterable[str], params: list[tuple[str, list[float]]]) -> list[Case]:
+    """The one- or two-parameter grid (cartesian product) of ``params``."""
+    keys = [k for k, _ in params]
+    cases = []
+    for index, values in enumerate(itertools.product(*(v for _, v in params))):
+        overrides = tuple(base) + tuple(f"{k}={v!r}" for k, v in zip(keys, values, strict=True))
+        cases.append(Case(index, overrides, dict(zip(keys, values, strict=True))))
+    return cases
+
+
+def montecarlo_cases(mission: Mission, base: Iterable[str], samples: int) -> list[Case]:
+    """``samples`` cases drawn from the mission's ``[uncertainty]`` with its seed."""
+    rng = np.random.default_rng(mission.uncertainty.seed)
+    vary = mission.uncertainty.vary
+    draws: dict[str, list[Any]] = {}
+    for key, dist in vary.items():  # one stream per key, in a fixed order: reproducible
+        if dist.distribution == "uniform":
+            draws[key] = list(rng.uniform(dist.min, dist.max, samples))
+        elif dist.distribution == "loguniform":
+            draws[key] = list(np.exp(rng.uniform(math.log(dist.min), math.log(dist.max), samples)))
+        elif dist.distribution == "normal":
+            draws[key] = list(rng.normal(dist.mean, dist.std, samples))
+        else:
+            lo = datetime.fromisoformat(str(dist.min).replace("z", "Z"))
+            hi = datetime.fromisoformat(str(dist.max).replace("z", "Z"))
+            span = (hi - lo).total_seconds()
+            draws[key] = [
+                (lo + timedelta(seconds=float(s))).astimezone(UTC).replace(microsecond=0)
+                for s in rng.uniform(0.0, span, samples)
+            ]
+    cases = []
+    for index in range(samples):
+        inputs = {k: draws[k][index] for k in vary}
+        overrides = tuple(base) + tuple(_override(k, v) for k, v in inputs.items())
+        cases.append(Case(index, overrides, {k: _plain(v) for k, v in inputs.items()}))
+    return cases
+
+
+def _override(key: str, value: Any) -> str:
+    if isinstance(value, datetime):
+        return f"{key}={value.strftime('%Y-%m-%dT%H:%M:%SZ')}"
+    return f"{key}={float(value)!r}"
+
+
+def _plain(value: Any) -> Any:
+    return value.isoformat() if isinstance(value, datetime) else float(value)
+
+
+def run_case(mission_text: str, base_dir: str, case: Case) -> dict[str, Any]:
+    """Load and deorbit one case; return its table row (inputs and summary numbers)."""
+    from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.summary import deorbit_summary
+
+    mission = mission_from_toml(mission_text, overrides=case.overrides, base_dir=base_dir)
+    summary = deorbit_summary(mission, run_deorbit(mission))
+    row = {"case": case.index, **case.inputs}
+    row.update({k: summary[k] for k in ROW_KEYS})
+    return row
+
+
+def prewarm(mission: Mission) -> None:
+    """Build the base mission's environment caches (ionosphere, atmosphere, tables) once."""
+    from baretether.mission.context import MissionContext
+
+    MissionContext.build(mission, window_days=min(mission.numerics.max_days, 120.0) + 1.0)
+
+
+def run_cases(
+    cases: list[Case],
+    mission_text: str,
+    base_dir: str,
+    folder: Path,
+    executor: Executor | None,
+    progress: Callable[[int, int], None] | None = None,
+    resume: bool = False,
+) -> list[dict[str, Any]]:
+    """Run the cases not yet in ``folder/cases`` on the executor (None: one by one in this
+    process); each row is written as soon as its case finishes."""
+    cases_dir = folder / "cases"
+    cases_dir.mkdir(parents=True, exist_ok=True)
+    done = (
+        {int(p.stem.split("_")[1]) for p in cases_dir.glob("case_[0-9]*.json")} if resume else set()
+    )
+    todo = [c for c in cases if c.index not in done]
+    if progress:
+        progress(len(done), len(cases))
+    finished = len(done)
+    if executor is None:
+        for case in todo:
+            row = run_case(mission_text, base_dir, case)
+            write_text_atomic(cases_dir / f"case_{row['case']:04d}.json", json.dumps(row))
+            finished += 1
+            if progress:
+                progress(finished, len(cases))
+        return collect(folder)
+    futures = {executor.submit(run_case, mission_text, base_dir, c): c for c in todo}
+    try:
+        for future in as_completed(futures):
+            row = future.result()
+            write_text_atomic(cases_dir / f"case_{row['case']:04d}.json", json.dumps(row))
+            finished += 1
+            if progress:
+                progress(finished, len(cases))
+    except KeyboardInterrupt:
+        for future in futures:
+            future.cancel()
+        raise
+    return collect(folder)
+
+
+def collect(folder: Path) -> list[dict[str, Any]]:
+    """Every finished case's row, in case order."""
+    rows = [json.loads(p.read_text()) for p in sorted((folder / "cases").glob("case_*.json"))]
+    return sorted(rows, key=lambda r: r["case"])
+
+
+def statistics(rows: list[dict[str, Any]], deadline_years: float | None) -> dict[str, Any]:
+    """Percentiles of deorbit time and cut probability; the probability of meeting deadlines."""
+    t = np.array([r["deorbit_time_days"] for r in rows])
+    reached = np.array([r["status"] == "final-altitude" for r in rows])
+    nc = np.array([r["cut_probability"] for r in rows])
+    pct = (5, 25, 50, 75, 95)
+    out: dict[str, Any] = {
+        "cases": len(rows),
+        "deorbit_time_days_percentiles": {f"p{p}": float(np.percentile(t, p)) for p in pct},
+        "cut_probability_percentiles": {f"p{p}": float(np.percentile(nc, p)) for p in pct},
+        "mean_survival_probability": float(np.mean(np.exp(-nc))),
+        "fraction_reaching_final_altitude": float(np.mean(reached)),
+    }
+    for years in sorted({5.0, 25.0} | ({deadline_years} if deadline_years else set())):
+        ok = reached & (t <= years * 365.25)
+        out[f"probability_deorbit_within_{years:g}_years"] = float(np.mean(ok))
+    return out
+
+
+def default_workers() -> int:
+    return os.cpu_count() or 1

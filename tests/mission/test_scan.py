@@ -1,0 +1,104 @@
+"""Scans and Monte Carlo (baretether.mission.scan): executors agree, resume loses nothing,
+the seed fixes the sample."""
+
+from __future__ import annotations
+
+import json
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from baretether.cli import example_text
+from baretether.config import mission_from_toml
+from baretether.mission import scan as sc
+
+BASE = ['numerics.integrator="circular"', "numerics.step=7200.0", "orbit.final_altitude_km=600.0"]
+TEXT = (
+    example_text("betsma_manual")
+    + """
+[uncertainty]
+seed = 7
+[uncertainty.vary]
+"satellite.mass_kg" = {distribution = "normal", mean = 500.0, std = 20.0}
+"tether.hc_potential_drop_V" = {distribution = "uniform", min = 15.0, max = 30.0}
+"models.debris_flux_scale" = {distribution = "loguniform", min = 0.5, max = 2.0}
+[uncertainty.vary."epoch.start"]
+distribution = "uniform-date"
+min = "2013-01-01T00:00:00Z"
+max = "2013-03-01T00:00:00Z"
+"""
+)
+
+
+def _cases():
+    return sc.grid_cases(BASE, [("tether.length_km", [2.5, 3.0]), ("tether.width_cm", [1.0, 1.5])])
+
+
+def _rows(folder: Path, executor) -> list[dict]:
+    return sc.run_cases(_cases(), TEXT, str(folder), folder, executor)
+
+
+def _numbers(rows):
+    return [(r["case"], r["deorbit_time_days"], r["cut_probability"]) for r in rows]
+
+
+def test_same_results_on_every_executor(tmp_path: Path) -> None:
+    sc.prewarm(mission_from_toml(TEXT, overrides=BASE))
+    serial = _rows(tmp_path / "a", None)
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        parallel = _rows(tmp_path / "b", pool)
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        dask_rows = _rows(tmp_path / "c", client.get_executor())
+    assert len(serial) == 4
+    assert _numbers(serial) == _numbers(parallel) == _numbers(dask_rows)
+
+
+def test_interrupted_scan_resumes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    computed: list[int] = []
+    real = sc.run_case
+
+    def counting(text, base_dir, case):
+        computed.append(case.index)
+        return real(text, base_dir, case)
+
+    monkeypatch.setattr(sc, "run_case", counting)
+
+    def stop_after_two(done: int, total: int) -> None:
+        if done == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sc.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, progress=stop_after_two)
+    assert sorted(computed) == [0, 1]
+    assert len(list((tmp_path / "cases").glob("case_*.json"))) == 2
+    rows = sc.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, resume=True)
+    assert sorted(computed) == [0, 1, 2, 3]  # nothing computed twice
+    assert [r["case"] for r in rows] == [0, 1, 2, 3]  # nothing lost
+
+
+def test_montecarlo_seed(tmp_path: Path) -> None:
+    mission = mission_from_toml(TEXT)
+    a = sc.montecarlo_cases(mission, BASE, 5)
+    b = sc.montecarlo_cases(mission, BASE, 5)
+    assert [c.overrides for c in a] == [c.overrides for c in b]
+    other = mission_from_toml(TEXT.replace("seed = 7", "seed = 8"))
+    assert [c.overrides for c in sc.montecarlo_cases(other, BASE, 5)] != [c.overrides for c in a]
+    for case in a:  # every sample is a valid mission
+        m = mission_from_toml(TEXT, overrides=case.overrides)
+        assert 15.0 <= m.tether.hc_potential_drop_V <= 30.0
+        assert 0.5 <= m.models.debris_flux_scale <= 2.0
+    rows = sc.run_cases(a[:2], TEXT, str(tmp_path), tmp_path, None)
+    stats = sc.statistics(rows, 1.0)
+    assert stats["cases"] == 2 and "probability_deorbit_within_1_years" in stats
+    assert json.loads((tmp_path / "cases" / "case_0000.json").read_text())["case"] == 0
