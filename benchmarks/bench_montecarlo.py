@@ -15,7 +15,9 @@ from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.mission import scan as sc
 
-TEXT = example_text("betsma_manual") + """
+TEXT = (
+    example_text("betsma_manual")
+    + """
 [uncertainty]
 seed = 1
 [uncertainty.vary]
@@ -23,6 +25,7 @@ seed = 1
 "tether.hc_potential_drop_V" = {distribution = "uniform", min = 15.0, max = 30.0}
 "models.debris_flux_scale" = {distribution = "loguniform", min = 0.5, max = 2.0}
 """
+)
 BASE = ['numerics.integrator="circular"', "numerics.step=3600.0"]
 
 
@@ -44,15 +47,23 @@ def main() -> None:
             else:
                 from distributed import Client, LocalCluster
 
-                with LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1",
-                                  dashboard_address=None) as cluster, Client(cluster) as client:
+                with (
+                    LocalCluster(
+                        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+                    ) as cluster,
+                    Client(cluster) as client,
+                ):
                     rows = sc.run_cases(cases, TEXT, ".", Path(out), client.get_executor())
             timings[label] = time.perf_counter() - t0
             stats = sc.statistics(rows, None)
-        print(f"{label:22s}: {timings[label]:7.1f} s for {n} cases  (median deorbit "
-              f"{stats['deorbit_time_days_percentiles']['p50']:.1f} days)")
-    print(f"speed-up with 2 workers: {timings['1 worker'] / timings['2 workers']:.2f}×; "
-          f"Dask: {timings['1 worker'] / timings['Dask LocalCluster (2)']:.2f}×")
+        print(
+            f"{label:22s}: {timings[label]:7.1f} s for {n} cases  (median deorbit "
+            f"{stats['deorbit_time_days_percentiles']['p50']:.1f} days)"
+        )
+    print(
+        f"speed-up with 2 workers: {timings['1 worker'] / timings['2 workers']:.2f}×; "
+        f"Dask: {timings['1 worker'] / timings['Dask LocalCluster (2)']:.2f}×"
+    )
 
 
 if __name__ == "__main__":

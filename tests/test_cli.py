@@ -62,6 +62,7 @@ def test_validate_toml_round_trips(manual_file: Path) -> None:
         (["--set", "tether.widht_cm=2"], "did you mean 'width_cm'"),
         (["--set", "tether.width_cm"], "section.key=value"),
         (["--set", "satellite.mass_kg=[1,2]"], "satellite.mass_kg"),
+        (["--set", "optimization.length_km=5"], "a [section]"),
     ],
 )
 def test_user_errors_exit_2_with_message(manual_file: Path, args: list[str], words: str) -> None:

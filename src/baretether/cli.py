@@ -58,7 +58,7 @@ def read_mission(path: Path, overrides: list[str] | None) -> Mission:
 
 def fail(message: str) -> None:
     """Print a user error (no traceback) and exit with code 2."""
-    err.print(f"[bold red]error:[/] {message}", highlight=False, markup=True, soft_wrap=True)
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code=2)
 
 

@@ -102,3 +102,46 @@ def test_montecarlo_seed(tmp_path: Path) -> None:
     stats = sc.statistics(rows, 1.0)
     assert stats["cases"] == 2 and "probability_deorbit_within_1_years" in stats
     assert json.loads((tmp_path / "cases" / "case_0000.json").read_text())["case"] == 0
+
+
+def test_cli_scan_and_montecarlo(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    path = tmp_path / "m.toml"
+    path.write_text(TEXT)
+    runner = CliRunner()
+    common = ["--project", str(tmp_path / "p"), "--workers", "1"]
+    for item in BASE:
+        common += ["--set", item]
+    result = runner.invoke(
+        app,
+        [
+            "scan",
+            str(path),
+            "--param",
+            "tether.length_km=2.5:3:0.5",
+            "--param",
+            "tether.width_cm=1:1.5:0.5",
+            *common,
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    folder = tmp_path / "p" / "scan_0001"
+    assert (folder / "scan_map.png").exists() and (folder / "histograms.png").exists()
+    assert len((folder / "cases.csv").read_text().splitlines()) == 5
+    result = runner.invoke(
+        app, ["montecarlo", str(path), "--samples", "3", "--deadline-years", "0.5", *common]
+    )
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "p" / "mc_0001" / "summary.json").read_text())
+    assert summary["complete"] and "probability_deorbit_within_0.5_years" in summary
+    again = runner.invoke(app, ["montecarlo", str(path), "--samples", "3", "--resume", *common])
+    assert again.exit_code == 0  # everything already done: nothing recomputed
+    bad = runner.invoke(app, ["scan", str(path), "--param", "tether.length_km=-1:1:1", *common])
+    assert bad.exit_code == 2 and "tether.length_km" in bad.output
+    plain = tmp_path / "plain.toml"
+    plain.write_text(example_text("betsma_manual"))
+    empty = runner.invoke(app, ["montecarlo", str(plain), "--samples", "2", *common])
+    assert empty.exit_code == 2 and "uncertainty" in empty.output
