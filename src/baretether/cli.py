@@ -740,6 +740,25 @@ def montecarlo_command(
     )
 
 
+@app.command()
+def serve(
+    port: Annotated[int, typer.Option("--port", min=1, max=65535)] = 8050,
+    host: Annotated[
+        str, typer.Option("--host", help="Interface (default: this machine only).")
+    ] = "127.0.0.1",
+    project: Annotated[Path, typer.Option("--project")] = Path("baretether-runs"),
+) -> None:
+    """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT."""
+    try:
+        import uvicorn
+
+        from baretether.web.app import create_app
+    except ImportError:
+        fail("the web interface needs its extra: pip install 'baretether[web]'")
+    err.print(f"baretether web interface on http://{host}:{port} (project {project})")
+    uvicorn.run(create_app(project), host=host, port=port, log_level="warning")
+
+
 def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:
     from baretether.io import results
 

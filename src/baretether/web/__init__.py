@@ -1,0 +1,1 @@
+"""The web interface (``baretether serve``): FastAPI app and its page."""

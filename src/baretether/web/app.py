@@ -1,0 +1,327 @@
+"""The web interface: BETsMA's control window (optimization and deorbiting modules) in a browser.
+
+Why FastAPI with a small hand-written page: the computations are ordinary Python calls, so a thin
+JSON API over them (FastAPI validates nothing itself: the mission schema does, exactly as the CLI
+validates) plus one static page is all a browser needs; it adds no front-end build step, and
+every asset is served from the installed packages (our page and Plotly's own bundled
+``plotly.min.js``), never from the internet. Jobs run in a thread pool (two at a time by default),
+so the server keeps answering while they compute; each job writes an ordinary run folder in the
+project, the same as the CLI's.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import uuid
+from concurrent.futures import ThreadPoolExecutor
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
+from baretether.errors import MissionError
+
+SECTIONS_OPTIMIZE = ("satellite", "tether", "orbit", "epoch", "models", "optimization")
+SECTIONS_DEORBIT = (
+    "satellite",
+    "tether",
+    "orbit",
+    "epoch",
+    "models",
+    "numerics",
+    "other_systems",
+    "masses",
+)
+DOWNLOADS = (
+    "mission.toml",
+    "history.csv",
+    "summary.json",
+    "optimum.json",
+    "designs.csv",
+    "report.html",
+)
+
+
+def form_schema() -> dict[str, Any]:
+    """Sections and fields of the mission form: type, unit, default, allowed values, doc."""
+    from pydantic import BaseModel
+
+    from baretether.config import _model_in
+
+    sections = {}
+    for section, info in Mission.model_fields.items():
+        if section == "uncertainty":
+            continue
+        model = _model_in(info.annotation)
+        assert model is not None
+        fields = []
+        for name, f in model.model_fields.items():
+            extra = f.json_schema_extra if isinstance(f.json_schema_extra, dict) else {}
+            annotation = f.annotation
+            kind, choices = _kind(annotation)
+            sub = _model_in(annotation)
+            default = None if f.is_required() else f.get_default(call_default_factory=True)
+            if isinstance(default, BaseModel):
+                default = default.model_dump()
+            fields.append(
+                {
+                    "name": name,
+                    "kind": "range" if sub else kind,
+                    "choices": choices,
+                    "unit": extra.get("unit", ""),
+                    "doc": f.description or "",
+                    "required": f.is_required(),
+                    "default": default,
+                }
+            )
+        sections[section] = fields
+    return {"sections": sections, "optimize": SECTIONS_OPTIMIZE, "deorbit": SECTIONS_DEORBIT}
+
+
+def _kind(annotation) -> tuple[str, list]:
+    import typing
+
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is typing.Literal:
+        return "choice", list(args)
+    if origin is list:
+        inner = typing.get_args(args[0]) if args else ()
+        return "multi", list(inner)
+    if args:  # Optional[...] / unions
+        for arg in args:
+            if arg is not type(None):
+                return _kind(arg)
+    if annotation is bool:
+        return "bool", []
+    if annotation in (int, float):
+        return "number", []
+    return "text", []
+
+
+class Jobs:
+    """Background computations, their progress and their results."""
+
+    def __init__(self, project: Path, workers: int = 2):
+        self.project = project
+        self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="baretether-job")
+        self.state: dict[str, dict[str, Any]] = {}
+        self.lock = threading.Lock()
+
+    def submit(self, kind: str, mission: Mission) -> str:
+        job = uuid.uuid4().hex[:12]
+        with self.lock:
+            self.state[job] = {"id": job, "kind": kind, "status": "running", "days": 0.0}
+        self.pool.submit(self._run, job, kind, mission)
+        return job
+
+    def _update(self, job: str, **values: Any) -> None:
+        with self.lock:
+            self.state[job].update(values)
+
+    def _run(self, job: str, kind: str, mission: Mission) -> None:
+        from baretether.io import results
+
+        try:
+            if kind == "deorbit":
+                from baretether.io.plots import plot_mass_budget
+                from baretether.mission.deorbit import run_deorbit
+                from baretether.mission.summary import budget_for, deorbit_summary
+
+                folder = results.new_run_folder(self.project, "run")
+                results.write_mission(folder, mission)
+                result = run_deorbit(mission, progress=lambda d: self._update(job, days=d))
+                summary = deorbit_summary(mission, result)
+                summary["versions"] = results.model_versions()
+                results.write_history(folder, result.columns)
+                results.write_summary(folder, summary)
+                plot_mass_budget(budget_for(mission, result), folder / "mass")
+                self._update(job, status="done", run=folder.name, result=results._jsonable(summary))
+            else:
+                from baretether.design.optimize import optimize
+                from baretether.io.plots import plot_design
+
+                folder = results.new_run_folder(self.project, "opt")
+                results.write_mission(folder, mission)
+                result = optimize(mission)
+                optimum = results._jsonable(dict(result.optimum, notes=result.notes))
+                results.write_text_atomic(folder / "designs.csv", results.history_csv(result.table))
+                results.write_text_atomic(
+                    folder / "optimum.json", json.dumps(optimum, indent=2) + "\n"
+                )
+                plot_design(result, folder)
+                self._update(job, status="done", run=folder.name, result=optimum)
+        except Exception as exc:  # reported to the page; the server keeps running
+            self._update(job, status="failed", error=f"{type(exc).__name__}: {exc}")
+
+    def get(self, job: str) -> dict[str, Any] | None:
+        with self.lock:
+            value = self.state.get(job)
+            return dict(value) if value else None
+
+
+def _problems(exc: MissionError) -> list[dict[str, str]]:
+    return [{"field": p.field, "message": str(p.message)} for p in exc.problems]
+
+
+def create_app(project: Path):
+    """The FastAPI application serving the page and the JSON API for one project folder."""
+    from fastapi import FastAPI, HTTPException
+    from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse
+
+    app = FastAPI(title="baretether", docs_url=None, redoc_url=None)
+    project.mkdir(parents=True, exist_ok=True)
+    jobs = Jobs(project)
+    app.state.jobs = jobs
+
+    @app.get("/", response_class=HTMLResponse)
+    def index() -> str:
+        return resources.files("baretether.web").joinpath("index.html").read_text("utf-8")
+
+    @app.get("/static/plotly.min.js")
+    def plotly_js() -> FileResponse:
+        import plotly
+
+        path = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+        return FileResponse(path, media_type="application/javascript")
+
+    @app.get("/api/schema")
+    def schema() -> dict:
+        return form_schema()
+
+    @app.get("/api/example")
+    def example() -> dict:
+        from baretether.cli import example_text
+
+        return _mission_json(mission_from_toml(example_text("betsma_manual")))
+
+    @app.post("/api/validate")
+    def validate(payload: dict) -> JSONResponse:
+        try:
+            mission = mission_from_dict(_clean(payload))
+        except MissionError as exc:
+            return JSONResponse({"ok": False, "problems": _problems(exc)})
+        return JSONResponse({"ok": True, "mission": _mission_json(mission)})
+
+    @app.post("/api/jobs")
+    def start(payload: dict) -> JSONResponse:
+        kind = payload.get("kind")
+        if kind not in ("deorbit", "optimize"):
+            raise HTTPException(400, "kind must be 'deorbit' or 'optimize'")
+        try:
+            mission = mission_from_dict(_clean(payload.get("mission", {})))
+        except MissionError as exc:
+            return JSONResponse({"ok": False, "problems": _problems(exc)}, status_code=422)
+        return JSONResponse({"ok": True, "job": jobs.submit(kind, mission)})
+
+    @app.get("/api/jobs/{job}")
+    def status(job: str) -> dict:
+        state = jobs.get(job)
+        if state is None:
+            raise HTTPException(404, "no such job")
+        return state
+
+    @app.get("/api/runs")
+    def runs() -> list:
+        from baretether.io.results import list_runs
+
+        out = []
+        for folder in list_runs(project):
+            entry = {"name": folder.name}
+            for name in ("summary.json", "optimum.json"):
+                if (folder / name).exists():
+                    entry["result"] = json.loads((folder / name).read_text())
+            out.append(entry)
+        return out
+
+    @app.get("/api/runs/{name}")
+    def run(name: str) -> dict:
+        folder = _folder(project, name)
+        data: dict[str, Any] = {"name": name}
+        for file in ("summary.json", "optimum.json"):
+            if (folder / file).exists():
+                data["result"] = json.loads((folder / file).read_text())
+        data["mission"] = _mission_json(mission_from_toml((folder / "mission.toml").read_text()))
+        data["files"] = [f for f in DOWNLOADS if (folder / f).exists()]
+        return data
+
+    @app.get("/api/runs/{name}/plot/{kind}")
+    def plot(name: str, kind: str) -> dict:
+        from baretether.web.figures import figure
+
+        folder = _folder(project, name)
+        try:
+            return figure(folder, kind)
+        except ValueError as exc:
+            raise HTTPException(404, str(exc)) from None
+
+    @app.get("/api/runs/{name}/file/{file}")
+    def download(name: str, file: str):
+        folder = _folder(project, name)
+        if file == "report.html" and not (folder / file).exists():
+            from typer.testing import CliRunner
+
+            from baretether.cli import app as cli
+
+            CliRunner().invoke(cli, ["report", str(folder)])
+        if file not in DOWNLOADS or not (folder / file).exists():
+            raise HTTPException(404, f"{file} is not in {name}")
+        return FileResponse(folder / file, filename=f"{name}_{file}")
+
+    @app.post("/api/toml", response_class=PlainTextResponse)
+    def to_toml(payload: dict) -> PlainTextResponse:
+        try:
+            mission = mission_from_dict(_clean(payload))
+        except MissionError as exc:
+            return PlainTextResponse(str(exc), status_code=422)
+        return PlainTextResponse(mission_to_toml(mission))
+
+    @app.post("/api/upload")
+    def upload(payload: dict) -> JSONResponse:
+        try:
+            mission = mission_from_toml(str(payload.get("text", "")), source="upload")
+        except MissionError as exc:
+            return JSONResponse({"ok": False, "problems": _problems(exc)})
+        return JSONResponse({"ok": True, "mission": _mission_json(mission)})
+
+    return app
+
+
+def _folder(project: Path, name: str) -> Path:
+    from fastapi import HTTPException
+
+    folder = project / name
+    if "/" in name or ".." in name or not (folder / "mission.toml").exists():
+        raise HTTPException(404, f"no run {name!r}")
+    return folder
+
+
+def _mission_json(mission: Mission) -> dict:
+    """The mission as JSON-able nested dicts (dates as ISO strings)."""
+    from baretether.config import mission_to_dict
+    from baretether.io.results import _jsonable
+
+    data = mission_to_dict(mission)
+    data.pop("uncertainty", None)
+    return _jsonable(data)
+
+
+def _clean(payload: dict) -> dict:
+    """Form values as the mission schema expects them: empty fields left out."""
+    out: dict[str, Any] = {}
+    for section, values in (payload or {}).items():
+        if not isinstance(values, dict):
+            out[section] = values
+            continue
+        kept = {}
+        for key, value in values.items():
+            if value is None or value == "":
+                continue
+            if isinstance(value, dict):
+                value = {k: v for k, v in value.items() if v not in (None, "")}
+                if not value:
+                    continue
+            kept[key] = value
+        out[section] = kept
+    return out

@@ -1,0 +1,198 @@
+"""Plotly figure specifications (plain JSON, drawn by the page's local plotly.min.js) of a run.
+
+The six diagnostic types of the manual, and the optimization's design figures. Propagated
+histories (many points per orbit) are reduced to daily means (and maxima for the peak current
+and voltage), which is what a reader can see at this scale.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from baretether.io.plots import _PANELS, PLOT_TYPES, _daily
+from baretether.io.results import read_history
+
+DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
+
+
+def _series(h: dict, name: str, scale: float) -> list[dict]:
+    days = h["time_days"]
+    y = (np.abs(h[name]) if name == "I_av_A" else h[name]) * scale
+    if days.size > 20 * max(days[-1], 1.0):
+        day, mean, peak = _daily(days, y)
+        traces = [{"x": day.tolist(), "y": mean.tolist(), "name": "daily mean", "mode": "lines"}]
+        if name in ("I_max_A", "V_max_V"):
+            traces.append(
+                {
+                    "x": day.tolist(),
+                    "y": peak.tolist(),
+                    "name": "daily max",
+                    "mode": "lines",
+                    "line": {"dash": "dash"},
+                }
+            )
+        return traces
+    return [{"x": days.tolist(), "y": y.tolist(), "name": name, "mode": "lines"}]
+
+
+def figure(folder: Path, kind: str) -> dict:
+    """{"data": [...], "layout": {...}} for one plot type of a run folder."""
+    if kind in DESIGN_TYPES:
+        return _design(folder, kind)
+    if kind not in PLOT_TYPES:
+        raise ValueError(f"plot type {kind!r}: one of {', '.join(PLOT_TYPES + DESIGN_TYPES)}")
+    if not (folder / "history.csv").exists():
+        raise ValueError(f"{folder.name} has no history")
+    h = read_history(folder)
+    if kind == "mass":
+        masses = json.loads((folder / "summary.json").read_text()).get("masses", {})
+        keys = [
+            "conductive_tether_kg",
+            "inert_tether_kg",
+            "deployer_kg",
+            "hollow_cathode_wet_kg",
+            "power_system_kg",
+            "tether_system_kg",
+        ]
+        return {
+            "data": [
+                {
+                    "type": "bar",
+                    "x": [k.removesuffix("_kg").replace("_", " ") for k in keys],
+                    "y": [masses.get(k, 0.0) for k in keys],
+                    "text": [f"{masses.get(k, 0.0):.2f}" for k in keys],
+                    "textposition": "outside",
+                }
+            ],
+            "layout": {
+                "title": {"text": "Tether system masses"},
+                "yaxis": {"title": {"text": "mass [kg]"}},
+            },
+        }
+    if kind == "orbit":
+        data = [
+            {
+                "x": h["time_days"][:: max(1, h["time_days"].size // 3000)].tolist(),
+                "y": h["perigee_altitude_km"][:: max(1, h["time_days"].size // 3000)].tolist(),
+                "name": "perigee altitude",
+                "mode": "lines",
+            }
+        ]
+        return {
+            "data": data,
+            "layout": {
+                "title": {"text": "Orbit decay"},
+                "xaxis": {"title": {"text": "days"}},
+                "yaxis": {"title": {"text": "perigee altitude [km]"}},
+            },
+        }
+    panels = [p for p in _PANELS[kind] if p[0] in h]
+    data, layout = [], {"title": {"text": kind}, "showlegend": False, "height": 260 * len(panels)}
+    for k, (name, label, scale) in enumerate(panels, start=1):
+        for trace in _series(h, name, scale):
+            trace.update(xaxis=f"x{k}", yaxis=f"y{k}")
+            data.append(trace)
+        step = 1.0 / len(panels)
+        layout[f"yaxis{k}"] = {
+            "title": {"text": label},
+            "domain": [1 - k * step + 0.04, 1 - (k - 1) * step],
+            "anchor": f"x{k}",
+        }
+        layout[f"xaxis{k}"] = {
+            "title": {"text": "days" if k == len(panels) else ""},
+            "anchor": f"y{k}",
+        }
+    return {"data": data, "layout": layout}
+
+
+def _design(folder: Path, kind: str) -> dict:
+    if not (folder / "designs.csv").exists():
+        raise ValueError(f"{folder.name} is not an optimization run")
+    t = read_history(folder, "designs.csv")
+    optimum = json.loads((folder / "optimum.json").read_text())
+    if kind in ("design-pi", "design-mass-time"):
+        key = "Pi" if kind == "design-pi" else "mass_ratio_x_time"
+        data = []
+        for w in np.unique(t["width_cm"]):
+            sel = t["width_cm"] == w
+            data.append(
+                {
+                    "x": t["L_over_h23"][sel].tolist(),
+                    "y": t[key][sel].tolist(),
+                    "name": f"w = {w:g} cm",
+                    "mode": "lines",
+                }
+            )
+        x_opt = optimum.get("optimal_L_over_h23")
+        layout = {
+            "title": {"text": "Π = N_c m_c/M_s" if key == "Pi" else "m_c/M_s × t_d [days]"},
+            "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
+            "yaxis": {"type": "log"},
+            "shapes": [
+                {
+                    "type": "line",
+                    "x0": x_opt,
+                    "x1": x_opt,
+                    "yref": "paper",
+                    "y0": 0,
+                    "y1": 1,
+                    "line": {"dash": "dash"},
+                }
+            ]
+            if x_opt
+            else [],
+        }
+        return {"data": data, "layout": layout}
+    xs, ws = np.unique(t["L_over_h23"]), np.unique(t["width_cm"])
+    z = {
+        k: [[float(t[k][(t["width_cm"] == w) & (t["L_over_h23"] == x)][0]) for x in xs] for w in ws]
+        for k in ("deorbit_time_days", "cut_probability")
+    }
+    data = [
+        {
+            "type": "contour",
+            "x": xs.tolist(),
+            "y": ws.tolist(),
+            "z": np.log10(z["deorbit_time_days"]).tolist(),
+            "name": "log10 deorbit time [days]",
+            "colorscale": "Blues",
+            "contours": {"coloring": "lines", "showlabels": True},
+        },
+        {
+            "type": "contour",
+            "x": xs.tolist(),
+            "y": ws.tolist(),
+            "z": (100 * np.array(z["cut_probability"])).tolist(),
+            "name": "N_c [%]",
+            "colorscale": "Reds",
+            "contours": {
+                "coloring": "lines",
+                "showlabels": True,
+                "start": 0.5,
+                "end": 10,
+                "size": 0.5,
+            },
+            "showscale": False,
+        },
+    ]
+    if "width_cm" in optimum:
+        data.append(
+            {
+                "x": [optimum["optimal_L_over_h23"]],
+                "y": [optimum["width_cm"]],
+                "mode": "markers",
+                "name": "design",
+                "marker": {"size": 10},
+            }
+        )
+    return {
+        "data": data,
+        "layout": {
+            "title": {"text": "Design diagram: log10 t_d (blue), N_c % (red)"},
+            "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
+            "yaxis": {"title": {"text": "width [cm]"}},
+        },
+    }

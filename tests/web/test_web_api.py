@@ -1,0 +1,60 @@
+"""Web API (baretether.web.app) without a browser: schema, validation errors by field, a job."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("fastapi")
+from fastapi.testclient import TestClient
+
+from baretether.web.app import create_app
+
+
+@pytest.fixture
+def client(tmp_path: Path) -> TestClient:
+    return TestClient(create_app(tmp_path / "project"))
+
+
+def test_page_and_assets_are_local(client: TestClient) -> None:
+    page = client.get("/").text
+    assert "/static/plotly.min.js" in page and "http://" not in page and "https://" not in page
+    assert client.get("/static/plotly.min.js").status_code == 200
+
+
+def test_schema_covers_the_mission(client: TestClient) -> None:
+    schema = client.get("/api/schema").json()
+    names = {f["name"] for f in schema["sections"]["tether"]}
+    assert {"length_km", "width_cm", "thickness_um", "hollow_cathodes"} <= names
+    units = {f["name"]: f["unit"] for f in schema["sections"]["orbit"]}
+    assert units["inclination_deg"] == "deg"
+
+
+def test_validation_names_the_field(client: TestClient) -> None:
+    mission = client.get("/api/example").json()
+    mission["tether"]["width_cm"] = -1
+    result = client.post("/api/validate", json=mission).json()
+    assert not result["ok"]
+    assert result["problems"][0]["field"] == "tether.width_cm"
+    assert "> 0" in result["problems"][0]["message"]
+
+
+def test_job_runs_and_reopens(client: TestClient) -> None:
+    mission = client.get("/api/example").json()
+    mission["numerics"].update(integrator="circular", step=3600.0)
+    job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
+    for _ in range(300):
+        state = client.get(f"/api/jobs/{job}").json()
+        if state["status"] != "running":
+            break
+        time.sleep(0.2)
+    assert state["status"] == "done", state
+    run = client.get(f"/api/runs/{state['run']}").json()
+    assert run["result"]["deorbit_time_days"] > 10
+    figure = client.get(f"/api/runs/{state['run']}/plot/electrical").json()
+    assert figure["data"] and "layout" in figure
+    assert client.get(f"/api/runs/{state['run']}/file/history.csv").status_code == 200
+    toml = client.post("/api/toml", json=mission)
+    assert toml.status_code == 200 and "[tether]" in toml.text

@@ -1,0 +1,129 @@
+"""End-to-end tests of the web interface in a real headless browser (Debian's chromium driven by
+Playwright): the form for the example mission, an optimization and a circular-model deorbit with
+their plots and numbers, a field error shown beside its field, two tabs computing at once, and a
+saved run reopened. Skipped when chromium or playwright is missing (.ci/run installs both)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+playwright_api = pytest.importorskip("playwright.sync_api")
+uvicorn = pytest.importorskip("uvicorn")
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM), reason="needs Debian's chromium")
+ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    from baretether.web.app import create_app
+
+    project = tmp_path_factory.mktemp("web") / "project"
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    config = uvicorn.Config(create_app(project), host="127.0.0.1", port=port, log_level="warning")
+    srv = uvicorn.Server(config)
+    thread = threading.Thread(target=srv.run, daemon=True)
+    thread.start()
+    for _ in range(100):
+        if srv.started:
+            break
+        time.sleep(0.1)
+    yield f"http://127.0.0.1:{port}", project
+    srv.should_exit = True
+    thread.join(timeout=10)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with playwright_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=ARGS)
+        yield b
+        b.close()
+
+
+def _field(page, tab: str, name: str):
+    return page.locator(f'#form-{tab} [name="{name}"]')
+
+
+def test_optimize_deorbit_errors_and_reopen(server, browser, tmp_path: Path) -> None:
+    url, project = server
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto(url)
+    page.wait_for_selector('#form-optimize [name="tether.width_cm"]')
+    page.click("#load-example")
+    # an invalid value shows its error beside the field
+    _field(page, "optimize", "tether.width_cm").fill("-1")
+    page.click("#run-optimize")
+    error = page.locator('#form-optimize [data-error="tether.width_cm"]')
+    error.wait_for(state="visible")
+    page.wait_for_function(
+        "document.querySelector('#form-optimize [data-error=\"tether.width_cm\"]')"
+        ".textContent.length > 0"
+    )
+    assert "> 0" in error.text_content()
+    _field(page, "optimize", "tether.width_cm").fill("1")
+    # the optimization
+    page.click("#run-optimize")
+    cell = page.locator('#result-optimize [data-key="optimal_L_over_h23"]')
+    cell.wait_for(timeout=180_000)
+    assert float(cell.text_content()) > 1e5
+    page.wait_for_selector("#plots-optimize #plot-design-pi .main-svg", timeout=60_000)
+    page.screenshot(path=str(tmp_path / "optimization.png"), full_page=True)
+    # the deorbit, circular model, in the other tab
+    page.click("#tab-deorbit")
+    _field(page, "deorbit", "numerics.integrator").select_option('"circular"')
+    _field(page, "deorbit", "numerics.step").fill("3600")
+    _field(page, "deorbit", "numerics.step").dispatch_event("change")
+    page.click("#run-deorbit")
+    days = page.locator('#result-deorbit [data-key="deorbit_time_days"]')
+    days.wait_for(timeout=180_000)
+    assert float(days.text_content()) > 10.0
+    for kind in ("elements", "electrical", "mass"):
+        page.wait_for_selector(f"#plots-deorbit #plot-{kind} .main-svg", timeout=60_000)
+    page.screenshot(path=str(tmp_path / "deorbiting.png"), full_page=True)
+    # a saved run reopens after a reload
+    page.reload()
+    page.wait_for_selector("#runs .reopen")
+    page.locator("#runs .reopen", has_text="run_0001").click()
+    page.locator('#result-deorbit [data-key="deorbit_time_days"]').wait_for(timeout=60_000)
+    assert (project / "run_0001" / "history.csv").exists()
+    page.close()
+
+
+def test_two_tabs_at_once(server, browser) -> None:
+    url, _ = server
+    pages = [browser.new_page() for _ in range(2)]
+    for k, page in enumerate(pages):
+        page.goto(url)
+        page.wait_for_selector('#form-optimize [name="tether.width_cm"]')
+        page.click("#tab-deorbit")
+        _field(page, "deorbit", "numerics.integrator").select_option('"circular"')
+        _field(page, "deorbit", "numerics.step").fill("3600")
+        _field(page, "deorbit", "tether.length_km").fill(str(2.5 + 0.5 * k))
+        _field(page, "deorbit", "tether.length_km").dispatch_event("change")
+    for page in pages:
+        page.click("#run-deorbit")
+    values = []
+    for page in pages:
+        cell = page.locator('#result-deorbit [data-key="deorbit_time_days"]')
+        cell.wait_for(timeout=180_000)
+        values.append(float(cell.text_content()))
+        page.close()
+    assert values[0] > values[1] > 0  # the longer tether deorbits faster
