@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.ionosphere import _axis
+from baretether.environment.grid import lookup_log_grid
 from baretether.environment.solar import SolarActivity
 from baretether.environment.time import seconds_since_j2000
 
@@ -176,41 +176,9 @@ def atmosphere_lookup(
     alt_m: float,
 ) -> float:
     """Multilinear ln ρ; above the grid, the top scale height continues."""
-    n_d, n_u, n_a, n_la, n_lo = values.shape
-    i_d, w_d = _axis((t_s - t0) / dt_date, n_d)
-    if n_d == 1:
-        i_d, w_d = 0, 0.0
-    ut = ((t_s + 43200.0) % 86400.0) / 86400.0 * n_u
-    i_u = int(math.floor(ut)) % n_u
-    w_u = ut - math.floor(ut)
-    fa = (alt_m - alt0) / dalt
-    above = max(fa - (n_a - 1), 0.0)  # grid steps above the top level
-    i_a, w_a = _axis(fa, n_a)
-    if above > 0.0:
-        i_a, w_a = n_a - 2, 1.0 + above  # linear extrapolation of ln ρ from the top two levels
-    i_la, w_la = _axis((lat_rad - lat0) / dlat, n_la)
-    lo = ((lon_rad - lon0) % (2.0 * math.pi)) / dlon
-    i_lo = int(math.floor(lo)) % n_lo
-    w_lo = lo - math.floor(lo)
-    acc = 0.0
-    for a in range(2):
-        wa = w_d if a else 1.0 - w_d
-        if wa == 0.0:
-            continue
-        d = min(i_d + a, n_d - 1)
-        for b in range(2):
-            wb = wa * (w_u if b else 1.0 - w_u)
-            u = (i_u + b) % n_u
-            for c in range(2):
-                wc = wb * (w_a if c else 1.0 - w_a)
-                al = min(i_a + c, n_a - 1)
-                for e in range(2):
-                    we = wc * (w_la if e else 1.0 - w_la)
-                    la = min(i_la + e, n_la - 1)
-                    v0 = values[d, u, al, la, i_lo]
-                    v1 = values[d, u, al, la, (i_lo + 1) % n_lo]
-                    acc += we * ((1.0 - w_lo) * v0 + w_lo * v1)
-    return math.exp(acc)
+    return lookup_log_grid(
+        values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t_s, lat_rad, lon_rad, alt_m, True
+    )
 
 
 @njit(cache=True)
