@@ -30,6 +30,8 @@ def test_schema_covers_the_mission(client: TestClient) -> None:
     assert {"length_km", "width_cm", "thickness_um", "hollow_cathodes"} <= names
     units = {f["name"]: f["unit"] for f in schema["sections"]["orbit"]}
     assert units["inclination_deg"] == "deg"
+    allowed = {f["name"]: f["allowed"] for f in schema["sections"]["orbit"]}
+    assert allowed["inclination_deg"] == "≥ 0, ≤ 180"
 
 
 def test_validation_names_the_field(client: TestClient) -> None:

@@ -104,6 +104,12 @@ def test_optimize_deorbit_errors_and_reopen(server, browser, tmp_path: Path) -> 
     page.locator("#runs .reopen", has_text="run_0001").click()
     page.locator('#result-deorbit [data-key="deorbit_time_days"]').wait_for(timeout=60_000)
     assert (project / "run_0001" / "history.csv").exists()
+    # and compares with itself: an overlay figure appears
+    page.locator('#runs .pick[value="run_0001"]').check()
+    page.click("#compare")
+    page.wait_for_selector("#plot-compare .main-svg", timeout=60_000)
+    # ranges and units are shown beside the labels
+    assert "> 0" in page.locator("#form-deorbit").inner_text()
     page.close()
 
 

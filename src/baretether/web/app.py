@@ -73,10 +73,22 @@ def form_schema() -> dict[str, Any]:
                     "doc": f.description or "",
                     "required": f.is_required(),
                     "default": default,
+                    "allowed": _allowed(f),
                 }
             )
         sections[section] = fields
     return {"sections": sections, "optimize": SECTIONS_OPTIMIZE, "deorbit": SECTIONS_DEORBIT}
+
+
+def _allowed(field) -> str:
+    """The field's range as text (e.g. '> 0, ≤ 100'), from its pydantic constraints."""
+    words = []
+    for item in field.metadata:
+        for attr, sign in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤")):
+            value = getattr(item, attr, None)
+            if value is not None:
+                words.append(f"{sign} {value:g}")
+    return ", ".join(words)
 
 
 def _kind(annotation) -> tuple[str, list]:
@@ -255,6 +267,24 @@ def create_app(project: Path):
             return figure(folder, kind)
         except ValueError as exc:
             raise HTTPException(404, str(exc)) from None
+
+    @app.get("/api/compare/{kind}")
+    def compare(kind: str, runs: str) -> dict:
+        """One figure with the given runs overlaid (comma-separated run names)."""
+        from baretether.web.figures import figure
+
+        data, layout = [], {}
+        for name in [r for r in runs.split(",") if r]:
+            try:
+                fig = figure(_folder(project, name), kind)
+            except ValueError as exc:
+                raise HTTPException(404, str(exc)) from None
+            for trace in fig["data"]:
+                trace["name"] = f"{name}: {trace.get('name', '')}"
+                data.append(trace)
+            layout = fig["layout"]
+        layout["showlegend"] = True
+        return {"data": data, "layout": layout}
 
     @app.get("/api/runs/{name}/file/{file}")
     def download(name: str, file: str):
