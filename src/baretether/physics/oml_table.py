@@ -38,6 +38,10 @@ from baretether.cache import cached_arrays
 from baretether.physics.oml import SATURATION_LENGTH, anodic_integrals, solve_c
 
 TABLE_VERSION = "oml-table-3"
+NEWTON_STOP = 1e-3
+"""Newton stops after a step smaller than this fraction of min(x, 1 − x): convergence is
+quadratic, so the error left is of order the square of that step (measured ≤ 1e-9, see
+benchmarks/bench_oml.py)."""
 N_V = 2049
 X_MIN, X_MAX, N_X = math.log(1e-4), math.log(1e4), 185
 Z_MIN, Z_MAX, N_Z = 0.0, 1.0, 257  # the guess table's second axis: y = (φ_C/ξ_L)^{1/3}
@@ -209,7 +213,7 @@ def _solve_root(anodic: np.ndarray, v: float, xi_L: float, phi_C: float) -> floa
             x_new = x - res / slope if slope < 0.0 else -1.0
             if not lo <= x_new <= hi:
                 x_new = 0.5 * (lo + hi)
-            done = abs(x_new - x) <= 1e-6 * min(x, 1.0 - x) + 1e-300
+            done = abs(x_new - x) <= NEWTON_STOP * min(x, 1.0 - x) + 1e-300
             x = x_new
             if done:
                 break
@@ -227,7 +231,7 @@ def _solve_root(anodic: np.ndarray, v: float, xi_L: float, phi_C: float) -> floa
         x_new = x - res / dxi_dv if dxi_dv < 0.0 else -1.0
         if not lo <= x_new <= hi:
             x_new = 0.5 * (lo + hi)
-        done = abs(x_new - x) <= 1e-6 * min(x, 1.0 - x) + 1e-300
+        done = abs(x_new - x) <= NEWTON_STOP * min(x, 1.0 - x) + 1e-300
         x = x_new
         if done:
             break
