@@ -44,25 +44,18 @@ def bench_ionosphere() -> None:
     )
     rng = np.random.default_rng(1)
     n = 1_000_000
-    args = grid.kernel_args()
     t = rng.uniform(grid.t0, grid.t0 + 150 * 86400.0, n)
     lat = rng.uniform(-1.5, 1.5, n)
     lon = rng.uniform(-3.1, 3.1, n)
     alt = rng.uniform(300e3, 900e3, n)
-    _loop_ne(args, t[:10], lat[:10], lon[:10], alt[:10])
+    grid.at_many(t[:10], lat[:10], lon[:10], alt[:10])
     t0 = time.perf_counter()
-    _loop_ne(args, t, lat, lon, alt)
+    grid.at_many(t, lat, lon, alt)
     print(f"n_e look-up:               {n / (time.perf_counter() - t0):10.3g} /s")
 
 
-def _loop_ne(args, t, lat, lon, alt):
-    from baretether.environment.ionosphere import ne_loop
-
-    return ne_loop(*args, t, lat, lon, alt)
-
-
 def bench_atmosphere() -> None:
-    from baretether.environment.atmosphere import AtmosphereTable, density_loop
+    from baretether.environment.atmosphere import AtmosphereTable
 
     start = datetime(2013, 1, 1, tzinfo=UTC)
     with tempfile.TemporaryDirectory() as folder:
@@ -72,12 +65,11 @@ def bench_atmosphere() -> None:
         print(f"atmosphere table build:    {time.perf_counter() - t0:10.2f} s")
     n = 1_000_000
     rng = np.random.default_rng(2)
-    args = table.kernel_args()
     lat, lon, alt = rng.uniform(-1.5, 1.5, n), rng.uniform(-3.1, 3.1, n), rng.uniform(2e5, 9e5, n)
     t = rng.uniform(table.t0, table.t0 + 86400.0, n)
-    density_loop(*args, t[:10], lat[:10], lon[:10], alt[:10])
+    table.at_many(t[:10], lat[:10], lon[:10], alt[:10])
     t0 = time.perf_counter()
-    density_loop(*args, t, lat, lon, alt)
+    table.at_many(t, lat, lon, alt)
     print(f"air density look-up:       {n / (time.perf_counter() - t0):10.3g} /s")
 
 

@@ -20,12 +20,13 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, timedelta
+from typing import ClassVar
 
 import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.grid import lookup_log_grid
+from baretether.environment.grid import LogGrid, lookup_log_grid
 from baretether.environment.solar import SolarActivity
 from baretether.environment.time import seconds_since_j2000
 
@@ -61,18 +62,10 @@ def msis_density(
 
 
 @dataclass(frozen=True)
-class AtmosphereTable:
+class AtmosphereTable(LogGrid):
     """ln ρ on (date, UT, altitude, latitude, longitude) grids (see module doc)."""
 
-    values: np.ndarray  # float32 (n_dates, n_ut, n_alt, n_lat, n_lon)
-    t0: float
-    dt_date: float
-    alt0: float
-    dalt: float
-    lat0: float
-    dlat: float
-    lon0: float
-    dlon: float
+    extrapolate_top: ClassVar[bool] = True
 
     @classmethod
     def build(
@@ -141,22 +134,9 @@ class AtmosphereTable:
             dlon=math.radians(dlon_deg),
         )
 
-    def kernel_args(self) -> tuple:
-        return (
-            self.values,
-            self.t0,
-            self.dt_date,
-            self.alt0,
-            self.dalt,
-            self.lat0,
-            self.dlat,
-            self.lon0,
-            self.dlon,
-        )
-
     def density(self, t_s: float, lat_rad: float, lon_rad: float, alt_m: float) -> float:
         """ρ [kg/m³] at a time, geocentric latitude, east longitude and altitude."""
-        return atmosphere_lookup(*self.kernel_args(), t_s, lat_rad, lon_rad, alt_m)
+        return self.at(t_s, lat_rad, lon_rad, alt_m)
 
 
 @njit(cache=True)
@@ -179,17 +159,6 @@ def atmosphere_lookup(
     return lookup_log_grid(
         values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t_s, lat_rad, lon_rad, alt_m, True
     )
-
-
-@njit(cache=True)
-def density_loop(values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t, lat, lon, alt):
-    """ρ at many points (benchmarks, vectorized use)."""
-    out = np.empty(t.size)
-    for k in range(t.size):
-        out[k] = atmosphere_lookup(
-            values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t[k], lat[k], lon[k], alt[k]
-        )
-    return out
 
 
 def fit_density_profile(

@@ -4,6 +4,8 @@ tables, and their multilinear look-up (numba)."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numba import njit
@@ -76,3 +78,84 @@ def lookup_log_grid(
                     v1 = values[d, u, al, la, (i_lo + 1) % n_lo]
                     acc += we * ((1.0 - w_lo) * v0 + w_lo * v1)
     return math.exp(acc)
+
+
+@njit(cache=True)
+def lookup_many(
+    values: np.ndarray,
+    t0: float,
+    dt_date: float,
+    alt0: float,
+    dalt: float,
+    lat0: float,
+    dlat: float,
+    lon0: float,
+    dlon: float,
+    extrapolate_top: bool,
+    t: np.ndarray,
+    lat: np.ndarray,
+    lon: np.ndarray,
+    alt: np.ndarray,
+) -> np.ndarray:
+    """:func:`lookup_log_grid` at many points (benchmarks, vectorized use)."""
+    out = np.empty(t.size)
+    for k in range(t.size):
+        out[k] = lookup_log_grid(
+            values,
+            t0,
+            dt_date,
+            alt0,
+            dalt,
+            lat0,
+            dlat,
+            lon0,
+            dlon,
+            t[k],
+            lat[k],
+            lon[k],
+            alt[k],
+            extrapolate_top,
+        )
+    return out
+
+
+@dataclass(frozen=True)
+class LogGrid:
+    """A logarithmic table on (date, UT, altitude, latitude, longitude) and its axes (SI, rad)."""
+
+    values: np.ndarray  # float32 (n_dates, n_ut, n_alt, n_lat, n_lon)
+    t0: float  # s since J2000 of the first date node (00:00 UT)
+    dt_date: float  # s between date nodes
+    alt0: float  # m
+    dalt: float
+    lat0: float  # rad
+    dlat: float
+    lon0: float  # rad; longitude is periodic
+    dlon: float
+
+    extrapolate_top: ClassVar[bool] = False
+    """Continue ln(value) linearly above the top altitude (a scale height) instead of holding."""
+
+    def kernel_args(self) -> tuple:
+        """The arguments of :func:`lookup_log_grid` before (t, lat, lon, alt)."""
+        return (
+            self.values,
+            self.t0,
+            self.dt_date,
+            self.alt0,
+            self.dalt,
+            self.lat0,
+            self.dlat,
+            self.lon0,
+            self.dlon,
+        )
+
+    def at(self, t_s: float, lat_rad: float, lon_rad: float, alt_m: float) -> float:
+        return lookup_log_grid(
+            *self.kernel_args(), t_s, lat_rad, lon_rad, alt_m, self.extrapolate_top
+        )
+
+    def at_many(
+        self, t: np.ndarray, lat: np.ndarray, lon: np.ndarray, alt: np.ndarray
+    ) -> np.ndarray:
+        return lookup_many(*self.kernel_args(), self.extrapolate_top, t, lat, lon, alt)

@@ -37,7 +37,7 @@ import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.grid import lookup_log_grid
+from baretether.environment.grid import LogGrid, lookup_log_grid
 from baretether.environment.time import seconds_since_j2000
 
 TOPSIDE_MODELS = ("iri", "nequick2")
@@ -116,18 +116,9 @@ def density_profiles(
 
 
 @dataclass(frozen=True)
-class IonosphereGrid:
+class IonosphereGrid(LogGrid):
     """ln n_e on (date, UT, altitude, latitude, longitude) grids for a mission (see module doc)."""
 
-    values: np.ndarray  # float32, (n_dates, n_ut, n_alt, n_lat, n_lon)
-    t0: float  # s since J2000 of the first date node (00:00 UT)
-    dt_date: float  # s between date nodes
-    alt0: float  # m
-    dalt: float
-    lat0: float  # rad
-    dlat: float
-    lon0: float  # rad (0); longitude is periodic
-    dlon: float
     topside: str
 
     @classmethod
@@ -193,23 +184,9 @@ class IonosphereGrid:
             topside=topside,
         )
 
-    def kernel_args(self) -> tuple:
-        """Arguments of :func:`ionosphere_lookup` before (t, lat, lon, alt)."""
-        return (
-            self.values,
-            self.t0,
-            self.dt_date,
-            self.alt0,
-            self.dalt,
-            self.lat0,
-            self.dlat,
-            self.lon0,
-            self.dlon,
-        )
-
     def electron_density(self, t_s: float, lat_rad: float, lon_rad: float, alt_m: float) -> float:
         """n_e [m⁻³] at a time, geocentric latitude, east longitude and altitude."""
-        return ionosphere_lookup(*self.kernel_args(), t_s, lat_rad, lon_rad, alt_m)
+        return self.at(t_s, lat_rad, lon_rad, alt_m)
 
 
 @njit(cache=True)
@@ -232,17 +209,6 @@ def ionosphere_lookup(
     return lookup_log_grid(
         values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t_s, lat_rad, lon_rad, alt_m, False
     )
-
-
-@njit(cache=True)
-def ne_loop(values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t, lat, lon, alt):
-    """n_e at many points (for benchmarks and vectorized use)."""
-    out = np.empty(t.size)
-    for k in range(t.size):
-        out[k] = ionosphere_lookup(
-            values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t[k], lat[k], lon[k], alt[k]
-        )
-    return out
 
 
 def direct_density(
