@@ -224,8 +224,13 @@ def deorbit(
     mission = read_mission(mission_file, set_)
     cases: list[tuple[str | None, list[str]]] = [(None, list(set_ or []))]
     if scan:
+        from baretether.mission.scan import grid_cases
+
         key, values = _parse_scan(scan)
-        cases = [(f"{key}={v:g}", [*(set_ or []), f"{key}={v!r}"]) for v in values]
+        cases = [
+            (f"{key}={c.inputs[key]:g}", list(c.overrides))
+            for c in grid_cases(set_ or [], [(key, values)])
+        ]
         for _, overrides in cases:  # validate every case before computing any
             read_mission(mission_file, overrides)
     folder = out if out is not None else results.new_run_folder(project, "run")
