@@ -1,7 +1,7 @@
 """Fast tabulated path (baretether.physics.oml_table) against the exact solver.
 
 The issue's target: ≤ 1e-4 relative error over ξ_L ∈ [1e-3, 1e3], φ_C ∈ [0, 50]. Measured (see
-benchmarks/bench_oml.py) 4e-8 at most; the bound asserted here is 1e-7 so that the test can fail.
+benchmarks/bench_oml.py) 2e-11 at most; the bound asserted here is 1e-7 so that the test can fail.
 """
 
 from __future__ import annotations

@@ -38,10 +38,11 @@ from baretether.cache import cached_arrays
 from baretether.physics.oml import SATURATION_LENGTH, anodic_integrals, solve_c
 
 TABLE_VERSION = "oml-table-3"
-NEWTON_STOP = 1e-3
-"""Newton stops after a step smaller than this fraction of min(x, 1 − x): convergence is
-quadratic, so the error left is of order the square of that step (measured ≤ 1e-9, see
-benchmarks/bench_oml.py)."""
+NEWTON_STOP = 1e-6
+"""Newton stops after a step smaller than this fraction of min(x, 1 − x). Convergence is
+quadratic, so 1e-3 would already leave only ~4e-8 (and save 20 % of a look-up), but then the
+current jumps by that much where the iteration count changes: the tight (1e-12) adaptive
+integrations see a rough right-hand side (DROMO vs Cowell: 43 m after a day instead of 2 m)."""
 N_V = 2049
 X_MIN, X_MAX, N_X = math.log(1e-4), math.log(1e4), 185
 Z_MIN, Z_MAX, N_Z = 0.0, 1.0, 257  # the guess table's second axis: y = (φ_C/ξ_L)^{1/3}
