@@ -12,14 +12,18 @@ from pathlib import Path
 def test_numba_cache_keyed_by_sources(tmp_path: Path) -> None:
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["BARETETHER_CACHE"] = str(tmp_path)
-    code = ("import baretether, os; from numba.core import config; "
-            "print(os.environ['NUMBA_CACHE_DIR']); print(config.CACHE_DIR)")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True).stdout.split()
+    code = (
+        "import baretether, os; from numba.core import config; "
+        "print(os.environ['NUMBA_CACHE_DIR']); print(config.CACHE_DIR)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out[0] == out[1]
     folder = Path(out[0])
     assert folder.parent == tmp_path / "numba" and len(folder.name) == 16 and folder.is_dir()
     env["NUMBA_CACHE_DIR"] = str(tmp_path / "mine")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out[0] == str(tmp_path / "mine")

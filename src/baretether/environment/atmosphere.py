@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.grid import LogGrid, lookup_log_grid
+from baretether.environment.grid import LogGrid
 from baretether.environment.solar import SolarActivity
 from baretether.environment.time import seconds_since_j2000
 
@@ -137,28 +137,6 @@ class AtmosphereTable(LogGrid):
     def density(self, t_s: float, lat_rad: float, lon_rad: float, alt_m: float) -> float:
         """ρ [kg/m³] at a time, geocentric latitude, east longitude and altitude."""
         return self.at(t_s, lat_rad, lon_rad, alt_m)
-
-
-@njit(cache=True)
-def atmosphere_lookup(
-    values: np.ndarray,
-    t0: float,
-    dt_date: float,
-    alt0: float,
-    dalt: float,
-    lat0: float,
-    dlat: float,
-    lon0: float,
-    dlon: float,
-    t_s: float,
-    lat_rad: float,
-    lon_rad: float,
-    alt_m: float,
-) -> float:
-    """Multilinear ln ρ; above the grid, the top scale height continues."""
-    return lookup_log_grid(
-        values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t_s, lat_rad, lon_rad, alt_m, True
-    )
 
 
 def fit_density_profile(

@@ -34,10 +34,9 @@ from dataclasses import dataclass
 from datetime import UTC, date, datetime, timedelta
 
 import numpy as np
-from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.grid import LogGrid, lookup_log_grid
+from baretether.environment.grid import LogGrid
 from baretether.environment.time import seconds_since_j2000
 
 TOPSIDE_MODELS = ("iri", "nequick2")
@@ -187,28 +186,6 @@ class IonosphereGrid(LogGrid):
     def electron_density(self, t_s: float, lat_rad: float, lon_rad: float, alt_m: float) -> float:
         """n_e [m⁻³] at a time, geocentric latitude, east longitude and altitude."""
         return self.at(t_s, lat_rad, lon_rad, alt_m)
-
-
-@njit(cache=True)
-def ionosphere_lookup(
-    values: np.ndarray,
-    t0: float,
-    dt_date: float,
-    alt0: float,
-    dalt: float,
-    lat0: float,
-    dlat: float,
-    lon0: float,
-    dlon: float,
-    t_s: float,
-    lat_rad: float,
-    lon_rad: float,
-    alt_m: float,
-) -> float:
-    """Multilinear interpolation of ln n_e in (date, UT, altitude, latitude, longitude)."""
-    return lookup_log_grid(
-        values, t0, dt_date, alt0, dalt, lat0, dlat, lon0, dlon, t_s, lat_rad, lon_rad, alt_m, False
-    )
 
 
 def direct_density(

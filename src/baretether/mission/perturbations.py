@@ -22,8 +22,7 @@ from baretether.constants import (
     SECONDS_PER_YEAR,
     VACUUM_PERMITTIVITY_F_M,
 )
-from baretether.environment.atmosphere import atmosphere_lookup
-from baretether.environment.ionosphere import ionosphere_lookup
+from baretether.environment.grid import lookup_log_grid
 from baretether.environment.magnetic import _dipole_point, igrf_point, motional_field
 from baretether.environment.time import ecef_to_gei, gei_to_ecef
 from baretether.physics.current import _L_STAR_FACTOR
@@ -175,7 +174,7 @@ def evaluate(
     lat = math.asin(r_ecef[2] / rn)
     lon = math.atan2(r_ecef[1], r_ecef[0])
     alt = rn - EARTH_RADIUS_M
-    n_e = ionosphere_lookup(
+    n_e = lookup_log_grid(
         iono_values,
         iono_f[0],
         iono_f[1],
@@ -189,6 +188,7 @@ def evaluate(
         lat,
         lon,
         alt,
+        False,
     )
     upward = p[P_UPWARD] > 0.5
     E_m = motional_field(r, v, b, upward)
@@ -242,7 +242,7 @@ def evaluate(
         acc += lorentz_acceleration(r, b, signed, p[P_LENGTH], p[P_MASS], upward)
     rho = 0.0
     if p[P_DRAG] > 0.5:
-        rho = atmosphere_lookup(
+        rho = lookup_log_grid(
             atm_values,
             atm_f[0],
             atm_f[1],
@@ -256,6 +256,7 @@ def evaluate(
             lat,
             lon,
             alt,
+            True,
         )
         acc += drag_acceleration(r, v, rho, p[P_DRAG_AREA_OVER_MASS])
     if p[P_J2] > 0.5:
