@@ -1,12 +1,14 @@
-"""Timings of the environment models: IGRF synthesis, ionosphere grid build and look-ups,
-atmosphere look-ups. Run: python benchmarks/bench_environment.py. Prints; asserts nothing."""
+"""Timings of the environment models: IGRF synthesis; the ionosphere and atmosphere
+representations (one-off build, load, size on disk, look-ups inside numba); the solar record.
+Run: python benchmarks/bench_environment.py [--cold]. Prints; asserts nothing. ``--cold`` builds
+the representations in an empty cache folder (about a minute) instead of the user's cache."""
 
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import time
-from datetime import UTC, datetime, timedelta
 
 import numpy as np
 
@@ -24,56 +26,49 @@ def bench_igrf() -> None:
     t0 = time.perf_counter()
     igrf_field_kernel(pos, times, epochs, g, h, nmax)
     dt = time.perf_counter() - t0
-    print(f"IGRF degree 13 (with SV):  {n / dt:10.3g} evaluations/s on one core")
+    print(f"IGRF degree 13 (with SV):      {dt / n * 1e6:8.3f} µs per evaluation")
 
 
-def bench_ionosphere() -> None:
-    from baretether.environment.ionosphere import IonosphereGrid
+def _points(n: int, seed: int, t_first: float) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    t = t_first + rng.uniform(3.0e3, 70 * 365.25, n) * 86400.0
+    lat = np.arcsin(rng.uniform(-1.0, 1.0, n))
+    lon = rng.uniform(-np.pi, np.pi, n)
+    alt = rng.uniform(300e3, 1500e3, n)
+    return t, lat, lon, alt
 
-    start = datetime(2013, 1, 1, tzinfo=UTC)
-    with tempfile.TemporaryDirectory() as folder:
-        os.environ["BARETETHER_CACHE"] = folder
+
+def bench_representations() -> None:
+    from baretether.cache import cache_dir
+    from baretether.environment import atmosphere as atm
+    from baretether.environment import ionosphere as ion
+    from baretether.environment.solar import drivers_from_record_file
+
+    t0 = time.perf_counter()
+    drivers = drivers_from_record_file()
+    print(f"solar record (parse + drivers): {time.perf_counter() - t0:8.2f} s")
+    for name, module, build in (
+        ("ionosphere", ion, lambda: ion.IonosphereModel.build(drivers)),
+        ("atmosphere", atm, lambda: atm.AtmosphereModel.build(drivers)),
+    ):
+        module._loaded.clear()
         t0 = time.perf_counter()
-        grid = IonosphereGrid.build(start, start + timedelta(days=182), f107=140.0)
+        model = build()
         t1 = time.perf_counter()
-        IonosphereGrid.build(start, start + timedelta(days=182), f107=140.0)
-        t2 = time.perf_counter()
-    print(
-        f"ionosphere grid, 6 months ({grid.values.shape[0]} dates): {t1 - t0:6.1f} s cold, "
-        f"{t2 - t1:6.2f} s warm (cache)"
-    )
-    rng = np.random.default_rng(1)
-    n = 1_000_000
-    t = rng.uniform(grid.t0, grid.t0 + 150 * 86400.0, n)
-    lat = rng.uniform(-1.5, 1.5, n)
-    lon = rng.uniform(-3.1, 3.1, n)
-    alt = rng.uniform(300e3, 900e3, n)
-    grid.at_many(t[:10], lat[:10], lon[:10], alt[:10])
-    t0 = time.perf_counter()
-    grid.at_many(t, lat, lon, alt)
-    print(f"n_e look-up:               {n / (time.perf_counter() - t0):10.3g} /s")
-
-
-def bench_atmosphere() -> None:
-    from baretether.environment.atmosphere import AtmosphereTable
-
-    start = datetime(2013, 1, 1, tzinfo=UTC)
-    with tempfile.TemporaryDirectory() as folder:
-        os.environ["BARETETHER_CACHE"] = folder
+        size = sum(p.stat().st_size for p in cache_dir().glob(f"{name}-model-*.npz"))
+        print(f"{name} build or load:      {t1 - t0:8.2f} s   ({size / 1e6:.0f} MB on disk)")
+        t, lat, lon, alt = _points(1_000_000, 1, model.kernel.t_first)
+        model.at_many(t[:10], lat[:10], lon[:10], alt[:10])
         t0 = time.perf_counter()
-        table = AtmosphereTable.build(start, f107=140.0, f107a=140.0, ap=15.0)
-        print(f"atmosphere table build:    {time.perf_counter() - t0:10.2f} s")
-    n = 1_000_000
-    rng = np.random.default_rng(2)
-    lat, lon, alt = rng.uniform(-1.5, 1.5, n), rng.uniform(-3.1, 3.1, n), rng.uniform(2e5, 9e5, n)
-    t = rng.uniform(table.t0, table.t0 + 86400.0, n)
-    table.at_many(t[:10], lat[:10], lon[:10], alt[:10])
-    t0 = time.perf_counter()
-    table.at_many(t, lat, lon, alt)
-    print(f"air density look-up:       {n / (time.perf_counter() - t0):10.3g} /s")
+        model.at_many(t, lat, lon, alt)
+        per = (time.perf_counter() - t0) / t.size
+        print(f"{name} look-up in numba:   {per * 1e6:8.3f} µs per point (1e6 random points)")
 
 
 if __name__ == "__main__":
+    if "--cold" in sys.argv:
+        folder = tempfile.mkdtemp(prefix="baretether-cold-")
+        os.environ["BARETETHER_CACHE"] = folder
+        print(f"cold build in {folder}")
     bench_igrf()
-    bench_ionosphere()
-    bench_atmosphere()
+    bench_representations()

@@ -50,7 +50,8 @@ def test_manual_example_values(manual_toml: str) -> None:
 
 
 def test_defaults_are_filled(manual_toml: str) -> None:
-    """Defaults: the manual's A/M and step values, 'mean' solar activity, inert = conductive."""
+    """Defaults: the manual's A/M and step values, the recorded solar activity, inert =
+    conductive."""
     m = mission_from_toml(manual_toml)
     assert m.numerics.tolerance is None and m.numerics.max_days == pytest.approx(25 * 365.25)
     minimal = """
@@ -68,7 +69,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
     """
     m = mission_from_toml(minimal)
     assert m.numerics.integrator == "dromo" and m.numerics.step == 0.1
-    assert m.models.solar.f107 == 140.0
+    assert m.models.uses_record and m.models.solar_description == "record"
     assert m.tether.inert_width_m == pytest.approx(0.02)
     assert m.epoch.start.tzinfo is not None  # naive times are UTC
     assert not m.orbit.prograde
@@ -101,7 +102,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
         ('optimization.parameters=["thickness"]', "optimization", "no range"),
         ("bogus.key=1", "bogus", "unknown key"),
         ("models.topside=chapman", "models.topside", "one of"),
-        ('models.space_weather_file="nofile.csv"', "models", "replaces solar_activity"),
+        ('models.space_weather_file="nofile.csv"', "models", "not a readable file"),
         ("models.electron_temperature_K=50", "models.electron_temperature_K", "≥ 100"),
         ("tether.anode_radius_m=0", "tether.anode_radius_m", "> 0"),
     ],
@@ -187,7 +188,7 @@ def test_round_trip(name: str) -> None:
 
 
 def test_round_trip_with_numeric_solar_and_custom_fields(manual_toml: str) -> None:
-    text = manual_toml.replace('solar_activity = "mean"', "f107 = 120.5\nap = 9")
+    text = manual_toml.replace('solar_activity = "record"', "f107 = 120.5\nap = 9")
     m = mission_from_toml(
         text, overrides=["tether.inert_width_cm=0.5", "satellite.frontal_area_m2=3"]
     )
@@ -204,5 +205,27 @@ def test_grid_values() -> None:
 
 
 def test_space_weather_file_must_exist(manual_toml: str) -> None:
-    text = manual_toml.replace('solar_activity = "mean"', 'space_weather_file = "nofile.csv"')
+    text = manual_toml.replace('solar_activity = "record"', 'space_weather_file = "nofile.csv"')
     assert "not a readable file" in str(_error(text))
+
+
+def test_epoch_outside_the_record(manual_toml: str) -> None:
+    """The record (with predictions and the synthetic cycle) starts on 1957-10-02; before it a
+    constant level must be chosen, never a silent fallback."""
+    text = str(_error(manual_toml, "epoch.start=1950-01-01T00:00:00Z"))
+    assert "outside the solar-activity record" in text and "1957-10-02" in text
+    m = mission_from_toml(
+        manual_toml, overrides=["epoch.start=1950-01-01T00:00:00Z", 'models.solar_activity="mean"']
+    )
+    assert m.models.solar.f107 == 140.0
+
+
+def test_record_and_explicit_indices_conflict(manual_toml: str) -> None:
+    assert "not both" in str(_error(manual_toml, "models.f107=150", "models.ap=7"))
+
+
+def test_malformed_space_weather_file_names_file_and_line(tmp_path, manual_toml: str) -> None:
+    bad = tmp_path / "SW-All.txt"
+    bad.write_text("DATATYPE CssiSpaceWeather\nBEGIN OBSERVED\n2013 01 01 bad\n")
+    text = str(_error(manual_toml, f'models.space_weather_file="{bad}"'))
+    assert str(bad) in text and "line 3" in text

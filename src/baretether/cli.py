@@ -129,10 +129,19 @@ _IMPLIED: dict[tuple[str, str], Any] = {
     ("tether", "inert_width_cm"): lambda m: f"{m.tether.inert_width_m * 1e2:g}",
     ("tether", "inert_thickness_um"): lambda m: f"{m.tether.inert_thickness_m * 1e6:g}",
     ("orbit", "eccentricity"): lambda m: f"{m.orbit.e:g}",
-    ("models", "solar_activity"): lambda m: "mean" if m.models.f107 is None else "—",
-    ("models", "f107"): lambda m: f"{m.models.solar.f107:g}",
-    ("models", "f107a"): lambda m: f"{m.models.solar.f107a:g}",
-    ("models", "ap"): lambda m: f"{m.models.solar.ap:g}",
+    ("models", "solar_activity"): lambda m: "record" if m.models.uses_record else "—",
+    ("models", "f107"): lambda m: (
+        "from the record" if m.models.uses_record else f"{m.models.solar.f107:g}"
+    ),
+    ("models", "f107a"): lambda m: (
+        "from the record" if m.models.uses_record else f"{m.models.solar.f107a:g}"
+    ),
+    ("models", "ap"): lambda m: (
+        "from the record" if m.models.uses_record else f"{m.models.solar.ap:g}"
+    ),
+    ("models", "space_weather_file"): lambda m: (
+        "shipped CelesTrak SW-All.txt (2025-07-21)" if m.models.uses_record else "—"
+    ),
 }
 
 
@@ -217,9 +226,8 @@ def deorbit(
     """Simulate the deorbit of the mission (circular model or DROMO) into a run folder."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
+    from baretether.cache import set_reporter
     from baretether.io import results
-    from baretether.mission.deorbit import run_deorbit
-    from baretether.mission.summary import deorbit_summary
 
     mission = read_mission(mission_file, set_)
     cases: list[tuple[str | None, list[str]]] = [(None, list(set_ or []))]
@@ -237,8 +245,7 @@ def deorbit(
     folder.mkdir(parents=True, exist_ok=True)
     results.write_mission(folder, mission)
     results.append_log(folder, f"deorbit {mission_file} {' '.join(set_ or [])}")
-    rows = []
-    interrupted = False
+    rows: list[tuple[str | None, dict]] = []
     with Progress(
         SpinnerColumn(),
         TextColumn("{task.description}"),
@@ -247,31 +254,11 @@ def deorbit(
         console=err,
         transient=True,
     ) as bar:
-        for k, (label, overrides) in enumerate(cases):
-            case = read_mission(mission_file, overrides)
-            task = bar.add_task(label or case.numerics.integrator, total=None, days=0.0)
-            result = run_deorbit(case, progress=lambda d, task=task: bar.update(task, days=d))
-            summary = deorbit_summary(case, result)
-            summary["versions"] = results.model_versions()
-            if label is None:
-                from baretether.io.plots import plot_mass_budget
-                from baretether.mission.summary import budget_for
-
-                results.write_history(folder, result.columns)
-                results.write_summary(folder, summary)
-                plot_mass_budget(budget_for(case, result), folder / "mass")
-            else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
-                results.write_text_atomic(
-                    folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
-                )
-            rows.append((label, summary))
-            results.append_log(
-                folder,
-                f"{label or 'case'}: {result.status}, {summary['deorbit_time_days']:.2f} days",
-            )
-            if result.status == "interrupted":
-                interrupted = True
-                break
+        previous_reporter = set_reporter(lambda message: bar.console.print(escape(message)))
+        try:
+            interrupted = _deorbit_cases(mission_file, cases, folder, bar, rows)
+        finally:
+            set_reporter(previous_reporter)
     if scan:
         _write_scan_table(folder, rows, interrupted)
     for label, summary in rows:
@@ -282,6 +269,40 @@ def deorbit(
     err.print(out_msg)
     if interrupted:
         raise typer.Exit(code=130)
+
+
+def _deorbit_cases(mission_file: Path, cases: list, folder: Path, bar: Any, rows: list) -> bool:
+    """Run the deorbit cases into ``folder`` (appending (label, summary) to ``rows``); True when
+    interrupted."""
+    from baretether.io import results
+    from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.summary import deorbit_summary
+
+    for k, (label, overrides) in enumerate(cases):
+        case = read_mission(mission_file, overrides)
+        task = bar.add_task(label or case.numerics.integrator, total=None, days=0.0)
+        result = run_deorbit(case, progress=lambda d, task=task: bar.update(task, days=d))
+        summary = deorbit_summary(case, result)
+        summary["versions"] = results.model_versions()
+        if label is None:
+            from baretether.io.plots import plot_mass_budget
+            from baretether.mission.summary import budget_for
+
+            results.write_history(folder, result.columns)
+            results.write_summary(folder, summary)
+            plot_mass_budget(budget_for(case, result), folder / "mass")
+        else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
+            results.write_text_atomic(
+                folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
+            )
+        rows.append((label, summary))
+        results.append_log(
+            folder,
+            f"{label or 'case'}: {result.status}, {summary['deorbit_time_days']:.2f} days",
+        )
+        if result.status == "interrupted":
+            return True
+    return False
 
 
 @app.command()
@@ -788,6 +809,29 @@ def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:
     )
 
 
+def _solar_words(solar: dict) -> str:
+    """One line: the indices' source and where the run's days came from."""
+    text = str(solar.get("solar_indices", ""))
+    if "solar_source_file" in solar:
+        parts = [
+            f"{solar[key]} {name}"
+            for key, name in (
+                ("solar_days_observed", "observed"),
+                ("solar_days_daily_predicted", "daily predicted"),
+                ("solar_days_monthly_predicted", "monthly predicted"),
+                ("solar_days_synthetic", "synthetic-cycle"),
+            )
+            if solar.get(key)
+        ]
+        source = Path(str(solar["solar_source_file"])).name
+        text += f" ({source}, updated {solar.get('solar_source_updated')}): " + ", ".join(parts)
+        text += " days"
+    low, high = solar.get("iri_f107_range_sfu", [None, None])
+    if low is not None:
+        text += f"; smoothed F10.7 {low:g}–{high:g} sfu"
+    return text
+
+
 def _print_summary(label: str | None, summary: dict) -> None:
     table = Table(title=label or "deorbit", title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
@@ -807,6 +851,9 @@ def _print_summary(label: str | None, summary: dict) -> None:
         ),
         ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
     ]
+    solar = summary.get("solar_activity") or {}
+    if solar:
+        rows.append(("solar activity", _solar_words(solar)))
     for row in rows:
         table.add_row(*row)
     console.print(table)

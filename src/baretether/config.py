@@ -32,7 +32,13 @@ from pydantic import (
 )
 
 from baretether.constants import EARTH_RADIUS_M, SATELLITE_AREA_TO_MASS_M2_KG
-from baretether.environment.solar import SOLAR_LEVELS, SolarActivity
+from baretether.environment.solar import (
+    SOLAR_LEVELS,
+    SolarActivity,
+    SpaceWeatherError,
+    drivers_from_record_file,
+    record_span,
+)
 from baretether.errors import MissionError, Problem
 from baretether.materials import CONDUCTIVE_MATERIALS, PEEK_DENSITY_KG_M3, ConductiveMaterial
 from baretether.physics.plasma import (
@@ -363,8 +369,10 @@ class Models(_Section):
     )
     drag: bool = _field(True, doc="Air drag on satellite and tether (manual eq. 12)")
     j2: bool = _field(True, doc="J2 perturbation (manual eq. 13)")
-    solar_activity: Literal["low", "mean", "high"] | None = _field(
-        None, doc="Named solar activity level (default 'mean'; see baretether.environment.solar)"
+    solar_activity: Literal["record", "low", "mean", "high"] | None = _field(
+        None,
+        doc="'record' (default: the recorded daily indices, then predictions, then a synthetic "
+        "cycle) or a constant named level (see baretether.environment.solar)",
     )
     f107: float | None = _field(
         None,
@@ -381,10 +389,12 @@ class Models(_Section):
         1.0, doc="Factor on the debris/meteoroid flux (Monte Carlo uncertainty)", ge=0.0, le=100.0
     )
     solar_flux_scale: float = _field(
-        1.0, doc="Factor on F10.7 and F10.7a (Monte Carlo uncertainty)", gt=0.0, le=5.0
+        1.0, doc="Factor on every F10.7 (Monte Carlo uncertainty)", gt=0.0, le=5.0
     )
     space_weather_file: str | None = _field(
-        None, doc="CelesTrak space-weather CSV for historical daily F10.7/Ap (instead of a level)"
+        None,
+        doc="A newer CelesTrak space-weather file (SW-All.txt or SW-All.csv) for the record "
+        "(default: the copy shipped with the package)",
     )
     topside: Literal["iri", "nequick2"] = _field(
         "iri", doc="Ionosphere topside: IRI-2016's formula on PyIRI's peak, or PyIRI's own"
@@ -430,9 +440,10 @@ class Models(_Section):
             raise ValueError(f"debris_table {self.debris_table!r} is not a readable file")
         numeric = [k for k in ("f107", "f107a", "ap") if getattr(self, k) is not None]
         if self.space_weather_file is not None:
-            if numeric or self.solar_activity is not None:
+            if numeric or self.solar_activity not in (None, "record"):
                 raise ValueError(
-                    "space_weather_file replaces solar_activity and f107/ap: give one of them"
+                    "space_weather_file is the record's source: it goes with solar_activity = "
+                    "'record' (the default), not with a named level or f107/ap"
                 )
             if not Path(self.space_weather_file).is_file():
                 raise ValueError(
@@ -448,13 +459,32 @@ class Models(_Section):
         return self
 
     @property
+    def uses_record(self) -> bool:
+        """The indices come from the space-weather record (no constant level, no f107/ap)."""
+        return self.f107 is None and self.solar_activity in (None, "record")
+
+    @property
+    def solar_description(self) -> str:
+        """How the solar activity was chosen, in words (for summaries)."""
+        if self.uses_record:
+            scale = f" × {self.solar_flux_scale:g}" if self.solar_flux_scale != 1.0 else ""
+            return "record" + scale
+        s = self.solar
+        name = f"{self.solar_activity!r} level" if self.solar_activity else "explicit"
+        return f"constant, {name}: F10.7 {s.f107:g}, F10.7a {s.f107a:g}, Ap {s.ap:g}"
+
+    @property
     def solar(self) -> SolarActivity:
-        """The solar indices: the named level's, or the given f107/f107a/ap (× solar_flux_scale)."""
+        """The constant indices: the named level's, or the given f107/f107a/ap
+        (× solar_flux_scale). With the record, see :mod:`baretether.environment.solar`."""
         if self.f107 is not None and self.ap is not None:
             f107a = self.f107a if self.f107a is not None else self.f107
             level = SolarActivity(f107=self.f107, f107a=f107a, ap=self.ap)
         else:
-            level = SOLAR_LEVELS[self.solar_activity or "mean"]
+            name = self.solar_activity if self.solar_activity != "record" else None
+            if name is None:
+                raise ValueError("the record has no single constant level")
+            level = SOLAR_LEVELS[name]
         k = self.solar_flux_scale
         return SolarActivity(f107=k * level.f107, f107a=k * level.f107a, ap=level.ap)
 
@@ -669,7 +699,29 @@ class Mission(BaseModel):
                 f"the optimization grid has a thickness {max(thicknesses)} µm larger than a "
                 f"width {min(widths)} cm"
             )
+        self._check_solar_span()
         return self
+
+    def _check_solar_span(self) -> None:
+        """With the record, the epoch must lie in the span of the record + predictions +
+        synthetic cycle; a user's space-weather file is read (and checked) here."""
+        if not self.models.uses_record:
+            return
+        first, last = record_span()
+        if self.models.space_weather_file is not None:
+            try:
+                drivers = drivers_from_record_file(self.models.space_weather_file)
+            except SpaceWeatherError as exc:
+                raise ValueError(f"models.space_weather_file: {exc}") from None
+            first = drivers.first_day
+        day = self.epoch.start.date()
+        if not first <= day <= last:
+            raise ValueError(
+                f"epoch.start {day.isoformat()} is outside the solar-activity record's span "
+                f"({first.isoformat()} to {last.isoformat()}: observed, predicted, then the "
+                "synthetic cycle); give models.solar_activity = 'mean' (or 'low', 'high') or "
+                "explicit models.f107 and models.ap for this epoch"
+            )
 
 
 # ------------------------------------------------------------------------------------------------

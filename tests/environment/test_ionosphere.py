@@ -2,12 +2,12 @@
 
 Sources: the Fortran IRI-2016 (tests/data/iri2016_reference.json, made by
 tests/data/make_iri2016_reference.py with the iri2016 package; 10 locations × 4 UT on 2013-01-01
-and 2005-01-01, 400–1000 km, each with IRI's own F10.7); direct PyIRI calls along an orbit for the
-grid's interpolation error.
+and 2005-01-01, 400–1000 km, each with IRI's own F10.7); direct PyIRI calls (the reference of the cached
+representation, with the same drivers).
 
 Measured (2026-12-12): topside 'iri' / IRI-2016 = 0.94–1.21 (RMS of the log ratio 0.08–0.09) at
-400–1000 km; 'nequick2' (PyIRI as it is) / IRI-2016 = 0.39–0.54 at 600–1000 km (2.2× low). Grid vs
-direct PyIRI along an 800 km, 71° orbit: 2.3 % RMS, 9.6 % max.
+400–1000 km; 'nequick2' (PyIRI as it is) / IRI-2016 = 0.39–0.54 at 600–1000 km (2.2× low).
+Representation vs direct PyIRI (2026-12-14): 2.2 % RMS at 1000 random points and epochs.
 """
 
 from __future__ import annotations
@@ -15,20 +15,15 @@ from __future__ import annotations
 import json
 import math
 import shutil
-from datetime import UTC, datetime, timedelta
+from datetime import UTC, date, datetime, timedelta
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2
-from baretether.environment.ionosphere import IonosphereGrid, density_profiles, direct_density
-from baretether.environment.time import (
-    elements_to_state,
-    gei_to_ecef,
-    geocentric,
-    seconds_since_j2000,
-)
+from baretether.environment.ionosphere import IonosphereModel, density_profiles
+from baretether.environment.solar import SolarDrivers, drivers_from_record_file
+from baretether.environment.time import seconds_since_j2000
 
 REFERENCE = json.loads((Path(__file__).parents[1] / "data" / "iri2016_reference.json").read_text())
 
@@ -75,42 +70,98 @@ def test_cross_check_with_fortran_iri2016() -> None:
 
 
 @pytest.fixture(scope="module")
-def grid() -> IonosphereGrid:
-    start = datetime(2013, 1, 10, tzinfo=UTC)
-    return IonosphereGrid.build(start, start + timedelta(days=1), f107=140.0)
+def drivers() -> SolarDrivers:
+    return drivers_from_record_file()
 
 
-def test_grid_against_direct_pyiri_along_orbit(grid: IonosphereGrid) -> None:
-    a = EARTH_RADIUS_M + 800e3
-    n = math.sqrt(MU_EARTH_M3_S2 / a**3)
-    t0 = seconds_since_j2000(datetime(2013, 1, 10, 5, tzinfo=UTC))
+@pytest.fixture(scope="module")
+def model(drivers: SolarDrivers) -> IonosphereModel:
+    return IonosphereModel.build(drivers)
+
+
+def _random_comparison(model: IonosphereModel, drivers: SolarDrivers, topside: str, seed: int):
+    """log(model / direct PyIRI) at 1000 random points: 50 random days 1961–2029 (the record's
+    drivers: PyIRI gets the same 13-month smoothed F10.7) × 20 random (UT, lat, lon, altitude
+    300–1500 km) each. One PyIRI call per day evaluates the 20 × 20 × 20 combinations of its
+    UTs, altitudes and points; the diagonal is the 20 random points."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(50):
+        day = date(1961, 1, 1) + timedelta(days=int(rng.integers(0, 69 * 365)))
+        ut = rng.uniform(0.0, 24.0, 20)
+        lat = np.degrees(np.arcsin(rng.uniform(-1.0, 1.0, 20)))
+        lon = rng.uniform(0.0, 360.0, 20)
+        alt = rng.uniform(300.0, 1500.0, 20)
+        order = np.argsort(ut)  # PyIRI wants its UTs and altitudes as given: keep pairs aligned
+        ut, lat, lon, alt = ut[order], lat[order], lon[order], alt[order]
+        direct = density_profiles(day, drivers.iri_f107_at(day), ut, lat, lon, alt, topside)
+        ref = direct[np.arange(20), np.arange(20), np.arange(20)]
+        t = seconds_since_j2000(datetime(day.year, day.month, day.day, tzinfo=UTC)) + ut * 3600
+        ours = model.at_many(t, np.radians(lat), np.radians(lon), alt * 1e3)
+        out.append(np.log(ours / ref))
+    return np.concatenate(out)
+
+
+def test_model_against_direct_pyiri(model: IonosphereModel, drivers: SolarDrivers) -> None:
+    """Target (issue 14): ≤ 3 % RMS at ≥ 1000 random points and epochs, 300–1500 km.
+    Measured 2026-12-14: 2.2 % RMS (log ratio), 99th percentile 8 %."""
+    errors = _random_comparison(model, drivers, "iri", seed=11)
+    assert errors.size >= 1000
+    assert np.sqrt(np.mean(errors**2)) < 0.03
+    assert np.percentile(np.abs(errors), 99) < 0.15
+
+
+def test_nequick2_topside_against_direct_pyiri(drivers: SolarDrivers) -> None:
+    """The same representation with PyIRI's own topside."""
+    model = IonosphereModel.build(drivers, topside="nequick2")
+    errors = _random_comparison(model, drivers, "nequick2", seed=12)
+    assert np.sqrt(np.mean(errors**2)) < 0.03
+
+
+def test_bottomside_against_direct_pyiri(model: IonosphereModel, drivers: SolarDrivers) -> None:
+    """Below the F2 peak (E, F1 and the F2 bottomside at 150–250 km, F1/E at one epoch): a
+    looser check. Measured: median 2 %, one point of 144 off by 4.6× at 150 km, where the F1
+    layer appears between grid nodes (PyIRI switches it on and off point by point)."""
+    day = date(2013, 3, 1)
+    ut = np.linspace(0.5, 23.5, 12)
+    lat, lon = np.linspace(-60.0, 60.0, 12), np.linspace(5.0, 355.0, 12)
+    alt = np.linspace(150.0, 250.0, 12)
+    direct = density_profiles(day, drivers.iri_f107_at(day), ut, lat, lon, alt)
+    t0 = seconds_since_j2000(datetime(2013, 3, 1, tzinfo=UTC))
     errors = []
-    for k in range(40):
-        dt = k * 300.0
-        r, _ = elements_to_state(a, 0.0, math.radians(71.0), 0.3, 0.0, n * dt)
-        _, lat, lon = geocentric(gei_to_ecef(r, t0 + dt))
-        alt = float(np.linalg.norm(r)) - EARTH_RADIUS_M
-        ref = direct_density(t0 + dt, lat, lon, alt, 140.0)
-        errors.append(grid.electron_density(t0 + dt, lat, lon, alt) / ref - 1.0)
-    errors = np.array(errors)
-    assert np.sqrt(np.mean(errors**2)) < 0.05
-    assert np.max(np.abs(errors)) < 0.2
+    for i in range(12):
+        for j in range(12):
+            ours = model.electron_density(
+                t0 + ut[i] * 3600, math.radians(lat[j]), math.radians(lon[j]), alt[i] * 1e3
+            )
+            errors.append(math.log(ours / direct[i, i, j]))
+    errors = np.abs(errors)
+    assert np.median(errors) < 0.05 and np.percentile(errors, 95) < 0.15
 
 
-def test_day_night_contrast(grid: IonosphereGrid) -> None:
+def test_day_night_contrast(model: IonosphereModel) -> None:
     """At 400 km over the equator, local noon has several times the density of 04 LT."""
     t_noon = seconds_since_j2000(datetime(2013, 1, 10, 12, tzinfo=UTC))  # noon at lon 0
     t_dawn = seconds_since_j2000(datetime(2013, 1, 10, 4, tzinfo=UTC))
-    day = grid.electron_density(t_noon, 0.0, 0.0, 400e3)
-    night = grid.electron_density(t_dawn, 0.0, 0.0, 400e3)
+    day = model.electron_density(t_noon, 0.0, 0.0, 400e3)
+    night = model.electron_density(t_dawn, 0.0, 0.0, 400e3)
     assert day > 3.0 * night
 
 
-def test_grid_is_cached_and_offline(grid: IonosphereGrid, no_network: None) -> None:
-    """A second build comes from the disk cache, with the network disabled."""
-    start = datetime(2013, 1, 10, tzinfo=UTC)
-    again = IonosphereGrid.build(start, start + timedelta(days=1), f107=140.0)
-    assert np.array_equal(again.values, grid.values)
+def test_solar_cycle_in_the_ionosphere(model: IonosphereModel) -> None:
+    """Solar maximum 2001 against minimum 2008 (the record's drivers): the noon topside at
+    700 km is more than twice as dense (PyIRI's foF2 grows ~1.6× from IG12 0 to 100)."""
+    t_max = seconds_since_j2000(datetime(2001, 11, 1, 12, tzinfo=UTC))
+    t_min = seconds_since_j2000(datetime(2008, 11, 1, 12, tzinfo=UTC))
+    assert model.electron_density(t_max, 0.1, 0.0, 700e3) > 2.0 * model.electron_density(
+        t_min, 0.1, 0.0, 700e3
+    )
+
+
+def test_model_is_cached_and_offline(model: IonosphereModel, no_network: None) -> None:
+    """A second build comes from the cache (no PyIRI run), with the network disabled."""
+    again = IonosphereModel.build(drivers_from_record_file())
+    assert again.kernel.f2 is model.kernel.f2
 
 
 def test_pyiri_runs_offline(no_network: None) -> None:

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -65,8 +65,9 @@ class NASA91:
 
         F(d, h, i, t, S) = k Φ(h, S) Ψ(i) [H(d) F₁(d) g₁(t) + F₂(d) g₂(t)]
 
-    d in cm, h in km, t in years, S the 13-month smoothed F10.7 of year t − 1 (here: the
-    mission's mean level f107a), k = 1 (randomly tumbling surface);
+    d in cm, h in km, t in years, S the 13-month smoothed F10.7 of year t − 1 (``solar_flux_sfu``:
+    a constant, or a function of the decimal year t that returns S), k = 1 (randomly tumbling
+    surface);
     H(d) = √(10^{exp(−((log₁₀ d − 0.78)/0.637)²)}), Φ = Φ₁/(Φ₁ + 1), Φ₁ = 10^{h/200 − S/140 − 1.5},
     F₁ = 1.22e-5 d^{−2.5}, F₂ = 8.1e10 (d + 700)^{−6},
     g₁ = (1 + q)^{t−1988} (t < 2011), (1 + q)^{23} (1 + q′)^{t−2011} (after), q = 0.02, q′ = 0.04,
@@ -76,15 +77,20 @@ class NASA91:
     Valid for 0.001 cm ≤ d, 200 km ≤ h ≤ 2000 km.
     """
 
-    solar_flux_sfu: float = 140.0
+    solar_flux_sfu: float | Callable[[float], float] = 140.0
     k: float = 1.0
+
+    def solar_flux_at(self, year: float) -> float:
+        """S for the decimal year t (the smoothed F10.7 of t − 1)."""
+        s = self.solar_flux_sfu
+        return float(s(year)) if callable(s) else float(s)
 
     def cumulative_flux(
         self, diameters_m: np.ndarray, altitude_m: float, inclination_rad: float, year: float
     ) -> np.ndarray:
         d = np.asarray(diameters_m, dtype=float) * 100.0
         h_km = altitude_m / 1e3
-        phi_1 = 10.0 ** (h_km / 200.0 - self.solar_flux_sfu / 140.0 - 1.5)
+        phi_1 = 10.0 ** (h_km / 200.0 - self.solar_flux_at(year) / 140.0 - 1.5)
         phi = phi_1 / (phi_1 + 1.0)
         psi = float(np.interp(math.degrees(inclination_rad), NASA91_INCLINATION_DEG, NASA91_PSI))
         H = nasa91_size_factor(d)
@@ -498,7 +504,10 @@ class FittedPowerLaw:
 
 
 def build_flux_model(
-    name: str, table_path: str | None = None, solar_flux_sfu: float = 140.0, scale: float = 1.0
+    name: str,
+    table_path: str | None = None,
+    solar_flux_sfu: float | Callable[[float], float] = 140.0,
+    scale: float = 1.0,
 ) -> FluxModel:
     """The flux model the mission file names (``models.debris``; see config.DEBRIS_MODELS)."""
     debris, _, extra = name.partition("+")

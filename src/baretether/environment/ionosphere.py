@@ -1,4 +1,4 @@
-"""Electron density from PyIRI, with IRI-2016's topside, tabulated and interpolated in numba.
+"""Electron density from PyIRI, with IRI-2016's topside, from one cached representation (numba).
 
 PyIRI (Forsythe et al., Space Weather 2023; package ``pyiri`` 0.1.7) gives the F2, F1 and E layer
 parameters and the electron-density profile for one day, many UTs, many points. Two topsides:
@@ -17,11 +17,27 @@ and 2.2–2.5× lower at 700–1000 km (physics-notes §6); the short-tether cur
 proportional to n_e, and every reference we compare with (BETsMA used IRI-2012) used IRI's
 topside. The ``iri`` option restores IRI-2016's topside within about 15 % (tested).
 
-Grids. PyIRI's cost grows with the number of horizontal points, so :class:`IonosphereGrid` runs it
-once per date node (every ``date_step_days`` across the mission) on a latitude × longitude ×
-altitude × UT grid (default 5° × 10° × 20 km × 1 h), stores ln n_e (float32) on disk (one cache
-entry per date) and interpolates multilinearly in (date, UT, altitude, latitude, longitude) in a
-numba kernel. The measured interpolation error along an orbit is in ``benchmarks`` and the tests.
+The representation (:class:`IonosphereModel`), built once and cached, never per mission.
+PyIRI itself makes a day's profile from *monthly mean layer parameters at two solar levels*
+(IG12 = 0 and 100): it interpolates each parameter linearly between the two mid-months around
+the day (``day_of_the_month_corr``) and linearly in IG12 (``solar_interpolation_of_dictionary``),
+squares the critical frequencies into peak densities (N = 1.24e10 f², f in MHz) and assembles
+the profile from Epstein layers (``EDP_builder``). We store exactly those inputs — for each
+month, each solar level, each UT hour, on a 5° × 10° latitude × longitude grid — and do the same
+interpolations and the same profile assembly (bottomside E, F1 and F2 with PyIRI's drop
+functions; the chosen topside above hmF2) inside the numba kernel :func:`electron_density`. The
+only dependence on the year that PyIRI has (its modip, from the geomagnetic field) is carried by
+epoch nodes every 10 years, 1960–2030, interpolated linearly (clamped outside; IGRF-13, which
+PyIRI uses, is not defined beyond 2030). Why this design: the result is a function of date,
+position and the solar driver that needs no per-mission build, its error is only the
+interpolation in UT, latitude, longitude and epoch (measured in docs/validation.md against
+direct PyIRI calls), and a 100-year mission costs no more memory than a day's. The F2 peak and
+topside parameters (foF2, hmF2, B_top, B_bot), which set n_e above the peak, are stored per
+epoch; the F1 and E parameters, which matter only below hmF2, at the 2000 epoch.
+
+Per day, the kernel reads a small table built from the mission's solar drivers: the month pair
+and its weight, the epoch pair and its weight, the IG12 weight and R12 (from the 13-month
+smoothed F10.7 by PyIRI's own F10.7 → IG12 → R12 helpers).
 
 PyIRI has no temperatures: see :mod:`baretether.physics.plasma` for the T_e/T_i defaults.
 """
@@ -31,16 +47,18 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from datetime import UTC, date, datetime, timedelta
+from datetime import UTC, date, datetime
+from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.grid import LogGrid
+from baretether.environment.solar import SolarDrivers, f107_to_ig12_r12
 from baretether.environment.time import seconds_since_j2000
 
 TOPSIDE_MODELS = ("iri", "nequick2")
-GRID_VERSION = "ionosphere-2"
 URSI = 1
 """foF2 from the URSI-88 maps, IRI-2016's default (PyIRI's default is CCIR). With CCIR, NmF2
 differed from IRI-2016 by up to 1.8× at our test points; with URSI, by 1–14 %."""
@@ -114,78 +132,341 @@ def density_profiles(
     return np.maximum(edp, 1.0)
 
 
-@dataclass(frozen=True)
-class IonosphereGrid(LogGrid):
-    """ln n_e on (date, UT, altitude, latitude, longitude) grids for a mission (see module doc)."""
+EPOCHS = np.arange(1960.0, 2030.0 + 1e-9, 10.0)
+"""Epoch nodes (decimal years) of the F2 parameters (PyIRI's modip moves with the field)."""
+LOWER_EPOCH = 2000
+DLAT_DEG, DLON_DEG = 5.0, 10.0
+F2_KEYS = ("fo", "hm", "B_top", "B_bot")
+LOWER_KEYS = (
+    ("F1", "fo"),
+    ("F1", "hm"),
+    ("F1", "B_bot"),
+    ("E", "fo"),
+    ("E", "hm"),
+    ("E", "B_bot"),
+    ("E", "B_top"),
+)
+TOPSIDE_CODES = {"iri": 0, "nequick2": 1}
+MODEL_VERSION = "ionosphere-model-2"
 
-    topside: str
+
+class IonosphereKernel(NamedTuple):
+    """What :func:`electron_density` needs (SI, radians; times in s since J2000)."""
+
+    f2: np.ndarray  # float32 (epoch, month, level, UT, lat, lon, 4): foF2 MHz, hmF2, Btop, Bbot km
+    lower: np.ndarray  # float32 (month, level, UT, lat, lon, 7): foF1, hmF1, BF1bot, foE, hmE,...
+    day_table: np.ndarray  # float64 (day, 4): month coordinate, epoch position, w_solar, R12
+    t_first: float  # s since J2000 of 00:00 UT of the table's first day
+    lat0: float
+    dlat: float
+    dlon: float
+    topside: int  # TOPSIDE_CODES
+
+
+def _grid_points() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    lats = np.arange(-90.0, 90.0 + 1e-9, DLAT_DEG)
+    lons = np.arange(0.0, 360.0 - 1e-9, DLON_DEG)
+    lon_grid, lat_grid = np.meshgrid(lons, lats)
+    return lats, lons, lat_grid.ravel(), lon_grid.ravel()
+
+
+def build_layer_parameters(
+    progress: Callable[[float], None] | None = None,
+) -> dict[str, np.ndarray]:
+    """PyIRI's monthly mean layer parameters at both solar levels on the grid (module doc)."""
+    coeff_dir, ml = _pyiri()
+    lats, lons, lat_flat, lon_flat = _grid_points()
+    uts = np.arange(24.0)
+    shape = (12, 2, uts.size, lats.size, lons.size)
+    f2 = np.empty((EPOCHS.size, *shape, len(F2_KEYS)), dtype=np.float32)
+    lower = np.empty((*shape, len(LOWER_KEYS)), dtype=np.float32)
+    total, done = EPOCHS.size * 12 + 12, 0
+
+    def monthly(year: int, month: int):
+        F2, F1, E, *_ = ml.IRI_monthly_mean_par(
+            year, month, uts, lon_flat, lat_flat, coeff_dir, ccir_or_ursi=URSI
+        )
+        return {"F2": F2, "F1": F1, "E": E}
+
+    def arrange(x: np.ndarray) -> np.ndarray:  # (UT, grid, level) → (level, UT, lat, lon)
+        return np.asarray(x, float).transpose(2, 0, 1).reshape(2, uts.size, lats.size, lons.size)
+
+    for e, year in enumerate(EPOCHS):
+        for month in range(1, 13):
+            layers = monthly(int(year), month)
+            for j, key in enumerate(F2_KEYS):
+                f2[e, month - 1, ..., j] = arrange(layers["F2"][key])
+            done += 1
+            if progress:
+                progress(done / total)
+    for month in range(1, 13):
+        layers = monthly(LOWER_EPOCH, month)
+        for j, (layer, key) in enumerate(LOWER_KEYS):
+            lower[month - 1, ..., j] = arrange(layers[layer][key])
+        done += 1
+        if progress:
+            progress(done / total)
+    # float16 on disk (relative precision 5e-4: 0.1 % in N_m, 0.15 km in hmF2), float32 in use
+    return {"f2": f2.astype(np.float16), "lower": lower.astype(np.float16)}
+
+
+def layer_parameters(progress: Callable[[float], None] | None = None) -> dict[str, np.ndarray]:
+    """The cached layer parameters (built on first use, about half a minute; never again;
+    loaded once per process)."""
+    if _loaded:
+        return _loaded
+    _loaded.update(_load_layer_parameters(progress))
+    return _loaded
+
+
+_loaded: dict[str, np.ndarray] = {}
+
+
+def _load_layer_parameters(progress: Callable[[float], None] | None) -> dict[str, np.ndarray]:
+    inputs = {
+        "version": MODEL_VERSION,
+        "epochs": EPOCHS.tolist(),
+        "lower_epoch": LOWER_EPOCH,
+        "grid": [DLAT_DEG, DLON_DEG],
+        "ursi": URSI,
+    }
+    stored = cached_arrays(
+        "ionosphere-model",
+        inputs,
+        lambda: build_layer_parameters(progress),
+        label="ionosphere (PyIRI layer parameters, 1960–2030)",
+        single=True,
+    )
+    return {name: np.ascontiguousarray(a, dtype=np.float32) for name, a in stored.items()}
+
+
+@lru_cache(maxsize=32)
+def day_table(drivers: SolarDrivers) -> np.ndarray:
+    """Per day of the drivers (at 00:00 UT): PyIRI's month pair and weight
+    (``day_of_the_month_corr``) as one coordinate, months since 1970-01 of the month before plus
+    the weight of the month after; the epoch position; the IG12 weight IG12/100 and R12 of the
+    13-month smoothed F10.7. The kernel interpolates them linearly through the day, so n_e is
+    continuous in time (PyIRI's own values are met at 00:00 UT; a jump at every midnight would
+    cost adaptive integrators their accuracy)."""
+    first = drivers.first_day
+    n = drivers.kind.size
+    days = np.datetime64(first.isoformat(), "D") + np.arange(n)
+    year = days.astype("datetime64[Y]").astype(int) + 1970
+    month_abs = days.astype("datetime64[M]").astype(int)  # months since 1970-01
+    dom = (days - days.astype("datetime64[M]")).astype(int) + 1
+    this15 = days.astype("datetime64[M]").astype("datetime64[D]") + 14
+    before_month = np.where(dom >= 15, month_abs, month_abs - 1)
+    before = np.where(
+        dom >= 15, this15, (days.astype("datetime64[M]") - 1).astype("datetime64[D]") + 14
+    )
+    after = np.where(
+        dom >= 15, (days.astype("datetime64[M]") + 1).astype("datetime64[D]") + 14, this15
+    )
+    w_month = (days - before).astype(float) / (after - before).astype(float)
+    start_of_year = days.astype("datetime64[Y]").astype("datetime64[D]")
+    decimal = year + (days - start_of_year).astype(float) / 365.25
+    pos = np.clip((decimal - EPOCHS[0]) / (EPOCHS[1] - EPOCHS[0]), 0.0, EPOCHS.size - 1.0)
+    ig12, r12 = f107_to_ig12_r12(drivers.iri_f107)
+    table = np.column_stack([before_month + w_month, pos, ig12 / 100.0, r12])
+    return np.ascontiguousarray(table, dtype=float)
+
+
+@dataclass(frozen=True)
+class IonosphereModel:
+    """n_e at any date, position and solar driver (module doc): a thin wrapper of the kernel."""
+
+    kernel: IonosphereKernel
 
     @classmethod
     def build(
         cls,
-        start: datetime,
-        end: datetime,
-        f107: float | Callable[[date], float],
-        *,
+        drivers: SolarDrivers,
         topside: str = "iri",
-        date_step_days: float = 30.0,
-        dlat_deg: float = 5.0,
-        dlon_deg: float = 10.0,
-        dalt_km: float = 20.0,
-        alt_min_km: float = 100.0,
-        alt_max_km: float = 2100.0,
-    ) -> IonosphereGrid:
-        """Grids for every date node from ``start``'s day to past ``end`` (cached per date)."""
+        progress: Callable[[float], None] | None = None,
+    ) -> IonosphereModel:
         if topside not in TOPSIDE_MODELS:
             raise ValueError(f"topside {topside!r}: must be one of {', '.join(TOPSIDE_MODELS)}")
-        day0 = (start.astimezone(UTC) if start.tzinfo else start.replace(tzinfo=UTC)).date()
-        span = max((end - start).total_seconds() / 86400.0, 0.0)
-        n_dates = int(math.ceil(span / date_step_days)) + 1 if span > 0 else 1
-        n_dates = max(n_dates, 2) if span > 0 else 1
-        lats = np.arange(-90.0, 90.0 + 1e-9, dlat_deg)
-        lons = np.arange(0.0, 360.0 - 1e-9, dlon_deg)
-        alts = np.arange(alt_min_km, alt_max_km + 1e-9, dalt_km)
-        uts = np.arange(0.0, 24.0 - 1e-9, 1.0)
-        lon_grid, lat_grid = np.meshgrid(lons, lats)
-        layers = []
-        for k in range(n_dates):
-            day = day0 + timedelta(days=round(k * date_step_days))
-            f107_day = float(f107(day)) if callable(f107) else float(f107)
-            inputs = {
-                "version": GRID_VERSION,
-                "day": day.isoformat(),
-                "f107": f107_day,
-                "topside": topside,
-                "lat": dlat_deg,
-                "lon": dlon_deg,
-                "alt": [alt_min_km, alt_max_km, dalt_km],
-            }
-
-            def build_day(day: date = day, f107_day: float = f107_day) -> dict[str, np.ndarray]:
-                ne = density_profiles(
-                    day, f107_day, uts, lat_grid.ravel(), lon_grid.ravel(), alts, topside
-                )
-                ne = ne.reshape(uts.size, alts.size, lats.size, lons.size)
-                return {"ln_ne": np.log(ne).astype(np.float32)}
-
-            layers.append(cached_arrays("ionosphere", inputs, build_day)["ln_ne"])
-        t0 = seconds_since_j2000(datetime(day0.year, day0.month, day0.day, tzinfo=UTC))
-        return cls(
-            values=np.ascontiguousarray(np.stack(layers)),
-            t0=t0,
-            dt_date=round(date_step_days) * 86400.0,
-            alt0=alt_min_km * 1e3,
-            dalt=dalt_km * 1e3,
-            lat0=math.radians(-90.0),
-            dlat=math.radians(dlat_deg),
-            lon0=0.0,
-            dlon=math.radians(dlon_deg),
-            topside=topside,
+        params = layer_parameters(progress)
+        first = drivers.first_day
+        t_first = seconds_since_j2000(datetime(first.year, first.month, first.day, tzinfo=UTC))
+        kernel = IonosphereKernel(
+            params["f2"],
+            params["lower"],
+            day_table(drivers),
+            t_first,
+            math.radians(-90.0),
+            math.radians(DLAT_DEG),
+            math.radians(DLON_DEG),
+            TOPSIDE_CODES[topside],
         )
+        return cls(kernel)
 
     def electron_density(self, t_s: float, lat_rad: float, lon_rad: float, alt_m: float) -> float:
         """n_e [m⁻³] at a time, geocentric latitude, east longitude and altitude."""
-        return self.at(t_s, lat_rad, lon_rad, alt_m)
+        return electron_density(self.kernel, t_s, lat_rad, lon_rad, alt_m)
+
+    def at_many(
+        self, t: np.ndarray, lat: np.ndarray, lon: np.ndarray, alt: np.ndarray
+    ) -> np.ndarray:
+        return electron_density_many(self.kernel, t, lat, lon, alt)
+
+
+@njit(cache=True, inline="always")
+def _epstein(peak4: float, hm: float, thickness: float, alt_km: float) -> float:
+    """PyIRI's ``epstein_function_array``: 4N e^α/(1 + e^α)², α = (h − hm)/B, 0 for α > 25."""
+    alpha = (alt_km - hm) / thickness if thickness != 0.0 else 30.0
+    if alpha > 25.0:
+        return 0.0
+    e = math.exp(max(min(alpha, 80.0), -80.0))
+    return peak4 * e / (1.0 + e) ** 2
+
+
+@njit(cache=True)
+def electron_density(
+    ion: IonosphereKernel, t: float, lat: float, lon: float, alt_m: float
+) -> float:
+    """n_e [m⁻³] from the layer parameters (module doc; PyIRI's EDP_builder on the interpolated
+    parameters, with the topside of ``ion.topside``)."""
+    s = t - ion.t_first
+    n_days = ion.day_table.shape[0]
+    fday = min(max(s / 86400.0, 0.0), n_days - 1.0)
+    day = min(int(fday), n_days - 2)
+    wday = fday - day
+    a_row = ion.day_table[day]
+    b_row = ion.day_table[day + 1]
+    month = (1.0 - wday) * a_row[0] + wday * b_row[0]
+    m0 = int(math.floor(month)) % 12
+    m1 = (m0 + 1) % 12
+    wm = month - math.floor(month)
+    epoch = (1.0 - wday) * a_row[1] + wday * b_row[1]
+    e0 = min(int(epoch), ion.f2.shape[0] - 2)
+    we = epoch - e0
+    ws = (1.0 - wday) * a_row[2] + wday * b_row[2]
+    r12 = (1.0 - wday) * a_row[3] + wday * b_row[3]
+    n_ut = ion.f2.shape[3]
+    n_la = ion.f2.shape[4]
+    n_lo = ion.f2.shape[5]
+    ut = (s - math.floor(s / 86400.0) * 86400.0) / 3600.0
+    u0 = int(math.floor(ut)) % n_ut
+    wu = ut - math.floor(ut)
+    u1 = (u0 + 1) % n_ut
+    fla = (lat - ion.lat0) / ion.dlat
+    if fla <= 0.0:
+        la0, wla = 0, 0.0
+    elif fla >= n_la - 1:
+        la0, wla = n_la - 2, 1.0
+    else:
+        la0 = int(math.floor(fla))
+        wla = fla - la0
+    flo = (lon % (2.0 * math.pi)) / ion.dlon
+    lo0 = int(math.floor(flo)) % n_lo
+    wlo = flo - math.floor(flo)
+    lo1 = (lo0 + 1) % n_lo
+    fo = 0.0
+    hm = 0.0
+    btop = 0.0
+    bbot = 0.0
+    for a in range(2):
+        wa = we if a else 1.0 - we
+        if wa == 0.0:
+            continue
+        e = e0 + a
+        for b in range(2):
+            wb = wa * (wm if b else 1.0 - wm)
+            mo = m1 if b else m0
+            for c in range(2):
+                wc = wb * (ws if c else 1.0 - ws)
+                for d in range(2):
+                    wd = wc * (wu if d else 1.0 - wu)
+                    u = u1 if d else u0
+                    for f in range(2):
+                        wf = wd * (wla if f else 1.0 - wla)
+                        la = la0 + f
+                        for g in range(2):
+                            w = wf * (wlo if g else 1.0 - wlo)
+                            lo = lo1 if g else lo0
+                            fo += w * ion.f2[e, mo, c, u, la, lo, 0]
+                            hm += w * ion.f2[e, mo, c, u, la, lo, 1]
+                            btop += w * ion.f2[e, mo, c, u, la, lo, 2]
+                            bbot += w * ion.f2[e, mo, c, u, la, lo, 3]
+    nm = max(1.24e10 * fo * fo, 1e6)  # PyIRI's freq2den and limit_Nm
+    alt = alt_m / 1e3
+    if alt >= hm:
+        if ion.topside == 0:  # IRI-2016's NeQuick thickness on PyIRI's peak (module doc)
+            b2k = 3.22 - 0.0538 * fo - 0.00664 * hm + 0.113 * hm / bbot + 0.00257 * r12
+            ee = math.exp(min(2.0 * (b2k - 1.0), 700.0))
+            h0 = (b2k * ee + 1.0) / (ee + 1.0) * bbot
+        else:
+            h0 = btop if btop > 0.0 else 30.0
+        dh = alt - hm
+        gg = 0.125 * dh
+        z = dh / (h0 * (1.0 + 100.0 * gg / (100.0 * h0 + gg)))
+        ez = math.exp(-abs(z))
+        return max(nm * 4.0 * ez / (1.0 + ez) ** 2, 1.0)
+    # bottomside: F1 and E parameters (one epoch), F1 present where its corners are finite
+    acc = np.zeros(7)
+    w_f1 = 0.0
+    w_all = 0.0
+    for b in range(2):
+        wb = wm if b else 1.0 - wm
+        mo = m1 if b else m0
+        for c in range(2):
+            wc = wb * (ws if c else 1.0 - ws)
+            for d in range(2):
+                wd = wc * (wu if d else 1.0 - wu)
+                u = u1 if d else u0
+                for f in range(2):
+                    wf = wd * (wla if f else 1.0 - wla)
+                    la = la0 + f
+                    for g in range(2):
+                        w = wf * (wlo if g else 1.0 - wlo)
+                        lo = lo1 if g else lo0
+                        p = ion.lower[mo, c, u, la, lo]
+                        w_all += abs(w)
+                        if math.isfinite(p[0]) and math.isfinite(p[1]) and math.isfinite(p[2]):
+                            w_f1 += abs(w)
+                            for k in range(3):
+                                acc[k] += w * p[k]
+                        for k in range(3, 7):
+                            acc[k] += w * p[k]
+    has_f1 = w_f1 >= 0.5 * w_all
+    nmE = max(1.24e10 * acc[3] * acc[3], 1e6)
+    hmE, beb, bet = acc[4], acc[5], acc[6]
+    density = 0.0
+    if has_f1:
+        scale = w_all / w_f1
+        nmF1 = 1.24e10 * (acc[0] * scale) ** 2
+        hmF1 = acc[1] * scale
+        bf1 = acc[2] * scale
+        if bf1 <= 0.0:
+            bf1 = 10.0
+        top = hmF1
+    else:
+        top = hm
+    if alt <= hmE:
+        density += _epstein(4.0 * nmE, hmE, beb, alt)
+    elif alt < top:
+        drop1 = 1.0 - ((alt - hmE) / (top - hmE)) ** 4
+        drop2 = 1.0 - ((top - alt) / (top - hmE)) ** 4
+        density += _epstein(4.0 * nmE, hmE, bet, alt) * drop1
+        if has_f1:
+            density += _epstein(4.0 * nmF1, hmF1, bf1, alt) * drop2
+        else:
+            density += _epstein(4.0 * nm, hm, bbot, alt) * drop2
+    if has_f1 and alt >= hmF1:
+        density += _epstein(4.0 * nm, hm, bbot, alt)
+    return max(density, 1.0)
+
+
+@njit(cache=True)
+def electron_density_many(
+    ion: IonosphereKernel, t: np.ndarray, lat: np.ndarray, lon: np.ndarray, alt: np.ndarray
+) -> np.ndarray:
+    """:func:`electron_density` at many points."""
+    out = np.empty(t.size)
+    for k in range(t.size):
+        out[k] = electron_density(ion, t[k], lat[k], lon[k], alt[k])
+    return out
 
 
 def direct_density(

@@ -19,31 +19,32 @@ probability N_c = ∫ L ṅ_c(H, i₀, t) dt alongside. Eccentricity is taken as
 inclination as constant (the manual's assumptions). Air drag enters the average when enabled;
 J2 does not (its a·v averages to zero).
 
-Node rows are cached on disk (keyed by everything they depend on), so a second run is fast.
+Node rows are computed lazily, only at the altitudes the integration is about to cross (a few
+per date node: the decay is slow against 5 days), so a 25-year run costs a few thousand rows,
+not the whole (date × altitude) table; they are not cached on disk, since every mission (mass,
+epoch, solar scale) has its own.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 
 import numpy as np
 from numba import njit
 
-from baretether.cache import cached_arrays
-from baretether.config import Mission, mission_to_dict
+from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
-from baretether.mission.deorbit import DeorbitResult, Progress
+from baretether.mission.deorbit import DeorbitResult, Progress, solar_summary
 from baretether.physics.survival import cut_rate_kernel
 
 N_PHASE = 24
 N_ROTATION = 12
 DATE_STEP_DAYS = 5.0
 ALTITUDE_STEP_M = 10e3
-CACHE_VERSION = "circular-2"
+NODES_PER_CHUNK = 6
+"""Date nodes (30 days) integrated between two returns to Python."""
 # averaged diagnostics kept per node (means, except the maxima of I_max and V_max)
 NODE_FIELDS = (
     "dH_dt_m_s",
@@ -72,14 +73,6 @@ def _raan_rate(mission: Mission) -> float:
     return -1.5 * J2_EARTH * (EARTH_RADIUS_M / a) ** 2 * n * math.cos(mission.orbit.inclination_rad)
 
 
-def _node_key(mission: Mission) -> str:
-    data = mission_to_dict(mission)
-    data.pop("numerics", None)
-    data.pop("optimization", None)
-    text = json.dumps(data, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
 def orbit_day_samples(
     ctx: MissionContext, t_node: float, altitude_m: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -104,37 +97,108 @@ def orbit_day_samples(
 
 def node_rows(ctx: MissionContext, t_node: float, altitudes_m: np.ndarray) -> np.ndarray:
     """Averaged rates and diagnostics at each altitude for the day starting at ``t_node``:
-    array (len(altitudes), len(NODE_FIELDS))."""
+    array (len(altitudes), len(NODE_FIELDS)) (the samples of :func:`orbit_day_samples`)."""
+    m = ctx.mission
     params = ctx.params.copy()
     params[pt.P_J2] = 0.0
+    raan = math.radians(m.orbit.raan_deg) + _raan_rate(m) * (t_node - ctx.t0)
     out = np.empty((altitudes_m.size, len(NODE_FIELDS)))
-    n = N_PHASE * N_ROTATION
-    acc = np.empty((n, 3))
-    diag = np.empty((n, pt.N_DIAG))
-    for k, h in enumerate(altitudes_m):
-        a = EARTH_RADIUS_M + h
-        ts, rs, vs = orbit_day_samples(ctx, t_node, h)
-        pt.evaluate_batch(ts, rs, vs, params, ctx.env, acc, diag)
-        power = np.einsum("ij,ij->i", acc, vs)
-        flows = np.abs(diag[:, pt.D_IAV]) > 0
-        finite_lstar = np.where(np.isfinite(diag[:, pt.D_LSTAR]), diag[:, pt.D_LSTAR], np.nan)
-        out[k] = [
-            float(np.mean(2.0 * a * a * power / MU_EARTH_M3_S2)),
-            float(np.mean(np.abs(diag[:, pt.D_IAV]))),
-            float(np.max(diag[:, pt.D_IMAX])),
-            float(np.max(diag[:, pt.D_VMAX])),
-            float(np.mean(diag[:, pt.D_IAV_NORM])),
-            float(np.mean(diag[:, pt.D_NE])),
-            float(np.mean(diag[:, pt.D_EM])),
-            float(np.nanmean(finite_lstar)) if np.any(np.isfinite(finite_lstar)) else math.inf,
-            float(np.mean(diag[flows, pt.D_FE])) if np.any(flows) else 0.5,
-            float(np.mean(diag[:, pt.D_RHO])),
-            float(np.mean(diag[:, pt.D_G])),
-            float(np.mean(flows)),
-            float(np.mean(diag[:, pt.D_LAB])),
-            float(np.mean(np.linalg.norm(diag[:, pt.D_BX : pt.D_BZ + 1], axis=1))),
-        ]
+    _node_averages(
+        t_node,
+        np.ascontiguousarray(altitudes_m, dtype=float),
+        raan,
+        m.orbit.inclination_rad,
+        params,
+        ctx.env,
+        out,
+    )
     return out
+
+
+@njit(cache=True)
+def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
+    """The means (maxima for I_max, V_max) of NODE_FIELDS over N_PHASE points of the circular
+    orbit × N_ROTATION times of the day, at each altitude (module doc)."""
+    cO, sO, ci, si = math.cos(raan), math.sin(raan), math.cos(incl), math.sin(incl)
+    p_hat = np.array([cO, sO, 0.0])  # ascending node
+    q_hat = np.array([-sO * ci, cO * ci, si])  # 90° ahead in the orbit plane
+    work = np.zeros((4, 14, 14))
+    diag = np.zeros(pt.N_DIAG)
+    r = np.empty(3)
+    v = np.empty(3)
+    n = N_PHASE * N_ROTATION
+    for k in range(altitudes.size):
+        a = EARTH_RADIUS_M + altitudes[k]
+        speed = math.sqrt(MU_EARTH_M3_S2 / a)
+        sums = np.zeros(len(NODE_FIELDS))
+        i_max = 0.0
+        v_max = 0.0
+        n_flow = 0
+        fe_sum = 0.0
+        n_lstar = 0
+        lstar_sum = 0.0
+        for j in range(N_ROTATION):
+            t = t_node + j * (86400.0 / N_ROTATION)
+            for q in range(N_PHASE):
+                u = 2.0 * math.pi * q / N_PHASE
+                cu, su = math.cos(u), math.sin(u)
+                for c in range(3):
+                    r[c] = a * (cu * p_hat[c] + su * q_hat[c])
+                    v[c] = speed * (-su * p_hat[c] + cu * q_hat[c])
+                acc = pt.evaluate(t, r, v, params, work, env, diag)
+                power = acc[0] * v[0] + acc[1] * v[1] + acc[2] * v[2]
+                sums[0] += 2.0 * a * a * power / MU_EARTH_M3_S2
+                sums[1] += abs(diag[pt.D_IAV])
+                i_max = max(i_max, diag[pt.D_IMAX])
+                v_max = max(v_max, diag[pt.D_VMAX])
+                sums[4] += diag[pt.D_IAV_NORM]
+                sums[5] += diag[pt.D_NE]
+                sums[6] += diag[pt.D_EM]
+                if math.isfinite(diag[pt.D_LSTAR]):
+                    lstar_sum += diag[pt.D_LSTAR]
+                    n_lstar += 1
+                if diag[pt.D_IAV] != 0.0:
+                    n_flow += 1
+                    fe_sum += diag[pt.D_FE]
+                sums[9] += diag[pt.D_RHO]
+                sums[10] += diag[pt.D_G]
+                sums[12] += diag[pt.D_LAB]
+                sums[13] += math.sqrt(diag[pt.D_BX] ** 2 + diag[pt.D_BY] ** 2 + diag[pt.D_BZ] ** 2)
+        for f in range(len(NODE_FIELDS)):
+            out[k, f] = sums[f] / n
+        out[k, 2] = i_max
+        out[k, 3] = v_max
+        out[k, 7] = lstar_sum / n_lstar if n_lstar > 0 else math.inf
+        out[k, 8] = fe_sum / n_flow if n_flow > 0 else 0.5
+        out[k, 11] = n_flow / n
+
+
+class _NodeTable:
+    """G_av rows on (date node, altitude), computed on demand (module doc)."""
+
+    def __init__(self, ctx: MissionContext, altitudes: np.ndarray, n_nodes: int) -> None:
+        self.ctx = ctx
+        self.altitudes = altitudes
+        self.values = np.full((n_nodes, altitudes.size, len(NODE_FIELDS)), np.nan)
+        self.done = np.zeros((n_nodes, altitudes.size), dtype=bool)
+
+    def ensure(self, k0: int, k1: int, i0: int, i1: int) -> None:
+        """Rows of nodes k0..k1 at altitude indices i0..i1 (clamped to the table)."""
+        ctx = self.ctx
+        i0, i1 = max(i0, 0), min(i1, self.altitudes.size - 1)
+        for k in range(max(k0, 0), min(k1, self.values.shape[0] - 1) + 1):
+            missing = np.flatnonzero(~self.done[k, i0 : i1 + 1]) + i0
+            if missing.size == 0:
+                continue
+            t_node = ctx.t0 + k * DATE_STEP_DAYS * SECONDS_PER_DAY
+            if t_node + SECONDS_PER_DAY > ctx.window_end:
+                ctx.extend_window(max(t_node + 30 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
+            self.values[k, missing] = node_rows(ctx, t_node, self.altitudes[missing])
+            self.done[k, missing] = True
+
+    def index(self, height_m: float) -> int:
+        """The altitude index just below ``height_m``."""
+        return int(np.searchsorted(self.altitudes, height_m) - 1)
 
 
 def run_circular(
@@ -146,44 +210,27 @@ def run_circular(
     h0 = m.orbit.initial_altitude_km * 1e3
     hf = m.orbit.final_altitude_m
     altitudes = np.arange(hf - 2 * ALTITUDE_STEP_M, h0 + 2 * ALTITUDE_STEP_M, ALTITUDE_STEP_M)
-    key = _node_key(m)
-    nodes: list[np.ndarray] = []
-
-    def node(k: int) -> np.ndarray:
-        while len(nodes) <= k:
-            j = len(nodes)
-            t_node = ctx.t0 + j * DATE_STEP_DAYS * SECONDS_PER_DAY
-            if t_node + SECONDS_PER_DAY > ctx.window_end:
-                ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
-            inputs = {
-                "version": CACHE_VERSION,
-                "mission": key,
-                "node": j,
-                "altitudes": [float(altitudes[0]), float(altitudes[-1]), altitudes.size],
-            }
-            rows = cached_arrays(
-                "circular",
-                inputs,
-                lambda t_node=t_node: {"rows": node_rows(ctx, t_node, altitudes)},
-            )
-            nodes.append(rows["rows"])
-        return nodes[k]
-
+    node_dt = DATE_STEP_DAYS * SECONDS_PER_DAY
+    n_nodes = int(math.ceil(m.numerics.max_days / DATE_STEP_DAYS)) + NODES_PER_CHUNK + 3
+    nodes = _NodeTable(ctx, altitudes, n_nodes)
     dt = m.numerics.step
     t = ctx.t0
     y = np.array([h0, 0.0])
     t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
-    node_dt = DATE_STEP_DAYS * SECONDS_PER_DAY
     saved: list[np.ndarray] = [np.array([[t, y[0], y[1]]])]
     status = "time-limit"
     steps = 0
+    drop_m = 1e3  # how far below H rows are prepared: twice the last chunk's fall, at least 1 km
     try:
         while t < t_stop:
-            # date nodes covering the next 30 days (computed, or read from the cache, on demand)
-            k_last = int((t - ctx.t0) // node_dt) + 7
-            node(k_last)
-            table = np.ascontiguousarray(np.stack(nodes[: k_last + 1]))
-            cut_alts, cut_years, cut_log = ctx.env[12:15]
+            h_start = y[0]
+            k = int((t - ctx.t0) // node_dt)
+            k_last = k + NODES_PER_CHUNK + 1
+            i_top = nodes.index(y[0]) + 1
+            i_floor = max(nodes.index(y[0] - drop_m), 0)
+            nodes.ensure(k, k_last, i_floor, i_top)
+            h_floor = altitudes[i_floor] if i_floor > 0 else -math.inf
+            env = ctx.env
             t_limit = min(t_stop, ctx.t0 + (k_last - 1) * node_dt)
             rows = np.zeros((int((t_limit - t) / dt) // m.numerics.save_every + 3, 3))
             t, code, steps, n = _integrate(
@@ -192,13 +239,14 @@ def run_circular(
                 dt,
                 t_limit,
                 hf,
-                table,
+                h_floor,
+                nodes.values,
                 ctx.t0,
                 node_dt,
                 altitudes,
-                cut_alts,
-                cut_years,
-                cut_log,
+                env.cut_alts,
+                env.cut_years,
+                env.cut_log,
                 float(ctx.params[pt.P_YEAR0]),
                 m.tether.length_m,
                 m.numerics.save_every,
@@ -211,25 +259,35 @@ def run_circular(
             if code == 1:
                 status = "final-altitude"
                 break
+            if code == 2:  # about to leave the prepared rows: prepare deeper
+                drop_m = 2.0 * drop_m + ALTITUDE_STEP_M
+            else:
+                drop_m = max(2.0 * (h_start - y[0]), 1e3)
     except KeyboardInterrupt:
         status = "interrupted"
     history = np.vstack(saved)
     if history[-1, 0] != t:
         history = np.vstack([history, [[t, y[0], y[1]]]])
 
-    def field_at(times: np.ndarray, heights: np.ndarray, column: int) -> np.ndarray:
+    def fields_at(times: np.ndarray, heights: np.ndarray) -> np.ndarray:
+        """All NODE_FIELDS at the history's (t, H), bilinear in (node, altitude)."""
         x = (times - ctx.t0) / node_dt
-        k = np.floor(x).astype(int)
-        w = x - k
-        out = np.empty(times.size)
+        k = np.minimum(np.floor(x).astype(int), n_nodes - 2)
+        w = (x - k)[:, None]
+        i = np.clip(np.searchsorted(altitudes, heights) - 1, 0, altitudes.size - 2)
         for j in np.unique(k):
-            sel = k == j
-            low = np.interp(heights[sel], altitudes, node(j)[:, column])
-            high = np.interp(heights[sel], altitudes, node(j + 1)[:, column])
-            out[sel] = (1.0 - w[sel]) * low + w[sel] * high
-        return out
+            sel = heights[k == j]
+            nodes.ensure(j, j + 1, nodes.index(float(sel.min())), nodes.index(float(sel.max())) + 1)
+        wa = ((heights - altitudes[i]) / (altitudes[i + 1] - altitudes[i]))[:, None]
+        v = nodes.values
 
-    return DeorbitResult(_columns(history[:, 0], history[:, 1:], ctx, field_at), status, "circular")
+        def at(node: np.ndarray) -> np.ndarray:
+            return (1.0 - wa) * v[node, i] + wa * v[node, i + 1]
+
+        return (1.0 - w) * at(k) + w * at(k + 1)
+
+    columns = _columns(history[:, 0], history[:, 1:], ctx, fields_at)
+    return DeorbitResult(columns, status, "circular", solar=solar_summary(ctx, columns))
 
 
 @njit(cache=True)
@@ -255,6 +313,7 @@ def _integrate(
     dt,
     t_limit,
     hf,
+    h_floor,
     table,
     t0,
     node_dt,
@@ -268,14 +327,17 @@ def _integrate(
     steps,
     rows,
 ):
-    """RK4 in time until H ≤ H_f (code 1, crossing interpolated in the last step) or
-    t ≥ t_limit (code 0); y updated in place, rows (t, H, N_c) every ``save_every`` steps."""
+    """RK4 in time until H ≤ H_f (code 1, crossing interpolated in the last step),
+    t ≥ t_limit (code 0) or H < h_floor, below the rows prepared (code 2); y updated in place,
+    rows (t, H, N_c) every ``save_every`` steps."""
     n = 0
     while t < t_limit - 1e-9:
         h = min(dt, t_limit - t)
         k1 = _rates(
             t, y, table, t0, node_dt, altitudes, cut_alts, cut_years, cut_log, year0, length
         )
+        if y[0] + 2.0 * h * min(k1[0], 0.0) < h_floor:  # the stages would leave the rows
+            return t, 2, steps, n
         y2 = y + h / 2 * k1
         k2 = _rates(
             t + h / 2,
@@ -324,7 +386,7 @@ def _integrate(
     return t, 0, steps, n
 
 
-def _columns(t: np.ndarray, y: np.ndarray, ctx: MissionContext, field_at) -> dict[str, np.ndarray]:
+def _columns(t: np.ndarray, y: np.ndarray, ctx: MissionContext, fields_at) -> dict[str, np.ndarray]:
     m = ctx.mission
     h = y[:, 0]
     a = EARTH_RADIUS_M + h
@@ -333,7 +395,8 @@ def _columns(t: np.ndarray, y: np.ndarray, ctx: MissionContext, field_at) -> dic
     u = math.radians(m.orbit.arg_perigee_deg + m.orbit.true_anomaly_deg) + np.concatenate(
         [[0.0], np.cumsum(0.5 * (n[1:] + n[:-1]) * np.diff(t))]
     )
-    fields = {name: field_at(t, h, j) for j, name in enumerate(NODE_FIELDS)}
+    values = fields_at(t, h)
+    fields = {name: values[:, j] for j, name in enumerate(NODE_FIELDS)}
     cols = {
         "time_s": t - ctx.t0,
         "time_days": (t - ctx.t0) / SECONDS_PER_DAY,

@@ -1,28 +1,35 @@
 """Everything a propagation kernel needs for one mission, built once from the mission file.
 
-:class:`MissionContext` turns a validated :class:`~baretether.config.Mission` into the plain
-arrays of :func:`baretether.mission.perturbations.evaluate`: the parameter vector, the magnetic
-model's coefficients, the ionosphere grid and atmosphere table over a time window, the OML table,
-the cut-rate table for the current inclination and the beyond-OML G table. The window can be
-extended and the cut-rate table rebuilt (when the inclination drifts by more than 0.5°, as
-BETsMA does) without touching the rest.
+:class:`MissionContext` turns a validated :class:`~baretether.config.Mission` into the inputs of
+:func:`baretether.mission.perturbations.evaluate`: the parameter vector and the
+:class:`~baretether.mission.perturbations.KernelEnvironment` (the magnetic model's
+coefficients, the ionosphere and atmosphere representations with the mission's per-day solar
+drivers, the OML table, the cut-rate table for the current inclination and the beyond-OML G
+table). The ionosphere and atmosphere cover every date from 1957 to 2130 and are shared by all
+missions of a process (cached on disk once, loaded once); only the cut-rate table has a time
+window, extended as the mission goes on and rebuilt when the inclination drifts by more than
+0.5° (as BETsMA does).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-from datetime import timedelta
+from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
-from baretether.environment.atmosphere import AtmosphereTable
+from baretether.environment.atmosphere import AtmosphereModel
 from baretether.environment.debris import FluxModel, build_flux_model
-from baretether.environment.ionosphere import IonosphereGrid
+from baretether.environment.ionosphere import IonosphereModel
 from baretether.environment.magnetic import Dipole, EccentricDipole, igrf_coefficients
-from baretether.environment.solar import SolarActivity, read_space_weather_csv
+from baretether.environment.solar import (
+    SolarDrivers,
+    constant_drivers,
+    drivers_from_record_file,
+)
 from baretether.environment.time import decimal_year, seconds_since_j2000
 from baretether.mission import perturbations as pt
 from baretether.physics.current import Tape
@@ -41,20 +48,20 @@ INCLINATION_UPDATE_RAD = math.radians(0.5)
 """BETsMA updates ṅ_c(H, i) each time the inclination changes by 0.5° (manual §0.4.4)."""
 
 
-def _solar_source(mission: Mission):
-    """A function day → SolarActivity (constant level, explicit values, or a file)."""
+def solar_drivers(mission: Mission) -> SolarDrivers:
+    """The mission's per-day solar drivers: the record (the shipped file or
+    ``models.space_weather_file``) or a constant level, × ``solar_flux_scale``."""
     models = mission.models
-    if models.space_weather_file:
-        sw = read_space_weather_csv(models.space_weather_file)
-        k = models.solar_flux_scale
+    if models.uses_record:
+        return drivers_from_record_file(models.space_weather_file, models.solar_flux_scale)
+    return constant_drivers(models.solar, models.solar_description)
 
-        def scaled(day):
-            level = sw.at(day)
-            return SolarActivity(f107=k * level.f107, f107a=k * level.f107a, ap=level.ap)
 
-        return scaled
-    level = models.solar
-    return lambda _day: level
+@lru_cache(maxsize=1)
+def _oml_reduction_table() -> tuple[np.ndarray, np.ndarray]:
+    """(radius/Debye, beyond-OML G) on 2001 points, computed once per process."""
+    radius = np.linspace(0.0, 100.0, 2001)
+    return radius, np.array([oml_reduction_factor(x) for x in radius])
 
 
 @dataclass
@@ -68,8 +75,9 @@ class MissionContext:
     window_end: float
     cut_inclination_rad: float
     flux: FluxModel
-    ionosphere: IonosphereGrid
-    atmosphere: AtmosphereTable | None
+    drivers: SolarDrivers
+    ionosphere: IonosphereModel
+    atmosphere: AtmosphereModel
 
     @classmethod
     def build(cls, mission: Mission, window_days: float = 120.0) -> MissionContext:
@@ -105,26 +113,27 @@ class MissionContext:
         p[pt.P_YEAR0] = decimal_year(t0)
         p[pt.P_NMAX] = 13
         p[pt.P_LORENTZ] = 1.0
-        solar = _solar_source(m)
-        mean_level: SolarActivity = solar(start.date())
+        drivers = solar_drivers(m)
         flux = build_flux_model(
             m.models.debris,
             m.models.debris_table,
-            mean_level.f107a,
+            drivers.nasa91_f107_at_year,
             scale=m.models.debris_flux_scale,
         )
+        ionosphere = IonosphereModel.build(drivers, m.models.topside)
+        atmosphere = AtmosphereModel.build(drivers) if m.models.drag else AtmosphereModel.empty()
         ctx = cls(
             mission=m,
             params=p,
-            env=(),
+            env=None,  # type: ignore[arg-type]  # set by extend_window
             t0=t0,
             window_end=t0,
             cut_inclination_rad=m.orbit.inclination_rad,
             flux=flux,
-            ionosphere=None,
-            atmosphere=None,
-        )  # type: ignore[arg-type]
-        ctx._solar = solar  # type: ignore[attr-defined]
+            drivers=drivers,
+            ionosphere=ionosphere,
+            atmosphere=atmosphere,
+        )
         ctx.extend_window(t0 + window_days * SECONDS_PER_DAY)
         return ctx
 
@@ -137,44 +146,40 @@ class MissionContext:
         return lo, hi
 
     def extend_window(self, new_end_s: float) -> None:
-        """Environment grids (ionosphere, atmosphere, cut rate) covering [t0, new_end]."""
-        m = self.mission
-        start = m.epoch.start
-        end = start + timedelta(seconds=new_end_s - self.t0)
-        solar = self._solar  # type: ignore[attr-defined]
-        lo, hi = self._altitude_range_km()
-        self.ionosphere = IonosphereGrid.build(
-            start,
-            end,
-            lambda d: solar(d).f107,
-            topside=m.models.topside,
-            alt_min_km=lo,
-            alt_max_km=hi,
-        )
-        level = solar(start.date())
-        if m.models.drag:
-            self.atmosphere = AtmosphereTable.build(
-                start, level.f107, level.f107a, level.ap, end, solar_at=solar
-            )
-        self.window_end = self.t0 + (len(self.ionosphere.values) - 1) * self.ionosphere.dt_date
+        """Cover [t0, new_end] with the cut-rate table (the environment covers every date)."""
         self.window_end = max(self.window_end, new_end_s)
         self._cut = self._cut_table(self.cut_inclination_rad)
         self._assemble()
 
     def _cut_table(self, inclination_rad: float) -> CutRateTable:
+        """ṅ_c on (altitude, year) over the window; a longer window at the same inclination
+        computes only the new years."""
         m = self.mission
         lo, hi = self._altitude_range_km()
         years = np.arange(
             math.floor(decimal_year(self.t0)), math.ceil(decimal_year(self.window_end)) + 1.0
         )
-        return build_cut_rate_table(
+        old = getattr(self, "_cut", None)
+        if old is not None and old.inclination_rad == inclination_rad:
+            new_years = years[~np.isin(years, old.years)]
+            if new_years.size == 0:
+                return old
+        else:
+            old, new_years = None, years
+        new = build_cut_rate_table(
             self.flux,
             inclination_rad,
             m.tether.width_m,
             m.tether.thickness_m,
             np.arange(lo, hi + 1e-9, 10.0) * 1e3,
-            years,
+            new_years,
         )
+        if old is None:
+            return new
+        all_years = np.concatenate([old.years, new.years])
+        order = np.argsort(all_years)
+        log_rate = np.concatenate([old.log_rate, new.log_rate], axis=1)[:, order]
+        return CutRateTable(old.altitudes_m, all_years[order], log_rate, inclination_rad)
 
     def update_inclination(self, inclination_rad: float) -> None:
         """Rebuild ṅ_c(H) for a new inclination (BETsMA's 0.5° rule)."""
@@ -189,38 +194,25 @@ class MissionContext:
             b0, u_m, offset = EccentricDipole(m.epoch.start).parameters()
         else:
             b0, u_m, offset = Dipole(m.epoch.start).b_eq, np.array([0.0, 0.0, -1.0]), np.zeros(3)
-        dip_offset = np.append(offset, b0)
-        iono = self.ionosphere
-        iono_f = np.array(iono.kernel_args()[1:], dtype=float)
-        if self.atmosphere is not None:
-            atm_values = self.atmosphere.values
-            atm_f = np.array(self.atmosphere.kernel_args()[1:], dtype=float)
-        else:
-            atm_values = np.zeros((1, 1, 2, 2, 1), dtype=np.float32)
-            atm_f = np.array([self.t0, 1.0, 0.0, 1.0, -math.pi / 2, math.pi, 0.0, 2 * math.pi])
         table = oml_table()
-        oml_f = np.array([table.x0, table.dx, table.z0, table.dz])
-        radius = np.linspace(0.0, 100.0, 2001)
-        g_values = np.array([oml_reduction_factor(x) for x in radius])
+        radius, g_values = _oml_reduction_table()
         cut = self._cut
-        self.env = (
-            epochs,
-            g,
-            h,
-            u_m,
-            dip_offset,
-            iono.values,
-            iono_f,
-            atm_values,
-            atm_f,
-            table.anodic,
-            table.root,
-            oml_f,
-            cut.altitudes_m,
-            cut.years,
-            cut.log_rate,
-            radius,
-            g_values,
+        self.env = pt.KernelEnvironment(
+            mag_epochs=epochs,
+            mag_g=g,
+            mag_h=h,
+            dip_um=u_m,
+            dip_offset=np.append(offset, b0),
+            ion=self.ionosphere.kernel,
+            atm=self.atmosphere.kernel,
+            oml_anodic=table.anodic,
+            oml_root=table.root,
+            oml_f=np.array([table.x0, table.dx, table.z0, table.dz]),
+            cut_alts=cut.altitudes_m,
+            cut_years=cut.years,
+            cut_log=cut.log_rate,
+            g_radius=radius,
+            g_values=g_values,
         )
 
     # -- conveniences ----------------------------------------------------------------------------
@@ -238,13 +230,6 @@ class MissionContext:
             math.radians(o.arg_perigee_deg),
             math.radians(o.true_anomaly_deg),
         )
-
-    def with_params(self, **changes: float) -> MissionContext:
-        """A copy whose parameter vector has some entries changed (P_* names without 'P_')."""
-        p = self.params.copy()
-        for name, value in changes.items():
-            p[getattr(pt, f"P_{name.upper()}")] = value
-        return replace(self, params=p)
 
     @property
     def final_radius_m(self) -> float:

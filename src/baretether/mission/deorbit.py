@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from datetime import timedelta
 
 import numpy as np
 
@@ -24,6 +25,9 @@ Progress = Callable[[float], None]
 """Called with the simulated days so far."""
 
 CHUNK_STEPS = 20_000
+MAX_HISTORY_ROWS = 200_000
+"""A longer DROMO history is thinned (every other row kept, then saved half as often): memory
+stays bounded whatever the mission's length."""
 
 
 @dataclass
@@ -34,6 +38,8 @@ class DeorbitResult:
     status: str  # "final-altitude", "time-limit", "interrupted"
     integrator: str
     notes: list[str] = field(default_factory=list)
+    solar: dict[str, object] = field(default_factory=dict)
+    """Which solar indices the run used (SolarDrivers.summary over its days)."""
 
     @property
     def deorbit_time_days(self) -> float:
@@ -71,16 +77,23 @@ def run_dromo(
     steps, status = 0, dr.STATUS_CHUNK
     incl_ref = ctx.cut_inclination_rad
     notes: list[str] = []
+    save_every = m.numerics.save_every
+    kept = 1
     try:
         while True:
-            hist = np.zeros((CHUNK_STEPS // m.numerics.save_every + 2, dr.N_HIST))
+            if kept > MAX_HISTORY_ROWS:
+                rows = [rows[0], *_thin(rows[1:])]
+                kept = sum(len(r) for r in rows)
+                save_every *= 2
+                notes.append(f"history thinned to one row every {save_every} steps")
+            hist = np.zeros((CHUNK_STEPS // save_every + 2, dr.N_HIST))
             sigma, h, status, steps, n = dr.propagate(
                 sigma,
                 y,
                 h,
                 tolerance,
                 CHUNK_STEPS,
-                m.numerics.save_every,
+                save_every,
                 steps,
                 L_c,
                 V_c,
@@ -97,6 +110,7 @@ def run_dromo(
                 True,
             )
             rows.append(hist[:n].copy())
+            kept += n
             t_now = ctx.t0 + y[0] * L_c / V_c
             if progress:
                 progress((t_now - ctx.t0) / SECONDS_PER_DAY)
@@ -113,7 +127,26 @@ def run_dromo(
     label = {dr.STATUS_FINAL_ALTITUDE: "final-altitude", dr.STATUS_TIME: "time-limit"}.get(
         status, "interrupted"
     )
-    return DeorbitResult(_dromo_columns(np.vstack(rows), ctx), label, "dromo", notes)
+    columns = _dromo_columns(np.vstack(rows), ctx)
+    return DeorbitResult(columns, label, "dromo", notes, solar_summary(ctx, columns))
+
+
+def solar_summary(ctx: MissionContext, columns: dict[str, np.ndarray]) -> dict[str, object]:
+    """The solar indices over the days the history covers (for the run summary)."""
+    start = ctx.mission.epoch.start
+    end = start + timedelta(seconds=float(columns["time_s"][-1]))
+    return ctx.drivers.summary(start.date(), end.date())
+
+
+def _thin(chunks: list[np.ndarray]) -> list[np.ndarray]:
+    """Every other row of the concatenated chunks, keeping the last row."""
+    if not chunks:
+        return []
+    whole = np.vstack(chunks)
+    keep = np.zeros(len(whole), dtype=bool)
+    keep[1::2] = True
+    keep[-1] = True
+    return [whole[keep]]
 
 
 def _first_window_days(m: Mission) -> float:

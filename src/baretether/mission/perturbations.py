@@ -4,12 +4,13 @@
 environment look-ups (magnetic field, ionosphere, atmosphere) and the tether current (fast OML
 table, beyond-OML G, short circuit, or the insulated Parker–Murphy circuit), at one time and GEI
 state. Everything it needs arrives as plain arrays: ``params`` (indices ``P_*`` below) and the
-``env`` tuple built by :class:`baretether.mission.context.MissionContext`.
+:class:`KernelEnvironment` built by :class:`baretether.mission.context.MissionContext`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -22,13 +23,35 @@ from baretether.constants import (
     SECONDS_PER_YEAR,
     VACUUM_PERMITTIVITY_F_M,
 )
-from baretether.environment.grid import lookup_log_grid
+from baretether.environment.atmosphere import AtmosphereKernel, air_density
+from baretether.environment.ionosphere import IonosphereKernel, electron_density
 from baretether.environment.magnetic import _dipole_point, igrf_point, motional_field
 from baretether.environment.time import ecef_to_gei, gei_to_ecef
 from baretether.physics.current import _L_STAR_FACTOR
 from baretether.physics.forces import drag_acceleration, j2_acceleration, lorentz_acceleration
 from baretether.physics.oml_table import lookup_oml
 from baretether.physics.survival import cut_rate_kernel
+
+
+class KernelEnvironment(NamedTuple):
+    """The environment and tables of :func:`evaluate`, by name."""
+
+    mag_epochs: np.ndarray  # IGRF epochs [s since J2000]
+    mag_g: np.ndarray  # IGRF g, h [T], (epoch, n, m)
+    mag_h: np.ndarray
+    dip_um: np.ndarray  # dipole axis (ECEF unit vector)
+    dip_offset: np.ndarray  # dipole centre offset [m] (3) and B_eq [T]
+    ion: IonosphereKernel
+    atm: AtmosphereKernel
+    oml_anodic: np.ndarray  # the fast OML table (physics.oml_table)
+    oml_root: np.ndarray
+    oml_f: np.ndarray  # its x0, dx, z0, dz
+    cut_alts: np.ndarray  # cut-rate table: altitudes [m], years, ln ṅ_c
+    cut_years: np.ndarray
+    cut_log: np.ndarray
+    g_radius: np.ndarray  # beyond-OML G against radius/Debye length
+    g_values: np.ndarray
+
 
 # indices into the float parameter vector
 (
@@ -138,35 +161,30 @@ def _parker_murphy(E: float, n_e: float, b: float, p: np.ndarray) -> tuple[float
 
 @njit(cache=True)
 def evaluate(
-    t: float, r: np.ndarray, v: np.ndarray, p: np.ndarray, work: np.ndarray, env, diag: np.ndarray
+    t: float,
+    r: np.ndarray,
+    v: np.ndarray,
+    p: np.ndarray,
+    work: np.ndarray,
+    env: KernelEnvironment,
+    diag: np.ndarray,
 ) -> np.ndarray:
     """Total perturbing acceleration [m/s²] (GEI) at time t [s since J2000], filling ``diag``."""
-    (
-        mag_epochs,
-        mag_g,
-        mag_h,
-        dip_um,
-        dip_offset,
-        iono_values,
-        iono_f,
-        atm_values,
-        atm_f,
-        oml_anodic,
-        oml_root,
-        oml_f,
-        cut_alts,
-        cut_years,
-        cut_log,
-        g_radius,
-        g_values,
-    ) = env
     r_ecef = gei_to_ecef(r, t)
     if p[P_MAGNETIC] == MAGNETIC_IGRF:
         bx, by, bz = igrf_point(
-            r_ecef[0], r_ecef[1], r_ecef[2], t, mag_epochs, mag_g, mag_h, int(p[P_NMAX]), work
+            r_ecef[0],
+            r_ecef[1],
+            r_ecef[2],
+            t,
+            env.mag_epochs,
+            env.mag_g,
+            env.mag_h,
+            int(p[P_NMAX]),
+            work,
         )
     else:
-        bx, by, bz = _dipole_point(r_ecef, dip_um, dip_offset, dip_offset[3])
+        bx, by, bz = _dipole_point(r_ecef, env.dip_um, env.dip_offset, env.dip_offset[3])
     b_ecef = np.empty(3)
     b_ecef[0], b_ecef[1], b_ecef[2] = bx, by, bz
     b = ecef_to_gei(b_ecef, t)
@@ -174,22 +192,7 @@ def evaluate(
     lat = math.asin(r_ecef[2] / rn)
     lon = math.atan2(r_ecef[1], r_ecef[0])
     alt = rn - EARTH_RADIUS_M
-    n_e = lookup_log_grid(
-        iono_values,
-        iono_f[0],
-        iono_f[1],
-        iono_f[2],
-        iono_f[3],
-        iono_f[4],
-        iono_f[5],
-        iono_f[6],
-        iono_f[7],
-        t,
-        lat,
-        lon,
-        alt,
-        False,
-    )
+    n_e = electron_density(env.ion, t, lat, lon, alt)
     upward = p[P_UPWARD] > 0.5
     E_m = motional_field(r, v, b, upward)
     # --- tether current
@@ -210,7 +213,7 @@ def evaluate(
         debye = math.sqrt(
             VACUUM_PERMITTIVITY_F_M * BOLTZMANN_J_K * p[P_TE] / (n_e * ELEMENTARY_CHARGE_C**2)
         )
-        G = np.interp(p[P_WIDTH] / 4.0 / debye, g_radius, g_values)
+        G = np.interp(p[P_WIDTH] / 4.0 / debye, env.g_radius, env.g_values)
     if n_e > 0.0 and E > 0.0:
         L_star = (_L_STAR_FACTOR * p[P_SIGMA] ** 2 * E * p[P_H_EFF] ** 2 / (n_e * n_e * G * G)) ** (
             1.0 / 3.0
@@ -225,12 +228,12 @@ def evaluate(
             i_av = current / I_star
         else:
             ia, ib, pa, xb, fe = lookup_oml(
-                oml_anodic,
-                oml_root,
-                oml_f[0],
-                oml_f[1],
-                oml_f[2],
-                oml_f[3],
+                env.oml_anodic,
+                env.oml_root,
+                env.oml_f[0],
+                env.oml_f[1],
+                env.oml_f[2],
+                env.oml_f[3],
                 p[P_LENGTH] / L_star,
                 p[P_HC_DROP] / (E * L_star),
             )
@@ -242,22 +245,7 @@ def evaluate(
         acc += lorentz_acceleration(r, b, signed, p[P_LENGTH], p[P_MASS], upward)
     rho = 0.0
     if p[P_DRAG] > 0.5:
-        rho = lookup_log_grid(
-            atm_values,
-            atm_f[0],
-            atm_f[1],
-            atm_f[2],
-            atm_f[3],
-            atm_f[4],
-            atm_f[5],
-            atm_f[6],
-            atm_f[7],
-            t,
-            lat,
-            lon,
-            alt,
-            True,
-        )
+        rho = air_density(env.atm, t, lat, lon, alt)
         acc += drag_acceleration(r, v, rho, p[P_DRAG_AREA_OVER_MASS])
     if p[P_J2] > 0.5:
         acc += j2_acceleration(r)
@@ -275,7 +263,7 @@ def evaluate(
     diag[D_LAB] = l_ab
     diag[D_FE] = f_e
     diag[D_RHO] = rho
-    diag[D_CUT_RATE] = cut_rate_kernel(cut_alts, cut_years, cut_log, alt, year)
+    diag[D_CUT_RATE] = cut_rate_kernel(env.cut_alts, env.cut_years, env.cut_log, alt, year)
     diag[D_ALT] = alt / 1e3
     diag[D_LAT] = math.degrees(lat)
     diag[D_LON] = math.degrees(lon)
@@ -289,7 +277,7 @@ def evaluate_batch(
     rs: np.ndarray,
     vs: np.ndarray,
     p: np.ndarray,
-    env,
+    env: KernelEnvironment,
     acc_out: np.ndarray,
     diag_out: np.ndarray,
 ) -> None:

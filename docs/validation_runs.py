@@ -1,0 +1,132 @@
+"""The mission-level numbers of docs/validation.md that come from whole runs (issue 14), printed
+as Markdown tables: the manual's example on the record with both integrators; the Cryosat f_τ
+with and without plasma corotation in E_m, with IGRF and with a dipole; deorbit times across
+epochs 1990–2029; the inclination sweep of the manual's §0.7.4 style. Nothing is tuned.
+
+Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations ...] (default: all).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+from baretether.cli import example_text
+from baretether.config import mission_from_toml
+from baretether.design.optimize import optimize
+from baretether.mission import perturbations as pt
+from baretether.mission.circular import orbit_day_samples
+from baretether.mission.context import MissionContext
+from baretether.mission.deorbit import run_deorbit
+from baretether.mission.summary import deorbit_summary
+
+MANUAL = example_text("betsma_manual")
+CRYOSAT = example_text("cryosat")
+TEMPEST_CASE = [
+    "satellite.mass_kg=1000.0",
+    "tether.length_km=3.0",
+    "tether.width_cm=4.0",
+    "tether.thickness_um=50.0",
+    "tether.hollow_cathodes=2",
+    "orbit.apogee_altitude_km=800.0",
+    "orbit.eccentricity=0.0",
+    "orbit.final_altitude_km=500.0",
+    "orbit.inclination_deg=90.0",
+    "epoch.start=2005-01-01T00:00:00Z",
+]
+
+
+def _run(text: str, overrides: list[str]) -> dict:
+    mission = mission_from_toml(text, overrides=overrides)
+    return deorbit_summary(mission, run_deorbit(mission))
+
+
+def manual() -> None:
+    print("| integrator | solar activity | deorbit time | N_c | I_max | V_max |")
+    print("|---|---|---|---|---|---|")
+    for integrator in ("dromo", "circular"):
+        extra = [f'numerics.integrator="{integrator}"']
+        if integrator == "circular":
+            extra.append("numerics.step=3600.0")
+        for solar in ("record", "mean"):
+            s = _run(MANUAL, [*extra, f'models.solar_activity="{solar}"'])
+            print(
+                f"| {integrator} | {solar} | {s['deorbit_time_days']:.1f} days | "
+                f"{100 * s['cut_probability']:.2f} % | {s['max_current_A']:.2f} A | "
+                f"{s['max_voltage_V']:.0f} V |"
+            )
+    o = optimize(mission_from_toml(MANUAL)).optimum
+    print(
+        f"\noptimization (record): L/h^(2/3) = {o['optimal_L_over_h23']:.3g}; 3 % design "
+        f"L = {o['length_km']:.2f} km, w = {o['width_cm']:.2f} cm, t_d = "
+        f"{o['deorbit_time_days']:.0f} days, m_c/M_s = {100 * o['conductive_mass_ratio']:.3f} %"
+    )
+
+
+def _f_tau(overrides: list[str]) -> tuple[float, float, float, float]:
+    """(min, max) of f_τ over the altitudes 300–720 km, with and without corotation in E_m:
+    the fraction of (orbit phase × one day) samples where the one-cathode current can flow."""
+    mission = mission_from_toml(CRYOSAT, overrides=overrides)
+    ctx = MissionContext.build(mission, window_days=2.0)
+    upward = mission.orbit.prograde
+    with_rot, without = [], []
+    for h in np.arange(300e3, 720e3 + 1, 20e3):
+        ts, rs, vs = orbit_day_samples(ctx, ctx.t0, float(h))
+        acc = np.empty((ts.size, 3))
+        diag = np.empty((ts.size, pt.N_DIAG))
+        pt.evaluate_batch(ts, rs, vs, ctx.params, ctx.env, acc, diag)
+        b = diag[:, pt.D_BX : pt.D_BZ + 1] * 1e-9
+        e_inertial = np.einsum("ij,ij->i", rs, np.cross(vs, b)) / np.linalg.norm(rs, axis=1)
+        e_inertial = e_inertial if upward else -e_inertial
+        with_rot.append(np.mean(diag[:, pt.D_EM] > 0))
+        without.append(np.mean(e_inertial > 0))
+    return min(with_rot), max(with_rot), min(without), max(without)
+
+
+def cryosat() -> None:
+    print("| field | E_m with corotation | E_m without corotation |")
+    print("|---|---|---|")
+    for label, field in (
+        ("IGRF-14", "igrf"),
+        ("eccentric (tilted, offset) dipole", "eccentric-dipole"),
+        ("centred axial dipole", "dipole"),
+    ):
+        a, b, c, d = _f_tau([f'models.magnetic="{field}"'])
+        print(f"| {label} | {a:.3f}–{b:.3f} | {c:.3f}–{d:.3f} |")
+
+
+def epochs() -> None:
+    print("| epoch | smoothed F10.7 (PyIRI) | deorbit time (DROMO) | N_c |")
+    print("|---|---|---|---|")
+    for year in range(1990, 2030, 2):
+        case = [*TEMPEST_CASE[:-1], f"epoch.start={year}-01-01T00:00:00Z"]
+        s = _run(MANUAL, case)
+        low, high = s["solar_activity"]["iri_f107_range_sfu"]
+        print(
+            f"| {year}-01-01 | {low:.0f}–{high:.0f} sfu | {s['deorbit_time_days']:.1f} days | "
+            f"{100 * s['cut_probability']:.2f} % |"
+        )
+
+
+def inclinations() -> None:
+    print("| inclination | deorbit time (record) | deorbit time (mean level) | N_c (record) |")
+    print("|---|---|---|---|")
+    for incl in (60.0, 80.0, 90.0, 100.0):
+        case = [*TEMPEST_CASE, f"orbit.inclination_deg={incl}"]
+        rec = _run(MANUAL, case)
+        mean = _run(MANUAL, [*case, 'models.solar_activity="mean"'])
+        print(
+            f"| {incl:.0f}° | {rec['deorbit_time_days']:.1f} days | "
+            f"{mean['deorbit_time_days']:.1f} days | {100 * rec['cut_probability']:.2f} % |"
+        )
+
+
+if __name__ == "__main__":
+    chosen = sys.argv[1:] or ["manual", "cryosat", "epochs", "inclinations"]
+    for name in chosen:
+        t0 = time.perf_counter()
+        print(f"\n## {name}\n")
+        globals()[name]()
+        print(f"\n({time.perf_counter() - t0:.0f} s)")

@@ -1,0 +1,52 @@
+"""The on-disk cache (baretether.cache): a corrupt or truncated entry is detected by the zip
+container's CRC-32 (checked by zipfile when an array is read, Python's zipfile documentation)
+and rebuilt with a message; new versions of a single-entry kind replace the old ones."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from baretether.cache import cache_dir, cache_key, cached_arrays, set_reporter
+
+
+@pytest.fixture
+def messages():
+    seen: list[str] = []
+    previous = set_reporter(seen.append)
+    yield seen
+    set_reporter(previous)
+
+
+def _build() -> dict[str, np.ndarray]:
+    return {"x": np.arange(100_000, dtype=float)}
+
+
+def test_corrupt_entry_is_rebuilt_with_a_message(messages: list[str]) -> None:
+    inputs = {"version": "t-1"}
+    cached_arrays("corrupt-test", inputs, _build, label="test table")
+    assert messages == ["building the test table cache (once)"]
+    path = cache_dir() / f"{cache_key('corrupt-test', inputs)}.npz"
+    data = bytearray(path.read_bytes())
+    data[len(data) // 2] ^= 0xFF  # one flipped byte inside the array
+    path.write_bytes(bytes(data))
+    again = cached_arrays("corrupt-test", inputs, _build, label="test table")
+    assert np.array_equal(again["x"], _build()["x"])
+    assert any("corrupt" in m and "rebuilding" in m for m in messages)
+
+
+def test_truncated_entry_is_rebuilt(messages: list[str]) -> None:
+    inputs = {"version": "t-2"}
+    cached_arrays("truncated-test", inputs, _build)
+    path = cache_dir() / f"{cache_key('truncated-test', inputs)}.npz"
+    path.write_bytes(path.read_bytes()[:5000])  # a half-written file
+    again = cached_arrays("truncated-test", inputs, _build)
+    assert np.array_equal(again["x"], _build()["x"])
+    assert any("corrupt" in m for m in messages)
+
+
+def test_single_kind_keeps_the_newest_version() -> None:
+    cached_arrays("single-test", {"version": 1}, _build, single=True)
+    cached_arrays("single-test", {"version": 2}, _build, single=True)
+    entries = list(cache_dir().glob("single-test-*.npz"))
+    assert [p.name for p in entries] == [f"{cache_key('single-test', {'version': 2})}.npz"]
