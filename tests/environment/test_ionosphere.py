@@ -2,8 +2,8 @@
 
 Sources: the Fortran IRI-2016 (tests/data/iri2016_reference.json, made by
 tests/data/make_iri2016_reference.py with the iri2016 package; 10 locations × 4 UT on 2013-01-01
-and 2005-01-01, 400–1000 km, each with IRI's own F10.7); direct PyIRI calls (the reference of the cached
-representation, with the same drivers).
+and 2005-01-01, 400–1000 km, each with IRI's own F10.7); direct PyIRI calls (the reference of
+the cached representation, with the same drivers).
 
 Measured (2026-12-12): topside 'iri' / IRI-2016 = 0.94–1.21 (RMS of the log ratio 0.08–0.09) at
 400–1000 km; 'nequick2' (PyIRI as it is) / IRI-2016 = 0.39–0.54 at 600–1000 km (2.2× low).

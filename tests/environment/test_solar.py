@@ -100,7 +100,8 @@ def test_thirteen_month_smoothing_by_hand() -> None:
     values = (month_no**2).astype(float)  # constant within each month: M_k = k²
     smooth = smoothed_13_month(first, values)
     k = 20  # 2001-09
-    by_hand = (0.5 * (k - 6) ** 2 + sum(j**2 for j in range(k - 5, k + 6)) + 0.5 * (k + 6) ** 2) / 12
+    inner = sum(j**2 for j in range(k - 5, k + 6))
+    by_hand = (0.5 * (k - 6) ** 2 + inner + 0.5 * (k + 6) ** 2) / 12
     assert smooth[(date(2001, 9, 15) - first).days] == pytest.approx(by_hand)
     ramp = np.arange(n, dtype=float)
     assert np.allclose(smoothed_13_month(first, np.full(n, 7.0)), 7.0)
@@ -131,9 +132,7 @@ def test_synthetic_cycle_is_a_solar_cycle(drivers) -> None:
     i0 = drivers.index(date(2045, 1, 1))
     smooth = drivers.iri_f107[i0 : drivers.index(date(2100, 1, 1))]
     peaks = [
-        k
-        for k in range(365, smooth.size - 365)
-        if smooth[k] == smooth[k - 365 : k + 366].max()
+        k for k in range(365, smooth.size - 365) if smooth[k] == smooth[k - 365 : k + 366].max()
     ]
     gaps = np.diff(peaks) / 365.25
     assert np.all(np.abs(gaps - 11.04) < 0.2), gaps
@@ -248,12 +247,16 @@ def test_csv_twin_of_the_shipped_file(tmp_path: Path, record) -> None:
     ("rows", "words"),
     [
         (["DATE,AP_AVG", "2013-01-01,3"], "line 1: header lacks"),
-        ([CSV_HEADER, _csv_row(date(2013, 1, 1), 5, 110).replace("2013-01-01", "2013-13-01")],
-         "line 2: bad date"),
+        (
+            [CSV_HEADER, _csv_row(date(2013, 1, 1), 5, 110).replace("2013-01-01", "2013-13-01")],
+            "line 2: bad date",
+        ),
         ([CSV_HEADER, _csv_row(date(2013, 1, 1), 5, 110).replace(",110,", ",abc,", 1)], "line 2"),
         ([CSV_HEADER, "2013-01-01,1"], "line 2: too few columns"),
-        ([CSV_HEADER, _csv_row(date(2013, 1, 1), 5, 110), _csv_row(date(2013, 1, 3), 5, 110)],
-         "line 3: expected 2013-01-02"),
+        (
+            [CSV_HEADER, _csv_row(date(2013, 1, 1), 5, 110), _csv_row(date(2013, 1, 3), 5, 110)],
+            "line 3: expected 2013-01-02",
+        ),
         ([CSV_HEADER, _csv_row(date(2013, 1, 1), 5, 110, "XYZ")], "F10.7_DATA_TYPE"),
     ],
 )
