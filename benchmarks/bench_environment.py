@@ -38,6 +38,17 @@ def _points(n: int, seed: int, t_first: float) -> tuple[np.ndarray, ...]:
     return t, lat, lon, alt
 
 
+def _orbit(n: int, t_first: float) -> tuple[np.ndarray, ...]:
+    """1-s samples along a circular 800 km, 71° orbit from 2013-01-01 (the access pattern of a
+    propagation: consecutive look-ups close in time and space)."""
+    t = t_first + 55.25 * 365.25 * 86400.0 + np.arange(n, dtype=float)
+    u = 2.0 * np.pi / 6000.0 * np.arange(n)
+    inc = np.radians(71.0)
+    lat = np.arcsin(np.sin(inc) * np.sin(u))
+    lon = (np.arctan2(np.cos(inc) * np.sin(u), np.cos(u)) - 7.292e-5 * np.arange(n)) % (2 * np.pi)
+    return t, lat, lon, np.full(n, 800e3)
+
+
 def bench_representations() -> None:
     from baretether.cache import cache_dir
     from baretether.environment import atmosphere as atm
@@ -55,14 +66,19 @@ def bench_representations() -> None:
         t0 = time.perf_counter()
         model = build()
         t1 = time.perf_counter()
-        size = sum(p.stat().st_size for p in cache_dir().glob(f"{name}-model-*.npz"))
+        newest = max(cache_dir().glob(f"{name}-model-*.npz"), key=lambda p: p.stat().st_mtime)
+        size = newest.stat().st_size
         print(f"{name} build or load:      {t1 - t0:8.2f} s   ({size / 1e6:.0f} MB on disk)")
-        t, lat, lon, alt = _points(1_000_000, 1, model.kernel.t_first)
-        model.at_many(t[:10], lat[:10], lon[:10], alt[:10])
-        t0 = time.perf_counter()
-        model.at_many(t, lat, lon, alt)
-        per = (time.perf_counter() - t0) / t.size
-        print(f"{name} look-up in numba:   {per * 1e6:8.3f} µs per point (1e6 random points)")
+        for label, points in (
+            ("along an orbit", _orbit(1_000_000, model.kernel.t_first)),
+            ("1e6 random points and dates", _points(1_000_000, 1, model.kernel.t_first)),
+        ):
+            t, lat, lon, alt = points
+            model.at_many(t[:10], lat[:10], lon[:10], alt[:10])
+            t0 = time.perf_counter()
+            model.at_many(t, lat, lon, alt)
+            per = (time.perf_counter() - t0) / t.size
+            print(f"{name} look-up in numba:   {per * 1e6:8.3f} µs per point ({label})")
 
 
 if __name__ == "__main__":

@@ -1,9 +1,10 @@
 """Whole deorbits: circular model against DROMO, outputs, CLI, interruption.
 
 Measured on the manual's example made circular (800 km, 71°, 2013, 2.75 km × 1 cm × 50 µm, one
-cathode, IGRF, PyIRI with the IRI-2016 topside, NASA-91): DROMO 167.3 days, circular model 153.5
-days (9.0 % apart; DROMO's inclination rises by 2.4° during the deorbit, lowering E_m, which the
-circular model, at constant inclination, does not see).
+cathode, IGRF, PyIRI with the IRI-2016 topside, NASA-91, the recorded solar activity; 2026-12-14):
+DROMO 196.3 days, circular model 182.2 days (7.2 % apart; DROMO's inclination rises by 2.5°
+during the deorbit, lowering E_m, which the circular model, at constant inclination, does not
+see). With the constant mean level (F10.7 = 140): 167.3 and 153.5 days.
 """
 
 from __future__ import annotations
@@ -122,3 +123,58 @@ def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
     assert bad.exit_code == 2 and "STOP" in bad.output
     bad = runner.invoke(app, [*args, "--scan", "tether.length_km=-1:1:1"])
     assert bad.exit_code == 2 and "tether.length_km" in bad.output
+
+
+def test_summary_names_the_solar_indices(circular_runs) -> None:
+    _, circular, mission = circular_runs
+    solar = deorbit_summary(mission, circular)["solar_activity"]
+    assert solar["solar_indices"] == "record"
+    assert str(solar["solar_source_file"]).endswith("SW-All.txt")
+    assert solar["solar_first_day"] == "2013-01-01"
+    assert solar["solar_days_observed"] > 100 and solar["solar_days_synthetic"] == 0
+
+
+def test_long_mission_sees_the_solar_cycle() -> None:
+    """Eleven years from the 2008 minimum with the circular model: the orbit-averaged n_e at
+    the (slowly falling) altitude follows the recorded cycle, low in 2008–2009 and 2019, high
+    around the 2014 maximum (the record's smoothed F10.7: 69 → 145 → 70 sfu)."""
+    mission = mission_from_toml(
+        example_text("betsma_manual"),
+        overrides=[
+            'numerics.integrator="circular"',
+            "numerics.step=21600.0",
+            "satellite.mass_kg=1000.0",
+            "tether.length_km=0.3",
+            "orbit.apogee_altitude_km=850.0",
+            "orbit.eccentricity=0.0",
+            "epoch.start=2008-12-01T00:00:00Z",
+            "numerics.max_days=4000.0",
+        ],
+    )
+    cols = run_deorbit(mission).columns
+    years = 2008.92 + cols["time_days"] / 365.25
+    n_e = cols["n_e_m3"]
+
+    def mean_over(a: float, b: float) -> float:
+        return float(np.mean(n_e[(years >= a) & (years < b)]))
+
+    assert mean_over(2014.0, 2015.0) > 2.0 * mean_over(2009.0, 2010.0)
+    assert mean_over(2014.0, 2015.0) > 2.0 * mean_over(2019.0, 2019.9)
+
+
+def test_dromo_history_memory_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Past MAX_HISTORY_ROWS the kept history is thinned and saved half as often, so memory is
+    bounded whatever the mission's length (here shrunk: 200 rows, chunks of 500 steps)."""
+    from baretether.mission import deorbit as deorbit_module
+
+    monkeypatch.setattr(deorbit_module, "MAX_HISTORY_ROWS", 200)
+    monkeypatch.setattr(deorbit_module, "CHUNK_STEPS", 500)
+    mission = mission_from_toml(
+        example_text("betsma_manual"), overrides=['numerics.stop="time"', "numerics.max_days=3.0"]
+    )
+    result = run_deorbit(mission)
+    t = result.columns["time_days"]
+    assert result.status == "time-limit" and t[-1] == pytest.approx(3.0, abs=0.01)
+    assert len(t) < 2 * 200 + 500 // 5 + 2
+    assert np.all(np.diff(t) > 0)
+    assert any("thinned" in note for note in result.notes)

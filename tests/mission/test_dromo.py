@@ -155,8 +155,11 @@ def test_kepler_adaptive(ctx: MissionContext) -> None:
 
 
 def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
-    """J2 + Lorentz (two cathodes, IGRF, PyIRI grid): DROMO (adaptive, 1e-12) and a Cowell DOP853
-    integration of the same acceleration agree to metres after one day (measured: 2.0 m)."""
+    """J2 + Lorentz (two cathodes, IGRF, PyIRI representation): DROMO (adaptive, 1e-12) and a
+    Cowell DOP853 integration of the same acceleration agree to metres after one day (measured
+    2026-12-14: 1.3 m). The reference must be the tighter of the two: at rtol 1e-12, atol 1e-6
+    (the velocity tolerance then dominates) DOP853 itself scatters by 1–10 m with the tolerance,
+    so it runs at rtol 1e-13, atol 1e-9."""
     _, (r0, v0) = _initial(30.0)
     p = ctx.params.copy()
     p[pt.P_J2] = 1.0
@@ -170,9 +173,6 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
         return np.concatenate([v, -MU_EARTH_M3_S2 * r / np.linalg.norm(r) ** 3 + a])
 
     day = 86400.0
-    ref = solve_ivp(
-        cowell, (0.0, day), np.concatenate([r0, v0]), method="DOP853", rtol=1e-12, atol=1e-6
-    )
     sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
     hist = np.zeros((4, dr.N_HIST))
     h = 0.05
@@ -204,11 +204,11 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
             break
     t_end = y[0] * L_c / V_c
     r_dromo, _ = dr.dromo_to_state(sigma, y, L_c, V_c)
-    ref2 = solve_ivp(
-        cowell, (0.0, t_end), np.concatenate([r0, v0]), method="DOP853", rtol=1e-12, atol=1e-6
+    ref = solve_ivp(
+        cowell, (0.0, t_end), np.concatenate([r0, v0]), method="DOP853", rtol=1e-13, atol=1e-9
     )
-    assert ref.success and ref2.success
-    assert np.linalg.norm(r_dromo - ref2.y[:3, -1]) < 5.0
+    assert ref.success
+    assert np.linalg.norm(r_dromo - ref.y[:3, -1]) < 5.0
 
 
 @pytest.mark.parametrize("i_deg", [10.0, 30.0, 50.0, 70.0, 90.0, 110.0, 140.0, 170.0])

@@ -55,7 +55,7 @@ import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.environment.solar import SolarDrivers, f107_to_ig12_r12
+from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 
 TOPSIDE_MODELS = ("iri", "nequick2")
@@ -74,7 +74,8 @@ def _pyiri():
 def iri2016_topside_thickness(
     foF2: np.ndarray, hmF2: np.ndarray, B2bot: np.ndarray, f107: float
 ) -> np.ndarray:
-    """H₀ [km] of IRI-2016's NeQuick topside on the given F2 peak parameters (see module doc)."""
+    """H₀ [km] of IRI-2016's NeQuick topside on the given F2 peak parameters (see module doc);
+    the numba kernel :func:`electron_density` computes the same."""
     _, ml = _pyiri()
     r12 = float(ml.IG12_2_R12(ml.F107_2_IG12(f107)))
     b2k = 3.22 - 0.0538 * foF2 - 0.00664 * hmF2 + 0.113 * hmF2 / B2bot + 0.00257 * r12
@@ -147,7 +148,10 @@ LOWER_KEYS = (
     ("E", "B_top"),
 )
 TOPSIDE_CODES = {"iri": 0, "nequick2": 1}
-MODEL_VERSION = "ionosphere-model-2"
+MODEL_VERSION = "ionosphere-model-3"
+F107_GRID = np.arange(30.0, 500.0 + 1e-9, 0.05)
+"""F10.7 nodes of the tabulated IG12 and R12 (smooth quadratic roots: interpolation error
+below 1e-6)."""
 
 
 class IonosphereKernel(NamedTuple):
@@ -206,8 +210,16 @@ def build_layer_parameters(
         done += 1
         if progress:
             progress(done / total)
+    # PyIRI's F10.7 → IG12 → R12 conversions, tabulated so that runs never import PyIRI (1 s)
+    ig12 = np.asarray(ml.F107_2_IG12(F107_GRID), float)
+    r12 = np.asarray(ml.IG12_2_R12(ig12), float)
     # float16 on disk (relative precision 5e-4: 0.1 % in N_m, 0.15 km in hmF2), float32 in use
-    return {"f2": f2.astype(np.float16), "lower": lower.astype(np.float16)}
+    return {
+        "f2": f2.astype(np.float16),
+        "lower": lower.astype(np.float16),
+        "ig12": ig12,
+        "r12": r12,
+    }
 
 
 def layer_parameters(progress: Callable[[float], None] | None = None) -> dict[str, np.ndarray]:
@@ -237,7 +249,9 @@ def _load_layer_parameters(progress: Callable[[float], None] | None) -> dict[str
         label="ionosphere (PyIRI layer parameters, 1960–2030)",
         single=True,
     )
-    return {name: np.ascontiguousarray(a, dtype=np.float32) for name, a in stored.items()}
+    out = {name: np.ascontiguousarray(stored[name], dtype=np.float32) for name in ("f2", "lower")}
+    out.update(ig12=stored["ig12"], r12=stored["r12"])
+    return out
 
 
 @lru_cache(maxsize=32)
@@ -266,7 +280,9 @@ def day_table(drivers: SolarDrivers) -> np.ndarray:
     start_of_year = days.astype("datetime64[Y]").astype("datetime64[D]")
     decimal = year + (days - start_of_year).astype(float) / 365.25
     pos = np.clip((decimal - EPOCHS[0]) / (EPOCHS[1] - EPOCHS[0]), 0.0, EPOCHS.size - 1.0)
-    ig12, r12 = f107_to_ig12_r12(drivers.iri_f107)
+    params = layer_parameters()
+    ig12 = np.interp(drivers.iri_f107, F107_GRID, params["ig12"])
+    r12 = np.interp(drivers.iri_f107, F107_GRID, params["r12"])
     table = np.column_stack([before_month + w_month, pos, ig12 / 100.0, r12])
     return np.ascontiguousarray(table, dtype=float)
 

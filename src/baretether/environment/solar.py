@@ -599,11 +599,3 @@ def drivers_from_record_file(path: str | Path | None = None, scale: float = 1.0)
 def record_span() -> tuple[date, date]:
     """The first and last start day a mission on the record may have."""
     return date(1957, 10, 2), LAST_START
-
-
-def f107_to_ig12_r12(f107: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """PyIRI's own conversions of a (12-month) F10.7 to IG12 and R12 (PyIRI.main_library)."""
-    import PyIRI.main_library as ml
-
-    f = np.asarray(f107, dtype=float)
-    return np.asarray(ml.F107_2_IG12(f), float), np.asarray(ml.IG12_2_R12(ml.F107_2_IG12(f)), float)
