@@ -50,7 +50,7 @@ def _orbit(n: int, t_first: float) -> tuple[np.ndarray, ...]:
 
 
 def bench_representations() -> None:
-    from baretether.cache import cache_dir
+    from baretether.cache import cache_dir, forget_shared
     from baretether.environment import atmosphere as atm
     from baretether.environment import ionosphere as ion
     from baretether.environment.solar import drivers_from_record_file
@@ -58,11 +58,11 @@ def bench_representations() -> None:
     t0 = time.perf_counter()
     drivers = drivers_from_record_file()
     print(f"solar record (parse + drivers): {time.perf_counter() - t0:8.2f} s")
-    for name, module, build in (
-        ("ionosphere", ion, lambda: ion.IonosphereModel.build(drivers)),
-        ("atmosphere", atm, lambda: atm.AtmosphereModel.build(drivers)),
+    for name, build in (
+        ("ionosphere", lambda: ion.IonosphereModel.build(drivers)),
+        ("atmosphere", lambda: atm.AtmosphereModel.build(drivers)),
     ):
-        module._loaded.clear()
+        forget_shared()
         t0 = time.perf_counter()
         model = build()
         t1 = time.perf_counter()

@@ -88,3 +88,27 @@ def cached_arrays(
             if older != path:
                 older.unlink(missing_ok=True)
     return arrays
+
+
+_shared: dict[str, dict[str, np.ndarray]] = {}
+
+
+def shared_arrays(
+    kind: str,
+    inputs: Mapping[str, Any],
+    build: Callable[[], Mapping[str, np.ndarray]],
+    label: str,
+    convert: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]],
+) -> dict[str, np.ndarray]:
+    """The arrays of a single-entry kind (the environment representations): cached on disk by
+    :func:`cached_arrays` (``single=True``), loaded and ``convert``-ed once per process, then
+    shared by every caller."""
+    key = cache_key(kind, inputs)
+    if key not in _shared:
+        _shared[key] = convert(cached_arrays(kind, inputs, build, label=label, single=True))
+    return _shared[key]
+
+
+def forget_shared() -> None:
+    """Drop the in-process copies of :func:`shared_arrays` (benchmarks time a fresh load)."""
+    _shared.clear()

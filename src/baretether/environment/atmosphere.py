@@ -40,7 +40,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from baretether.cache import cached_arrays
+from baretether.cache import shared_arrays
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 
@@ -251,16 +251,7 @@ def _ap_shape() -> np.ndarray:
 
 def density_tables(progress: Callable[[float], None] | None = None) -> dict[str, np.ndarray]:
     """The cached tables (built on first use, about half a minute; never again; loaded once per
-    process), as float32 arrays."""
-    if not _loaded:
-        _loaded.update(_load_density_tables(progress))
-    return _loaded
-
-
-_loaded: dict[str, np.ndarray] = {}
-
-
-def _load_density_tables(progress: Callable[[float], None] | None) -> dict[str, np.ndarray]:
+    process), float32 (ap_shape float64)."""
     inputs = {
         "version": MODEL_VERSION,
         "doy": DOY_NODES.tolist(),
@@ -275,21 +266,24 @@ def _load_density_tables(progress: Callable[[float], None] | None) -> dict[str, 
         "ap_pattern": AP_PATTERN,
         "delta_f": DELTA_F,
     }
-    stored = cached_arrays(
+
+    def in_use(stored: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        base = stored["base_half"].astype(np.float32) + stored["base_mean"].astype(np.float32)
+        return {
+            "base": np.ascontiguousarray(base),
+            "f_up": stored["f_up"].astype(np.float32),
+            "f_down": stored["f_down"].astype(np.float32),
+            "ap_pattern": stored["ap_pattern"].astype(np.float32),
+            "ap_shape": stored["ap_shape"].astype(float),
+        }
+
+    return shared_arrays(
         "atmosphere-model",
         inputs,
         lambda: build_density_tables(progress),
         label="atmosphere (NRLMSIS 2.1 density tables)",
-        single=True,
+        convert=in_use,
     )
-    base = stored["base_half"].astype(np.float32) + stored["base_mean"].astype(np.float32)
-    return {
-        "base": np.ascontiguousarray(base),
-        "f_up": stored["f_up"].astype(np.float32),
-        "f_down": stored["f_down"].astype(np.float32),
-        "ap_pattern": stored["ap_pattern"].astype(np.float32),
-        "ap_shape": stored["ap_shape"].astype(float),
-    }
 
 
 @dataclass(frozen=True)

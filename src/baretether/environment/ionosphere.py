@@ -54,7 +54,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from baretether.cache import cached_arrays
+from baretether.cache import shared_arrays
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 
@@ -224,17 +224,7 @@ def build_layer_parameters(
 
 def layer_parameters(progress: Callable[[float], None] | None = None) -> dict[str, np.ndarray]:
     """The cached layer parameters (built on first use, about half a minute; never again;
-    loaded once per process)."""
-    if _loaded:
-        return _loaded
-    _loaded.update(_load_layer_parameters(progress))
-    return _loaded
-
-
-_loaded: dict[str, np.ndarray] = {}
-
-
-def _load_layer_parameters(progress: Callable[[float], None] | None) -> dict[str, np.ndarray]:
+    loaded once per process), float32."""
     inputs = {
         "version": MODEL_VERSION,
         "epochs": EPOCHS.tolist(),
@@ -242,16 +232,19 @@ def _load_layer_parameters(progress: Callable[[float], None] | None) -> dict[str
         "grid": [DLAT_DEG, DLON_DEG],
         "ursi": URSI,
     }
-    stored = cached_arrays(
+
+    def in_use(stored: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        out = {k: np.ascontiguousarray(stored[k], dtype=np.float32) for k in ("f2", "lower")}
+        out.update(ig12=stored["ig12"], r12=stored["r12"])
+        return out
+
+    return shared_arrays(
         "ionosphere-model",
         inputs,
         lambda: build_layer_parameters(progress),
         label="ionosphere (PyIRI layer parameters, 1960–2030)",
-        single=True,
+        convert=in_use,
     )
-    out = {name: np.ascontiguousarray(stored[name], dtype=np.float32) for name in ("f2", "lower")}
-    out.update(ig12=stored["ig12"], r12=stored["r12"])
-    return out
 
 
 @lru_cache(maxsize=32)

@@ -143,6 +143,14 @@ def _float(text: str, path: Path, number: int, name: str, span: str) -> float:
         ) from None
 
 
+def _f107_columns(line: str, path: Path, number: int) -> tuple[float, float, float]:
+    """(observed F10.7, adjusted F10.7, observed Ctr81) of a SpaceWx line."""
+    adj = _float(line[92:98], path, number, "adjusted F10.7", "characters 93–98")
+    obs = _float(line[112:118], path, number, "observed F10.7", "characters 113–118")
+    c81 = _float(line[118:124], path, number, "observed F10.7 Ctr81", "characters 119–124")
+    return obs, adj, c81
+
+
 def _parse_txt(path: Path, lines: list[str]) -> tuple[_Knots, str]:
     """CelesTrak's SpaceWx text format: FORMAT(I4,I3,I3,I5,I3,8I3,I4,8I4,I4,F4.1,I2,I4,F6.1,I2,
     5F6.1) inside BEGIN/END OBSERVED, DAILY_PREDICTED and MONTHLY_PREDICTED blocks."""
@@ -205,9 +213,7 @@ def _parse_txt(path: Path, lines: list[str]) -> tuple[_Knots, str]:
                     f"each other), found {day.isoformat()}"
                 )
             ap = _float(line[78:82], path, number, "Ap", "characters 79–82")
-            adj = _float(line[92:98], path, number, "adjusted F10.7", "characters 93–98")
-            obs = _float(line[112:118], path, number, "observed F10.7", "characters 113–118")
-            c81 = _float(line[118:124], path, number, "observed F10.7 Ctr81", "characters 119–124")
+            obs, adj, c81 = _f107_columns(line, path, number)
             daily.append((obs, adj, c81, ap, kind))
             expected = day + timedelta(days=1)
     monthly: list[tuple[date, float, float, float]] = []
@@ -220,10 +226,7 @@ def _parse_txt(path: Path, lines: list[str]) -> tuple[_Knots, str]:
                 f"{path}, line {number}: monthly predictions must follow each other, "
                 f"{day.isoformat()} after {monthly[-1][0].isoformat()}"
             )
-        adj = _float(line[92:98], path, number, "adjusted F10.7", "characters 93–98")
-        obs = _float(line[112:118], path, number, "observed F10.7", "characters 113–118")
-        c81 = _float(line[118:124], path, number, "observed F10.7 Ctr81", "characters 119–124")
-        monthly.append((day, obs, adj, c81))
+        monthly.append((day, *_f107_columns(line, path, number)))
     for name, rows in blocks.items():
         if name in counts and counts[name] != len(rows):
             raise SpaceWeatherError(
