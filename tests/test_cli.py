@@ -99,3 +99,24 @@ def test_console_script_exit_code(manual_file: Path) -> None:
     )
     assert proc.returncode == 2
     assert "orbit.eccentricity = 2" in proc.stderr and "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("overrides", "words"),
+    [
+        (["epoch.start=1955-01-01T00:00:00Z"], "outside the solar-activity record"),
+        (["models.space_weather_file=BAD"], "line 3"),
+    ],
+)
+def test_solar_input_errors_exit_2(tmp_path: Path, overrides: list[str], words: str) -> None:
+    """An epoch before the record, or a malformed space-weather file: one clear line naming
+    the file and line, exit code 2, nothing computed (issue 14)."""
+    bad = tmp_path / "SW-All.txt"
+    bad.write_text("DATATYPE CssiSpaceWeather\nBEGIN OBSERVED\n1990 01 0x\n")
+    mission = tmp_path / "m.toml"
+    mission.write_text(runner.invoke(app, ["example"]).stdout)
+    sets = [arg for o in overrides for arg in ("--set", o.replace("BAD", f'"{bad}"'))]
+    result = runner.invoke(app, ["deorbit", str(mission), "--project", str(tmp_path / "p"), *sets])
+    assert result.exit_code == 2, result.output
+    assert words in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "p").exists()
