@@ -120,3 +120,34 @@ def test_solar_input_errors_exit_2(tmp_path: Path, overrides: list[str], words: 
     assert result.exit_code == 2, result.output
     assert words in result.output and "Traceback" not in result.output
     assert not (tmp_path / "p").exists()
+
+
+def test_out_never_overwrites_a_run(tmp_path: Path) -> None:
+    """Issue 18, defect 1: --out naming an existing non-empty folder is refused (exit 2, the
+    first run's files untouched) unless --force; a file is refused too."""
+    mission = tmp_path / "m.toml"
+    mission.write_text(runner.invoke(app, ["example"]).stdout)
+    run = tmp_path / "p" / "run_0001"
+    run.mkdir(parents=True)
+    (run / "summary.json").write_text('{"first": true}')
+    sets = ["--set", "numerics.max_days=0.01", "--set", 'numerics.stop="time"']
+    refused = runner.invoke(app, ["deorbit", str(mission), "--out", str(run), *sets])
+    assert refused.exit_code == 2 and "not empty" in refused.output
+    assert (run / "summary.json").read_text() == '{"first": true}'
+    a_file = tmp_path / "file.txt"
+    a_file.write_text("x")
+    assert runner.invoke(app, ["optimize", str(mission), "--out", str(a_file)]).exit_code == 2
+    forced = runner.invoke(app, ["deorbit", str(mission), "--out", str(run), "--force", *sets])
+    assert forced.exit_code == 0, forced.output
+    assert '"first": true' not in (run / "summary.json").read_text()
+
+
+@pytest.mark.parametrize(
+    "spec", ["tether.length_km=nan:nan:1", "tether.length_km=1:inf:1", "tether.length_km=1:2:inf"]
+)
+def test_scan_rejects_non_finite_ranges(tmp_path: Path, spec: str) -> None:
+    """Issue 18, defect 9: NaN or infinite scan ranges get one clear line and exit 2."""
+    mission = tmp_path / "m.toml"
+    mission.write_text(runner.invoke(app, ["example"]).stdout)
+    result = runner.invoke(app, ["deorbit", str(mission), "--scan", spec])
+    assert result.exit_code == 2 and "finite" in result.output, result.output

@@ -229,3 +229,18 @@ def test_malformed_space_weather_file_names_file_and_line(tmp_path, manual_toml:
     bad.write_text("DATATYPE CssiSpaceWeather\nBEGIN OBSERVED\n2013 01 01 bad\n")
     text = str(_error(manual_toml, f'models.space_weather_file="{bad}"'))
     assert str(bad) in text and "line 3" in text
+
+
+def test_byte_order_mark_is_accepted(tmp_path, manual_toml: str) -> None:
+    """Issue 18, defect 12: a UTF-8 file with a BOM (as some Windows editors write) loads."""
+    from baretether.config import load_mission
+
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + manual_toml.encode("utf-8"))
+    assert load_mission(path).satellite.mass_kg == 500.0
+
+
+def test_epoch_range_error_quotes_the_value(manual_toml: str) -> None:
+    """Issue 18, defect 12: the message says which epoch was refused."""
+    text = str(_error(manual_toml, "epoch.start=2031-06-01T00:00:00Z"))
+    assert "2031-06-01" in text and "IGRF-14" in text

@@ -7,6 +7,7 @@ anything else that goes wrong is a bug and keeps its traceback.
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 from importlib import resources
@@ -185,6 +186,22 @@ def _derived_table(mission: Mission) -> Table:
     return table
 
 
+def _output_folder(out: Path | None, force: bool, project: Path, prefix: str) -> Path:
+    """``--out`` if given (never overwriting a run unless --force), else the next numbered
+    folder of the project."""
+    from baretether.io import results
+
+    try:
+        if out is not None:
+            return results.chosen_run_folder(out, force)
+        return results.new_run_folder(project, prefix)
+    except results.RunFolderError as exc:
+        fail(str(exc))
+    except OSError as exc:
+        fail(f"--project {project}: cannot create a run folder there ({exc.strerror})")
+    raise AssertionError("unreachable")
+
+
 def _parse_scan(spec: str) -> tuple[str, list[float]]:
     """``section.key=START:STOP:STEP`` → (key, values), inclusive of STOP."""
     key, sep, rng = spec.partition("=")
@@ -193,6 +210,8 @@ def _parse_scan(spec: str) -> tuple[str, list[float]]:
         start, stop, step = (float(x) for x in parts)
     except ValueError:
         fail(f"--scan {spec!r}: must look like section.key=START:STOP:STEP")
+    if not all(math.isfinite(x) for x in (start, stop, step)):
+        fail(f"--scan {spec!r}: START, STOP and STEP must be finite numbers")
     if not sep or "." not in key or step <= 0 or stop < start:
         fail(
             f"--scan {spec!r}: must look like section.key=START:STOP:STEP with STEP > 0 and "
@@ -222,6 +241,9 @@ def deorbit(
             metavar="SECTION.KEY=START:STOP:STEP",
         ),
     ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Write into an existing non-empty --out folder.")
+    ] = False,
 ) -> None:
     """Simulate the deorbit of the mission (circular model or DROMO) into a run folder."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -241,8 +263,7 @@ def deorbit(
         ]
         for _, overrides in cases:  # validate every case before computing any
             read_mission(mission_file, overrides)
-    folder = out if out is not None else results.new_run_folder(project, "run")
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = _output_folder(out, force, project, "run")
     results.write_mission(folder, mission)
     results.append_log(folder, f"deorbit {mission_file} {' '.join(set_ or [])}")
     rows: list[tuple[str | None, dict]] = []
@@ -324,6 +345,9 @@ def optimize(
     then_deorbit: Annotated[
         bool, typer.Option("--then-deorbit", help="Deorbit with the chosen geometry.")
     ] = False,
+    force: Annotated[
+        bool, typer.Option("--force", help="Write into an existing non-empty --out folder.")
+    ] = False,
 ) -> None:
     """Find the tape geometry minimizing Π = N_c · m_c/M_s (BETsMA's optimization module)."""
     from baretether.design.optimize import optimize as run_optimize
@@ -331,8 +355,7 @@ def optimize(
     from baretether.io.plots import plot_design
 
     mission = read_mission(mission_file, set_)
-    folder = out if out is not None else results.new_run_folder(project, "opt")
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = _output_folder(out, force, project, "opt")
     results.write_mission(folder, mission)
     results.append_log(folder, f"optimize {mission_file} {' '.join(set_ or [])}")
     with err.status("evaluating the design grid ..."):
@@ -857,6 +880,8 @@ def _print_summary(label: str | None, summary: dict) -> None:
     for row in rows:
         table.add_row(*row)
     console.print(table)
+    for warning in summary.get("warnings", []):
+        err.print(f"[yellow]warning:[/] {escape(warning)}", highlight=False, soft_wrap=True)
 
 
 def main() -> None:

@@ -344,8 +344,8 @@ class Epoch(_Section):
             raise ValueError("is outside the representable date range") from None
         if not EPOCH_MIN <= value < EPOCH_MAX:
             raise ValueError(
-                f"must be from {EPOCH_MIN:%Y-%m-%d} to before {EPOCH_MAX:%Y-%m-%d} "
-                "(the span of the IGRF-14 coefficients)"
+                f"{value:%Y-%m-%dT%H:%M:%SZ} is outside the span of the IGRF-14 coefficients: "
+                f"must be from {EPOCH_MIN:%Y-%m-%d} to before {EPOCH_MAX:%Y-%m-%d}"
             )
         return value
 
@@ -733,7 +733,7 @@ def load_mission(path: str | Path, overrides: Iterable[str] = ()) -> Mission:
     path = Path(path)
     source = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark is not an error
     except FileNotFoundError:
         raise MissionError(source, [Problem("", "file not found")]) from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -750,7 +750,7 @@ def mission_from_toml(
 ) -> Mission:
     """Validate a mission given as TOML text (see :func:`load_mission`)."""
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise MissionError(source, [Problem("", f"is not valid TOML: {exc}")]) from None
     data = apply_overrides(data, overrides)

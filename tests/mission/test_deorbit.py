@@ -178,3 +178,27 @@ def test_dromo_history_memory_is_bounded(monkeypatch: pytest.MonkeyPatch) -> Non
     assert len(t) < 2 * 200 + 500 // 5 + 2
     assert np.all(np.diff(t) > 0)
     assert any("thinned" in note for note in result.notes)
+
+
+def test_warnings_for_extrapolated_field_synthetic_cycle_and_no_current() -> None:
+    """Issue 18, defect 11 (the parts issue 14 touches): a run past IGRF-14's end and into the
+    synthetic solar cycle says so; a tape too short to beat the hollow-cathode drop (0.1 km:
+    E_m L ≈ 15 V < 20 V) says it never carried current."""
+    circular = ['numerics.integrator="circular"', "numerics.step=21600.0", 'numerics.stop="time"']
+    long_run = mission_from_toml(
+        example_text("betsma_manual"),
+        overrides=[
+            *circular,
+            "epoch.start=2029-06-01T00:00:00Z",
+            "numerics.max_days=5000.0",
+            "satellite.mass_kg=50000.0",
+        ],
+    )
+    warnings = run_deorbit(long_run).warnings
+    assert any("past the end of IGRF-14" in w for w in warnings), warnings
+    assert any("synthetic solar cycle" in w for w in warnings), warnings
+    short = mission_from_toml(
+        example_text("betsma_manual"),
+        overrides=[*circular, "tether.length_km=0.1", "numerics.max_days=5.0"],
+    )
+    assert "the tether carried no current during the whole run" in run_deorbit(short).warnings

@@ -27,6 +27,27 @@ __all__ = ["write_text_atomic"]  # re-exported for callers writing extra run fil
 DEFAULT_PROJECT = Path("baretether-runs")
 
 
+class RunFolderError(ValueError):
+    """A run folder that cannot be used (the message says why and what to do)."""
+
+
+def chosen_run_folder(folder: Path, force: bool = False) -> Path:
+    """The run folder a user named (``--out``): created if missing; an existing non-empty folder
+    is refused unless ``force`` (a run is never overwritten by accident), and so is a file."""
+    if folder.is_file():
+        raise RunFolderError(f"--out {folder}: is a file, not a folder")
+    if folder.is_dir() and any(folder.iterdir()) and not force:
+        raise RunFolderError(
+            f"--out {folder}: the folder exists and is not empty (another run?); choose a new "
+            "folder, or give --force to write into it"
+        )
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise RunFolderError(f"--out {folder}: cannot be created ({exc.strerror})") from None
+    return folder
+
+
 def new_run_folder(project: Path, prefix: str = "run") -> Path:
     """Create and return the next free ``<prefix>_NNNN`` folder in ``project``."""
     project.mkdir(parents=True, exist_ok=True)

@@ -36,7 +36,12 @@ from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
-from baretether.mission.deorbit import DeorbitResult, Progress, solar_summary
+from baretether.mission.deorbit import (
+    DeorbitResult,
+    Progress,
+    environment_notes,
+    solar_summary,
+)
 from baretether.physics.survival import cut_rate_kernel
 
 N_PHASE = 24
@@ -287,7 +292,13 @@ def run_circular(
         return (1.0 - w) * at(k) + w * at(k + 1)
 
     columns = _columns(history[:, 0], history[:, 1:], ctx, fields_at)
-    return DeorbitResult(columns, status, "circular", solar=solar_summary(ctx, columns))
+    return DeorbitResult(
+        columns,
+        status,
+        "circular",
+        solar=solar_summary(ctx, columns),
+        warnings=environment_notes(ctx, columns),
+    )
 
 
 @njit(cache=True)

@@ -40,6 +40,8 @@ class DeorbitResult:
     notes: list[str] = field(default_factory=list)
     solar: dict[str, object] = field(default_factory=dict)
     """Which solar indices the run used (SolarDrivers.summary over its days)."""
+    warnings: list[str] = field(default_factory=list)
+    """What a user must see beside the numbers (environment_notes)."""
 
     @property
     def deorbit_time_days(self) -> float:
@@ -128,7 +130,33 @@ def run_dromo(
         status, "interrupted"
     )
     columns = _dromo_columns(np.vstack(rows), ctx)
-    return DeorbitResult(columns, label, "dromo", notes, solar_summary(ctx, columns))
+    return DeorbitResult(
+        columns, label, "dromo", notes, solar_summary(ctx, columns), environment_notes(ctx, columns)
+    )
+
+
+def environment_notes(ctx: MissionContext, columns: dict[str, np.ndarray]) -> list[str]:
+    """Warnings a user must see beside the numbers: a history past the end of IGRF-14 (its
+    secular variation extrapolated), days from the synthetic solar cycle, a tether that never
+    carried current."""
+    notes = []
+    t_end = ctx.t0 + float(columns["time_s"][-1])
+    last_epoch = float(ctx.env.mag_epochs[-1])
+    if ctx.mission.models.magnetic == "igrf" and t_end > last_epoch:
+        years = (t_end - last_epoch) / (365.25 * SECONDS_PER_DAY)
+        notes.append(
+            f"the run goes {years:.1f} years past the end of IGRF-14 (2030-01-01): the field is "
+            "extrapolated with its last secular variation"
+        )
+    solar = solar_summary(ctx, columns)
+    synthetic = int(solar.get("solar_days_synthetic", 0) or 0)
+    if synthetic:
+        notes.append(
+            f"{synthetic} days use the synthetic solar cycle (beyond CelesTrak's predictions)"
+        )
+    if not np.any(np.abs(columns["I_av_A"]) > 0):
+        notes.append("the tether carried no current during the whole run")
+    return notes
 
 
 def solar_summary(ctx: MissionContext, columns: dict[str, np.ndarray]) -> dict[str, object]:

@@ -48,6 +48,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "final_altitude_km": float(c["altitude_km"][last]),
         "points": int(len(c["time_s"])),
         "notes": list(result.notes),
+        "warnings": list(result.warnings),
         "solar_activity": dict(result.solar),
     }
     budget = budget_for(mission, result)
