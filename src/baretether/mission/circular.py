@@ -36,7 +36,7 @@ from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
-from baretether.mission.deorbit import (
+from baretether.mission.result import (
     DeorbitResult,
     Progress,
     environment_notes,

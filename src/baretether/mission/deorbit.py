@@ -8,9 +8,6 @@ computed (the result is then marked ``interrupted``).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from datetime import timedelta
 
 import numpy as np
 
@@ -20,36 +17,14 @@ from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.perturbations import DIAGNOSTIC_NAMES
+from baretether.mission.result import DeorbitResult, Progress, environment_notes, solar_summary
 
-Progress = Callable[[float], None]
-"""Called with the simulated days so far."""
+__all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo"]
 
 CHUNK_STEPS = 20_000
 MAX_HISTORY_ROWS = 200_000
 """A longer DROMO history is thinned (every other row kept, then saved half as often): memory
 stays bounded whatever the mission's length."""
-
-
-@dataclass
-class DeorbitResult:
-    """A deorbit history (columns by name, SI-with-unit-in-name) and how it ended."""
-
-    columns: dict[str, np.ndarray]
-    status: str  # "final-altitude", "time-limit", "interrupted"
-    integrator: str
-    notes: list[str] = field(default_factory=list)
-    solar: dict[str, object] = field(default_factory=dict)
-    """Which solar indices the run used (SolarDrivers.summary over its days)."""
-    warnings: list[str] = field(default_factory=list)
-    """What a user must see beside the numbers (environment_notes)."""
-
-    @property
-    def deorbit_time_days(self) -> float:
-        return float(self.columns["time_days"][-1])
-
-    @property
-    def cut_probability(self) -> float:
-        return float(self.columns["cut_probability"][-1])
 
 
 def run_deorbit(
@@ -133,37 +108,6 @@ def run_dromo(
     return DeorbitResult(
         columns, label, "dromo", notes, solar_summary(ctx, columns), environment_notes(ctx, columns)
     )
-
-
-def environment_notes(ctx: MissionContext, columns: dict[str, np.ndarray]) -> list[str]:
-    """Warnings a user must see beside the numbers: a history past the end of IGRF-14 (its
-    secular variation extrapolated), days from the synthetic solar cycle, a tether that never
-    carried current."""
-    notes = []
-    t_end = ctx.t0 + float(columns["time_s"][-1])
-    last_epoch = float(ctx.env.mag_epochs[-1])
-    if ctx.mission.models.magnetic == "igrf" and t_end > last_epoch:
-        years = (t_end - last_epoch) / (365.25 * SECONDS_PER_DAY)
-        notes.append(
-            f"the run goes {years:.1f} years past the end of IGRF-14 (2030-01-01): the field is "
-            "extrapolated with its last secular variation"
-        )
-    solar = solar_summary(ctx, columns)
-    synthetic = int(solar.get("solar_days_synthetic", 0) or 0)
-    if synthetic:
-        notes.append(
-            f"{synthetic} days use the synthetic solar cycle (beyond CelesTrak's predictions)"
-        )
-    if not np.any(np.abs(columns["I_av_A"]) > 0):
-        notes.append("the tether carried no current during the whole run")
-    return notes
-
-
-def solar_summary(ctx: MissionContext, columns: dict[str, np.ndarray]) -> dict[str, object]:
-    """The solar indices over the days the history covers (for the run summary)."""
-    start = ctx.mission.epoch.start
-    end = start + timedelta(seconds=float(columns["time_s"][-1]))
-    return ctx.drivers.summary(start.date(), end.date())
 
 
 def _thin(chunks: list[np.ndarray]) -> list[np.ndarray]:

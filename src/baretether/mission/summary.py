@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission
-from baretether.mission.deorbit import DeorbitResult
+from baretether.mission.result import DeorbitResult
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
 from baretether.physics.stability import (
     MassDistribution,
