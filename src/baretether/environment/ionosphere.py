@@ -476,23 +476,3 @@ def electron_density_many(
     for k in range(t.size):
         out[k] = electron_density(ion, t[k], lat[k], lon[k], alt[k])
     return out
-
-
-def direct_density(
-    t_s: float, lat_rad: float, lon_rad: float, alt_m: float, f107: float, topside: str = "iri"
-) -> float:
-    """n_e from one direct PyIRI call at one point (the reference the grid is tested against)."""
-    from baretether.environment.time import datetime_from_seconds
-
-    epoch = datetime_from_seconds(t_s)
-    ut = epoch.hour + epoch.minute / 60.0 + epoch.second / 3600.0
-    ne = density_profiles(
-        epoch.date(),
-        f107,
-        np.array([ut]),
-        np.array([math.degrees(lat_rad)]),
-        np.array([math.degrees(lon_rad) % 360.0]),
-        np.array([alt_m / 1e3]),
-        topside,
-    )
-    return float(ne[0, 0, 0])

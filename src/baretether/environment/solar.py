@@ -372,11 +372,9 @@ def _daily_record(knots: _Knots, source: str, updated: str, last_day: date) -> D
     ratio = out["obs"][last] / (out["adj"][last] * dist[last])  # continuity of the observed
     obs_rest = adj_rest * dist[last + 1 :] * (1.0 + (ratio - 1.0) * np.exp(-(rest - last) / 30.0))
     out["obs"][last + 1 :] = obs_rest
-    full = out["obs"]
-    window = np.ones(81) / 81.0
-    centred = np.convolve(np.concatenate([full, np.full(40, full[-1])]), window, mode="valid")
-    c81_rest = centred[last + 1 - 40 : n_days - 40] if last + 1 >= 40 else centred[last + 1 :]
-    c81_rest = c81_rest[: n_days - last - 1]
+    # the 81-day centred mean of the observed series, the ends padded with their edge values
+    centred = np.convolve(np.pad(out["obs"], 40, mode="edge"), np.ones(81) / 81.0, mode="valid")
+    c81_rest = centred[last + 1 :]
     offset81 = out["c81"][last] - c81_rest[0] if c81_rest.size else 0.0
     out["c81"][last + 1 :] = c81_rest + offset81 * np.exp(-(rest - last) / 81.0)
     return DailyRecord(first, out["obs"], out["adj"], out["c81"], out["ap"], kinds, source, updated)

@@ -36,12 +36,7 @@ from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
-from baretether.mission.result import (
-    DeorbitResult,
-    Progress,
-    environment_notes,
-    solar_summary,
-)
+from baretether.mission.result import DeorbitResult, Progress, finished_result
 from baretether.physics.survival import cut_rate_kernel
 
 N_PHASE = 24
@@ -78,45 +73,71 @@ def _raan_rate(mission: Mission) -> float:
     return -1.5 * J2_EARTH * (EARTH_RADIUS_M / a) ** 2 * n * math.cos(mission.orbit.inclination_rad)
 
 
+def _node_plane(ctx: MissionContext, t_node: float) -> tuple[float, float]:
+    """(RAAN, inclination) of the orbit plane at ``t_node`` (RAAN carried by the J2 drift)."""
+    m = ctx.mission
+    raan = math.radians(m.orbit.raan_deg) + _raan_rate(m) * (t_node - ctx.t0)
+    return raan, m.orbit.inclination_rad
+
+
+@njit(cache=True)
+def _plane_vectors(raan: float, incl: float) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors to the ascending node and 90° ahead of it in the orbit plane (GEI)."""
+    cO, sO, ci, si = math.cos(raan), math.sin(raan), math.cos(incl), math.sin(incl)
+    return np.array([cO, sO, 0.0]), np.array([-sO * ci, cO * ci, si])
+
+
+@njit(cache=True)
+def _sample(
+    j: int,
+    q: int,
+    t_node: float,
+    a: float,
+    p_hat: np.ndarray,
+    q_hat: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+) -> float:
+    """Averaging sample (rotation j, phase q): fills r, v on the circular orbit of radius a and
+    returns its time."""
+    speed = math.sqrt(MU_EARTH_M3_S2 / a)
+    u = 2.0 * math.pi * q / N_PHASE
+    cu, su = math.cos(u), math.sin(u)
+    for c in range(3):
+        r[c] = a * (cu * p_hat[c] + su * q_hat[c])
+        v[c] = speed * (-su * p_hat[c] + cu * q_hat[c])
+    return t_node + j * (86400.0 / N_ROTATION)
+
+
+@njit(cache=True)
+def _day_samples(t_node, a, raan, incl, ts, rs, vs) -> None:
+    p_hat, q_hat = _plane_vectors(raan, incl)
+    for j in range(N_ROTATION):
+        for q in range(N_PHASE):
+            k = j * N_PHASE + q
+            ts[k] = _sample(j, q, t_node, a, p_hat, q_hat, rs[k], vs[k])
+
+
 def orbit_day_samples(
     ctx: MissionContext, t_node: float, altitude_m: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(times, r, v) of the averaging samples at one altitude: N_PHASE points around the
     circular orbit × N_ROTATION times across the day starting at ``t_node`` (module doc)."""
-    m = ctx.mission
-    raan = math.radians(m.orbit.raan_deg) + _raan_rate(m) * (t_node - ctx.t0)
-    i = m.orbit.inclination_rad
-    u = np.linspace(0.0, 2.0 * math.pi, N_PHASE, endpoint=False)
-    hours = np.arange(N_ROTATION) * (86400.0 / N_ROTATION)
-    cO, sO, ci, si = math.cos(raan), math.sin(raan), math.cos(i), math.sin(i)
-    p_hat = np.array([cO, sO, 0.0])  # ascending node
-    q_hat = np.array([-sO * ci, cO * ci, si])  # 90° ahead in the orbit plane
-    ts = np.repeat(t_node + hours, N_PHASE)
-    uu = np.tile(u, N_ROTATION)
-    a = EARTH_RADIUS_M + altitude_m
-    speed = math.sqrt(MU_EARTH_M3_S2 / a)
-    rs = a * (np.cos(uu)[:, None] * p_hat + np.sin(uu)[:, None] * q_hat)
-    vs = speed * (-np.sin(uu)[:, None] * p_hat + np.cos(uu)[:, None] * q_hat)
-    return ts, np.ascontiguousarray(rs), np.ascontiguousarray(vs)
+    n = N_PHASE * N_ROTATION
+    ts, rs, vs = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
+    _day_samples(t_node, EARTH_RADIUS_M + altitude_m, *_node_plane(ctx, t_node), ts, rs, vs)
+    return ts, rs, vs
 
 
 def node_rows(ctx: MissionContext, t_node: float, altitudes_m: np.ndarray) -> np.ndarray:
     """Averaged rates and diagnostics at each altitude for the day starting at ``t_node``:
     array (len(altitudes), len(NODE_FIELDS)) (the samples of :func:`orbit_day_samples`)."""
-    m = ctx.mission
     params = ctx.params.copy()
     params[pt.P_J2] = 0.0
-    raan = math.radians(m.orbit.raan_deg) + _raan_rate(m) * (t_node - ctx.t0)
+    raan, incl = _node_plane(ctx, t_node)
     out = np.empty((altitudes_m.size, len(NODE_FIELDS)))
-    _node_averages(
-        t_node,
-        np.ascontiguousarray(altitudes_m, dtype=float),
-        raan,
-        m.orbit.inclination_rad,
-        params,
-        ctx.env,
-        out,
-    )
+    altitudes = np.ascontiguousarray(altitudes_m, dtype=float)
+    _node_averages(t_node, altitudes, raan, incl, params, ctx.env, out)
     return out
 
 
@@ -124,9 +145,7 @@ def node_rows(ctx: MissionContext, t_node: float, altitudes_m: np.ndarray) -> np
 def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
     """The means (maxima for I_max, V_max) of NODE_FIELDS over N_PHASE points of the circular
     orbit × N_ROTATION times of the day, at each altitude (module doc)."""
-    cO, sO, ci, si = math.cos(raan), math.sin(raan), math.cos(incl), math.sin(incl)
-    p_hat = np.array([cO, sO, 0.0])  # ascending node
-    q_hat = np.array([-sO * ci, cO * ci, si])  # 90° ahead in the orbit plane
+    p_hat, q_hat = _plane_vectors(raan, incl)
     work = np.zeros((4, 14, 14))
     diag = np.zeros(pt.N_DIAG)
     r = np.empty(3)
@@ -134,7 +153,6 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
     n = N_PHASE * N_ROTATION
     for k in range(altitudes.size):
         a = EARTH_RADIUS_M + altitudes[k]
-        speed = math.sqrt(MU_EARTH_M3_S2 / a)
         sums = np.zeros(len(NODE_FIELDS))
         i_max = 0.0
         v_max = 0.0
@@ -143,13 +161,8 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
         n_lstar = 0
         lstar_sum = 0.0
         for j in range(N_ROTATION):
-            t = t_node + j * (86400.0 / N_ROTATION)
             for q in range(N_PHASE):
-                u = 2.0 * math.pi * q / N_PHASE
-                cu, su = math.cos(u), math.sin(u)
-                for c in range(3):
-                    r[c] = a * (cu * p_hat[c] + su * q_hat[c])
-                    v[c] = speed * (-su * p_hat[c] + cu * q_hat[c])
+                t = _sample(j, q, t_node, a, p_hat, q_hat, r, v)
                 acc = pt.evaluate(t, r, v, params, work, env, diag)
                 power = acc[0] * v[0] + acc[1] * v[1] + acc[2] * v[2]
                 sums[0] += 2.0 * a * a * power / MU_EARTH_M3_S2
@@ -292,13 +305,7 @@ def run_circular(
         return (1.0 - w) * at(k) + w * at(k + 1)
 
     columns = _columns(history[:, 0], history[:, 1:], ctx, fields_at)
-    return DeorbitResult(
-        columns,
-        status,
-        "circular",
-        solar=solar_summary(ctx, columns),
-        warnings=environment_notes(ctx, columns),
-    )
+    return finished_result(ctx, columns, status, "circular")
 
 
 @njit(cache=True)

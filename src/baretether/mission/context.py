@@ -78,6 +78,7 @@ class MissionContext:
     drivers: SolarDrivers
     ionosphere: IonosphereModel
     atmosphere: AtmosphereModel
+    _cut: CutRateTable | None = None  # the cut-rate table of the window (extend_window)
 
     @classmethod
     def build(cls, mission: Mission, window_days: float = 120.0) -> MissionContext:
@@ -159,7 +160,7 @@ class MissionContext:
         years = np.arange(
             math.floor(decimal_year(self.t0)), math.ceil(decimal_year(self.window_end)) + 1.0
         )
-        old = getattr(self, "_cut", None)
+        old = self._cut
         if old is not None and old.inclination_rad == inclination_rad:
             new_years = years[~np.isin(years, old.years)]
             if new_years.size == 0:

@@ -17,7 +17,7 @@ from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.perturbations import DIAGNOSTIC_NAMES
-from baretether.mission.result import DeorbitResult, Progress, environment_notes, solar_summary
+from baretether.mission.result import DeorbitResult, Progress, finished_result
 
 __all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo"]
 
@@ -105,9 +105,7 @@ def run_dromo(
         status, "interrupted"
     )
     columns = _dromo_columns(np.vstack(rows), ctx)
-    return DeorbitResult(
-        columns, label, "dromo", notes, solar_summary(ctx, columns), environment_notes(ctx, columns)
-    )
+    return finished_result(ctx, columns, label, "dromo", notes)
 
 
 def _thin(chunks: list[np.ndarray]) -> list[np.ndarray]:

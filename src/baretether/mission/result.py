@@ -38,10 +38,26 @@ class DeorbitResult:
         return float(self.columns["cut_probability"][-1])
 
 
-def environment_notes(ctx: MissionContext, columns: dict[str, np.ndarray]) -> list[str]:
+def finished_result(
+    ctx: MissionContext,
+    columns: dict[str, np.ndarray],
+    status: str,
+    integrator: str,
+    notes: list[str] | None = None,
+) -> DeorbitResult:
+    """The result of a run, with its solar summary and warnings (the one place both integrators
+    end)."""
+    solar = solar_summary(ctx, columns)
+    warnings = environment_notes(ctx, columns, solar)
+    return DeorbitResult(columns, status, integrator, list(notes or []), solar, warnings)
+
+
+def environment_notes(
+    ctx: MissionContext, columns: dict[str, np.ndarray], solar: dict[str, object]
+) -> list[str]:
     """Warnings a user must see beside the numbers: a history past the end of IGRF-14 (its
-    secular variation extrapolated), days from the synthetic solar cycle, a tether that never
-    carried current."""
+    secular variation extrapolated), days from the synthetic solar cycle (``solar``: the run's
+    :func:`solar_summary`), a tether that never carried current."""
     notes = []
     t_end = ctx.t0 + float(columns["time_s"][-1])
     last_epoch = float(ctx.env.mag_epochs[-1])
@@ -51,8 +67,7 @@ def environment_notes(ctx: MissionContext, columns: dict[str, np.ndarray]) -> li
             f"the run goes {years:.1f} years past the end of IGRF-14 (2030-01-01): the field is "
             "extrapolated with its last secular variation"
         )
-    solar = solar_summary(ctx, columns)
-    synthetic = int(solar.get("solar_days_synthetic", 0) or 0)
+    synthetic = int(solar.get("solar_days_synthetic", 0) or 0)  # type: ignore[call-overload]
     if synthetic:
         notes.append(
             f"{synthetic} days use the synthetic solar cycle (beyond CelesTrak's predictions)"
