@@ -40,7 +40,12 @@ from baretether.environment.solar import (
     record_span,
 )
 from baretether.errors import MissionError, Problem
-from baretether.materials import CONDUCTIVE_MATERIALS, PEEK_DENSITY_KG_M3, ConductiveMaterial
+from baretether.materials import (
+    CONDUCTIVE_MATERIALS,
+    KAPTON_DENSITY_KG_M3,
+    PEEK_DENSITY_KG_M3,
+    ConductiveMaterial,
+)
 from baretether.physics.plasma import (
     DEFAULT_ANODE_RADIUS_M,
     DEFAULT_ELECTRON_TEMPERATURE_K,
@@ -141,6 +146,24 @@ class Tether(_Section):
     inert_thickness_um: float | None = _field(
         None, unit="µm", doc="Inert tape thickness; default: the conductive thickness", gt=0, le=1e4
     )
+    insulated_length_km: float = _field(
+        0.0,
+        unit="km",
+        doc="Insulated part of the conductive length, at the satellite end: EMF and ohmic drop, "
+        "no collection (physics-notes §8)",
+        ge=0,
+        le=100,
+    )
+    insulation_thickness_um: float = _field(
+        25.0, unit="µm", doc="Insulating film on each face of the insulated part", gt=0, le=1e3
+    )
+    insulation_density_kg_m3: float = _field(
+        KAPTON_DENSITY_KG_M3,
+        unit="kg/m³",
+        doc="Insulating film density (default: Kapton HN, DuPont datasheet)",
+        gt=0,
+        le=3e4,
+    )
     anode_radius_m: float = _field(
         DEFAULT_ANODE_RADIUS_M,
         unit="m",
@@ -178,6 +201,11 @@ class Tether(_Section):
             )
         if self.inert_thickness_m > self.inert_width_m:
             raise ValueError("the inert tape is thicker than it is wide")
+        if self.insulated_length_km >= self.length_km:
+            raise ValueError(
+                f"insulated_length_km = {self.insulated_length_km} km must be less than "
+                f"length_km = {self.length_km} km (some of the tape must be bare)"
+            )
         return self
 
     @property
@@ -191,6 +219,21 @@ class Tether(_Section):
     @property
     def thickness_m(self) -> float:
         return self.thickness_um * 1e-6
+
+    @property
+    def insulated_length_m(self) -> float:
+        return self.insulated_length_km * 1e3
+
+    @property
+    def bare_length_m(self) -> float:
+        """The collecting part of the conductive length."""
+        return self.length_m - self.insulated_length_m
+
+    @property
+    def insulation_mass_kg(self) -> float:
+        """The insulating film on both faces of the insulated part (edges neglected)."""
+        film = 2.0 * self.insulation_thickness_um * 1e-6 * self.width_m
+        return self.insulation_density_kg_m3 * film * self.insulated_length_m
 
     @property
     def inert_length_m(self) -> float:
@@ -348,6 +391,66 @@ class Epoch(_Section):
                 f"must be from {EPOCH_MIN:%Y-%m-%d} to before {EPOCH_MAX:%Y-%m-%d}"
             )
         return value
+
+
+class Circuit(_Section):
+    """The element between the tether and its emitter, and when the emitter runs (BETsMA v2.0;
+    physics-notes §8)."""
+
+    element: Literal["none", "power-supply", "resistor"] = _field(
+        "none", doc="A power supply (more current) or a resistor (power for the satellite)"
+    )
+    mode: Literal["passive"] = _field(
+        "passive", doc="'passive': the element aids or loads the motional EMF (drag)"
+    )
+    supply_voltage_V: float | None = _field(
+        None, unit="V", doc="Supply voltage V_ps (element = 'power-supply')", gt=0, le=1e4
+    )
+    supply_power_W: float | None = _field(
+        None,
+        unit="W",
+        doc="Supply power P_ps, instead of a voltage (V_ps = P_ps/I_C)",
+        gt=0,
+        le=1e5,
+    )
+    resistance_ohm: float | None = _field(
+        None, unit="Ω", doc="Load resistance R (element = 'resistor')", gt=0, le=1e7
+    )
+    max_current_A: float | None = _field(
+        None,
+        unit="A",
+        doc="A variable resistor keeps the emitter current I_C at most this",
+        gt=0,
+        le=1e3,
+    )
+    emitter_duty_cycle: float = _field(
+        1.0, doc="Fraction of each emitter period with the emitter on", gt=0, le=1
+    )
+    emitter_period_s: float = _field(600.0, unit="s", doc="Emitter duty-cycle period", gt=0, le=1e7)
+    emitter_sunlight_only: bool = _field(False, doc="Run the emitter only in sunlight")
+
+    @model_validator(mode="after")
+    def _check(self) -> Circuit:
+        supply = {"supply_voltage_V": self.supply_voltage_V, "supply_power_W": self.supply_power_W}
+        given = [k for k, v in supply.items() if v is not None]
+        if self.element == "power-supply":
+            if len(given) != 1:
+                raise ValueError(
+                    "element = 'power-supply' needs exactly one of supply_voltage_V or "
+                    f"supply_power_W (got {', '.join(given) or 'neither'})"
+                )
+        elif given:
+            raise ValueError(
+                f"{' and '.join(given)} belong to element = 'power-supply' "
+                f"(element is {self.element!r})"
+            )
+        if self.element == "resistor" and self.resistance_ohm is None:
+            raise ValueError("element = 'resistor' needs resistance_ohm (> 0 Ω)")
+        if self.element != "resistor" and self.resistance_ohm is not None:
+            raise ValueError(
+                f"resistance_ohm belongs to element = 'resistor' (element is {self.element!r})"
+            )
+        return self
 
 
 class Models(_Section):
@@ -675,6 +778,7 @@ class Mission(BaseModel):
     orbit: Orbit
     epoch: Epoch
     models: Models = Field(default_factory=Models)
+    circuit: Circuit = Field(default_factory=Circuit)
     numerics: Numerics = Field(default_factory=Numerics)
     other_systems: OtherSystems = Field(default_factory=OtherSystems)
     optimization: Optimization = Field(default_factory=Optimization)

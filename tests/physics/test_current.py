@@ -17,7 +17,6 @@ from scipy.special import erfc
 from baretether.physics.current import (
     Contactor,
     Tape,
-    bare_current_kernel,
     characteristic_length,
     parker_murphy_circuit,
     parker_murphy_current,
@@ -48,31 +47,35 @@ def test_oml_current_is_scaled_normalized_solution() -> None:
     L_star = characteristic_length(E, n, TAPE.h_eff_m, AL)
     s = solve_bare_tether(2750.0 / L_star, 20.0 / (E * L_star))
     I_star = AL * E * TAPE.area_m2
-    assert r.I_av_A == pytest.approx(s.i_av * I_star, rel=1e-14)
-    assert r.I_max_A == pytest.approx(s.i_B * I_star, rel=1e-14)
-    assert r.V_max_V == pytest.approx(s.phi_A * E * L_star, rel=1e-14)
-    assert r.anodic_length_m == pytest.approx(s.xi_B * L_star, rel=1e-14)
-    assert r.direction == 1 and r.signed_I_av_A > 0
+    # the kernel uses the fast table: within its bound against the exact solver (1e-7)
+    assert r.current_A == pytest.approx(s.i_av * I_star, rel=1e-7)
+    assert r.max_current_A == pytest.approx(s.i_B * I_star, rel=1e-7)
+    assert r.max_bias_V == pytest.approx(s.phi_A * E * L_star, rel=1e-7)
+    assert r.anodic_length_m == pytest.approx(s.xi_B * L_star, rel=1e-7)
+    assert r.f_e == pytest.approx(s.f_e, rel=1e-7)
 
 
 def test_short_circuit_is_upper_bound() -> None:
     sc = tether_current("short-circuit", 0.15, 1e11, TAPE)
-    assert sc.I_av_A == pytest.approx(AL * 0.15 * TAPE.area_m2, rel=1e-15)
+    assert sc.current_A == pytest.approx(AL * 0.15 * TAPE.area_m2, rel=1e-15)
     for model in ("oml", "beyond-oml"):
-        assert tether_current(model, 0.15, 1e12, TAPE).I_av_A < sc.I_av_A
+        assert tether_current(model, 0.15, 1e12, TAPE).current_A < sc.current_A
 
 
 def test_contactor_rules() -> None:
     one = tether_current("oml", -0.15, 1e11, TAPE, Contactor(1, 20.0))
     two = tether_current("oml", -0.15, 1e11, TAPE, Contactor(2, 20.0))
     forward = tether_current("oml", 0.15, 1e11, TAPE, Contactor(2, 20.0))
-    assert one.direction == 0 and one.I_av_A == 0.0
-    assert two.direction == -1 and two.I_av_A == pytest.approx(forward.I_av_A, rel=1e-15)
-    assert two.signed_I_av_A == -forward.signed_I_av_A
+    assert one.current_A == 0.0 and one.emitter_current_A == 0.0
+    assert two.current_A == -forward.current_A and forward.current_A > 0.0
     # the contactor drop exceeds the whole EMF E_m L = 412 V: no current
-    assert tether_current("oml", 0.15, 1e11, TAPE, Contactor(1, 500.0)).I_av_A == 0.0
-    assert tether_current("oml", 0.0, 1e11, TAPE).I_av_A == 0.0
-    assert tether_current("oml", 0.15, 0.0, TAPE).I_av_A == 0.0
+    assert tether_current("oml", 0.15, 1e11, TAPE, Contactor(1, 500.0)).current_A == 0.0
+    assert tether_current("oml", 0.0, 1e11, TAPE).current_A == 0.0
+    assert tether_current("oml", 0.15, 0.0, TAPE).current_A == 0.0
+    # the emitter off (duty cycle, eclipse) stops it; half on halves it
+    assert tether_current("oml", 0.15, 1e11, TAPE, emitter_on=0.0).current_A == 0.0
+    half = tether_current("oml", 0.15, 1e11, TAPE, emitter_on=0.5).current_A
+    assert half == 0.5 * tether_current("oml", 0.15, 1e11, TAPE).current_A
 
 
 def test_laframboise_transcription() -> None:
@@ -93,11 +96,11 @@ def test_beyond_oml() -> None:
     a = tether_current("beyond-oml", 0.15, 1e10, narrow, T_e_K=1500.0)
     b = tether_current("oml", 0.15, 1e10, narrow)
     assert a.oml_efficiency == pytest.approx(1.0, abs=1e-4)
-    assert a.I_av_A == pytest.approx(b.I_av_A, rel=1e-4)
+    assert a.current_A == pytest.approx(b.current_A, rel=1e-4)
     wide = Tape(2750.0, 0.05, 50e-6, AL)
     c = tether_current("beyond-oml", 0.15, 2e12, wide, T_e_K=1500.0)
     d = tether_current("oml", 0.15, 2e12, wide)
-    assert c.oml_efficiency < 0.9 and c.I_av_A < d.I_av_A
+    assert c.oml_efficiency < 0.9 and c.current_A < d.current_A
     assert c.L_star_m == pytest.approx(d.L_star_m * c.oml_efficiency ** (-2.0 / 3.0))
 
 
@@ -109,14 +112,14 @@ def test_parker_murphy() -> None:
     assert parker_murphy_current(phi_0, n, B, T, R) == pytest.approx(2 * half)
     assert parker_murphy_current(-0.1, n, B, T, R) < half
     E = 0.15
-    current, bias = parker_murphy_circuit(E, n, TAPE, 20.0, B, T, R)
     resistance = TAPE.length_m / (AL * TAPE.area_m2)
+    current, bias = parker_murphy_circuit(E * TAPE.length_m - 20.0, resistance, 0.0, n, B, T, R)
     assert E * TAPE.length_m == pytest.approx(bias + current * resistance + 20.0, rel=1e-12)
     assert current == pytest.approx(parker_murphy_current(bias, n, B, T, R), rel=1e-12)
     r = tether_current("insulated", E, n, TAPE, B_T=B, T_e_K=T, anode_radius_m=R)
-    assert r.I_av_A == pytest.approx(current) and r.V_max_V == pytest.approx(bias)
+    assert r.current_A == pytest.approx(current) and r.max_bias_V == pytest.approx(bias)
     # a bare tape collects far more than a 0.8 m sphere (the reason for bare tethers)
-    assert r.I_av_A < 0.1 * tether_current("oml", E, n, TAPE).I_av_A
+    assert r.current_A < 0.1 * tether_current("oml", E, n, TAPE).current_A
     with pytest.raises(ValueError, match="B_T"):
         tether_current("insulated", E, n, TAPE)
 
@@ -133,19 +136,30 @@ def test_unknown_model_and_bad_inputs() -> None:
 @pytest.mark.parametrize("hc", [1, 2])
 @pytest.mark.parametrize("E_m", [-0.2, -0.01, 0.0, 0.004, 0.08, 0.25])
 @pytest.mark.parametrize("n_e", [0.0, 1e9, 1e11, 3e12])
-def test_kernel_matches_scalar_path(hc: int, E_m: float, n_e: float) -> None:
-    ref = tether_current("oml", E_m, n_e, TAPE, Contactor(hc, 20.0))
-    fast = bare_current_kernel(
-        E_m,
-        n_e,
-        TAPE.length_m,
-        TAPE.h_eff_m,
-        TAPE.area_m2,
-        AL,
-        20.0,
-        hc,
-        1.0,
-        *oml_table().kernel_args(),
+def test_kernel_equals_the_old_table_path(hc: int, E_m: float, n_e: float) -> None:
+    """The one kernel reproduces, bit for bit, the formulas of the inline path it replaced
+    (L* of manual eq. 44, then the table look-up scaled by I* and Φ*)."""
+    from baretether.physics.oml_table import lookup_oml
+
+    r = tether_current("oml", E_m, n_e, TAPE, Contactor(hc, 20.0))
+    flows = E_m != 0.0 and n_e > 0.0 and (E_m > 0.0 or hc == 2)
+    if not flows:
+        assert r.current_A == 0.0 and r.max_current_A == 0.0 and r.f_e == 0.5
+        return
+    E = abs(E_m)
+    factor = 9.0 * math.pi**2 / 128.0 * 9.10938291e-31 / 1.602176565e-19**3
+    L_star = (factor * AL**2 * E * TAPE.h_eff_m**2 / (n_e * n_e)) ** (1.0 / 3.0)
+    t = oml_table()
+    ia, ib, pa, xb, fe = lookup_oml(
+        t.anodic, t.root, t.x0, t.dx, t.z0, t.dz, TAPE.length_m / L_star, 20.0 / (E * L_star)
     )
-    expected = (ref.signed_I_av_A, ref.I_max_A, ref.V_max_V, ref.anodic_length_m, ref.f_e)
-    assert fast == pytest.approx(expected, rel=1e-7, abs=1e-12)
+    I_star = AL * E * TAPE.area_m2
+    sign = 1.0 if E_m > 0 else -1.0
+    assert r.L_star_m == L_star
+    assert (r.current_A, r.max_current_A, r.max_bias_V, r.anodic_length_m, r.f_e) == (
+        sign * ia * I_star,
+        ib * I_star,
+        pa * E * L_star,
+        xb * L_star,
+        fe,
+    )

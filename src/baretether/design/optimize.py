@@ -42,9 +42,15 @@ from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.environment.time import decimal_year
 from baretether.mission import perturbations as pt
 from baretether.mission.circular import orbit_day_samples
-from baretether.mission.context import MissionContext
-from baretether.physics.current import _L_STAR_FACTOR
-from baretether.physics.oml_table import lookup_oml
+from baretether.mission.context import MissionContext, tether_circuit_of
+from baretether.physics.current import (
+    MODEL_OML,
+    CurrentTables,
+    TetherCircuit,
+    characteristic_length,
+    current_tables,
+    tether_current_kernel,
+)
 from baretether.physics.survival import tape_fatal_rate
 
 ALTITUDE_STEP_M = 10e3
@@ -75,12 +81,9 @@ class DailyProfiles:
     @property
     def l_cube_root(self) -> np.ndarray:
         """⟨l^{1/3}⟩ [m^{1/3}] (paper eq. 5) over the samples where the current flows."""
-        l3 = np.where(
-            self.flows,
-            (_L_STAR_FACTOR * self.conductivity_S_m**2 * np.abs(self.E_m) / self.n_e**2)
-            ** (1.0 / 3.0),
-            np.nan,
-        )
+        # l^{1/3} is L* for h = 1 m
+        unit_h = np.vectorize(characteristic_length)(self.E_m, self.n_e, 1.0, self.conductivity_S_m)
+        l3 = np.where(self.flows, unit_h, np.nan)
         return np.nanmean(l3, axis=1)
 
 
@@ -119,32 +122,51 @@ def mean_power_factor(
     flows: np.ndarray,
     lengths: np.ndarray,
     thicknesses: np.ndarray,
-    sigma: float,
-    hc_drop: float,
-    anodic: np.ndarray,
-    root: np.ndarray,
-    x0: float,
-    dx: float,
-    z0: float,
-    dz: float,
+    circuit: TetherCircuit,
+    tables: CurrentTables,
+    emitter_on: float,
 ) -> np.ndarray:
-    """⟨E_m² i_av⟩ [V²/m²] for each (length, thickness) pair and altitude: (n_pairs, n_alt)."""
+    """⟨E_m I_av⟩/(σA) [V²/m²] for each (length, thickness) pair and altitude: (n_pairs, n_alt).
+
+    For the bare tape with no circuit element this is ⟨E_m² i_av⟩ of the paper's eq. 9; the
+    current comes from the one current kernel, with the mission's circuit (OML model, h = the
+    thickness as in the paper, the conductive length split as the mission's).
+    """
     n_alt, n_s = E.shape
     out = np.zeros((lengths.size, n_alt))
     for p in range(lengths.size):
         L, h = lengths[p], thicknesses[p]
+        bare = L - circuit.insulated_length_m
+        if bare <= 0.0:
+            continue
+        area = circuit.width_m * h
+        tape = TetherCircuit(
+            MODEL_OML,
+            bare,
+            circuit.insulated_length_m,
+            circuit.width_m,
+            h,
+            area,
+            circuit.conductivity_S_m,
+            circuit.hollow_cathodes,
+            circuit.emitter_drop_V,
+            circuit.element,
+            circuit.supply_voltage_V,
+            circuit.supply_power_W,
+            circuit.resistance_ohm,
+            circuit.max_current_A,
+            circuit.electron_temperature_K,
+            circuit.anode_radius_m,
+        )
+        sigma_A = circuit.conductivity_S_m * area
         for a in range(n_alt):
             acc = 0.0
             for j in range(n_s):
                 if not flows[a, j]:
                     continue
                 e = E[a, j]
-                n = n_e[a, j]
-                l_star = (_L_STAR_FACTOR * sigma * sigma * e * h * h / (n * n)) ** (1.0 / 3.0)
-                i_av = lookup_oml(anodic, root, x0, dx, z0, dz, L / l_star, hc_drop / (e * l_star))[
-                    0
-                ]
-                acc += e * e * i_av
+                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on)
+                acc += e * state.current_A / sigma_A
             out[p, a] = acc / n_s
     return out
 
@@ -194,23 +216,15 @@ def optimize(
     pairs = list(itertools.product(range(L.size), range(h.size)))
     pair_L = np.array([L[i] for i, _ in pairs])
     pair_h = np.array([h[k] for _, k in pairs])
-    from baretether.physics.oml_table import oml_table
-
-    table = oml_table()
     power = mean_power_factor(
         prof.E_m,
         prof.n_e,
         prof.flows,
         pair_L,
         pair_h,
-        sigma,
-        m.tether.hc_potential_drop_V,
-        table.anodic,
-        table.root,
-        table.x0,
-        table.dx,
-        table.z0,
-        table.dz,
+        tether_circuit_of(m),
+        current_tables(),
+        float(m.circuit.emitter_duty_cycle),
     )  # (pairs, alt)
     H = prof.altitudes_m
     r = EARTH_RADIUS_M + H

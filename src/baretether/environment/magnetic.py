@@ -318,7 +318,7 @@ def _dipole(pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float) -> 
 
 
 @njit(cache=True)
-def _dipole_point(
+def dipole_point(
     pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float
 ) -> tuple[float, float, float]:
     """:func:`_dipole` at one point (offset[:3] is the centre; extra entries are ignored)."""

@@ -35,7 +35,7 @@ from numba import njit
 from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.mission import perturbations as pt
-from baretether.mission.context import MissionContext
+from baretether.mission.context import MissionContext, emitter_schedule
 from baretether.mission.result import DeorbitResult, Progress, finished_result
 from baretether.physics.survival import cut_rate_kernel
 
@@ -61,6 +61,10 @@ NODE_FIELDS = (
     "current_fraction",
     "anodic_length_m",
     "B_nT",
+    "emitter_current_A",
+    "supply_power_W",
+    "harvested_power_W",
+    "sunlit",
 )
 
 
@@ -137,7 +141,9 @@ def node_rows(ctx: MissionContext, t_node: float, altitudes_m: np.ndarray) -> np
     raan, incl = _node_plane(ctx, t_node)
     out = np.empty((altitudes_m.size, len(NODE_FIELDS)))
     altitudes = np.ascontiguousarray(altitudes_m, dtype=float)
-    _node_averages(t_node, altitudes, raan, incl, params, ctx.env, out)
+    # the duty cycle enters as its fraction: the samples would alias with its period
+    env = ctx.env._replace(schedule=emitter_schedule(ctx.mission, averaged=True))
+    _node_averages(t_node, altitudes, raan, incl, params, env, out)
     return out
 
 
@@ -182,6 +188,10 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
                 sums[10] += diag[pt.D_G]
                 sums[12] += diag[pt.D_LAB]
                 sums[13] += math.sqrt(diag[pt.D_BX] ** 2 + diag[pt.D_BY] ** 2 + diag[pt.D_BZ] ** 2)
+                sums[14] += diag[pt.D_EMITTER]
+                sums[15] += diag[pt.D_SUPPLY]
+                sums[16] += diag[pt.D_HARVEST]
+                sums[17] += diag[pt.D_SUNLIT]
         for f in range(len(NODE_FIELDS)):
             out[k, f] = sums[f] / n
         out[k, 2] = i_max

@@ -4,8 +4,9 @@
 :func:`baretether.mission.perturbations.evaluate`: the parameter vector and the
 :class:`~baretether.mission.perturbations.KernelEnvironment` (the magnetic model's
 coefficients, the ionosphere and atmosphere representations with the mission's per-day solar
-drivers, the OML table, the cut-rate table for the current inclination and the beyond-OML G
-table). The ionosphere and atmosphere cover every date from 1957 to 2130 and are shared by all
+drivers, the tether circuit and the current kernel's tables, the emitter schedule, the cut-rate
+table for the current inclination). The ionosphere and atmosphere cover every date from 1957 to
+2130 and are shared by all
 missions of a process (cached on disk once, loaded once); only the cut-rate table has a time
 window, extended as the mission goes on and rebuilt when the inclination drifts by more than
 0.5° (as BETsMA does).
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -32,18 +32,17 @@ from baretether.environment.solar import (
 )
 from baretether.environment.time import decimal_year, seconds_since_j2000
 from baretether.mission import perturbations as pt
-from baretether.physics.current import Tape
+from baretether.physics.current import (
+    Contactor,
+    Element,
+    Tape,
+    TetherCircuit,
+    current_tables,
+    tether_circuit,
+)
 from baretether.physics.forces import tether_frontal_area_m2
-from baretether.physics.laframboise import oml_reduction_factor
-from baretether.physics.oml_table import oml_table
 from baretether.physics.survival import CutRateTable, build_cut_rate_table
 
-CURRENT_CODES = {
-    "short-circuit": pt.CURRENT_SHORT,
-    "oml": pt.CURRENT_OML,
-    "beyond-oml": pt.CURRENT_BEYOND,
-    "insulated": pt.CURRENT_INSULATED,
-}
 INCLINATION_UPDATE_RAD = math.radians(0.5)
 """BETsMA updates ṅ_c(H, i) each time the inclination changes by 0.5° (manual §0.4.4)."""
 
@@ -57,11 +56,37 @@ def solar_drivers(mission: Mission) -> SolarDrivers:
     return constant_drivers(models.solar, models.solar_description)
 
 
-@lru_cache(maxsize=1)
-def _oml_reduction_table() -> tuple[np.ndarray, np.ndarray]:
-    """(radius/Debye, beyond-OML G) on 2001 points, computed once per process."""
-    radius = np.linspace(0.0, 100.0, 2001)
-    return radius, np.array([oml_reduction_factor(x) for x in radius])
+def tether_circuit_of(mission: Mission) -> TetherCircuit:
+    """The current kernel's input for the mission's tether, circuit and current model."""
+    t, c = mission.tether, mission.circuit
+    tape = Tape(t.bare_length_m, t.width_m, t.thickness_m, t.conductor.conductivity_S_m)
+    element = Element(
+        kind=c.element,
+        supply_voltage_V=c.supply_voltage_V or 0.0,
+        supply_power_W=c.supply_power_W or 0.0,
+        resistance_ohm=c.resistance_ohm or 0.0,
+        max_current_A=c.max_current_A if c.max_current_A is not None else math.inf,
+    )
+    return tether_circuit(
+        mission.models.current,
+        tape,
+        Contactor(t.hollow_cathodes, t.hc_potential_drop_V),
+        element,
+        insulated_length_m=t.insulated_length_m,
+        T_e_K=mission.models.electron_temperature_K,
+        anode_radius_m=t.anode_radius_m,
+    )
+
+
+def emitter_schedule(mission: Mission, averaged: bool = False) -> pt.EmitterSchedule:
+    """The emitter's duty cycle and sunlight rule (``averaged`` for orbit-averaged models)."""
+    c = mission.circuit
+    return pt.EmitterSchedule(
+        duty_cycle=float(c.emitter_duty_cycle),
+        period_s=float(c.emitter_period_s),
+        sunlight_only=bool(c.emitter_sunlight_only),
+        averaged=averaged,
+    )
 
 
 @dataclass
@@ -85,31 +110,16 @@ class MissionContext:
         m = mission
         start = m.epoch.start
         t0 = seconds_since_j2000(start)
-        tape = Tape(
-            m.tether.length_m,
-            m.tether.width_m,
-            m.tether.thickness_m,
-            m.tether.conductor.conductivity_S_m,
-        )
         p = np.zeros(pt.N_PARAMS)
-        p[pt.P_LENGTH] = tape.length_m
-        p[pt.P_H_EFF] = tape.h_eff_m
-        p[pt.P_AREA] = tape.area_m2
-        p[pt.P_SIGMA] = tape.conductivity_S_m
-        p[pt.P_HC_DROP] = m.tether.hc_potential_drop_V
-        p[pt.P_N_HC] = m.tether.hollow_cathodes
+        p[pt.P_LENGTH] = m.tether.length_m
         p[pt.P_MASS] = m.satellite.mass_kg
         p[pt.P_DRAG_AREA_OVER_MASS] = (
-            m.satellite.area_m2 + tether_frontal_area_m2(tape.width_m, tape.length_m)
+            m.satellite.area_m2 + tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
         ) / m.satellite.mass_kg
         p[pt.P_UPWARD] = 1.0 if m.orbit.prograde else 0.0
         p[pt.P_MAGNETIC] = pt.MAGNETIC_IGRF if m.models.magnetic == "igrf" else pt.MAGNETIC_DIPOLE
-        p[pt.P_CURRENT] = CURRENT_CODES[m.models.current]
         p[pt.P_DRAG] = 1.0 if m.models.drag else 0.0
         p[pt.P_J2] = 1.0 if m.models.j2 else 0.0
-        p[pt.P_TE] = m.models.electron_temperature_K
-        p[pt.P_ANODE_RADIUS] = m.tether.anode_radius_m
-        p[pt.P_WIDTH] = tape.width_m
         p[pt.P_T0] = t0
         p[pt.P_YEAR0] = decimal_year(t0)
         p[pt.P_NMAX] = 13
@@ -195,8 +205,6 @@ class MissionContext:
             b0, u_m, offset = EccentricDipole(m.epoch.start).parameters()
         else:
             b0, u_m, offset = Dipole(m.epoch.start).b_eq, np.array([0.0, 0.0, -1.0]), np.zeros(3)
-        table = oml_table()
-        radius, g_values = _oml_reduction_table()
         cut = self._cut
         self.env = pt.KernelEnvironment(
             mag_epochs=epochs,
@@ -206,14 +214,12 @@ class MissionContext:
             dip_offset=np.append(offset, b0),
             ion=self.ionosphere.kernel,
             atm=self.atmosphere.kernel,
-            oml_anodic=table.anodic,
-            oml_root=table.root,
-            oml_f=np.array([table.x0, table.dx, table.z0, table.dz]),
+            circuit=tether_circuit_of(m),
+            current_tables=current_tables(),
+            schedule=emitter_schedule(m),
             cut_alts=cut.altitudes_m,
             cut_years=cut.years,
             cut_log=cut.log_rate,
-            g_radius=radius,
-            g_values=g_values,
         )
 
     # -- conveniences ----------------------------------------------------------------------------

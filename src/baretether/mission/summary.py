@@ -74,6 +74,7 @@ def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
         satellite_kg=mission.satellite.mass_kg,
         conductive_kg=t.conductive_mass_kg,
         inert_kg=inert,
+        insulation_kg=t.insulation_mass_kg,
         hollow_cathodes=t.hollow_cathodes,
         current_on_time_s=current_on_time_s(result),
         max_current_A=float(np.max(result.columns["I_max_A"])),

@@ -1,4 +1,9 @@
-"""Tether current in physical units: scales, contactor logic and the four current models.
+"""The tether current: one numba kernel for every current model, circuit element and contactor.
+
+:func:`tether_current_kernel` is the only place where the current is computed: the propagators,
+the circular model, the optimization module and the tests all call it (the friendly
+:func:`tether_current` wraps it for scalar use). Its inputs carry names: the mission's
+:class:`TetherCircuit`, the cached :class:`CurrentTables`; its result is a :class:`CurrentState`.
 
 Scales (manual eqs. 43–44, physics-notes §2), for a tape of width w, thickness t, conductivity σ:
 
@@ -6,50 +11,375 @@ Scales (manual eqs. 43–44, physics-notes §2), for a tape of width w, thicknes
     I* = σ |E_m| A,   Φ* = |E_m| L*,
     L* = [ (9π²/128) m_e σ² |E_m| h² / (e³ N₀² G²) ]^{1/3}
 
-and ξ_L = L/L*, φ_C = |ΔV_HC|/(|E_m| L*). The average current is I_av = i_av I*, the maximum
-current (at B) i_B I*, the maximum (anode) bias φ_A Φ*, the anodic length ξ_B L*.
+and ξ_L = L_b/L* over the bare segment L_b. The average current is I_av = i_av I*, the maximum
+current (at B, or at C when the whole segment collects) i_C I*, the maximum bias φ_A Φ*.
 
 Contactor (manual §0.6.2.1(e), Fig. 1): the tether axis u_t is fixed by the deployment (up for
-prograde, down for retrograde) and E_m = u_t·((v − ω_E × r) × B). With one hollow cathode the
-current flows only while E_m > 0; with two (one at each end) it flows either way, with |E_m|,
-and the anodic end swaps. :attr:`TetherCurrent.direction` is +1 along u_t, −1 against, 0 none.
+prograde, down for retrograde) and E_m = u_t·((v − ω_E × r) × B). With one hollow cathode (at the
+satellite) the current flows only while E_m > 0; with two (one at each end) it flows either way,
+with |E_m|, and the anodic end swaps. The sign of :attr:`CurrentState.current_A` is the
+direction along u_t. ``emitter_on`` ∈ [0, 1] scales the current: 0 while the emitter is off
+(duty cycle, eclipse), a fraction for orbit-averaged models.
+
+Circuit (physics-notes §8; BETsMA v2.0, Sánchez-Arriaga et al., Acta Astronautica 198, 2022).
+Between the bare segment's cathodic end C and the emitter at the satellite lie an insulated
+segment of length L_i (EMF E_m L_i, resistance R_i = L_i/(σA), no collection) and the element:
+
+    bias at C:  ΔV(L_b) = −ΔV_em + V_ps − R I_C + E_m L_i − R_i I_C,   V_ps = P_ps/I_C if power-set
+
+a supply aiding the motional field (it consumes V_ps I_C) or a resistor (it delivers R I_C² to the
+satellite); ``max_current_A`` is a variable resistor keeping I_C ≤ I_max (it delivers the power it
+takes up). Normalized, this is :func:`baretether.physics.oml_table.lookup_circuit`'s end bias
+−φ_C(i_C), whose φ_C0 may be negative. With the current reversed (two cathodes, E_m < 0) the far
+cathode closes the circuit directly: no element, and the insulated segment, now at the anodic
+end, carries no current.
 
 Models, selected by name as in BETsMA:
 
-- ``short-circuit``: the upper bound i_av = 1 (ideal collection and contactor, no drop).
-- ``oml``: the bare tape in the orbital-motion-limited regime, G = 1 (exact solver).
+- ``short-circuit``: the upper bound I = I* (ideal collection and contactor, no drop).
+- ``oml``: the bare tape in the orbital-motion-limited regime, G = 1 (fast exact table).
 - ``beyond-oml``: OML with L* ∝ G^{-2/3}, G from Laframboise's cylinder results at the tape's
   equivalent radius w/4 in electron Debye lengths (see :mod:`baretether.physics.laframboise`).
 - ``insulated``: an insulated tether with a spherical anode of radius R_a at the far end,
   collecting the Parker–Murphy current (Parker & Murphy, J. Geophys. Res. 72, 1967):
   I = (I_th/2)(1 + √(Φ/Φ₀)), Φ₀ = e B² R_a²/(8 m_e), I_th = 4πR_a² e n_e √(kT_e/2πm_e), with
   Boltzmann retardation I = (I_th/2) e^{eΦ/kT_e} for Φ < 0. The circuit closes through the tether
-  resistance and the hollow cathode: E_m L = Φ + I L/(σA) + |ΔV_HC|. Default R_a = 0.8 m (the
-  TSS-1R satellite, 1.6 m across).
+  resistance, the element and the hollow cathode: E_m L + V_ps = Φ + I (L/(σA) + R) + |ΔV_HC|.
+  Default R_a = 0.8 m (the TSS-1R satellite, 1.6 m across).
+
+Adding a model: a code in ``CURRENT_MODELS``, a branch in :func:`tether_current_kernel`, its
+fields in :class:`TetherCircuit` and the schema, its tests (docs/architecture.md).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
-from baretether.constants import BOLTZMANN_J_K, ELECTRON_MASS_KG, ELEMENTARY_CHARGE_C
-from baretether.physics.laframboise import oml_reduction_factor
-from baretether.physics.oml import solve_bare_tether
-from baretether.physics.oml_table import lookup_oml
-from baretether.physics.plasma import (
-    DEFAULT_ANODE_RADIUS_M,
-    DEFAULT_ELECTRON_TEMPERATURE_K,
-    electron_debye_length,
-    electron_thermal_flux_current_density,
+from baretether.constants import (
+    BOLTZMANN_J_K,
+    ELECTRON_MASS_KG,
+    ELEMENTARY_CHARGE_C,
+    VACUUM_PERMITTIVITY_F_M,
 )
+from baretether.physics.laframboise import oml_reduction_factor
+from baretether.physics.oml_table import lookup_circuit, lookup_oml, oml_table
+from baretether.physics.plasma import DEFAULT_ANODE_RADIUS_M, DEFAULT_ELECTRON_TEMPERATURE_K
 
 CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated")
-_L_STAR_FACTOR = 9.0 * math.pi**2 / 128.0 * ELECTRON_MASS_KG / ELEMENTARY_CHARGE_C**3
+MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED = range(4)
+CIRCUIT_ELEMENTS = ("none", "power-supply", "resistor")
+ELEMENT_NONE, ELEMENT_SUPPLY, ELEMENT_RESISTOR = range(3)
+L_STAR_FACTOR = 9.0 * math.pi**2 / 128.0 * ELECTRON_MASS_KG / ELEMENTARY_CHARGE_C**3
+"""(9π²/128) m_e/e³, the constant of L* (manual eq. 44)."""
+
+
+class TetherCircuit(NamedTuple):
+    """The tether and its circuit, the kernel's per-mission input (SI units)."""
+
+    model: int  # index into CURRENT_MODELS
+    bare_length_m: float
+    insulated_length_m: float
+    width_m: float
+    h_eff_m: float  # 2A/p
+    area_m2: float
+    conductivity_S_m: float
+    hollow_cathodes: int  # 1 (at the satellite) or 2 (one at each end)
+    emitter_drop_V: float  # |ΔV_HC|
+    element: int  # index into CIRCUIT_ELEMENTS
+    supply_voltage_V: float  # used when supply_power_W is 0
+    supply_power_W: float  # > 0: a power-set supply
+    resistance_ohm: float
+    max_current_A: float  # inf: no cap
+    electron_temperature_K: float
+    anode_radius_m: float
+
+
+class CurrentTables(NamedTuple):
+    """Cached tables of the kernel: the fast OML table and the beyond-OML G curve."""
+
+    oml_anodic: np.ndarray
+    oml_root: np.ndarray
+    oml_grid: np.ndarray  # x0, dx, z0, dz
+    g_radius: np.ndarray  # tape radius w/4 over λ_De
+    g_values: np.ndarray
+
+
+class CurrentState(NamedTuple):
+    """The tether's electrical state at one point of the orbit (SI units)."""
+
+    current_A: float  # ∫ I dx / L over the whole tether, signed along u_t (the force's current)
+    i_av: float  # I_av/I* over the bare segment
+    emitter_current_A: float  # I_C, into the emitter
+    max_current_A: float
+    max_bias_V: float
+    L_star_m: float
+    anodic_length_m: float
+    f_e: float  # force centre over the whole tether, from the anodic end
+    oml_efficiency: float  # G
+    supply_power_W: float  # drawn from the supply
+    harvested_power_W: float  # delivered by the resistor and the current limiter
+
+
+@cache
+def current_tables() -> CurrentTables:
+    """The kernel's tables: the OML table (cached on disk) and G on 2001 radii (per process)."""
+    table = oml_table()
+    radius = np.linspace(0.0, 100.0, 2001)
+    return CurrentTables(
+        oml_anodic=table.anodic,
+        oml_root=table.root,
+        oml_grid=np.array([table.x0, table.dx, table.z0, table.dz]),
+        g_radius=radius,
+        g_values=np.array([oml_reduction_factor(x) for x in radius]),
+    )
+
+
+@njit(cache=True)
+def characteristic_length(
+    E_m: float, n_e: float, h_eff_m: float, conductivity_S_m: float, G: float = 1.0
+) -> float:
+    """L* [m] (manual eq. 44); infinite when n_e, E_m or G is 0 (no collection)."""
+    E = abs(E_m)
+    if n_e <= 0.0 or G <= 0.0 or E == 0.0:
+        return math.inf
+    return (L_STAR_FACTOR * conductivity_S_m**2 * E * h_eff_m**2 / (n_e * n_e * G * G)) ** (
+        1.0 / 3.0
+    )
+
+
+@njit(cache=True)
+def parker_murphy_current(
+    bias_V: float, n_e: float, B_T: float, T_e_K: float, radius_m: float
+) -> float:
+    """Parker–Murphy current [A] to a sphere of radius R at bias Φ (Boltzmann for Φ < 0)."""
+    half_thermal = _half_thermal(n_e, T_e_K, radius_m)
+    if bias_V < 0.0:
+        return half_thermal * math.exp(ELEMENTARY_CHARGE_C * bias_V / (BOLTZMANN_J_K * T_e_K))
+    phi_0 = ELEMENTARY_CHARGE_C * B_T**2 * radius_m**2 / (8.0 * ELECTRON_MASS_KG)
+    return half_thermal * (1.0 + math.sqrt(bias_V / phi_0))
+
+
+@njit(cache=True)
+def parker_murphy_bias(
+    current_A: float, n_e: float, B_T: float, T_e_K: float, radius_m: float
+) -> float:
+    """The bias [V] at which the Parker–Murphy sphere collects ``current_A`` (the inverse law)."""
+    ratio = current_A / _half_thermal(n_e, T_e_K, radius_m)
+    if ratio >= 1.0:
+        phi_0 = ELEMENTARY_CHARGE_C * B_T**2 * radius_m**2 / (8.0 * ELECTRON_MASS_KG)
+        return phi_0 * (ratio - 1.0) ** 2
+    return BOLTZMANN_J_K * T_e_K / ELEMENTARY_CHARGE_C * math.log(ratio)
+
+
+@njit(cache=True)
+def _half_thermal(n_e: float, T_e_K: float, radius_m: float) -> float:
+    """Half the random thermal current to a sphere, 2πR² e n_e √(kT_e/2πm_e) [A]."""
+    j_th = (
+        ELEMENTARY_CHARGE_C
+        * n_e
+        * math.sqrt(BOLTZMANN_J_K * T_e_K / (2.0 * math.pi * ELECTRON_MASS_KG))
+    )
+    return 2.0 * math.pi * radius_m**2 * j_th
+
+
+@njit(cache=True)
+def parker_murphy_circuit(
+    emf_V: float,
+    resistance_ohm: float,
+    supply_power_W: float,
+    n_e: float,
+    B_T: float,
+    T_e_K: float,
+    radius_m: float,
+) -> tuple[float, float]:
+    """(current [A], anode bias [V]) of emf + P/I = Φ(I) + I R, Φ the inverse Parker–Murphy law.
+
+    The residual falls monotonically in ln I: bisection to 1e-13 in ln I.
+    """
+    half = _half_thermal(n_e, T_e_K, radius_m)
+    lo = math.log(half) - 80.0
+    hi = math.log(max(half, abs(emf_V) / resistance_ohm, 1e-30)) + 1.0
+    if supply_power_W > 0.0:
+        hi = max(hi, 0.5 * math.log(supply_power_W / resistance_ohm) + 1.0)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        current = math.exp(mid)
+        bias = parker_murphy_bias(current, n_e, B_T, T_e_K, radius_m)
+        if emf_V + supply_power_W / current - current * resistance_ohm - bias > 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-13:
+            break
+    current = math.exp(0.5 * (lo + hi))
+    return current, parker_murphy_bias(current, n_e, B_T, T_e_K, radius_m)
+
+
+@njit(cache=True)
+def oml_efficiency(circuit: TetherCircuit, tables: CurrentTables, n_e: float) -> float:
+    """G = I/I_OML: 1 except for ``beyond-oml`` (Laframboise at radius w/4 over λ_De)."""
+    if circuit.model != MODEL_BEYOND or n_e <= 0.0:
+        return 1.0
+    debye = math.sqrt(
+        VACUUM_PERMITTIVITY_F_M
+        * BOLTZMANN_J_K
+        * circuit.electron_temperature_K
+        / (n_e * ELEMENTARY_CHARGE_C**2)
+    )
+    return np.interp(circuit.width_m / 4.0 / debye, tables.g_radius, tables.g_values)
+
+
+@njit(cache=True)
+def tether_current_kernel(
+    E_m: float,
+    n_e: float,
+    B_T: float,
+    circuit: TetherCircuit,
+    tables: CurrentTables,
+    emitter_on: float,
+) -> CurrentState:
+    """The tether's current for motional field E_m [V/m] (along u_t), electron density n_e
+    [m⁻³] and field magnitude B_T [T] (``insulated`` only). Never NaN for finite inputs."""
+    G = oml_efficiency(circuit, tables, n_e)
+    E = abs(E_m)
+    L_star = characteristic_length(E, n_e, circuit.h_eff_m, circuit.conductivity_S_m, G)
+    sign = 1.0 if E_m > 0.0 else -1.0
+    flows = (
+        E > 0.0 and n_e > 0.0 and emitter_on > 0.0 and (E_m > 0.0 or circuit.hollow_cathodes > 1)
+    )
+    none = CurrentState(0.0, 0.0, 0.0, 0.0, 0.0, L_star, 0.0, 0.5, G, 0.0, 0.0)
+    if not flows:
+        return none
+    forward = E_m > 0.0
+    L_b = circuit.bare_length_m
+    L_i = circuit.insulated_length_m if forward else 0.0
+    length = circuit.bare_length_m + circuit.insulated_length_m
+    element = circuit.element if forward else ELEMENT_NONE
+    V_ps, P_ps, R = 0.0, 0.0, 0.0
+    if element == ELEMENT_SUPPLY:
+        if circuit.supply_power_W > 0.0:
+            P_ps = circuit.supply_power_W
+        else:
+            V_ps = circuit.supply_voltage_V
+    elif element == ELEMENT_RESISTOR:
+        R = circuit.resistance_ohm
+    sigma_A = circuit.conductivity_S_m * circuit.area_m2
+    I_star = circuit.conductivity_S_m * E * circuit.area_m2
+    I_cap = circuit.max_current_A if forward else math.inf
+
+    if circuit.model == MODEL_SHORT:
+        current = min(I_star, I_cap)
+        return CurrentState(
+            sign * current * emitter_on,
+            current / I_star,
+            current * emitter_on,
+            current,
+            0.0,
+            L_star,
+            L_b,
+            0.5,
+            1.0,
+            0.0,
+            0.0,
+        )
+    if circuit.model == MODEL_INSULATED:
+        emf = E * length - circuit.emitter_drop_V + V_ps
+        current, bias = parker_murphy_circuit(
+            emf,
+            length / sigma_A + R,
+            P_ps,
+            n_e,
+            B_T,
+            circuit.electron_temperature_K,
+            circuit.anode_radius_m,
+        )
+        harvested = R * current * current
+        if current > I_cap:
+            # the limiter takes up what the anode, the tape and R no longer drop at I_cap
+            limited_bias = parker_murphy_bias(
+                I_cap, n_e, B_T, circuit.electron_temperature_K, circuit.anode_radius_m
+            )
+            taken = emf + P_ps / I_cap - limited_bias - I_cap * (length / sigma_A + R)
+            current, bias = I_cap, limited_bias
+            harvested = R * current * current + max(taken, 0.0) * current
+        drawn = V_ps * current + P_ps
+        return CurrentState(
+            sign * current * emitter_on,
+            current / I_star,
+            current * emitter_on,
+            current,
+            bias,
+            L_star,
+            0.0,
+            0.5,
+            1.0,
+            drawn * emitter_on,
+            harvested * emitter_on,
+        )
+    # bare tape (oml, beyond-oml)
+    if not math.isfinite(L_star):
+        return none
+    g = tables.oml_grid
+    xi_L = L_b / L_star
+    phi_C0 = (circuit.emitter_drop_V - V_ps - E * L_i) / (E * L_star)
+    rho = (R * sigma_A + L_i) / L_star
+    p = P_ps / (I_star * E * L_star)
+    i_max = I_cap / I_star
+    cap = 0.0
+    if rho == 0.0 and p == 0.0 and phi_C0 >= 0.0 and not math.isfinite(i_max):
+        i_av, i_C, phi_A, xi_B, f_e = lookup_oml(
+            tables.oml_anodic, tables.oml_root, g[0], g[1], g[2], g[3], xi_L, phi_C0
+        )
+        end = -phi_C0
+    else:
+        i_av, i_C, phi_A, xi_B, f_e, end, cap = lookup_circuit(
+            tables.oml_anodic,
+            tables.oml_root,
+            g[0],
+            g[1],
+            g[2],
+            g[3],
+            xi_L,
+            phi_C0,
+            rho,
+            p,
+            i_max,
+        )
+    if i_C <= 0.0:
+        return none
+    I_C = i_C * I_star
+    if L_i > 0.0:
+        # the insulated segment carries I_C over [L_b, L_b + L_i] from A
+        bare_charge = i_av * I_star * L_b
+        total = bare_charge + I_C * L_i
+        current = total / length
+        f_e = (f_e * L_b * bare_charge + I_C * L_i * (L_b + 0.5 * L_i)) / (length * total)
+    else:
+        current = i_av * I_star * L_b / length if length != L_b else i_av * I_star
+    drawn = V_ps * I_C + P_ps
+    harvested = R * I_C * I_C + cap * E * L_star * I_C
+    return CurrentState(
+        sign * current * emitter_on,
+        i_av,
+        I_C * emitter_on,
+        I_C,
+        max(phi_A, end) * E * L_star,
+        L_star,
+        xi_B * L_star,
+        f_e,
+        G,
+        drawn * emitter_on,
+        harvested * emitter_on,
+    )
+
+
+# --- the scalar, friendly layer -----------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -89,35 +419,55 @@ class Contactor:
 
 
 @dataclass(frozen=True)
-class TetherCurrent:
-    """Current and voltage of the tether at one point of the orbit (SI units)."""
+class Element:
+    """The circuit element between the tether and the emitter, and the current cap."""
 
-    model: str
-    direction: int
-    I_av_A: float
-    I_max_A: float
-    V_max_V: float
-    anodic_length_m: float
-    f_e: float
-    i_av: float
-    L_star_m: float
-    I_star_A: float
-    oml_efficiency: float
-
-    @property
-    def signed_I_av_A(self) -> float:
-        """Average current along the fixed tether axis u_t (the force is I_av L u_t × B)."""
-        return self.direction * self.I_av_A
+    kind: str = "none"  # one of CIRCUIT_ELEMENTS
+    supply_voltage_V: float = 0.0
+    supply_power_W: float = 0.0
+    resistance_ohm: float = 0.0
+    max_current_A: float = math.inf
 
 
-def characteristic_length(
-    E_m: float, n_e: float, h_eff_m: float, conductivity_S_m: float, G: float = 1.0
-) -> float:
-    """L* [m] (manual eq. 44); infinite when n_e = 0 or G = 0 (no collection)."""
-    if n_e <= 0.0 or G <= 0.0:
-        return math.inf
-    return (_L_STAR_FACTOR * conductivity_S_m**2 * abs(E_m) * h_eff_m**2 / (n_e**2 * G**2)) ** (
-        1.0 / 3.0
+def tether_circuit(
+    model: str,
+    tape: Tape,
+    contactor: Contactor = Contactor(),
+    element: Element = Element(),
+    *,
+    insulated_length_m: float = 0.0,
+    T_e_K: float = DEFAULT_ELECTRON_TEMPERATURE_K,
+    anode_radius_m: float = DEFAULT_ANODE_RADIUS_M,
+) -> TetherCircuit:
+    """The kernel input for a tape whose bare part is ``tape.length_m`` (plus an insulated
+    segment of ``insulated_length_m``). Raises ValueError naming a bad model or value."""
+    if model not in CURRENT_MODELS:
+        raise ValueError(f"current model {model!r}: must be one of {', '.join(CURRENT_MODELS)}")
+    if element.kind not in CIRCUIT_ELEMENTS:
+        raise ValueError(
+            f"circuit element {element.kind!r}: must be one of {', '.join(CIRCUIT_ELEMENTS)}"
+        )
+    if contactor.hollow_cathodes not in (1, 2):
+        raise ValueError(f"hollow_cathodes = {contactor.hollow_cathodes!r}: must be 1 or 2")
+    if not T_e_K > 0.0:
+        raise ValueError(f"T_e_K = {T_e_K!r}: must be > 0")
+    return TetherCircuit(
+        model=CURRENT_MODELS.index(model),
+        bare_length_m=float(tape.length_m),
+        insulated_length_m=float(insulated_length_m),
+        width_m=float(tape.width_m),
+        h_eff_m=float(tape.h_eff_m),
+        area_m2=float(tape.area_m2),
+        conductivity_S_m=float(tape.conductivity_S_m),
+        hollow_cathodes=int(contactor.hollow_cathodes),
+        emitter_drop_V=float(contactor.hc_drop_V),
+        element=CIRCUIT_ELEMENTS.index(element.kind),
+        supply_voltage_V=float(element.supply_voltage_V),
+        supply_power_W=float(element.supply_power_W),
+        resistance_ohm=float(element.resistance_ohm),
+        max_current_A=float(element.max_current_A),
+        electron_temperature_K=float(T_e_K),
+        anode_radius_m=float(anode_radius_m),
     )
 
 
@@ -127,159 +477,35 @@ def tether_current(
     n_e: float,
     tape: Tape,
     contactor: Contactor = Contactor(),
+    element: Element = Element(),
     *,
     B_T: float | None = None,
+    insulated_length_m: float = 0.0,
     T_e_K: float = DEFAULT_ELECTRON_TEMPERATURE_K,
     anode_radius_m: float = DEFAULT_ANODE_RADIUS_M,
-) -> TetherCurrent:
-    """The tether current for motional field ``E_m`` [V/m] and electron density ``n_e`` [m⁻³].
+    emitter_on: float = 1.0,
+) -> CurrentState:
+    """:func:`tether_current_kernel` at one point, with checked inputs.
 
     ``B_T`` (field magnitude, tesla) is needed by ``insulated`` only; ``T_e_K`` by ``beyond-oml``
     and ``insulated``. Raises ValueError for an unknown model or non-physical inputs.
     """
-    if model not in CURRENT_MODELS:
-        raise ValueError(f"current model {model!r}: must be one of {', '.join(CURRENT_MODELS)}")
-    for name, value in (("E_m", E_m), ("n_e", n_e), ("T_e_K", T_e_K)):
+    circuit = tether_circuit(
+        model,
+        tape,
+        contactor,
+        element,
+        insulated_length_m=insulated_length_m,
+        T_e_K=T_e_K,
+        anode_radius_m=anode_radius_m,
+    )
+    for name, value in (("E_m", E_m), ("n_e", n_e)):
         if not math.isfinite(value):
             raise ValueError(f"{name} = {value!r}: must be finite")
-    if n_e < 0.0 or T_e_K <= 0.0:
-        raise ValueError(f"n_e = {n_e!r} must be ≥ 0 and T_e_K = {T_e_K!r} > 0")
-    if contactor.hollow_cathodes not in (1, 2):
-        raise ValueError(f"hollow_cathodes = {contactor.hollow_cathodes!r}: must be 1 or 2")
-
-    direction = 1 if E_m > 0.0 else (-1 if E_m < 0.0 else 0)
-    if direction < 0 and contactor.hollow_cathodes == 1:
-        direction = 0  # the only cathode is at the wrong end
-    E = abs(E_m)
-    I_star = tape.conductivity_S_m * E * tape.area_m2
-    G = 1.0
-    if model == "beyond-oml" and n_e > 0.0:
-        G = oml_reduction_factor(tape.equivalent_radius_m / electron_debye_length(n_e, T_e_K))
-    L_star = characteristic_length(E, n_e, tape.h_eff_m, tape.conductivity_S_m, G)
-    none = TetherCurrent(model, 0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, L_star, I_star, G)
-    if direction == 0 or E == 0.0:
-        return none
-
-    if model == "short-circuit":
-        return TetherCurrent(
-            model, direction, I_star, I_star, 0.0, tape.length_m, 0.5, 1.0, L_star, I_star, 1.0
-        )
-    if model == "insulated":
-        if B_T is None or not (math.isfinite(B_T) and B_T > 0.0):
-            raise ValueError(f"B_T = {B_T!r}: the insulated model needs the field magnitude > 0")
-        if n_e == 0.0:
-            return none
-        current, bias = parker_murphy_circuit(
-            E, n_e, tape, contactor.hc_drop_V, B_T, T_e_K, anode_radius_m
-        )
-        return TetherCurrent(
-            model,
-            direction,
-            current,
-            current,
-            bias,
-            0.0,
-            0.5,
-            current / I_star,
-            L_star,
-            I_star,
-            1.0,
-        )
-    if not math.isfinite(L_star):
-        return none
-    sol = solve_bare_tether(tape.length_m / L_star, contactor.hc_drop_V / (E * L_star))
-    if not sol.collecting:
-        return none
-    return TetherCurrent(
-        model,
-        direction,
-        sol.i_av * I_star,
-        sol.i_B * I_star,
-        sol.phi_A * E * L_star,
-        sol.xi_B * L_star,
-        sol.f_e,
-        sol.i_av,
-        L_star,
-        I_star,
-        G,
+    if n_e < 0.0:
+        raise ValueError(f"n_e = {n_e!r}: must be ≥ 0")
+    if model == "insulated" and (B_T is None or not (math.isfinite(B_T) and B_T > 0.0)):
+        raise ValueError(f"B_T = {B_T!r}: the insulated model needs the field magnitude > 0")
+    return tether_current_kernel(
+        float(E_m), float(n_e), float(B_T or 0.0), circuit, current_tables(), float(emitter_on)
     )
-
-
-def parker_murphy_current(
-    bias_V: float, n_e: float, B_T: float, T_e_K: float, radius_m: float
-) -> float:
-    """Parker–Murphy current [A] to a sphere of radius R at bias Φ (Boltzmann for Φ < 0)."""
-    half_thermal = 2.0 * math.pi * radius_m**2 * electron_thermal_flux_current_density(n_e, T_e_K)
-    if bias_V < 0.0:
-        return half_thermal * math.exp(ELEMENTARY_CHARGE_C * bias_V / (BOLTZMANN_J_K * T_e_K))
-    phi_0 = ELEMENTARY_CHARGE_C * B_T**2 * radius_m**2 / (8.0 * ELECTRON_MASS_KG)
-    return half_thermal * (1.0 + math.sqrt(bias_V / phi_0))
-
-
-def parker_murphy_circuit(
-    E_m: float, n_e: float, tape: Tape, hc_drop_V: float, B_T: float, T_e_K: float, radius_m: float
-) -> tuple[float, float]:
-    """(current [A], anode bias [V]) of the insulated tether: E_m L = Φ + I R + |ΔV_HC|."""
-    half_thermal = 2.0 * math.pi * radius_m**2 * electron_thermal_flux_current_density(n_e, T_e_K)
-    phi_0 = ELEMENTARY_CHARGE_C * B_T**2 * radius_m**2 / (8.0 * ELECTRON_MASS_KG)
-    kT_e = BOLTZMANN_J_K * T_e_K / ELEMENTARY_CHARGE_C
-    resistance = tape.length_m / (tape.conductivity_S_m * tape.area_m2)
-    emf = E_m * tape.length_m - hc_drop_V
-
-    def bias_for(current: float) -> float:  # inverse of parker_murphy_current
-        ratio = current / half_thermal
-        return phi_0 * (ratio - 1.0) ** 2 if ratio >= 1.0 else kT_e * math.log(ratio)
-
-    def residual(log_current: float) -> float:
-        current = math.exp(log_current)
-        return emf - current * resistance - bias_for(current)
-
-    hi = max(half_thermal, abs(emf) / resistance, 1e-30)
-    while residual(math.log(hi)) > 0.0:
-        hi *= 2.0
-    lo = hi
-    while residual(math.log(lo)) < 0.0:
-        lo /= 1e3
-        if lo < 1e-300:
-            return 0.0, emf
-    log_i = brentq(residual, math.log(lo), math.log(hi), xtol=1e-14, rtol=1e-14)
-    current = math.exp(log_i)
-    return current, bias_for(current)
-
-
-@njit(cache=True)
-def bare_current_kernel(
-    E_m: float,
-    n_e: float,
-    length_m: float,
-    h_eff_m: float,
-    area_m2: float,
-    conductivity_S_m: float,
-    hc_drop_V: float,
-    hollow_cathodes: int,
-    G: float,
-    anodic: np.ndarray,
-    root: np.ndarray,
-    x0: float,
-    dx: float,
-    z0: float,
-    dz: float,
-) -> tuple[float, float, float, float, float]:
-    """Fast bare-tape current for propagation kernels, from the cached table.
-
-    Returns (signed I_av along u_t [A], I_max [A], V_max [V], anodic length [m], f_e); the same
-    contactor rule as :func:`tether_current`. The table arguments come from
-    ``oml_table().kernel_args()``.
-    """
-    if n_e <= 0.0 or E_m == 0.0 or G <= 0.0 or (E_m < 0.0 and hollow_cathodes == 1):
-        return 0.0, 0.0, 0.0, 0.0, 0.5
-    E = abs(E_m)
-    L_star = (_L_STAR_FACTOR * conductivity_S_m**2 * E * h_eff_m**2 / (n_e * n_e * G * G)) ** (
-        1.0 / 3.0
-    )
-    i_av, i_B, phi_A, xi_B, f_e = lookup_oml(
-        anodic, root, x0, dx, z0, dz, length_m / L_star, hc_drop_V / (E * L_star)
-    )
-    I_star = conductivity_S_m * E * area_m2
-    sign = 1.0 if E_m > 0.0 else -1.0
-    return sign * i_av * I_star, i_B * I_star, phi_A * E * L_star, xi_B * L_star, f_e

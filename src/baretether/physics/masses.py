@@ -60,6 +60,7 @@ class MassBudget:
     satellite: float
     conductive_tether: float
     inert_tether: float
+    insulation: float
     reel: float
     outer_shell: float
     deployer_electronics: float
@@ -99,6 +100,7 @@ class MassBudget:
         return (
             self.conductive_tether
             + self.inert_tether
+            + self.insulation
             + self.deployer
             + self.hollow_cathode
             + self.power_system
@@ -132,11 +134,13 @@ def mass_budget(
     max_voltage_V: float,
     bus_voltage_V: float,
     battery_charge_rate: float,
+    insulation_kg: float = 0.0,
     laws: MassLaws = MassLaws(),
 ) -> MassBudget:
     """The budget for a tether system that carried current for ``current_on_time_s`` seconds
-    with peak current and voltage ``max_current_A``, ``max_voltage_V``."""
-    stored = conductive_kg + inert_kg
+    with peak current and voltage ``max_current_A``, ``max_voltage_V`` (``insulation_kg``: the
+    film of an insulated segment, stored on the reel with the tape)."""
+    stored = conductive_kg + inert_kg + insulation_kg
     xenon = laws.hc_flow_sccm * XENON_MG_PER_S_PER_SCCM * 1e-6 * current_on_time_s
     p_kw = max_current_A * bus_voltage_V / 1e3
     electronics = {
@@ -150,6 +154,7 @@ def mass_budget(
         satellite=satellite_kg,
         conductive_tether=conductive_kg,
         inert_tether=inert_kg,
+        insulation=insulation_kg,
         reel=laws.reel_mass_per_tether_mass * stored,
         outer_shell=laws.shell_mass_kg + laws.shell_mass_per_tether_mass * stored,
         deployer_electronics=laws.deployer_electronics_kg,

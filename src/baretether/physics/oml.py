@@ -297,3 +297,105 @@ def _xi_of_u(u: float, c: float, q: float, phi_A: float) -> float:
         nodes = mid + half * _GL_X
         total += half * float(np.sum(_GL_W * np.array([_weight(x, c, q, phi_A) for x in nodes])))
     return total
+
+
+# --- the all-anodic tether: the bias stays positive up to the cathodic end (physics-notes §8) ---
+#
+# A power supply stronger than the emitter drop, or an insulated segment whose EMF exceeds it,
+# leaves the cathodic end C at a positive bias φ_L = −φ_C > 0: the whole bare segment collects.
+# The first integral still holds, (1 − i)² − φ^{3/2} = k = 1 − φ_A^{3/2}, so for an end current
+# i_C and end bias φ_L, k = (1 − i_C)² − φ_L^{3/2} and the length is a quadrature in φ:
+#
+#   i_C ≤ 1:  i < 1 everywhere, φ falls from φ_A to φ_L,   ξ = ∫_{φ_L}^{φ_A} dφ / √(k + φ^{3/2});
+#   i_C > 1:  i crosses 1 where φ is least, φ_m^{3/2} = −k, and
+#             ξ = ∫_{φ_m}^{φ_A} dφ/√(φ^{3/2} − φ_m^{3/2}) + ∫_{φ_m}^{φ_L} (same integrand).
+#
+# With φ = φ₀ + w⁴ (φ₀ = φ_L or φ_m) every integrand is smooth in w, even where it is singular
+# in φ; geometric panels in w from 0 keep the nearest complex singularity well outside each
+# panel's Bernstein ellipse, as in :func:`anodic_integrals`. The same rule gives ∫ φ dξ, and
+# ∫ i dξ = ξ_L + φ_L − φ_A,  ∫ ξ i dξ = ξ_L²/2 + ξ_L φ_L − ∫ φ dξ  (integrating dφ = (i − 1) dξ).
+_W_FLOOR = 1e-16  # first panel never narrower than this fraction of the w range
+
+
+@njit(cache=True)
+def _branch_integrals(phi_0: float, s2: float, w_max: float, w_first: float) -> tuple[float, float]:
+    """(∫ dφ/D, ∫ φ dφ/D) over φ ∈ [φ₀, φ₀ + w_max⁴], D = √(s² + φ^{3/2} − φ₀^{3/2})."""
+    if w_max <= 0.0:
+        return 0.0, 0.0
+    d = min(max(w_first, _W_FLOOR * w_max), w_max)
+    n = _GL_X.size
+    length = 0.0
+    moment = 0.0
+    a = 0.0
+    b = d
+    sq0 = math.sqrt(phi_0)
+    while True:
+        half, mid = 0.5 * (b - a), 0.5 * (b + a)
+        for k in range(n):
+            w = mid + half * _GL_X[k]
+            x = w * w * w * w
+            phi = phi_0 + x
+            sq = math.sqrt(phi)
+            # φ^{3/2} − φ₀^{3/2} = x (φ + √(φ φ₀) + φ₀)/(√φ + √φ₀), without cancellation
+            denom = sq + sq0
+            diff = x * (phi + sq * sq0 + phi_0) / denom if denom > 0.0 else 0.0
+            f = _GL_W[k] * half * 4.0 * w * w * w / math.sqrt(s2 + diff)
+            length += f
+            moment += f * phi
+        if b >= w_max:
+            break
+        a = b
+        b = min(2.0 * b, w_max)
+    return length, moment
+
+
+@njit(cache=True)
+def all_anodic_profile(i_C: float, phi_L: float) -> tuple[float, float, float]:
+    """(ξ_L, ∫₀^{ξ_L} φ dξ, φ_A) of the bare segment that ends at C with current i_C > 0 and bias
+    φ_L ≥ 0; ξ_L = inf when no such profile exists (i_C too large for φ_L)."""
+    s = 1.0 - i_C
+    q_L = phi_L**1.5
+    q_A = 1.0 - s * s + q_L  # φ_A^{3/2} = 1 − k
+    if q_A <= 0.0:
+        return math.inf, 0.0, 0.0
+    phi_A = q_A ** (2.0 / 3.0)
+    if s >= 0.0:
+        # the nearest singularities in w: φ = 0 (|w| = φ_L^{1/4}) and D = 0, at |w| ≈ s^{1/3}
+        # (φ_L ≪ s^{4/3}) or (s²/√φ_L)^{1/4}
+        w_first = phi_L**0.25
+        if s > 0.0:
+            w_first = min(w_first, s ** (1.0 / 3.0))
+            if phi_L > 0.0:
+                w_first = min(w_first, (s * s / math.sqrt(phi_L)) ** 0.25)
+        xi, moment = _branch_integrals(phi_L, s * s, (phi_A - phi_L) ** 0.25, w_first)
+        return xi, moment, phi_A
+    q_m = q_L - s * s  # φ_m^{3/2}
+    if q_m < 0.0:
+        return math.inf, 0.0, 0.0
+    phi_m = q_m ** (2.0 / 3.0)
+    w_first = phi_m**0.25
+    xa, ma = _branch_integrals(phi_m, 0.0, max(phi_A - phi_m, 0.0) ** 0.25, w_first)
+    xl, ml = _branch_integrals(phi_m, 0.0, max(phi_L - phi_m, 0.0) ** 0.25, w_first)
+    return xa + xl, ma + ml, phi_A
+
+
+@njit(cache=True)
+def all_anodic_end_bias(i_C: float, xi_L: float, phi_hi: float) -> float:
+    """The end bias φ_L ∈ [0, φ_hi] at which a bare segment of length ξ_L carries i_C at C
+    (the length falls as φ_L rises); bisection to rounding. −1 when even φ_L = 0 is too short."""
+    lo, hi = 0.0, phi_hi
+    if all_anodic_profile(i_C, lo)[0] < xi_L:
+        return -1.0
+    while all_anodic_profile(i_C, hi)[0] > xi_L:
+        hi *= 2.0
+        if hi > 1e300:
+            return hi
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        if all_anodic_profile(i_C, mid)[0] > xi_L:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)

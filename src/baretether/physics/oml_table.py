@@ -35,7 +35,13 @@ import numpy as np
 from numba import njit
 
 from baretether.cache import cached_arrays
-from baretether.physics.oml import SATURATION_LENGTH, anodic_integrals, solve_c
+from baretether.physics.oml import (
+    SATURATION_LENGTH,
+    all_anodic_end_bias,
+    all_anodic_profile,
+    anodic_integrals,
+    solve_c,
+)
 
 TABLE_VERSION = "oml-table-3"
 NEWTON_STOP = 1e-6
@@ -288,6 +294,15 @@ def lookup_oml(
         y = (phi_C / xi_L) ** (1.0 / 3.0)
         v = _root_guess(root, x0, dx, z0, dz, math.log(xi_L), y)
         v = _solve_root(anodic, v, xi_L, phi_C)
+    return _closed_form(anodic, v, xi_L, scale)
+
+
+@njit(cache=True)
+def _closed_form(
+    anodic: np.ndarray, v: float, xi_L: float, scale: float
+) -> tuple[float, float, float, float, float]:
+    """(i_av, i_B, φ_A, ξ_B, f_e) of the solution with root v = c^{1/3} (the cathodic segment
+    at i = i_B closes the profile), rescaled by the short-tether self-similarity ``scale``."""
     c = v * v * v
     i_B = 1.0 - c
     q = i_B * (2.0 - i_B)
@@ -301,3 +316,172 @@ def lookup_oml(
     moment += i_B * (xi_L - xi_B) * (xi_L + xi_B) / 2.0
     s15 = scale**1.5
     return (total / xi_L * s15, i_B * s15, phi_A * scale, xi_B * scale, moment / (xi_L * total))
+
+
+# --- the bare segment in a circuit (physics-notes §8) -----------------------------------------
+#
+# Between the cathodic end C and the plasma lie the emitter (drop ΔV_em), the circuit element and
+# the insulated segment. In normalized form the bias at C is a falling function of the end
+# current i_C:
+#
+#   φ(ξ_L) = −φ_C(i_C),   φ_C(i) = φ_C0 + ρ i − p / i,
+#   φ_C0 = (ΔV_em − V_ps − E_t L_i)/(E_t L*),  ρ = (R + R_i) σA / L*,  p = P_ps / (I* E_t L*),
+#
+# while the bare segment needs a rising one; their crossing is the solution. Where φ_C ≥ 0 the
+# profile is the classic one (an anodic segment, then a cathodic one at i = i_B), and the root is
+# one scalar equation in c = 1 − i_B on the table's ξ_B(c); where φ_C < 0 the whole segment
+# collects (:func:`baretether.physics.oml.all_anodic_profile`, exact quadrature) and the root is
+# found in i_C. A current cap i_max (a variable resistor) fixes i_C and takes up the difference
+# of end bias.
+
+
+@njit(cache=True)
+def _circuit_drop(phi_C0: float, rho: float, power: float, i_C: float) -> float:
+    """φ_C(i_C) = φ_C0 + ρ i_C − p/i_C (−inf at i_C = 0 with a power-limited supply)."""
+    if power > 0.0:
+        return -math.inf if i_C <= 0.0 else phi_C0 + rho * i_C - power / i_C
+    return phi_C0 + rho * i_C
+
+
+@njit(cache=True)
+def _solve_circuit_c(
+    anodic: np.ndarray, c_lo: float, xi_L: float, phi_C0: float, rho: float, power: float
+) -> float:
+    """The root v = c^{1/3} of g(c) = φ_C(1 − c) − c (ξ_L − ξ_B(c)) on [c_lo, 1] (g falls)."""
+    lo, hi = c_lo, 1.0
+    x = 0.5 * (lo + hi)
+    for _ in range(200):
+        cv = x ** (1.0 / 3.0)
+        xi_B, dxi_dv = _length_and_slope(anodic, cv)
+        i_B = 1.0 - x
+        res = _circuit_drop(phi_C0, rho, power, i_B) - x * (xi_L - xi_B)
+        if res == 0.0:
+            break
+        if res > 0.0:
+            lo = x
+        else:
+            hi = x
+        slope = -rho - (power / (i_B * i_B) if power > 0.0 else 0.0)
+        slope += -(xi_L - xi_B) + cv * dxi_dv / 3.0
+        x_new = x - res / slope if slope < 0.0 else -1.0
+        if not lo <= x_new <= hi:
+            x_new = 0.5 * (lo + hi)
+        done = abs(x_new - x) <= NEWTON_STOP * min(x, 1.0 - x) + 1e-300
+        x = x_new
+        if done or hi - lo <= 1e-16 * hi:
+            break
+    return x ** (1.0 / 3.0)
+
+
+@njit(cache=True)
+def _all_anodic_residual(i_C: float, xi_L: float, phi_C0: float, rho: float, power: float) -> float:
+    """Length of the all-anodic profile ending at i_C with the circuit's end bias, minus ξ_L."""
+    return all_anodic_profile(i_C, -_circuit_drop(phi_C0, rho, power, i_C))[0] - xi_L
+
+
+@njit(cache=True)
+def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power: float) -> float:
+    """The end current i_C > i_lo of the all-anodic solution (Illinois, bisection on inf)."""
+    # upper bracket: where the circuit's end bias reaches 0 (ρ i² + φ_C0 i − p = 0), else grow
+    disc = math.sqrt(phi_C0 * phi_C0 + 4.0 * rho * power)
+    if phi_C0 >= 0.0:
+        i_z = 2.0 * power / (phi_C0 + disc) if phi_C0 + disc > 0.0 else math.inf
+    else:
+        i_z = (disc - phi_C0) / (2.0 * rho) if rho > 0.0 else math.inf
+    lo, hi = i_lo, i_z
+    f_lo = _all_anodic_residual(lo, xi_L, phi_C0, rho, power)
+    if f_lo >= 0.0:
+        return lo
+    if not math.isfinite(hi):
+        hi = max(2.0 * lo, 1.0)
+        while _all_anodic_residual(hi, xi_L, phi_C0, rho, power) < 0.0:
+            lo, hi = hi, 2.0 * hi
+        f_lo = _all_anodic_residual(lo, xi_L, phi_C0, rho, power)
+    f_hi = _all_anodic_residual(hi, xi_L, phi_C0, rho, power)
+    side = 0
+    for _ in range(300):
+        if math.isfinite(f_hi) and math.isfinite(f_lo) and f_hi != f_lo:
+            x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+            if not lo < x < hi:
+                x = 0.5 * (lo + hi)
+        else:
+            x = 0.5 * (lo + hi)
+        f = _all_anodic_residual(x, xi_L, phi_C0, rho, power)
+        if f == 0.0:
+            return x
+        if f < 0.0:
+            lo, f_lo = x, f
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = x, f
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        if hi - lo <= 4e-16 * hi:
+            break
+    return 0.5 * (lo + hi)
+
+
+@njit(cache=True)
+def _all_anodic_closed_form(
+    i_C: float, phi_L: float, xi_L: float
+) -> tuple[float, float, float, float, float]:
+    """(i_av, i_C, φ_A, ξ_B = ξ_L, f_e) of the all-anodic profile ending at (i_C, φ_L)."""
+    _, phi_integral, phi_A = all_anodic_profile(i_C, phi_L)
+    charge = xi_L + phi_L - phi_A
+    moment = 0.5 * xi_L * xi_L + xi_L * phi_L - phi_integral
+    f_e = moment / (xi_L * charge) if charge > 0.0 else 0.5
+    return charge / xi_L, i_C, phi_A, xi_L, f_e
+
+
+@njit(cache=True)
+def lookup_circuit(
+    anodic: np.ndarray,
+    root: np.ndarray,
+    x0: float,
+    dx: float,
+    z0: float,
+    dz: float,
+    xi_L: float,
+    phi_C0: float,
+    rho: float,
+    power: float,
+    i_max: float,
+) -> tuple[float, float, float, float, float, float, float]:
+    """The bare segment in a circuit: (i_av, i_C, φ_A, ξ_B, f_e, φ_end, φ_cap).
+
+    ``phi_C0``, ``rho``, ``power`` define the circuit's end bias (see above; φ_C0 may be
+    negative, ρ ≥ 0, p ≥ 0), ``i_max`` caps i_C (inf for none). φ_end is the bias at C (< 0
+    where a cathodic segment exists) and φ_cap ≥ 0 the drop taken by the variable resistor
+    that enforces the cap. With ρ = p = 0, φ_C0 ≥ 0 and no cap this is :func:`lookup_oml`.
+    Never NaN for finite inputs.
+    """
+    if not xi_L > 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0
+    i0 = lookup_oml(anodic, root, x0, dx, z0, dz, xi_L, 0.0)[1]  # the φ_end = 0 solution
+    drop0 = _circuit_drop(phi_C0, rho, power, i0)
+    if drop0 >= 0.0:
+        if power == 0.0 and phi_C0 >= xi_L:
+            return 0.0, 0.0, 0.0, 0.0, 0.5, -phi_C0, 0.0  # the EMF cannot beat the drop
+        v = _solve_circuit_c(anodic, 1.0 - i0, xi_L, phi_C0, rho, power)
+        sol = _closed_form(anodic, v, xi_L, 1.0)
+        i_C = sol[1]
+        end = -_circuit_drop(phi_C0, rho, power, i_C)
+    else:
+        i_C = _solve_all_anodic(i0, xi_L, phi_C0, rho, power)
+        end = -_circuit_drop(phi_C0, rho, power, i_C)
+        sol = _all_anodic_closed_form(i_C, max(end, 0.0), xi_L)
+    if not i_C > i_max:
+        return sol[0], sol[1], sol[2], sol[3], sol[4], end, 0.0
+    # the variable resistor holds i_C = i_max: the end bias is whatever that current needs
+    wanted = -_circuit_drop(phi_C0, rho, power, i_max)
+    if i_max <= i0:
+        c = 1.0 - i_max
+        sol = _closed_form(anodic, c ** (1.0 / 3.0), xi_L, 1.0)
+        end = -c * (xi_L - sol[3])
+    else:
+        end = all_anodic_end_bias(i_max, xi_L, max(wanted, 1e-3))
+        sol = _all_anodic_closed_form(i_max, end, xi_L)
+    return sol[0], i_max, sol[2], sol[3], sol[4], end, max(wanted - end, 0.0)

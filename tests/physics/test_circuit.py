@@ -1,0 +1,235 @@
+"""Circuit elements on the one current kernel: power supply, resistor, current cap, insulated
+segment (baretether.physics.current, physics.oml_table.lookup_circuit, physics.oml).
+
+Sources: the dimensional equations and boundary conditions of physics-notes §8 (BETsMA v2.0,
+Sánchez-Arriaga, Borderes-Motta & Chiabó, Acta Astronautica 198, 2022), integrated here by an
+independent shooting method (scipy solve_ivp + brentq on the anode bias); the energy balance of
+physics-notes §8, evaluated on that independent profile; the limits named in issue 16 (a supply
+equal to the emitter drop is the φ_C = 0 tether; R → 0 is the bare tether).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from baretether.constants import ELECTRON_MASS_KG, ELEMENTARY_CHARGE_C
+from baretether.physics.current import Contactor, Element, Tape, tether_current
+from baretether.physics.oml import all_anodic_profile, solve_bare_tether
+from baretether.physics.oml_table import lookup_circuit, oml_table
+
+AL = 3.546e7
+TAPE = Tape(length_m=2500.0, width_m=0.02, thickness_m=50e-6, conductivity_S_m=AL)
+E_M, N_E, DROP = 0.12, 2e11, 50.0
+
+
+def _shoot(
+    tape: Tape,
+    E: float,
+    n_e: float,
+    drop_V: float,
+    *,
+    supply_V: float = 0.0,
+    supply_W: float = 0.0,
+    resistance: float = 0.0,
+    insulated_m: float = 0.0,
+) -> dict[str, float]:
+    """The dimensional problem of physics-notes §8 by shooting on the anode bias ΔV(0):
+    dΔV/dx = I/(σA) − E, dI/dx = e n (p/π) √(2eΔV/m_e) for ΔV > 0, I(0) = 0, and at C
+    ΔV(L_b) = −ΔV_em + V_ps − R I_C + E L_i − R_i I_C (V_ps = P/I_C for a power-set supply)."""
+    sigma_A = tape.conductivity_S_m * tape.area_m2
+    k = ELEMENTARY_CHARGE_C * n_e * tape.perimeter_m / math.pi
+    r_i = insulated_m / sigma_A
+
+    def rhs(x: float, y: np.ndarray) -> list[float]:
+        dv, cur = y[0], y[1]
+        collect = k * math.sqrt(2.0 * ELEMENTARY_CHARGE_C * dv / ELECTRON_MASS_KG) if dv > 0 else 0
+        # energy integrands ride along: ohmic I²/(σA) and collection ΔV dI/dx
+        return [cur / sigma_A - E, collect, cur * cur / sigma_A, dv * collect]
+
+    def profile(v_a: float):
+        return solve_ivp(
+            rhs, [0.0, tape.length_m], [v_a, 0.0, 0.0, 0.0], rtol=1e-12, atol=1e-12, method="DOP853"
+        )
+
+    def mismatch(v_a: float) -> float:
+        dv, cur = profile(v_a).y[:2, -1]
+        v_ps = supply_W / cur if supply_W > 0 else supply_V
+        return dv - (-drop_V + v_ps - resistance * cur + E * insulated_m - r_i * cur)
+
+    lo, hi = 1e-9, 10.0
+    while mismatch(hi) < 0:
+        hi *= 2.0
+    v_a = brentq(mismatch, lo, hi, xtol=1e-13, rtol=1e-14, maxiter=500)
+    sol = profile(v_a)
+    dv_end, i_c, ohmic, collection = sol.y[:, -1]
+    # ∫ I dx = ∫ (σA)(dΔV/dx + E) dx = σA (ΔV(L) − ΔV(0) + E L)
+    charge = sigma_A * (dv_end - v_a + E * tape.length_m)
+    return {
+        "anode_bias": v_a,
+        "emitter_current": i_c,
+        "bare_charge": charge,
+        "ohmic": ohmic + r_i * i_c * i_c,
+        "collection": collection,
+        "end_bias": dv_end,
+    }
+
+
+CASES = {
+    "supply below the drop": dict(element=Element("power-supply", supply_voltage_V=20.0)),
+    "supply above the drop": dict(element=Element("power-supply", supply_voltage_V=120.0)),
+    "strong supply (i > 1)": dict(element=Element("power-supply", supply_voltage_V=900.0)),
+    "power-set supply": dict(element=Element("power-supply", supply_power_W=40.0)),
+    "resistor": dict(element=Element("resistor", resistance_ohm=150.0)),
+    "insulated segment": dict(insulated_m=600.0),
+    "insulated + resistor": dict(insulated_m=600.0, element=Element("resistor", resistance_ohm=80)),
+}
+
+
+def _kernel(case: dict, E: float = E_M, n_e: float = N_E):
+    return tether_current(
+        "oml",
+        E,
+        n_e,
+        TAPE,
+        Contactor(1, DROP),
+        case.get("element", Element()),
+        insulated_length_m=case.get("insulated_m", 0.0),
+    )
+
+
+def _shoot_case(case: dict, E: float = E_M, n_e: float = N_E) -> dict[str, float]:
+    el = case.get("element", Element())
+    return _shoot(
+        TAPE,
+        E,
+        n_e,
+        DROP,
+        supply_V=el.supply_voltage_V,
+        supply_W=el.supply_power_W,
+        resistance=el.resistance_ohm,
+        insulated_m=case.get("insulated_m", 0.0),
+    )
+
+
+@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize(("E", "n_e"), [(E_M, N_E), (0.05, 6e10), (0.2, 1e12)])
+def test_kernel_agrees_with_independent_shooting(name: str, E: float, n_e: float) -> None:
+    case = CASES[name]
+    ref = _shoot_case(case, E, n_e)
+    got = _kernel(case, E, n_e)
+    L_i = case.get("insulated_m", 0.0)
+    length = TAPE.length_m + L_i
+    force_charge = ref["bare_charge"] + ref["emitter_current"] * L_i
+    assert got.emitter_current_A == pytest.approx(ref["emitter_current"], rel=1e-6)
+    assert got.current_A * length == pytest.approx(force_charge, rel=1e-6)
+    assert got.max_bias_V == pytest.approx(max(ref["anode_bias"], ref["end_bias"]), rel=1e-6)
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_energy_balance(name: str) -> None:
+    """E_t ∫I dx + E_t L_i I_C = ohmic + collection + ΔV_em I_C + P_R − P_ps (physics-notes §8),
+    with the kernel's powers and current and the independent profile's losses."""
+    case = CASES[name]
+    got = _kernel(case)
+    ref = _shoot_case(case)
+    L_i = case.get("insulated_m", 0.0)
+    lorentz_power = E_M * got.current_A * (TAPE.length_m + L_i)
+    losses = (
+        ref["ohmic"]
+        + ref["collection"]
+        + DROP * got.emitter_current_A
+        + got.harvested_power_W
+        - got.supply_power_W
+    )
+    assert lorentz_power == pytest.approx(losses, rel=1e-6)
+
+
+def test_supply_equal_to_drop_is_the_zero_drop_tether() -> None:
+    """V_ps = ΔV_em leaves φ_C = 0 (physics-notes §8): the exact solution with no drop."""
+    got = _kernel({"element": Element("power-supply", supply_voltage_V=DROP)})
+    ref = tether_current("oml", E_M, N_E, TAPE, Contactor(1, 0.0))
+    assert got.current_A == ref.current_A
+    L_star = got.L_star_m
+    exact = solve_bare_tether(TAPE.length_m / L_star, 0.0)
+    assert got.i_av == pytest.approx(exact.i_av, rel=1e-7)
+    # the circuit solver's own path (φ_C0 = 0 with a tiny resistor) meets it too
+    tiny = _kernel({"element": Element("power-supply", supply_voltage_V=DROP), "insulated_m": 1e-9})
+    assert tiny.i_av == pytest.approx(exact.i_av, rel=1e-7)
+
+
+def test_vanishing_resistance_is_the_bare_tether() -> None:
+    bare = _kernel({})
+    for r in (1e-3, 1e-6, 1e-9):
+        got = _kernel({"element": Element("resistor", resistance_ohm=r)})
+        assert got.current_A == pytest.approx(bare.current_A, rel=10 * r + 1e-9)
+        assert got.harvested_power_W == pytest.approx(r * got.emitter_current_A**2, rel=1e-12)
+
+
+def test_supply_raises_and_resistor_lowers_the_current() -> None:
+    bare = _kernel({}).current_A
+    assert _kernel(CASES["supply above the drop"]).current_A > bare
+    assert _kernel(CASES["resistor"]).current_A < bare
+    assert _kernel(CASES["supply above the drop"]).supply_power_W == pytest.approx(
+        120.0 * _kernel(CASES["supply above the drop"]).emitter_current_A
+    )
+
+
+@pytest.mark.parametrize("cap", [0.3, 0.9, 1.6])
+def test_current_cap(cap: float) -> None:
+    """A variable resistor holds I_C at the cap: the shooting with the resistance it implies
+    (its drop / I_C) gives the same tether."""
+    case = {"element": Element("power-supply", supply_voltage_V=120.0, max_current_A=cap)}
+    free = _kernel({"element": Element("power-supply", supply_voltage_V=120.0)})
+    got = _kernel(case)
+    assert free.emitter_current_A > 0.3
+    if free.emitter_current_A <= cap:
+        assert got.emitter_current_A == free.emitter_current_A
+        return
+    assert got.emitter_current_A == pytest.approx(cap, rel=1e-12)
+    r_limiter = got.harvested_power_W / cap**2
+    ref = _shoot(TAPE, E_M, N_E, DROP, supply_V=120.0, resistance=r_limiter)
+    assert ref["emitter_current"] == pytest.approx(cap, rel=1e-6)
+    assert got.current_A * TAPE.length_m == pytest.approx(ref["bare_charge"], rel=1e-6)
+
+
+def test_circuit_lookup_never_nan() -> None:
+    """Random circuits over the new domain (φ_C0 < 0, ρ, p, caps): finite, i_C ≥ 0, and
+    ∫ i dξ = ξ_L + φ_end − φ_A (integrating dφ = (i − 1) dξ) where a current flows."""
+    t = oml_table()
+    rng = np.random.default_rng(3)
+    for _ in range(3000):
+        xi = 10 ** rng.uniform(-3, 3)
+        phi_c0 = rng.choice([rng.uniform(-3, 3) * xi, -(10 ** rng.uniform(-8, 3)), 0.0])
+        rho = rng.choice([0.0, 10 ** rng.uniform(-6, 2)])
+        power = rng.choice([0.0, 10 ** rng.uniform(-6, 2)])
+        cap = rng.choice([math.inf, 10 ** rng.uniform(-3, 1)])
+        out = lookup_circuit(t.anodic, t.root, t.x0, t.dx, t.z0, t.dz, xi, phi_c0, rho, power, cap)
+        assert all(math.isfinite(v) for v in out), (xi, phi_c0, rho, power, cap, out)
+        i_av, i_c, phi_a, xi_b, f_e, end, taken = out
+        assert i_c >= 0.0 and taken >= 0.0 and i_c <= cap * (1 + 1e-12)
+        if i_c > 0.0 and end >= 0.0:
+            assert i_av * xi == pytest.approx(xi + end - phi_a, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("i_c", "phi_l"), [(0.5, 0.3), (0.99, 2.0), (1.0, 1.0), (1.3, 2.0), (2.5, 3.0), (0.01, 1e-3)]
+)
+def test_all_anodic_profile_against_ode(i_c: float, phi_l: float) -> None:
+    """The quadrature of the all-anodic profile against solve_ivp of the normalized equations
+    dφ/dξ = i − 1, di/dξ = (3/4)√φ (manual eqs. 47–48) from its anode bias."""
+    xi, _, phi_a = all_anodic_profile(i_c, phi_l)
+    sol = solve_ivp(
+        lambda x, y: [y[1] - 1.0, 0.75 * math.sqrt(max(y[0], 0.0))],
+        [0.0, xi],
+        [phi_a, 0.0],
+        rtol=1e-12,
+        atol=1e-14,
+        method="DOP853",
+    )
+    assert sol.y[0, -1] == pytest.approx(phi_l, rel=1e-9, abs=1e-12)
+    assert sol.y[1, -1] == pytest.approx(i_c, rel=1e-9)
