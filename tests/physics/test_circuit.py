@@ -198,11 +198,13 @@ def test_current_cap(cap: float) -> None:
 
 
 def test_circuit_lookup_never_nan() -> None:
-    """Random circuits over the new domain (φ_C0 < 0, ρ, p, caps): finite, i_C ≥ 0, and
-    ∫ i dξ = ξ_L + φ_end − φ_A (integrating dφ = (i − 1) dξ) where a current flows."""
+    """Random circuits over the new domain (φ_C0 < 0, ρ, p, caps): finite and within the cap;
+    every 60th, where a current flows, integrated with solve_ivp (manual eqs. 47–51) back from
+    the end current and bias it reports: the profile must reach i = 0 at its anode bias."""
     t = oml_table()
     rng = np.random.default_rng(3)
-    for _ in range(3000):
+    checked = 0
+    for k in range(3000):
         xi = 10 ** rng.uniform(-3, 3)
         phi_c0 = rng.choice([rng.uniform(-3, 3) * xi, -(10 ** rng.uniform(-8, 3)), 0.0])
         rho = rng.choice([0.0, 10 ** rng.uniform(-6, 2)])
@@ -210,10 +212,30 @@ def test_circuit_lookup_never_nan() -> None:
         cap = rng.choice([math.inf, 10 ** rng.uniform(-3, 1)])
         out = lookup_circuit(t.anodic, t.root, t.x0, t.dx, t.z0, t.dz, xi, phi_c0, rho, power, cap)
         assert all(math.isfinite(v) for v in out), (xi, phi_c0, rho, power, cap, out)
-        i_av, i_c, phi_a, xi_b, f_e, end, taken = out
+        _, i_c, phi_a, _, _, end, taken = out
         assert i_c >= 0.0 and taken >= 0.0 and i_c <= cap * (1 + 1e-12)
-        if i_c > 0.0 and end >= 0.0:
-            assert i_av * xi == pytest.approx(xi + end - phi_a, rel=1e-9, abs=1e-12)
+        if k % 20 or i_c < 1e-6 or xi > 10.0:
+            continue
+        if i_c >= 1.0 and phi_a == pytest.approx(1.0, abs=1e-12):
+            # the profile rests on the equilibrium φ = 0, i = 1 over a stretch (k = 0, as the
+            # saturated φ_C = 0 tether): then (1 − i_C)² = φ_end^{3/2} exactly
+            assert (i_c - 1.0) ** 2 == pytest.approx(end**1.5, rel=1e-9)
+            checked += 1
+            continue
+        # integrated back from C; beyond ξ_L ~ 10 any shooting is ill-conditioned (perturbations
+        # grow like exp(∫ (3/8)^{1/2} φ^{-1/4} dξ)), while the quadrature is not
+        sol = solve_ivp(
+            lambda x, y: [y[1] - 1.0, 0.75 * math.sqrt(max(y[0], 0.0))],
+            [xi, 0.0],
+            [end, i_c],
+            rtol=1e-11,
+            atol=1e-13 * i_c,
+            method="DOP853",
+        )
+        assert sol.y[1, -1] == pytest.approx(0.0, abs=1e-6 * i_c + 1e-11), (xi, phi_c0, rho, power)
+        assert sol.y[0, -1] == pytest.approx(phi_a, rel=1e-6, abs=1e-9)
+        checked += 1
+    assert checked >= 15
 
 
 @pytest.mark.parametrize(

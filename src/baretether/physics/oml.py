@@ -320,9 +320,11 @@ _W_FLOOR = 1e-16  # first panel never narrower than this fraction of the w range
 @njit(cache=True)
 def _branch_integrals(phi_0: float, s2: float, w_max: float, w_first: float) -> tuple[float, float]:
     """(∫ dφ/D, ∫ φ dφ/D) over φ ∈ [φ₀, φ₀ + w_max⁴], D = √(s² + φ^{3/2} − φ₀^{3/2})."""
-    if w_max <= 0.0:
+    if not w_max > 0.0:
         return 0.0, 0.0
     d = min(max(w_first, _W_FLOOR * w_max), w_max)
+    if not d > 0.0:  # w_first NaN or w_max denormal: one panel
+        d = w_max
     n = _GL_X.size
     length = 0.0
     moment = 0.0
@@ -353,6 +355,7 @@ def _branch_integrals(phi_0: float, s2: float, w_max: float, w_first: float) -> 
 def all_anodic_profile(i_C: float, phi_L: float) -> tuple[float, float, float]:
     """(ξ_L, ∫₀^{ξ_L} φ dξ, φ_A) of the bare segment that ends at C with current i_C > 0 and bias
     φ_L ≥ 0; ξ_L = inf when no such profile exists (i_C too large for φ_L)."""
+    phi_L = max(phi_L, 0.0)  # rounding at the edge of the regime
     s = 1.0 - i_C
     q_L = phi_L**1.5
     q_A = 1.0 - s * s + q_L  # φ_A^{3/2} = 1 − k

@@ -421,7 +421,9 @@ def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power
             side = 1
         if hi - lo <= 4e-16 * hi:
             break
-    return 0.5 * (lo + hi)
+    # hi unreachable (inf): the root is the edge where the profile starts to rest on the
+    # equilibrium φ = 0, i = 1 over a stretch; lo is its last valid profile
+    return 0.5 * (lo + hi) if math.isfinite(f_hi) else lo
 
 
 @njit(cache=True)
