@@ -63,6 +63,18 @@ def test_validate_toml_round_trips(manual_file: Path) -> None:
         (["--set", "tether.width_cm"], "section.key=value"),
         (["--set", "satellite.mass_kg=[1,2]"], "satellite.mass_kg"),
         (["--set", "optimization.length_km=5"], "a [section]"),
+        # impossible circuits (issue 16): the field named, the allowed range given
+        (
+            ["--set", "circuit.element=resistor", "--set", "circuit.supply_voltage_V=20"],
+            "belong to element = 'power-supply'",
+        ),
+        (["--set", "circuit.element=power-supply"], "needs exactly one of supply_voltage_V"),
+        (["--set", "circuit.emitter_duty_cycle=0"], "circuit.emitter_duty_cycle = 0: must be > 0"),
+        (["--set", "circuit.emitter_duty_cycle=1.5"], "must be ≤ 1"),
+        (["--set", "circuit.element=resistor"], "needs resistance_ohm"),
+        (["--set", "circuit.supply_power_W=-3"], "circuit.supply_power_W = -3: must be > 0"),
+        (["--set", "circuit.mode=active"], "circuit.mode"),
+        (["--set", "tether.insulated_length_km=5"], "must be less than length_km"),
     ],
 )
 def test_user_errors_exit_2_with_message(manual_file: Path, args: list[str], words: str) -> None:

@@ -874,6 +874,22 @@ def _print_summary(label: str | None, summary: dict) -> None:
         ),
         ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
     ]
+    if summary.get("energy_drawn_kWh", 0.0) > 0.0:
+        rows.append(
+            (
+                "power drawn (supply)",
+                f"{summary['mean_supply_power_W']:.1f} W mean, "
+                f"{summary['energy_drawn_kWh']:.1f} kWh",
+            )
+        )
+    if summary.get("energy_harvested_kWh", 0.0) > 0.0:
+        rows.append(
+            (
+                "power harvested",
+                f"{summary['mean_harvested_power_W']:.1f} W mean, "
+                f"{summary['energy_harvested_kWh']:.1f} kWh",
+            )
+        )
     solar = summary.get("solar_activity") or {}
     if solar:
         rows.append(("solar activity", _solar_words(solar)))

@@ -129,10 +129,10 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
     return paths
 
 
-PLOT_TYPES = ("elements", "orbit", "environment", "electrical", "mass", "stability")
-"""The manual's six diagnostic types (§0.6.2.2 item 7(d))."""
+PLOT_TYPES = ("elements", "orbit", "environment", "electrical", "power", "mass", "stability")
+"""The manual's six diagnostic types (§0.6.2.2 item 7(d)) and the circuit's electrical power."""
 
-_PANELS = {
+PANELS = {
     "elements": [
         ("semi_major_axis_km", "a [km]", 1.0),
         ("eccentricity", "e", 1.0),
@@ -155,6 +155,12 @@ _PANELS = {
         ("L_star_m", "L* [km]", 1e-3),
         ("anodic_length_m", "L_AB [km]", 1e-3),
     ],
+    "power": [
+        ("emitter_current_A", "emitter current I_C [mA]", 1e3),
+        ("supply_power_W", "power drawn from the supply [W]", 1.0),
+        ("harvested_power_W", "power harvested [W]", 1.0),
+        ("sunlit", "sunlit fraction", 1.0),
+    ],
     "stability": [
         ("f_e", "f_e", 1.0),
         ("epsilon_i", "ε_i", 1.0),
@@ -175,7 +181,7 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
         return _plot_masses(runs, stem)
     if kind == "orbit":
         return _plot_orbit(runs, stem)
-    panels = _PANELS[kind]
+    panels = PANELS[kind]
     cols = 3 if len(panels) > 4 else 2
     rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(
@@ -214,6 +220,7 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
             "elements": "Orbital elements",
             "environment": "Environment along the orbit",
             "electrical": "Tether electrical quantities",
+            "power": "Electrical power of the circuit",
             "stability": "Dynamic stability indicators",
         }[kind]
     )

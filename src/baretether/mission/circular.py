@@ -65,6 +65,7 @@ NODE_FIELDS = (
     "supply_power_W",
     "harvested_power_W",
     "sunlit",
+    "emitter_on",
 )
 
 
@@ -163,6 +164,7 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
         i_max = 0.0
         v_max = 0.0
         n_flow = 0
+        flow_time = 0.0
         fe_sum = 0.0
         n_lstar = 0
         lstar_sum = 0.0
@@ -183,6 +185,7 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
                     n_lstar += 1
                 if diag[pt.D_IAV] != 0.0:
                     n_flow += 1
+                    flow_time += diag[pt.D_EMITTER_ON]  # the averaged duty cycle's share
                     fe_sum += diag[pt.D_FE]
                 sums[9] += diag[pt.D_RHO]
                 sums[10] += diag[pt.D_G]
@@ -192,13 +195,14 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
                 sums[15] += diag[pt.D_SUPPLY]
                 sums[16] += diag[pt.D_HARVEST]
                 sums[17] += diag[pt.D_SUNLIT]
+                sums[18] += diag[pt.D_EMITTER_ON]
         for f in range(len(NODE_FIELDS)):
             out[k, f] = sums[f] / n
         out[k, 2] = i_max
         out[k, 3] = v_max
         out[k, 7] = lstar_sum / n_lstar if n_lstar > 0 else math.inf
         out[k, 8] = fe_sum / n_flow if n_flow > 0 else 0.5
-        out[k, 11] = n_flow / n
+        out[k, 11] = flow_time / n
 
 
 class _NodeTable:

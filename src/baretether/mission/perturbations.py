@@ -95,8 +95,9 @@ MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
     D_SUPPLY,
     D_HARVEST,
     D_SUNLIT,
-) = range(22)
-N_DIAG = 22
+    D_EMITTER_ON,
+) = range(23)
+N_DIAG = 23
 DIAGNOSTIC_NAMES = (
     "E_m_V_m",
     "n_e_m3",
@@ -120,6 +121,7 @@ DIAGNOSTIC_NAMES = (
     "supply_power_W",
     "harvested_power_W",
     "sunlit",
+    "emitter_on",
 )
 
 
@@ -210,6 +212,7 @@ def evaluate(
     diag[D_SUPPLY] = state.supply_power_W
     diag[D_HARVEST] = state.harvested_power_W
     diag[D_SUNLIT] = 1.0 if sunlit else 0.0
+    diag[D_EMITTER_ON] = on
     return acc
 
 

@@ -51,12 +51,36 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "warnings": list(result.warnings),
         "solar_activity": dict(result.solar),
     }
+    summary.update(circuit_totals(result))
     budget = budget_for(mission, result)
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
     summary["tether_system_mass_ratio"] = budget.fraction
     summary["stability"] = add_stability_columns(mission, result, budget)
     return summary
+
+
+def circuit_totals(result: DeorbitResult) -> dict[str, float]:
+    """Energy drawn from the supply and harvested [kWh] (∫ P dt over the history), mean powers
+    [W], the largest emitter current [A] and the sunlit fraction."""
+    c = result.columns
+    t = c["time_s"]
+    span = float(t[-1] - t[0]) if t.size > 1 else 0.0
+
+    def integral(name: str) -> float:
+        return float(np.trapezoid(c[name], t)) if name in c and t.size > 1 else 0.0
+
+    drawn, harvested = integral("supply_power_W"), integral("harvested_power_W")
+    return {
+        "energy_drawn_kWh": drawn / 3.6e6,
+        "energy_harvested_kWh": harvested / 3.6e6,
+        "mean_supply_power_W": drawn / span if span > 0 else 0.0,
+        "mean_harvested_power_W": harvested / span if span > 0 else 0.0,
+        "max_emitter_current_A": float(np.max(c["emitter_current_A"]))
+        if "emitter_current_A" in c
+        else 0.0,
+        "sunlit_fraction": integral("sunlit") / span if span > 0 else 1.0,
+    }
 
 
 def current_on_time_s(result: DeorbitResult) -> float:

@@ -22,13 +22,22 @@ from typing import Any
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
 from baretether.errors import MissionError
 
-SECTIONS_OPTIMIZE = ("satellite", "tether", "orbit", "epoch", "models", "optimization")
+SECTIONS_OPTIMIZE = (
+    "satellite",
+    "tether",
+    "orbit",
+    "epoch",
+    "models",
+    "circuit",
+    "optimization",
+)
 SECTIONS_DEORBIT = (
     "satellite",
     "tether",
     "orbit",
     "epoch",
     "models",
+    "circuit",
     "numerics",
     "other_systems",
     "masses",

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from baretether.io.plots import _PANELS, PLOT_TYPES, _daily
+from baretether.io.plots import PANELS, PLOT_TYPES, _daily
 from baretether.io.results import read_history
 
 DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
@@ -89,7 +89,7 @@ def figure(folder: Path, kind: str) -> dict:
                 "yaxis": {"title": {"text": "perigee altitude [km]"}},
             },
         }
-    panels = [p for p in _PANELS[kind] if p[0] in h]
+    panels = [p for p in PANELS[kind] if p[0] in h]
     data, layout = [], {"title": {"text": kind}, "showlegend": False, "height": 260 * len(panels)}
     for k, (name, label, scale) in enumerate(panels, start=1):
         for trace in _series(h, name, scale):

@@ -1,0 +1,80 @@
+"""Circuit elements and emitter schedules in whole propagations (issue 16).
+
+Sources: the current kernel's circuit (tested in tests/physics/test_circuit.py against an
+independent shooting); here the expectations are the exact consequences of the schedule rules:
+a duty cycle d scales the orbit-averaged Lorentz decay by d in the circular model (the averaged
+rule), and the duty schedule in DROMO is on for exactly d of each period; the energy the supply
+draws is ∫ V_ps I_C dt.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from baretether.cli import example_text
+from baretether.config import mission_from_toml
+from baretether.mission.deorbit import run_deorbit
+from baretether.mission.summary import circuit_totals
+
+CIRCULAR = [
+    'numerics.integrator="circular"',
+    "numerics.step=3600.0",
+    'numerics.stop="time"',
+    "numerics.max_days=20.0",
+    "models.drag=false",
+]
+
+
+def _run(*overrides: str):
+    return run_deorbit(mission_from_toml(example_text("betsma_manual"), overrides=[*overrides]))
+
+
+def test_duty_cycle_scales_the_averaged_decay() -> None:
+    full = _run(*CIRCULAR)
+    duty = _run(*CIRCULAR, "circuit.emitter_duty_cycle=0.3")
+    # at the same altitude and date (the first row) the averaged rate is exactly 30 %
+    rate_full, rate_duty = full.columns["dr_dt_m_s"][0], duty.columns["dr_dt_m_s"][0]
+    assert rate_duty / rate_full == pytest.approx(0.3, rel=1e-9)
+    # later the 30 % run stays higher, where this orbit decays a little more slowly
+    drop_full = full.columns["altitude_km"][0] - full.columns["altitude_km"][-1]
+    drop_duty = duty.columns["altitude_km"][0] - duty.columns["altitude_km"][-1]
+    assert 0.27 < drop_duty / drop_full < 0.3
+    on = duty.columns["emitter_on"]
+    assert np.allclose(on[on > 0], 0.3)
+    assert np.allclose(duty.columns["current_fraction"], 0.3 * full.columns["current_fraction"])
+
+
+def test_dromo_schedule_and_supply_energy() -> None:
+    dromo = ['numerics.stop="time"', "numerics.max_days=1.0", "models.drag=false"]
+    base = _run(*dromo)
+    run = _run(
+        *dromo,
+        "circuit.emitter_duty_cycle=0.5",
+        "circuit.emitter_period_s=1000.0",
+        "circuit.element='power-supply'",
+        "circuit.supply_voltage_V=50.0",
+    )
+    c = run.columns
+    t = c["time_s"]
+    on = ((t / 1000.0) % 1.0) < 0.5
+    assert np.array_equal(c["emitter_on"] > 0, on)
+    assert np.all(c["emitter_current_A"][~on] == 0.0)
+    assert np.allclose(c["supply_power_W"], 50.0 * c["emitter_current_A"], rtol=1e-12)
+    totals = circuit_totals(run)
+    expected = np.trapezoid(50.0 * c["emitter_current_A"], t) / 3.6e6
+    assert totals["energy_drawn_kWh"] == pytest.approx(expected, rel=1e-12)
+    # more current while on than the bare tether's
+    assert np.max(c["emitter_current_A"]) > np.max(base.columns["emitter_current_A"])
+
+
+def test_sunlight_only_emitter() -> None:
+    run = _run(
+        'numerics.stop="time"',
+        "numerics.max_days=0.5",
+        "models.drag=false",
+        "circuit.emitter_sunlight_only=true",
+    )
+    c = run.columns
+    assert 0.05 < 1.0 - np.mean(c["sunlit"]) < 0.5  # the orbit sees eclipses
+    assert np.all(c["I_av_A"][c["sunlit"] == 0.0] == 0.0)
