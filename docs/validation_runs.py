@@ -3,7 +3,8 @@ as Markdown tables: the manual's example on the record with both integrators; th
 with and without plasma corotation in E_m, with IGRF and with a dipole; deorbit times across
 epochs 1990–2029; the inclination sweep of the manual's §0.7.4 style. Nothing is tuned.
 
-Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations ...] (default: all).
+Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations|circuits ...] (default:
+all).
 """
 
 from __future__ import annotations
@@ -123,8 +124,68 @@ def inclinations() -> None:
         )
 
 
+
+ETPACK = [
+    "satellite.mass_kg=24.0",
+    "satellite.frontal_area_m2=0.06",
+    "tether.length_km=0.5",
+    "tether.insulated_length_km=0.1",
+    "tether.width_cm=2.5",
+    "tether.thickness_um=40.0",
+    "orbit.apogee_altitude_km=600.0",
+    "orbit.eccentricity=0.0",
+    "orbit.final_altitude_km=250.0",
+    "orbit.inclination_deg=51.6",
+    "epoch.start=2026-01-01T00:00:00Z",
+    "models.drag=true",
+    "models.j2=true",
+]
+
+
+def circuits() -> None:
+    """Issue 16: the manual's example with supplies and resistors; the E.T.PACK-like case."""
+    print("| manual's example (DROMO) | deorbit time | I_max | mean power | energy |")
+    print("|---|---|---|---|---|")
+    cases = [
+        ("no element", []),
+        ("20 V supply", ["circuit.element='power-supply'", "circuit.supply_voltage_V=20.0"]),
+        ("100 V supply", ["circuit.element='power-supply'", "circuit.supply_voltage_V=100.0"]),
+        ("50 W supply", ["circuit.element='power-supply'", "circuit.supply_power_W=50.0"]),
+        ("resistor 50 Ω", ["circuit.element='resistor'", "circuit.resistance_ohm=50.0"]),
+        ("resistor 200 Ω", ["circuit.element='resistor'", "circuit.resistance_ohm=200.0"]),
+        ("resistor 1000 Ω", ["circuit.element='resistor'", "circuit.resistance_ohm=1000.0"]),
+    ]
+    for label, extra in cases:
+        s = _run(MANUAL, extra)
+        drawn, got = s["mean_supply_power_W"], s["mean_harvested_power_W"]
+        power = f"{drawn:.1f} W drawn" if drawn > 0 else f"{got:.1f} W harvested"
+        energy = s["energy_drawn_kWh"] if drawn > 0 else s["energy_harvested_kWh"]
+        print(
+            f"| {label} | {s['deorbit_time_days']:.1f} days | {s['max_current_A']:.2f} A | "
+            f"{power} | {energy:.1f} kWh |"
+        )
+    print()
+    print("| E.T.PACK-like | integrator | deorbit time | N_c | mean I_C | tether system |")
+    print("|---|---|---|---|---|---|")
+    for duty in (1.0, 0.3):
+        for integrator in ("circular", "dromo"):
+            extra = [f"circuit.emitter_duty_cycle={duty}", f'numerics.integrator="{integrator}"']
+            if integrator == "circular":
+                extra.append("numerics.step=3600.0")
+            mission = mission_from_toml(MANUAL, overrides=[*ETPACK, *extra])
+            t0 = time.perf_counter()
+            result = run_deorbit(mission)
+            s = deorbit_summary(mission, result)
+            mean_ic = float(np.mean(result.columns["emitter_current_A"]))
+            print(
+                f"| duty {100 * duty:.0f} % | {integrator} | {s['deorbit_time_days']:.1f} days | "
+                f"{100 * s['cut_probability']:.2f} % | {1e3 * mean_ic:.0f} mA | "
+                f"{s['tether_system_mass_kg']:.2f} kg ({time.perf_counter() - t0:.0f} s run) |"
+            )
+
+
 if __name__ == "__main__":
-    chosen = sys.argv[1:] or ["manual", "cryosat", "epochs", "inclinations"]
+    chosen = sys.argv[1:] or ["manual", "cryosat", "epochs", "inclinations", "circuits"]
     for name in chosen:
         t0 = time.perf_counter()
         print(f"\n## {name}\n")

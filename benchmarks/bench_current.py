@@ -1,0 +1,69 @@
+"""Time per call of the one current kernel (physics.current.tether_current_kernel), for each
+current model and circuit element, over random (E_m, n_e) along a LEO orbit.
+
+Run: python benchmarks/bench_current.py. Prints; asserts nothing.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from numba import njit
+
+from baretether.physics.current import (
+    Contactor,
+    Element,
+    Tape,
+    current_tables,
+    tether_circuit,
+    tether_current_kernel,
+)
+
+TAPE = Tape(length_m=2750.0, width_m=0.01, thickness_m=50e-6, conductivity_S_m=3.546e7)
+CASES = {
+    "short-circuit": ("short-circuit", Element(), 0.0),
+    "oml (bare, hollow cathode)": ("oml", Element(), 0.0),
+    "beyond-oml": ("beyond-oml", Element(), 0.0),
+    "insulated (Parker-Murphy)": ("insulated", Element(), 0.0),
+    "oml + 10 V supply (φ_C > 0)": ("oml", Element("power-supply", supply_voltage_V=10.0), 0.0),
+    "oml + 100 V supply (φ_C < 0)": ("oml", Element("power-supply", supply_voltage_V=100.0), 0.0),
+    "oml + 50 W supply": ("oml", Element("power-supply", supply_power_W=50.0), 0.0),
+    "oml + 200 Ω resistor": ("oml", Element("resistor", resistance_ohm=200.0), 0.0),
+    "oml + 0.5 A cap": ("oml", Element(max_current_A=0.5), 0.0),
+    "oml + 500 m insulated segment": ("oml", Element(), 500.0),
+}
+
+
+@njit(cache=True)
+def _loop(E, n, B, circuit, tables) -> float:
+    total = 0.0
+    for k in range(E.size):
+        total += tether_current_kernel(E[k], n[k], B[k], circuit, tables, 1.0).current_A
+    return total
+
+
+def main() -> None:
+    rng = np.random.default_rng(1)
+    count = 200_000
+    E = rng.uniform(0.02, 0.25, count)  # flowing, as most evaluations of a deorbit
+    n = 10 ** rng.uniform(10.0, 12.3, count)
+    B = rng.uniform(2e-5, 5e-5, count)
+    tables = current_tables()
+    print(f"{'case':34s} {'ns/call':>9s}")
+    for label, (model, element, insulated) in CASES.items():
+        circuit = tether_circuit(
+            model, TAPE, Contactor(1, 20.0), element, insulated_length_m=insulated
+        )
+        _loop(E[:10], n[:10], B[:10], circuit, tables)  # compile
+        best = math.inf
+        for _ in range(3):
+            t0 = time.perf_counter()
+            _loop(E, n, B, circuit, tables)
+            best = min(best, time.perf_counter() - t0)
+        print(f"{label:34s} {best / count * 1e9:9.0f}")
+
+
+if __name__ == "__main__":
+    main()
