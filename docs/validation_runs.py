@@ -124,7 +124,6 @@ def inclinations() -> None:
         )
 
 
-
 ETPACK = [
     "satellite.mass_kg=24.0",
     "satellite.frontal_area_m2=0.06",

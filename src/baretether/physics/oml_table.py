@@ -380,27 +380,49 @@ def _all_anodic_residual(i_C: float, xi_L: float, phi_C0: float, rho: float, pow
 
 
 @njit(cache=True)
+def _equilibrium_edge(phi_C0: float, rho: float, power: float) -> float:
+    """The largest end current i_b > 1 that an all-anodic profile can reach with the circuit's
+    end bias φ_L(i) = −φ_C(i): where (i − 1)² = φ_L^{3/2} (beyond, it would have to pass φ = 0
+    with i > 1). At i_b the profile touches the equilibrium φ = 0, i = 1, on which a longer
+    tether rests over a stretch. inf when φ_L(1) ≤ 0 (no end current above 1 is possible)."""
+    top = -_circuit_drop(phi_C0, rho, power, 1.0)
+    if top <= 0.0:
+        return math.inf
+    lo, hi = 1.0, 1.0 + top**0.75  # φ_L falls with i, so the crossing lies below this
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        end = max(-_circuit_drop(phi_C0, rho, power, mid), 0.0)
+        if (mid - 1.0) ** 2 <= end**1.5:
+            lo = mid
+        else:
+            hi = mid
+    return lo  # the reachable side
+
+
+@njit(cache=True)
 def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power: float) -> float:
-    """The end current i_C > i_lo of the all-anodic solution (Illinois, bisection on inf)."""
-    # upper bracket: where the circuit's end bias reaches 0 (ρ i² + φ_C0 i − p = 0), else grow
+    """The end current i_C > i_lo of the all-anodic solution: Illinois on [i_lo, i_hi], with
+    i_hi the lesser of the end bias's zero and the equilibrium edge (where the length is finite
+    and the residual continuous); the edge itself when even it is too short."""
+    # the circuit's end bias reaches 0 where ρ i² + φ_C0 i − p = 0
     disc = math.sqrt(phi_C0 * phi_C0 + 4.0 * rho * power)
     if phi_C0 >= 0.0:
         i_z = 2.0 * power / (phi_C0 + disc) if phi_C0 + disc > 0.0 else math.inf
     else:
         i_z = (disc - phi_C0) / (2.0 * rho) if rho > 0.0 else math.inf
-    lo, hi = i_lo, i_z
+    i_b = _equilibrium_edge(phi_C0, rho, power)
+    lo, hi = i_lo, min(i_z, i_b)
     f_lo = _all_anodic_residual(lo, xi_L, phi_C0, rho, power)
     if f_lo >= 0.0:
         return lo
-    if not math.isfinite(hi):
-        hi = max(2.0 * lo, 1.0)
-        while _all_anodic_residual(hi, xi_L, phi_C0, rho, power) < 0.0:
-            lo, hi = hi, 2.0 * hi
-        f_lo = _all_anodic_residual(lo, xi_L, phi_C0, rho, power)
     f_hi = _all_anodic_residual(hi, xi_L, phi_C0, rho, power)
+    if hi == i_b and f_hi <= 0.0:
+        return i_b  # resting on the equilibrium over the extra length
     side = 0
     for _ in range(300):
-        if math.isfinite(f_hi) and math.isfinite(f_lo) and f_hi != f_lo:
+        if math.isfinite(f_hi) and f_hi != f_lo:
             x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
             if not lo < x < hi:
                 x = 0.5 * (lo + hi)
@@ -419,11 +441,9 @@ def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power
             if side == 1:
                 f_lo *= 0.5
             side = 1
-        if hi - lo <= 4e-16 * hi:
+        if hi - lo <= 4e-16 * hi or abs(f) <= 1e-15 * xi_L:
             break
-    # hi unreachable (inf): the root is the edge where the profile starts to rest on the
-    # equilibrium φ = 0, i = 1 over a stretch; lo is its last valid profile
-    return 0.5 * (lo + hi) if math.isfinite(f_hi) else lo
+    return lo if f_lo == 0.0 or not math.isfinite(f_hi) else (hi if abs(f_hi) < abs(f_lo) else lo)
 
 
 @njit(cache=True)
