@@ -33,14 +33,16 @@ CASES = {
     "oml + 200 Ω resistor": ("oml", Element("resistor", resistance_ohm=200.0), 0.0),
     "oml + 0.5 A cap": ("oml", Element(max_current_A=0.5), 0.0),
     "oml + 500 m insulated segment": ("oml", Element(), 500.0),
+    "lwt floating (2e-4 A/m emitted)": ("lwt", Element(), 0.0),
+    "lwt + hollow cathode": ("lwt", Element(), 0.0),
 }
 
 
 @njit(cache=True)
-def _loop(E, n, B, circuit, tables) -> float:
+def _loop(E, n, B, circuit, tables, emission) -> float:
     total = 0.0
     for k in range(E.size):
-        total += tether_current_kernel(E[k], n[k], B[k], circuit, tables, 1.0).current_A
+        total += tether_current_kernel(E[k], n[k], B[k], circuit, tables, 1.0, emission).current_A
     return total
 
 
@@ -53,14 +55,16 @@ def main() -> None:
     tables = current_tables()
     print(f"{'case':34s} {'ns/call':>9s}")
     for label, (model, element, insulated) in CASES.items():
+        cathodes = 0 if "floating" in label else 1
         circuit = tether_circuit(
-            model, TAPE, Contactor(1, 20.0), element, insulated_length_m=insulated
+            model, TAPE, Contactor(cathodes, 20.0), element, insulated_length_m=insulated
         )
-        _loop(E[:10], n[:10], B[:10], circuit, tables)  # compile
+        emission = 2e-4 if model == "lwt" else 0.0
+        _loop(E[:10], n[:10], B[:10], circuit, tables, emission)  # compile
         best = math.inf
         for _ in range(3):
             t0 = time.perf_counter()
-            _loop(E, n, B, circuit, tables)
+            _loop(E, n, B, circuit, tables, emission)
             best = min(best, time.perf_counter() - t0)
         print(f"{label:34s} {best / count * 1e9:9.0f}")
 

@@ -75,6 +75,19 @@ def test_validate_toml_round_trips(manual_file: Path) -> None:
         (["--set", "circuit.supply_power_W=-3"], "circuit.supply_power_W = -3: must be > 0"),
         (["--set", "circuit.mode=active"], "circuit.mode"),
         (["--set", "tether.insulated_length_km=5"], "must be less than length_km"),
+        (["--set", "tether.hollow_cathodes=0"], "needs models.current = 'lwt'"),
+        (["--set", "coating.work_function_eV=0"], "coating.work_function_eV = 0: must be > 0"),
+        (
+            [
+                "--set",
+                "models.current=lwt",
+                "--set",
+                "circuit.element=power-supply",
+                "--set",
+                "circuit.supply_voltage_V=40",
+            ],
+            "not yet supported",
+        ),
     ],
 )
 def test_user_errors_exit_2_with_message(manual_file: Path, args: list[str], words: str) -> None:

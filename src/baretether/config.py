@@ -121,8 +121,10 @@ class Tether(_Section):
     conductivity_S_m: float | None = _field(
         None, unit="S/m", doc="Conductor conductivity (material = 'custom' only)", gt=0, le=1e9
     )
-    hollow_cathodes: Literal[1, 2] = _field(
-        1, doc="Hollow cathodes: 1 (current one way only) or 2 (one at each end, either way)"
+    hollow_cathodes: Literal[0, 1, 2] = _field(
+        1,
+        doc="Hollow cathodes: 1 (current one way only), 2 (one at each end, either way) or 0 "
+        "(a floating low-work-function tether, current = 'lwt')",
     )
     hc_potential_drop_V: float = _field(
         20.0, unit="V", doc="Hollow-cathode potential drop |ΔV_HC| (manual §0.8.1)", ge=0, le=1e4
@@ -453,14 +455,53 @@ class Circuit(_Section):
         return self
 
 
+class Coating(_Section):
+    """The low-work-function coating of an LWT tape (models.current = 'lwt'; physics-notes §8,
+    baretether.physics.emission)."""
+
+    work_function_eV: float = _field(
+        2.6,
+        unit="eV",
+        doc="Work function W (default: C12A7:e⁻ on tape samples, ≈ 2.6 eV measured; "
+        "Fabian-Plaza et al. 2020)",
+        gt=0,
+        le=10,
+    )
+    richardson_factor: float = _field(
+        1.0, doc="Factor on the Richardson–Dushman constant A_RD = 1.20e6 A/m²K²", ge=0, le=10
+    )
+    photoemission_A_m2: float = _field(
+        1e-2,
+        unit="A/m²",
+        doc="Photoelectric current density at normal incidence, 1 AU (default: E.T.PACK's "
+        "design target, not a measured value)",
+        ge=0,
+        le=10,
+    )
+    absorptivity: float = _field(
+        0.9, doc="Solar absorptivity α (default: an assumption, no measured value)", gt=0, le=1
+    )
+    emissivity: float = _field(
+        0.9, doc="Infrared emissivity ε (default: an assumption, no measured value)", gt=0, le=1
+    )
+
+
 class Models(_Section):
     """Which environment and current models to use, and the solar activity they see."""
 
     magnetic: Literal["dipole", "eccentric-dipole", "igrf"] = _field(
         "igrf", doc="Geomagnetic field model (manual §0.4.2.1; IGRF-14 from ppigrf)"
     )
-    current: Literal["short-circuit", "oml", "beyond-oml", "insulated"] = _field(
-        "oml", doc="Tether current model (manual §0.4.3)"
+    current: Literal["short-circuit", "oml", "beyond-oml", "insulated", "lwt"] = _field(
+        "oml",
+        doc="Tether current model (manual §0.4.3; 'lwt': a low-work-function coated tape that "
+        "emits electrons, BETsMA v2.0)",
+    )
+    ion_collection: bool = _field(
+        False, doc="OML ion collection on the cathodic segment (physics-notes §8)"
+    )
+    ion_mass_amu: float = _field(
+        16.0, unit="u", doc="Ion mass for ion collection (default O⁺)", ge=1.0, le=300.0
     )
     debris: Literal[DEBRIS_MODELS] = _field(  # type: ignore[valid-type]
         "nasa91", doc="Debris/meteoroid flux model (physics-notes §3)"
@@ -779,6 +820,7 @@ class Mission(BaseModel):
     epoch: Epoch
     models: Models = Field(default_factory=Models)
     circuit: Circuit = Field(default_factory=Circuit)
+    coating: Coating = Field(default_factory=Coating)
     numerics: Numerics = Field(default_factory=Numerics)
     other_systems: OtherSystems = Field(default_factory=OtherSystems)
     optimization: Optimization = Field(default_factory=Optimization)
@@ -803,8 +845,34 @@ class Mission(BaseModel):
                 f"the optimization grid has a thickness {max(thicknesses)} µm larger than a "
                 f"width {min(widths)} cm"
             )
+        self._check_electrical()
         self._check_solar_span()
         return self
+
+    def _check_electrical(self) -> None:
+        """Combinations of current model, cathodes and circuit that are not (yet) possible."""
+        current, t, c = self.models.current, self.tether, self.circuit
+        if t.hollow_cathodes == 0 and current != "lwt":
+            raise ValueError(
+                f"tether.hollow_cathodes = 0 needs models.current = 'lwt' (a floating tether "
+                f"emits through its coating); models.current is {current!r}: give 1 or 2"
+            )
+        emitting = current == "lwt" or self.models.ion_collection
+        if emitting and c.element == "power-supply":
+            raise ValueError(
+                "circuit.element = 'power-supply' is not yet supported with models.current = "
+                "'lwt' or models.ion_collection = true: use 'none' or 'resistor'"
+            )
+        if emitting and (t.insulated_length_km > 0 or c.max_current_A is not None):
+            raise ValueError(
+                "tether.insulated_length_km and circuit.max_current_A are not yet supported with "
+                "models.current = 'lwt' or models.ion_collection = true: give 0 and no cap"
+            )
+        if emitting and current not in ("oml", "lwt"):
+            raise ValueError(
+                f"models.ion_collection = true goes with models.current = 'oml' or 'lwt' "
+                f"(not {current!r})"
+            )
 
     def _check_solar_span(self) -> None:
         """With the record, the epoch must lie in the span of the record + predictions +

@@ -78,3 +78,22 @@ def test_sunlight_only_emitter() -> None:
     c = run.columns
     assert 0.05 < 1.0 - np.mean(c["sunlit"]) < 0.5  # the orbit sees eclipses
     assert np.all(c["I_av_A"][c["sunlit"] == 0.0] == 0.0)
+
+
+def test_floating_lwt_deorbits_on_its_coating() -> None:
+    """A floating LWT (no hollow cathode) carries current in sunlight (photoemission) and almost
+    none in eclipse (at W = 2.6 eV thermionic emission is negligible at these temperatures)."""
+    run = _run(
+        'numerics.stop="time"',
+        "numerics.max_days=0.3",
+        "models.drag=false",
+        "models.current='lwt'",
+        "tether.hollow_cathodes=0",
+    )
+    c = run.columns
+    lit = c["sunlit"] == 1.0
+    assert np.mean(np.abs(c["I_av_A"][lit])) > 1e3 * np.mean(np.abs(c["I_av_A"][~lit]) + 1e-30)
+    assert np.all(c["emitter_current_A"] == 0.0)
+    assert np.all(c["emitted_fraction"][np.abs(c["I_av_A"]) > 0] == pytest.approx(1.0))
+    assert 150.0 < np.min(c["tape_temperature_K"]) < np.max(c["tape_temperature_K"]) < 450.0
+    assert c["semi_major_axis_km"][-1] < c["semi_major_axis_km"][0]

@@ -157,6 +157,10 @@ def mean_power_factor(
             circuit.max_current_A,
             circuit.electron_temperature_K,
             circuit.anode_radius_m,
+            circuit.perimeter_m,
+            circuit.coating,
+            circuit.ion_collection,
+            circuit.ion_mass_kg,
         )
         sigma_A = circuit.conductivity_S_m * area
         for a in range(n_alt):
@@ -165,7 +169,7 @@ def mean_power_factor(
                 if not flows[a, j]:
                     continue
                 e = E[a, j]
-                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on)
+                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, 0.0)
                 acc += e * state.current_A / sigma_A
             out[p, a] = acc / n_s
     return out

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from baretether.config import Mission
-from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.constants import ATOMIC_MASS_KG, EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.environment.atmosphere import AtmosphereModel
 from baretether.environment.debris import FluxModel, build_flux_model
 from baretether.environment.ionosphere import IonosphereModel
@@ -40,6 +40,7 @@ from baretether.physics.current import (
     current_tables,
     tether_circuit,
 )
+from baretether.physics.emission import Coating
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.survival import CutRateTable, build_cut_rate_table
 
@@ -75,6 +76,9 @@ def tether_circuit_of(mission: Mission) -> TetherCircuit:
         insulated_length_m=t.insulated_length_m,
         T_e_K=mission.models.electron_temperature_K,
         anode_radius_m=t.anode_radius_m,
+        coating=Coating(**mission.coating.model_dump()),
+        ion_collection=mission.models.ion_collection,
+        ion_mass_kg=mission.models.ion_mass_amu * ATOMIC_MASS_KG,
     )
 
 

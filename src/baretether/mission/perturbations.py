@@ -19,9 +19,15 @@ from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_YEAR
 from baretether.environment.atmosphere import AtmosphereKernel, air_density
 from baretether.environment.ionosphere import IonosphereKernel, electron_density
 from baretether.environment.magnetic import dipole_point, igrf_point, motional_field
-from baretether.environment.sun import in_sunlight
+from baretether.environment.sun import in_sunlight, sun_direction
 from baretether.environment.time import ecef_to_gei, gei_to_ecef
-from baretether.physics.current import CurrentTables, TetherCircuit, tether_current_kernel
+from baretether.physics.current import (
+    MODEL_LWT,
+    CurrentTables,
+    TetherCircuit,
+    tether_current_kernel,
+)
+from baretether.physics.emission import emission_per_length, tape_temperature
 from baretether.physics.forces import drag_acceleration, j2_acceleration, lorentz_acceleration
 from baretether.physics.survival import cut_rate_kernel
 
@@ -96,8 +102,10 @@ MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
     D_HARVEST,
     D_SUNLIT,
     D_EMITTER_ON,
-) = range(23)
-N_DIAG = 23
+    D_TAPE_T,
+    D_EMITTED,
+) = range(25)
+N_DIAG = 25
 DIAGNOSTIC_NAMES = (
     "E_m_V_m",
     "n_e_m3",
@@ -122,6 +130,8 @@ DIAGNOSTIC_NAMES = (
     "harvested_power_W",
     "sunlit",
     "emitter_on",
+    "tape_temperature_K",
+    "emitted_fraction",
 )
 
 
@@ -138,6 +148,23 @@ def emitter_fraction(schedule: EmitterSchedule, t: float, t0: float, sunlit: boo
         return duty
     phase = ((t - t0) / schedule.period_s) % 1.0
     return 1.0 if phase < duty else 0.0
+
+
+@njit(cache=True)
+def _coating_emission(
+    circuit: TetherCircuit, r: np.ndarray, t: float, sunlit: bool
+) -> tuple[float, float]:
+    """(tape temperature [K], emitted current per length [A/m]) of the LWT coating at r, t: the
+    Sun at angle ψ from the (vertical) tether, lit width (2/π) w sin ψ (physics.emission)."""
+    sx, sy, sz, au = sun_direction(t)
+    rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    cos_psi = (r[0] * sx + r[1] * sy + r[2] * sz) / rn  # also the Sun's zenith angle below
+    lit = 2.0 / math.pi * math.sqrt(max(1.0 - cos_psi * cos_psi, 0.0)) if sunlit else 0.0
+    temperature = tape_temperature(circuit.coating, lit, cos_psi, rn, au)
+    emission = emission_per_length(
+        circuit.coating, circuit.width_m, circuit.perimeter_m, temperature, lit, au
+    )
+    return temperature, emission
 
 
 @njit(cache=True)
@@ -179,7 +206,11 @@ def evaluate(
     sunlit = in_sunlight(r, t)
     on = emitter_fraction(env.schedule, t, p[P_T0], sunlit)
     bmag = math.sqrt(bx * bx + by * by + bz * bz)
-    state = tether_current_kernel(E_m, n_e, bmag, env.circuit, env.current_tables, on)
+    emission = 0.0
+    temperature = 0.0
+    if env.circuit.model == MODEL_LWT:
+        temperature, emission = _coating_emission(env.circuit, r, t, sunlit)
+    state = tether_current_kernel(E_m, n_e, bmag, env.circuit, env.current_tables, on, emission)
     acc = np.zeros(3)
     if p[P_LORENTZ] > 0.5:
         acc += lorentz_acceleration(r, b, state.current_A, p[P_LENGTH], p[P_MASS], upward)
@@ -213,6 +244,8 @@ def evaluate(
     diag[D_HARVEST] = state.harvested_power_W
     diag[D_SUNLIT] = 1.0 if sunlit else 0.0
     diag[D_EMITTER_ON] = on
+    diag[D_TAPE_T] = temperature
+    diag[D_EMITTED] = state.emitted_fraction
     return acc
 
 

@@ -100,7 +100,8 @@ def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
         inert_kg=inert,
         insulation_kg=t.insulation_mass_kg,
         hollow_cathodes=t.hollow_cathodes,
-        current_on_time_s=current_on_time_s(result),
+        # a floating LWT spends no xenon
+        current_on_time_s=current_on_time_s(result) if t.hollow_cathodes > 0 else 0.0,
         max_current_A=float(np.max(result.columns["I_max_A"])),
         max_voltage_V=float(np.max(result.columns["V_max_V"])),
         bus_voltage_V=mission.other_systems.bus_voltage_V,

@@ -62,17 +62,21 @@ import numpy as np
 from numba import njit
 
 from baretether.constants import (
+    ATOMIC_MASS_KG,
     BOLTZMANN_J_K,
     ELECTRON_MASS_KG,
     ELEMENTARY_CHARGE_C,
     VACUUM_PERMITTIVITY_F_M,
 )
+from baretether.physics.emission import NO_COATING, Coating
 from baretether.physics.laframboise import oml_reduction_factor
-from baretether.physics.oml_table import lookup_circuit, lookup_oml, oml_table
+from baretether.physics.oml_table import lookup_circuit, lookup_emitting, lookup_oml, oml_table
 from baretether.physics.plasma import DEFAULT_ANODE_RADIUS_M, DEFAULT_ELECTRON_TEMPERATURE_K
 
-CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated")
-MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED = range(4)
+CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated", "lwt")
+MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED, MODEL_LWT = range(5)
+OXYGEN_ION_MASS_KG = 16.0 * ATOMIC_MASS_KG
+"""O⁺, the dominant ion of the F region and the topside (the default ion mass)."""
 CIRCUIT_ELEMENTS = ("none", "power-supply", "resistor")
 ELEMENT_NONE, ELEMENT_SUPPLY, ELEMENT_RESISTOR = range(3)
 L_STAR_FACTOR = 9.0 * math.pi**2 / 128.0 * ELECTRON_MASS_KG / ELEMENTARY_CHARGE_C**3
@@ -89,7 +93,7 @@ class TetherCircuit(NamedTuple):
     h_eff_m: float  # 2A/p
     area_m2: float
     conductivity_S_m: float
-    hollow_cathodes: int  # 1 (at the satellite) or 2 (one at each end)
+    hollow_cathodes: int  # 0 (an LWT floating), 1 (at the satellite) or 2 (one at each end)
     emitter_drop_V: float  # |ΔV_HC|
     element: int  # index into CIRCUIT_ELEMENTS
     supply_voltage_V: float  # used when supply_power_W is 0
@@ -98,6 +102,10 @@ class TetherCircuit(NamedTuple):
     max_current_A: float  # inf: no cap
     electron_temperature_K: float
     anode_radius_m: float
+    perimeter_m: float
+    coating: Coating  # the LWT coating (NO_COATING for a plain tape)
+    ion_collection: bool  # OML ion collection on the cathodic segment
+    ion_mass_kg: float
 
 
 class CurrentTables(NamedTuple):
@@ -124,6 +132,7 @@ class CurrentState(NamedTuple):
     oml_efficiency: float  # G
     supply_power_W: float  # drawn from the supply
     harvested_power_W: float  # delivered by the resistor and the current limiter
+    emitted_fraction: float  # of the collected electrons, the share returned by the coating/ions
 
 
 @cache
@@ -243,17 +252,26 @@ def tether_current_kernel(
     circuit: TetherCircuit,
     tables: CurrentTables,
     emitter_on: float,
+    emission_A_m: float,
 ) -> CurrentState:
     """The tether's current for motional field E_m [V/m] (along u_t), electron density n_e
-    [m⁻³] and field magnitude B_T [T] (``insulated`` only). Never NaN for finite inputs."""
+    [m⁻³], field magnitude B_T [T] (``insulated`` only) and, for ``lwt``, the coating's emission
+    per unit length [A/m] (:func:`baretether.physics.emission.emission_per_length`). Never NaN
+    for finite inputs."""
     G = oml_efficiency(circuit, tables, n_e)
     E = abs(E_m)
     L_star = characteristic_length(E, n_e, circuit.h_eff_m, circuit.conductivity_S_m, G)
     sign = 1.0 if E_m > 0.0 else -1.0
+    none = CurrentState(0.0, 0.0, 0.0, 0.0, 0.0, L_star, 0.0, 0.5, G, 0.0, 0.0, 0.0)
+    if circuit.model == MODEL_LWT or circuit.ion_collection:
+        if E > 0.0 and n_e > 0.0 and math.isfinite(L_star):
+            return _emitting_current(
+                E_m, L_star, G, circuit, tables, emitter_on, emission_A_m, none
+            )
+        return none
     flows = (
         E > 0.0 and n_e > 0.0 and emitter_on > 0.0 and (E_m > 0.0 or circuit.hollow_cathodes > 1)
     )
-    none = CurrentState(0.0, 0.0, 0.0, 0.0, 0.0, L_star, 0.0, 0.5, G, 0.0, 0.0)
     if not flows:
         return none
     forward = E_m > 0.0
@@ -285,6 +303,7 @@ def tether_current_kernel(
             L_b,
             0.5,
             1.0,
+            0.0,
             0.0,
             0.0,
         )
@@ -321,6 +340,7 @@ def tether_current_kernel(
             1.0,
             drawn * emitter_on,
             harvested * emitter_on,
+            0.0,
         )
     # bare tape (oml, beyond-oml)
     if not math.isfinite(L_star):
@@ -376,7 +396,84 @@ def tether_current_kernel(
         G,
         drawn * emitter_on,
         harvested * emitter_on,
+        0.0,
     )
+
+
+@njit(cache=True)
+def _emitting_current(
+    E_m: float,
+    L_star: float,
+    G: float,
+    circuit: TetherCircuit,
+    tables: CurrentTables,
+    emitter_on: float,
+    emission_A_m: float,
+    none: CurrentState,
+) -> CurrentState:
+    """The bare segment whose cathodic part emits (an LWT coating) and/or collects ions, floating
+    or with the hollow cathode of the cathodic end (physics.oml_table.lookup_emitting). The
+    coating works either way and whether or not the hollow cathode runs; ``emitter_on`` is the
+    hollow cathode's share of the time (the two solutions are mixed by it)."""
+    E = abs(E_m)
+    sign = 1.0 if E_m > 0.0 else -1.0
+    forward = E_m > 0.0
+    I_star = circuit.conductivity_S_m * E * circuit.area_m2
+    L_b = circuit.bare_length_m
+    xi_L = L_b / L_star
+    eps = emission_A_m * L_star / I_star if circuit.model == MODEL_LWT else 0.0
+    delta = 0.0
+    if circuit.ion_collection:
+        delta = 0.75 * math.sqrt(ELECTRON_MASS_KG / circuit.ion_mass_kg)
+    has_cathode = circuit.hollow_cathodes >= (1 if forward else 2)
+    R = circuit.resistance_ohm if forward and circuit.element == ELEMENT_RESISTOR else 0.0
+    phi_C0 = circuit.emitter_drop_V / (E * L_star)
+    rho = R * circuit.conductivity_S_m * circuit.area_m2 / L_star
+    on = emitter_on if has_cathode else 0.0
+    current = i_av = emitter = top = bias = anodic = f_e = harvested = 0.0
+    weight_sum = 0.0
+    for cathode in (False, True):
+        weight = on if cathode else 1.0 - on
+        if weight <= 0.0:
+            continue
+        sol = lookup_emitting(tables.oml_anodic, xi_L, eps, delta, cathode, phi_C0, rho)
+        i_av_k, i_C, phi_A, xi_B, f_k, _, i_B = sol
+        if i_B <= 0.0:
+            continue
+        I_C = i_C * I_star
+        current += weight * i_av_k * I_star
+        i_av += weight * i_av_k
+        emitter += weight * I_C
+        top = max(top, i_B * I_star)
+        bias = max(bias, phi_A * E * L_star)
+        anodic += weight * xi_B * L_star
+        f_e += weight * f_k
+        weight_sum += weight
+        harvested += weight * R * I_C * I_C
+    if weight_sum == 0.0 or current <= 0.0:
+        return none
+    length = circuit.bare_length_m + circuit.insulated_length_m
+    force = current * L_b / length if length != L_b else current
+    return CurrentState(
+        sign * force,
+        i_av,
+        emitter,
+        top,
+        bias,
+        L_star,
+        anodic / weight_sum,
+        f_e / weight_sum,
+        G,
+        0.0,
+        harvested,
+        _emitted(emitter, top),
+    )
+
+
+@njit(cache=True)
+def _emitted(emitter_A: float, max_A: float) -> float:
+    """Share of the collected current that leaves through the coating and the ions."""
+    return 1.0 - emitter_A / max_A if max_A > 0.0 else 0.0
 
 
 # --- the scalar, friendly layer -----------------------------------------------------------------
@@ -438,6 +535,9 @@ def tether_circuit(
     insulated_length_m: float = 0.0,
     T_e_K: float = DEFAULT_ELECTRON_TEMPERATURE_K,
     anode_radius_m: float = DEFAULT_ANODE_RADIUS_M,
+    coating: Coating = NO_COATING,
+    ion_collection: bool = False,
+    ion_mass_kg: float = OXYGEN_ION_MASS_KG,
 ) -> TetherCircuit:
     """The kernel input for a tape whose bare part is ``tape.length_m`` (plus an insulated
     segment of ``insulated_length_m``). Raises ValueError naming a bad model or value."""
@@ -447,8 +547,10 @@ def tether_circuit(
         raise ValueError(
             f"circuit element {element.kind!r}: must be one of {', '.join(CIRCUIT_ELEMENTS)}"
         )
-    if contactor.hollow_cathodes not in (1, 2):
-        raise ValueError(f"hollow_cathodes = {contactor.hollow_cathodes!r}: must be 1 or 2")
+    if contactor.hollow_cathodes not in ((0, 1, 2) if model == "lwt" else (1, 2)):
+        raise ValueError(
+            f"hollow_cathodes = {contactor.hollow_cathodes!r}: must be 1 or 2 (0 only for 'lwt')"
+        )
     if not T_e_K > 0.0:
         raise ValueError(f"T_e_K = {T_e_K!r}: must be > 0")
     return TetherCircuit(
@@ -468,6 +570,10 @@ def tether_circuit(
         max_current_A=float(element.max_current_A),
         electron_temperature_K=float(T_e_K),
         anode_radius_m=float(anode_radius_m),
+        perimeter_m=float(tape.perimeter_m),
+        coating=Coating(*(float(x) for x in coating)),
+        ion_collection=bool(ion_collection),
+        ion_mass_kg=float(ion_mass_kg),
     )
 
 
@@ -484,6 +590,9 @@ def tether_current(
     T_e_K: float = DEFAULT_ELECTRON_TEMPERATURE_K,
     anode_radius_m: float = DEFAULT_ANODE_RADIUS_M,
     emitter_on: float = 1.0,
+    emission_A_m: float = 0.0,
+    ion_collection: bool = False,
+    ion_mass_kg: float = OXYGEN_ION_MASS_KG,
 ) -> CurrentState:
     """:func:`tether_current_kernel` at one point, with checked inputs.
 
@@ -498,14 +607,24 @@ def tether_current(
         insulated_length_m=insulated_length_m,
         T_e_K=T_e_K,
         anode_radius_m=anode_radius_m,
+        ion_collection=ion_collection,
+        ion_mass_kg=ion_mass_kg,
     )
-    for name, value in (("E_m", E_m), ("n_e", n_e)):
+    for name, value in (("E_m", E_m), ("n_e", n_e), ("emission_A_m", emission_A_m)):
         if not math.isfinite(value):
             raise ValueError(f"{name} = {value!r}: must be finite")
     if n_e < 0.0:
         raise ValueError(f"n_e = {n_e!r}: must be ≥ 0")
     if model == "insulated" and (B_T is None or not (math.isfinite(B_T) and B_T > 0.0)):
         raise ValueError(f"B_T = {B_T!r}: the insulated model needs the field magnitude > 0")
+    if emission_A_m < 0.0:
+        raise ValueError(f"emission_A_m = {emission_A_m!r}: must be ≥ 0")
     return tether_current_kernel(
-        float(E_m), float(n_e), float(B_T or 0.0), circuit, current_tables(), float(emitter_on)
+        float(E_m),
+        float(n_e),
+        float(B_T or 0.0),
+        circuit,
+        current_tables(),
+        float(emitter_on),
+        float(emission_A_m),
     )

@@ -402,3 +402,48 @@ def all_anodic_end_bias(i_C: float, xi_L: float, phi_hi: float) -> float:
         else:
             hi = mid
     return 0.5 * (lo + hi)
+
+
+@njit(cache=True)
+def cathodic_integrals(
+    c: float, q: float, e2: float, d43: float, u_C: float
+) -> tuple[float, float, float]:
+    """(∫ du/D, ∫ u du/D, ∫ i du/D) over [0, u_C], D = √(c² + e2 u + d43 u^{3/2}) = 1 − i: the
+    length, the depth integral and the charge of an emitting cathodic segment (see
+    physics.oml_table.lookup_emitting), with u = w⁴ and geometric panels from the layer where c²
+    meets the emission terms; i = (q − e2 u − d43 u^{3/2})/(1 + D), with q = 1 − c² given (as
+    i_B (2 − i_B)), has no cancellation when the current is small."""
+    w_max = u_C**0.25
+    if not w_max > 0.0:
+        return 0.0, 0.0, 0.0
+    c2 = c * c
+    if c2 <= 0.0 and e2 <= 0.0 and d43 <= 0.0:
+        return math.inf, math.inf, math.inf
+    w_first = w_max
+    if c2 > 0.0:  # the layer where c² ~ the emission terms
+        if e2 > 0.0:
+            w_first = min(w_first, (c2 / e2) ** 0.25)
+        if d43 > 0.0:
+            w_first = min(w_first, (c2 / d43) ** (1.0 / 6.0))
+    d = min(max(w_first, 1e-16 * w_max), w_max)
+    n = _GL_X.size
+    length = 0.0
+    depth = 0.0
+    charge = 0.0
+    a, b = 0.0, d
+    while True:
+        half, mid = 0.5 * (b - a), 0.5 * (b + a)
+        for k in range(n):
+            w = mid + half * _GL_X[k]
+            w2 = w * w
+            u = w2 * w2
+            g = e2 * u + d43 * u * w2
+            D = math.sqrt(c2 + g)
+            f = _GL_W[k] * half * 4.0 * w2 * w / D
+            length += f
+            depth += f * u
+            charge += f * (q - g) / (1.0 + D)
+        if b >= w_max:
+            break
+        a, b = b, min(2.0 * b, w_max)
+    return length, depth, charge

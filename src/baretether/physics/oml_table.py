@@ -40,6 +40,7 @@ from baretether.physics.oml import (
     all_anodic_end_bias,
     all_anodic_profile,
     anodic_integrals,
+    cathodic_integrals,
     solve_c,
 )
 
@@ -507,3 +508,163 @@ def lookup_circuit(
         end = all_anodic_end_bias(i_max, xi_L, max(wanted, 1e-3))
         sol = _all_anodic_closed_form(i_max, end, xi_L)
     return sol[0], i_max, sol[2], sol[3], sol[4], end, max(wanted - end, 0.0)
+
+
+# --- an emitting cathodic segment: LWT coatings and ion collection (physics-notes §8) ----------
+#
+# Where the bias is negative the tape emits electrons (ε per unit ξ: a low-work-function coating)
+# and collects ions (OML, δ√(−φ) with δ = (3/4)√(m_e/m_i)), so the current falls again:
+#
+#   dφ/dξ = i − 1,   di/dξ = −ε − δ √u,   u = −φ ≥ 0,
+#
+# with the first integral (1 − i)² = c² + 2ε u + (4/3) δ u^{3/2}, c = 1 − i_B at B (u = 0). The
+# cathodic length is ∫₀^{u_C} du / √(c² + 2εu + (4/3)δu^{3/2}) (u = w⁴ removes the endpoint
+# behaviour), u_C the end's depth. At C either the tape floats (i = 0) or a hollow cathode takes
+# i_C at the drop u_C = φ_C0 + ρ i_C (it conducts only when the floating depth would exceed
+# φ_C0). The root is one scalar equation in v = c^{1/3}: ξ_B(v) + ξ_cath(v) = ξ_L; when even
+# c = 0 is too short the profile rests on the equilibrium φ = 0, i = 1 over a stretch.
+
+
+@njit(cache=True)
+def _depth_for(q: float, e2: float, d43: float) -> float:
+    """u ≥ 0 with e2 u + d43 u^{3/2} = q (the floating end: i falls from i_B to 0)."""
+    if q <= 0.0:
+        return 0.0
+    hi = q / e2 if e2 > 0.0 else (q / d43) ** (2.0 / 3.0)
+    if d43 > 0.0:
+        hi = min(hi, (q / d43) ** (2.0 / 3.0))
+    lo = 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        if e2 * mid + d43 * mid**1.5 < q:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+@njit(cache=True)
+def _cathode_end(
+    i_B: float, e2: float, d43: float, cathode: bool, phi_C0: float, rho: float
+) -> tuple[float, float]:
+    """(i_C, u_C) at the end C for the maximum current i_B: floating, or through the hollow
+    cathode when (1 − i)² − (1 − i_B)² = e2 u + d43 u^{3/2} at u = φ_C0 + ρ i has a root i > 0
+    (the left side written as (i_B − i)(2 − i_B − i), without cancellation)."""
+    q = i_B * (2.0 - i_B)
+    if cathode:
+        u0 = phi_C0
+        if e2 * u0 + d43 * u0**1.5 < q:  # the cathode conducts: bisection in i ∈ [0, i_B]
+            lo, hi = 0.0, i_B
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if mid <= lo or mid >= hi:
+                    break
+                u = phi_C0 + rho * mid
+                if (i_B - mid) * (2.0 - i_B - mid) - e2 * u - d43 * u**1.5 > 0.0:
+                    lo = mid
+                else:
+                    hi = mid
+            i_C = 0.5 * (lo + hi)
+            return i_C, phi_C0 + rho * i_C
+    return 0.0, _depth_for(q, e2, d43)
+
+
+@njit(cache=True)
+def _emitting_length(
+    anodic: np.ndarray,
+    i_B: float,
+    e2: float,
+    d43: float,
+    cathode: bool,
+    phi_C0: float,
+    rho: float,
+) -> float:
+    """ξ_B + ξ_cath: the tether length the profile with maximum current i_B needs."""
+    c = 1.0 - i_B
+    q = i_B * (2.0 - i_B)
+    if q <= 0.0:
+        return 0.0
+    phi_A = q ** (2.0 / 3.0)
+    _, u_C = _cathode_end(i_B, e2, d43, cathode, phi_C0, rho)
+    xi_c = cathodic_integrals(c, q, e2, d43, u_C)[0]
+    return phi_A * _anodic_at(anodic, 0, c ** (1.0 / 3.0)) + xi_c
+
+
+@njit(cache=True)
+def lookup_emitting(
+    anodic: np.ndarray,
+    xi_L: float,
+    eps: float,
+    delta: float,
+    cathode: bool,
+    phi_C0: float,
+    rho: float,
+) -> tuple[float, float, float, float, float, float, float]:
+    """The bare segment whose cathodic part emits (ε) and collects ions (δ), floating or with a
+    hollow cathode at drop φ_C0 + ρ i_C ≥ 0: (i_av, i_C, φ_A, ξ_B, f_e, φ_end, i_B).
+
+    i_C is the current into the hollow cathode (0 floating), i_B the maximum; 1 − i_C/i_B of the
+    collected electrons leave through the coating and the ions. The root is found in ln i_B
+    (Illinois), so small currents keep their relative precision. Never NaN for finite inputs.
+    """
+    e2, d43 = 2.0 * eps, 4.0 / 3.0 * delta
+    if not xi_L > 0.0 or (e2 <= 0.0 and d43 <= 0.0 and not cathode):
+        return 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0
+    if cathode and e2 <= 0.0 and d43 <= 0.0 and phi_C0 >= xi_L:
+        return 0.0, 0.0, 0.0, 0.0, 0.5, -phi_C0, 0.0  # the EMF cannot beat the drop
+    # F(i_B) = length needed − ξ_L rises with i_B, to F(1) at saturation
+    if _emitting_length(anodic, 1.0, e2, d43, cathode, phi_C0, rho) <= xi_L:
+        i_B = 1.0  # resting on φ = 0, i = 1 over the extra length
+    else:
+        hi, f_hi = 0.0, _emitting_length(anodic, 1.0, e2, d43, cathode, phi_C0, rho) - xi_L
+        lo = math.log(0.5)
+        f_lo = _emitting_length(anodic, 0.5, e2, d43, cathode, phi_C0, rho) - xi_L
+        while f_lo > 0.0 and lo > -690.0:
+            hi, f_hi = lo, f_lo
+            lo -= 7.0
+            f_lo = _emitting_length(anodic, math.exp(lo), e2, d43, cathode, phi_C0, rho) - xi_L
+        if f_lo > 0.0:
+            return 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0
+        side = 0
+        x = lo
+        for _ in range(200):
+            finite = math.isfinite(f_hi) and math.isfinite(f_lo) and f_hi != f_lo
+            x = hi - f_hi * (hi - lo) / (f_hi - f_lo) if finite else 0.5 * (lo + hi)
+            if not lo < x < hi:
+                x = 0.5 * (lo + hi)
+            f = _emitting_length(anodic, math.exp(x), e2, d43, cathode, phi_C0, rho) - xi_L
+            if f == 0.0:
+                break
+            if f < 0.0:
+                lo, f_lo = x, f
+                if side == -1:
+                    f_hi *= 0.5
+                side = -1
+            else:
+                hi, f_hi = x, f
+                if side == 1:
+                    f_lo *= 0.5
+                side = 1
+            if hi - lo <= 1e-15 or abs(f) <= 1e-15 * xi_L:
+                break
+        i_B = math.exp(x)
+    c = 1.0 - i_B
+    v = c ** (1.0 / 3.0)
+    q = i_B * (2.0 - i_B)
+    phi_A = q ** (2.0 / 3.0)
+    xi_B = phi_A * _anodic_at(anodic, 0, v)
+    charge_a = phi_A * q * _anodic_at(anodic, 1, v)
+    moment_a = xi_B * charge_a * _anodic_at(anodic, 2, v)
+    i_C, u_C = _cathode_end(i_B, e2, d43, cathode, phi_C0, rho)
+    xi_c, depth, charge_c = cathodic_integrals(c, q, e2, d43, u_C)
+    end = -u_C
+    rest = max(xi_L - xi_B - xi_c, 0.0) if i_B == 1.0 else 0.0  # the stretch at i = 1
+    charge = charge_a + rest + charge_c
+    phi_integral = 0.5 * xi_B * xi_B - moment_a - depth  # ∫ φ dξ (anodic: ∫ ξ dφ by parts)
+    moment = 0.5 * xi_L * xi_L + xi_L * end - phi_integral
+    f_e = moment / (xi_L * charge) if charge > 0.0 else 0.5
+    if not 0.0 <= f_e <= 1.0:
+        f_e = 0.5  # the identity cancels for vanishing currents
+    return charge / xi_L, i_C, phi_A, xi_B, f_e, end, i_B
