@@ -3,8 +3,8 @@ as Markdown tables: the manual's example on the record with both integrators; th
 with and without plasma corotation in E_m, with IGRF and with a dipole; deorbit times across
 epochs 1990–2029; the inclination sweep of the manual's §0.7.4 style. Nothing is tuned.
 
-Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations|circuits ...] (default:
-all).
+Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations|circuits|lwt_map ...]
+(default: all).
 """
 
 from __future__ import annotations
@@ -183,8 +183,41 @@ def circuits() -> None:
             )
 
 
+def lwt_map() -> None:
+    """Issue 16: the floating LWT's current over work function and photoemission level, at one
+    sunlit point of the manual's orbit (800 km, E_m = 150 V/km, n_e = 1e11 m⁻³, the Sun at 90°
+    from the tether: lit width 2w/π), the tape at its radiative-equilibrium temperature
+    (α = ε = 0.9, cos Z = 0)."""
+    from baretether.constants import EARTH_RADIUS_M
+    from baretether.physics.current import Contactor, Tape, tether_current
+    from baretether.physics.emission import Coating, emission_per_length, tape_temperature
+
+    tape = Tape(2750.0, 0.01, 50e-6, 3.546e7)
+    lit = 2.0 / np.pi
+    radius = EARTH_RADIUS_M + 800e3
+    hc = tether_current("oml", 0.15, 1e11, tape, Contactor(1, 20.0)).current_A
+    ideal = tether_current("oml", 0.15, 1e11, tape, Contactor(1, 0.0)).current_A
+    levels = (1e-4, 1e-3, 1e-2, 1e-1)
+    print(f"(bare tape with a 20 V hollow cathode: {hc:.3f} A; ideal cathode: {ideal:.3f} A)\n")
+    print("| W [eV] | T [K] | " + " | ".join(f"j_ph = {j:g} A/m²" for j in levels) + " |")
+    print("|---|---|" + "---|" * len(levels))
+    for work in (0.5, 0.6, 0.7, 0.8, 1.0, 2.6):
+        cells = []
+        for j_ph in levels:
+            coating = Coating(work, 1.0, j_ph, 0.9, 0.9)
+            temperature = tape_temperature(coating, lit, 0.0, radius, 1.0)
+            emission = emission_per_length(
+                coating, tape.width_m, tape.perimeter_m, temperature, lit, 1.0
+            )
+            state = tether_current(
+                "lwt", 0.15, 1e11, tape, Contactor(0, 0.0), emission_A_m=emission
+            )
+            cells.append(f"{state.current_A:.3f} A")
+        print(f"| {work:g} | {temperature:.0f} | " + " | ".join(cells) + " |")
+
+
 if __name__ == "__main__":
-    chosen = sys.argv[1:] or ["manual", "cryosat", "epochs", "inclinations", "circuits"]
+    chosen = sys.argv[1:] or ["manual", "cryosat", "epochs", "inclinations", "circuits", "lwt_map"]
     for name in chosen:
         t0 = time.perf_counter()
         print(f"\n## {name}\n")

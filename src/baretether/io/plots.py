@@ -160,6 +160,8 @@ PANELS = {
         ("supply_power_W", "power drawn from the supply [W]", 1.0),
         ("harvested_power_W", "power harvested [W]", 1.0),
         ("sunlit", "sunlit fraction", 1.0),
+        ("tape_temperature_K", "tape temperature [K] (lwt)", 1.0),
+        ("emitted_fraction", "share returned by coating/ions", 1.0),
     ],
     "stability": [
         ("f_e", "f_e", 1.0),

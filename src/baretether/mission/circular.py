@@ -66,6 +66,8 @@ NODE_FIELDS = (
     "harvested_power_W",
     "sunlit",
     "emitter_on",
+    "tape_temperature_K",
+    "emitted_fraction",
 )
 
 
@@ -196,6 +198,8 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
                 sums[16] += diag[pt.D_HARVEST]
                 sums[17] += diag[pt.D_SUNLIT]
                 sums[18] += diag[pt.D_EMITTER_ON]
+                sums[19] += diag[pt.D_TAPE_T]
+                sums[20] += diag[pt.D_EMITTED]
         for f in range(len(NODE_FIELDS)):
             out[k, f] = sums[f] / n
         out[k, 2] = i_max
