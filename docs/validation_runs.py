@@ -164,6 +164,35 @@ def circuits() -> None:
             f"{power} | {energy:.1f} kWh |"
         )
     print()
+    print(
+        "| active mode, 10 days (tether down) | a change | mean I_C | energy drawn | efficiency |"
+    )
+    print("|---|---|---|---|---|")
+    from baretether.constants import MU_EARTH_M3_S2
+    from baretether.mission.summary import circuit_totals
+
+    for power in (300.0, 1000.0, 3000.0):
+        mission = mission_from_toml(
+            MANUAL,
+            overrides=[
+                'numerics.stop="time"',
+                "numerics.max_days=10.0",
+                "tether.deployment='down'",
+                "circuit.mode='active'",
+                "circuit.element='power-supply'",
+                f"circuit.supply_power_W={power}",
+            ],
+        )
+        result = run_deorbit(mission)
+        a = result.columns["semi_major_axis_km"] * 1e3
+        gained = mission.satellite.mass_kg * MU_EARTH_M3_S2 / 2.0 * (1.0 / a[0] - 1.0 / a[-1])
+        spent = circuit_totals(result)["energy_drawn_kWh"] * 3.6e6
+        mean_ic = float(np.mean(result.columns["emitter_current_A"]))
+        print(
+            f"| {power:.0f} W | {(a[-1] - a[0]) / 1e3:+.1f} km | {mean_ic:.2f} A | "
+            f"{spent / 3.6e6:.1f} kWh | {100 * gained / spent:.1f} % |"
+        )
+    print()
     print("| E.T.PACK-like | integrator | deorbit time | N_c | mean I_C | tether system |")
     print("|---|---|---|---|---|---|")
     for duty in (1.0, 0.3):

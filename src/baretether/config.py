@@ -166,6 +166,11 @@ class Tether(_Section):
         gt=0,
         le=3e4,
     )
+    deployment: Literal["auto", "up", "down"] = _field(
+        "auto",
+        doc="Direction of the tether from the satellite: 'auto' = up for prograde, down for "
+        "retrograde orbits (manual Fig. 1); the other way round for a thrusting tether",
+    )
     anode_radius_m: float = _field(
         DEFAULT_ANODE_RADIUS_M,
         unit="m",
@@ -221,6 +226,10 @@ class Tether(_Section):
     @property
     def thickness_m(self) -> float:
         return self.thickness_um * 1e-6
+
+    def deployed_upward(self, prograde: bool) -> bool:
+        """Whether the tether points up from the satellite (u_t = +r̂)."""
+        return prograde if self.deployment == "auto" else self.deployment == "up"
 
     @property
     def insulated_length_m(self) -> float:
@@ -402,8 +411,10 @@ class Circuit(_Section):
     element: Literal["none", "power-supply", "resistor"] = _field(
         "none", doc="A power supply (more current) or a resistor (power for the satellite)"
     )
-    mode: Literal["passive"] = _field(
-        "passive", doc="'passive': the element aids or loads the motional EMF (drag)"
+    mode: Literal["passive", "active"] = _field(
+        "passive",
+        doc="'passive': the element aids or loads the motional EMF (drag); 'active': the "
+        "power supply drives the current against it (thrust, reboost)",
     )
     supply_voltage_V: float | None = _field(
         None, unit="V", doc="Supply voltage V_ps (element = 'power-supply')", gt=0, le=1e4
@@ -445,6 +456,11 @@ class Circuit(_Section):
             raise ValueError(
                 f"{' and '.join(given)} belong to element = 'power-supply' "
                 f"(element is {self.element!r})"
+            )
+        if self.mode == "active" and self.element != "power-supply":
+            raise ValueError(
+                "mode = 'active' needs element = 'power-supply' with supply_voltage_V or "
+                "supply_power_W > 0 (the supply does the work)"
             )
         if self.element == "resistor" and self.resistance_ohm is None:
             raise ValueError("element = 'resistor' needs resistance_ohm (> 0 Ω)")
@@ -868,6 +884,22 @@ class Mission(BaseModel):
                 "tether.insulated_length_km and circuit.max_current_A are not yet supported with "
                 "models.current = 'lwt' or models.ion_collection = true: give 0 and no cap"
             )
+        if c.mode == "active":
+            if current not in ("oml", "beyond-oml"):
+                raise ValueError(
+                    f"circuit.mode = 'active' goes with models.current = 'oml' or 'beyond-oml' "
+                    f"(not {current!r})"
+                )
+            if t.insulated_length_km > 0 or c.max_current_A is not None or emitting:
+                raise ValueError(
+                    "circuit.mode = 'active' does not yet take tether.insulated_length_km, "
+                    "circuit.max_current_A or models.ion_collection"
+                )
+            if self.numerics.integrator != "dromo":
+                raise ValueError(
+                    "circuit.mode = 'active' needs numerics.integrator = 'dromo' (the averaged "
+                    "model follows a decaying orbit only)"
+                )
         if emitting and current not in ("oml", "lwt"):
             raise ValueError(
                 f"models.ion_collection = true goes with models.current = 'oml' or 'lwt' "

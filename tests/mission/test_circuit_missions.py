@@ -97,3 +97,28 @@ def test_floating_lwt_deorbits_on_its_coating() -> None:
     assert np.all(c["emitted_fraction"][np.abs(c["I_av_A"]) > 0] == pytest.approx(1.0))
     assert 150.0 < np.min(c["tape_temperature_K"]) < np.max(c["tape_temperature_K"]) < 450.0
     assert c["semi_major_axis_km"][-1] < c["semi_major_axis_km"][0]
+
+
+def test_active_mode_raises_the_orbit() -> None:
+    """Issue 16: a supply driving the current against the EMF gives thrust. The manual's
+    satellite with its tether deployed down (so that E_m < 0 on the prograde orbit) and a 1 kW
+    supply in active mode: the orbit rises, and the supply's energy exceeds the orbital energy
+    gained (the rest is ohmic, collection and emitter loss)."""
+    from baretether.constants import MU_EARTH_M3_S2
+
+    run = _run(
+        'numerics.stop="time"',
+        "numerics.max_days=1.0",
+        "models.drag=false",
+        "tether.deployment='down'",
+        "circuit.mode='active'",
+        "circuit.element='power-supply'",
+        "circuit.supply_power_W=1000.0",
+    )
+    c = run.columns
+    a = c["semi_major_axis_km"] * 1e3
+    assert a[-1] > a[0] + 1e3  # more than a kilometre a day
+    gained = 500.0 * MU_EARTH_M3_S2 / 2.0 * (1.0 / a[0] - 1.0 / a[-1])
+    spent = circuit_totals(run)["energy_drawn_kWh"] * 3.6e6
+    assert 0.0 < gained < spent
+    assert np.allclose(c["supply_power_W"][c["emitter_current_A"] > 0], 1000.0)

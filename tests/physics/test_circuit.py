@@ -255,3 +255,57 @@ def test_all_anodic_profile_against_ode(i_c: float, phi_l: float) -> None:
     )
     assert sol.y[0, -1] == pytest.approx(phi_l, rel=1e-9, abs=1e-12)
     assert sol.y[1, -1] == pytest.approx(i_c, rel=1e-9)
+
+
+def _shoot_thrust(E: float, n_e: float, end_bias_V: float) -> dict[str, float]:
+    """Active mode by shooting: the EMF opposes the current, dΔV/dx = I/(σA) + E, OML
+    collection where ΔV > 0, I(0) = 0 and ΔV(L) = V_ps − ΔV_em at the emitter end."""
+    sigma_A = TAPE.conductivity_S_m * TAPE.area_m2
+    k = ELEMENTARY_CHARGE_C * n_e * TAPE.perimeter_m / math.pi
+
+    def end(v_a: float) -> tuple[float, float]:
+        sol = solve_ivp(
+            lambda x, y: [
+                y[1] / sigma_A + E,
+                k * math.sqrt(2 * ELEMENTARY_CHARGE_C * y[0] / ELECTRON_MASS_KG) if y[0] > 0 else 0,
+            ],
+            [0, TAPE.length_m],
+            [v_a, 0.0],
+            rtol=1e-12,
+            atol=1e-12,
+            method="DOP853",
+        )
+        return sol.y[0, -1], sol.y[1, -1]
+
+    v_a = brentq(lambda v: end(v)[0] - end_bias_V, -2 * E * TAPE.length_m, end_bias_V, xtol=1e-12)
+    dv_end, i_c = end(v_a)
+    return {"emitter_current": i_c, "charge": sigma_A * (dv_end - v_a - E * TAPE.length_m)}
+
+
+@pytest.mark.parametrize("supply_V", [200.0, 600.0, 2000.0])
+@pytest.mark.parametrize(("E", "n_e"), [(E_M, N_E), (0.2, 1e12)])
+def test_active_mode_thrusts_as_the_shooting(supply_V: float, E: float, n_e: float) -> None:
+    """With the EMF against the current (E_m < 0 and one cathode) the supply drives it: the
+    force current is positive along u_t (thrust), as the independent shooting finds."""
+    element = Element("power-supply", supply_voltage_V=supply_V)
+    got = tether_current("oml", -E, n_e, TAPE, Contactor(1, DROP), element, active=True)
+    ref = _shoot_thrust(E, n_e, supply_V - DROP)
+    assert got.current_A > 0.0  # along u_t while E_m < 0: the Lorentz force pushes
+    assert got.emitter_current_A == pytest.approx(ref["emitter_current"], rel=1e-6)
+    assert got.current_A * TAPE.length_m == pytest.approx(ref["charge"], rel=1e-6)
+    assert got.supply_power_W == pytest.approx(supply_V * got.emitter_current_A)
+    # the supply pays for the thrust and the losses: P_ps > |E_m| ∫ I dx
+    assert got.supply_power_W > E * got.current_A * TAPE.length_m
+    # with the EMF aiding, the active mode's switch stays open (no drag)
+    aiding = tether_current("oml", E, n_e, TAPE, Contactor(1, DROP), element, active=True)
+    assert aiding.current_A == 0.0
+
+
+def test_active_power_set_supply() -> None:
+    """A power-set supply in active mode delivers P at V_ps = P/I_C."""
+    element = Element("power-supply", supply_power_W=500.0)
+    got = tether_current("oml", -E_M, N_E, TAPE, Contactor(1, DROP), element, active=True)
+    assert got.supply_power_W == pytest.approx(500.0, rel=1e-12)
+    v_ps = 500.0 / got.emitter_current_A
+    ref = _shoot_thrust(E_M, N_E, v_ps - DROP)
+    assert got.emitter_current_A == pytest.approx(ref["emitter_current"], rel=1e-6)

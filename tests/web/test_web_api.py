@@ -32,6 +32,22 @@ def test_schema_covers_the_mission(client: TestClient) -> None:
     assert units["inclination_deg"] == "deg"
     allowed = {f["name"]: f["allowed"] for f in schema["sections"]["orbit"]}
     assert allowed["inclination_deg"] == "≥ 0, ≤ 180"
+    # the electrical architectures of issue 16, by the names scripts rely on
+    circuit = {f["name"] for f in schema["sections"]["circuit"]}
+    assert {
+        "element",
+        "mode",
+        "supply_voltage_V",
+        "supply_power_W",
+        "resistance_ohm",
+        "max_current_A",
+        "emitter_duty_cycle",
+        "emitter_period_s",
+        "emitter_sunlight_only",
+    } <= circuit
+    coating = {f["name"] for f in schema["sections"]["coating"]}
+    assert {"work_function_eV", "richardson_factor", "photoemission_A_m2"} <= coating
+    assert "circuit" in schema["deorbit"] and "coating" in schema["deorbit"]
 
 
 def test_validation_names_the_field(client: TestClient) -> None:

@@ -161,6 +161,7 @@ def mean_power_factor(
             circuit.coating,
             circuit.ion_collection,
             circuit.ion_mass_kg,
+            circuit.active,
         )
         sigma_A = circuit.conductivity_S_m * area
         for a in range(n_alt):

@@ -79,6 +79,7 @@ def tether_circuit_of(mission: Mission) -> TetherCircuit:
         coating=Coating(**mission.coating.model_dump()),
         ion_collection=mission.models.ion_collection,
         ion_mass_kg=mission.models.ion_mass_amu * ATOMIC_MASS_KG,
+        active=mission.circuit.mode == "active",
     )
 
 
@@ -120,7 +121,7 @@ class MissionContext:
         p[pt.P_DRAG_AREA_OVER_MASS] = (
             m.satellite.area_m2 + tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
         ) / m.satellite.mass_kg
-        p[pt.P_UPWARD] = 1.0 if m.orbit.prograde else 0.0
+        p[pt.P_UPWARD] = 1.0 if m.tether.deployed_upward(m.orbit.prograde) else 0.0
         p[pt.P_MAGNETIC] = pt.MAGNETIC_IGRF if m.models.magnetic == "igrf" else pt.MAGNETIC_DIPOLE
         p[pt.P_DRAG] = 1.0 if m.models.drag else 0.0
         p[pt.P_J2] = 1.0 if m.models.j2 else 0.0

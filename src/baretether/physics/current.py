@@ -70,6 +70,7 @@ from baretether.constants import (
 )
 from baretether.physics.emission import NO_COATING, Coating
 from baretether.physics.laframboise import oml_reduction_factor
+from baretether.physics.oml import thrust_profile
 from baretether.physics.oml_table import lookup_circuit, lookup_emitting, lookup_oml, oml_table
 from baretether.physics.plasma import DEFAULT_ANODE_RADIUS_M, DEFAULT_ELECTRON_TEMPERATURE_K
 
@@ -106,6 +107,7 @@ class TetherCircuit(NamedTuple):
     coating: Coating  # the LWT coating (NO_COATING for a plain tape)
     ion_collection: bool  # OML ion collection on the cathodic segment
     ion_mass_kg: float
+    active: bool  # active mode: the supply drives the current against the EMF (thrust)
 
 
 class CurrentTables(NamedTuple):
@@ -263,6 +265,10 @@ def tether_current_kernel(
     L_star = characteristic_length(E, n_e, circuit.h_eff_m, circuit.conductivity_S_m, G)
     sign = 1.0 if E_m > 0.0 else -1.0
     none = CurrentState(0.0, 0.0, 0.0, 0.0, 0.0, L_star, 0.0, 0.5, G, 0.0, 0.0, 0.0)
+    if circuit.active:
+        if E > 0.0 and n_e > 0.0 and math.isfinite(L_star) and emitter_on > 0.0:
+            return _thrust_current(E_m, L_star, G, circuit, emitter_on, none)
+        return none
     if circuit.model == MODEL_LWT or circuit.ion_collection:
         if E > 0.0 and n_e > 0.0 and math.isfinite(L_star):
             return _emitting_current(
@@ -471,6 +477,72 @@ def _emitting_current(
 
 
 @njit(cache=True)
+def _thrust_current(
+    E_m: float,
+    L_star: float,
+    G: float,
+    circuit: TetherCircuit,
+    emitter_on: float,
+    none: CurrentState,
+) -> CurrentState:
+    """Active mode (physics-notes §8): the supply drives the current against the motional field,
+    so the Lorentz force pushes (physics.oml.thrust_profile). With one hollow cathode the
+    current can only run along u_t, so the tape thrusts while E_m < 0 and the switch stays open
+    while E_m > 0 (a reboost does not want drag); with two it always runs against E_m."""
+    if E_m > 0.0 and circuit.hollow_cathodes < 2:
+        return none
+    E = abs(E_m)
+    direction = 1.0 if E_m < 0.0 else -1.0  # the current's sign along u_t
+    I_star = circuit.conductivity_S_m * E * circuit.area_m2
+    xi_L = circuit.bare_length_m / L_star
+    scale = E * L_star
+    drop = circuit.emitter_drop_V
+    if circuit.supply_power_W > 0.0:
+        P = circuit.supply_power_W
+        # i_C = f(φ_L) rises with the end bias φ_L(i) = (P/(i I*) − ΔV)/(E L*), which falls
+        lo, hi = -60.0, math.log(P / (drop * I_star)) if drop > 0.0 else 10.0
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
+            i = math.exp(mid)
+            if thrust_profile(xi_L, (P / (i * I_star) - drop) / scale)[1] > i:
+                lo = mid
+            else:
+                hi = mid
+        i_C = math.exp(0.5 * (lo + hi))
+        phi_L = (P / (i_C * I_star) - drop) / scale
+        V_ps = P / (i_C * I_star)
+    else:
+        V_ps = circuit.supply_voltage_V
+        phi_L = (V_ps - drop) / scale
+    charge, i_C, _, collecting, moment = thrust_profile(xi_L, phi_L)
+    if not i_C > 0.0:
+        return none
+    I_C = i_C * I_star
+    f_e = moment / (xi_L * charge)
+    if not 0.0 <= f_e <= 1.0:
+        f_e = 0.5  # the identity cancels at absurd supply voltages (φ_L ≳ 1e10)
+    length = circuit.bare_length_m + circuit.insulated_length_m
+    average = charge / xi_L * I_star
+    force = average * circuit.bare_length_m / length if length != circuit.bare_length_m else average
+    return CurrentState(
+        direction * force * emitter_on,
+        charge / xi_L,
+        I_C * emitter_on,
+        I_C,
+        phi_L * scale,
+        L_star,
+        collecting * L_star,
+        f_e,
+        G,
+        V_ps * I_C * emitter_on,
+        0.0,
+        0.0,
+    )
+
+
+@njit(cache=True)
 def _emitted(emitter_A: float, max_A: float) -> float:
     """Share of the collected current that leaves through the coating and the ions."""
     return 1.0 - emitter_A / max_A if max_A > 0.0 else 0.0
@@ -538,6 +610,7 @@ def tether_circuit(
     coating: Coating = NO_COATING,
     ion_collection: bool = False,
     ion_mass_kg: float = OXYGEN_ION_MASS_KG,
+    active: bool = False,
 ) -> TetherCircuit:
     """The kernel input for a tape whose bare part is ``tape.length_m`` (plus an insulated
     segment of ``insulated_length_m``). Raises ValueError naming a bad model or value."""
@@ -574,6 +647,7 @@ def tether_circuit(
         coating=Coating(*(float(x) for x in coating)),
         ion_collection=bool(ion_collection),
         ion_mass_kg=float(ion_mass_kg),
+        active=bool(active),
     )
 
 
@@ -593,6 +667,7 @@ def tether_current(
     emission_A_m: float = 0.0,
     ion_collection: bool = False,
     ion_mass_kg: float = OXYGEN_ION_MASS_KG,
+    active: bool = False,
 ) -> CurrentState:
     """:func:`tether_current_kernel` at one point, with checked inputs.
 
@@ -609,6 +684,7 @@ def tether_current(
         anode_radius_m=anode_radius_m,
         ion_collection=ion_collection,
         ion_mass_kg=ion_mass_kg,
+        active=active,
     )
     for name, value in (("E_m", E_m), ("n_e", n_e), ("emission_A_m", emission_A_m)):
         if not math.isfinite(value):

@@ -447,3 +447,85 @@ def cathodic_integrals(
             break
         a, b = b, min(2.0 * b, w_max)
     return length, depth, charge
+
+
+# --- thrust: the supply drives the current against the motional field (active mode) ---------
+#
+# With the EMF opposing the current (physics-notes §8, active mode), the bias equation becomes
+# dφ/dξ = i + 1 (normalized by |E_t|): the bias rises from A to C, where the supply holds it at
+# φ_L = (V_ps − ΔV_em)/(|E_t| L*) > 0. The first integral is (1 + i)² − φ^{3/2} = 1 − φ_A^{3/2}.
+# If Λ(φ_L) = ∫₀^{φ_L} dφ/√(1 + φ^{3/2}) ≤ ξ_L the part of the tape next to A is at a negative
+# bias and collects nothing (i = 0, φ = φ_A + ξ, φ_A = Λ − ξ_L ≤ 0); otherwise the whole tape
+# collects and φ_A > 0 solves ∫_{φ_A}^{φ_L} dφ/√(1 − φ_A^{3/2} + φ^{3/2}) = ξ_L. Then
+# ∫ i dξ = φ_L − φ_A − ξ_L and ∫ ξ i dξ = ξ_L φ_L − ξ_L²/2 − ∫ φ dξ (integrating dφ = (i + 1) dξ).
+# With φ = w² the integrands 2w/√(k + w³) and 2w³/√(k + w³) are smooth; geometric panels from
+# the lower end keep the singularity at |w| = |k|^{1/3} outside each panel's ellipse.
+
+
+@njit(cache=True)
+def _thrust_integrals(w_lo: float, w_hi: float) -> tuple[float, float]:
+    """(∫ dφ/D, ∫ φ dφ/D) over φ ∈ [w_lo², w_hi²] for the profile with anode bias φ_A = w_lo²
+    (or the idle-stretch profile, w_lo = 0), D = √(1 + φ^{3/2} − φ_A^{3/2}) = 1 + i, written
+    as 1 + (w − w_lo)(w² + w w_lo + w_lo²) so that it has no cancellation."""
+    if not w_hi > w_lo:
+        return 0.0, 0.0
+    span = w_hi - w_lo
+    # the nearest singularity: D = 0 at w_s³ = w_lo³ − 1 (real below w_lo when w_lo > 1)
+    if w_lo > 1.0:
+        w_s = (w_lo**3 - 1.0) ** (1.0 / 3.0)
+        near = 1.0 / (w_lo * w_lo + w_lo * w_s + w_s * w_s)  # w_lo − w_s without cancellation
+    else:
+        near = 0.5
+    d = min(max(near, 1e-16 * span), 0.5, span)
+    n = _GL_X.size
+    length = 0.0
+    moment = 0.0
+    a, b = w_lo, min(w_lo + d, w_hi)
+    width = d
+    while True:
+        half, mid = 0.5 * (b - a), 0.5 * (b + a)
+        for j in range(n):
+            w = mid + half * _GL_X[j]
+            x = w - w_lo
+            f = _GL_W[j] * half * 2.0 * w / math.sqrt(1.0 + x * (w * w + w * w_lo + w_lo * w_lo))
+            length += f
+            moment += f * w * w
+        if b >= w_hi:
+            break
+        width *= 2.0
+        a, b = b, min(b + width, w_hi)
+    return length, moment
+
+
+@njit(cache=True)
+def thrust_profile(xi_L: float, phi_L: float) -> tuple[float, float, float, float, float]:
+    """(∫ i dξ, i_C, φ_A, collecting length, ∫ ξ i dξ) of the thrusting bare segment with end
+    bias φ_L > 0 (see above); zeros when φ_L ≤ 0."""
+    if not (phi_L > 0.0 and xi_L > 0.0):
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    top = math.sqrt(phi_L)
+    lam, phi_int = _thrust_integrals(0.0, top)
+    if lam <= xi_L:
+        phi_A = lam - xi_L
+        i_C = math.sqrt(1.0 + phi_L**1.5) - 1.0
+        collecting = lam
+        phi_int -= 0.5 * phi_A * phi_A  # the idle stretch, φ from φ_A to 0 with dξ = dφ
+    else:
+        lo, hi = 0.0, phi_L  # the length falls from Λ > ξ_L to 0 as φ_A rises
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
+            if _thrust_integrals(math.sqrt(mid), top)[0] > xi_L:
+                lo = mid
+            else:
+                hi = mid
+        phi_A = 0.5 * (lo + hi)
+        w_a = math.sqrt(phi_A)
+        phi_int = _thrust_integrals(w_a, top)[1]
+        # 1 + i_C = √(1 + φ_L^{3/2} − φ_A^{3/2}), the difference without cancellation
+        i_C = math.sqrt(1.0 + (top - w_a) * (phi_L + top * w_a + phi_A)) - 1.0
+        collecting = xi_L
+    charge = phi_L - phi_A - xi_L
+    moment = xi_L * phi_L - 0.5 * xi_L * xi_L - phi_int
+    return charge, i_C, phi_A, collecting, moment

@@ -38,6 +38,7 @@ SECTIONS_DEORBIT = (
     "epoch",
     "models",
     "circuit",
+    "coating",
     "numerics",
     "other_systems",
     "masses",
