@@ -75,6 +75,7 @@ def test_validate_toml_round_trips(manual_file: Path) -> None:
         (["--set", "circuit.supply_power_W=-3"], "circuit.supply_power_W = -3: must be > 0"),
         (["--set", "circuit.mode=active"], "mode = 'active' needs element = 'power-supply'"),
         (["--set", "circuit.mode=bogus"], "circuit.mode"),
+        (["--set", "orbit.target_altitude_km=900"], "go with circuit.mode = 'active'"),
         (["--set", "tether.insulated_length_km=5"], "must be less than length_km"),
         (["--set", "tether.hollow_cathodes=0"], "needs models.current = 'lwt'"),
         (["--set", "coating.work_function_eV=0"], "coating.work_function_eV = 0: must be > 0"),

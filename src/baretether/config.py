@@ -304,6 +304,14 @@ class Orbit(_Section):
         ge=ALTITUDE_MIN_KM,
         le=ALTITUDE_MAX_KM,
     )
+    target_altitude_km: float | None = _field(
+        None,
+        unit="km",
+        doc="Reboost target (circuit.mode = 'active'): the run stops when the mean altitude "
+        "a − R_E reaches it",
+        ge=ALTITUDE_MIN_KM,
+        le=ALTITUDE_MAX_KM,
+    )
     inclination_deg: float = _field(unit="deg", doc="Inclination i", ge=0.0, le=180.0)
     raan_deg: float = _field(0.0, doc="Right ascension of the ascending node Ω", **_ANGLE)
     arg_perigee_deg: float = _field(0.0, doc="Argument of perigee ω", **_ANGLE)
@@ -441,6 +449,14 @@ class Circuit(_Section):
     )
     emitter_period_s: float = _field(600.0, unit="s", doc="Emitter duty-cycle period", gt=0, le=1e7)
     emitter_sunlight_only: bool = _field(False, doc="Run the emitter only in sunlight")
+    keep_altitude_km: float | None = _field(
+        None,
+        unit="km",
+        doc="Altitude keeping (mode = 'active'): the supply runs only while the mean altitude "
+        "a − R_E is below this",
+        ge=100.0,
+        le=5000.0,
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Circuit:
@@ -883,6 +899,17 @@ class Mission(BaseModel):
             raise ValueError(
                 "tether.insulated_length_km and circuit.max_current_A are not yet supported with "
                 "models.current = 'lwt' or models.ion_collection = true: give 0 and no cap"
+            )
+        target = self.orbit.target_altitude_km
+        if (target is not None or c.keep_altitude_km is not None) and c.mode != "active":
+            raise ValueError(
+                "orbit.target_altitude_km and circuit.keep_altitude_km go with circuit.mode = "
+                "'active' (a passive tether only descends)"
+            )
+        if target is not None and target <= self.orbit.initial_altitude_km:
+            raise ValueError(
+                f"orbit.target_altitude_km = {target} km must be above the initial altitude "
+                f"({self.orbit.initial_altitude_km:g} km)"
             )
         if c.mode == "active":
             if current not in ("oml", "beyond-oml"):

@@ -122,3 +122,29 @@ def test_active_mode_raises_the_orbit() -> None:
     spent = circuit_totals(run)["energy_drawn_kWh"] * 3.6e6
     assert 0.0 < gained < spent
     assert np.allclose(c["supply_power_W"][c["emitter_current_A"] > 0], 1000.0)
+
+
+def test_reboost_to_a_target_and_altitude_keeping() -> None:
+    """The reboost stops at orbit.target_altitude_km (mean altitude a − R_E); altitude keeping
+    switches the supply off above circuit.keep_altitude_km, so a stays near it."""
+    from baretether.constants import EARTH_RADIUS_M
+
+    active = [
+        "models.drag=false",
+        "tether.deployment='down'",
+        "circuit.mode='active'",
+        "circuit.element='power-supply'",
+        "circuit.supply_power_W=1000.0",
+        "orbit.eccentricity=0.0",
+    ]
+    run = _run(*active, "orbit.target_altitude_km=805.0", "numerics.max_days=5.0")
+    assert run.status == "target-altitude"
+    a_km = run.columns["semi_major_axis_km"]
+    assert a_km[-1] - EARTH_RADIUS_M / 1e3 == pytest.approx(805.0, abs=0.2)
+    kept = _run(
+        *active, "circuit.keep_altitude_km=802.0", 'numerics.stop="time"', "numerics.max_days=1.0"
+    )
+    altitude = kept.columns["semi_major_axis_km"] - EARTH_RADIUS_M / 1e3
+    assert altitude.max() < 802.5 and altitude[-1] > 801.0
+    on = kept.columns["emitter_on"]
+    assert 0.0 < np.mean(on) < 1.0  # the supply cycles

@@ -91,6 +91,9 @@ def emitter_schedule(mission: Mission, averaged: bool = False) -> pt.EmitterSche
         period_s=float(c.emitter_period_s),
         sunlight_only=bool(c.emitter_sunlight_only),
         averaged=averaged,
+        keep_radius_m=EARTH_RADIUS_M + c.keep_altitude_km * 1e3
+        if c.keep_altitude_km is not None
+        else math.inf,
     )
 
 
@@ -246,3 +249,12 @@ class MissionContext:
     @property
     def final_radius_m(self) -> float:
         return EARTH_RADIUS_M + self.mission.orbit.final_altitude_m
+
+    @property
+    def stop_radius_m(self) -> float:
+        """The DROMO kernel's stop: the final radius (falling), or minus the target's
+        semi-major axis for a reboost (rising: stop when a reaches it)."""
+        target = self.mission.orbit.target_altitude_km
+        if target is not None:
+            return -(EARTH_RADIUS_M + target * 1e3)
+        return self.final_radius_m

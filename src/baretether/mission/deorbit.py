@@ -78,7 +78,7 @@ def run_dromo(
                 ctx.params,
                 ctx.env,
                 stop_on_perigee,
-                ctx.final_radius_m,
+                ctx.stop_radius_m,
                 t_stop,
                 ctx.window_end,
                 incl_ref,
@@ -91,7 +91,7 @@ def run_dromo(
             t_now = ctx.t0 + y[0] * L_c / V_c
             if progress:
                 progress((t_now - ctx.t0) / SECONDS_PER_DAY)
-            if status in (dr.STATUS_FINAL_ALTITUDE, dr.STATUS_TIME):
+            if status in (dr.STATUS_FINAL_ALTITUDE, dr.STATUS_TIME, dr.STATUS_TARGET_ALTITUDE):
                 break
             if status == dr.STATUS_WINDOW:
                 ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
@@ -101,9 +101,11 @@ def run_dromo(
                 notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
     except KeyboardInterrupt:
         status = -1
-    label = {dr.STATUS_FINAL_ALTITUDE: "final-altitude", dr.STATUS_TIME: "time-limit"}.get(
-        status, "interrupted"
-    )
+    label = {
+        dr.STATUS_FINAL_ALTITUDE: "final-altitude",
+        dr.STATUS_TIME: "time-limit",
+        dr.STATUS_TARGET_ALTITUDE: "target-altitude",
+    }.get(status, "interrupted")
     columns = _dromo_columns(np.vstack(rows), ctx)
     return finished_result(ctx, columns, label, "dromo", notes)
 

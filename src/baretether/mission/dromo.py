@@ -36,7 +36,14 @@ from baretether.mission.perturbations import D_CUT_RATE, N_DIAG, P_LENGTH, evalu
 N_STATE = 9
 HIST_T, HIST_SIGMA, HIST_R, HIST_V, HIST_NC, HIST_STEP, HIST_DIAG = 0, 1, 2, 5, 8, 9, 10
 N_HIST = HIST_DIAG + N_DIAG
-STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_TIME, STATUS_INCLINATION, STATUS_WINDOW = range(5)
+(
+    STATUS_CHUNK,
+    STATUS_FINAL_ALTITUDE,
+    STATUS_TIME,
+    STATUS_INCLINATION,
+    STATUS_WINDOW,
+    STATUS_TARGET_ALTITUDE,
+) = range(6)
 
 
 @njit(cache=True)
@@ -215,7 +222,7 @@ def propagate(
     p: np.ndarray,
     env,
     stop_on_perigee: bool,
-    r_stop: float,
+    r_stop: float,  # < 0: a rising target, stop when a ≥ −r_stop
     t_stop: float,
     t_window: float,
     incl_ref: float,
@@ -259,8 +266,12 @@ def propagate(
         radius = L_c / (y[3] ** 2 * (1.0 + ecc)) if stop_on_perigee else L_c / (y[3] ** 2 * s)
         R = frame(y[4:8])
         incl = math.acos(min(1.0, max(-1.0, R[2, 2])))
-        if radius <= r_stop:
-            status = STATUS_FINAL_ALTITUDE
+        if r_stop < 0.0:  # a reboost: stop when the semi-major axis reaches −r_stop
+            reached = L_c / (y[3] ** 2 * (1.0 - ecc * ecc)) >= -r_stop
+        else:
+            reached = radius <= r_stop
+        if reached:
+            status = STATUS_TARGET_ALTITUDE if r_stop < 0.0 else STATUS_FINAL_ALTITUDE
         elif t >= t_stop:
             status = STATUS_TIME
         elif t >= t_window:

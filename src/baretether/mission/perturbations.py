@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_YEAR
+from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_YEAR
 from baretether.environment.atmosphere import AtmosphereKernel, air_density
 from baretether.environment.ionosphere import IonosphereKernel, electron_density
 from baretether.environment.magnetic import dipole_point, igrf_point, motional_field
@@ -34,12 +34,14 @@ from baretether.physics.survival import cut_rate_kernel
 
 class EmitterSchedule(NamedTuple):
     """When the emitter runs: a duty cycle (fraction on at the start of every period) and/or
-    only in sunlight. ``averaged``: use the duty fraction itself (orbit-averaged models)."""
+    only in sunlight, and for altitude keeping only while the semi-major axis is below
+    ``keep_radius_m``. ``averaged``: use the duty fraction itself (orbit-averaged models)."""
 
     duty_cycle: float
     period_s: float
     sunlight_only: bool
     averaged: bool
+    keep_radius_m: float  # altitude keeping: on only while a < this (inf: always)
 
 
 class KernelEnvironment(NamedTuple):
@@ -205,6 +207,11 @@ def evaluate(
     E_m = motional_field(r, v, b, upward)
     sunlit = in_sunlight(r, t)
     on = emitter_fraction(env.schedule, t, p[P_T0], sunlit)
+    if math.isfinite(env.schedule.keep_radius_m):
+        # vis-viva: 1/a = 2/r − v²/μ; the supply rests once the orbit is high enough
+        inv_a = 2.0 / rn - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / MU_EARTH_M3_S2
+        if inv_a * env.schedule.keep_radius_m <= 1.0:
+            on = 0.0
     bmag = math.sqrt(bx * bx + by * by + bz * bz)
     emission = 0.0
     temperature = 0.0

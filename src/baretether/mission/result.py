@@ -21,7 +21,7 @@ class DeorbitResult:
     """A deorbit history (columns by name, SI-with-unit-in-name) and how it ended."""
 
     columns: dict[str, np.ndarray]
-    status: str  # "final-altitude", "time-limit", "interrupted"
+    status: str  # "final-altitude", "target-altitude" (reboost), "time-limit", "interrupted"
     integrator: str
     notes: list[str] = field(default_factory=list)
     solar: dict[str, object] = field(default_factory=dict)

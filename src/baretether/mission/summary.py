@@ -31,7 +31,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "integrator": result.integrator,
         "deorbit_time_days": result.deorbit_time_days,
         "deorbit_time_s": float(c["time_s"][last]),
-        "reached_final_altitude": result.status == "final-altitude",
+        "reached_final_altitude": result.status in ("final-altitude", "target-altitude"),
         "cut_probability": n_c,
         "survival_probability": math.exp(-n_c),
         "satellite_mass_kg": mission.satellite.mass_kg,
