@@ -380,6 +380,28 @@ def _all_anodic_residual(i_C: float, xi_L: float, phi_C0: float, rho: float, pow
     return all_anodic_profile(i_C, -_circuit_drop(phi_C0, rho, power, i_C))[0] - xi_L
 
 
+@njit(cache=True, inline="always")
+def _illinois_point(lo: float, hi: float, f_lo: float, f_hi: float) -> float:
+    """The next point of a bracketed false-position search (f < 0 at lo, > 0 at hi), or the
+    midpoint when the secant fails (an infinite end, a flat residual, a point outside)."""
+    if math.isfinite(f_hi) and math.isfinite(f_lo) and f_hi != f_lo:
+        x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        if lo < x < hi:
+            return x
+    return 0.5 * (lo + hi)
+
+
+@njit(cache=True, inline="always")
+def _illinois_keep(
+    lo: float, hi: float, f_lo: float, f_hi: float, side: int, x: float, f: float
+) -> tuple[float, float, float, float, int]:
+    """The bracket after evaluating f(x): the Illinois rule halves the value kept at the end
+    that stayed twice in a row, so that false position converges superlinearly."""
+    if f < 0.0:
+        return x, hi, f, f_hi * 0.5 if side == -1 else f_hi, -1
+    return lo, x, f_lo * 0.5 if side == 1 else f_lo, f, 1
+
+
 @njit(cache=True)
 def _equilibrium_edge(phi_C0: float, rho: float, power: float) -> float:
     """The largest end current i_b > 1 that an all-anodic profile can reach with the circuit's
@@ -423,25 +445,11 @@ def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power
         return i_b  # resting on the equilibrium over the extra length
     side = 0
     for _ in range(300):
-        if math.isfinite(f_hi) and f_hi != f_lo:
-            x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
-            if not lo < x < hi:
-                x = 0.5 * (lo + hi)
-        else:
-            x = 0.5 * (lo + hi)
+        x = _illinois_point(lo, hi, f_lo, f_hi)
         f = _all_anodic_residual(x, xi_L, phi_C0, rho, power)
         if f == 0.0:
             return x
-        if f < 0.0:
-            lo, f_lo = x, f
-            if side == -1:
-                f_hi *= 0.5
-            side = -1
-        else:
-            hi, f_hi = x, f
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
+        lo, hi, f_lo, f_hi, side = _illinois_keep(lo, hi, f_lo, f_hi, side, x, f)
         if hi - lo <= 4e-16 * hi or abs(f) <= 1e-15 * xi_L:
             break
     return lo if f_lo == 0.0 or not math.isfinite(f_hi) else (hi if abs(f_hi) < abs(f_lo) else lo)
@@ -527,22 +535,23 @@ def lookup_circuit(
 
 @njit(cache=True)
 def _depth_for(q: float, e2: float, d43: float) -> float:
-    """u ≥ 0 with e2 u + d43 u^{3/2} = q (the floating end: i falls from i_B to 0)."""
+    """u ≥ 0 with e2 u + d43 u^{3/2} = q (the floating end: i falls from i_B to 0): closed form
+    with one term, else Newton on the cubic d43 s³ + e2 s² = q in s = √u (convex and rising for
+    s > 0, so Newton from above converges monotonically)."""
     if q <= 0.0:
         return 0.0
-    hi = q / e2 if e2 > 0.0 else (q / d43) ** (2.0 / 3.0)
-    if d43 > 0.0:
-        hi = min(hi, (q / d43) ** (2.0 / 3.0))
-    lo = 0.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid <= lo or mid >= hi:
+    if d43 <= 0.0:
+        return q / e2
+    if e2 <= 0.0:
+        return (q / d43) ** (2.0 / 3.0)
+    s = min(math.sqrt(q / e2), (q / d43) ** (1.0 / 3.0))  # above the root: each term alone
+    for _ in range(100):
+        g = (d43 * s + e2) * s * s - q
+        step = g / ((3.0 * d43 * s + 2.0 * e2) * s)
+        s -= step
+        if abs(step) <= 1e-15 * s:
             break
-        if e2 * mid + d43 * mid**1.5 < q:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+    return s * s
 
 
 @njit(cache=True)
@@ -555,19 +564,26 @@ def _cathode_end(
     q = i_B * (2.0 - i_B)
     if cathode:
         u0 = phi_C0
-        if e2 * u0 + d43 * u0**1.5 < q:  # the cathode conducts: bisection in i ∈ [0, i_B]
+        if e2 * u0 + d43 * u0**1.5 < q:  # the cathode conducts: h(i) = 0 on [0, i_B]
+            # h(i) = (i_B − i)(2 − i_B − i) − e2 u − d43 u^{3/2} falls with i: safeguarded Newton
             lo, hi = 0.0, i_B
-            for _ in range(200):
-                mid = 0.5 * (lo + hi)
-                if mid <= lo or mid >= hi:
-                    break
-                u = phi_C0 + rho * mid
-                if (i_B - mid) * (2.0 - i_B - mid) - e2 * u - d43 * u**1.5 > 0.0:
-                    lo = mid
+            i = 0.5 * i_B
+            for _ in range(100):
+                u = phi_C0 + rho * i
+                h = (i_B - i) * (2.0 - i_B - i) - e2 * u - d43 * u**1.5
+                if h > 0.0:
+                    lo = i
                 else:
-                    hi = mid
-            i_C = 0.5 * (lo + hi)
-            return i_C, phi_C0 + rho * i_C
+                    hi = i
+                slope = -2.0 * (1.0 - i) - rho * (e2 + 1.5 * d43 * math.sqrt(u))
+                nxt = i - h / slope if slope < 0.0 else -1.0
+                if not lo <= nxt <= hi:
+                    nxt = 0.5 * (lo + hi)
+                done = abs(nxt - i) <= 1e-15 * i_B or hi - lo <= 1e-15 * i_B
+                i = nxt
+                if done:
+                    break
+            return i, phi_C0 + rho * i
     return 0.0, _depth_for(q, e2, d43)
 
 
@@ -630,23 +646,11 @@ def lookup_emitting(
         side = 0
         x = lo
         for _ in range(200):
-            finite = math.isfinite(f_hi) and math.isfinite(f_lo) and f_hi != f_lo
-            x = hi - f_hi * (hi - lo) / (f_hi - f_lo) if finite else 0.5 * (lo + hi)
-            if not lo < x < hi:
-                x = 0.5 * (lo + hi)
+            x = _illinois_point(lo, hi, f_lo, f_hi)
             f = _emitting_length(anodic, math.exp(x), e2, d43, cathode, phi_C0, rho) - xi_L
             if f == 0.0:
                 break
-            if f < 0.0:
-                lo, f_lo = x, f
-                if side == -1:
-                    f_hi *= 0.5
-                side = -1
-            else:
-                hi, f_hi = x, f
-                if side == 1:
-                    f_lo *= 0.5
-                side = 1
+            lo, hi, f_lo, f_hi, side = _illinois_keep(lo, hi, f_lo, f_hi, side, x, f)
             if hi - lo <= 1e-15 or abs(f) <= 1e-15 * xi_L:
                 break
         i_B = math.exp(x)
