@@ -16,10 +16,12 @@ from baretether.physics.current import (
     Contactor,
     Element,
     Tape,
+    characteristic_length,
     current_tables,
     tether_circuit,
     tether_current_kernel,
 )
+from baretether.physics.oml_table import lookup_oml
 
 TAPE = Tape(length_m=2750.0, width_m=0.01, thickness_m=50e-6, conductivity_S_m=3.546e7)
 CASES = {
@@ -39,6 +41,26 @@ CASES = {
 
 
 @njit(cache=True)
+def _lookup_only(E, n, tables, h_eff, sigma, length, drop) -> float:
+    """The table look-up with its L*, as the kernel's bare OML case, without the kernel."""
+    g = tables.oml_grid
+    total = 0.0
+    for k in range(E.size):
+        L_star = characteristic_length(E[k], n[k], h_eff, sigma, 1.0)
+        total += lookup_oml(
+            tables.oml_anodic,
+            tables.oml_root,
+            g[0],
+            g[1],
+            g[2],
+            g[3],
+            length / L_star,
+            drop / (E[k] * L_star),
+        )[0]
+    return total
+
+
+@njit(cache=True)
 def _loop(E, n, B, circuit, tables, emission) -> float:
     total = 0.0
     for k in range(E.size):
@@ -54,6 +76,14 @@ def main() -> None:
     B = rng.uniform(2e-5, 5e-5, count)
     tables = current_tables()
     print(f"{'case':34s} {'ns/call':>9s}")
+    args = (E, n, tables, TAPE.h_eff_m, TAPE.conductivity_S_m, TAPE.length_m, 20.0)
+    _lookup_only(E[:10], n[:10], *args[2:])
+    best = math.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        _lookup_only(*args)
+        best = min(best, time.perf_counter() - t0)
+    print(f"{'(L* + table look-up, no kernel)':34s} {best / count * 1e9:9.0f}")
     for label, (model, element, insulated) in CASES.items():
         cathodes = 0 if "floating" in label else 1
         circuit = tether_circuit(
