@@ -178,3 +178,42 @@ def test_scan_rejects_non_finite_ranges(tmp_path: Path, spec: str) -> None:
     mission.write_text(runner.invoke(app, ["example"]).stdout)
     result = runner.invoke(app, ["deorbit", str(mission), "--scan", spec])
     assert result.exit_code == 2 and "finite" in result.output, result.output
+
+
+def test_ctrl_c_while_writing_keeps_the_results(
+    manual_file: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Issue 18, defect 4: a Ctrl-C arriving while the results are written (the reproduction's
+    second Ctrl-C) waits until history, summary and plots are on disk; the run exits 130."""
+    import os
+    import signal
+
+    from baretether.io import results
+
+    original = results.write_history
+
+    def interrupted_write(folder, columns):
+        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C in the middle of the final write
+        original(folder, columns)
+
+    monkeypatch.setattr(results, "write_history", interrupted_write)
+    out = tmp_path / "run"
+    args = [
+        "deorbit",
+        str(manual_file),
+        "--out",
+        str(out),
+        "--set",
+        'numerics.integrator="circular"',
+        "--set",
+        "numerics.step=3600.0",
+        "--set",
+        'numerics.stop="time"',
+        "--set",
+        "numerics.max_days=3.0",
+    ]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 130, result.output
+    assert (out / "history.csv").stat().st_size > 0
+    assert (out / "summary.json").exists() and (out / "mass.png").exists()
+    assert "interrupted" in result.output

@@ -24,6 +24,7 @@ from rich.table import Table
 from baretether import __version__
 from baretether.config import Mission, load_mission, mission_to_toml
 from baretether.errors import MissionError
+from baretether.interrupts import deferred_interrupts
 
 app = typer.Typer(
     name="baretether",
@@ -303,25 +304,27 @@ def _deorbit_cases(mission_file: Path, cases: list, folder: Path, bar: Any, rows
         case = read_mission(mission_file, overrides)
         task = bar.add_task(label or case.numerics.integrator, total=None, days=0.0)
         result = run_deorbit(case, progress=lambda d, task=task: bar.update(task, days=d))
-        summary = deorbit_summary(case, result)
-        summary["versions"] = results.model_versions()
-        if label is None:
-            from baretether.io.plots import plot_mass_budget
-            from baretether.mission.summary import budget_for
+        # a further Ctrl-C while the results are written waits until they are on disk
+        with deferred_interrupts() as late:
+            summary = deorbit_summary(case, result)
+            summary["versions"] = results.model_versions()
+            if label is None:
+                from baretether.io.plots import plot_mass_budget
+                from baretether.mission.summary import budget_for
 
-            results.write_history(folder, result.columns)
-            results.write_summary(folder, summary)
-            plot_mass_budget(budget_for(case, result), folder / "mass")
-        else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
-            results.write_text_atomic(
-                folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
+                results.write_history(folder, result.columns)
+                results.write_summary(folder, summary)
+                plot_mass_budget(budget_for(case, result), folder / "mass")
+            else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
+                results.write_text_atomic(
+                    folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
+                )
+            rows.append((label, summary))
+            results.append_log(
+                folder,
+                f"{label or 'case'}: {result.status}, {summary['deorbit_time_days']:.2f} days",
             )
-        rows.append((label, summary))
-        results.append_log(
-            folder,
-            f"{label or 'case'}: {result.status}, {summary['deorbit_time_days']:.2f} days",
-        )
-        if result.status == "interrupted":
+        if result.status == "interrupted" or late.raised:
             return True
     return False
 
@@ -627,8 +630,19 @@ def _run_many(
     folder.mkdir(parents=True, exist_ok=True)
     if resume and (folder / "mission.toml").exists():
         saved = (folder / "mission.toml").read_text()
-        if saved != __import__("baretether.config", fromlist=["x"]).mission_to_toml(mission):
+        if saved != mission_to_toml(mission):
             fail(f"--resume: {folder} holds a different mission; resume with the same file")
+    plan_file = folder / "plan.json"
+    if resume and plan_file.exists():
+        why = sc.plan_difference(json.loads(plan_file.read_text()), cases)
+        if why:
+            fail(
+                f"--resume: {folder} was started with another set of cases: {why}; resume "
+                "with the same --samples / --scan, or start a new folder"
+            )
+    elif resume and any((folder / "cases").glob("case_*.json")):
+        fail(f"--resume: {folder} has no plan.json (made by an older version); start a new folder")
+    results.write_text_atomic(plan_file, json.dumps(sc.plan_of(cases)))
     results.write_mission(folder, mission)
     text = mission_file.read_text(encoding="utf-8")
     base_dir = str(mission_file.resolve().parent)
@@ -660,20 +674,22 @@ def _run_many(
         rows = sc.collect(folder)
     finally:
         close()
-    names = ["case", *keys, *sc.ROW_KEYS]
-    lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]
-    results.write_text_atomic(folder / "cases.csv", "\n".join(lines) + "\n")
-    stats = sc.statistics(rows, deadline_years) if rows else {"cases": 0}
-    stats.update(
-        kind=kind,
-        parameters=keys,
-        complete=len(rows) == len(cases) and not interrupted,
-        total_cases=len(cases),
-        versions=results.model_versions(),
-    )
-    results.write_summary(folder, stats)
-    if rows:
-        plot_scan_results(rows, keys if kind == "scan" else [], folder)
+    with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
+        names = ["case", *keys, *sc.ROW_KEYS]
+        lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]
+        results.write_text_atomic(folder / "cases.csv", "\n".join(lines) + "\n")
+        stats = sc.statistics(rows, deadline_years) if rows else {"cases": 0}
+        stats.update(
+            kind=kind,
+            parameters=keys,
+            complete=len(rows) == len(cases) and not interrupted,
+            total_cases=len(cases),
+            versions=results.model_versions(),
+        )
+        results.write_summary(folder, stats)
+        if rows:
+            plot_scan_results(rows, keys if kind == "scan" else [], folder)
+    interrupted = interrupted or late.raised
     table = Table(
         title=f"{kind}: {len(rows)} of {len(cases)} cases", title_justify="left", show_edge=False
     )

@@ -139,9 +139,22 @@ def test_cli_scan_and_montecarlo(tmp_path: Path) -> None:
     assert summary["complete"] and "probability_deorbit_within_0.5_years" in summary
     again = runner.invoke(app, ["montecarlo", str(path), "--samples", "3", "--resume", *common])
     assert again.exit_code == 0  # everything already done: nothing recomputed
+    # issue 18, defect 2: a resume with another --samples would mix two samples: refused
+    other = runner.invoke(app, ["montecarlo", str(path), "--samples", "5", "--resume", *common])
+    assert other.exit_code == 2 and "holds 3 cases, this run asks for 5" in other.output
     bad = runner.invoke(app, ["scan", str(path), "--param", "tether.length_km=-1:1:1", *common])
     assert bad.exit_code == 2 and "tether.length_km" in bad.output
     plain = tmp_path / "plain.toml"
     plain.write_text(example_text("betsma_manual"))
     empty = runner.invoke(app, ["montecarlo", str(plain), "--samples", "2", *common])
     assert empty.exit_code == 2 and "uncertainty" in empty.output
+
+
+def test_each_case_draw_is_independent_of_the_sample_size() -> None:
+    """Issue 18, defect 2: per-case streams, so the first cases of a 12-sample draw are those of
+    a 4-sample draw (the old shared stream shifted them), and adding a key shifts nothing."""
+    mission = mission_from_toml(TEXT)
+    small = sc.montecarlo_cases(mission, BASE, 4)
+    large = sc.montecarlo_cases(mission, BASE, 12)
+    assert [c.inputs for c in small] == [c.inputs for c in large[:4]]
+    assert len({tuple(c.inputs.values()) for c in large}) == 12  # distinct draws

@@ -15,6 +15,7 @@ import itertools
 import json
 import math
 import os
+import zlib
 from collections.abc import Callable, Iterable
 from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass
@@ -59,31 +60,56 @@ def grid_cases(base: Iterable[str], params: list[tuple[str, list[float]]]) -> li
 
 
 def montecarlo_cases(mission: Mission, base: Iterable[str], samples: int) -> list[Case]:
-    """``samples`` cases drawn from the mission's ``[uncertainty]`` with its seed."""
-    rng = np.random.default_rng(mission.uncertainty.seed)
+    """``samples`` cases drawn from the mission's ``[uncertainty]`` with its seed.
+
+    Each (case, key) pair has its own stream, seeded by (seed, case index, a hash of the key):
+    case k's draw does not depend on how many cases there are, nor on the other keys, so a
+    sample of 20 extends a sample of 12 and a resumed folder never mixes two samples.
+    """
     vary = mission.uncertainty.vary
-    draws: dict[str, list[Any]] = {}
-    for key, dist in vary.items():  # one stream per key, in a fixed order: reproducible
-        if dist.distribution == "uniform":
-            draws[key] = list(rng.uniform(dist.min, dist.max, samples))
-        elif dist.distribution == "loguniform":
-            draws[key] = list(np.exp(rng.uniform(math.log(dist.min), math.log(dist.max), samples)))
-        elif dist.distribution == "normal":
-            draws[key] = list(rng.normal(dist.mean, dist.std, samples))
-        else:
-            lo = datetime.fromisoformat(str(dist.min).replace("z", "Z"))
-            hi = datetime.fromisoformat(str(dist.max).replace("z", "Z"))
-            span = (hi - lo).total_seconds()
-            draws[key] = [
-                (lo + timedelta(seconds=float(s))).astimezone(UTC).replace(microsecond=0)
-                for s in rng.uniform(0.0, span, samples)
-            ]
+    seed = mission.uncertainty.seed
     cases = []
     for index in range(samples):
-        inputs = {k: draws[k][index] for k in vary}
+        inputs = {key: _draw(dist, _stream(seed, index, key)) for key, dist in vary.items()}
         overrides = tuple(base) + tuple(_override(k, v) for k, v in inputs.items())
         cases.append(Case(index, overrides, {k: _plain(v) for k, v in inputs.items()}))
     return cases
+
+
+def _stream(seed: int, index: int, key: str) -> np.random.Generator:
+    """The generator of one case's draw of one key (a stable CRC-32 of the key's name)."""
+    return np.random.default_rng([seed, index, zlib.crc32(key.encode())])
+
+
+def _draw(dist: Any, rng: np.random.Generator) -> Any:
+    """One value of a ``[uncertainty]`` distribution."""
+    if dist.distribution == "uniform":
+        return float(rng.uniform(dist.min, dist.max))
+    if dist.distribution == "loguniform":
+        return float(math.exp(rng.uniform(math.log(dist.min), math.log(dist.max))))
+    if dist.distribution == "normal":
+        return float(rng.normal(dist.mean, dist.std))
+    lo = datetime.fromisoformat(str(dist.min).replace("z", "Z"))
+    hi = datetime.fromisoformat(str(dist.max).replace("z", "Z"))
+    seconds = float(rng.uniform(0.0, (hi - lo).total_seconds()))
+    return (lo + timedelta(seconds=seconds)).astimezone(UTC).replace(microsecond=0)
+
+
+def plan_of(cases: list[Case]) -> dict[str, Any]:
+    """Everything that defines a batch: the number of cases and each one's overrides (written
+    as ``plan.json`` in the folder; a resume must find the same plan)."""
+    return {"cases": len(cases), "overrides": [list(c.overrides) for c in cases]}
+
+
+def plan_difference(saved: dict[str, Any], cases: list[Case]) -> str | None:
+    """Why ``cases`` is not the batch of a folder's ``plan.json`` (None when it is)."""
+    plan = plan_of(cases)
+    if saved.get("cases") != plan["cases"]:
+        return f"the folder holds {saved.get('cases')} cases, this run asks for {plan['cases']}"
+    for k, (old, new) in enumerate(zip(saved.get("overrides", []), plan["overrides"], strict=True)):
+        if old != new:
+            return f"case {k} differs ({' '.join(old)} vs {' '.join(new)})"
+    return None
 
 
 def _override(key: str, value: Any) -> str:
