@@ -217,3 +217,22 @@ def test_ctrl_c_while_writing_keeps_the_results(
     assert (out / "history.csv").stat().st_size > 0
     assert (out / "summary.json").exists() and (out / "mass.png").exists()
     assert "interrupted" in result.output
+
+
+def test_optimization_grid_is_checked_only_by_optimize(manual_file: Path) -> None:
+    """Issue 18, defect 12: an impossible optimization grid (a 10 mm thickness above a 0.5 cm
+    width) does not refuse a validation (nor a deorbit); `optimize` refuses it, naming the grid."""
+    grid = [
+        "--set",
+        'optimization.parameters=["thickness"]',
+        "--set",
+        "optimization.thickness_um={min = 50.0, max = 10000.0, step = 4950.0}",
+        "--set",
+        "tether.width_cm=0.5",
+    ]
+    assert runner.invoke(app, ["validate", str(manual_file), *grid]).exit_code == 0
+    result = runner.invoke(app, ["optimize", str(manual_file), *grid])
+    assert result.exit_code == 2
+    assert "optimization: the grid has a thickness 9950.0 µm larger than a width 0.5 cm" in (
+        result.output
+    )

@@ -358,6 +358,9 @@ def optimize(
     from baretether.io.plots import plot_design
 
     mission = read_mission(mission_file, set_)
+    problem = mission.optimization_grid_problem()
+    if problem:
+        fail(f"{mission_file}: {problem}")
     folder = _output_folder(out, force, project, "opt")
     results.write_mission(folder, mission)
     results.append_log(folder, f"optimize {mission_file} {' '.join(set_ or [])}")

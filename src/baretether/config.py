@@ -861,6 +861,13 @@ class Mission(BaseModel):
 
     @model_validator(mode="after")
     def _check(self) -> Mission:
+        self._check_electrical()
+        self._check_solar_span()
+        return self
+
+    def optimization_grid_problem(self) -> str | None:
+        """What makes the optimization grid impossible (a thickness above a width), or None.
+        Only the optimization uses the grid, so only it refuses a mission for it."""
         opt = self.optimization
         widths = (
             opt.width_cm.values()
@@ -873,13 +880,11 @@ class Mission(BaseModel):
             else [self.tether.thickness_um]
         )
         if max(thicknesses) * 1e-6 > min(widths) * 1e-2:
-            raise ValueError(
-                f"the optimization grid has a thickness {max(thicknesses)} µm larger than a "
-                f"width {min(widths)} cm"
+            return (
+                f"optimization: the grid has a thickness {max(thicknesses)} µm larger than a "
+                f"width {min(widths)} cm (a tape is thinner than it is wide)"
             )
-        self._check_electrical()
-        self._check_solar_span()
-        return self
+        return None
 
     def _check_electrical(self) -> None:
         """Combinations of current model, cathodes and circuit that are not (yet) possible."""

@@ -144,7 +144,7 @@ def test_no_current_when_drop_exceeds_emf() -> None:
         assert not s.collecting and s.i_av == 0.0 and s.i_B == 0.0
 
 
-@pytest.mark.parametrize("xi_L", [1e-300, 1e-12, 1e-6, 3.999999999, 4.0, 4.000000001, 1e12])
+@pytest.mark.parametrize("xi_L", [1e-20, 1e-12, 1e-6, 3.999999999, 4.0, 4.000000001, 1e12, 1e50])
 @pytest.mark.parametrize("frac", [0.0, 1e-15, 1e-6, 0.5, 0.999999, 1.0, 2.0])
 def test_never_nan(xi_L: float, frac: float) -> None:
     s = solve_bare_tether(xi_L, frac * xi_L)

@@ -69,3 +69,27 @@ def test_cache_round_trip(tmp_path, monkeypatch) -> None:
     second = cached_arrays("oml-test", {"n": 65}, lambda: pytest.fail("rebuilt"))
     assert all(np.array_equal(first[k], second[k]) for k in first)
     assert len(list(tmp_path.glob("oml-test-*.npz"))) == 1
+
+
+def test_domain_edges() -> None:
+    """Issue 18, defect 11: the domains are explicit. The exact solver is finite over
+    ξ_L ∈ [1e-20, 1e50] (the short-tether limit 0.3 ξ^{3/2} and 1 − 1/ξ hold at the edges) and
+    refuses outside; the table refuses a negative φ_C (lookup_circuit's domain) and gives no
+    current for NaN."""
+    from baretether.physics.oml import LENGTH_RATIO_RANGE
+
+    lo, hi = LENGTH_RATIO_RANGE
+    assert solve_bare_tether(lo).i_av == pytest.approx(0.3 * lo**1.5, rel=1e-12)
+    assert solve_bare_tether(hi).i_av == pytest.approx(1.0 - 1.0 / hi, rel=1e-15)
+    for xi in (lo, 1.0, hi):
+        s = solve_bare_tether(xi, 0.5 * xi)
+        assert all(math.isfinite(v) for v in (s.i_av, s.i_B, s.phi_A, s.xi_B, s.f_e))
+    for bad in (1e-100, 1e154, 0.0, -1.0, math.inf):
+        with pytest.raises(ValueError, match="length_ratio"):
+            solve_bare_tether(bad)
+    with pytest.raises(ValueError, match="lookup_circuit"):
+        solve_bare_tether(2.0, -1.0)
+    table = oml_table()
+    with pytest.raises(ValueError, match="lookup_circuit"):
+        table.lookup(2.0, -1.0)
+    assert table.lookup(2.0, math.nan)[0] == 0.0

@@ -203,8 +203,14 @@ def grid_values(mission: Mission) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def optimize(
     mission: Mission, context: MissionContext | None = None, risk: float | None = None
 ) -> DesignResult:
-    """Evaluate Π, N_c, m_c/M_s and t_d on the mission's grid; find the optimum."""
+    """Evaluate Π, N_c, m_c/M_s and t_d on the mission's grid; find the optimum.
+
+    Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`).
+    """
     m = mission
+    problem = m.optimization_grid_problem()
+    if problem:
+        raise ValueError(problem)
     ctx = context or MissionContext.build(m, window_days=2.0)
     notes = []
     if m.models.current != "oml":

@@ -164,12 +164,24 @@ class BareTetherSolution:
         return self.xi_B / self.length_ratio
 
 
+LENGTH_RATIO_RANGE = (1e-20, 1e50)
+"""The exact solver's domain in ξ_L = L/L*: far beyond any tether (L* is metres to tens of
+kilometres), and inside it every quantity is finite; outside, ratios underflow (ξ_L ≲ 1e-100
+divides by zero) or f_e loses all precision (ξ_L ≳ 1e154), so the solver refuses."""
+
+
 def _check_inputs(length_ratio: float, hc_drop_ratio: float) -> tuple[float, float]:
     xi_L, phi_C = float(length_ratio), float(hc_drop_ratio)
-    if not (math.isfinite(xi_L) and xi_L > 0.0):
-        raise ValueError(f"length_ratio = {length_ratio!r}: must be a finite number > 0")
+    lo, hi = LENGTH_RATIO_RANGE
+    if not (math.isfinite(xi_L) and lo <= xi_L <= hi):
+        raise ValueError(
+            f"length_ratio = {length_ratio!r}: must be a finite number in [{lo:g}, {hi:g}]"
+        )
     if not (math.isfinite(phi_C) and phi_C >= 0.0):
-        raise ValueError(f"hc_drop_ratio = {hc_drop_ratio!r}: must be a finite number ≥ 0")
+        raise ValueError(
+            f"hc_drop_ratio = {hc_drop_ratio!r}: must be a finite number ≥ 0 (a negative φ_C, "
+            "a supply above the emitter drop, is physics.oml_table.lookup_circuit's)"
+        )
     return xi_L, phi_C
 
 

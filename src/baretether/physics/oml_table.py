@@ -278,8 +278,12 @@ def lookup_oml(
 ) -> tuple[float, float, float, float, float]:
     """(i_av, i_B, φ_A, ξ_B, f_e) for ξ_L = L/L* > 0 and φ_C = |ΔV_HC|/(E_m L*) ≥ 0.
 
-    No current (zeros, f_e = 1/2) when φ_C ≥ ξ_L. Never NaN for finite inputs.
+    No current (zeros, f_e = 1/2) when φ_C ≥ ξ_L or an input is NaN. Never NaN for finite
+    inputs. A negative φ_C (a supply above the emitter drop) is outside this table's problem:
+    it raises ValueError; :func:`lookup_circuit` solves it.
     """
+    if phi_C < 0.0:
+        raise ValueError("lookup_oml: phi_C < 0 is lookup_circuit's domain")
     if not (phi_C < xi_L and xi_L > 0.0):
         return 0.0, 0.0, 0.0, 0.0, 0.5
     x_min = x0
