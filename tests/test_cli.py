@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import tomllib
@@ -10,7 +11,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from baretether.cli import app
+from baretether.cli import app, example_text
 from baretether.config import mission_from_toml
 
 runner = CliRunner()
@@ -236,3 +237,38 @@ def test_optimization_grid_is_checked_only_by_optimize(manual_file: Path) -> Non
     assert "optimization: the grid has a thickness 9950.0 µm larger than a width 0.5 cm" in (
         result.output
     )
+
+
+def test_a_broken_summary_does_not_break_runs_show_or_report(tmp_path: Path) -> None:
+    """Issue 18, defect 9: one invalid summary.json is skipped with a warning by `runs`; `show`
+    and `report` name the file and exit 2 (no traceback); a folder without a summary too."""
+    project = tmp_path / "p"
+    (project / "run_0001").mkdir(parents=True)
+    (project / "run_0001" / "summary.json").write_text("{not json")
+    (project / "run_0002").mkdir()
+    (project / "run_0002" / "summary.json").write_text(
+        json.dumps(
+            {
+                "status": "final-altitude",
+                "integrator": "circular",
+                "deorbit_time_days": 12.0,
+                "cut_probability": 0.01,
+                "conductive_mass_ratio": 0.007,
+                "max_current_A": 1.2,
+            }
+        )
+    )
+    (project / "run_0003").mkdir()
+    for k in (1, 2, 3):
+        (project / f"run_000{k}" / "mission.toml").write_text(example_text("betsma_manual"))
+    listing = runner.invoke(app, ["runs", "--project", str(project)])
+    assert listing.exit_code == 0, listing.output
+    text = " ".join(listing.output.split())  # rich wraps and truncates to the test's width
+    assert "run_0002" in text and "unread" in text and "incompl" in text
+    assert "is not readable" in text
+    for command in ("show", "report"):
+        result = runner.invoke(app, [command, str(project / "run_0001")])
+        assert result.exit_code == 2 and "is not readable" in " ".join(result.output.split())
+        assert "Traceback" not in result.output
+        empty = runner.invoke(app, [command, str(project / "run_0003")])
+        assert empty.exit_code == 2 and "has no summary" in empty.output

@@ -25,6 +25,7 @@ from baretether import __version__
 from baretether.config import Mission, load_mission, mission_to_toml
 from baretether.errors import MissionError
 from baretether.interrupts import deferred_interrupts
+from baretether.io.results import ResultFileError, read_result
 
 app = typer.Typer(
     name="baretether",
@@ -438,10 +439,17 @@ def runs(
     ):
         table.add_column(name)
     for folder in list_runs(project):
-        summary = folder / "summary.json"
-        optimum = folder / "optimum.json"
-        if summary.exists():
-            s = json.loads(summary.read_text())
+        try:
+            name, s = read_result(folder)
+        except ResultFileError as exc:
+            missing = (
+                not (folder / "summary.json").exists() and not (folder / "optimum.json").exists()
+            )
+            if not missing:
+                err.print(f"[yellow]warning:[/] {escape(str(exc))}", highlight=False)
+            table.add_row(folder.name, "incomplete" if missing else "unreadable", *[""] * 5)
+            continue
+        if name == "summary.json":
             if "scan" in s:
                 table.add_row(folder.name, f"scan of {len(s['scan'])}", "", "", "", "", "")
                 continue
@@ -454,8 +462,8 @@ def runs(
                 f"{100 * s['conductive_mass_ratio']:.3f}",
                 f"{s['max_current_A']:.2f}",
             )
-        elif optimum.exists():
-            o = json.loads(optimum.read_text())
+        else:
+            o = s
             table.add_row(
                 folder.name,
                 "optimization",
@@ -465,8 +473,6 @@ def runs(
                 f"{100 * o.get('conductive_mass_ratio', float('nan')):.3f}",
                 "",
             )
-        else:
-            table.add_row(folder.name, "incomplete", "", "", "", "", "")
     console.print(table)
 
 
@@ -474,12 +480,10 @@ def runs(
 def show(run: RunArg) -> None:
     """Print a run's summary as a table."""
     folder = _run_folder(run)
-    path = (
-        folder / "summary.json" if (folder / "summary.json").exists() else folder / "optimum.json"
-    )
-    if not path.exists():
-        fail(f"{folder} has no summary (the run did not finish writing)")
-    data = json.loads(path.read_text())
+    try:
+        _, data = read_result(folder)
+    except ResultFileError as exc:
+        fail(str(exc))
     table = Table(title=folder.name, title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
@@ -552,7 +556,11 @@ def report(run: RunArg) -> None:
         figures += sorted(p for p in folder.glob("design*.png"))
     from baretether.io.atomic import write_text_atomic
 
-    path = write_text_atomic(folder / "report.html", html_report(folder, figures))
+    try:
+        page = html_report(folder, figures)
+    except ResultFileError as exc:
+        fail(str(exc))
+    path = write_text_atomic(folder / "report.html", page)
     err.print(f"wrote {path}")
 
 

@@ -76,3 +76,20 @@ def test_job_runs_and_reopens(client: TestClient) -> None:
     assert client.get(f"/api/runs/{state['run']}/file/history.csv").status_code == 200
     toml = client.post("/api/toml", json=mission)
     assert toml.status_code == 200 and "[tether]" in toml.text
+
+
+def test_a_broken_summary_does_not_break_the_run_list(tmp_path: Path) -> None:
+    """Issue 18, defect 9: /api/runs lists the other runs and names the broken one's problem
+    (with the project path hidden), never a 500."""
+    project = tmp_path / "project"
+    (project / "run_0001").mkdir(parents=True)
+    (project / "run_0001" / "summary.json").write_text("[1, 2")
+    (project / "run_0002").mkdir()
+    (project / "run_0002" / "summary.json").write_text('{"status": "final-altitude"}')
+    client = TestClient(create_app(project))
+    reply = client.get("/api/runs")
+    assert reply.status_code == 200
+    runs = {r["name"]: r for r in reply.json()}
+    assert runs["run_0002"]["result"]["status"] == "final-altitude"
+    assert "not readable JSON" in runs["run_0001"]["problem"]
+    assert str(tmp_path) not in reply.text

@@ -4,19 +4,17 @@ from __future__ import annotations
 
 import base64
 import html
-import json
 from pathlib import Path
+
+from baretether.io.results import read_result
 
 
 def html_report(folder: Path, figures: list[Path]) -> str:
     """The report page of a run folder (figures embedded as base64 PNG)."""
     folder = Path(folder)
-    summary_path = folder / "summary.json"
-    if summary_path.exists():
-        summary = json.loads(summary_path.read_text())
-    else:
-        summary = json.loads((folder / "optimum.json").read_text())
-    mission = (folder / "mission.toml").read_text()
+    _, summary = read_result(folder)  # ResultFileError when there is none
+    mission_path = folder / "mission.toml"
+    mission = mission_path.read_text() if mission_path.exists() else "(no mission.toml)"
     rows = "".join(
         f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(_fmt(v))}</td></tr>"
         for k, v in summary.items()

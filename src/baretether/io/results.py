@@ -136,6 +136,29 @@ def read_summary(folder: Path) -> dict[str, Any]:
     return json.loads((folder / "summary.json").read_text(encoding="utf-8"))
 
 
+class ResultFileError(ValueError):
+    """A run folder's summary.json / optimum.json is missing or not a JSON object."""
+
+
+def read_result(folder: Path) -> tuple[str, dict[str, Any]]:
+    """(file name, contents) of a run's result: summary.json, else optimum.json. Raises
+    :class:`ResultFileError` naming the file when neither exists or it cannot be read."""
+    for name in ("summary.json", "optimum.json"):
+        path = Path(folder) / name
+        if not path.exists():
+            continue
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise ResultFileError(
+                f"{path} is not readable JSON ({exc.__class__.__name__})"
+            ) from None
+        if not isinstance(data, dict):
+            raise ResultFileError(f"{path} is not a JSON object")
+        return name, data
+    raise ResultFileError(f"{folder} has no summary (the run did not finish writing)")
+
+
 def read_history(folder: Path, name: str = "history.csv") -> dict[str, np.ndarray]:
     """The history columns of a run, by name (as written by :func:`write_history`)."""
     path = Path(folder) / name

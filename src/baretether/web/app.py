@@ -21,6 +21,7 @@ from typing import Any
 
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
 from baretether.errors import MissionError
+from baretether.io.results import ResultFileError, read_result
 
 SECTIONS_OPTIMIZE = (
     "satellite",
@@ -250,10 +251,11 @@ def create_app(project: Path):
 
         out = []
         for folder in list_runs(project):
-            entry = {"name": folder.name}
-            for name in ("summary.json", "optimum.json"):
-                if (folder / name).exists():
-                    entry["result"] = json.loads((folder / name).read_text())
+            entry: dict[str, Any] = {"name": folder.name}
+            try:
+                entry["result"] = read_result(folder)[1]
+            except ResultFileError as exc:  # one broken run does not hide the others
+                entry["problem"] = str(exc).replace(str(project), "<project>")
             out.append(entry)
         return out
 
@@ -261,9 +263,10 @@ def create_app(project: Path):
     def run(name: str) -> dict:
         folder = _folder(project, name)
         data: dict[str, Any] = {"name": name}
-        for file in ("summary.json", "optimum.json"):
-            if (folder / file).exists():
-                data["result"] = json.loads((folder / file).read_text())
+        try:
+            data["result"] = read_result(folder)[1]
+        except ResultFileError as exc:
+            data["problem"] = str(exc).replace(str(project), "<project>")
         data["mission"] = _mission_json(mission_from_toml((folder / "mission.toml").read_text()))
         data["files"] = [f for f in DOWNLOADS if (folder / f).exists()]
         return data
