@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
-from baretether.errors import MissionError
+from baretether.errors import MissionError, Problem
 from baretether.io.results import ResultFileError, read_result
 
 SECTIONS_OPTIMIZE = (
@@ -222,7 +222,7 @@ def create_app(project: Path):
     @app.post("/api/validate")
     def validate(payload: dict) -> JSONResponse:
         try:
-            mission = mission_from_dict(_clean(payload))
+            mission = web_mission(payload, project)
         except MissionError as exc:
             return JSONResponse({"ok": False, "problems": _problems(exc)})
         return JSONResponse({"ok": True, "mission": _mission_json(mission)})
@@ -233,7 +233,7 @@ def create_app(project: Path):
         if kind not in ("deorbit", "optimize"):
             raise HTTPException(400, "kind must be 'deorbit' or 'optimize'")
         try:
-            mission = mission_from_dict(_clean(payload.get("mission", {})))
+            mission = web_mission(payload.get("mission", {}), project)
         except MissionError as exc:
             return JSONResponse({"ok": False, "problems": _problems(exc)}, status_code=422)
         return JSONResponse({"ok": True, "job": jobs.submit(kind, mission)})
@@ -315,15 +315,21 @@ def create_app(project: Path):
     @app.post("/api/toml", response_class=PlainTextResponse)
     def to_toml(payload: dict) -> PlainTextResponse:
         try:
-            mission = mission_from_dict(_clean(payload))
+            mission = web_mission(payload, project)
         except MissionError as exc:
             return PlainTextResponse(str(exc), status_code=422)
         return PlainTextResponse(mission_to_toml(mission))
 
     @app.post("/api/upload")
     def upload(payload: dict) -> JSONResponse:
+        import tomllib
+
         try:
-            mission = mission_from_toml(str(payload.get("text", "")), source="upload")
+            try:
+                data = tomllib.loads(str(payload.get("text", "")).removeprefix("\ufeff"))
+            except tomllib.TOMLDecodeError as exc:
+                raise MissionError("upload", [Problem("", f"is not valid TOML: {exc}")]) from None
+            mission = web_mission(data, project)
         except MissionError as exc:
             return JSONResponse({"ok": False, "problems": _problems(exc)})
         return JSONResponse({"ok": True, "mission": _mission_json(mission)})
@@ -348,6 +354,40 @@ def _mission_json(mission: Mission) -> dict:
     data = mission_to_dict(mission)
     data.pop("uncertainty", None)
     return _jsonable(data)
+
+
+FILE_FIELDS = (("models", "debris_table"), ("models", "space_weather_file"))
+"""Mission fields that name a file on the server."""
+
+
+def web_mission(data: Any, project: Path) -> Mission:
+    """The mission of a web request, validated as the CLI validates it, except that a file field
+    must name a file inside the project folder (resolved, so no symlink or ``..`` leads out):
+    the server reads nothing else and says nothing about what exists elsewhere."""
+    if not isinstance(data, dict):
+        raise MissionError("request", [Problem("", "the mission must be a JSON object")])
+    cleaned = _clean(data)
+    root = project.resolve()
+    problems = []
+    for section, key in FILE_FIELDS:
+        values = cleaned.get(section)
+        if not isinstance(values, dict) or values.get(key) is None:
+            continue
+        given = str(values[key])
+        candidate = (root / given).resolve()  # an absolute path stays itself, then is checked
+        if candidate.is_relative_to(root) and candidate.is_file():
+            values[key] = str(candidate)
+        else:
+            problems.append(
+                Problem(
+                    f"{section}.{key}",
+                    "must name a file inside the project folder (put the file there); "
+                    f"{given!r} is not one",
+                )
+            )
+    if problems:
+        raise MissionError("request", problems)
+    return mission_from_dict(cleaned, base_dir=root)
 
 
 def _clean(payload: dict) -> dict:

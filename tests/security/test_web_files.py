@@ -1,0 +1,77 @@
+"""The web API reads no server file outside the project (issue 18, defect 5).
+
+Reproduction of the issue: `models.debris_table` / `models.space_weather_file` set to a server
+path; /api/validate used to reveal whether it existed and a failed job echoed its first line.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("fastapi")
+from fastapi.testclient import TestClient
+
+from baretether.web.app import create_app
+
+SECRET = "root:x:0:0:secret-line"
+
+
+@pytest.fixture
+def setup(tmp_path: Path) -> tuple[TestClient, Path, Path]:
+    project = tmp_path / "project"
+    project.mkdir()
+    outside = tmp_path / "passwd"
+    outside.write_text(SECRET + "\n")
+    (project / "link.txt").symlink_to(outside)
+    return TestClient(create_app(project)), project, outside
+
+
+def _mission(client: TestClient, **models: str) -> dict:
+    mission = client.get("/api/example").json()
+    mission["models"].update(models)
+    return mission
+
+
+@pytest.mark.parametrize("field", ["space_weather_file", "debris_table"])
+@pytest.mark.parametrize("path", ["ABSOLUTE", "../passwd", "link.txt", "/nonexistent/x"])
+def test_file_fields_outside_the_project_are_refused(setup, field: str, path: str) -> None:
+    client, _, outside = setup
+    value = str(outside) if path == "ABSOLUTE" else path
+    extra = {"debris": "table"} if field == "debris_table" else {}
+    mission = _mission(client, **{field: value}, **extra)
+    for endpoint in ("/api/validate", "/api/toml"):
+        reply = client.post(endpoint, json=mission)
+        assert reply.status_code in (200, 422)
+        assert SECRET not in reply.text
+        assert "inside the project folder" in reply.text
+    job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission})
+    assert job.status_code == 422 and SECRET not in job.text
+    # the same answer whether or not the file exists: nothing is revealed
+    assert "inside the project folder" in job.text
+
+
+def test_uploaded_toml_cannot_name_a_server_file(setup) -> None:
+    client, _, outside = setup
+    text = client.post("/api/toml", json=client.get("/api/example").json()).text
+    text = text.replace("[models]", f'[models]\nspace_weather_file = "{outside}"', 1)
+    reply = client.post("/api/upload", json={"text": text})
+    assert not reply.json()["ok"] and SECRET not in reply.text
+
+
+def test_a_file_inside_the_project_is_accepted(setup) -> None:
+    client, project, _ = setup
+    from importlib import resources
+
+    record = resources.files("baretether.data").joinpath("SW-All.txt").read_text()
+    (project / "sw.txt").write_text(record)
+    reply = client.post("/api/validate", json=_mission(client, space_weather_file="sw.txt"))
+    assert reply.json()["ok"], reply.text
+
+
+@pytest.mark.parametrize("body", ["x", 5, [1], None])
+def test_a_mission_that_is_not_an_object_is_a_422(setup, body) -> None:
+    client, _, _ = setup
+    reply = client.post("/api/jobs", json={"kind": "deorbit", "mission": body})
+    assert reply.status_code == 422 and "JSON object" in reply.text
