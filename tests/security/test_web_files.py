@@ -75,3 +75,11 @@ def test_a_mission_that_is_not_an_object_is_a_422(setup, body) -> None:
     client, _, _ = setup
     reply = client.post("/api/jobs", json={"kind": "deorbit", "mission": body})
     assert reply.status_code == 422 and "JSON object" in reply.text
+
+
+@pytest.mark.parametrize("name", ["..", "..%2F..%2Fetc", "%2E%2E", "run_0001%2F..%2F..", "x/../.."])
+def test_run_names_cannot_traverse(setup, name: str) -> None:
+    client, _, _ = setup
+    for path in (f"/api/runs/{name}", f"/api/runs/{name}/file/summary.json"):
+        reply = client.get(path)
+        assert reply.status_code == 404 and SECRET not in reply.text
