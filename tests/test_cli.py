@@ -272,3 +272,15 @@ def test_a_broken_summary_does_not_break_runs_show_or_report(tmp_path: Path) -> 
         assert "Traceback" not in result.output
         empty = runner.invoke(app, [command, str(project / "run_0003")])
         assert empty.exit_code == 2 and "has no summary" in empty.output
+
+
+def test_out_or_project_that_cannot_hold_a_run(manual_file: Path, tmp_path: Path) -> None:
+    """Issue 18, defect 9: --project naming a file, --out under a file: exit 2, one line."""
+    a_file = tmp_path / "afile"
+    a_file.write_text("x")
+    for args in (["--project", str(a_file)], ["--out", str(a_file / "run")]):
+        result = runner.invoke(app, ["deorbit", str(manual_file), *args])
+        assert result.exit_code == 2 and "Traceback" not in result.output
+        assert str(a_file) in " ".join(result.output.split()).replace(" ", "") or "afile" in (
+            result.output
+        )

@@ -83,3 +83,34 @@ def test_run_names_cannot_traverse(setup, name: str) -> None:
     for path in (f"/api/runs/{name}", f"/api/runs/{name}/file/summary.json"):
         reply = client.get(path)
         assert reply.status_code == 404 and SECRET not in reply.text
+
+
+def test_no_generated_api_schema(setup) -> None:
+    """Issue 18, defect 9: GET /openapi.json was a 500; the generated docs are off."""
+    client, _, _ = setup
+    assert client.get("/openapi.json").status_code == 404
+
+
+def test_symlinks_in_the_project_are_not_followed(setup, tmp_path: Path) -> None:
+    """Issue 18, defect 6: a run folder, or a summary.json, linked outside the project is
+    neither listed nor served."""
+    client, project, _ = setup
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "mission.toml").write_text(
+        client.post("/api/toml", json=client.get("/api/example").json()).text
+    )
+    (elsewhere / "summary.json").write_text('{"status": "' + SECRET + '"}')
+    (project / "run_0001").symlink_to(elsewhere, target_is_directory=True)
+    real = project / "run_0002"
+    real.mkdir()
+    (real / "mission.toml").write_text((elsewhere / "mission.toml").read_text())
+    secret_json = tmp_path / "secret.json"
+    secret_json.write_text('{"status": "' + SECRET + '"}')
+    (real / "summary.json").symlink_to(secret_json)
+    listing = client.get("/api/runs")
+    assert listing.status_code == 200 and SECRET not in listing.text
+    assert "run_0001" not in listing.text
+    for path in ("/api/runs/run_0001", "/api/runs/run_0002/file/summary.json"):
+        reply = client.get(path)
+        assert reply.status_code == 404 and SECRET not in reply.text

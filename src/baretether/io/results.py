@@ -145,8 +145,10 @@ def read_result(folder: Path) -> tuple[str, dict[str, Any]]:
     :class:`ResultFileError` naming the file when neither exists or it cannot be read."""
     for name in ("summary.json", "optimum.json"):
         path = Path(folder) / name
-        if not path.exists():
+        if not path.exists() and not path.is_symlink():
             continue
+        if path.is_symlink():  # it could point anywhere: a run's results are its own files
+            raise ResultFileError(f"{path} is a symbolic link: not read")
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
@@ -172,4 +174,9 @@ def list_runs(project: Path) -> list[Path]:
     """Run folders of a project (deorbit and optimization), in order."""
     if not project.is_dir():
         return []
-    return sorted(p for p in project.iterdir() if p.is_dir() and p.name[:4] in ("run_", "opt_"))
+    # a symlinked folder is not a run of this project (it may point anywhere)
+    return sorted(
+        p
+        for p in project.iterdir()
+        if p.is_dir() and not p.is_symlink() and p.name[:4] in ("run_", "opt_")
+    )

@@ -193,7 +193,8 @@ def create_app(project: Path):
     from fastapi import FastAPI, HTTPException
     from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse
 
-    app = FastAPI(title="baretether", docs_url=None, redoc_url=None)
+    # no generated API docs: the page is the interface (and the schema would expose nothing more)
+    app = FastAPI(title="baretether", docs_url=None, redoc_url=None, openapi_url=None)
     project.mkdir(parents=True, exist_ok=True)
     jobs = Jobs(project)
     app.state.jobs = jobs
@@ -308,7 +309,7 @@ def create_app(project: Path):
             from baretether.cli import app as cli
 
             CliRunner().invoke(cli, ["report", str(folder)])
-        if file not in DOWNLOADS or not (folder / file).exists():
+        if file not in DOWNLOADS or not _inside(project, folder / file, regular_file=True):
             raise HTTPException(404, f"{file} is not in {name}")
         return FileResponse(folder / file, filename=f"{name}_{file}")
 
@@ -341,9 +342,24 @@ def _folder(project: Path, name: str) -> Path:
     from fastapi import HTTPException
 
     folder = project / name
-    if "/" in name or ".." in name or not (folder / "mission.toml").exists():
+    if (
+        "/" in name
+        or ".." in name
+        or not _inside(project, folder)
+        or not _inside(project, folder / "mission.toml", regular_file=True)
+    ):
         raise HTTPException(404, f"no run {name!r}")
     return folder
+
+
+def _inside(project: Path, path: Path, regular_file: bool = False) -> bool:
+    """Whether ``path`` exists, is no symlink and resolves inside the project (a regular file
+    when asked): the server shows nothing a link in the project points to."""
+    if path.is_symlink() or not path.exists():
+        return False
+    if not path.resolve().is_relative_to(project.resolve()):
+        return False
+    return path.is_file() if regular_file else True
 
 
 def _mission_json(mission: Mission) -> dict:
