@@ -832,7 +832,7 @@ def serve(
     except ImportError:
         fail("the web interface needs its extra: pip install 'baretether[web]'")
     err.print(f"baretether web interface on http://{host}:{port} (project {project})")
-    uvicorn.run(create_app(project), host=host, port=port, log_level="warning")
+    uvicorn.run(create_app(project, host=host), host=host, port=port, log_level="warning")
 
 
 def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:

@@ -25,7 +25,7 @@ def setup(tmp_path: Path) -> tuple[TestClient, Path, Path]:
     outside = tmp_path / "passwd"
     outside.write_text(SECRET + "\n")
     (project / "link.txt").symlink_to(outside)
-    return TestClient(create_app(project)), project, outside
+    return TestClient(create_app(project), base_url="http://127.0.0.1"), project, outside
 
 
 def _mission(client: TestClient, **models: str) -> dict:
@@ -114,3 +114,26 @@ def test_symlinks_in_the_project_are_not_followed(setup, tmp_path: Path) -> None
     for path in ("/api/runs/run_0001", "/api/runs/run_0002/file/summary.json"):
         reply = client.get(path)
         assert reply.status_code == 404 and SECRET not in reply.text
+
+
+def test_request_limits(setup) -> None:
+    """Issue 18, defect 7: a body above 1 MiB is a 413 (declared or streamed); a mission with
+    600k unknown keys cannot reach the parser; problems are capped; compare is capped."""
+    client, _, _ = setup
+    huge = {"satellite": {f"k{i}": 1 for i in range(600_000)}}
+    reply = client.post("/api/validate", json=huge)
+    assert reply.status_code == 413 and len(reply.content) < 1000
+    many = {"satellite": {f"k{i}": 1 for i in range(500)}}
+    problems = client.post("/api/validate", json=many).json()["problems"]
+    assert len(problems) == 51 and problems[-1]["message"].startswith("and ")
+    runs = ",".join(["run_0001"] * 300)
+    assert client.get(f"/api/compare/elements?runs={runs}").status_code == 400
+
+
+def test_unknown_host_header_is_refused(setup) -> None:
+    """Issue 18, defect 7 (DNS rebinding): a loopback-bound server answers only loopback
+    names."""
+    client, _, _ = setup
+    assert client.get("/api/schema").status_code == 200
+    assert client.get("/api/schema", headers={"host": "evil.example:8050"}).status_code == 400
+    assert client.get("/api/schema", headers={"host": "localhost:8050"}).status_code == 200

@@ -15,7 +15,7 @@ from baretether.web.app import create_app
 
 @pytest.fixture
 def client(tmp_path: Path) -> TestClient:
-    return TestClient(create_app(tmp_path / "project"))
+    return TestClient(create_app(tmp_path / "project"), base_url="http://127.0.0.1")
 
 
 def test_page_and_assets_are_local(client: TestClient) -> None:
@@ -63,7 +63,7 @@ def test_job_runs_and_reopens(client: TestClient) -> None:
     mission = client.get("/api/example").json()
     mission["numerics"].update(integrator="circular", step=3600.0)
     job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
-    for _ in range(300):
+    for _ in range(1500):  # up to 5 min: a cold cache is built first when run alone
         state = client.get(f"/api/jobs/{job}").json()
         if state["status"] != "running":
             break
@@ -86,7 +86,7 @@ def test_a_broken_summary_does_not_break_the_run_list(tmp_path: Path) -> None:
     (project / "run_0001" / "summary.json").write_text("[1, 2")
     (project / "run_0002").mkdir()
     (project / "run_0002" / "summary.json").write_text('{"status": "final-altitude"}')
-    client = TestClient(create_app(project))
+    client = TestClient(create_app(project), base_url="http://127.0.0.1")
     reply = client.get("/api/runs")
     assert reply.status_code == 200
     runs = {r["name"]: r for r in reply.json()}

@@ -184,17 +184,83 @@ class Jobs:
             return dict(value) if value else None
 
 
+MAX_BODY_BYTES = 1 << 20
+"""Largest request body (a mission is a few kB; this bounds what a request can make us parse)."""
+MAX_PROBLEMS = 50
+"""Problems reported for one request; the rest are counted."""
+MAX_COMPARED_RUNS = 12
+LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1")
+
+
 def _problems(exc: MissionError) -> list[dict[str, str]]:
-    return [{"field": p.field, "message": str(p.message)} for p in exc.problems]
+    out = [{"field": p.field, "message": str(p.message)} for p in exc.problems[:MAX_PROBLEMS]]
+    if len(exc.problems) > MAX_PROBLEMS:
+        out.append({"field": "", "message": f"and {len(exc.problems) - MAX_PROBLEMS} more"})
+    return out
 
 
-def create_app(project: Path):
-    """The FastAPI application serving the page and the JSON API for one project folder."""
+class BodyLimit:
+    """ASGI middleware: a request body longer than ``limit`` bytes gets 413, counted as it
+    arrives (a missing or false Content-Length does not get around it)."""
+
+    def __init__(self, app: Any, limit: int = MAX_BODY_BYTES) -> None:
+        self.app, self.limit = app, limit
+
+    async def __call__(self, scope: dict, receive: Any, send: Any) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        declared = dict(scope.get("headers") or []).get(b"content-length")
+        if declared is not None and declared.isdigit() and int(declared) > self.limit:
+            await _reply_413(send)
+            return
+        seen = 0
+
+        async def counted() -> dict:
+            nonlocal seen
+            message = await receive()
+            seen += len(message.get("body", b""))
+            if seen > self.limit:
+                raise _BodyTooLargeError
+            return message
+
+        try:
+            await self.app(scope, counted, send)
+        except _BodyTooLargeError:
+            await _reply_413(send)
+
+
+class _BodyTooLargeError(Exception):
+    pass
+
+
+async def _reply_413(send: Any) -> None:
+    body = b'{"detail": "request body too large"}'
+    headers = [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]
+    await send({"type": "http.response.start", "status": 413, "headers": headers})
+    await send({"type": "http.response.body", "body": body})
+
+
+def allowed_hosts(bound: str) -> list[str]:
+    """Host headers the server answers: the loopback names when bound to loopback (a page on
+    another site cannot reach it by DNS rebinding), else the bound address too; "*" only for a
+    wildcard bind (0.0.0.0, ::), which the user chose to expose."""
+    if bound in ("0.0.0.0", "::"):
+        return ["*"]
+    return sorted({*LOOPBACK_HOSTS, bound})
+
+
+def create_app(project: Path, host: str = "127.0.0.1"):
+    """The FastAPI application serving the page and the JSON API for one project folder, bound
+    to ``host`` (which sets the Host headers it answers)."""
     from fastapi import FastAPI, HTTPException
     from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse
+    from starlette.middleware.trustedhost import TrustedHostMiddleware
 
     # no generated API docs: the page is the interface (and the schema would expose nothing more)
     app = FastAPI(title="baretether", docs_url=None, redoc_url=None, openapi_url=None)
+    app.add_middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts(host))
+    app.add_middleware(BodyLimit)
     project.mkdir(parents=True, exist_ok=True)
     jobs = Jobs(project)
     app.state.jobs = jobs
@@ -287,8 +353,11 @@ def create_app(project: Path):
         """One figure with the given runs overlaid (comma-separated run names)."""
         from baretether.web.figures import figure
 
+        names = [r for r in runs.split(",") if r]
+        if len(names) > MAX_COMPARED_RUNS:
+            raise HTTPException(400, f"at most {MAX_COMPARED_RUNS} runs can be compared")
         data, layout = [], {}
-        for name in [r for r in runs.split(",") if r]:
+        for name in names:
             try:
                 fig = figure(_folder(project, name), kind)
             except ValueError as exc:
