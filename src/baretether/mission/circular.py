@@ -34,6 +34,7 @@ from numba import njit
 
 from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
+from baretether.environment.sun import in_sunlight
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext, emitter_schedule
 from baretether.mission.result import DeorbitResult, Progress, finished_result
@@ -196,7 +197,7 @@ def _node_averages(t_node, altitudes, raan, incl, params, env, out) -> None:
                 sums[14] += diag[pt.D_EMITTER]
                 sums[15] += diag[pt.D_SUPPLY]
                 sums[16] += diag[pt.D_HARVEST]
-                sums[17] += diag[pt.D_SUNLIT]
+                sums[17] += 1.0 if in_sunlight(r, t) else 0.0  # evaluate may skip the Sun
                 sums[18] += diag[pt.D_EMITTER_ON]
                 sums[19] += diag[pt.D_TAPE_T]
                 sums[20] += diag[pt.D_EMITTED]

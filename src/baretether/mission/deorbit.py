@@ -13,6 +13,7 @@ import numpy as np
 
 from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.environment.sun import sunlit_many
 from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
@@ -172,4 +173,6 @@ def _dromo_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarra
         np.column_stack([cols["B_x_nT"], cols["B_y_nT"], cols["B_z_nT"]]), axis=1
     )
     cols["current_flows"] = (np.abs(cols["I_av_A"]) > 0).astype(float)
+    # the kernel skips the Sun when nothing depends on it: the saved states give the column
+    cols["sunlit"] = sunlit_many(np.ascontiguousarray(r), np.ascontiguousarray(t))
     return cols

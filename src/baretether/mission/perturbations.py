@@ -205,7 +205,10 @@ def evaluate(
     n_e = electron_density(env.ion, t, lat, lon, alt)
     upward = p[P_UPWARD] > 0.5
     E_m = motional_field(r, v, b, upward)
-    sunlit = in_sunlight(r, t)
+    # the Sun only where it matters: it costs ~40 % of a force evaluation here (the history's
+    # sunlit column is computed afterwards from the saved states, environment.sun.sunlit_many)
+    needs_sun = env.schedule.sunlight_only or env.circuit.model == MODEL_LWT
+    sunlit = in_sunlight(r, t) if needs_sun else True
     on = emitter_fraction(env.schedule, t, p[P_T0], sunlit)
     if math.isfinite(env.schedule.keep_radius_m):
         # vis-viva: 1/a = 2/r − v²/μ; the supply rests once the orbit is high enough
@@ -249,7 +252,7 @@ def evaluate(
     diag[D_EMITTER] = state.emitter_current_A
     diag[D_SUPPLY] = state.supply_power_W
     diag[D_HARVEST] = state.harvested_power_W
-    diag[D_SUNLIT] = 1.0 if sunlit else 0.0
+    diag[D_SUNLIT] = (1.0 if sunlit else 0.0) if needs_sun else math.nan
     diag[D_EMITTER_ON] = on
     diag[D_TAPE_T] = temperature
     diag[D_EMITTED] = state.emitted_fraction
