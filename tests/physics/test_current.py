@@ -163,3 +163,14 @@ def test_kernel_equals_the_old_table_path(hc: int, E_m: float, n_e: float) -> No
         xb * L_star,
         fe,
     )
+
+
+def test_with_tape_keeps_every_other_field() -> None:
+    """The optimization's in-numba copy of a circuit changes only model and tape."""
+    from baretether.physics.current import MODEL_OML, tether_circuit, with_tape
+
+    c = tether_circuit("beyond-oml", TAPE, Contactor(2, 33.0), insulated_length_m=12.0)
+    d = with_tape(c, MODEL_OML, 100.0, 2e-5, 3e-7)
+    changed = {"model", "bare_length_m", "h_eff_m", "area_m2"}
+    assert (d.model, d.bare_length_m, d.h_eff_m, d.area_m2) == (MODEL_OML, 100.0, 2e-5, 3e-7)
+    assert all(getattr(d, f) == getattr(c, f) for f in c._fields if f not in changed)

@@ -50,6 +50,7 @@ from baretether.physics.current import (
     characteristic_length,
     current_tables,
     tether_current_kernel,
+    with_tape,
 )
 from baretether.physics.survival import tape_fatal_rate
 
@@ -140,29 +141,7 @@ def mean_power_factor(
         if bare <= 0.0:
             continue
         area = circuit.width_m * h
-        tape = TetherCircuit(
-            MODEL_OML,
-            bare,
-            circuit.insulated_length_m,
-            circuit.width_m,
-            h,
-            area,
-            circuit.conductivity_S_m,
-            circuit.hollow_cathodes,
-            circuit.emitter_drop_V,
-            circuit.element,
-            circuit.supply_voltage_V,
-            circuit.supply_power_W,
-            circuit.resistance_ohm,
-            circuit.max_current_A,
-            circuit.electron_temperature_K,
-            circuit.anode_radius_m,
-            circuit.perimeter_m,
-            circuit.coating,
-            circuit.ion_collection,
-            circuit.ion_mass_kg,
-            circuit.active,
-        )
+        tape = with_tape(circuit, MODEL_OML, bare, h, area)
         sigma_A = circuit.conductivity_S_m * area
         for a in range(n_alt):
             acc = 0.0

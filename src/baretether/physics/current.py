@@ -137,6 +137,38 @@ class CurrentState(NamedTuple):
     emitted_fraction: float  # of the collected electrons, the share returned by the coating/ions
 
 
+@njit(cache=True)
+def with_tape(
+    circuit: TetherCircuit, model: int, bare_length_m: float, h_eff_m: float, area_m2: float
+) -> TetherCircuit:
+    """``circuit`` with another model and tape (bare length, h, area): the optimization's grid
+    inside numba, where NamedTuple._replace is not available. Keep in step with the fields."""
+    c = circuit
+    return TetherCircuit(
+        model,
+        bare_length_m,
+        c.insulated_length_m,
+        c.width_m,
+        h_eff_m,
+        area_m2,
+        c.conductivity_S_m,
+        c.hollow_cathodes,
+        c.emitter_drop_V,
+        c.element,
+        c.supply_voltage_V,
+        c.supply_power_W,
+        c.resistance_ohm,
+        c.max_current_A,
+        c.electron_temperature_K,
+        c.anode_radius_m,
+        c.perimeter_m,
+        c.coating,
+        c.ion_collection,
+        c.ion_mass_kg,
+        c.active,
+    )
+
+
 @cache
 def current_tables() -> CurrentTables:
     """The kernel's tables: the OML table (cached on disk) and G on 2001 radii (per process)."""
