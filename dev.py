@@ -46,7 +46,7 @@ def setup() -> None:
 
 
 def demo() -> None:
-    run(BIN / "baretether", "deorbit", DEMO_MISSION)
+    run(BIN / "baretether", "deorbit", DEMO_MISSION, "--plots")
 
 
 def test() -> None:

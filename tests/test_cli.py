@@ -170,6 +170,23 @@ def test_out_never_overwrites_a_run(tmp_path: Path) -> None:
     assert '"first": true' not in (run / "summary.json").read_text()
 
 
+def test_deorbit_draws_figures_only_when_asked(tmp_path: Path) -> None:
+    """Issue 19: a deorbit writes its data; figures (matplotlib: ~0.8 s of start-up) only with
+    --plots, the same set `baretether plot RUN` draws."""
+    mission = tmp_path / "m.toml"
+    mission.write_text(runner.invoke(app, ["example"]).stdout)
+    sets = ["--set", "numerics.max_days=0.05", "--set", 'numerics.stop="time"']
+    plain = runner.invoke(app, ["deorbit", str(mission), "--out", str(tmp_path / "a"), *sets])
+    assert plain.exit_code == 0, plain.output
+    assert not list((tmp_path / "a").glob("*.png"))
+    drawn = runner.invoke(
+        app, ["deorbit", str(mission), "--out", str(tmp_path / "b"), "--plots", *sets]
+    )
+    assert drawn.exit_code == 0, drawn.output
+    names = {p.stem for p in (tmp_path / "b").glob("*.png")}
+    assert {"mass", "elements", "electrical"} <= names
+
+
 @pytest.mark.parametrize(
     "spec", ["tether.length_km=nan:nan:1", "tether.length_km=1:inf:1", "tether.length_km=1:2:inf"]
 )
@@ -216,7 +233,7 @@ def test_ctrl_c_while_writing_keeps_the_results(
     result = runner.invoke(app, args)
     assert result.exit_code == 130, result.output
     assert (out / "history.csv").stat().st_size > 0
-    assert (out / "summary.json").exists() and (out / "mass.png").exists()
+    assert (out / "summary.json").exists()
     assert "interrupted" in result.output
 
 

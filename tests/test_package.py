@@ -27,3 +27,20 @@ def test_numba_cache_keyed_by_sources(tmp_path: Path) -> None:
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
     ).stdout.split()
     assert out[0] == str(tmp_path / "mine")
+
+
+def test_start_up_imports_only_what_a_command_needs() -> None:
+    """Issue 19: `baretether --help` loads neither pydantic nor numpy; the deorbit modules load
+    neither matplotlib, pandas (ppigrf's), scipy.optimize nor scipy.interpolate (those are
+    imported by the functions that need them: plots, the IGRF file's first read, the debris fit,
+    the beyond-OML table)."""
+    code = (
+        "import sys, baretether.cli; print(sorted(m for m in ('pydantic', 'numpy') "
+        "if m in sys.modules)); import baretether.mission.deorbit; "
+        "print(sorted(m for m in ('matplotlib', 'pandas', 'scipy.optimize', "
+        "'scipy.interpolate', 'ppigrf') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.splitlines()
+    assert out == ["[]", "[]"]

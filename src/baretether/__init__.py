@@ -50,9 +50,6 @@ def _set_numba_cache_dir() -> None:
 
 _set_numba_cache_dir()
 
-from baretether.config import Mission, load_mission, mission_from_toml, mission_to_toml  # noqa: E402
-from baretether.errors import MissionError  # noqa: E402
-
 __version__ = "0.1.0"
 
 __all__ = [
@@ -63,3 +60,21 @@ __all__ = [
     "mission_from_toml",
     "mission_to_toml",
 ]
+
+_LAZY = {
+    "Mission": "baretether.config",
+    "load_mission": "baretether.config",
+    "mission_from_toml": "baretether.config",
+    "mission_to_toml": "baretether.config",
+    "MissionError": "baretether.errors",
+}
+
+
+def __getattr__(name: str):
+    """The public names, imported on first use: ``import baretether`` (and ``baretether
+    --help``) need not load pydantic (PEP 562; start-up time, issue 19)."""
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'baretether' has no attribute {name!r}")

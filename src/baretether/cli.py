@@ -12,20 +12,20 @@ import os
 import sys
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from pydantic import BaseModel
 from rich.console import Console
 from rich.markup import escape
 from rich.progress import TextColumn
 from rich.table import Table
 
 from baretether import __version__
-from baretether.config import Mission, load_mission, mission_to_toml
 from baretether.errors import MissionError
 from baretether.interrupts import deferred_interrupts
-from baretether.io.results import ResultFileError, read_result
+
+if TYPE_CHECKING:
+    from baretether.config import Mission
 
 app = typer.Typer(
     name="baretether",
@@ -52,6 +52,8 @@ MissionArg = Annotated[Path, typer.Argument(help="Mission file (TOML).", show_de
 
 def read_mission(path: Path, overrides: list[str] | None) -> Mission:
     """Load a mission for a command; a user error ends the command with exit code 2."""
+    from baretether.config import load_mission
+
     try:
         return load_mission(path, overrides or ())
     except MissionError as exc:
@@ -114,6 +116,8 @@ def validate(
     ] = False,
 ) -> None:
     """Check a mission file and print it resolved, with units and defaults filled in."""
+    from baretether.config import Mission, mission_to_toml
+
     mission = read_mission(mission_file, set_)
     if toml:
         sys.stdout.write(mission_to_toml(mission))
@@ -149,6 +153,8 @@ _IMPLIED: dict[tuple[str, str], Any] = {
 
 
 def _section_table(mission: Mission, name: str) -> Table:
+    from pydantic import BaseModel
+
     section: BaseModel = getattr(mission, name)
     title = escape(f"[{name}]")
     table = Table(title=title, title_justify="left", show_edge=False, pad_edge=False)
@@ -246,6 +252,12 @@ def deorbit(
     force: Annotated[
         bool, typer.Option("--force", help="Write into an existing non-empty --out folder.")
     ] = False,
+    plots: Annotated[
+        bool,
+        typer.Option(
+            "--plots", help="Also draw the run's figures (as `baretether plot RUN` does)."
+        ),
+    ] = False,
 ) -> None:
     """Simulate the deorbit of the mission (circular model or DROMO) into a run folder."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -279,7 +291,7 @@ def deorbit(
     ) as bar:
         previous_reporter = set_reporter(lambda message: bar.console.print(escape(message)))
         try:
-            interrupted = _deorbit_cases(mission_file, cases, folder, bar, rows)
+            interrupted = _deorbit_cases(mission_file, cases, folder, bar, rows, plots)
         finally:
             set_reporter(previous_reporter)
     if scan:
@@ -294,9 +306,12 @@ def deorbit(
         raise typer.Exit(code=130)
 
 
-def _deorbit_cases(mission_file: Path, cases: list, folder: Path, bar: Any, rows: list) -> bool:
+def _deorbit_cases(
+    mission_file: Path, cases: list, folder: Path, bar: Any, rows: list, plots: bool
+) -> bool:
     """Run the deorbit cases into ``folder`` (appending (label, summary) to ``rows``); True when
-    interrupted."""
+    interrupted. Figures only with ``plots``: matplotlib alone costs ~0.8 s of start-up, most of
+    a short run (issue 19)."""
     from baretether.io import results
     from baretether.mission.deorbit import run_deorbit
     from baretether.mission.summary import deorbit_summary
@@ -310,12 +325,10 @@ def _deorbit_cases(mission_file: Path, cases: list, folder: Path, bar: Any, rows
             summary = deorbit_summary(case, result)
             summary["versions"] = results.model_versions()
             if label is None:
-                from baretether.io.plots import plot_mass_budget
-                from baretether.mission.summary import budget_for
-
                 results.write_history(folder, result.columns)
                 results.write_summary(folder, summary)
-                plot_mass_budget(budget_for(case, result), folder / "mass")
+                if plots:
+                    _draw_figures([folder], None, folder)
             else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
                 results.write_text_atomic(
                     folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
@@ -425,7 +438,7 @@ def runs(
     ),
 ) -> None:
     """List the runs of a project with their key numbers."""
-    from baretether.io.results import list_runs
+    from baretether.io.results import ResultFileError, list_runs, read_result
 
     table = Table(title=str(project), title_justify="left", show_edge=False)
     for name in (
@@ -479,6 +492,8 @@ def runs(
 @app.command()
 def show(run: RunArg) -> None:
     """Print a run's summary as a table."""
+    from baretether.io.results import ResultFileError, read_result
+
     folder = _run_folder(run)
     try:
         _, data = read_result(folder)
@@ -509,14 +524,22 @@ def plot(
     out: Annotated[Path | None, typer.Option("--out", help="Folder for the figures.")] = None,
 ) -> None:
     """Draw the diagnostic figures of deorbit runs (PNG and SVG), or a scan's summary."""
+    from baretether.io.plots import PLOT_TYPES
+
+    folders = [_run_folder(p) for p in run]
+    if type_ is not None and type_ not in PLOT_TYPES:
+        fail(f"--type {type_!r}: must be one of {', '.join(PLOT_TYPES)}")
+    for path in _draw_figures(folders, type_, out or folders[0]):
+        err.print(f"wrote {path}")
+
+
+def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[Path]:
+    """The figures of run folders (overlaid when several; all kinds when ``kind`` is None), or a
+    scan's summary, into ``target``."""
     from baretether.io.plots import PLOT_TYPES, plot_runs, plot_scan
     from baretether.io.results import read_history, read_summary
 
-    folders = [_run_folder(p) for p in run]
-    kinds = PLOT_TYPES if type_ is None else (type_,)
-    if type_ is not None and type_ not in PLOT_TYPES:
-        fail(f"--type {type_!r}: must be one of {', '.join(PLOT_TYPES)}")
-    target = out or folders[0]
+    kinds = PLOT_TYPES if kind is None else (kind,)
     target.mkdir(parents=True, exist_ok=True)
     written = []
     first = read_summary(folders[0]) if (folders[0] / "summary.json").exists() else {}
@@ -533,10 +556,9 @@ def plot(
                 )
             data.append((folder.name, read_history(folder), read_summary(folder)))
         suffix = "" if len(folders) == 1 else "_compare"
-        for kind in kinds:
-            written += plot_runs(data, kind, target / f"{kind}{suffix}")
-    for path in written:
-        err.print(f"wrote {path}")
+        for name in kinds:
+            written += plot_runs(data, name, target / f"{name}{suffix}")
+    return written
 
 
 @app.command()
@@ -544,7 +566,7 @@ def report(run: RunArg) -> None:
     """Write report.html: inputs, key numbers and all figures, in one self-contained page."""
     from baretether.io.plots import PLOT_TYPES, plot_runs
     from baretether.io.report import html_report
-    from baretether.io.results import read_history, read_summary
+    from baretether.io.results import ResultFileError, read_history, read_summary
 
     folder = _run_folder(run)
     figures = sorted(folder.glob("*.png"))
@@ -625,6 +647,7 @@ def _run_many(
 ) -> None:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
+    from baretether.config import mission_to_toml
     from baretether.io import results
     from baretether.io.plots import plot_scan_results
     from baretether.mission import scan as sc

@@ -41,6 +41,28 @@ def test_circular_model_agrees_with_dromo(circular_runs) -> None:
     assert circular.cut_probability == pytest.approx(dromo.cut_probability, rel=0.15)
 
 
+def test_dromo_ends_on_the_final_altitude(circular_runs) -> None:
+    """The last step is shortened to end on the stop (regula falsi on the step length): the
+    final radius is the mission's to the 1 m tolerance of dromo.STOP_GAP_TOLERANCE_M, not the
+    first state past it (a whole Δσ = 0.1 step decays ~0.1 km here). Source: the stop's own
+    definition, radius = R_E + final altitude."""
+    dromo, _, _ = circular_runs
+    assert dromo.columns["altitude_km"][-1] == pytest.approx(350.0, abs=1.5e-3)
+    assert dromo.columns["altitude_km"][-1] <= 350.0
+
+
+def test_dromo_ends_on_the_final_perigee() -> None:
+    """An eccentric orbit stops when its osculating perigee reaches the final altitude, to 1 m,
+    with RK4 and with the adaptive Dormand–Prince integrator (manual example, initial perigee
+    728.6 km, stopped at 725 km)."""
+    text = example_text("betsma_manual")
+    for numerics in (["numerics.step=0.1"], ["numerics.tolerance=1e-9"]):
+        mission = mission_from_toml(text, overrides=["orbit.final_altitude_km=725.0", *numerics])
+        result = run_deorbit(mission)
+        assert result.status == "final-altitude"
+        assert result.columns["perigee_altitude_km"][-1] == pytest.approx(725.0, abs=1.5e-3)
+
+
 def test_history_and_summary(circular_runs) -> None:
     dromo, circular, mission = circular_runs
     for result in (dromo, circular):

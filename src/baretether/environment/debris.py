@@ -24,7 +24,6 @@ from pathlib import Path
 from typing import Protocol
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_YEAR
 
@@ -246,6 +245,8 @@ def fit_power_law(
     The paper's parameters come from MASTER; this gives the same parametrization for any model
     (the default when ``debris = 'power-law'`` has no table: fitted to NASA-91).
     """
+    from scipy.optimize import minimize_scalar  # here, not at import: start-up (issue 19)
+
     d = np.geomspace(d_min_m, d_max_m, 121)
     y = np.log(model.cumulative_flux(d, altitude_m, inclination_rad, year))
     x = np.log(d)

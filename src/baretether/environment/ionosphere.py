@@ -55,6 +55,7 @@ import numpy as np
 from numba import njit
 
 from baretether.cache import shared_arrays
+from baretether.constants import SAFE_FASTMATH
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 
@@ -330,7 +331,7 @@ def _epstein(peak4: float, hm: float, thickness: float, alt_km: float) -> float:
     return peak4 * e / (1.0 + e) ** 2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=SAFE_FASTMATH)
 def electron_density(
     ion: IonosphereKernel, t: float, lat: float, lon: float, alt_m: float
 ) -> float:

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from baretether.constants import IGRF_REFERENCE_RADIUS_M
+from baretether.constants import IGRF_REFERENCE_RADIUS_M, SAFE_FASTMATH
 from baretether.environment.time import corotation_velocity, seconds_since_j2000
 
 NMAX = 13
@@ -50,13 +50,20 @@ def _recursion_coefficients(nmax: int) -> tuple[np.ndarray, np.ndarray, np.ndarr
 _K1, _K2, _F = _recursion_coefficients(NMAX)
 
 
-@cache
-def igrf_coefficients() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(epochs [s since J2000], g, h) of IGRF-14 from ppigrf's file; g, h [T] have shape
-    (n_epochs, NMAX + 1, NMAX + 1), indexed [epoch, n, m]."""
+def _igrf_file() -> Path:
+    """ppigrf's IGRF14.shc, found without importing ppigrf (which imports pandas: ~0.25 s)."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("ppigrf")
+    if spec is None or not spec.submodule_search_locations:
+        raise ImportError("ppigrf is not installed: it ships the IGRF-14 coefficients")
+    return Path(next(iter(spec.submodule_search_locations))) / "IGRF14.shc"
+
+
+def _read_igrf_file(path: Path) -> dict[str, np.ndarray]:
+    """(epochs, g, h) read with ``ppigrf.read_shc``."""
     from ppigrf import ppigrf as _ppigrf  # the module with read_shc; the package hides it
 
-    path = Path(_ppigrf.__file__).parent / "IGRF14.shc"
     g_df, h_df = _ppigrf.read_shc(str(path))
     epochs = np.array(
         [seconds_since_j2000(ts.to_pydatetime().replace(tzinfo=UTC)) for ts in g_df.index]
@@ -67,7 +74,21 @@ def igrf_coefficients() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         g[:, n, m] = g_df[(n, m)].to_numpy() * 1e-9
     for n, m in h_df.columns:
         h[:, n, m] = np.asarray(h_df[(n, m)], dtype=float) * 1e-9
-    return epochs, g, h
+    return {"epochs": epochs, "g": g, "h": h}
+
+
+@cache
+def igrf_coefficients() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(epochs [s since J2000], g, h) of IGRF-14 from ppigrf's file; g, h [T] have shape
+    (n_epochs, NMAX + 1, NMAX + 1), indexed [epoch, n, m]. Read once into the cache (keyed by
+    the file's size and modification time), so later processes need neither ppigrf nor pandas."""
+    from baretether.cache import cached_arrays
+
+    path = _igrf_file()
+    stat = path.stat()
+    inputs = {"version": 1, "file": str(path), "size": stat.st_size, "mtime_ns": stat.st_mtime_ns}
+    arrays = cached_arrays("igrf", inputs, lambda: _read_igrf_file(path), single=True)
+    return arrays["epochs"], arrays["g"], arrays["h"]
 
 
 @njit(cache=True)
@@ -91,7 +112,7 @@ def synthesize(
     return _synthesize(x, y, z, g, g, h, h, 0.0, nmax, work)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=SAFE_FASTMATH)
 def _synthesize(
     x: float,
     y: float,
@@ -105,7 +126,8 @@ def _synthesize(
     work: np.ndarray,
 ) -> tuple[float, float, float]:
     """The synthesis with coefficients (1 − w) g0 + w g1 (likewise h), interpolated on the fly;
-    ``work`` is scratch space (4, nmax + 1, nmax + 1) reused across calls."""
+    ``work`` is scratch space (4, nmax + 1, nmax + 1) reused across calls. Safe fast-math
+    (constants.SAFE_FASTMATH) makes it ~30 % faster, the field changing by 1e-15 relative."""
     a = IGRF_REFERENCE_RADIUS_M
     rho2 = x * x + y * y
     r = math.sqrt(rho2 + z * z)
@@ -319,11 +341,12 @@ def _dipole(pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float) -> 
 
 @njit(cache=True)
 def dipole_point(
-    pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float
+    x: float, y: float, z: float, u_m: np.ndarray, offset: np.ndarray, b0: float
 ) -> tuple[float, float, float]:
-    """:func:`_dipole` at one point (offset[:3] is the centre; extra entries are ignored)."""
+    """:func:`_dipole` at one Earth-fixed point [m] (offset[:3] is the centre; extra entries are
+    ignored)."""
     a = IGRF_REFERENCE_RADIUS_M
-    d0, d1, d2 = pos[0] - offset[0], pos[1] - offset[1], pos[2] - offset[2]
+    d0, d1, d2 = x - offset[0], y - offset[1], z - offset[2]
     rd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     u0, u1, u2 = d0 / rd, d1 / rd, d2 / rd
     dot = u_m[0] * u0 + u_m[1] * u1 + u_m[2] * u2

@@ -132,7 +132,10 @@ def rhs(
     diag: np.ndarray,
     perturbed: bool,
 ) -> np.ndarray:
-    """dy/dσ (module doc); also fills ``diag`` at this state."""
+    """dy/dσ (module doc); also fills ``diag`` at this state.
+
+    The ideal frame, r̂ and ĵ are scalars here (as in :func:`frame` and :func:`dromo_to_state`,
+    written out): only the state arrays handed to the force model are allocated (issue 19)."""
     z1, z2, z3 = y[1], y[2], y[3]
     c, s_ = math.cos(sigma), math.sin(sigma)
     s = 1.0 + z1 * c + z2 * s_
@@ -143,16 +146,39 @@ def rhs(
         return dy
     omega_c = V_c / L_c
     t = t_origin + y[0] / omega_c
-    r, v = dromo_to_state(sigma, y, L_c, V_c)
-    a = evaluate(t, r, v, p, work, env, diag)
-    R = frame(y[4:8])
-    r_hat = c * R[:, 0] + s_ * R[:, 1]
-    j_hat = -s_ * R[:, 0] + c * R[:, 1]
-    scale = L_c * L_c / MU_EARTH_M3_S2 / (s * s * s * z3 * z3 * z3 * z3)
-    ax = (a[0] * r_hat[0] + a[1] * r_hat[1] + a[2] * r_hat[2]) * scale
-    ay = (a[0] * j_hat[0] + a[1] * j_hat[1] + a[2] * j_hat[2]) * scale
-    az = (a[0] * R[0, 2] + a[1] * R[1, 2] + a[2] * R[2, 2]) * scale
     e1, e2, e3, e4 = y[4], y[5], y[6], y[7]
+    # columns u₁, u₂, k of the ideal frame (frame(η))
+    u1x, u1y, u1z = (
+        1.0 - 2.0 * (e2 * e2 + e3 * e3),
+        2.0 * (e1 * e2 + e3 * e4),
+        2.0 * (e1 * e3 - e2 * e4),
+    )
+    u2x, u2y, u2z = (
+        2.0 * (e1 * e2 - e3 * e4),
+        1.0 - 2.0 * (e1 * e1 + e3 * e3),
+        2.0 * (e2 * e3 + e1 * e4),
+    )
+    kx, ky, kz = (
+        2.0 * (e1 * e3 + e2 * e4),
+        2.0 * (e2 * e3 - e1 * e4),
+        1.0 - 2.0 * (e1 * e1 + e2 * e2),
+    )
+    rx, ry, rz = c * u1x + s_ * u2x, c * u1y + s_ * u2y, c * u1z + s_ * u2z
+    jx, jy, jz = -s_ * u1x + c * u2x, -s_ * u1y + c * u2y, -s_ * u1z + c * u2z
+    rn = L_c / (z3 * z3 * s)
+    radial = V_c * z3 * (z1 * s_ - z2 * c)
+    transverse = V_c * z3 * s
+    r = np.empty(3)
+    v = np.empty(3)
+    r[0], r[1], r[2] = rn * rx, rn * ry, rn * rz
+    v[0] = radial * rx + transverse * jx
+    v[1] = radial * ry + transverse * jy
+    v[2] = radial * rz + transverse * jz
+    a = evaluate(t, r, v, p, work, env, diag)
+    scale = L_c * L_c / MU_EARTH_M3_S2 / (s * s * s * z3 * z3 * z3 * z3)
+    ax = (a[0] * rx + a[1] * ry + a[2] * rz) * scale
+    ay = (a[0] * jx + a[1] * jy + a[2] * jz) * scale
+    az = (a[0] * kx + a[1] * ky + a[2] * kz) * scale
     dy[1] = s * ax * s_ + ay * (z1 + (1.0 + s) * c)
     dy[2] = -s * ax * c + ay * (z2 + (1.0 + s) * s_)
     dy[3] = -z3 * ay
@@ -183,11 +209,21 @@ _B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 /
 
 @njit(cache=True)
 def _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
+    """One classical Runge–Kutta step; the stage states in one scratch array (no temporaries)."""
+    stage = np.empty(N_STATE)
     k1 = rhs(sigma, y, L_c, V_c, t0, p, work, env, diag, perturbed)
-    k2 = rhs(sigma + 0.5 * h, y + 0.5 * h * k1, L_c, V_c, t0, p, work, env, diag, perturbed)
-    k3 = rhs(sigma + 0.5 * h, y + 0.5 * h * k2, L_c, V_c, t0, p, work, env, diag, perturbed)
-    k4 = rhs(sigma + h, y + h * k3, L_c, V_c, t0, p, work, env, diag, perturbed)
-    return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    for i in range(N_STATE):
+        stage[i] = y[i] + 0.5 * h * k1[i]
+    k2 = rhs(sigma + 0.5 * h, stage, L_c, V_c, t0, p, work, env, diag, perturbed)
+    for i in range(N_STATE):
+        stage[i] = y[i] + 0.5 * h * k2[i]
+    k3 = rhs(sigma + 0.5 * h, stage, L_c, V_c, t0, p, work, env, diag, perturbed)
+    for i in range(N_STATE):
+        stage[i] = y[i] + h * k3[i]
+    k4 = rhs(sigma + h, stage, L_c, V_c, t0, p, work, env, diag, perturbed)
+    for i in range(N_STATE):
+        stage[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return stage
 
 
 @njit(cache=True)
@@ -240,6 +276,7 @@ def propagate(
     omega_c = V_c / L_c
     n_saved = 0
     status = STATUS_CHUNK
+    gap = _stop_gap(sigma, y, L_c, stop_on_perigee, r_stop)
     for _ in range(max_steps):
         if tolerance > 0.0:
             while True:
@@ -249,27 +286,29 @@ def propagate(
                     sc = tolerance * (1.0 + max(abs(y[i]), abs(y_new[i])))
                     norm = max(norm, abs(err[i]) / sc)
                 if norm <= 1.0:
-                    sigma += h
+                    taken = h
                     h *= min(5.0, max(0.2, 0.9 * norm**-0.2)) if norm > 0 else 5.0
                     break
                 h *= max(0.2, 0.9 * norm**-0.25)
         else:
+            taken = h
             y_new = _rk4(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
-            sigma += h
-        qn = math.sqrt(y_new[4] ** 2 + y_new[5] ** 2 + y_new[6] ** 2 + y_new[7] ** 2)
-        y_new[4:8] /= qn  # keep η a unit quaternion
+        _normalize(y_new)
+        new_gap = _stop_gap(sigma + taken, y_new, L_c, stop_on_perigee, r_stop)
+        reached = new_gap <= 0.0
+        if reached and gap > 0.0:
+            # end on the stop itself, not on the first step past it (the deorbit time is then
+            # not quantized by the step: issue 19's error-per-cost measurement)
+            taken, y_new = _step_to_stop(
+                sigma, y, taken, gap, new_gap, tolerance, L_c, V_c, t_origin, p, work, env,
+                diag, perturbed, stop_on_perigee, r_stop,
+            )  # fmt: skip
+        sigma += taken
         y[:] = y_new
+        gap = new_gap
         steps_done += 1
         t = t_origin + y[0] / omega_c
-        ecc = math.sqrt(y[1] ** 2 + y[2] ** 2)
-        s = 1.0 + y[1] * math.cos(sigma) + y[2] * math.sin(sigma)
-        radius = L_c / (y[3] ** 2 * (1.0 + ecc)) if stop_on_perigee else L_c / (y[3] ** 2 * s)
-        R = frame(y[4:8])
-        incl = math.acos(min(1.0, max(-1.0, R[2, 2])))
-        if r_stop < 0.0:  # a reboost: stop when the semi-major axis reaches −r_stop
-            reached = L_c / (y[3] ** 2 * (1.0 - ecc * ecc)) >= -r_stop
-        else:
-            reached = radius <= r_stop
+        incl = math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))))
         if reached:
             status = STATUS_TARGET_ALTITUDE if r_stop < 0.0 else STATUS_FINAL_ALTITUDE
         elif t >= t_stop:
@@ -293,6 +332,82 @@ def propagate(
         if status != STATUS_CHUNK:
             break
     return sigma, h, status, steps_done, n_saved
+
+
+@njit(cache=True)
+def _normalize(y: np.ndarray) -> None:
+    """Keep η a unit quaternion."""
+    qn = math.sqrt(y[4] ** 2 + y[5] ** 2 + y[6] ** 2 + y[7] ** 2)
+    y[4:8] /= qn
+
+
+@njit(cache=True)
+def _stop_gap(
+    sigma: float, y: np.ndarray, L_c: float, stop_on_perigee: bool, r_stop: float
+) -> float:
+    """How far the state is from the stop [m], ≤ 0 once reached: the radius (the perigee radius
+    for an eccentric orbit) above ``r_stop``, or for a reboost (r_stop < 0) the semi-major axis
+    still missing to −r_stop."""
+    ecc2 = y[1] ** 2 + y[2] ** 2
+    if r_stop < 0.0:
+        return -r_stop - L_c / (y[3] ** 2 * (1.0 - ecc2))
+    if stop_on_perigee:
+        return L_c / (y[3] ** 2 * (1.0 + math.sqrt(ecc2))) - r_stop
+    s = 1.0 + y[1] * math.cos(sigma) + y[2] * math.sin(sigma)
+    return L_c / (y[3] ** 2 * s) - r_stop
+
+
+STOP_GAP_TOLERANCE_M = 1.0
+"""The stop is located to 1 m of radius (about 0.1 s at a decay of 1 km/day)."""
+
+
+@njit(cache=True)
+def _step_to_stop(
+    sigma, y, h, gap0, gap1, tolerance, L_c, V_c, t0, p, work, env, diag, perturbed,
+    stop_on_perigee, r_stop,
+):  # fmt: skip
+    """(Δσ, state) of the partial step from (σ, y) that ends on the stop, inside a step of Δσ = h
+    whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0): regula falsi with the
+    Illinois modification on the length of one step of the same integrator (RK4, or the
+    Dormand–Prince 5th-order solution), started from σ each time. The state returned has
+    reached the stop (gap ≤ 0, within :data:`STOP_GAP_TOLERANCE_M`)."""
+    lo, hi = 0.0, h
+    g_lo, g_hi = gap0, gap1
+    best = np.empty(0)
+    best_h = h
+    side = 0
+    for _ in range(30):
+        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        if not (lo < x < hi):
+            x = 0.5 * (lo + hi)
+        if tolerance > 0.0:
+            y_x, _ = _dopri(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
+        else:
+            y_x = _rk4(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
+        _normalize(y_x)
+        g_x = _stop_gap(sigma + x, y_x, L_c, stop_on_perigee, r_stop)
+        if g_x <= 0.0:
+            hi, g_hi, best, best_h = x, g_x, y_x, x
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+            if g_x > -STOP_GAP_TOLERANCE_M:
+                break
+        else:
+            lo, g_lo = x, g_x
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+        if hi - lo < 1e-12 * h:
+            break
+    if best.size == 0:  # never inside the tolerance: the full step (it has reached the stop)
+        if tolerance > 0.0:
+            best, _ = _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed)
+        else:
+            best = _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed)
+        _normalize(best)
+        best_h = h
+    return best_h, best
 
 
 @njit(cache=True)

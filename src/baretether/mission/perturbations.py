@@ -20,7 +20,7 @@ from baretether.environment.atmosphere import AtmosphereKernel, air_density
 from baretether.environment.ionosphere import IonosphereKernel, electron_density
 from baretether.environment.magnetic import dipole_point, igrf_point, motional_field
 from baretether.environment.sun import in_sunlight, sun_direction
-from baretether.environment.time import ecef_to_gei, gei_to_ecef
+from baretether.environment.time import gmst_rad
 from baretether.physics.current import (
     MODEL_LWT,
     CurrentTables,
@@ -179,28 +179,28 @@ def evaluate(
     env: KernelEnvironment,
     diag: np.ndarray,
 ) -> np.ndarray:
-    """Total perturbing acceleration [m/s²] (GEI) at time t [s since J2000], filling ``diag``."""
-    r_ecef = gei_to_ecef(r, t)
+    """Total perturbing acceleration [m/s²] (GEI) at time t [s since J2000], filling ``diag``.
+
+    Only ``b`` and the returned acceleration are arrays: the frame rotation is done once, in
+    place, and the forces return tuples (allocations cost ~10 % of an evaluation, issue 19)."""
+    theta = gmst_rad(t)  # GEI → Earth-fixed is R₃(θ_GMST) (environment.time.gei_to_ecef)
+    cos_th, sin_th = math.cos(theta), math.sin(theta)
+    xe = cos_th * r[0] + sin_th * r[1]
+    ye = -sin_th * r[0] + cos_th * r[1]
+    ze = r[2]
     if p[P_MAGNETIC] == MAGNETIC_IGRF:
         bx, by, bz = igrf_point(
-            r_ecef[0],
-            r_ecef[1],
-            r_ecef[2],
-            t,
-            env.mag_epochs,
-            env.mag_g,
-            env.mag_h,
-            int(p[P_NMAX]),
-            work,
+            xe, ye, ze, t, env.mag_epochs, env.mag_g, env.mag_h, int(p[P_NMAX]), work
         )
     else:
-        bx, by, bz = dipole_point(r_ecef, env.dip_um, env.dip_offset, env.dip_offset[3])
-    b_ecef = np.empty(3)
-    b_ecef[0], b_ecef[1], b_ecef[2] = bx, by, bz
-    b = ecef_to_gei(b_ecef, t)
-    rn = math.sqrt(r_ecef[0] ** 2 + r_ecef[1] ** 2 + r_ecef[2] ** 2)
-    lat = math.asin(r_ecef[2] / rn)
-    lon = math.atan2(r_ecef[1], r_ecef[0])
+        bx, by, bz = dipole_point(xe, ye, ze, env.dip_um, env.dip_offset, env.dip_offset[3])
+    b = np.empty(3)  # back to GEI: R₃(−θ_GMST)
+    b[0] = cos_th * bx - sin_th * by
+    b[1] = sin_th * bx + cos_th * by
+    b[2] = bz
+    rn = math.sqrt(xe * xe + ye * ye + ze * ze)
+    lat = math.asin(ze / rn)
+    lon = math.atan2(ye, xe)
     alt = rn - EARTH_RADIUS_M
     n_e = electron_density(env.ion, t, lat, lon, alt)
     upward = p[P_UPWARD] > 0.5
@@ -221,15 +221,20 @@ def evaluate(
     if env.circuit.model == MODEL_LWT:
         temperature, emission = _coating_emission(env.circuit, r, t, sunlit)
     state = tether_current_kernel(E_m, n_e, bmag, env.circuit, env.current_tables, on, emission)
-    acc = np.zeros(3)
+    ax = ay = az = 0.0
     if p[P_LORENTZ] > 0.5:
-        acc += lorentz_acceleration(r, b, state.current_A, p[P_LENGTH], p[P_MASS], upward)
+        fx, fy, fz = lorentz_acceleration(r, b, state.current_A, p[P_LENGTH], p[P_MASS], upward)
+        ax, ay, az = ax + fx, ay + fy, az + fz
     rho = 0.0
     if p[P_DRAG] > 0.5:
         rho = air_density(env.atm, t, lat, lon, alt)
-        acc += drag_acceleration(r, v, rho, p[P_DRAG_AREA_OVER_MASS])
+        fx, fy, fz = drag_acceleration(r, v, rho, p[P_DRAG_AREA_OVER_MASS])
+        ax, ay, az = ax + fx, ay + fy, az + fz
     if p[P_J2] > 0.5:
-        acc += j2_acceleration(r)
+        fx, fy, fz = j2_acceleration(r)
+        ax, ay, az = ax + fx, ay + fy, az + fz
+    acc = np.empty(3)
+    acc[0], acc[1], acc[2] = ax, ay, az
     year = p[P_YEAR0] + (t - p[P_T0]) / SECONDS_PER_YEAR
     diag[D_EM] = E_m
     diag[D_NE] = n_e

@@ -69,7 +69,10 @@ from baretether.constants import (
     VACUUM_PERMITTIVITY_F_M,
 )
 from baretether.physics.emission import NO_COATING, Coating
-from baretether.physics.laframboise import oml_reduction_factor
+from baretether.physics.laframboise import (
+    CURRENT_AT_ETA_25,
+    oml_reduction_factors,
+)
 from baretether.physics.oml import thrust_profile
 from baretether.physics.oml_table import lookup_circuit, lookup_emitting, lookup_oml, oml_table
 from baretether.physics.plasma import DEFAULT_ANODE_RADIUS_M, DEFAULT_ELECTRON_TEMPERATURE_K
@@ -171,15 +174,24 @@ def with_tape(
 
 @cache
 def current_tables() -> CurrentTables:
-    """The kernel's tables: the OML table (cached on disk) and G on 2001 radii (per process)."""
+    """The kernel's tables: the OML table and G on 2001 radii, both cached on disk (G is cached
+    so that a start-up needs no scipy, issue 19)."""
+    from baretether.cache import cached_arrays
+
     table = oml_table()
-    radius = np.linspace(0.0, 100.0, 2001)
+    inputs = {"version": 1, "radii": [0.0, 100.0, 2001], "current": CURRENT_AT_ETA_25.tolist()}
+
+    def build() -> dict[str, np.ndarray]:
+        radius = np.linspace(0.0, 100.0, 2001)
+        return {"radius": radius, "values": oml_reduction_factors(radius)}
+
+    g = cached_arrays("laframboise-g", inputs, build, single=True)
     return CurrentTables(
         oml_anodic=table.anodic,
         oml_root=table.root,
         oml_grid=np.array([table.x0, table.dx, table.z0, table.dz]),
-        g_radius=radius,
-        g_values=np.array([oml_reduction_factor(x) for x in radius]),
+        g_radius=g["radius"],
+        g_values=g["values"],
     )
 
 

@@ -7,6 +7,9 @@
   the vertical), C_D = 2.2.
 - Lorentz drag (manual eqs. 7–9): a = I_av L (u_t × B)/M with u_t = ±r̂ the fixed tether
   direction and I_av signed along u_t (see :mod:`baretether.physics.current`).
+
+Each returns its three GEI components as a tuple: no array is allocated in the force evaluation,
+which runs four times per DROMO step (issue 19).
 """
 
 from __future__ import annotations
@@ -26,36 +29,28 @@ from baretether.constants import (
 
 
 @njit(cache=True)
-def j2_acceleration(r: np.ndarray) -> np.ndarray:
+def j2_acceleration(r: np.ndarray) -> tuple[float, float, float]:
     """J2 acceleration [m/s²] at GEI position r [m] (manual eq. 13)."""
     x, y, z = r[0], r[1], r[2]
     rho2 = x * x + y * y
     r2 = rho2 + z * z
     rn = math.sqrt(r2)
     k = MU_EARTH_M3_S2 * J2_EARTH * EARTH_RADIUS_M**2 / (r2 * r2 * r2 * rn)
-    out = np.empty(3)
     c = 6.0 * z * z - 1.5 * rho2
-    out[0] = k * x * c
-    out[1] = k * y * c
-    out[2] = k * z * (3.0 * z * z - 4.5 * rho2)
-    return out
+    return k * x * c, k * y * c, k * z * (3.0 * z * z - 4.5 * rho2)
 
 
 @njit(cache=True)
 def drag_acceleration(
     r: np.ndarray, v: np.ndarray, rho: float, area_over_mass: float
-) -> np.ndarray:
+) -> tuple[float, float, float]:
     """Air-drag acceleration [m/s²] for density ρ and (A_sat + A_tether)/M [m²/kg]."""
     rel0 = v[0] + EARTH_ROTATION_RAD_S * r[1]
     rel1 = v[1] - EARTH_ROTATION_RAD_S * r[0]
     rel2 = v[2]
     speed = math.sqrt(rel0 * rel0 + rel1 * rel1 + rel2 * rel2)
     k = -0.5 * rho * DRAG_COEFFICIENT * area_over_mass * speed
-    out = np.empty(3)
-    out[0] = k * rel0
-    out[1] = k * rel1
-    out[2] = k * rel2
-    return out
+    return k * rel0, k * rel1, k * rel2
 
 
 @njit(cache=True)
@@ -66,16 +61,16 @@ def lorentz_acceleration(
     length_m: float,
     mass_kg: float,
     upward: bool,
-) -> np.ndarray:
+) -> tuple[float, float, float]:
     """I_av L (u_t × B)/M [m/s²] with u_t = ±r̂ (upward or downward deployment)."""
     rn = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
     sign = 1.0 if upward else -1.0
     k = sign * signed_current_A * length_m / (mass_kg * rn)
-    out = np.empty(3)
-    out[0] = k * (r[1] * b[2] - r[2] * b[1])
-    out[1] = k * (r[2] * b[0] - r[0] * b[2])
-    out[2] = k * (r[0] * b[1] - r[1] * b[0])
-    return out
+    return (
+        k * (r[1] * b[2] - r[2] * b[1]),
+        k * (r[2] * b[0] - r[0] * b[2]),
+        k * (r[0] * b[1] - r[1] * b[0]),
+    )
 
 
 def tether_frontal_area_m2(width_m: float, length_m: float) -> float:

@@ -18,8 +18,9 @@ cylinder of radius w/4 (Sanmartín & Estes 1999); R here is w/(4 λ_De). G = 1 f
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 RADIUS_DEBYE = np.array(
     [0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 100.0]
@@ -45,10 +46,24 @@ CURRENT_AT_ETA_25 = np.array(
 """Laframboise Table 6c, normalized current at η = 25, for each R/λ_D above."""
 ETA_MAX = 25.0
 
-_G = PchipInterpolator(RADIUS_DEBYE, np.minimum(CURRENT_AT_ETA_25 / CURRENT_AT_ETA_25[0], 1.0))
+
+@cache
+def _reduction_interpolant():
+    """The monotone (PCHIP) interpolant of G(R); scipy is imported only when a beyond-OML tether
+    needs it (start-up time, issue 19)."""
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(
+        RADIUS_DEBYE, np.minimum(CURRENT_AT_ETA_25 / CURRENT_AT_ETA_25[0], 1.0)
+    )
 
 
 def oml_reduction_factor(radius_over_debye: float) -> float:
     """G = I/I_OML ∈ (0, 1] for a cylinder of radius R = ``radius_over_debye`` Debye lengths."""
-    r = float(np.clip(radius_over_debye, 0.0, RADIUS_DEBYE[-1]))
-    return float(_G(r))
+    return float(oml_reduction_factors(np.array([radius_over_debye]))[0])
+
+
+def oml_reduction_factors(radius_over_debye: np.ndarray) -> np.ndarray:
+    """:func:`oml_reduction_factor` at many radii (one interpolant call)."""
+    r = np.clip(np.asarray(radius_over_debye, dtype=float), 0.0, RADIUS_DEBYE[-1])
+    return np.asarray(_reduction_interpolant()(r), dtype=float)

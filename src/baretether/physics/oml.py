@@ -39,7 +39,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(24)
 _GL_X = np.ascontiguousarray(_GL_X)
@@ -192,6 +191,7 @@ def solve_c(xi_L: float, phi_C: float) -> tuple[float, float] | None:
         return None
     if phi_C == 0.0 and xi_L >= SATURATION_LENGTH:
         return 0.0, 1.0
+    from scipy.optimize import brentq  # here, not at import: start-up time (issue 19)
 
     def residual(c: float, i_B: float) -> float:
         q = i_B * (2.0 - i_B)  # = 1 − c², without cancellation for small i_B

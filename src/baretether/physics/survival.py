@@ -23,7 +23,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
 from baretether.constants import SECONDS_PER_YEAR
 from baretether.environment.debris import FluxModel, PowerLawParameters
@@ -58,14 +57,13 @@ def tape_fatal_rate(
     def projected(theta: np.ndarray | float) -> np.ndarray | float:
         return width_m * np.cos(theta) + thickness_m * np.sin(theta)
 
-    # θ* where f_m W′ falls to δ*_min; W′ is largest at θ₀ = atan(h/w)
+    # θ* where f_m W′ falls to δ*_min on (θ₀, π/2]: W′ = w cos θ + h sin θ = R cos(θ − θ₀) with
+    # R = √(w² + h²), θ₀ = atan(h/w), so θ* = θ₀ + acos(δ*_min/(f_m R)), in closed form
     theta_0 = math.atan2(thickness_m, width_m)
     pieces = [(0.0, math.pi / 2.0)]
     g0, g1 = F_M * projected(theta_0) - d_star, F_M * projected(math.pi / 2.0) - d_star
     if g0 > 0.0 > g1:
-        theta_star = brentq(
-            lambda t: F_M * projected(t) - d_star, theta_0, math.pi / 2.0, xtol=1e-15
-        )
+        theta_star = theta_0 + math.acos(d_star / (F_M * math.hypot(width_m, thickness_m)))
         pieces = [(0.0, theta_star), (theta_star, math.pi / 2.0)]
     total = 0.0
     f_inf = float(
