@@ -50,3 +50,36 @@ def test_single_kind_keeps_the_newest_version() -> None:
     cached_arrays("single-test", {"version": 2}, _build, single=True)
     entries = list(cache_dir().glob("single-test-*.npz"))
     assert [p.name for p in entries] == [f"{cache_key('single-test', {'version': 2})}.npz"]
+
+
+def test_shared_tables_are_memory_mapped_and_rebuilt_when_damaged(messages: list[str]) -> None:
+    """Issue 19: the environment tables are stored converted (one .npy per array) and mapped
+    (no read or conversion at start-up; numpy's .npy format with mmap_mode, numpy docs); the
+    zipped first copy is then removed; a truncated array file is reported and made again."""
+    from baretether.cache import forget_shared, shared_arrays
+
+    builds: list[int] = []
+
+    def build() -> dict[str, np.ndarray]:
+        builds.append(1)
+        return {"x": np.arange(50_000, dtype=np.float16)}
+
+    def convert(stored: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return {"x": stored["x"].astype(np.float32) * 2.0}
+
+    inputs = {"version": "mapped-1"}
+    first = np.array(shared_arrays("mapped-test", inputs, build, "test table", convert)["x"])
+    key = cache_key("mapped-test", inputs)
+    assert not (cache_dir() / f"{key}.npz").exists()
+    forget_shared()
+    again = shared_arrays("mapped-test", inputs, build, "test table", convert)
+    assert builds == [1] and again["x"].dtype == np.float32
+    assert np.array_equal(again["x"], first) and again["x"][10] == 20.0
+    assert isinstance(again["x"].base, np.memmap)
+    del again  # truncating a file still mapped would fault on access (our writers never do:
+    forget_shared()  # entries are renamed into place and removed by unlinking)
+    path = cache_dir() / f"{key}.mapped" / "x.npy"
+    path.write_bytes(path.read_bytes()[:1000])
+    rebuilt = shared_arrays("mapped-test", inputs, build, "test table", convert)
+    assert builds == [1, 1] and np.array_equal(rebuilt["x"], first)
+    assert any("damaged" in m for m in messages)

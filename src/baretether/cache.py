@@ -8,6 +8,11 @@ container's CRC-32 of every array is checked on load) is reported and rebuilt.
 
 Long builds announce themselves: :func:`set_reporter` installs a function that receives a
 message when a labelled entry starts building (the CLI shows it beside its progress bar).
+
+The environment tables (:func:`shared_arrays`) are kept in the form the kernels use, one ``.npy``
+file per array in a ``<key>.mapped`` folder, and memory-mapped: a process starts without
+reading or converting 240 MB (0.25 s a command, issue 19), reads only the pages its mission
+touches, and concurrent workers share one copy in the page cache.
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import hashlib
 import io
 import json
 import os
+import shutil
 import zipfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -100,13 +106,64 @@ def shared_arrays(
     label: str,
     convert: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]],
 ) -> dict[str, np.ndarray]:
-    """The arrays of a single-entry kind (the environment representations): cached on disk by
-    :func:`cached_arrays` (``single=True``), loaded and ``convert``-ed once per process, then
-    shared by every caller."""
+    """The arrays of a single-entry kind (the environment representations), ``convert``-ed to
+    the form the kernels use and memory-mapped from the cache (module doc), once per process,
+    then shared by every caller. Built by ``build`` (stored by :func:`cached_arrays` first, so
+    an interrupted conversion never repeats the build); a truncated or unreadable mapped entry
+    is reported and made again."""
     key = cache_key(kind, inputs)
     if key not in _shared:
-        _shared[key] = convert(cached_arrays(kind, inputs, build, label=label, single=True))
+        folder = cache_dir() / f"{key}.mapped"
+        arrays = _load_mapped(folder)
+        if arrays is None:
+            stored = cached_arrays(kind, inputs, build, label=label, single=True)
+            _write_mapped(folder, convert(stored))
+            (cache_dir() / f"{key}.npz").unlink(missing_ok=True)  # the mapped copy replaces it
+            for older in cache_dir().glob(f"{kind}-*.mapped"):
+                if older != folder:
+                    shutil.rmtree(older, ignore_errors=True)
+            arrays = _load_mapped(folder)
+            if arrays is None:
+                raise OSError(f"cache entry {folder} cannot be read back after writing it")
+        _shared[key] = arrays
     return _shared[key]
+
+
+def _load_mapped(folder: Path) -> dict[str, np.ndarray] | None:
+    """The arrays of a mapped entry (copy-on-write maps: writable for numba, never written), or
+    None when it is missing; a damaged one (sizes off, unreadable) is reported and removed."""
+    index = folder / "index.json"
+    if not index.exists():
+        return None
+    try:
+        names = json.loads(index.read_text())
+        arrays = {}
+        for name, shape in names.items():
+            array = np.load(folder / f"{name}.npy", mmap_mode="c")
+            if list(array.shape) != shape:
+                raise ValueError(f"{name}: shape {array.shape}, index says {shape}")
+            arrays[name] = np.asarray(array)  # a plain ndarray view of the map, for numba
+        return arrays
+    except (OSError, ValueError, json.JSONDecodeError) as exc:
+        report(f"cache entry {folder.name} is damaged ({exc}): making it again")
+        shutil.rmtree(folder, ignore_errors=True)
+        return None
+
+
+def _write_mapped(folder: Path, arrays: Mapping[str, np.ndarray]) -> None:
+    """One .npy per array and an index of their shapes, in a folder renamed into place at the
+    end: readers see a whole entry or none."""
+    tmp = folder.with_name(f".{folder.name}.{os.getpid()}.tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    for name, array in arrays.items():
+        np.save(tmp / f"{name}.npy", np.ascontiguousarray(array))
+    index = {name: list(np.shape(array)) for name, array in arrays.items()}
+    (tmp / "index.json").write_text(json.dumps(index))
+    try:
+        os.rename(tmp, folder)
+    except OSError:  # another process got there first: keep its entry
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def forget_shared() -> None:

@@ -50,6 +50,17 @@ def tape_fatal_rate(
     thickness_m: float,
 ) -> float:
     """Fatal impacts per metre of tape per year, ṅ_c (manual eqs. 52–55), for any flux model."""
+    diameters, weights = tape_rate_quadrature(width_m, thickness_m)
+    return float(weights @ flux.cumulative_flux(diameters, altitude_m, inclination_rad, year))
+
+
+def tape_rate_quadrature(width_m: float, thickness_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Diameters δ_k [m] and weights W_k [m] with ṅ_c = Σ_k W_k F(δ_k) for any flux F.
+
+    Eq. 55 is linear in F, and its nodes depend on the tape alone: the θ nodes (split at θ*),
+    δ_min(θ) at each, the inner Gauss–Legendre nodes in ln δ on [δ_min, δ_∞], and δ_∞. So the
+    quadrature is set up once per tape and one flux call per (altitude, year) gives ṅ_c
+    (a cut-rate table: 5× fewer flux calls, no per-point set-up; issue 19)."""
     if not (width_m > 0.0 and thickness_m > 0.0):
         raise ValueError(f"tape width {width_m!r} and thickness {thickness_m!r} must be > 0")
     d_star = tape_min_cutting_diameter(width_m, thickness_m)
@@ -65,20 +76,22 @@ def tape_fatal_rate(
     if g0 > 0.0 > g1:
         theta_star = theta_0 + math.acos(d_star / (F_M * math.hypot(width_m, thickness_m)))
         pieces = [(0.0, theta_star), (theta_star, math.pi / 2.0)]
-    total = 0.0
-    f_inf = float(
-        flux.cumulative_flux(np.array([DELTA_INFINITY_M]), altitude_m, inclination_rad, year)[0]
-    )
+    diameters: list[np.ndarray] = [np.array([DELTA_INFINITY_M])]
+    weights: list[np.ndarray] = []
+    w_inf = 0.0
+    hi = math.log(DELTA_INFINITY_M)
     for a, b in pieces:
         theta = 0.5 * (b - a) * _THETA_X + 0.5 * (b + a)
-        weights = 0.5 * (b - a) * _THETA_W
+        q = 0.5 * (b - a) * _THETA_W
         w_proj = projected(theta)
         d_min = np.maximum(F_M * w_proj, d_star)
-        inner = _integral_of_flux(flux, d_min, altitude_m, inclination_rad, year)
-        f_min = flux.cumulative_flux(d_min, altitude_m, inclination_rad, year)
-        bracket = w_proj * f_min + inner - (DELTA_INFINITY_M + w_proj - d_min) * f_inf
-        total += float(np.sum(weights * bracket))
-    return 2.0 / math.pi * total
+        lo = np.log(d_min)[:, None]
+        nodes = np.exp(0.5 * (hi - lo) * _DELTA_X[None, :] + 0.5 * (hi + lo))
+        diameters += [d_min, nodes.ravel()]
+        weights += [q * w_proj, (q[:, None] * 0.5 * (hi - lo) * _DELTA_W[None, :] * nodes).ravel()]
+        w_inf -= float(np.sum(q * (DELTA_INFINITY_M + w_proj - d_min)))
+    scale = 2.0 / math.pi
+    return np.concatenate(diameters), scale * np.concatenate([[w_inf], *weights])
 
 
 def wire_fatal_rate(
@@ -156,9 +169,10 @@ def build_cut_rate_table(
     """Evaluate :func:`tape_fatal_rate` on the (altitude, year) grid."""
     altitudes_m = np.asarray(altitudes_m, dtype=float)
     years = np.atleast_1d(np.asarray(years, dtype=float))
+    diameters, weights = tape_rate_quadrature(width_m, thickness_m)
     rates = np.array(
         [
-            [tape_fatal_rate(flux, h, inclination_rad, y, width_m, thickness_m) for y in years]
+            [weights @ flux.cumulative_flux(diameters, h, inclination_rad, y) for y in years]
             for h in altitudes_m
         ]
     )
