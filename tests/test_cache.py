@@ -53,9 +53,9 @@ def test_single_kind_keeps_the_newest_version() -> None:
 
 
 def test_shared_tables_are_memory_mapped_and_rebuilt_when_damaged(messages: list[str]) -> None:
-    """Issue 19: the environment tables are stored converted (one .npy per array) and mapped
-    (no read or conversion at start-up; numpy's .npy format with mmap_mode, numpy docs); the
-    zipped first copy is then removed; a truncated array file is reported and made again."""
+    """Issue 19: the environment tables are stored converted (one .npy per array, numpy's format)
+    and loaded by one copy (no conversion at start-up); the zipped first copy is then removed; a
+    truncated array file is reported and made again."""
     from baretether.cache import forget_shared, shared_arrays
 
     builds: list[int] = []
@@ -75,9 +75,8 @@ def test_shared_tables_are_memory_mapped_and_rebuilt_when_damaged(messages: list
     again = shared_arrays("mapped-test", inputs, build, "test table", convert)
     assert builds == [1] and again["x"].dtype == np.float32
     assert np.array_equal(again["x"], first) and again["x"][10] == 20.0
-    assert isinstance(again["x"].base, np.memmap)
-    del again  # truncating a file still mapped would fault on access (our writers never do:
-    forget_shared()  # entries are renamed into place and removed by unlinking)
+    assert again["x"].flags.writeable and not isinstance(again["x"].base, np.memmap)
+    forget_shared()
     path = cache_dir() / f"{key}.mapped" / "x.npy"
     path.write_bytes(path.read_bytes()[:1000])
     rebuilt = shared_arrays("mapped-test", inputs, build, "test table", convert)

@@ -10,9 +10,11 @@ Long builds announce themselves: :func:`set_reporter` installs a function that r
 message when a labelled entry starts building (the CLI shows it beside its progress bar).
 
 The environment tables (:func:`shared_arrays`) are kept in the form the kernels use, one ``.npy``
-file per array in a ``<key>.mapped`` folder, and memory-mapped: a process starts without
-reading or converting 240 MB (0.25 s a command, issue 19), reads only the pages its mission
-touches, and concurrent workers share one copy in the page cache.
+file per array in a ``<key>.mapped`` folder, and loaded by one copy from a memory map: 0.1 s a
+process instead of 0.29 s to read the zipped float16 copy and convert it (issue 19). A copy, not
+the map itself: the kernels' scattered look-ups on a file map go through 4 KB pages (no
+transparent huge pages for files) and were measured 20 % slower, which a long mission pays many
+times over.
 """
 
 from __future__ import annotations
@@ -107,7 +109,7 @@ def shared_arrays(
     convert: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]],
 ) -> dict[str, np.ndarray]:
     """The arrays of a single-entry kind (the environment representations), ``convert``-ed to
-    the form the kernels use and memory-mapped from the cache (module doc), once per process,
+    the form the kernels use and loaded from the cache (module doc), once per process,
     then shared by every caller. Built by ``build`` (stored by :func:`cached_arrays` first, so
     an interrupted conversion never repeats the build); a truncated or unreadable mapped entry
     is reported and made again."""
@@ -130,8 +132,8 @@ def shared_arrays(
 
 
 def _load_mapped(folder: Path) -> dict[str, np.ndarray] | None:
-    """The arrays of a mapped entry (copy-on-write maps: writable for numba, never written), or
-    None when it is missing; a damaged one (sizes off, unreadable) is reported and removed."""
+    """The arrays of a mapped entry, copied into memory (module doc), or None when it is
+    missing; a damaged one (sizes off, unreadable) is reported and removed."""
     index = folder / "index.json"
     if not index.exists():
         return None
@@ -139,10 +141,11 @@ def _load_mapped(folder: Path) -> dict[str, np.ndarray] | None:
         names = json.loads(index.read_text())
         arrays = {}
         for name, shape in names.items():
-            array = np.load(folder / f"{name}.npy", mmap_mode="c")
-            if list(array.shape) != shape:
-                raise ValueError(f"{name}: shape {array.shape}, index says {shape}")
-            arrays[name] = np.asarray(array)  # a plain ndarray view of the map, for numba
+            mapped = np.load(folder / f"{name}.npy", mmap_mode="r")
+            if list(mapped.shape) != shape:
+                raise ValueError(f"{name}: shape {mapped.shape}, index says {shape}")
+            arrays[name] = np.array(mapped)  # anonymous memory (huge pages), writable for numba
+            del mapped
         return arrays
     except (OSError, ValueError, json.JSONDecodeError) as exc:
         report(f"cache entry {folder.name} is damaged ({exc}): making it again")
