@@ -82,3 +82,51 @@ def test_shared_tables_are_memory_mapped_and_rebuilt_when_damaged(messages: list
     rebuilt = shared_arrays("mapped-test", inputs, build, "test table", convert)
     assert builds == [1, 1] and np.array_equal(rebuilt["x"], first)
     assert any("damaged" in m for m in messages)
+
+
+def test_cache_is_bounded_least_recently_used_first(
+    tmp_path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Issue 18, defect 8: beyond $BARETETHER_CACHE_LIMIT_MB the least recently used entries
+    are removed after a new one is written (a load counts as a use); entries this process uses
+    are kept; `clear` removes one kind or all."""
+    import os
+
+    from baretether.cache import cache_entries, clear_cache
+
+    monkeypatch.setenv("BARETETHER_CACHE", str(tmp_path))
+    monkeypatch.setenv("BARETETHER_CACHE_LIMIT_MB", "2.0")  # each entry below is 0.8 MB
+    for k in range(3):
+        path = tmp_path / f"{cache_key('lru-test', {'k': k})}.npz"
+        np.savez(path, x=np.zeros(100_000))
+        os.utime(path, (1e9 + k, 1e9 + k))  # k = 0 the least recently used
+    cached_arrays("lru-test", {"k": 0}, _build)  # a use: now the most recent of the old ones
+    cached_arrays("lru-new", {"k": 9}, _build)  # over the limit: the oldest unused go
+    kinds = [(e["kind"], e["path"].name) for e in cache_entries()]
+    names = [name for _, name in kinds]
+    assert f"{cache_key('lru-test', {'k': 1})}.npz" not in names
+    assert f"{cache_key('lru-test', {'k': 0})}.npz" in names
+    assert f"{cache_key('lru-new', {'k': 9})}.npz" in names
+    assert sum(e["bytes"] for e in cache_entries()) <= 2e6
+    count, freed = clear_cache("lru-new")
+    assert count == 1 and freed > 7e5
+    assert all(e["kind"] != "lru-new" for e in cache_entries())
+
+
+def test_cache_commands(tmp_path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """`baretether cache info` lists the entries with sizes; `cache clear --kind` of a kind the
+    cache does not hold exits 2 naming the kinds it holds; `cache clear` empties it."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    monkeypatch.setenv("BARETETHER_CACHE", str(tmp_path))
+    cached_arrays("cli-test", {"v": 1}, _build)
+    runner = CliRunner()
+    info = runner.invoke(app, ["cache", "info"])
+    assert info.exit_code == 0 and "cli-test" in info.output and "MB" in info.output
+    wrong = runner.invoke(app, ["cache", "clear", "--kind", "nope"])
+    assert wrong.exit_code == 2 and "cli-test" in wrong.output
+    cleared = runner.invoke(app, ["cache", "clear", "--kind", "cli-test"])
+    assert cleared.exit_code == 0 and "removed 1 entries" in cleared.output
+    assert not list(tmp_path.glob("cli-test-*.npz"))

@@ -36,6 +36,7 @@ def _set_numba_cache_dir() -> None:
     folder = Path(base) / "numba" / digest.hexdigest()[:16]
     try:
         folder.mkdir(parents=True, exist_ok=True)
+        _os.utime(folder)  # its last use, for the cache's least-recently-used eviction
         others = sorted(
             (p for p in folder.parent.iterdir() if p.is_dir() and p != folder),
             key=lambda p: p.stat().st_mtime,

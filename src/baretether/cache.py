@@ -15,10 +15,16 @@ process instead of 0.29 s to read the zipped float16 copy and convert it (issue 
 the map itself: the kernels' scattered look-ups on a file map go through 4 KB pages (no
 transparent huge pages for files) and were measured 20 % slower, which a long mission pays many
 times over.
+
+The folder is bounded: after each new entry, the least recently used entries beyond
+``$BARETETHER_CACHE_LIMIT_MB`` (default 2048 MB) are removed, never one this process has used;
+numba's compiled kernels live in ``numba/<sources hash>`` and count as one entry per hash.
+:func:`cache_entries` and :func:`clear_cache` are ``baretether cache info`` and ``clear``.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
@@ -78,10 +84,13 @@ def cached_arrays(
     names a long build in the messages sent to the reporter; ``single`` keeps one entry of the
     kind (older versions are deleted when a new one is written)."""
     path = cache_dir() / f"{cache_key(kind, inputs)}.npz"
+    _in_use.add(path)
     if path.exists():
         try:
             with np.load(path) as data:
-                return {name: data[name] for name in data.files}
+                arrays = {name: data[name] for name in data.files}
+            _touch(path)
+            return arrays
         except (OSError, ValueError, zipfile.BadZipFile, EOFError):
             path.unlink(missing_ok=True)
             report(f"cache entry {path.name} is corrupt: rebuilding it")
@@ -95,6 +104,7 @@ def cached_arrays(
         for older in cache_dir().glob(f"{kind}-*.npz"):
             if older != path:
                 older.unlink(missing_ok=True)
+    evict()
     return arrays
 
 
@@ -116,6 +126,7 @@ def shared_arrays(
     key = cache_key(kind, inputs)
     if key not in _shared:
         folder = cache_dir() / f"{key}.mapped"
+        _in_use.add(folder)
         arrays = _load_mapped(folder)
         if arrays is None:
             stored = cached_arrays(kind, inputs, build, label=label, single=True)
@@ -127,6 +138,9 @@ def shared_arrays(
             arrays = _load_mapped(folder)
             if arrays is None:
                 raise OSError(f"cache entry {folder} cannot be read back after writing it")
+            evict()
+        else:
+            _touch(folder)
         _shared[key] = arrays
     return _shared[key]
 
@@ -172,3 +186,91 @@ def _write_mapped(folder: Path, arrays: Mapping[str, np.ndarray]) -> None:
 def forget_shared() -> None:
     """Drop the in-process copies of :func:`shared_arrays` (benchmarks time a fresh load)."""
     _shared.clear()
+
+
+# -- the folder's size: least-recently-used eviction, info and clear -------------------------
+
+DEFAULT_LIMIT_MB = 2048.0
+_in_use: set[Path] = set()
+
+
+def _touch(path: Path) -> None:
+    """Mark an entry used now (its modification time is its last use)."""
+    with contextlib.suppress(OSError):
+        os.utime(path)
+
+
+def limit_bytes() -> float:
+    """The folder's size limit: ``$BARETETHER_CACHE_LIMIT_MB`` (MB), default 2048 MB."""
+    text = os.environ.get("BARETETHER_CACHE_LIMIT_MB", "")
+    try:
+        value = float(text) if text else DEFAULT_LIMIT_MB
+    except ValueError:
+        value = DEFAULT_LIMIT_MB
+    return max(value, 0.0) * 1e6
+
+
+def _size(path: Path) -> int:
+    if path.is_dir() and not path.is_symlink():
+        return sum(p.stat().st_size for p in path.rglob("*") if p.is_file())
+    return path.stat().st_size
+
+
+def cache_entries() -> list[dict[str, Any]]:
+    """Every entry of the folder, least recently used first: path, kind (the name before its
+    hash; ``numba`` for compiled kernels), size [bytes], last use (POSIX time)."""
+    root = cache_dir()
+    paths = [p for p in root.iterdir() if p.name != "numba" and not p.name.startswith(".")]
+    if (root / "numba").is_dir():
+        paths += [p for p in (root / "numba").iterdir() if p.is_dir()]
+    entries = []
+    for path in paths:
+        try:
+            kind = "numba" if path.parent.name == "numba" else path.name.rsplit("-", 1)[0]
+            entries.append(
+                {"path": path, "kind": kind, "bytes": _size(path), "used": path.stat().st_mtime}
+            )
+        except OSError:  # removed meanwhile by another process
+            continue
+    return sorted(entries, key=lambda e: e["used"])
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+    else:
+        path.unlink(missing_ok=True)
+
+
+def evict() -> list[Path]:
+    """Remove least recently used entries until the folder fits its limit; entries this
+    process uses (and the running kernels' numba folder) are kept. Returns what was removed."""
+    entries = cache_entries()
+    total = sum(e["bytes"] for e in entries)
+    limit = limit_bytes()
+    current_numba = os.environ.get("NUMBA_CACHE_DIR", "")
+    removed = []
+    for entry in entries:
+        if total <= limit:
+            break
+        path = entry["path"]
+        if path in _in_use or str(path) == current_numba:
+            continue
+        _remove(path)
+        removed.append(path)
+        total -= entry["bytes"]
+    if removed:
+        report(f"cache over {limit / 1e6:.0f} MB: removed {len(removed)} least recently used")
+    return removed
+
+
+def clear_cache(kind: str | None = None) -> tuple[int, int]:
+    """Remove every entry (or those of one kind); returns (entries, bytes) removed. They are
+    rebuilt when next needed (the environment tables take about a minute, the kernels a few)."""
+    count = freed = 0
+    for entry in cache_entries():
+        if kind is None or entry["kind"] == kind:
+            _remove(entry["path"])
+            count += 1
+            freed += entry["bytes"]
+    return count, freed
