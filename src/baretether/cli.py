@@ -855,7 +855,13 @@ def serve(
     except ImportError:
         fail("the web interface needs its extra: pip install 'baretether[web]'")
     err.print(f"baretether web interface on http://{host}:{port} (project {project})")
-    uvicorn.run(create_app(project, host=host), host=host, port=port, log_level="warning")
+    try:
+        # Ctrl-C: uvicorn stops serving, then the app's shutdown cancels the jobs (running
+        # deorbits keep what they computed) and waits for them
+        uvicorn.run(create_app(project, host=host), host=host, port=port, log_level="warning")
+    except KeyboardInterrupt:  # a second Ctrl-C during that wait
+        err.print("stopped")
+        raise typer.Exit(code=130) from None
 
 
 def _write_scan_table(folder: Path, rows: list, interrupted: bool) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 import time
 from pathlib import Path
 
@@ -65,7 +66,7 @@ def test_job_runs_and_reopens(client: TestClient) -> None:
     job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
     for _ in range(1500):  # up to 5 min: a cold cache is built first when run alone
         state = client.get(f"/api/jobs/{job}").json()
-        if state["status"] != "running":
+        if state["status"] not in ("queued", "running"):
             break
         time.sleep(0.2)
     assert state["status"] == "done", state
@@ -93,3 +94,44 @@ def test_a_broken_summary_does_not_break_the_run_list(tmp_path: Path) -> None:
     assert runs["run_0002"]["result"]["status"] == "final-altitude"
     assert "not readable JSON" in runs["run_0001"]["problem"]
     assert str(tmp_path) not in reply.text
+
+
+def _wait(client: TestClient, job: str, until, tries: int = 3000) -> dict:
+    for _ in range(tries):  # up to 10 min: a cold cache is built first when run alone
+        state = client.get(f"/api/jobs/{job}").json()
+        if until(state):
+            return state
+        time.sleep(0.2)
+    raise AssertionError(state)
+
+
+def test_jobs_queue_cancel_and_stop_with_the_server(tmp_path: Path) -> None:
+    """Issue 18, defect 10: with two workers a third job is "queued"; cancelling it means it
+    never runs; cancelling a running deorbit stops it at its next progress report, keeping what
+    it computed (a run marked interrupted, as Ctrl-C in the CLI); the server's shutdown cancels
+    the rest and waits for them; a running optimization cannot be stopped (409)."""
+    app = create_app(tmp_path / "project")
+    with TestClient(app, base_url="http://127.0.0.1") as client:  # with the app's lifespan
+        mission = client.get("/api/example").json()
+        mission["numerics"].update(max_days=3650.0, stop="time")
+        body = {"kind": "deorbit", "mission": mission}
+        first, second, third = (client.post("/api/jobs", json=body).json()["job"] for _ in "123")
+        assert client.get(f"/api/jobs/{third}").json()["status"] == "queued"
+        assert client.post(f"/api/jobs/{third}/cancel").json()["status"] == "cancelled"
+        _wait(client, first, lambda s: s["status"] == "running" and s["days"] > 0.0)
+        assert client.post(f"/api/jobs/{first}/cancel").json()["status"] == "cancelling"
+        state = _wait(client, first, lambda s: s["status"] not in ("running", "cancelling"))
+        assert state["status"] == "cancelled" and state["result"]["status"] == "interrupted"
+        assert 0.0 < state["result"]["deorbit_time_days"] < 3650.0
+        assert client.post("/api/jobs/nope/cancel").status_code == 404
+        jobs = app.state.jobs
+        with jobs.lock:  # an optimization in progress (its state, without running one)
+            jobs.state["opt"] = {"id": "opt", "kind": "optimize", "status": "running"}
+            jobs.stop["opt"] = threading.Event()
+        refused = client.post("/api/jobs/opt/cancel")
+        assert refused.status_code == 409 and "cannot be stopped" in refused.json()["detail"]
+        with jobs.lock:
+            jobs.state["opt"]["status"] = "done"
+    # leaving the client ran the shutdown: the second job was stopped, the third never ran
+    assert jobs.get(second)["status"] in ("cancelled", "done")
+    assert jobs.get(third)["status"] == "cancelled" and "run" not in jobs.get(third)

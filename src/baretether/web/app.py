@@ -15,6 +15,7 @@ import json
 import threading
 import uuid
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import asynccontextmanager
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -124,18 +125,29 @@ def _kind(annotation) -> tuple[str, list]:
 
 
 class Jobs:
-    """Background computations, their progress and their results."""
+    """Background computations, their progress and their results.
+
+    A job is ``queued`` until a worker takes it, then ``running``, then ``done``, ``failed`` or
+    ``cancelled``. Cancelling a queued job means it never runs; a running deorbit stops at its
+    next progress report (a chunk of the propagation: seconds) exactly as Ctrl-C stops the CLI's:
+    what it computed is written as a run marked interrupted. An optimization cannot be stopped
+    once running (it has no progress reports). :meth:`shutdown` cancels everything (the server's
+    Ctrl-C)."""
+
+    FINAL = ("done", "failed", "cancelled")
 
     def __init__(self, project: Path, workers: int = 2):
         self.project = project
         self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="baretether-job")
         self.state: dict[str, dict[str, Any]] = {}
+        self.stop: dict[str, threading.Event] = {}
         self.lock = threading.Lock()
 
     def submit(self, kind: str, mission: Mission) -> str:
         job = uuid.uuid4().hex[:12]
         with self.lock:
-            self.state[job] = {"id": job, "kind": kind, "status": "running", "days": 0.0}
+            self.state[job] = {"id": job, "kind": kind, "status": "queued", "days": 0.0}
+            self.stop[job] = threading.Event()
         self.pool.submit(self._run, job, kind, mission)
         return job
 
@@ -143,8 +155,44 @@ class Jobs:
         with self.lock:
             self.state[job].update(values)
 
+    def cancel(self, job: str) -> dict[str, Any] | None:
+        """Ask a job to stop; its state afterwards (None: no such job). Raises ValueError for a
+        running optimization."""
+        with self.lock:
+            state = self.state.get(job)
+            if state is None:
+                return None
+            if state["status"] == "queued":
+                state["status"] = "cancelled"
+            elif state["status"] == "running":
+                if state["kind"] == "optimize":
+                    raise ValueError("an optimization cannot be stopped once it runs")
+                state["status"] = "cancelling"
+            self.stop[job].set()
+            return dict(state)
+
+    def shutdown(self) -> None:
+        """Cancel every job and wait for the running ones to stop (the server's shutdown)."""
+        with self.lock:
+            for job, state in self.state.items():
+                self.stop[job].set()
+                if state["status"] == "queued":
+                    state["status"] = "cancelled"
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
     def _run(self, job: str, kind: str, mission: Mission) -> None:
         from baretether.io import results
+
+        with self.lock:
+            if self.stop[job].is_set():
+                return  # cancelled while queued
+            self.state[job]["status"] = "running"
+        stop = self.stop[job]
+
+        def progress(days: float) -> None:
+            if stop.is_set():
+                raise KeyboardInterrupt  # the propagators keep what they computed, as on Ctrl-C
+            self._update(job, days=days)
 
         try:
             if kind == "deorbit":
@@ -154,13 +202,18 @@ class Jobs:
 
                 folder = results.new_run_folder(self.project, "run")
                 results.write_mission(folder, mission)
-                result = run_deorbit(mission, progress=lambda d: self._update(job, days=d))
+                result = run_deorbit(mission, progress=progress)
                 summary = deorbit_summary(mission, result)
                 summary["versions"] = results.model_versions()
                 results.write_history(folder, result.columns)
                 results.write_summary(folder, summary)
                 plot_mass_budget(budget_for(mission, result), folder / "mass")
-                self._update(job, status="done", run=folder.name, result=results._jsonable(summary))
+                self._update(
+                    job,
+                    status="cancelled" if result.status == "interrupted" else "done",
+                    run=folder.name,
+                    result=results._jsonable(summary),
+                )
             else:
                 from baretether.design.optimize import optimize
                 from baretether.io.plots import plot_design
@@ -258,11 +311,19 @@ def create_app(project: Path, host: str = "127.0.0.1"):
     from starlette.middleware.trustedhost import TrustedHostMiddleware
 
     # no generated API docs: the page is the interface (and the schema would expose nothing more)
-    app = FastAPI(title="baretether", docs_url=None, redoc_url=None, openapi_url=None)
-    app.add_middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts(host))
-    app.add_middleware(BodyLimit)
     project.mkdir(parents=True, exist_ok=True)
     jobs = Jobs(project)
+
+    @asynccontextmanager
+    async def lifespan(_app):
+        yield
+        jobs.shutdown()  # Ctrl-C on the server: running deorbits stop and keep what they computed
+
+    app = FastAPI(
+        title="baretether", docs_url=None, redoc_url=None, openapi_url=None, lifespan=lifespan
+    )
+    app.add_middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts(host))
+    app.add_middleware(BodyLimit)
     app.state.jobs = jobs
 
     @app.get("/", response_class=HTMLResponse)
@@ -308,6 +369,16 @@ def create_app(project: Path, host: str = "127.0.0.1"):
     @app.get("/api/jobs/{job}")
     def status(job: str) -> dict:
         state = jobs.get(job)
+        if state is None:
+            raise HTTPException(404, "no such job")
+        return state
+
+    @app.post("/api/jobs/{job}/cancel")
+    def cancel(job: str) -> dict:
+        try:
+            state = jobs.cancel(job)
+        except ValueError as exc:
+            raise HTTPException(409, str(exc)) from None
         if state is None:
             raise HTTPException(404, "no such job")
         return state
