@@ -63,6 +63,35 @@ def test_dromo_ends_on_the_final_perigee() -> None:
         assert result.columns["perigee_altitude_km"][-1] == pytest.approx(725.0, abs=1.5e-3)
 
 
+def _low(apogee_km: float, final_km: float, *numerics: str) -> float:
+    text = example_text("betsma_manual")
+    overrides = [
+        f"orbit.apogee_altitude_km={apogee_km}",
+        "orbit.eccentricity=0",
+        f"orbit.final_altitude_km={final_km}",
+        "models.drag=true",
+        *numerics,
+    ]
+    result = run_deorbit(mission_from_toml(text, overrides=overrides))
+    assert result.status == "final-altitude"
+    return result.deorbit_time_days * 86400.0
+
+
+def test_circular_step_follows_a_fast_low_decay() -> None:
+    """Issue 18, defect 3: 150 → 100 km with drag took 102 s at the circular model's 1 h step
+    and 1680 s at 10 s (measured 2026-12-14). Steps now fall at most 1 km, so the default step
+    gives the converged answer (the 10 s run is the reference); at 250 → 200 km, where the decay
+    takes many orbits, it agrees with DROMO (measured 1.2 %). Below ~150 km the decay takes
+    less than an orbit and the orbit-averaged model's premise fails (DROMO: 3439 s): see
+    docs/validation.md."""
+    circular = ['numerics.integrator="circular"']
+    hour = _low(150.0, 100.0, *circular, "numerics.step=3600.0")
+    assert hour == pytest.approx(_low(150.0, 100.0, *circular, "numerics.step=10.0"), rel=0.005)
+    assert _low(250.0, 200.0, *circular, "numerics.step=3600.0") == pytest.approx(
+        _low(250.0, 200.0), rel=0.03
+    )
+
+
 def test_history_and_summary(circular_runs) -> None:
     dromo, circular, mission = circular_runs
     for result in (dromo, circular):

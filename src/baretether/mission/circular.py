@@ -44,6 +44,9 @@ N_PHASE = 24
 N_ROTATION = 12
 DATE_STEP_DAYS = 5.0
 ALTITUDE_STEP_M = 10e3
+MAX_STEP_DROP_M = 1e3
+"""The most one step of the circular model may lower the orbit: the density's scale height is
+≥ 20 km above 150 km, so RK4 follows the decay to well below 0.1 % per step."""
 NODES_PER_CHUNK = 6
 """Date nodes (30 days) integrated between two returns to Python."""
 # averaged diagnostics kept per node (means, except the maxima of I_max and V_max)
@@ -366,13 +369,21 @@ def _integrate(
 ):
     """RK4 in time until H ≤ H_f (code 1, crossing interpolated in the last step),
     t ≥ t_limit (code 0) or H < h_floor, below the rows prepared (code 2); y updated in place,
-    rows (t, H, N_c) every ``save_every`` steps."""
+    rows (t, H, N_c) every ``save_every`` steps of ``dt`` (by time).
+
+    The step is ``dt`` or shorter, so that no step falls more than :data:`MAX_STEP_DROP_M`: a
+    fixed hour would cross a fast low-altitude decay in one step (issue 18, defect 3: 150 →
+    100 km with drag in 76 s at a 1 h step, against DROMO's 1500 s)."""
     n = 0
+    save_dt = dt * save_every
+    next_save = t + save_dt
     while t < t_limit - 1e-9:
-        h = min(dt, t_limit - t)
         k1 = _rates(
             t, y, table, t0, node_dt, altitudes, cut_alts, cut_years, cut_log, year0, length
         )
+        h = min(dt, t_limit - t)
+        if k1[0] < 0.0:
+            h = min(h, MAX_STEP_DROP_M / -k1[0])
         if y[0] + 2.0 * h * min(k1[0], 0.0) < h_floor:  # the stages would leave the rows
             return t, 2, steps, n
         y2 = y + h / 2 * k1
@@ -417,9 +428,10 @@ def _integrate(
             return t, 1, steps, n + 1
         t += h
         y[:] = y_new
-        if steps % save_every == 0 and n < rows.shape[0]:
+        if t >= next_save - 1e-9 and n < rows.shape[0]:
             rows[n, 0], rows[n, 1], rows[n, 2] = t, y[0], y[1]
             n += 1
+            next_save += save_dt
     return t, 0, steps, n
 
 
