@@ -135,3 +135,20 @@ def test_jobs_queue_cancel_and_stop_with_the_server(tmp_path: Path) -> None:
     # leaving the client ran the shutdown: the second job was stopped, the third never ran
     assert jobs.get(second)["status"] in ("cancelled", "done")
     assert jobs.get(third)["status"] == "cancelled" and "run" not in jobs.get(third)
+
+
+def test_a_failed_job_leaves_no_run_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 18, defect 5: a job that fails after its folder was made removes the folder (it
+    would hold a mission and no results) and reports the error."""
+    import baretether.mission.deorbit as deorbit
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("propagator exploded")
+
+    monkeypatch.setattr(deorbit, "run_deorbit", broken)
+    client = TestClient(create_app(tmp_path / "project"), base_url="http://127.0.0.1")
+    mission = client.get("/api/example").json()
+    job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
+    state = _wait(client, job, lambda s: s["status"] not in ("queued", "running"))
+    assert state["status"] == "failed" and "propagator exploded" in state["error"]
+    assert not list((tmp_path / "project").glob("run_*"))

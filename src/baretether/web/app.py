@@ -12,6 +12,7 @@ project, the same as the CLI's.
 from __future__ import annotations
 
 import json
+import shutil
 import threading
 import uuid
 from concurrent.futures import ThreadPoolExecutor
@@ -194,6 +195,7 @@ class Jobs:
                 raise KeyboardInterrupt  # the propagators keep what they computed, as on Ctrl-C
             self._update(job, days=days)
 
+        folder = None
         try:
             if kind == "deorbit":
                 from baretether.io.plots import plot_mass_budget
@@ -229,6 +231,10 @@ class Jobs:
                 plot_design(result, folder)
                 self._update(job, status="done", run=folder.name, result=optimum)
         except Exception as exc:  # reported to the page; the server keeps running
+            if folder is not None and not any(
+                (folder / name).exists() for name in ("summary.json", "optimum.json")
+            ):
+                shutil.rmtree(folder, ignore_errors=True)  # no run folder without results
             self._update(job, status="failed", error=f"{type(exc).__name__}: {exc}")
 
     def get(self, job: str) -> dict[str, Any] | None:
