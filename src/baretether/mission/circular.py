@@ -376,7 +376,7 @@ def _integrate(
     100 km with drag in 76 s at a 1 h step, against DROMO's 1500 s)."""
     n = 0
     save_dt = dt * save_every
-    next_save = t + save_dt
+    saved_k = math.floor((t - t0) / save_dt + 1e-9)  # rows at t₀ + k save_dt, whatever the chunks
     while t < t_limit - 1e-9:
         k1 = _rates(
             t, y, table, t0, node_dt, altitudes, cut_alts, cut_years, cut_log, year0, length
@@ -428,10 +428,11 @@ def _integrate(
             return t, 1, steps, n + 1
         t += h
         y[:] = y_new
-        if t >= next_save - 1e-9 and n < rows.shape[0]:
+        k_now = math.floor((t - t0) / save_dt + 1e-9)
+        if k_now > saved_k and n < rows.shape[0]:
             rows[n, 0], rows[n, 1], rows[n, 2] = t, y[0], y[1]
             n += 1
-            next_save += save_dt
+            saved_k = k_now
     return t, 0, steps, n
 
 
