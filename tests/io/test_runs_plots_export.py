@@ -112,3 +112,14 @@ def test_overlay_report_runs_show(run_folder: Path) -> None:
 
 def test_summary_is_valid_json(run_folder: Path) -> None:
     json.loads((run_folder / "summary.json").read_text())
+
+
+def test_angle_panels_have_no_wrap_jumps() -> None:
+    """Ω and ω are drawn unwrapped (no 0/360° spikes; issue 17's rough edge), shifted by whole
+    turns to a median in [0°, 360°). Source: the definition of an angle's continuous branch."""
+    from baretether.io.plots import continuous_degrees
+
+    wrapped = np.array([359.0, 359.8, 0.5, 1.5, 0.2, 359.9])
+    assert np.allclose(continuous_degrees(wrapped), [-1.0, -0.2, 0.5, 1.5, 0.2, -0.1])
+    turning = np.mod(np.arange(0.0, 1000.0, 7.0), 360.0)  # ω advancing through several turns
+    assert np.allclose(np.diff(continuous_degrees(turning)), 7.0)

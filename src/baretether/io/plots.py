@@ -172,6 +172,22 @@ PANELS = {
 _LOG = {"n_e_m3", "air_density_kg_m3"}
 
 
+ANGLE_COLUMNS = ("raan_deg", "arg_perigee_deg")
+"""Angles drawn without their 0/360° jumps."""
+
+
+def continuous_degrees(angles_deg):
+    """An angle history [deg] without the jumps of its 0/360° wrap: unwrapped, then shifted by
+    whole turns so that its median lies in [0°, 360°) (Ω near 0 shows as −0.1 … 0.1, not as
+    spikes to 360)."""
+    import numpy as np
+
+    unwrapped = np.degrees(np.unwrap(np.radians(np.asarray(angles_deg, dtype=float))))
+    if unwrapped.size == 0:
+        return unwrapped
+    return unwrapped - 360.0 * np.floor(np.median(unwrapped) / 360.0)
+
+
 def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list[Path]:
     """One diagnostic figure for one or several runs overlaid. ``runs`` holds (label, history
     columns, summary) for each run; x axis in days."""
@@ -194,13 +210,15 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
             if name not in h:
                 continue
             y = (np.abs(h[name]) if name == "I_av_A" else h[name]) * scale
+            if name in ANGLE_COLUMNS:
+                y = continuous_degrees(y)
             days = h["time_days"]
             color = f"C{k}"
             if days.size > 20 * max(days[-1], 1.0):
                 # a propagated history oscillates within each orbit: show it faintly, and its
                 # daily mean (and maximum, for the peak quantities) on top
                 ax.plot(days, y, lw=0.3, alpha=0.25, color=color)
-                day, mean, peak = _daily(days, y)
+                day, mean, peak = daily_mean_and_max(days, y)
                 ax.plot(day, mean, lw=1.4, color=color, label=f"{run_label} daily mean")
                 if name in ("I_max_A", "V_max_V"):
                     ax.plot(day, peak, lw=0.9, ls="--", color=color, label=f"{run_label} max")
@@ -229,7 +247,7 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
     return _save(fig, stem)
 
 
-def _daily(days, y):
+def daily_mean_and_max(days, y):
     """Daily means and maxima of a history column."""
     import numpy as np
 

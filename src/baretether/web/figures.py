@@ -12,7 +12,13 @@ from pathlib import Path
 
 import numpy as np
 
-from baretether.io.plots import PANELS, PLOT_TYPES, _daily
+from baretether.io.plots import (
+    ANGLE_COLUMNS,
+    PANELS,
+    PLOT_TYPES,
+    continuous_degrees,
+    daily_mean_and_max,
+)
 from baretether.io.results import read_history
 
 DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
@@ -21,8 +27,10 @@ DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
 def _series(h: dict, name: str, scale: float) -> list[dict]:
     days = h["time_days"]
     y = (np.abs(h[name]) if name == "I_av_A" else h[name]) * scale
+    if name in ANGLE_COLUMNS:
+        y = continuous_degrees(y)
     if days.size > 20 * max(days[-1], 1.0):
-        day, mean, peak = _daily(days, y)
+        day, mean, peak = daily_mean_and_max(days, y)
         traces = [{"x": day.tolist(), "y": mean.tolist(), "name": "daily mean", "mode": "lines"}]
         if name in ("I_max_A", "V_max_V"):
             traces.append(
