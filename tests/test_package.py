@@ -44,3 +44,69 @@ def test_start_up_imports_only_what_a_command_needs() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout.splitlines()
     assert out == ["[]", "[]"]
+
+
+def _imports_of(path: Path, package: str, root: Path) -> set[str]:
+    """The package modules a source file imports, at any depth (function-level imports too)."""
+    import ast
+
+    module = ".".join(path.relative_to(root.parent).with_suffix("").parts)
+    if module.endswith(".__init__"):
+        module = module[: -len(".__init__")]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith(package)}
+        elif (
+            isinstance(node, ast.ImportFrom)
+            and node.level == 0
+            and (node.module or "").startswith(package)
+        ):
+            found.add(node.module)  # and `from package.sub import module`:
+            found |= {f"{node.module}.{a.name}" for a in node.names}
+    return {m for m in found if m != module}
+
+
+def test_no_import_cycles() -> None:
+    """Issue 17: no two modules of the package import each other, directly or through others
+    (imports inside functions count: they are cycles in the design all the same). Tarjan's
+    strongly connected components over the import graph read from the sources."""
+    import baretether
+
+    root = Path(baretether.__file__).parent
+    modules = {}
+    for path in sorted(root.rglob("*.py")):
+        name = ".".join(path.relative_to(root.parent).with_suffix("").parts)
+        modules[name.removesuffix(".__init__")] = path
+    graph = {
+        name: {m for m in _imports_of(path, "baretether", root) if m in modules}
+        for name, path in modules.items()
+    }
+    graph = {k: {m for m in v if m != "baretether"} for k, v in graph.items()}  # the package root
+    index, low, stack, on_stack, cycles = {}, {}, [], set(), []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    assert cycles == []

@@ -10,7 +10,6 @@ import json
 import math
 import os
 import sys
-from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -22,6 +21,7 @@ from rich.table import Table
 
 from baretether import __version__
 from baretether.errors import MissionError
+from baretether.examples import EXAMPLES, example_text
 from baretether.interrupts import deferred_interrupts
 
 if TYPE_CHECKING:
@@ -37,7 +37,6 @@ app = typer.Typer(
 console = Console()
 err = Console(stderr=True)
 
-EXAMPLES = ("betsma_manual", "cryosat")
 
 SetOption = Annotated[
     list[str] | None,
@@ -65,11 +64,6 @@ def fail(message: str) -> None:
     """Print a user error (no traceback) and exit with code 2."""
     err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code=2)
-
-
-def example_text(name: str) -> str:
-    """The text of a bundled example mission file."""
-    return resources.files("baretether.examples").joinpath(f"{name}.toml").read_text("utf-8")
 
 
 @app.callback()
@@ -564,25 +558,14 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
 @app.command()
 def report(run: RunArg) -> None:
     """Write report.html: inputs, key numbers and all figures, in one self-contained page."""
-    from baretether.io.plots import PLOT_TYPES, plot_runs
-    from baretether.io.report import html_report
-    from baretether.io.results import ResultFileError, read_history, read_summary
+    from baretether.io.report import write_report
+    from baretether.io.results import ResultFileError
 
     folder = _run_folder(run)
-    figures = sorted(folder.glob("*.png"))
-    if (folder / "history.csv").exists() and (folder / "summary.json").exists():
-        data = [(folder.name, read_history(folder), read_summary(folder))]
-        figures = []
-        for kind in PLOT_TYPES:
-            figures += plot_runs(data, kind, folder / kind)
-        figures += sorted(p for p in folder.glob("design*.png"))
-    from baretether.io.atomic import write_text_atomic
-
     try:
-        page = html_report(folder, figures)
+        path = write_report(folder)
     except ResultFileError as exc:
         fail(str(exc))
-    path = write_text_atomic(folder / "report.html", page)
     err.print(f"wrote {path}")
 
 

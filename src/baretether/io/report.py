@@ -59,3 +59,22 @@ def _fmt(value) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     return str(value)
+
+
+def write_report(folder: Path) -> Path:
+    """Draw a run's figures (every kind, for a deorbit) and write its report.html; returns its
+    path. Raises io.results.ResultFileError when the folder has no readable result. The one
+    writer of reports: ``baretether report`` and the web page's download both call it."""
+    from baretether.io.atomic import write_text_atomic
+    from baretether.io.plots import PLOT_TYPES, plot_runs
+    from baretether.io.results import read_history, read_summary
+
+    folder = Path(folder)
+    figures = sorted(folder.glob("*.png"))
+    if (folder / "history.csv").exists() and (folder / "summary.json").exists():
+        data = [(folder.name, read_history(folder), read_summary(folder))]
+        figures = []
+        for kind in PLOT_TYPES:
+            figures += plot_runs(data, kind, folder / kind)
+        figures += sorted(p for p in folder.glob("design*.png"))
+    return write_text_atomic(folder / "report.html", html_report(folder, figures))

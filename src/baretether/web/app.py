@@ -349,7 +349,7 @@ def create_app(project: Path, host: str = "127.0.0.1"):
 
     @app.get("/api/example")
     def example() -> dict:
-        from baretether.cli import example_text
+        from baretether.examples import example_text
 
         return _mission_json(mission_from_toml(example_text("betsma_manual")))
 
@@ -450,11 +450,12 @@ def create_app(project: Path, host: str = "127.0.0.1"):
     def download(name: str, file: str):
         folder = _folder(project, name)
         if file == "report.html" and not (folder / file).exists():
-            from typer.testing import CliRunner
+            from baretether.io.report import write_report
 
-            from baretether.cli import app as cli
-
-            CliRunner().invoke(cli, ["report", str(folder)])
+            try:
+                write_report(folder)
+            except ResultFileError:
+                raise HTTPException(404, f"{name} has no result to report") from None
         if file not in DOWNLOADS or not _inside(project, folder / file, regular_file=True):
             raise HTTPException(404, f"{file} is not in {name}")
         return FileResponse(folder / file, filename=f"{name}_{file}")
