@@ -252,6 +252,15 @@ def deorbit(
             "--plots", help="Also draw the run's figures (as `baretether plot RUN` does)."
         ),
     ] = False,
+    years: Annotated[
+        float | None,
+        typer.Option(
+            "--years",
+            help="Time limit in years (sets numerics.max_days; e.g. 25 to check the 25-year rule).",
+            min=0.001,
+            max=100.0,
+        ),
+    ] = None,
 ) -> None:
     """Simulate the deorbit of the mission (circular model or DROMO) into a run folder."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -259,6 +268,8 @@ def deorbit(
     from baretether.cache import set_reporter
     from baretether.io import results
 
+    if years is not None:
+        set_ = [*(set_ or []), f"numerics.max_days={years * 365.25!r}"]
     mission = read_mission(mission_file, set_)
     cases: list[tuple[str | None, list[str]]] = [(None, list(set_ or []))]
     if scan:
@@ -929,6 +940,22 @@ def _print_summary(label: str | None, summary: dict) -> None:
                 f"{summary['energy_harvested_kWh']:.1f} kWh",
             )
         )
+    lifetime = summary.get("lifetime")
+    if lifetime:
+        for rule in (5, 25):
+            met = lifetime[f"meets_{rule}_year_rule"]
+            words = {True: "met", False: "not met"}.get(
+                met, f"undecided (the run ended at {lifetime['years']:.2f} years)"
+            )
+            rows.append((f"{rule}-year rule", words))
+        if "mean_altitude_reached_km" in lifetime:
+            rows.append(
+                (
+                    "reached (mean altitude)",
+                    f"{lifetime['mean_altitude_reached_km']:.1f} km, falling "
+                    f"{lifetime['decay_rate_km_per_day']:.3g} km/day at the end",
+                )
+            )
     solar = summary.get("solar_activity") or {}
     if solar:
         rows.append(("solar activity", _solar_words(solar)))

@@ -18,6 +18,7 @@ from typer.testing import CliRunner
 
 from baretether.cli import app, example_text
 from baretether.config import mission_from_toml
+from baretether.constants import EARTH_RADIUS_M
 from baretether.mission.deorbit import run_deorbit
 from baretether.mission.summary import deorbit_summary
 
@@ -253,3 +254,46 @@ def test_warnings_for_extrapolated_field_synthetic_cycle_and_no_current() -> Non
         overrides=[*circular, "tether.length_km=0.1", "numerics.max_days=5.0"],
     )
     assert "the tether carried no current during the whole run" in run_deorbit(short).warnings
+
+
+def test_lifetime_verdict(circular_runs) -> None:
+    """Issue 15, item 5: the 5- and 25-year rules (IADC/ISO 24113 and FCC 2022: reach the
+    final altitude within the span). A deorbit of 161–196 days meets both; a run stopped by its
+    time limit before 5 years leaves both undecided and reports its mean altitude a − R_E and
+    decay rate over its last tenth (checked here against the history by hand); a run past 5
+    years that did not arrive fails the 5-year rule and leaves the 25-year one undecided."""
+    from baretether.mission.summary import lifetime_verdict
+
+    dromo, circular, mission = circular_runs
+    for result in (dromo, circular):
+        verdict = deorbit_summary(mission, result)["lifetime"]
+        assert verdict["meets_5_year_rule"] is True and verdict["meets_25_year_rule"] is True
+        assert "mean_altitude_reached_km" not in verdict
+    text = example_text("betsma_manual")
+    circ = ['numerics.integrator="circular"', "numerics.step=3600.0", 'numerics.stop="time"']
+    short = run_deorbit(mission_from_toml(text, overrides=[*circ, "numerics.max_days=40.0"]))
+    verdict = lifetime_verdict(short)
+    assert verdict["meets_5_year_rule"] is None and verdict["meets_25_year_rule"] is None
+    c = short.columns
+    a = c["semi_major_axis_km"] - EARTH_RADIUS_M / 1e3
+    k = int(np.searchsorted(c["time_days"], c["time_days"][-1] - 4.0))
+    by_hand = (a[k] - a[-1]) / (c["time_days"][-1] - c["time_days"][k])
+    assert verdict["decay_rate_km_per_day"] == pytest.approx(by_hand, rel=1e-12)
+    assert verdict["mean_altitude_reached_km"] == pytest.approx(a[-1])
+    heavy = [*circ[:2], "satellite.mass_kg=1e5", "tether.length_km=0.1", "numerics.max_days=2200"]
+    slow = lifetime_verdict(run_deorbit(mission_from_toml(text, overrides=heavy)))
+    assert slow["meets_5_year_rule"] is False and slow["meets_25_year_rule"] is None
+
+
+def test_cli_years_sets_the_time_limit(tmp_path: Path) -> None:
+    """`deorbit --years Y` is numerics.max_days = 365.25 Y; the summary prints the rules."""
+    mission = tmp_path / "m.toml"
+    mission.write_text(example_text("betsma_manual"))
+    runner = CliRunner()
+    args = ["deorbit", str(mission), "--out", str(tmp_path / "r"), "--years", "0.01"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["status"] == "time-limit"
+    assert summary["deorbit_time_days"] == pytest.approx(3.6525, abs=0.01)
+    assert "5-year rule" in result.output and "undecided" in result.output

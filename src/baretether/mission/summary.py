@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission
+from baretether.constants import EARTH_RADIUS_M
 from baretether.mission.result import DeorbitResult
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
 from baretether.physics.stability import (
@@ -52,12 +53,50 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "solar_activity": dict(result.solar),
     }
     summary.update(circuit_totals(result))
+    if mission.orbit.target_altitude_km is None:  # a reboost has no lifetime to judge
+        summary["lifetime"] = lifetime_verdict(result)
     budget = budget_for(mission, result)
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
     summary["tether_system_mass_ratio"] = budget.fraction
     summary["stability"] = add_stability_columns(mission, result, budget)
     return summary
+
+
+LIFETIME_RULES_YEARS = (5, 25)
+"""The post-mission disposal rules a deorbit is judged by: 25 years (IADC Space Debris
+Mitigation Guidelines §5.3.2, ISO 24113) and 5 years (US FCC, 47 CFR §25.114(d)(14)(vii), 2022;
+ESA's Zero Debris approach)."""
+JULIAN_YEAR_DAYS = 365.25
+
+
+def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
+    """Whether the run meets each rule of :data:`LIFETIME_RULES_YEARS`, i.e. reached the final
+    altitude within that span: True or False, or None when the run ended (time limit or
+    interruption) before the span was over, undecided. A run that did not reach the final
+    altitude also reports where it ended: the mean altitude a − R_E and its mean decay rate over
+    the last tenth of the run (at least its last day), in km/day (no extrapolation: the decay
+    speeds up as the orbit falls)."""
+    c = result.columns
+    days = c["time_days"]
+    years = float(days[-1]) / JULIAN_YEAR_DAYS
+    reached = result.status == "final-altitude"
+    verdict: dict[str, Any] = {"years": years}
+    for rule in LIFETIME_RULES_YEARS:
+        if reached:
+            verdict[f"meets_{rule}_year_rule"] = years <= rule
+        else:
+            verdict[f"meets_{rule}_year_rule"] = False if years >= rule else None
+    if not reached:
+        mean_altitude = c["semi_major_axis_km"] - EARTH_RADIUS_M / 1e3
+        window = max(0.1 * float(days[-1]), min(1.0, float(days[-1])))
+        k = int(np.searchsorted(days, days[-1] - window))
+        span = float(days[-1] - days[k])
+        verdict["mean_altitude_reached_km"] = float(mean_altitude[-1])
+        verdict["decay_rate_km_per_day"] = (
+            float(mean_altitude[k] - mean_altitude[-1]) / span if span > 0 else 0.0
+        )
+    return verdict
 
 
 def circuit_totals(result: DeorbitResult) -> dict[str, float]:
