@@ -1,9 +1,12 @@
 """baretether: mission analysis for de-orbiting satellites with bare electrodynamic tape tethers.
 
-The public API grows with the package; today:
+The public API (:mod:`baretether.api`, imported on first use):
 
-- :func:`load_mission`, :class:`Mission`: read and validate a mission file.
-- :func:`baretether.physics.oml.solve_bare_tether`: the normalized bare-tether current problem.
+- :func:`deorbit`, :func:`optimize`: run a mission (a Mission, a TOML path or TOML text, plus
+  ``--set``-style overrides) into a result with ``.summary``, ``.history`` (pandas), ``.plot()``
+  and ``.save()``.
+- :func:`load_mission`, :func:`example`, :class:`Mission`: read and validate a mission.
+- :class:`MissionError`: what a bad mission raises (field, value, what is allowed).
 """
 
 import os as _os
@@ -54,17 +57,27 @@ _set_numba_cache_dir()
 __version__ = "0.1.0"
 
 __all__ = [
+    "DeorbitRun",
+    "DesignRun",
     "Mission",
     "MissionError",
     "__version__",
+    "deorbit",
+    "example",
     "load_mission",
     "mission_from_toml",
     "mission_to_toml",
+    "optimize",
 ]
 
 _LAZY = {
+    "DeorbitRun": "baretether.api",
+    "DesignRun": "baretether.api",
+    "deorbit": "baretether.api",
+    "optimize": "baretether.api",
+    "example": "baretether.api",
+    "load_mission": "baretether.api",
     "Mission": "baretether.config",
-    "load_mission": "baretether.config",
     "mission_from_toml": "baretether.config",
     "mission_to_toml": "baretether.config",
     "MissionError": "baretether.errors",

@@ -318,8 +318,8 @@ def _deorbit_cases(
     interrupted. Figures only with ``plots``: matplotlib alone costs ~0.8 s of start-up, most of
     a short run (issue 19)."""
     from baretether.io import results
+    from baretether.io.runs import deorbit_record, write_deorbit_results
     from baretether.mission.deorbit import run_deorbit
-    from baretether.mission.summary import deorbit_summary
 
     for k, (label, overrides) in enumerate(cases):
         case = read_mission(mission_file, overrides)
@@ -327,13 +327,14 @@ def _deorbit_cases(
         result = run_deorbit(case, progress=lambda d, task=task: bar.update(task, days=d))
         # a further Ctrl-C while the results are written waits until they are on disk
         with deferred_interrupts() as late:
-            summary = deorbit_summary(case, result)
-            summary["versions"] = results.model_versions()
+            summary = deorbit_record(case, result)
             if label is None:
-                results.write_history(folder, result.columns)
-                results.write_summary(folder, summary)
-                if plots:
-                    _draw_figures([folder], None, folder)
+                figures: tuple[str, ...] = ()
+                if plots:  # matplotlib only when asked
+                    from baretether.io.plots import PLOT_TYPES
+
+                    figures = PLOT_TYPES
+                write_deorbit_results(folder, case, result, figures, summary)
             else:  # one history per scan value, like BETsMA's F_Orbit_%%%.dat
                 results.write_text_atomic(
                     folder / f"history_{k:04d}.csv", results.history_csv(result.columns)
@@ -394,7 +395,7 @@ def optimize(
         altitudes_km=(result.profiles.altitudes_m / 1e3).tolist(),
     )
     results.write_text_atomic(
-        folder / "optimum.json", json.dumps(results._jsonable(optimum), indent=2) + "\n"
+        folder / "optimum.json", json.dumps(results.jsonable(optimum), indent=2) + "\n"
     )
     plot_design(result, folder)
     table = Table(title="optimum", title_justify="left", show_edge=False)

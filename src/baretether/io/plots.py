@@ -189,22 +189,28 @@ def continuous_degrees(angles_deg):
 
 
 def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list[Path]:
-    """One diagnostic figure for one or several runs overlaid. ``runs`` holds (label, history
-    columns, summary) for each run; x axis in days."""
+    """:func:`runs_figure`, written as ``stem``.png and .svg."""
+    return _save(runs_figure(runs, kind), stem)
+
+
+def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):
+    """One diagnostic figure (a matplotlib Figure) for one or several runs overlaid. ``runs``
+    holds (label, history columns, summary) for each run; x axis in days."""
     import numpy as np
 
     if kind not in PLOT_TYPES:
         raise ValueError(f"plot type {kind!r}: must be one of {', '.join(PLOT_TYPES)}")
     if kind == "mass":
-        return _plot_masses(runs, stem)
+        return _masses_figure(runs)
     if kind == "orbit":
-        return _plot_orbit(runs, stem)
+        return _orbit_figure(runs)
     panels = PANELS[kind]
     cols = 3 if len(panels) > 4 else 2
     rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(
         rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False, constrained_layout=True
     )
+    dense = False
     for ax, (name, label, scale) in zip(axes.flat, panels, strict=False):
         for k, (run_label, h, _) in enumerate(runs):
             if name not in h:
@@ -217,7 +223,8 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
             if days.size > 20 * max(days[-1], 1.0):
                 # a propagated history oscillates within each orbit: show it faintly, and its
                 # daily mean (and maximum, for the peak quantities) on top
-                ax.plot(days, y, lw=0.3, alpha=0.25, color=color)
+                ax.plot(days, y, lw=0.3, alpha=0.25, color=color, label=f"{run_label} along orbit")
+                dense = True
                 day, mean, peak = daily_mean_and_max(days, y)
                 ax.plot(day, mean, lw=1.4, color=color, label=f"{run_label} daily mean")
                 if name in ("I_max_A", "V_max_V"):
@@ -233,8 +240,11 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
         ax.grid(True, alpha=0.3)
     for ax in list(axes.flat)[len(panels) :]:
         ax.set_visible(False)
-    if len(runs) > 1:
-        axes.flat[0].legend(fontsize=8)
+    # a legend wherever a panel shows more than one kind of line (runs, or the band, daily
+    # mean and maximum of a propagated history)
+    for ax in list(axes.flat)[: len(panels)]:
+        if (len(runs) > 1 or dense) and len(ax.get_legend_handles_labels()[0]) > 1:
+            ax.legend(fontsize=7)
     fig.suptitle(
         {
             "elements": "Orbital elements",
@@ -244,7 +254,7 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
             "stability": "Dynamic stability indicators",
         }[kind]
     )
-    return _save(fig, stem)
+    return fig
 
 
 def daily_mean_and_max(days, y):
@@ -259,7 +269,7 @@ def daily_mean_and_max(days, y):
     return keys + 0.5, mean, peak
 
 
-def _plot_orbit(runs, stem: Path) -> list[Path]:
+def _orbit_figure(runs):
     fig, (ax1, ax2) = plt.subplots(
         1, 2, figsize=(11, 4.2), constrained_layout=True, gridspec_kw={"width_ratios": [1.6, 1]}
     )
@@ -301,10 +311,10 @@ def _plot_orbit(runs, stem: Path) -> list[Path]:
     ax2.set_ylabel("altitude [km]")
     ax2.grid(True, alpha=0.3)
     ax2.legend(fontsize=7)
-    return _save(fig, stem)
+    return fig
 
 
-def _plot_masses(runs, stem: Path) -> list[Path]:
+def _masses_figure(runs):
     import numpy as np
 
     keys = [
@@ -336,7 +346,7 @@ def _plot_masses(runs, stem: Path) -> list[Path]:
     ax.grid(True, axis="y", alpha=0.3)
     if len(runs) > 1:
         ax.legend(fontsize=8)
-    return _save(fig, stem)
+    return fig
 
 
 def plot_scan(rows: list[dict], parameter: str, stem: Path) -> list[Path]:

@@ -103,11 +103,11 @@ def write_history(folder: Path, columns: dict[str, np.ndarray]) -> None:
     os.replace(tmp, folder / "history.parquet")
 
 
-def _jsonable(value: Any) -> Any:
+def jsonable(value: Any) -> Any:
     if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
+        return {k: jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
+        return [jsonable(v) for v in value]
     if isinstance(value, np.generic):
         value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
@@ -118,7 +118,7 @@ def _jsonable(value: Any) -> Any:
 
 
 def write_summary(folder: Path, summary: dict[str, Any]) -> None:
-    write_text_atomic(folder / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n")
+    write_text_atomic(folder / "summary.json", json.dumps(jsonable(summary), indent=2) + "\n")
 
 
 def write_mission(folder: Path, mission: Mission) -> None:

@@ -198,23 +198,22 @@ class Jobs:
         folder = None
         try:
             if kind == "deorbit":
-                from baretether.io.plots import plot_mass_budget
+                from baretether.io.runs import write_deorbit_results
                 from baretether.mission.deorbit import run_deorbit
-                from baretether.mission.summary import budget_for, deorbit_summary
 
                 folder = results.new_run_folder(self.project, "run")
                 results.write_mission(folder, mission)
+                results.append_log(folder, "deorbit (web page)")
                 result = run_deorbit(mission, progress=progress)
-                summary = deorbit_summary(mission, result)
-                summary["versions"] = results.model_versions()
-                results.write_history(folder, result.columns)
-                results.write_summary(folder, summary)
-                plot_mass_budget(budget_for(mission, result), folder / "mass")
+                summary = write_deorbit_results(folder, mission, result, figures=("mass",))
+                results.append_log(
+                    folder, f"case: {result.status}, {summary['deorbit_time_days']:.2f} days"
+                )
                 self._update(
                     job,
                     status="cancelled" if result.status == "interrupted" else "done",
                     run=folder.name,
-                    result=results._jsonable(summary),
+                    result=results.jsonable(summary),
                 )
             else:
                 from baretether.design.optimize import optimize
@@ -223,7 +222,7 @@ class Jobs:
                 folder = results.new_run_folder(self.project, "opt")
                 results.write_mission(folder, mission)
                 result = optimize(mission)
-                optimum = results._jsonable(dict(result.optimum, notes=result.notes))
+                optimum = results.jsonable(dict(result.optimum, notes=result.notes))
                 results.write_text_atomic(folder / "designs.csv", results.history_csv(result.table))
                 results.write_text_atomic(
                     folder / "optimum.json", json.dumps(optimum, indent=2) + "\n"
@@ -512,11 +511,11 @@ def _inside(project: Path, path: Path, regular_file: bool = False) -> bool:
 def _mission_json(mission: Mission) -> dict:
     """The mission as JSON-able nested dicts (dates as ISO strings)."""
     from baretether.config import mission_to_dict
-    from baretether.io.results import _jsonable
+    from baretether.io.results import jsonable
 
     data = mission_to_dict(mission)
     data.pop("uncertainty", None)
-    return _jsonable(data)
+    return jsonable(data)
 
 
 FILE_FIELDS = (("models", "debris_table"), ("models", "space_weather_file"))

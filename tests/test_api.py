@@ -1,0 +1,76 @@
+"""The Python API (baretether.api, issue 17): missions from a Mission, a path or text with
+overrides; results with a summary, a pandas history, matplotlib figures and the CLI's folder;
+exceptions, not error keys. The numbers are the CLI's own (same functions underneath): the test
+checks the API gives the same, and the documented example script runs."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import baretether as bt
+from baretether.cli import example_text
+from baretether.io.results import read_result
+
+SHORT = ['numerics.integrator="circular"', "numerics.step=3600.0", 'numerics.stop="time"']
+
+
+@pytest.fixture(scope="module")
+def run() -> bt.DeorbitRun:
+    return bt.deorbit(bt.example("betsma_manual"), overrides=[*SHORT, "numerics.max_days=15.0"])
+
+
+def test_missions_from_a_mission_a_path_or_text(tmp_path: Path) -> None:
+    text = example_text("betsma_manual")
+    path = tmp_path / "m.toml"
+    path.write_text(text)
+    from_text = bt.load_mission(text, ["tether.length_km=3.0"])
+    from_path = bt.load_mission(path, ["tether.length_km=3.0"])
+    from_mission = bt.load_mission(bt.example(), ["tether.length_km=3.0"])
+    assert from_text == from_path == from_mission
+    assert from_text.tether.length_m == 3000.0
+    with pytest.raises(bt.MissionError, match=r"tether\.width_cm"):
+        bt.load_mission(text, ["tether.width_cm=-1"])
+    with pytest.raises(ValueError, match="must be one of"):
+        bt.example("nope")
+
+
+def test_deorbit_result(run: bt.DeorbitRun, tmp_path: Path) -> None:
+    assert run.summary["status"] == "time-limit"
+    assert run.summary["deorbit_time_days"] == pytest.approx(15.0, abs=0.05)
+    history = run.history
+    assert type(history).__name__ == "DataFrame" and len(history) == len(
+        run.result.columns["time_s"]
+    )
+    assert {"time_days", "altitude_km", "I_av_A", "cut_probability"} <= set(history.columns)
+    figure = run.plot("electrical")
+    assert len(figure.axes) >= 4 and all(ax.lines for ax in figure.axes if ax.get_visible())
+    folder = run.save(tmp_path / "project", figures=("mass",))
+    name, saved = read_result(folder)
+    assert name == "summary.json"
+    assert saved["deorbit_time_days"] == run.summary["deorbit_time_days"]
+    assert {p.name for p in folder.iterdir()} >= {
+        "mission.toml", "history.csv", "summary.json", "run.log", "mass.png"
+    }  # fmt: skip
+
+
+def test_optimize_raises_for_an_impossible_grid() -> None:
+    grid = [
+        'optimization.parameters=["thickness"]',
+        "optimization.thickness_um={min = 50.0, max = 10000.0, step = 4950.0}",
+        "tether.width_cm=0.5",
+    ]
+    with pytest.raises(ValueError, match="larger than a width"):
+        bt.optimize(bt.example(), grid)
+
+
+def test_the_documented_example_runs(tmp_path: Path) -> None:
+    script = Path(__file__).parent.parent / "docs" / "examples" / "from_python.py"
+    out = subprocess.run(
+        [sys.executable, str(script), str(tmp_path)], capture_output=True, text=True, check=True
+    ).stdout
+    assert "final-altitude" in out and "run folder:" in out
+    assert (tmp_path / "electrical.png").exists() and list(tmp_path.glob("run_*/summary.json"))
