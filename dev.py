@@ -31,18 +31,21 @@ def run(*args: str | Path) -> None:
         sys.exit(code)
 
 
-def setup() -> None:
-    """Create the virtual environment and install the package with its test extras."""
+def setup(extras: str = "[test]") -> None:
+    """Create the virtual environment and install the package: with its test extras for
+    ``test`` and ``bench``, without them for ``demo`` (a smaller environment). Reinstalled when
+    pyproject.toml changes or when extras are needed that are not installed."""
     stamp = VENV / ".baretether-installed"
     want = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
-    if stamp.exists() and stamp.read_text() == want:
+    have = stamp.read_text().split() if stamp.exists() else []
+    if have and have[0] == want and (not extras or extras in have[1:]):
         return
     if not (BIN / "python").exists():
         print(f"+ creating virtual environment {VENV}", flush=True)
         venv.EnvBuilder(with_pip=True).create(VENV)
     run(BIN / "python", "-m", "pip", "install", "--quiet", "--upgrade", "pip")
-    run(BIN / "python", "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[test]")
-    stamp.write_text(want)
+    run(BIN / "python", "-m", "pip", "install", "--quiet", "-e", f"{ROOT}{extras}")
+    stamp.write_text(f"{want} {extras}".strip())
 
 
 def demo() -> None:
@@ -60,9 +63,10 @@ def bench() -> None:
 
 
 TASKS = {"demo": demo, "test": test, "bench": bench, "setup": lambda: None}
+EXTRAS = {"demo": ""}  # the others install the test extras
 
 if __name__ == "__main__":
     if len(sys.argv) < 2 or sys.argv[1] not in TASKS:
         sys.exit(f"usage: python3 dev.py {{{'|'.join(TASKS)}}}")
-    setup()
+    setup(EXTRAS.get(sys.argv[1], "[test]"))
     TASKS[sys.argv[1]]()
