@@ -13,8 +13,8 @@ The environment tables (:func:`shared_arrays`) are kept in the form the kernels 
 file per array in a ``<key>.mapped`` folder, and loaded by one copy from a memory map: 0.1 s a
 process instead of 0.29 s to read the zipped float16 copy and convert it (issue 19). A copy, not
 the map itself: the kernels' scattered look-ups on a file map go through 4 KB pages (no
-transparent huge pages for files) and were measured 20 % slower, which a long mission pays many
-times over.
+transparent huge pages for files) and were measured ~12 % slower (A/B, same process), which
+a long mission pays many times over.
 
 The folder is bounded: after each new entry, the least recently used entries beyond
 ``$BARETETHER_CACHE_LIMIT_MB`` (default 2048 MB) are removed, never one this process has used;

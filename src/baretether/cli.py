@@ -943,7 +943,9 @@ def _print_summary(label: str | None, summary: dict) -> None:
         )
     lifetime = summary.get("lifetime")
     if lifetime:
-        for rule in (5, 25):
+        from baretether.mission.summary import LIFETIME_RULES_YEARS
+
+        for rule in LIFETIME_RULES_YEARS:
             met = lifetime[f"meets_{rule}_year_rule"]
             words = {True: "met", False: "not met"}.get(
                 met, f"undecided (the run ended at {lifetime['years']:.2f} years)"

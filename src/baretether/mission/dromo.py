@@ -47,19 +47,30 @@ N_HIST = HIST_DIAG + N_DIAG
 
 
 @njit(cache=True)
+def frame_columns(e1: float, e2: float, e3: float, e4: float):
+    """u₁, u₂, k of the ideal frame from the quaternion η = (e1, e2, e3, e4) (scalar e4), as nine
+    scalars (x, y, z of each column in turn): the allocation-free form of :func:`frame`."""
+    return (
+        1.0 - 2.0 * (e2 * e2 + e3 * e3),
+        2.0 * (e1 * e2 + e3 * e4),
+        2.0 * (e1 * e3 - e2 * e4),
+        2.0 * (e1 * e2 - e3 * e4),
+        1.0 - 2.0 * (e1 * e1 + e3 * e3),
+        2.0 * (e2 * e3 + e1 * e4),
+        2.0 * (e1 * e3 + e2 * e4),
+        2.0 * (e2 * e3 - e1 * e4),
+        1.0 - 2.0 * (e1 * e1 + e2 * e2),
+    )
+
+
+@njit(cache=True)
 def frame(eta: np.ndarray) -> np.ndarray:
     """Columns u₁, u₂, k of the ideal frame from the quaternion η (scalar η₄)."""
-    x, y, z, w = eta[0], eta[1], eta[2], eta[3]
+    c = frame_columns(eta[0], eta[1], eta[2], eta[3])
     R = np.empty((3, 3))
-    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    R[0, 1] = 2.0 * (x * y - z * w)
-    R[0, 2] = 2.0 * (x * z + y * w)
-    R[1, 0] = 2.0 * (x * y + z * w)
-    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    R[1, 2] = 2.0 * (y * z - x * w)
-    R[2, 0] = 2.0 * (x * z - y * w)
-    R[2, 1] = 2.0 * (y * z + x * w)
-    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    for j in range(3):
+        for i in range(3):
+            R[i, j] = c[3 * j + i]
     return R
 
 
@@ -134,8 +145,8 @@ def rhs(
 ) -> np.ndarray:
     """dy/dσ (module doc); also fills ``diag`` at this state.
 
-    The ideal frame, r̂ and ĵ are scalars here (as in :func:`frame` and :func:`dromo_to_state`,
-    written out): only the state arrays handed to the force model are allocated (issue 19)."""
+    The ideal frame (:func:`frame_columns`), r̂ and ĵ are scalars here: only the state arrays
+    handed to the force model are allocated (issue 19)."""
     z1, z2, z3 = y[1], y[2], y[3]
     c, s_ = math.cos(sigma), math.sin(sigma)
     s = 1.0 + z1 * c + z2 * s_
@@ -147,22 +158,7 @@ def rhs(
     omega_c = V_c / L_c
     t = t_origin + y[0] / omega_c
     e1, e2, e3, e4 = y[4], y[5], y[6], y[7]
-    # columns u₁, u₂, k of the ideal frame (frame(η))
-    u1x, u1y, u1z = (
-        1.0 - 2.0 * (e2 * e2 + e3 * e3),
-        2.0 * (e1 * e2 + e3 * e4),
-        2.0 * (e1 * e3 - e2 * e4),
-    )
-    u2x, u2y, u2z = (
-        2.0 * (e1 * e2 - e3 * e4),
-        1.0 - 2.0 * (e1 * e1 + e3 * e3),
-        2.0 * (e2 * e3 + e1 * e4),
-    )
-    kx, ky, kz = (
-        2.0 * (e1 * e3 + e2 * e4),
-        2.0 * (e2 * e3 - e1 * e4),
-        1.0 - 2.0 * (e1 * e1 + e2 * e2),
-    )
+    u1x, u1y, u1z, u2x, u2y, u2z, kx, ky, kz = frame_columns(e1, e2, e3, e4)
     rx, ry, rz = c * u1x + s_ * u2x, c * u1y + s_ * u2y, c * u1z + s_ * u2z
     jx, jy, jz = -s_ * u1x + c * u2x, -s_ * u1y + c * u2y, -s_ * u1z + c * u2z
     rn = L_c / (z3 * z3 * s)

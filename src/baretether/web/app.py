@@ -135,8 +135,6 @@ class Jobs:
     once running (it has no progress reports). :meth:`shutdown` cancels everything (the server's
     Ctrl-C)."""
 
-    FINAL = ("done", "failed", "cancelled")
-
     def __init__(self, project: Path, workers: int = 2):
         self.project = project
         self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="baretether-job")
