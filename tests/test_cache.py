@@ -130,3 +130,13 @@ def test_cache_commands(tmp_path, monkeypatch: pytest.MonkeyPatch) -> None:
     cleared = runner.invoke(app, ["cache", "clear", "--kind", "cli-test"])
     assert cleared.exit_code == 0 and "removed 1 entries" in cleared.output
     assert not list(tmp_path.glob("cli-test-*.npz"))
+
+
+def test_a_bad_cache_limit_is_reported(monkeypatch: pytest.MonkeyPatch, messages) -> None:
+    """A $BARETETHER_CACHE_LIMIT_MB that is not a size names itself and the default used."""
+    from baretether.cache import DEFAULT_LIMIT_MB, limit_bytes
+
+    for text in ("lots", "-5", "nan"):
+        monkeypatch.setenv("BARETETHER_CACHE_LIMIT_MB", text)
+        assert limit_bytes() == DEFAULT_LIMIT_MB * 1e6
+        assert "BARETETHER_CACHE_LIMIT_MB" in messages[-1] and repr(text) in messages[-1]

@@ -28,6 +28,7 @@ import contextlib
 import hashlib
 import io
 import json
+import math
 import os
 import shutil
 import zipfile
@@ -206,8 +207,14 @@ def limit_bytes() -> float:
     try:
         value = float(text) if text else DEFAULT_LIMIT_MB
     except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0.0):
+        report(
+            f"$BARETETHER_CACHE_LIMIT_MB = {text!r} is not a size in MB (a number ≥ 0): "
+            f"using {DEFAULT_LIMIT_MB:.0f} MB"
+        )
         value = DEFAULT_LIMIT_MB
-    return max(value, 0.0) * 1e6
+    return value * 1e6
 
 
 def _size(path: Path) -> int:
