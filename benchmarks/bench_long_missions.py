@@ -21,7 +21,6 @@ from baretether.mission.deorbit import run_deorbit
 
 LONG = [
     'numerics.integrator="circular"',
-    "numerics.step=3600.0",
     "satellite.mass_kg=1000.0",
     "tether.length_km=1.0",
     "orbit.apogee_altitude_km=850.0",
@@ -42,7 +41,7 @@ min = "2000-01-01T00:00:00Z"
 max = "2029-06-01T00:00:00Z"
 """
 )
-MC_BASE = ['numerics.integrator="circular"', "numerics.step=3600.0"]
+MC_BASE = ['numerics.integrator="circular"']
 
 
 def peak_mb() -> float:

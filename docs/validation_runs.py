@@ -3,7 +3,8 @@ as Markdown tables: the manual's example on the record with both integrators; th
 with and without plasma corotation in E_m, with IGRF and with a dipole; deorbit times across
 epochs 1990–2029; the inclination sweep of the manual's §0.7.4 style. Nothing is tuned.
 
-Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations|circuits|lwt_map ...]
+Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations|circuits|lwt_map|averaged
+...]
 (default: all).
 """
 
@@ -18,7 +19,7 @@ from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
 from baretether.mission import perturbations as pt
-from baretether.mission.circular import orbit_day_samples
+from baretether.mission.averaged import orbit_day_samples
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit
 from baretether.mission.summary import deorbit_summary
@@ -49,8 +50,6 @@ def manual() -> None:
     print("|---|---|---|---|---|---|")
     for integrator in ("dromo", "circular"):
         extra = [f'numerics.integrator="{integrator}"']
-        if integrator == "circular":
-            extra.append("numerics.step=3600.0")
         for solar in ("record", "mean"):
             s = _run(MANUAL, [*extra, f'models.solar_activity="{solar}"'])
             print(
@@ -198,8 +197,6 @@ def circuits() -> None:
     for duty in (1.0, 0.3):
         for integrator in ("circular", "dromo"):
             extra = [f"circuit.emitter_duty_cycle={duty}", f'numerics.integrator="{integrator}"']
-            if integrator == "circular":
-                extra.append("numerics.step=3600.0")
             mission = mission_from_toml(MANUAL, overrides=[*ETPACK, *extra])
             t0 = time.perf_counter()
             result = run_deorbit(mission)
@@ -245,8 +242,32 @@ def lwt_map() -> None:
         print(f"| {work:g} | {temperature:.0f} | " + " | ".join(cells) + " |")
 
 
+def averaged() -> None:
+    """The averaged model against DROMO on the cases of baretether.mission.comparison."""
+    from baretether.mission.comparison import CASES, compare
+
+    print("| case | DROMO | averaged | difference | N_c DROMO / averaged | Δi DROMO / averaged |")
+    print("|---|---|---|---|---|---|")
+    for name in CASES:
+        c = compare(name)
+        print(
+            f"| {name} | {c.dromo_days:.2f} days | {c.averaged_days:.2f} days | "
+            f"{100 * c.time_difference:+.2f} % | {100 * c.dromo_cut:.2f} / "
+            f"{100 * c.averaged_cut:.2f} % | {c.dromo_delta_i_deg:+.3f}° / "
+            f"{c.averaged_delta_i_deg:+.3f}° |"
+        )
+
+
 if __name__ == "__main__":
-    chosen = sys.argv[1:] or ["manual", "cryosat", "epochs", "inclinations", "circuits", "lwt_map"]
+    chosen = sys.argv[1:] or [
+        "manual",
+        "cryosat",
+        "epochs",
+        "inclinations",
+        "circuits",
+        "lwt_map",
+        "averaged",
+    ]
     for name in chosen:
         t0 = time.perf_counter()
         print(f"\n## {name}\n")

@@ -15,7 +15,7 @@ import baretether as bt
 from baretether.cli import example_text
 from baretether.io.results import read_result
 
-SHORT = ['numerics.integrator="circular"', "numerics.step=3600.0", 'numerics.stop="time"']
+SHORT = ['numerics.integrator="circular"', 'numerics.stop="time"']
 
 
 @pytest.fixture(scope="module")

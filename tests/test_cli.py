@@ -224,8 +224,6 @@ def test_ctrl_c_while_writing_keeps_the_results(
         "--set",
         'numerics.integrator="circular"',
         "--set",
-        "numerics.step=3600.0",
-        "--set",
         'numerics.stop="time"',
         "--set",
         "numerics.max_days=3.0",

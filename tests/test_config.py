@@ -122,8 +122,16 @@ def test_value_is_quoted(manual_toml: str) -> None:
 
 def test_missing_required_field() -> None:
     text = str(_error("[satellite]\nmass_kg = 10\n"))
-    for name in ("tether", "orbit", "epoch"):
+    for name in ("tether", "orbit"):
         assert f"{name}: is required" in text
+
+
+def test_missing_epoch_is_named() -> None:
+    """[epoch] may be left out only when a TLE gives the date (tests/test_tle.py)."""
+    from baretether.examples import example_text
+
+    text = example_text("betsma_manual").replace("[epoch]\nstart = 2013-01-01T00:00:00Z\n", "")
+    assert "epoch.start is missing" in str(_error(text))
 
 
 def test_toml_syntax_error_names_line() -> None:

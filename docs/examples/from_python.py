@@ -14,7 +14,6 @@ run = bt.deorbit(
     overrides=[
         "tether.length_km=2.0",
         'numerics.integrator="circular"',
-        "numerics.step=3600.0",
     ],
 )
 days = run.summary["deorbit_time_days"]

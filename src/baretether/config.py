@@ -71,9 +71,17 @@ DEBRIS_MODELS = (
 )
 """Flux models by name: a debris model, meteoroids alone, or a debris model plus meteoroids."""
 
-DEFAULT_STEP = {"dromo": 0.1, "circular": 3600.0}
-"""Default integration step: Δσ = 0.1 rad for DROMO (manual §0.8.2), Δt = 1 h for circular."""
-STEP_RANGE = {"dromo": (1e-4, 1.0), "circular": (1.0, 10 * 86400.0)}
+DEFAULT_STEP = {"dromo": 0.1, "averaged": 5 * 86400.0, "circular": 5 * 86400.0}
+"""Default integration step: Δσ = 0.1 rad for DROMO (manual §0.8.2); for the averaged model (and
+its e = 0 case, BETsMA's circular model) the longest step, 5 days (its error control chooses
+shorter ones where the state's rates need them)."""
+STEP_RANGE = {"dromo": (1e-4, 1.0), "averaged": (60.0, 30 * 86400.0)}
+STEP_RANGE["circular"] = STEP_RANGE["averaged"]
+INTEGRATOR_DEFAULTS = ("step", "save_every")
+"""Numerics whose defaults depend on the integrator: a resolved mission writes them only when
+set, so that it reloads, and switches integrator with one override, without a stale step."""
+DEFAULT_SAVE_EVERY = {"dromo": 5, "averaged": 1, "circular": 1}
+"""Rows saved: every 5th DROMO step (half an orbit at Δσ = 0.1), every averaged step."""
 
 
 def _field(default: Any = ..., *, unit: str = "", doc: str = "", **constraints: Any) -> Any:
@@ -276,6 +284,18 @@ class Tether(_Section):
 _ANGLE = {"unit": "deg", "ge": 0.0, "lt": 360.0}
 
 
+ORBIT_ELEMENT_FIELDS = (
+    "altitude_km",
+    "apogee_altitude_km",
+    "eccentricity",
+    "inclination_deg",
+    "raan_deg",
+    "arg_perigee_deg",
+    "true_anomaly_deg",
+)
+"""The initial elements, given or derived from a TLE or a state vector."""
+
+
 class Orbit(_Section):
     """Initial orbit: circular (``altitude_km``) or elliptical (``apogee_altitude_km`` and
     ``eccentricity``), and the final altitude that ends the deorbit."""
@@ -312,13 +332,80 @@ class Orbit(_Section):
         ge=ALTITUDE_MIN_KM,
         le=ALTITUDE_MAX_KM,
     )
-    inclination_deg: float = _field(unit="deg", doc="Inclination i", ge=0.0, le=180.0)
+    inclination_deg: float | None = _field(None, unit="deg", doc="Inclination i", ge=0.0, le=180.0)
     raan_deg: float = _field(0.0, doc="Right ascension of the ascending node Ω", **_ANGLE)
     arg_perigee_deg: float = _field(0.0, doc="Argument of perigee ω", **_ANGLE)
     true_anomaly_deg: float = _field(0.0, doc="True anomaly ν", **_ANGLE)
+    tle: list[str] | None = _field(
+        None,
+        doc="A two-line element set (two lines, or three with a name): the orbit is SGP4's "
+        "state at the epoch (which defaults to the TLE's)",
+    )
+    tle_file: str | None = _field(
+        None, doc="A NORAD catalogue file holding the satellite's TLE (with norad_id if several)"
+    )
+    norad_id: int | None = _field(None, doc="Catalogue number of the TLE in tle_file", ge=1)
+    position_km: list[float] | None = _field(
+        None, unit="km", doc="Initial position (with velocity_km_s, state_frame and epoch.start)"
+    )
+    velocity_km_s: list[float] | None = _field(None, unit="km/s", doc="Initial velocity")
+    state_frame: Literal["gei", "teme", "ecef"] = _field(
+        "gei",
+        doc="Frame of position_km/velocity_km_s: 'gei' or 'teme' (the same here: the inertial "
+        "frame turned to Earth-fixed by GMST, see baretether.tle), or 'ecef' (Earth-fixed)",
+    )
+
+    @property
+    def start_source(self) -> str | None:
+        """'tle', 'tle_file' or 'state' when the orbit comes from one (None: from elements)."""
+        if self.tle is not None:
+            return "tle"
+        if self.tle_file is not None:
+            return "tle_file"
+        if self.position_km is not None or self.velocity_km_s is not None:
+            return "state"
+        return None
 
     @model_validator(mode="after")
     def _check(self) -> Orbit:
+        sources = [
+            name
+            for name, given in (
+                ("tle", self.tle is not None),
+                ("tle_file", self.tle_file is not None),
+                ("position_km/velocity_km_s", self.start_source == "state"),
+            )
+            if given
+        ]
+        if len(sources) > 1:
+            raise ValueError(f"give one start of the orbit, not {' and '.join(sources)}")
+        if sources:
+            elements = [
+                name
+                for name in ORBIT_ELEMENT_FIELDS
+                if name in self.model_fields_set and getattr(self, name) is not None
+            ]
+            if elements:
+                raise ValueError(
+                    f"orbit.{sources[0]} gives the orbit: leave out {', '.join(elements)}"
+                )
+            if self.norad_id is not None and self.tle_file is None:
+                raise ValueError("norad_id goes with tle_file")
+            if self.start_source == "state":
+                for name in ("position_km", "velocity_km_s"):
+                    value = getattr(self, name)
+                    if value is None or len(value) != 3:
+                        raise ValueError(f"{name} must be a list of 3 numbers (x, y, z)")
+            return self  # the elements are derived with the epoch (Mission._resolve_orbit)
+        if self.inclination_deg is None:
+            raise ValueError(
+                "inclination_deg is missing (or give the orbit by tle, tle_file or "
+                "position_km/velocity_km_s)"
+            )
+        return self.check_elements()
+
+    def check_elements(self) -> Orbit:
+        """The checks of the initial elements and the final altitude against them."""
         if (self.altitude_km is None) == (self.apogee_altitude_km is None):
             raise ValueError(
                 "give exactly one of altitude_km (circular orbit) or apogee_altitude_km "
@@ -348,6 +435,31 @@ class Orbit(_Section):
     def e(self) -> float:
         """Initial eccentricity (0 for a circular orbit)."""
         return self.eccentricity or 0.0
+
+    def set_elements(self, r_m: Any, v_m_s: Any) -> None:
+        """Fill the elements from a GEI state (a TLE's or a state vector's, at the epoch),
+        without counting them as given (the resolved mission keeps the source instead)."""
+        from baretether.environment.time import state_to_elements
+
+        a, e, i, raan, argp, nu = state_to_elements(r_m, v_m_s)
+        if not (0.0 <= e < 1.0 and a > 0.0):
+            raise ValueError(f"the orbit's initial state is not a bound orbit (e = {e:.3f})")
+        apogee_km = (a * (1.0 + e) - EARTH_RADIUS_M) / 1e3
+        if not ALTITUDE_MIN_KM <= apogee_km <= ALTITUDE_MAX_KM:
+            raise ValueError(
+                f"the initial apogee altitude {apogee_km:.1f} km is outside "
+                f"{ALTITUDE_MIN_KM:g}–{ALTITUDE_MAX_KM:g} km"
+            )
+        values = {
+            "apogee_altitude_km": apogee_km,
+            "eccentricity": e,
+            "inclination_deg": math.degrees(i),
+            "raan_deg": math.degrees(raan) % 360.0,
+            "arg_perigee_deg": math.degrees(argp) % 360.0,
+            "true_anomaly_deg": math.degrees(nu) % 360.0,
+        }
+        self.__dict__.update(values)
+        self.check_elements()
 
     @property
     def initial_altitude_km(self) -> float:
@@ -382,8 +494,11 @@ class Orbit(_Section):
 class Epoch(_Section):
     """Start of the mission."""
 
-    start: datetime = _field(
-        unit="UTC", doc="Start of the deorbit, ISO 8601 (UTC unless an offset is given)"
+    start: datetime | None = _field(
+        None,
+        unit="UTC",
+        doc="Start of the deorbit, ISO 8601 (UTC unless an offset is given); with orbit.tle, "
+        "the TLE's epoch by default",
     )
 
     @field_validator("start", mode="before")
@@ -668,17 +783,21 @@ class Models(_Section):
 class Numerics(_Section):
     """Integrator settings (manual §0.6.2.2, 'Numerical Parameters')."""
 
-    integrator: Literal["circular", "dromo"] = _field(
-        "dromo", doc="'circular' (orbit-averaged dH/dt) or 'dromo' (full perturbed motion)"
+    integrator: Literal["dromo", "averaged", "circular"] = _field(
+        "dromo",
+        doc="'dromo' (full perturbed motion), 'averaged' (mean elements under orbit-averaged "
+        "forces) or 'circular' (the averaged model from BETsMA's circular orbit, e = 0)",
     )
     step: float | None = _field(
         None,
-        doc="Step: Δσ [rad] for dromo (default 0.1), Δt [s] for circular (default 3600)",
+        doc="Step: Δσ [rad] for dromo (default 0.1); the longest Δt [s] for averaged and "
+        "circular (default 432000, 5 days)",
         gt=0.0,
     )
     tolerance: float | None = _field(
         None,
-        doc="Relative tolerance: when given, an adaptive embedded scheme replaces fixed RK4",
+        doc="Relative tolerance: for dromo, when given, an adaptive embedded scheme replaces "
+        "fixed RK4; the averaged model's error control (default 1e-6)",
         ge=1e-14,
         le=1e-2,
     )
@@ -688,13 +807,20 @@ class Numerics(_Section):
     max_days: float = _field(
         9131.25, unit="days", doc="Longest simulated time (default 25 years)", gt=0.0, le=36525.0
     )
-    save_every: int = _field(5, doc="Save one point every N steps", ge=1, le=1_000_000)
+    save_every: int | None = _field(
+        None,
+        doc="Save one point every N steps (default 5 for dromo, 1 otherwise)",
+        ge=1,
+        le=1_000_000,
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Numerics:
         if self.step is None:
             # Written into __dict__ so that the filled-in default does not count as user-set.
             self.__dict__["step"] = DEFAULT_STEP[self.integrator]
+        if self.save_every is None:
+            self.__dict__["save_every"] = DEFAULT_SAVE_EVERY[self.integrator]
         low, high = STEP_RANGE[self.integrator]
         if not low <= self.step <= high:
             unit = "rad (Δσ)" if self.integrator == "dromo" else "s (Δt)"
@@ -849,7 +975,7 @@ class Mission(BaseModel):
     satellite: Satellite
     tether: Tether
     orbit: Orbit
-    epoch: Epoch
+    epoch: Epoch = Field(default_factory=Epoch)
     models: Models = Field(default_factory=Models)
     circuit: Circuit = Field(default_factory=Circuit)
     coating: Coating = Field(default_factory=Coating)
@@ -861,9 +987,46 @@ class Mission(BaseModel):
 
     @model_validator(mode="after")
     def _check(self) -> Mission:
+        self._resolve_orbit()
         self._check_electrical()
         self._check_solar_span()
         return self
+
+    def _resolve_orbit(self) -> None:
+        """The epoch and the initial elements of an orbit given by a TLE or a state vector
+        (SGP4 to the epoch; TEME used as the project's GEI, see :mod:`baretether.tle`)."""
+        orbit, source = self.orbit, self.orbit.start_source
+        if source is None:
+            if self.epoch.start is None:
+                raise ValueError("epoch.start is missing (it may be left out with orbit.tle)")
+            return
+        if source == "state":
+            if self.epoch.start is None:
+                raise ValueError("epoch.start is missing: a state vector needs its date")
+            r = [1e3 * x for x in orbit.position_km or ()]
+            v = [1e3 * x for x in orbit.velocity_km_s or ()]
+            if orbit.state_frame == "ecef":
+                r, v = _earth_fixed_to_gei(r, v, self.epoch.start)
+            orbit.set_elements(r, v)
+            return
+        from baretether.tle import parse_tle, read_tle_file, teme_state
+
+        try:
+            if source == "tle":
+                tle = parse_tle(orbit.tle or [])
+            else:
+                tle = read_tle_file(orbit.tle_file or "", orbit.norad_id and str(orbit.norad_id))
+        except ValueError as exc:
+            raise ValueError(f"orbit.{source}: {exc}") from None
+        if self.epoch.start is None:
+            self.epoch.__dict__["start"] = tle.epoch
+        try:
+            r, v = teme_state(tle, self.epoch.start)
+        except ValueError as exc:
+            raise ValueError(f"orbit.{source}: {exc}") from None
+        # the resolved mission carries the TLE itself (a run folder needs no catalogue file)
+        orbit.__dict__.update(tle=[tle.line1, tle.line2], tle_file=None, norad_id=None)
+        orbit.set_elements(r, v)
 
     def optimization_grid_problem(self) -> str | None:
         """What makes the optimization grid impossible (a thickness above a width), or None.
@@ -1052,8 +1215,31 @@ def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str]) -> dict[s
 
 
 def mission_to_dict(mission: Mission) -> dict[str, Any]:
-    """The resolved mission as plain TOML-ready dictionaries (None fields left out)."""
-    return mission.model_dump(mode="python", exclude_none=True)
+    """The resolved mission as plain TOML-ready dictionaries (None fields left out; an orbit
+    given by a TLE or a state vector keeps it, not the elements derived from it)."""
+    data = mission.model_dump(mode="python", exclude_none=True)
+    for name in INTEGRATOR_DEFAULTS:  # follow the integrator unless the user set them
+        if name not in mission.numerics.model_fields_set:
+            data["numerics"].pop(name, None)
+    if mission.orbit.start_source is not None:
+        for name in ORBIT_ELEMENT_FIELDS:
+            data["orbit"].pop(name, None)
+    if mission.orbit.start_source != "state":
+        data["orbit"].pop("state_frame", None)
+    return data
+
+
+def _earth_fixed_to_gei(r: list[float], v: list[float], when: datetime) -> tuple[Any, Any]:
+    """An Earth-fixed state at ``when`` in GEI: r = R₃(−θ) r_E, v = R₃(−θ)(v_E + ω_E × r_E)."""
+    import numpy as np
+
+    from baretether.constants import EARTH_ROTATION_RAD_S
+    from baretether.environment.time import ecef_to_gei, seconds_since_j2000
+
+    t = seconds_since_j2000(when)
+    r_e, v_e = np.asarray(r, dtype=float), np.asarray(v, dtype=float)
+    v_inertial = v_e + np.cross([0.0, 0.0, EARTH_ROTATION_RAD_S], r_e)
+    return np.asarray(ecef_to_gei(r_e, t)), np.asarray(ecef_to_gei(v_inertial, t))
 
 
 def mission_to_toml(mission: Mission) -> str:

@@ -120,8 +120,6 @@ def test_cli_optimize_then_deorbit(tmp_path) -> None:
             "--then-deorbit",
             "--set",
             'numerics.integrator="circular"',
-            "--set",
-            "numerics.step=3600.0",
         ],
     )
     assert result.exit_code == 0, result.output

@@ -19,7 +19,6 @@ from baretether.mission.summary import circuit_totals
 
 CIRCULAR = [
     'numerics.integrator="circular"',
-    "numerics.step=3600.0",
     'numerics.stop="time"',
     "numerics.max_days=20.0",
     "models.drag=false",
@@ -42,7 +41,10 @@ def test_duty_cycle_scales_the_averaged_decay() -> None:
     assert 0.27 < drop_duty / drop_full < 0.3
     on = duty.columns["emitter_on"]
     assert np.allclose(on[on > 0], 0.3)
-    assert np.allclose(duty.columns["current_fraction"], 0.3 * full.columns["current_fraction"])
+    # the rows fall at different times (the steps adapt to each decay): compare the first
+    assert duty.columns["current_fraction"][0] == pytest.approx(
+        0.3 * full.columns["current_fraction"][0], rel=1e-9
+    )
 
 
 def test_dromo_schedule_and_supply_energy() -> None:

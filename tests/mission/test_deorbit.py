@@ -1,10 +1,10 @@
 """Whole deorbits: circular model against DROMO, outputs, CLI, interruption.
 
 Measured on the manual's example made circular (800 km, 71°, 2013, 2.75 km × 1 cm × 50 µm, one
-cathode, IGRF, PyIRI with the IRI-2016 topside, NASA-91, the recorded solar activity; 2026-12-14):
-DROMO 196.3 days, circular model 182.2 days (7.2 % apart; DROMO's inclination rises by 2.5°
-during the deorbit, lowering E_m, which the circular model, at constant inclination, does not
-see). With the constant mean level (F10.7 = 140): 167.3 and 153.5 days.
+cathode, IGRF, PyIRI with the IRI-2016 topside, NASA-91, the recorded solar activity; 2026-12-15):
+DROMO 196.3 days, circular model 196.7 days (0.2 % apart; both raise the inclination by 2.48°).
+The old circular model, at constant inclination, gave 182.2 days (7.2 %). The averaged model
+against DROMO on more cases: tests/mission/test_averaged.py.
 """
 
 from __future__ import annotations
@@ -29,17 +29,15 @@ CIRCULAR = ["orbit.apogee_altitude_km=800.0", "orbit.eccentricity=0.0"]
 def circular_runs():
     text = example_text("betsma_manual")
     dromo = run_deorbit(mission_from_toml(text, overrides=CIRCULAR))
-    circ_mission = mission_from_toml(
-        text, overrides=[*CIRCULAR, 'numerics.integrator="circular"', "numerics.step=3600.0"]
-    )
+    circ_mission = mission_from_toml(text, overrides=[*CIRCULAR, 'numerics.integrator="circular"'])
     return dromo, run_deorbit(circ_mission), circ_mission
 
 
 def test_circular_model_agrees_with_dromo(circular_runs) -> None:
     dromo, circular, _ = circular_runs
     assert dromo.status == circular.status == "final-altitude"
-    assert circular.deorbit_time_days == pytest.approx(dromo.deorbit_time_days, rel=0.10)
-    assert circular.cut_probability == pytest.approx(dromo.cut_probability, rel=0.15)
+    assert circular.deorbit_time_days == pytest.approx(dromo.deorbit_time_days, rel=0.03)
+    assert circular.cut_probability == pytest.approx(dromo.cut_probability, rel=0.03)
 
 
 def test_dromo_ends_on_the_final_altitude(circular_runs) -> None:
@@ -79,18 +77,19 @@ def _low(apogee_km: float, final_km: float, *numerics: str) -> float:
 
 
 def test_circular_step_follows_a_fast_low_decay() -> None:
-    """Issue 18, defect 3: 150 → 100 km with drag took 102 s at the circular model's 1 h step
-    and 1680 s at 10 s (measured 2026-12-14). Steps now fall at most 1 km, so the default step
-    gives the converged answer (the 10 s run is the reference); at 250 → 200 km, where the decay
-    takes many orbits, it agrees with DROMO (measured 1.2 %). Below ~150 km the decay takes
-    less than an orbit and the orbit-averaged model's premise fails (DROMO: 3439 s): see
-    docs/validation.md."""
+    """Issue 18, defect 3: 150 → 100 km with drag took 102 s at the old circular model's 1 h
+    step and 1680 s at 10 s. The averaged model's error control shortens its steps where the
+    decay needs it, so the default (5-day) longest step gives the answer of a 10-minute one;
+    at 250 → 200 km, where the decay takes 19 orbits, it agrees with DROMO to one orbit. Below
+    ~150 km the decay takes less than an orbit and the orbit-averaged premise fails (DROMO:
+    3439 s): see docs/validation.md."""
     circular = ['numerics.integrator="circular"']
-    hour = _low(150.0, 100.0, *circular, "numerics.step=3600.0")
-    assert hour == pytest.approx(_low(150.0, 100.0, *circular, "numerics.step=10.0"), rel=0.005)
-    assert _low(250.0, 200.0, *circular, "numerics.step=3600.0") == pytest.approx(
-        _low(250.0, 200.0), rel=0.03
-    )
+    default = _low(150.0, 100.0, *circular)
+    assert default == pytest.approx(_low(150.0, 100.0, *circular, "numerics.step=600.0"), rel=0.005)
+    # 250 → 200 km takes 19 orbits; DROMO stops at one phase of the last, which the averaged
+    # model does not resolve: they agree to within that orbit's period (measured: 4170 s)
+    period_s = 2.0 * np.pi * np.sqrt((EARTH_RADIUS_M + 200e3) ** 3 / 398600.436233e9)
+    assert abs(_low(250.0, 200.0, *circular) - _low(250.0, 200.0)) < period_s
 
 
 def test_history_and_summary(circular_runs) -> None:
@@ -98,7 +97,8 @@ def test_history_and_summary(circular_runs) -> None:
     for result in (dromo, circular):
         cols = result.columns
         assert np.all(np.diff(cols["time_s"]) > 0)
-        assert cols["altitude_km"][-1] == pytest.approx(350.0, abs=15.0)
+        # DROMO's radius, the averaged model's mean perigee a(1 − e), end on the final altitude
+        assert cols["perigee_altitude_km"][-1] == pytest.approx(350.0, abs=5.0)
         assert np.all(np.diff(cols["cut_probability"]) >= -1e-15)
         for name in (
             "n_e_m3",
@@ -129,7 +129,7 @@ def test_history_and_summary(circular_runs) -> None:
 def test_interrupt_keeps_partial_history() -> None:
     mission = mission_from_toml(
         example_text("betsma_manual"),
-        overrides=[*CIRCULAR, 'numerics.integrator="circular"', "numerics.step=3600.0"],
+        overrides=[*CIRCULAR, 'numerics.integrator="circular"'],
     )
     calls = []
 
@@ -140,7 +140,7 @@ def test_interrupt_keeps_partial_history() -> None:
 
     result = run_deorbit(mission, progress=progress)
     assert result.status == "interrupted"
-    assert 20.0 < result.deorbit_time_days < 60.0 and len(result.columns["time_s"]) > 10
+    assert 20.0 < result.deorbit_time_days < 60.0 and len(result.columns["time_s"]) > 5
 
 
 def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
@@ -154,8 +154,6 @@ def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
         str(tmp_path / "runs"),
         "--set",
         'numerics.integrator="circular"',
-        "--set",
-        "numerics.step=3600.0",
     ]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
@@ -194,7 +192,6 @@ def test_long_mission_sees_the_solar_cycle() -> None:
         example_text("betsma_manual"),
         overrides=[
             'numerics.integrator="circular"',
-            "numerics.step=21600.0",
             "satellite.mass_kg=1000.0",
             "tether.length_km=0.3",
             "orbit.apogee_altitude_km=850.0",
@@ -236,7 +233,7 @@ def test_warnings_for_extrapolated_field_synthetic_cycle_and_no_current() -> Non
     """Issue 18, defect 11 (the parts issue 14 touches): a run past IGRF-14's end and into the
     synthetic solar cycle says so; a tape too short to beat the hollow-cathode drop (0.1 km:
     E_m L ≈ 15 V < 20 V) says it never carried current."""
-    circular = ['numerics.integrator="circular"', "numerics.step=21600.0", 'numerics.stop="time"']
+    circular = ['numerics.integrator="circular"', 'numerics.stop="time"']
     long_run = mission_from_toml(
         example_text("betsma_manual"),
         overrides=[
@@ -270,7 +267,7 @@ def test_lifetime_verdict(circular_runs) -> None:
         assert verdict["meets_5_year_rule"] is True and verdict["meets_25_year_rule"] is True
         assert "mean_altitude_reached_km" not in verdict
     text = example_text("betsma_manual")
-    circ = ['numerics.integrator="circular"', "numerics.step=3600.0", 'numerics.stop="time"']
+    circ = ['numerics.integrator="circular"', 'numerics.stop="time"']
     short = run_deorbit(mission_from_toml(text, overrides=[*circ, "numerics.max_days=40.0"]))
     verdict = lifetime_verdict(short)
     assert verdict["meets_5_year_rule"] is None and verdict["meets_25_year_rule"] is None

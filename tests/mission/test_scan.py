@@ -13,7 +13,7 @@ from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.mission import scan as sc
 
-BASE = ['numerics.integrator="circular"', "numerics.step=7200.0", "orbit.final_altitude_km=600.0"]
+BASE = ['numerics.integrator="circular"', "orbit.final_altitude_km=600.0"]
 TEXT = (
     example_text("betsma_manual")
     + """

@@ -62,7 +62,7 @@ def test_validation_names_the_field(client: TestClient) -> None:
 
 def test_job_runs_and_reopens(client: TestClient) -> None:
     mission = client.get("/api/example").json()
-    mission["numerics"].update(integrator="circular", step=3600.0)
+    mission["numerics"].update(integrator="circular")
     job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
     for _ in range(1500):  # up to 5 min: a cold cache is built first when run alone
         state = client.get(f"/api/jobs/{job}").json()

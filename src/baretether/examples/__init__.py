@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from importlib import resources
 
-EXAMPLES = ("betsma_manual", "cryosat")
-"""The bundled examples: the BETsMA manual's worked example (§0.8) and the paper's Cryosat."""
+EXAMPLES = ("betsma_manual", "cryosat", "tle")
+"""The bundled examples: the BETsMA manual's worked example (§0.8), the paper's Cryosat, and a
+real satellite started from its TLE (CBERS 2)."""
 
 
 def example_text(name: str) -> str:

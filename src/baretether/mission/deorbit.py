@@ -1,4 +1,4 @@
-"""Deorbit drivers: run DROMO or the circular model for a mission, in chunks, into a history.
+"""Deorbit drivers: run DROMO or the averaged model for a mission, in chunks, into a history.
 
 Chunks let the driver show progress in simulated days, extend the environment window, rebuild
 the cut-rate table when the inclination drifts by 0.5°, and stop cleanly on Ctrl-C keeping what was
@@ -32,10 +32,13 @@ def run_deorbit(
     mission: Mission, progress: Progress | None = None, context: MissionContext | None = None
 ) -> DeorbitResult:
     """Simulate the whole deorbit with the mission's integrator."""
-    if mission.numerics.integrator == "circular":
-        from baretether.mission.circular import run_circular
+    integrator = mission.numerics.integrator
+    if integrator in ("averaged", "circular"):
+        from baretether.mission.averaged import run_averaged
 
-        return run_circular(mission, progress=progress, context=context)
+        return run_averaged(
+            mission, progress=progress, context=context, circular=integrator == "circular"
+        )
     return run_dromo(mission, progress=progress, context=context)
 
 

@@ -1,0 +1,641 @@
+"""The averaged (semi-analytic) deorbiting model: mean elements under orbit- and day-averaged
+perturbations (issue 15; BETsMA's circular model, manual §0.4.1.3, is its e = 0 case).
+
+The state is the angular-momentum vector h = r × v and the eccentricity (Laplace) vector
+e = v × h/μ − r̂ of the mean orbit, plus the cut probability N_c. For a perturbing acceleration f
+(Gauss's equations in vector form, e.g. Vallado, *Fundamentals of Astrodynamics*, §9.4;
+Battin §10.2)
+
+    dh/dt = r × f,       de/dt = (f × h + v × (r × f)) / μ,       a = h² / (μ (1 − e²)),
+
+which, unlike the classical-element forms, are regular at e = 0 and i = 0. Their averages are taken
+
+- over the orbit in eccentric anomaly E (time weight dM/2π = (1 − e cos E) dE/2π; the trapezoid
+  rule on N_ANOMALY nodes, spectrally accurate for a periodic integrand), and
+- over one day of Earth rotation under the (nearly fixed) orbit plane, N_ROTATION times from the
+  step's start: E_m and n_e depend on where the orbit lies over the rotating Earth (the tilted,
+  offset geomagnetic field; the ionosphere's geographic structure), so an average over the orbit
+  alone would depend on the longitude where the run happens to start.
+
+J2 enters through its secular rates in mean elements (manual eqs. 66–67): the orbit turns about
+the Earth's axis at dΩ/dt = −(3/2) J2 (R_E/p)² n cos i and its perigee advances in the plane at
+dω/dt = (3/4) J2 (R_E/p)² n (5 cos² i − 1), i.e. dh/dt = Ω̇ ẑ × h, de/dt = Ω̇ ẑ × e + ω̇ ĥ × e.
+Drag and the tether's Lorentz force enter the numerical average together, with every model of
+:func:`baretether.mission.perturbations.evaluate` (the one force kernel).
+
+Integration: Bogacki–Shampine 3(2) (the pair of scipy's RK23) with an error control on the state
+(relative on |h|, absolute on e), ``numerics.tolerance``; steps of hours to days, at most
+``numerics.step`` seconds. Within a step the environment's time is held at the step's start (the
+day of solar indices sampled and the Sun's place), so the error control sees the smooth
+state-dependence only and not the day-to-day jumps of the recorded indices, which no step size
+can integrate more accurately than sampling them; the maximum step is the sampling interval of
+the environment (5 days by default, as the node spacing of BETsMA's circular model was).
+
+The stop (final perigee altitude a(1 − e) − R_E) is located by regula falsi on the last step's
+length, to 1 m. The mission's elements are osculating; with J2 on, the initial mean elements are
+the average of the osculating h and e over one J2-only orbit centred on the start (the
+first-order mean elements), so that the J2 short-period terms (up to (3/2) J2 R_E²/a sin² i ≈ 8 km
+in a at 800 km, 71°) do not offset the start.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from baretether.config import Mission
+from baretether.constants import (
+    EARTH_RADIUS_M,
+    J2_EARTH,
+    MU_EARTH_M3_S2,
+    SECONDS_PER_DAY,
+    SECONDS_PER_YEAR,
+)
+from baretether.environment.sun import in_sunlight
+from baretether.mission import perturbations as pt
+from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext, emitter_schedule
+from baretether.mission.result import DeorbitResult, Progress, finished_result
+
+N_ANOMALY = 24
+N_ROTATION = 12
+MIN_STEP_S = 60.0
+"""The error control's shortest step: a step this short is accepted whatever its error (the
+rates jump where a schedule switches the emitter, e.g. altitude keeping)."""
+CHUNK_DAYS = 30.0
+"""Simulated days between two returns to Python (progress, cut-rate table, window)."""
+STOP_GAP_TOLERANCE_M = 1.0
+
+N_Y = 7  # h (3), e (3), N_c
+# history rows: t, y, step, then the averaged diagnostics
+ROW_T, ROW_Y, ROW_STEP, ROW_DIAG = 0, 1, 1 + N_Y, 2 + N_Y
+AVERAGED_FIELDS = (
+    "da_dt_m_s",
+    "I_av_A",
+    "I_max_A",
+    "V_max_V",
+    "i_av",
+    "n_e_m3",
+    "E_m_V_m",
+    "L_star_m",
+    "f_e",
+    "air_density_kg_m3",
+    "oml_efficiency",
+    "current_fraction",
+    "anodic_length_m",
+    "B_nT",
+    "emitter_current_A",
+    "supply_power_W",
+    "harvested_power_W",
+    "sunlit",
+    "emitter_on",
+    "tape_temperature_K",
+    "emitted_fraction",
+    "cut_rate_per_m_yr",
+)
+"""The averaged diagnostics kept per row: time-weighted means over the orbit and the day, except
+the maxima I_max and V_max, L* and f_e over the samples where current flows."""
+N_FIELDS = len(AVERAGED_FIELDS)
+N_ROW = ROW_DIAG + N_FIELDS
+
+STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_INCLINATION, STATUS_WINDOW = range(4)
+
+
+class MeanOrbit(NamedTuple):
+    """The mean orbit of an averaged state: a [m], e, and the perifocal unit vectors P (to the
+    perigee; to the ascending node when e = 0), Q (90° ahead in the plane), W (along h)."""
+
+    a: float
+    e: float
+    P: tuple[float, float, float]
+    Q: tuple[float, float, float]
+    W: tuple[float, float, float]
+
+
+@njit(cache=True)
+def mean_orbit(y: np.ndarray) -> MeanOrbit:
+    """a, e and the perifocal frame of the state y = (h, e, N_c) (module doc)."""
+    hx, hy, hz = y[0], y[1], y[2]
+    hn = math.sqrt(hx * hx + hy * hy + hz * hz)
+    wx, wy, wz = hx / hn, hy / hn, hz / hn
+    ex, ey, ez = y[3], y[4], y[5]
+    e = math.sqrt(ex * ex + ey * ey + ez * ez)
+    a = hn * hn / (MU_EARTH_M3_S2 * (1.0 - e * e))
+    if e > 1e-12:
+        px, py, pz = ex / e, ey / e, ez / e
+    else:  # no perigee: measure from the ascending node ẑ × ŵ (or x̂ in the equator)
+        nn = math.sqrt(wx * wx + wy * wy)
+        px, py, pz = (-wy / nn, wx / nn, 0.0) if nn > 1e-12 else (1.0, 0.0, 0.0)
+    qx, qy, qz = wy * pz - wz * py, wz * px - wx * pz, wx * py - wy * px
+    return MeanOrbit(a, e, (px, py, pz), (qx, qy, qz), (wx, wy, wz))
+
+
+@njit(cache=True)
+def orbit_point(orbit: MeanOrbit, E: float, j2: bool, r: np.ndarray, v: np.ndarray) -> float:
+    """Fill r, v at eccentric anomaly E of the mean orbit (with ``j2``, r moved radially by the
+    J2 short-period radius, :func:`j2_radius_offset`); return the time weight 1 − e cos E
+    (dM/dE)."""
+    a, e = orbit.a, orbit.e
+    cE, sE = math.cos(E), math.sin(E)
+    root = math.sqrt(1.0 - e * e)
+    one_minus = 1.0 - e * cE
+    speed = math.sqrt(MU_EARTH_M3_S2 / a) / one_minus
+    for c in range(3):
+        r[c] = a * ((cE - e) * orbit.P[c] + root * sE * orbit.Q[c])
+        v[c] = speed * (-sE * orbit.P[c] + root * cE * orbit.Q[c])
+    if j2:
+        rn = a * one_minus
+        scale = 1.0 + j2_radius_offset(a * (1.0 - e * e), orbit.W[2], r[2] / rn) / rn
+        r[0], r[1], r[2] = r[0] * scale, r[1] * scale, r[2] * scale
+    return one_minus
+
+
+@njit(cache=True)
+def j2_radius_offset(p: float, cos_i: float, sin_latitude: float) -> float:
+    """The first-order J2 short-period radius of a near-circular orbit [m], actual minus mean
+    (semi-latus rectum p, inclination i, at the point of latitude sin φ = z/r = sin i sin u):
+
+        δr = (J2 R_E²/p) [(3/4)(3 sin² i − 2) + (1/4) sin² i cos 2u]
+           = (J2 R_E²/p) [(5/2) sin² i − 3/2 − (1/2) sin² φ]
+
+    Its orbit average, −(3/2)(J2 R_E²/p)(1 − (3/2) sin² i), is the known offset of the mean
+    radius of a J2 orbit from its mean semi-major axis: +4.6 km at 720 km and 92°, where n_e's
+    scale height makes it a 2 % change of the tether current (tests/mission/test_averaged.py
+    checks both terms against a numerical J2 orbit)."""
+    sin2_i = 1.0 - cos_i * cos_i
+    return J2_EARTH * EARTH_RADIUS_M**2 / p * (2.5 * sin2_i - 1.5 - 0.5 * sin_latitude**2)
+
+
+@njit(cache=True)
+def anomaly_node(j: int, k: int) -> float:
+    """E of node k at rotation sample j: the N_ANOMALY nodes shifted by j/N_ROTATION of their
+    spacing, so that the whole average samples N_ANOMALY × N_ROTATION distinct phases (a sharp
+    feature along the orbit, such as the equatorial ionization crests, is then resolved at
+    1.25°, not at the 15° of one ring of nodes)."""
+    return 2.0 * math.pi * (k + j / N_ROTATION) / N_ANOMALY
+
+
+@njit(cache=True)
+def j2_secular_rates(a: float, e: float, cos_i: float) -> tuple[float, float]:
+    """(dΩ/dt, dω/dt) [rad/s] of J2 in mean elements (manual eqs. 66–67)."""
+    p = a * (1.0 - e * e)
+    n = math.sqrt(MU_EARTH_M3_S2 / a**3)
+    k = J2_EARTH * (EARTH_RADIUS_M / p) ** 2 * n
+    return -1.5 * k * cos_i, 0.75 * k * (5.0 * cos_i * cos_i - 1.0)
+
+
+@njit(cache=True)
+def averaged_rates(
+    t_env: float,
+    y: np.ndarray,
+    p: np.ndarray,
+    j2: bool,
+    env: pt.KernelEnvironment,
+    work: np.ndarray,
+    diag: np.ndarray,
+    fields: np.ndarray,
+    with_fields: bool,
+) -> np.ndarray:
+    """dy/dt of y = (h, e, N_c) averaged over the orbit (N_ANOMALY nodes in E) and N_ROTATION
+    times of the day from ``t_env`` (module doc); ``p`` must have J2 off (it is added here in
+    its secular form when ``j2``). With ``with_fields`` also the AVERAGED_FIELDS into
+    ``fields``."""
+    orbit = mean_orbit(y)
+    a = orbit.a
+    r = np.empty(3)
+    v = np.empty(3)
+    hx, hy, hz = y[0], y[1], y[2]
+    dh0 = dh1 = dh2 = de0 = de1 = de2 = power = cut = 0.0
+    if with_fields:
+        fields[:] = 0.0
+    i_max = v_max = lstar = fe = flow = 0.0
+    n_lstar = n_flow = 0
+    norm = 1.0 / (N_ANOMALY * N_ROTATION)
+    for j in range(N_ROTATION):
+        t = t_env + j * (SECONDS_PER_DAY / N_ROTATION)
+        for k in range(N_ANOMALY):
+            w = orbit_point(orbit, anomaly_node(j, k), j2, r, v) * norm
+            f = pt.evaluate(t, r, v, p, work, env, diag)
+            # r × f
+            c0 = r[1] * f[2] - r[2] * f[1]
+            c1 = r[2] * f[0] - r[0] * f[2]
+            c2 = r[0] * f[1] - r[1] * f[0]
+            dh0 += w * c0
+            dh1 += w * c1
+            dh2 += w * c2
+            # f × h + v × (r × f)
+            de0 += w * ((f[1] * hz - f[2] * hy) + (v[1] * c2 - v[2] * c1))
+            de1 += w * ((f[2] * hx - f[0] * hz) + (v[2] * c0 - v[0] * c2))
+            de2 += w * ((f[0] * hy - f[1] * hx) + (v[0] * c1 - v[1] * c0))
+            power += w * (f[0] * v[0] + f[1] * v[1] + f[2] * v[2])
+            cut += w * diag[pt.D_CUT_RATE]
+            if with_fields:
+                current = diag[pt.D_IAV]
+                i_max = max(i_max, diag[pt.D_IMAX])
+                v_max = max(v_max, diag[pt.D_VMAX])
+                if math.isfinite(diag[pt.D_LSTAR]):
+                    lstar += diag[pt.D_LSTAR]
+                    n_lstar += 1
+                if current != 0.0:
+                    n_flow += 1
+                    fe += diag[pt.D_FE]
+                    flow += w * diag[pt.D_EMITTER_ON]  # the averaged duty cycle's share
+                fields[1] += w * abs(current)
+                fields[4] += w * diag[pt.D_IAV_NORM]
+                fields[5] += w * diag[pt.D_NE]
+                fields[6] += w * diag[pt.D_EM]
+                fields[9] += w * diag[pt.D_RHO]
+                fields[10] += w * diag[pt.D_G]
+                fields[12] += w * diag[pt.D_LAB]
+                fields[13] += w * math.sqrt(  # diag holds B in nT
+                    diag[pt.D_BX] ** 2 + diag[pt.D_BY] ** 2 + diag[pt.D_BZ] ** 2
+                )
+                fields[14] += w * diag[pt.D_EMITTER]
+                fields[15] += w * diag[pt.D_SUPPLY]
+                fields[16] += w * diag[pt.D_HARVEST]
+                fields[17] += w * (1.0 if in_sunlight(r, t) else 0.0)  # evaluate may skip it
+                fields[18] += w * diag[pt.D_EMITTER_ON]
+                fields[19] += w * diag[pt.D_TAPE_T]
+                fields[20] += w * diag[pt.D_EMITTED]
+    out = np.empty(N_Y)
+    out[0], out[1], out[2] = dh0, dh1, dh2
+    out[3], out[4], out[5] = de0 / MU_EARTH_M3_S2, de1 / MU_EARTH_M3_S2, de2 / MU_EARTH_M3_S2
+    out[6] = p[pt.P_LENGTH] * cut / SECONDS_PER_YEAR
+    if j2:
+        W = orbit.W
+        raan_rate, argp_rate = j2_secular_rates(a, orbit.e, W[2])
+        ex, ey, ez = y[3], y[4], y[5]
+        out[0] += raan_rate * -hy  # Ω̇ ẑ × h
+        out[1] += raan_rate * hx
+        out[3] += raan_rate * -ey + argp_rate * (W[1] * ez - W[2] * ey)  # + ω̇ ĥ × e
+        out[4] += raan_rate * ex + argp_rate * (W[2] * ex - W[0] * ez)
+        out[5] += argp_rate * (W[0] * ey - W[1] * ex)
+    if with_fields:
+        fields[0] = 2.0 * a * a * power / MU_EARTH_M3_S2  # da/dt from the energy rate
+        fields[2] = i_max
+        fields[3] = v_max
+        fields[7] = lstar / n_lstar if n_lstar > 0 else math.inf
+        fields[8] = fe / n_flow if n_flow > 0 else 0.5
+        fields[11] = flow
+        fields[21] = cut
+    return out
+
+
+@njit(cache=True)
+def stop_gap(y: np.ndarray, r_stop: float, j2: bool) -> float:
+    """How far the orbit is from the stop [m], ≤ 0 once reached: the perigee radius a(1 − e)
+    above ``r_stop`` (with ``j2``, the lowest actual radius: plus the J2 short-period radius at
+    its lowest, where sin² φ = sin² i, as DROMO stops on the actual radius)."""
+    orbit = mean_orbit(y)
+    gap = orbit.a * (1.0 - orbit.e) - r_stop
+    if j2:
+        cos_i = orbit.W[2]
+        gap += j2_radius_offset(orbit.a * (1.0 - orbit.e**2), cos_i, math.sqrt(1.0 - cos_i**2))
+    return gap
+
+
+@njit(cache=True)
+def _bs3(t_env, y, h, k1, p, j2, env, work, diag, fields):
+    """One Bogacki–Shampine 3(2) step of length h from y (k1 = rates at y): (y_new, error)."""
+    k2 = averaged_rates(t_env, y + 0.5 * h * k1, p, j2, env, work, diag, fields, False)
+    k3 = averaged_rates(t_env, y + 0.75 * h * k2, p, j2, env, work, diag, fields, False)
+    y_new = y + h * (2.0 / 9.0 * k1 + 1.0 / 3.0 * k2 + 4.0 / 9.0 * k3)
+    k4 = averaged_rates(t_env, y_new, p, j2, env, work, diag, fields, False)
+    err = h * (-5.0 / 72.0 * k1 + 1.0 / 12.0 * k2 + 1.0 / 9.0 * k3 - 0.125 * k4)
+    return y_new, err
+
+
+@njit(cache=True)
+def _error_norm(err: np.ndarray, y: np.ndarray, tolerance: float) -> float:
+    """The step's error against the tolerance (≤ 1 to accept): relative on |h|, absolute on e."""
+    hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
+    eh = math.sqrt(err[0] ** 2 + err[1] ** 2 + err[2] ** 2) / hn
+    ee = math.sqrt(err[3] ** 2 + err[4] ** 2 + err[5] ** 2)
+    return max(eh, ee) / tolerance
+
+
+@njit(cache=True)
+def integrate(
+    t: float,
+    y: np.ndarray,
+    h: float,
+    t_limit: float,
+    t_window: float,
+    max_step: float,
+    tolerance: float,
+    r_stop: float,
+    incl_ref: float,
+    p: np.ndarray,
+    j2: bool,
+    env: pt.KernelEnvironment,
+    save_every: int,
+    steps: int,
+    rows: np.ndarray,
+):
+    """Adaptive BS3 steps from (t, y) (y updated in place) until t_limit (STATUS_CHUNK), the stop
+    (STATUS_FINAL_ALTITUDE, the last step ending on it), an inclination change of 0.5° from
+    ``incl_ref`` (STATUS_INCLINATION: the cut-rate table is renewed) or the environment window's
+    end (STATUS_WINDOW). A row (t, y, step, fields) is saved at the start of every
+    ``save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
+    work = np.zeros((4, 14, 14))
+    diag = np.zeros(pt.N_DIAG)
+    fields = np.zeros(N_FIELDS)
+    n = 0
+    status = STATUS_CHUNK
+    while t < t_limit - 1e-6:
+        save = steps % save_every == 0 and n < rows.shape[0]
+        k1 = averaged_rates(t, y, p, j2, env, work, diag, fields, save)
+        if save:
+            rows[n, ROW_T] = t
+            rows[n, ROW_Y : ROW_Y + N_Y] = y
+            rows[n, ROW_STEP] = h
+            rows[n, ROW_DIAG:] = fields
+            n += 1
+        while True:
+            hh = min(h, max_step, t_limit - t)
+            y_new, err = _bs3(t, y, hh, k1, p, j2, env, work, diag, fields)
+            ratio = _error_norm(err, y, tolerance)
+            if ratio <= 1.0 or hh <= MIN_STEP_S:
+                break
+            h = max(hh * max(0.2, 0.9 * ratio ** (-1.0 / 3.0)), MIN_STEP_S)
+        gap1 = stop_gap(y_new, r_stop, j2)
+        if gap1 <= 0.0:
+            hh, y_new = _step_to_stop(t, y, hh, k1, stop_gap(y, r_stop, j2), gap1, r_stop, p, j2,
+                                      env, work, diag, fields)  # fmt: skip
+            status = STATUS_FINAL_ALTITUDE
+        t += hh
+        y[:] = y_new
+        steps += 1
+        h = hh * (min(5.0, 0.9 * ratio ** (-1.0 / 3.0)) if ratio > 0.0 else 5.0)
+        if status == STATUS_FINAL_ALTITUDE:
+            break
+        hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
+        if abs(math.acos(min(1.0, max(-1.0, y[2] / hn))) - incl_ref) > INCLINATION_UPDATE_RAD:
+            status = STATUS_INCLINATION
+            break
+        if t + min(h, max_step) + SECONDS_PER_DAY > t_window:
+            status = STATUS_WINDOW
+            break
+    return t, h, status, steps, n
+
+
+@njit(cache=True)
+def _step_to_stop(t, y, h, k1, gap0, gap1, r_stop, p, j2, env, work, diag, fields):
+    """(length, state) of the partial step from y that ends on the stop, within a step of length
+    h whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0): regula falsi with the
+    Illinois modification on the step length (the environment is held within the step, so the
+    step's solution is smooth in its length)."""
+    lo, hi = 0.0, h
+    g_lo, g_hi = gap0, gap1
+    y_hi, _ = _bs3(t, y, hi, k1, p, j2, env, work, diag, fields)
+    side = 0
+    for _ in range(60):
+        if -STOP_GAP_TOLERANCE_M < g_hi <= 0.0 or hi - lo < 1e-3:
+            break
+        s = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        y_s, _ = _bs3(t, y, s, k1, p, j2, env, work, diag, fields)
+        g_s = stop_gap(y_s, r_stop, j2)
+        if g_s <= 0.0:
+            hi, g_hi, y_hi = s, g_s, y_s
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+        else:
+            lo, g_lo = s, g_s
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+    return hi, y_hi
+
+
+# -- the mission level ----------------------------------------------------------------------
+
+
+def initial_state(ctx: MissionContext, circular: bool) -> np.ndarray:
+    """y₀ = (h, e, 0) of the mean orbit at the start: BETsMA's circular orbit at the initial
+    altitude (``circular``), else the mean elements of the mission's osculating orbit (with J2:
+    averaged over one J2-only orbit centred on the start, module doc)."""
+    m = ctx.mission
+    if circular:
+        from baretether.environment.time import elements_to_state
+
+        o = m.orbit
+        r, v = elements_to_state(
+            EARTH_RADIUS_M + o.initial_altitude_km * 1e3,
+            0.0,
+            o.inclination_rad,
+            math.radians(o.raan_deg),
+            0.0,
+            math.radians(o.arg_perigee_deg + o.true_anomaly_deg),
+        )
+        h = np.cross(r, v)
+        return np.array([*h, 0.0, 0.0, 0.0, 0.0])
+    r, v = ctx.initial_state()
+    if m.models.j2:
+        return np.array([*mean_vectors_j2(r, v), 0.0])
+    return np.array([*np.cross(r, v), *_laplace(r, v), 0.0])
+
+
+def _laplace(r: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """e = v × h/μ − r̂ (rows or a single state)."""
+    h = np.cross(r, v)
+    return np.cross(v, h) / MU_EARTH_M3_S2 - r / np.linalg.norm(r, axis=-1, keepdims=True)
+
+
+def mean_vectors_j2(r0: np.ndarray, v0: np.ndarray, samples: int = 256) -> np.ndarray:
+    """(h, e) of the mean orbit: the time average of the osculating h and e over one orbit of
+    the J2-only motion centred on the state (r0, v0) (first-order mean elements; integrated with
+    scipy's DOP853 to 1e-11)."""
+    from scipy.integrate import solve_ivp
+
+    from baretether.physics.forces import j2_acceleration
+
+    def rhs(_t: float, s: np.ndarray) -> np.ndarray:
+        r = s[:3]
+        a = -MU_EARTH_M3_S2 * r / np.linalg.norm(r) ** 3 + np.array(j2_acceleration(r))
+        return np.concatenate([s[3:], a])
+
+    a = 1.0 / (2.0 / np.linalg.norm(r0) - v0 @ v0 / MU_EARTH_M3_S2)
+    period = 2.0 * math.pi * math.sqrt(a**3 / MU_EARTH_M3_S2)
+    # uniform samples over [−T/2, T/2) (the trapezoid rule of a periodic mean)
+    times = (np.arange(samples) / samples - 0.5) * period
+    states = np.empty((samples, 6))
+    s0 = np.concatenate([r0, v0])
+    back, ahead = times < 0.0, times >= 0.0
+    for sel, end in ((back, times[0]), (ahead, times[-1])):
+        # backwards, solve_ivp wants the output times in decreasing order
+        order = np.flatnonzero(sel)[::-1] if end < 0.0 else np.flatnonzero(sel)
+        sol = solve_ivp(rhs, (0.0, end), s0, method="DOP853", rtol=1e-11, atol=1e-6,
+                        t_eval=times[order])  # fmt: skip
+        states[order] = sol.y.T
+    h = np.cross(states[:, :3], states[:, 3:])
+    e = _laplace(states[:, :3], states[:, 3:])
+    return np.concatenate([h.mean(axis=0), e.mean(axis=0)])
+
+
+def run_averaged(
+    mission: Mission,
+    progress: Progress | None = None,
+    context: MissionContext | None = None,
+    circular: bool = False,
+) -> DeorbitResult:
+    """Integrate the averaged equations from the initial orbit to the final perigee altitude or
+    the time limit (module doc); ``circular``: BETsMA's circular model (e = 0 at the start)."""
+    m = mission
+    ctx = context or MissionContext.build(m, window_days=min(m.numerics.max_days, 60.0) + 1.0)
+    params = ctx.params.copy()
+    params[pt.P_J2] = 0.0
+    j2 = bool(m.models.j2)
+    y = initial_state(ctx, circular)
+    t = ctx.t0
+    t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
+    max_step = float(m.numerics.step)
+    h = min(max_step, SECONDS_PER_DAY)
+    tolerance = float(m.numerics.tolerance or DEFAULT_TOLERANCE)
+    r_stop = ctx.final_radius_m
+    incl_ref = ctx.cut_inclination_rad
+    save_every = int(m.numerics.save_every)
+    steps, status = 0, STATUS_CHUNK
+    saved: list[np.ndarray] = []
+    notes: list[str] = []
+    label = "time-limit"
+    try:
+        while t < t_stop - 1e-6:
+            env = ctx.env._replace(schedule=emitter_schedule(m, averaged=True))
+            t_limit = min(t_stop, t + CHUNK_DAYS * SECONDS_PER_DAY)
+            if t_limit + max_step + SECONDS_PER_DAY > ctx.window_end:
+                ctx.extend_window(
+                    max(t_limit + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0)
+                )
+                continue
+            rows = np.zeros((_row_capacity(save_every), N_ROW))
+            t, h, status, steps, n = integrate(
+                t, y, h, t_limit, ctx.window_end, max_step, tolerance, r_stop, incl_ref,
+                params, j2, env, save_every, steps, rows,
+            )  # fmt: skip
+            saved.append(rows[:n].copy())
+            if progress:
+                progress((t - ctx.t0) / SECONDS_PER_DAY)
+            if status == STATUS_FINAL_ALTITUDE:
+                label = "final-altitude"
+                break
+            if status == STATUS_INCLINATION:
+                incl_ref = math.acos(min(1.0, max(-1.0, y[2] / float(np.linalg.norm(y[:3])))))
+                ctx.update_inclination(incl_ref)
+                notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
+            elif status == STATUS_WINDOW:
+                ctx.extend_window(max(t + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
+    except KeyboardInterrupt:
+        label = "interrupted"
+    saved.append(final_row(ctx, t, y, h, params, j2))
+    columns = _columns(np.vstack(saved), ctx)
+    return finished_result(ctx, columns, label, "circular" if circular else "averaged", notes)
+
+
+DEFAULT_TOLERANCE = 1e-6
+"""The error control's default tolerance (relative on |h|, i.e. half that on a)."""
+
+
+def _row_capacity(save_every: int) -> int:
+    """Rows one chunk may save: one per ``save_every`` steps of at least MIN_STEP_S (the kernel
+    stops saving rather than overrun)."""
+    return int(CHUNK_DAYS * SECONDS_PER_DAY / MIN_STEP_S) // save_every + 2
+
+
+def final_row(
+    ctx: MissionContext, t: float, y: np.ndarray, h: float, params: np.ndarray, j2: bool
+) -> np.ndarray:
+    """The history row of the final state (its averaged fields computed here)."""
+    env = ctx.env._replace(schedule=emitter_schedule(ctx.mission, averaged=True))
+    fields = np.zeros(N_FIELDS)
+    averaged_rates(t, y, params, j2, env, np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), fields, True)
+    row = np.zeros((1, N_ROW))
+    row[0, ROW_T] = t
+    row[0, ROW_Y : ROW_Y + N_Y] = y
+    row[0, ROW_STEP] = h
+    row[0, ROW_DIAG:] = fields
+    return row
+
+
+def _columns(rows: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
+    """Named history columns (mean elements) from the kernel's rows."""
+    t = rows[:, ROW_T]
+    hv = rows[:, ROW_Y : ROW_Y + 3]
+    ev = rows[:, ROW_Y + 3 : ROW_Y + 6]
+    hn = np.linalg.norm(hv, axis=1)
+    e = np.linalg.norm(ev, axis=1)
+    a = hn**2 / (MU_EARTH_M3_S2 * (1.0 - e**2))
+    w = hv / hn[:, None]
+    incl = np.arccos(np.clip(w[:, 2], -1.0, 1.0))
+    raan = np.arctan2(w[:, 0], -w[:, 1]) % (2.0 * math.pi)
+    node = np.column_stack([np.cos(raan), np.sin(raan), np.zeros_like(raan)])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p_hat = np.where(e[:, None] > 1e-12, ev / e[:, None], node)
+    cos_w = np.einsum("ij,ij->i", node, p_hat)
+    sin_w = np.einsum("ij,ij->i", np.cross(node, p_hat), w)
+    argp = np.arctan2(sin_w, cos_w) % (2.0 * math.pi)
+    # the mean anomaly from dM/dt = n (the averaged model has no phase of its own), then ν
+    n = np.sqrt(MU_EARTH_M3_S2 / a**3)
+    o = ctx.mission.orbit
+    M = math.radians(o.true_anomaly_deg) + np.concatenate(
+        [[0.0], np.cumsum(0.5 * (n[1:] + n[:-1]) * np.diff(t))]
+    )
+    nu = _true_anomaly(M, e)
+    fields = {name: rows[:, ROW_DIAG + k] for k, name in enumerate(AVERAGED_FIELDS)}
+    cols = {
+        "time_s": t - ctx.t0,
+        "time_days": (t - ctx.t0) / SECONDS_PER_DAY,
+        "semi_major_axis_km": a / 1e3,
+        "eccentricity": e,
+        "inclination_deg": np.degrees(incl),
+        "raan_deg": np.degrees(raan),
+        "arg_perigee_deg": np.degrees(argp),
+        "true_anomaly_deg": np.degrees(nu) % 360.0,
+        "perigee_altitude_km": (a * (1.0 - e) - EARTH_RADIUS_M) / 1e3,
+        "altitude_km": (a - EARTH_RADIUS_M) / 1e3,
+        "cut_probability": rows[:, ROW_Y + 6],
+        "time_step_s": rows[:, ROW_STEP],
+        "dr_dt_m_s": fields.pop("da_dt_m_s"),
+    }
+    cols.update(fields)
+    return cols
+
+
+def _true_anomaly(M: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """ν from the mean anomaly (Kepler's equation by Newton's method, e < 1)."""
+    E = M.copy()
+    for _ in range(8):
+        E -= (E - e * np.sin(E) - M) / (1.0 - e * np.cos(E))
+    return 2.0 * np.arctan2(np.sqrt(1.0 + e) * np.sin(E / 2), np.sqrt(1.0 - e) * np.cos(E / 2))
+
+
+# -- the samples of the optimization module -------------------------------------------------
+
+
+def orbit_day_samples(
+    ctx: MissionContext, t_node: float, altitude_m: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(times, r, v) of the averaging samples of the circular orbit at ``altitude_m`` in the
+    mission's initial plane: N_ANOMALY points around it × N_ROTATION times across the day from
+    ``t_node`` (the samples :func:`averaged_rates` takes at e = 0)."""
+    o = ctx.mission.orbit
+    y = initial_state(ctx, circular=True)
+    a0 = EARTH_RADIUS_M + o.initial_altitude_km * 1e3
+    y[:3] *= math.sqrt((EARTH_RADIUS_M + altitude_m) / a0)  # h ∝ √a
+    ts, rs, vs = _day_samples(t_node, y)
+    return ts, rs, vs
+
+
+@njit(cache=True)
+def _day_samples(t_node: float, y: np.ndarray):
+    orbit = mean_orbit(y)
+    n = N_ANOMALY * N_ROTATION
+    ts, rs, vs = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
+    for j in range(N_ROTATION):
+        for k in range(N_ANOMALY):
+            i = j * N_ANOMALY + k
+            orbit_point(orbit, anomaly_node(j, k), False, rs[i], vs[i])
+            ts[i] = t_node + j * (SECONDS_PER_DAY / N_ROTATION)
+    return ts, rs, vs

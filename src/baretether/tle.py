@@ -1,0 +1,151 @@
+"""Two-line element sets: checked line by line with clear errors, and the satellite's state at a
+date by SGP4 (the ``sgp4`` package: Vallado's reference implementation, WGS-72 as the TLEs are
+fitted with).
+
+Frames. SGP4 gives positions in TEME (the true equator and the mean equinox of the TLE's epoch).
+The project's inertial frame is turned into the Earth-fixed one by the Greenwich mean sidereal
+angle alone (:func:`baretether.environment.time.gei_to_ecef`), which is TEME's own definition of
+its rotation to the pseudo-Earth-fixed frame (Vallado et al., *Revisiting Spacetrack Report #3*,
+AIAA 2006-6753, §'TEME'), so the TEME state is used as it is. What that neglects: polar motion
+(≤ 0.3″, ~10 m), and the difference between the equinoxes of the TLE's epoch and of later dates
+within one run (precession, 50″ a year), which moves the Sun and the inertial axes by less than
+0.01° a year — far below what the averaged environment resolves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+
+import numpy as np
+
+LINE_LENGTH = 69
+SGP4_ERRORS = {
+    1: "the mean eccentricity left [0, 1)",
+    2: "the mean motion went negative",
+    3: "the perturbed eccentricity left [0, 1)",
+    4: "the semi-latus rectum went negative",
+    5: "the epoch elements are sub-orbital",
+    6: "the satellite has decayed",
+}
+"""sgp4's error codes (sgp4.api.SGP4_ERRORS), worded for a mission engineer."""
+
+
+@dataclass(frozen=True)
+class TwoLineElements:
+    """A checked TLE: its two lines (and the name line of a three-line set, if any)."""
+
+    line1: str
+    line2: str
+    name: str | None = None
+
+    @property
+    def catalogue_number(self) -> str:
+        """The NORAD catalogue number (columns 3–7, Alpha-5 letters kept)."""
+        return self.line1[2:7].strip()
+
+    @property
+    def epoch(self) -> datetime:
+        """The TLE's epoch (UTC): two-digit year (57–99: 19xx) and fractional day of year."""
+        year = int(self.line1[18:20])
+        year += 1900 if year >= 57 else 2000
+        day = float(self.line1[20:32])
+        start = datetime(year, 1, 1, tzinfo=UTC)
+        # microseconds: the TLE gives the day to 1e-8 (≈ 1 ms)
+        return start + timedelta(microseconds=round((day - 1.0) * 86400e6))
+
+
+def checksum(line: str) -> int:
+    """The TLE checksum: the sum of the digits of columns 1–68, minus signs counting 1, mod 10."""
+    return sum(int(c) if c.isdigit() else 1 if c == "-" else 0 for c in line[:68]) % 10
+
+
+def parse_tle(lines: list[str] | tuple[str, ...] | str) -> TwoLineElements:
+    """Check a TLE (two lines, or three with a name line first; or one text of them) and return
+    it. Raises ValueError naming the line, the column and what was expected."""
+    if isinstance(lines, str):
+        lines = lines.splitlines()
+    rows = [str(line).rstrip() for line in lines if str(line).strip()]
+    name = None
+    if len(rows) == 3:
+        name = rows[0].removeprefix("0 ").strip()
+        rows = rows[1:]
+    if len(rows) != 2:
+        raise ValueError(f"a TLE has 2 lines (or 3 with a name line first), got {len(rows)}")
+    for number, line in enumerate(rows, start=1):
+        if len(line) != LINE_LENGTH:
+            raise ValueError(
+                f"line {number} has {len(line)} characters; a TLE line has {LINE_LENGTH}: {line!r}"
+            )
+        if line[0] != str(number) or line[1] != " ":
+            raise ValueError(f"line {number} must start with '{number} ', got {line[:2]!r}")
+        if not line[68].isdigit():
+            raise ValueError(f"line {number}: column 69 must be the checksum digit")
+        if checksum(line) != int(line[68]):
+            raise ValueError(
+                f"line {number}: checksum {line[68]} does not match the line's {checksum(line)} "
+                "(a mistyped or truncated TLE)"
+            )
+    if rows[0][2:7] != rows[1][2:7]:
+        raise ValueError(
+            f"the lines are of different satellites: {rows[0][2:7].strip()!r} and "
+            f"{rows[1][2:7].strip()!r}"
+        )
+    tle = TwoLineElements(rows[0], rows[1], name)
+    _satrec(tle)  # sgp4's own reading of the fields
+    return tle
+
+
+def read_tle_file(path: str | Path, catalogue_number: str | None = None) -> TwoLineElements:
+    """The TLE of ``catalogue_number`` in a NORAD catalogue file (two- or three-line sets), or
+    the file's only TLE. Raises ValueError (unreadable file, number absent, several TLEs and no
+    number given)."""
+    try:
+        text = Path(path).read_text()
+    except OSError as exc:
+        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
+    rows = [line.rstrip() for line in text.splitlines() if line.strip()]
+    sets = []
+    for k, line in enumerate(rows):
+        if line.startswith("1 ") and k + 1 < len(rows) and rows[k + 1].startswith("2 "):
+            named = k > 0 and not rows[k - 1].startswith(("1 ", "2 "))
+            sets.append([rows[k - 1], line, rows[k + 1]] if named else [line, rows[k + 1]])
+    if not sets:
+        raise ValueError(f"{path} holds no TLE (lines starting '1 ' and '2 ')")
+    if catalogue_number is None:
+        if len(sets) > 1:
+            raise ValueError(f"{path} holds {len(sets)} TLEs: give orbit.norad_id to choose one")
+        return parse_tle(sets[0])
+    wanted = str(catalogue_number).strip().lstrip("0")
+    for lines in sets:
+        if lines[-2][2:7].strip().lstrip("0") == wanted:
+            return parse_tle(lines)
+    raise ValueError(f"{path} holds no TLE of catalogue number {catalogue_number}")
+
+
+def _satrec(tle: TwoLineElements):
+    from sgp4.api import WGS72, Satrec
+
+    sat = Satrec.twoline2rv(tle.line1, tle.line2, WGS72)
+    if sat.error:
+        raise ValueError(f"sgp4 cannot use this TLE: {SGP4_ERRORS.get(sat.error, sat.error)}")
+    return sat
+
+
+def teme_state(tle: TwoLineElements, when: datetime) -> tuple[np.ndarray, np.ndarray]:
+    """(r [m], v [m/s]) in TEME at ``when`` (UTC) by SGP4. Raises ValueError when SGP4 fails
+    (e.g. the satellite has decayed before that date)."""
+    from sgp4.api import jday
+
+    sat = _satrec(tle)
+    when = when.astimezone(UTC)
+    seconds = when.second + when.microsecond * 1e-6
+    jd, fraction = jday(when.year, when.month, when.day, when.hour, when.minute, seconds)
+    code, r_km, v_km_s = sat.sgp4(jd, fraction)
+    if code:
+        raise ValueError(
+            f"SGP4 fails at {when:%Y-%m-%dT%H:%M:%SZ} from this TLE (epoch "
+            f"{tle.epoch:%Y-%m-%dT%H:%M:%SZ}): {SGP4_ERRORS.get(code, code)}"
+        )
+    return np.array(r_km) * 1e3, np.array(v_km_s) * 1e3
