@@ -17,16 +17,10 @@ import time
 from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.mission import scan as sc
+from baretether.mission.comparison import LONG_MISSION
 from baretether.mission.deorbit import run_deorbit
 
-LONG = [
-    'numerics.integrator="circular"',
-    "satellite.mass_kg=1000.0",
-    "tether.length_km=1.0",
-    "orbit.apogee_altitude_km=850.0",
-    "orbit.eccentricity=0.0",
-    "orbit.inclination_deg=98.0",
-]
+LONG = list(LONG_MISSION)
 MC_TEXT = (
     example_text("betsma_manual")
     + """

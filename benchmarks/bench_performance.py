@@ -1,8 +1,8 @@
 """Start-up and DROMO speed on TEMPEST's case and the manual's example (issue 19), in one run.
 
-Run: python benchmarks/bench_performance.py [--accuracy]. Prints; asserts nothing. Caches are
-warm (run a deorbit once first, or this script's first whole-process run warms them). Times are
-the best of ``REPEATS`` (the machine is shared: the median is printed too).
+Run: python benchmarks/bench_performance.py [--accuracy] [--averaged]. Prints; asserts nothing.
+Caches are warm (run a deorbit once first, or this script's first whole-process run warms them).
+Times are the best of ``REPEATS`` (the machine is shared: the median is printed too).
 
 - whole process: ``baretether --help``, ``validate`` and ``deorbit`` as a user runs them;
 - import: ``import baretether.mission.deorbit`` in a fresh interpreter;
@@ -11,7 +11,10 @@ the best of ``REPEATS`` (the machine is shared: the median is printed too).
 - in-process: ms per simulated day of the second ``run_deorbit``;
 - force evaluations per second along the case's orbit, and what each part of one costs;
 - ``--accuracy``: deorbit time and N_c against a tight reference (RK4, Δσ = 0.0125) for fixed
-  steps and adaptive tolerances, with the cost of each (error per cost).
+  steps and adaptive tolerances, with the cost of each (error per cost);
+- ``--averaged``: the averaged model (issue 15): the cases of mission.comparison warm, a
+  one-year eccentric case, the 25-year circular case of issue 14 and CBERS 2's natural decay
+  over 25 years. ``--averaged`` alone skips the rest.
 """
 
 from __future__ import annotations
@@ -218,8 +221,56 @@ def accuracy_per_cost() -> None:
         )
 
 
+def averaged_timings() -> None:
+    """Warm in-process wall times of the averaged model (each case run twice, the second
+    timed)."""
+    from baretether.config import mission_from_toml
+    from baretether.examples import example_text
+    from baretether.mission.comparison import CASES as COMPARISON
+    from baretether.mission.comparison import LONG_MISSION, case_mission
+    from baretether.mission.deorbit import run_deorbit, run_natural
+
+    def timed(call) -> tuple[float, object]:
+        call()
+        t0 = time.perf_counter()
+        result = call()
+        return time.perf_counter() - t0, result
+
+    print("averaged model, warm, in-process")
+    for name in COMPARISON:
+        mission = case_mission(name, "averaged")
+        seconds, result = timed(lambda m=mission: run_deorbit(m))
+        print(f"  {name:45s} {seconds:6.2f} s for {result.deorbit_time_days:7.1f} days")
+    eccentric = mission_from_toml(
+        MANUAL.read_text(),
+        overrides=[
+            'numerics.integrator="averaged"',
+            "orbit.apogee_altitude_km=1200.0",
+            "orbit.eccentricity=0.05",
+            "satellite.mass_kg=5000.0",
+            "models.drag=true",
+            "models.j2=true",
+            'numerics.stop="time"',
+            "numerics.max_days=365.25",
+        ],
+    )
+    seconds, result = timed(lambda: run_deorbit(eccentric))
+    print(f"  one year, e = 0.05, 1200 km apogee, 5000 kg: {seconds:.2f} s ({result.status})")
+    long_case = mission_from_toml(MANUAL.read_text(), overrides=list(LONG_MISSION))
+    seconds, result = timed(lambda: run_deorbit(long_case))
+    days = result.deorbit_time_days
+    print(f"  25-year circular case (issue 14): {seconds:.2f} s, {days:.0f} days")
+    cbers = mission_from_toml(example_text("tle"))
+    seconds, result = timed(lambda: run_natural(cbers))
+    print(f"  CBERS 2 natural decay: {seconds:.2f} s for {result.deorbit_time_days:.0f} days")
+
+
 def main() -> None:
     import platform
+
+    if sys.argv[1:] == ["--averaged"]:
+        averaged_timings()
+        return
 
     print(f"{platform.node()} · {platform.processor() or platform.machine()} · "
           f"Python {platform.python_version()} · {time.strftime('%Y-%m-%d %H:%M')}")  # fmt: skip
@@ -235,6 +286,8 @@ def main() -> None:
     force_evaluations()
     if "--accuracy" in sys.argv:
         accuracy_per_cost()
+    if "--averaged" in sys.argv:
+        averaged_timings()
 
 
 if __name__ == "__main__":

@@ -261,8 +261,16 @@ def deorbit(
             max=100.0,
         ),
     ] = None,
+    compare_natural: Annotated[
+        bool,
+        typer.Option(
+            "--compare-natural",
+            help="Also run the satellite's natural decay (no tether, drag on, averaged model) "
+            "and print both side by side: lifetime rules and collision ledger.",
+        ),
+    ] = False,
 ) -> None:
-    """Simulate the deorbit of the mission (circular model or DROMO) into a run folder."""
+    """Simulate the deorbit of the mission (DROMO or the averaged model) into a run folder."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
     from baretether.cache import set_reporter
@@ -296,13 +304,17 @@ def deorbit(
     ) as bar:
         previous_reporter = set_reporter(lambda message: bar.console.print(escape(message)))
         try:
-            interrupted = _deorbit_cases(mission_file, cases, folder, bar, rows, plots)
+            interrupted = _deorbit_cases(
+                mission_file, cases, folder, bar, rows, plots, compare_natural and not scan
+            )
         finally:
             set_reporter(previous_reporter)
     if scan:
         _write_scan_table(folder, rows, interrupted)
     for label, summary in rows:
         _print_summary(label, summary)
+        if "natural_decay" in summary:
+            _print_natural(summary)
     out_msg = f"run folder: {folder}" + (
         " (interrupted: partial results kept)" if interrupted else ""
     )
@@ -312,22 +324,36 @@ def deorbit(
 
 
 def _deorbit_cases(
-    mission_file: Path, cases: list, folder: Path, bar: Any, rows: list, plots: bool
+    mission_file: Path,
+    cases: list,
+    folder: Path,
+    bar: Any,
+    rows: list,
+    plots: bool,
+    natural: bool = False,
 ) -> bool:
     """Run the deorbit cases into ``folder`` (appending (label, summary) to ``rows``); True when
     interrupted. Figures only with ``plots``: matplotlib alone costs ~0.8 s of start-up, most of
-    a short run (issue 19)."""
+    a short run (issue 19). ``natural``: also the satellite's natural decay (summary key
+    ``natural_decay``)."""
     from baretether.io import results
     from baretether.io.runs import deorbit_record, write_deorbit_results
-    from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.deorbit import run_deorbit, run_natural
+    from baretether.mission.summary import natural_summary
 
     for k, (label, overrides) in enumerate(cases):
         case = read_mission(mission_file, overrides)
         task = bar.add_task(label or case.numerics.integrator, total=None, days=0.0)
         result = run_deorbit(case, progress=lambda d, task=task: bar.update(task, days=d))
+        natural_result = None
+        if natural and result.status != "interrupted":
+            task = bar.add_task("natural decay (no tether)", total=None, days=0.0)
+            natural_result = run_natural(case, progress=lambda d, t=task: bar.update(t, days=d))
         # a further Ctrl-C while the results are written waits until they are on disk
         with deferred_interrupts() as late:
             summary = deorbit_record(case, result)
+            if natural_result is not None:
+                summary["natural_decay"] = natural_summary(case, natural_result)
             if label is None:
                 figures: tuple[str, ...] = ()
                 if plots:  # matplotlib only when asked
@@ -925,6 +951,15 @@ def _print_summary(label: str | None, summary: dict) -> None:
         ),
         ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
     ]
+    ledger = summary.get("collisions")
+    if ledger:
+        rows.append(
+            (
+                "expected collisions ≥ 10 cm",
+                f"{ledger['expected_collisions_10cm']:.2e} "
+                f"(area-time {ledger['area_time_m2_yr']:.3g} m² yr)",
+            )
+        )
     if summary.get("energy_drawn_kWh", 0.0) > 0.0:
         rows.append(
             (
@@ -967,6 +1002,49 @@ def _print_summary(label: str | None, summary: dict) -> None:
     console.print(table)
     for warning in summary.get("warnings", []):
         err.print(f"[yellow]warning:[/] {escape(warning)}", highlight=False, soft_wrap=True)
+
+
+def _print_natural(summary: dict) -> None:
+    """The tethered deorbit beside the satellite's natural decay: time, rules, collisions."""
+    natural = summary["natural_decay"]
+    table = Table(
+        title="with the tether and without (natural decay)",
+        title_justify="left",
+        show_edge=False,
+    )
+    table.add_column("quantity", style="cyan")
+    table.add_column("with tether", justify="right")
+    table.add_column("natural decay", justify="right")
+
+    def time_words(s: dict) -> str:
+        days = s["deorbit_time_days"]
+        reached = s["status"] == "final-altitude"
+        span = f"{days / 365.25:.1f} years" if days > 730 else f"{days:.1f} days"
+        if reached:
+            return span
+        reached_km = s["lifetime"].get("mean_altitude_reached_km")
+        return f"not within {span} (at {reached_km:.0f} km)" if reached_km else f"> {span}"
+
+    table.add_row("time to the final altitude", time_words(summary), time_words(natural))
+    from baretether.mission.summary import LIFETIME_RULES_YEARS
+
+    for rule in LIFETIME_RULES_YEARS:
+        words = [
+            {True: "met", False: "not met"}.get(
+                s["lifetime"][f"meets_{rule}_year_rule"], "undecided"
+            )
+            for s in (summary, natural)
+        ]
+        table.add_row(f"{rule}-year rule", *words)
+    table.add_row(
+        "area-time product",
+        *(f"{s['collisions']['area_time_m2_yr']:.3g} m² yr" for s in (summary, natural)),
+    )
+    table.add_row(
+        "expected collisions ≥ 10 cm",
+        *(f"{s['collisions']['expected_collisions_10cm']:.2e}" for s in (summary, natural)),
+    )
+    console.print(table)
 
 
 cache_app = typer.Typer(help="The cache of environment tables and compiled kernels.")

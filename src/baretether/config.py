@@ -380,10 +380,12 @@ class Orbit(_Section):
         if len(sources) > 1:
             raise ValueError(f"give one start of the orbit, not {' and '.join(sources)}")
         if sources:
+            # given and not the default (a form or a resolved file fills Ω, ω, ν with 0)
             elements = [
                 name
                 for name in ORBIT_ELEMENT_FIELDS
-                if name in self.model_fields_set and getattr(self, name) is not None
+                if name in self.model_fields_set
+                and getattr(self, name) != type(self).model_fields[name].default
             ]
             if elements:
                 raise ValueError(

@@ -51,6 +51,26 @@ def test_schema_covers_the_mission(client: TestClient) -> None:
     assert "circuit" in schema["deorbit"] and "coating" in schema["deorbit"]
 
 
+def test_a_tle_orbit_through_the_form(client: TestClient) -> None:
+    """The TLE and the state vector are free lists in the form (JSON); a mission given by a
+    TLE validates, and elements beside it are refused by name."""
+    schema = client.get("/api/schema").json()
+    kinds = {f["name"]: f["kind"] for f in schema["sections"]["orbit"]}
+    assert kinds["tle"] == kinds["position_km"] == "list"
+    mission = client.get("/api/example").json()
+    for name in ("apogee_altitude_km", "eccentricity", "inclination_deg"):
+        mission["orbit"].pop(name)
+    mission["orbit"]["tle"] = [
+        "1 28057U 03049A   06177.78615833  .00000060  00000-0  35940-4 0  1836",
+        "2 28057  98.4283 247.6961 0000884  88.1964 271.9322 14.35478080140550",
+    ]
+    mission["epoch"]["start"] = "2006-07-01T00:00:00Z"
+    assert client.post("/api/validate", json=mission).json()["ok"]
+    mission["orbit"]["inclination_deg"] = 50.0
+    result = client.post("/api/validate", json=mission).json()
+    assert not result["ok"] and "orbit.tle" in result["problems"][0]["message"]
+
+
 def test_validation_names_the_field(client: TestClient) -> None:
     mission = client.get("/api/example").json()
     mission["tether"]["width_cm"] = -1

@@ -25,8 +25,10 @@ Drag and the tether's Lorentz force enter the numerical average together, with e
 
 Integration: Bogacki–Shampine 3(2) (the pair of scipy's RK23) with an error control on the state
 (relative on |h|, absolute on e), ``numerics.tolerance``; steps of hours to days, at most
-``numerics.step`` seconds. Within a step the environment's time is held at the step's start (the
-day of solar indices sampled and the Sun's place), so the error control sees the smooth
+``numerics.step`` seconds. J2's secular part is split off (Strang): each step turns the orbit
+exactly by half its Ω̇ dt and ω̇ dt before and after the Runge–Kutta step of the other rates.
+Within a step the environment's time is held at the step's start (the day of solar indices
+sampled and the Sun's place), so the error control sees the smooth
 state-dependence only and not the day-to-day jumps of the recorded indices, which no step size
 can integrate more accurately than sampling them; the maximum step is the sampling interval of
 the environment (5 days by default, as the node spacing of BETsMA's circular model was).
@@ -56,7 +58,7 @@ from baretether.constants import (
 )
 from baretether.environment.sun import in_sunlight
 from baretether.mission import perturbations as pt
-from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext, emitter_schedule
+from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.result import DeorbitResult, Progress, finished_result
 
 N_ANOMALY = 24
@@ -197,11 +199,13 @@ def averaged_rates(
     diag: np.ndarray,
     fields: np.ndarray,
     with_fields: bool,
+    secular: bool = True,
 ) -> np.ndarray:
     """dy/dt of y = (h, e, N_c) averaged over the orbit (N_ANOMALY nodes in E) and N_ROTATION
-    times of the day from ``t_env`` (module doc); ``p`` must have J2 off (it is added here in
-    its secular form when ``j2``). With ``with_fields`` also the AVERAGED_FIELDS into
-    ``fields``."""
+    times of the day from ``t_env`` (module doc); ``p`` must have J2 off: with ``j2`` the
+    samples lie on the J2 short-period radius, and (``secular``) J2's secular rates are added
+    (the integrator leaves them out and turns the orbit exactly, :func:`j2_turn`). With
+    ``with_fields`` also the AVERAGED_FIELDS into ``fields``."""
     orbit = mean_orbit(y)
     a = orbit.a
     r = np.empty(3)
@@ -263,7 +267,7 @@ def averaged_rates(
     out[0], out[1], out[2] = dh0, dh1, dh2
     out[3], out[4], out[5] = de0 / MU_EARTH_M3_S2, de1 / MU_EARTH_M3_S2, de2 / MU_EARTH_M3_S2
     out[6] = p[pt.P_LENGTH] * cut / SECONDS_PER_YEAR
-    if j2:
+    if j2 and secular:
         W = orbit.W
         raan_rate, argp_rate = j2_secular_rates(a, orbit.e, W[2])
         ex, ey, ez = y[3], y[4], y[5]
@@ -298,13 +302,48 @@ def stop_gap(y: np.ndarray, r_stop: float, j2: bool) -> float:
 
 @njit(cache=True)
 def _bs3(t_env, y, h, k1, p, j2, env, work, diag, fields):
-    """One Bogacki–Shampine 3(2) step of length h from y (k1 = rates at y): (y_new, error)."""
-    k2 = averaged_rates(t_env, y + 0.5 * h * k1, p, j2, env, work, diag, fields, False)
-    k3 = averaged_rates(t_env, y + 0.75 * h * k2, p, j2, env, work, diag, fields, False)
+    """One Bogacki–Shampine 3(2) step of length h from y (k1 = rates at y) of the rates without
+    J2's secular part: (y_new, error)."""
+    k2 = averaged_rates(t_env, y + 0.5 * h * k1, p, j2, env, work, diag, fields, False, False)
+    k3 = averaged_rates(t_env, y + 0.75 * h * k2, p, j2, env, work, diag, fields, False, False)
     y_new = y + h * (2.0 / 9.0 * k1 + 1.0 / 3.0 * k2 + 4.0 / 9.0 * k3)
-    k4 = averaged_rates(t_env, y_new, p, j2, env, work, diag, fields, False)
+    k4 = averaged_rates(t_env, y_new, p, j2, env, work, diag, fields, False, False)
     err = h * (-5.0 / 72.0 * k1 + 1.0 / 12.0 * k2 + 1.0 / 9.0 * k3 - 0.125 * k4)
     return y_new, err
+
+
+@njit(cache=True)
+def j2_turn(y: np.ndarray, dt: float) -> np.ndarray:
+    """y after dt of J2's secular motion alone, exactly: h and e turned about ẑ by Ω̇ dt, then e
+    about ĥ by ω̇ dt (Rodrigues' formula). a, e, i — and so the rates — do not change under it,
+    so the turn is exact; integrating it within the Runge–Kutta steps instead let |h| drift by
+    ~2e-7 a step (300 m of a in 180 days at 780 km, measured), a bias a natural decay of decades
+    cannot afford."""
+    orbit = mean_orbit(y)
+    raan_rate, argp_rate = j2_secular_rates(orbit.a, orbit.e, orbit.W[2])
+    out = y.copy()
+    c, s = math.cos(raan_rate * dt), math.sin(raan_rate * dt)
+    for k in (0, 3):  # about ẑ
+        x, yy = y[k], y[k + 1]
+        out[k], out[k + 1] = c * x - s * yy, s * x + c * yy
+    wx, wy, wz = orbit.W
+    wx, wy = c * wx - s * wy, s * wx + c * wy
+    c, s = math.cos(argp_rate * dt), math.sin(argp_rate * dt)
+    ex, ey, ez = out[3], out[4], out[5]
+    cx, cy, cz = wy * ez - wz * ey, wz * ex - wx * ez, wx * ey - wy * ex  # ŵ × e (e ⟂ ŵ)
+    out[3], out[4], out[5] = c * ex + s * cx, c * ey + s * cy, c * ez + s * cz
+    return out
+
+
+@njit(cache=True)
+def _split_step(t_env, y, h, j2, p, env, work, diag, fields, with_fields):
+    """One step of length h, Strang-split: half of J2's secular turn, a BS3 step of the other
+    averaged rates (k1 with the fields when ``with_fields``), the other half of the turn.
+    Returns (y_new, error)."""
+    y_half = j2_turn(y, 0.5 * h) if j2 else y
+    k1 = averaged_rates(t_env, y_half, p, j2, env, work, diag, fields, with_fields, False)
+    y_mid, err = _bs3(t_env, y_half, h, k1, p, j2, env, work, diag, fields)
+    return (j2_turn(y_mid, 0.5 * h) if j2 else y_mid), err
 
 
 @njit(cache=True)
@@ -346,23 +385,22 @@ def integrate(
     status = STATUS_CHUNK
     while t < t_limit - 1e-6:
         save = steps % save_every == 0 and n < rows.shape[0]
-        k1 = averaged_rates(t, y, p, j2, env, work, diag, fields, save)
-        if save:
-            rows[n, ROW_T] = t
-            rows[n, ROW_Y : ROW_Y + N_Y] = y
-            rows[n, ROW_STEP] = h
-            rows[n, ROW_DIAG:] = fields
-            n += 1
         while True:
             hh = min(h, max_step, t_limit - t)
-            y_new, err = _bs3(t, y, hh, k1, p, j2, env, work, diag, fields)
+            y_new, err = _split_step(t, y, hh, j2, p, env, work, diag, fields, save)
             ratio = _error_norm(err, y, tolerance)
             if ratio <= 1.0 or hh <= MIN_STEP_S:
                 break
             h = max(hh * max(0.2, 0.9 * ratio ** (-1.0 / 3.0)), MIN_STEP_S)
+        if save:  # the fields are those of the step's first stage (half a J2 turn ahead)
+            rows[n, ROW_T] = t
+            rows[n, ROW_Y : ROW_Y + N_Y] = y
+            rows[n, ROW_STEP] = hh
+            rows[n, ROW_DIAG:] = fields
+            n += 1
         gap1 = stop_gap(y_new, r_stop, j2)
         if gap1 <= 0.0:
-            hh, y_new = _step_to_stop(t, y, hh, k1, stop_gap(y, r_stop, j2), gap1, r_stop, p, j2,
+            hh, y_new = _step_to_stop(t, y, hh, stop_gap(y, r_stop, j2), gap1, r_stop, p, j2,
                                       env, work, diag, fields)  # fmt: skip
             status = STATUS_FINAL_ALTITUDE
         t += hh
@@ -382,20 +420,20 @@ def integrate(
 
 
 @njit(cache=True)
-def _step_to_stop(t, y, h, k1, gap0, gap1, r_stop, p, j2, env, work, diag, fields):
+def _step_to_stop(t, y, h, gap0, gap1, r_stop, p, j2, env, work, diag, fields):
     """(length, state) of the partial step from y that ends on the stop, within a step of length
     h whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0): regula falsi with the
     Illinois modification on the step length (the environment is held within the step, so the
     step's solution is smooth in its length)."""
     lo, hi = 0.0, h
     g_lo, g_hi = gap0, gap1
-    y_hi, _ = _bs3(t, y, hi, k1, p, j2, env, work, diag, fields)
+    y_hi, _ = _split_step(t, y, hi, j2, p, env, work, diag, fields, False)
     side = 0
     for _ in range(60):
         if -STOP_GAP_TOLERANCE_M < g_hi <= 0.0 or hi - lo < 1e-3:
             break
         s = hi - g_hi * (hi - lo) / (g_hi - g_lo)
-        y_s, _ = _bs3(t, y, s, k1, p, j2, env, work, diag, fields)
+        y_s, _ = _split_step(t, y, s, j2, p, env, work, diag, fields, False)
         g_s = stop_gap(y_s, r_stop, j2)
         if g_s <= 0.0:
             hi, g_hi, y_hi = s, g_s, y_s
@@ -503,7 +541,7 @@ def run_averaged(
     label = "time-limit"
     try:
         while t < t_stop - 1e-6:
-            env = ctx.env._replace(schedule=emitter_schedule(m, averaged=True))
+            env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
             t_limit = min(t_stop, t + CHUNK_DAYS * SECONDS_PER_DAY)
             if t_limit + max_step + SECONDS_PER_DAY > ctx.window_end:
                 ctx.extend_window(
@@ -548,7 +586,7 @@ def final_row(
     ctx: MissionContext, t: float, y: np.ndarray, h: float, params: np.ndarray, j2: bool
 ) -> np.ndarray:
     """The history row of the final state (its averaged fields computed here)."""
-    env = ctx.env._replace(schedule=emitter_schedule(ctx.mission, averaged=True))
+    env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
     fields = np.zeros(N_FIELDS)
     averaged_rates(t, y, params, j2, env, np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), fields, True)
     row = np.zeros((1, N_ROW))

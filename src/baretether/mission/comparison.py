@@ -28,6 +28,17 @@ TEMPEST = (
 )
 """Issue 19's case (TEMPEST's own): 1000 kg, 800 → 500 km circular at 60°, drag and J2."""
 
+LONG_MISSION = (
+    'numerics.integrator="circular"',
+    "satellite.mass_kg=1000.0",
+    "tether.length_km=1.0",
+    "orbit.apogee_altitude_km=850.0",
+    "orbit.eccentricity=0.0",
+    "orbit.inclination_deg=98.0",
+)
+"""Issue 14's 25-year case (the manual's example with these overrides): a 1 km tape that does
+not bring 1000 kg down from 850 km within the 9131-day limit."""
+
 CASES: dict[str, tuple[str, tuple[str, ...]]] = {
     "manual example (e = 0.005, 71°)": ("betsma_manual", ()),
     "manual example made circular": (

@@ -57,6 +57,17 @@ def solar_drivers(mission: Mission) -> SolarDrivers:
     return constant_drivers(models.solar, models.solar_description)
 
 
+def flux_model_of(mission: Mission, drivers: SolarDrivers | None = None) -> FluxModel:
+    """The mission's debris and meteoroid flux model (models.debris, its table and scale)."""
+    drivers = drivers or solar_drivers(mission)
+    return build_flux_model(
+        mission.models.debris,
+        mission.models.debris_table,
+        drivers.nasa91_f107_at_year,
+        scale=mission.models.debris_flux_scale,
+    )
+
+
 def tether_circuit_of(mission: Mission) -> TetherCircuit:
     """The current kernel's input for the mission's tether, circuit and current model."""
     t, c = mission.tether, mission.circuit
@@ -112,18 +123,25 @@ class MissionContext:
     ionosphere: IonosphereModel
     atmosphere: AtmosphereModel
     _cut: CutRateTable | None = None  # the cut-rate table of the window (extend_window)
+    natural: bool = False
+    """The satellite without its tether: no current, no tether area (natural decay)."""
 
     @classmethod
-    def build(cls, mission: Mission, window_days: float = 120.0) -> MissionContext:
+    def build(
+        cls, mission: Mission, window_days: float = 120.0, natural: bool = False
+    ) -> MissionContext:
+        """The context of ``mission``; ``natural``: of the same satellite without its tether
+        (the tether carries no current and adds no area: its natural decay)."""
         m = mission
         start = m.epoch.start
         t0 = seconds_since_j2000(start)
         p = np.zeros(pt.N_PARAMS)
         p[pt.P_LENGTH] = m.tether.length_m
         p[pt.P_MASS] = m.satellite.mass_kg
-        p[pt.P_DRAG_AREA_OVER_MASS] = (
-            m.satellite.area_m2 + tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
-        ) / m.satellite.mass_kg
+        tether_area = tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
+        if natural:
+            tether_area = 0.0
+        p[pt.P_DRAG_AREA_OVER_MASS] = (m.satellite.area_m2 + tether_area) / m.satellite.mass_kg
         p[pt.P_UPWARD] = 1.0 if m.tether.deployed_upward(m.orbit.prograde) else 0.0
         p[pt.P_MAGNETIC] = pt.MAGNETIC_IGRF if m.models.magnetic == "igrf" else pt.MAGNETIC_DIPOLE
         p[pt.P_DRAG] = 1.0 if m.models.drag else 0.0
@@ -131,14 +149,9 @@ class MissionContext:
         p[pt.P_T0] = t0
         p[pt.P_YEAR0] = decimal_year(t0)
         p[pt.P_NMAX] = 13
-        p[pt.P_LORENTZ] = 1.0
+        p[pt.P_LORENTZ] = 0.0 if natural else 1.0
         drivers = solar_drivers(m)
-        flux = build_flux_model(
-            m.models.debris,
-            m.models.debris_table,
-            drivers.nasa91_f107_at_year,
-            scale=m.models.debris_flux_scale,
-        )
+        flux = flux_model_of(m, drivers)
         ionosphere = IonosphereModel.build(drivers, m.models.topside)
         atmosphere = AtmosphereModel.build(drivers) if m.models.drag else AtmosphereModel.empty()
         ctx = cls(
@@ -152,6 +165,7 @@ class MissionContext:
             drivers=drivers,
             ionosphere=ionosphere,
             atmosphere=atmosphere,
+            natural=natural,
         )
         ctx.extend_window(t0 + window_days * SECONDS_PER_DAY)
         return ctx
@@ -224,7 +238,10 @@ class MissionContext:
             atm=self.atmosphere.kernel,
             circuit=tether_circuit_of(m),
             current_tables=current_tables(),
-            schedule=emitter_schedule(m),
+            # natural decay: the emitter never on, so no current flows
+            schedule=emitter_schedule(m)._replace(duty_cycle=0.0)
+            if self.natural
+            else emitter_schedule(m),
             cut_alts=cut.altitudes_m,
             cut_years=cut.years,
             cut_log=cut.log_rate,

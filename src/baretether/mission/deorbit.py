@@ -20,7 +20,7 @@ from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.perturbations import DIAGNOSTIC_NAMES
 from baretether.mission.result import DeorbitResult, Progress, finished_result
 
-__all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo"]
+__all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo", "run_natural"]
 
 CHUNK_STEPS = 20_000
 MAX_HISTORY_ROWS = 200_000
@@ -40,6 +40,25 @@ def run_deorbit(
             mission, progress=progress, context=context, circular=integrator == "circular"
         )
     return run_dromo(mission, progress=progress, context=context)
+
+
+def natural_mission(mission: Mission) -> Mission:
+    """The mission for the same satellite's natural decay: drag on (without it nothing decays)
+    and the averaged model (decades of decay in seconds), same span and final altitude."""
+    from baretether.config import mission_from_toml, mission_to_toml
+
+    overrides = ["models.drag=true"]
+    if mission.numerics.integrator == "dromo":
+        overrides.append('numerics.integrator="averaged"')
+    return mission_from_toml(mission_to_toml(mission), overrides=overrides)
+
+
+def run_natural(mission: Mission, progress: Progress | None = None) -> DeorbitResult:
+    """The natural decay of the mission's satellite without its tether (no current, no tether
+    area): the comparison the lifetime rules and the collision ledger are weighed against."""
+    m = natural_mission(mission)
+    ctx = MissionContext.build(m, window_days=min(m.numerics.max_days, 60.0) + 1.0, natural=True)
+    return run_deorbit(m, progress=progress, context=ctx)
 
 
 def run_dromo(

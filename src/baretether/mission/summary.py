@@ -10,6 +10,7 @@ import numpy as np
 from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M
 from baretether.mission.result import DeorbitResult
+from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
 from baretether.physics.stability import (
     MassDistribution,
@@ -55,6 +56,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary.update(circuit_totals(result))
     if mission.orbit.target_altitude_km is None:  # a reboost has no lifetime to judge
         summary["lifetime"] = lifetime_verdict(result)
+    summary["collisions"] = collision_ledger(mission, result)
     budget = budget_for(mission, result)
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
@@ -97,6 +99,80 @@ def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
             float(mean_altitude[k] - mean_altitude[-1]) / span if span > 0 else 0.0
         )
     return verdict
+
+
+COLLISION_SIZE_M = 0.1
+"""The collision ledger counts objects of 10 cm and more: the tracked population, large enough
+to break a satellite up (IADC's 'catastrophic collision' size class)."""
+LEDGER_SAMPLES = 400
+
+
+def collision_cross_section_m2(mission: Mission, tethered: bool = True) -> float:
+    """The area within which the centre of an object of size δ = COLLISION_SIZE_M hits the
+    system: (√A_s + δ)² for the satellite (frontal area A_s) and L (δ + 2w/π) for the vertical
+    tape (its mean width across a horizontal flux of random azimuth, manual eq. 12, widened by
+    δ: a 10 cm object hits a 2.5 cm tape from 12.5 cm of its axis)."""
+    d = COLLISION_SIZE_M
+    area = (math.sqrt(mission.satellite.area_m2) + d) ** 2
+    if tethered:
+        t = mission.tether
+        area += t.length_m * (d + 2.0 * t.width_m / math.pi)
+    return area
+
+
+def collision_ledger(
+    mission: Mission, result: DeorbitResult, tethered: bool = True
+) -> dict[str, float]:
+    """The collision side of the lifetime ledger over the run: the area-time product
+    ∫ (A_s + 2wL/π) dt [m² yr] and the expected number of collisions with objects ≥ 10 cm,
+    ∫ F(≥ δ; H, i, year) A_c dt, with F the mission's flux model (models.debris) at the
+    history's mean altitude and inclination and A_c :func:`collision_cross_section_m2`
+    (sampled at LEDGER_SAMPLES times; trapezoid rule). ``tethered``: False for the satellite
+    alone (its natural decay)."""
+    from baretether.environment.time import decimal_year, seconds_since_j2000
+    from baretether.mission.context import flux_model_of
+
+    c = result.columns
+    t_s = c["time_s"]
+    if t_s.size < 2:
+        return {"area_time_m2_yr": 0.0, "expected_collisions_10cm": 0.0}
+    times = np.linspace(float(t_s[0]), float(t_s[-1]), LEDGER_SAMPLES)
+    altitude = np.interp(times, t_s, c["semi_major_axis_km"]) * 1e3 - EARTH_RADIUS_M
+    incl = np.radians(np.interp(times, t_s, c["inclination_deg"]))
+    year0 = decimal_year(seconds_since_j2000(mission.epoch.start))
+    sample_years = year0 + times / (JULIAN_YEAR_DAYS * 86400.0)
+    flux = flux_model_of(mission)
+    size = np.array([COLLISION_SIZE_M])
+    rate = np.array(
+        [
+            float(flux.cumulative_flux(size, float(h), float(i), float(y))[0])
+            for h, i, y in zip(altitude, incl, sample_years, strict=True)
+        ]
+    )
+    area = mission.satellite.area_m2
+    if tethered:
+        area += tether_frontal_area_m2(mission.tether.width_m, mission.tether.length_m)
+    elapsed_years = (times - times[0]) / (JULIAN_YEAR_DAYS * 86400.0)
+    collisions = float(np.trapezoid(rate, elapsed_years)) * collision_cross_section_m2(
+        mission, tethered
+    )
+    return {
+        "area_time_m2_yr": area * float(elapsed_years[-1]),
+        "expected_collisions_10cm": collisions,
+    }
+
+
+def natural_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
+    """The key numbers of the satellite's natural decay (the result of
+    :func:`baretether.mission.deorbit.run_natural`)."""
+    return {
+        "status": result.status,
+        "integrator": result.integrator,
+        "deorbit_time_days": result.deorbit_time_days,
+        "lifetime": lifetime_verdict(result),
+        "collisions": collision_ledger(mission, result, tethered=False),
+        "notes": list(result.notes),
+    }
 
 
 def circuit_totals(result: DeorbitResult) -> dict[str, float]:

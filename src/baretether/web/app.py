@@ -113,7 +113,8 @@ def _kind(annotation) -> tuple[str, list]:
         return "choice", list(args)
     if origin is list:
         inner = typing.get_args(args[0]) if args else ()
-        return "multi", list(inner)
+        # a list of given choices (checkboxes), or a free list (TLE lines, a vector) as JSON
+        return ("multi", list(inner)) if inner else ("list", [])
     if args:  # Optional[...] / unions
         for arg in args:
             if arg is not type(None):
