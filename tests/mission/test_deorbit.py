@@ -257,7 +257,8 @@ def test_lifetime_verdict(circular_runs) -> None:
     """Issue 15, item 5: the 5- and 25-year rules (IADC/ISO 24113 and FCC 2022: reach the
     final altitude within the span). A deorbit of 161–196 days meets both; a run stopped by its
     time limit before 5 years leaves both undecided and reports its mean altitude a − R_E and
-    decay rate over its last tenth (checked here against the history by hand); a run past 5
+    decay rate over its last tenth, from the last row at or before it (checked here against the
+    history by hand); a run past 5
     years that did not arrive fails the 5-year rule and leaves the 25-year one undecided."""
     from baretether.mission.summary import lifetime_verdict
 
@@ -273,7 +274,7 @@ def test_lifetime_verdict(circular_runs) -> None:
     assert verdict["meets_5_year_rule"] is None and verdict["meets_25_year_rule"] is None
     c = short.columns
     a = c["semi_major_axis_km"] - EARTH_RADIUS_M / 1e3
-    k = int(np.searchsorted(c["time_days"], c["time_days"][-1] - 4.0))
+    k = int(np.searchsorted(c["time_days"], c["time_days"][-1] - 4.0, side="right")) - 1
     by_hand = (a[k] - a[-1]) / (c["time_days"][-1] - c["time_days"][k])
     assert verdict["decay_rate_km_per_day"] == pytest.approx(by_hand, rel=1e-12)
     assert verdict["mean_altitude_reached_km"] == pytest.approx(a[-1])

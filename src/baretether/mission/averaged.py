@@ -61,8 +61,13 @@ from baretether.mission import perturbations as pt
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.result import DeorbitResult, Progress, finished_result
 
-N_ANOMALY = 24
-N_ROTATION = 12
+N_ANOMALY = 16
+N_ROTATION = 8
+"""128 samples an average. Against 24 × 12 (288) the seven cases of docs/validation.md moved
+by −0.24 … +0.37 % (as much as which days of indices the steps sample moves them), at 2.25×
+less cost (issue 15's 25-year target)."""
+PROFILE_ANOMALY, PROFILE_ROTATION = 24, 12
+"""The optimization module's daily profiles keep BETsMA's 24 × 12 samples (f_τ resolves 1/288)."""
 MIN_STEP_S = 60.0
 """The error control's shortest step: a step this short is accepted whatever its error (the
 rates jump where a schedule switches the emitter, e.g. altitude keeping)."""
@@ -171,12 +176,12 @@ def j2_radius_offset(p: float, cos_i: float, sin_latitude: float) -> float:
 
 
 @njit(cache=True)
-def anomaly_node(j: int, k: int) -> float:
-    """E of node k at rotation sample j: the N_ANOMALY nodes shifted by j/N_ROTATION of their
-    spacing, so that the whole average samples N_ANOMALY × N_ROTATION distinct phases (a sharp
+def anomaly_node(j: int, k: int, n_anomaly: int = N_ANOMALY, n_rotation: int = N_ROTATION):
+    """E of node k at rotation sample j: the n_anomaly nodes shifted by j/n_rotation of their
+    spacing, so that the whole average samples n_anomaly × n_rotation distinct phases (a sharp
     feature along the orbit, such as the equatorial ionization crests, is then resolved at
-    1.25°, not at the 15° of one ring of nodes)."""
-    return 2.0 * math.pi * (k + j / N_ROTATION) / N_ANOMALY
+    2.8°, not at the 22.5° of one ring of nodes)."""
+    return 2.0 * math.pi * (k + j / n_rotation) / n_anomaly
 
 
 @njit(cache=True)
@@ -548,7 +553,7 @@ def run_averaged(
                     max(t_limit + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0)
                 )
                 continue
-            rows = np.zeros((_row_capacity(save_every), N_ROW))
+            rows = np.empty((_row_capacity(save_every), N_ROW))  # rows[:n] are written
             t, h, status, steps, n = integrate(
                 t, y, h, t_limit, ctx.window_end, max_step, tolerance, r_stop, incl_ref,
                 params, j2, env, save_every, steps, rows,
@@ -656,8 +661,8 @@ def orbit_day_samples(
     ctx: MissionContext, t_node: float, altitude_m: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(times, r, v) of the averaging samples of the circular orbit at ``altitude_m`` in the
-    mission's initial plane: N_ANOMALY points around it × N_ROTATION times across the day from
-    ``t_node`` (the samples :func:`averaged_rates` takes at e = 0)."""
+    mission's initial plane: PROFILE_ANOMALY points around it × PROFILE_ROTATION times across the
+    day from ``t_node`` (placed as :func:`averaged_rates` places its own, at e = 0)."""
     o = ctx.mission.orbit
     y = initial_state(ctx, circular=True)
     a0 = EARTH_RADIUS_M + o.initial_altitude_km * 1e3
@@ -669,11 +674,11 @@ def orbit_day_samples(
 @njit(cache=True)
 def _day_samples(t_node: float, y: np.ndarray):
     orbit = mean_orbit(y)
-    n = N_ANOMALY * N_ROTATION
-    ts, rs, vs = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
-    for j in range(N_ROTATION):
-        for k in range(N_ANOMALY):
-            i = j * N_ANOMALY + k
-            orbit_point(orbit, anomaly_node(j, k), False, rs[i], vs[i])
-            ts[i] = t_node + j * (SECONDS_PER_DAY / N_ROTATION)
+    n_a, n_r = PROFILE_ANOMALY, PROFILE_ROTATION
+    ts, rs, vs = np.empty(n_a * n_r), np.empty((n_a * n_r, 3)), np.empty((n_a * n_r, 3))
+    for j in range(n_r):
+        for k in range(n_a):
+            i = j * n_a + k
+            orbit_point(orbit, anomaly_node(j, k, n_a, n_r), False, rs[i], vs[i])
+            ts[i] = t_node + j * (SECONDS_PER_DAY / n_r)
     return ts, rs, vs

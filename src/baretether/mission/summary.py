@@ -40,7 +40,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "conductive_mass_kg": mission.tether.conductive_mass_kg,
         "conductive_mass_ratio": mission.tether.conductive_mass_kg / mission.satellite.mass_kg,
         "max_current_A": float(np.max(c["I_max_A"])),
-        "mean_current_A": float(np.mean(np.abs(c["I_av_A"]))),
+        "mean_current_A": time_mean(c, "I_av_A", absolute=True),
         "max_voltage_V": float(np.max(c["V_max_V"])),
         "altitude_change_km": change("altitude_km"),
         "eccentricity_change": change("eccentricity"),
@@ -63,6 +63,16 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary["tether_system_mass_ratio"] = budget.fraction
     summary["stability"] = add_stability_columns(mission, result, budget)
     return summary
+
+
+def time_mean(columns: dict[str, np.ndarray], name: str, absolute: bool = False) -> float:
+    """The time-weighted mean of a history column (trapezoid rule): the averaged model's rows
+    are not evenly spaced in time."""
+    t, x = columns["time_s"], columns[name]
+    x = np.abs(x) if absolute else x
+    if t.size < 2 or t[-1] == t[0]:
+        return float(np.mean(x))
+    return float(np.trapezoid(x, t) / (t[-1] - t[0]))
 
 
 LIFETIME_RULES_YEARS = (5, 25)
@@ -92,7 +102,9 @@ def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
     if not reached:
         mean_altitude = c["semi_major_axis_km"] - EARTH_RADIUS_M / 1e3
         window = max(0.1 * float(days[-1]), min(1.0, float(days[-1])))
-        k = int(np.searchsorted(days, days[-1] - window))
+        # from the last row at or before the window's start (the averaged model's rows may be
+        # days apart)
+        k = max(int(np.searchsorted(days, days[-1] - window, side="right")) - 1, 0)
         span = float(days[-1] - days[k])
         verdict["mean_altitude_reached_km"] = float(mean_altitude[-1])
         verdict["decay_rate_km_per_day"] = (
