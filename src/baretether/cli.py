@@ -1045,6 +1045,8 @@ def _print_natural(summary: dict) -> None:
         *(f"{s['collisions']['expected_collisions_10cm']:.2e}" for s in (summary, natural)),
     )
     console.print(table)
+    for note in natural.get("notes", []):
+        err.print(f"note: {escape(note)}", highlight=False, soft_wrap=True)
 
 
 cache_app = typer.Typer(help="The cache of environment tables and compiled kernels.")

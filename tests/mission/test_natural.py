@@ -25,6 +25,7 @@ from baretether.mission.summary import (
     COLLISION_SIZE_M,
     collision_cross_section_m2,
     collision_ledger,
+    natural_summary,
 )
 
 
@@ -53,6 +54,8 @@ def test_ledger_of_a_constant_orbit() -> None:
     alone = collision_ledger(mission, result, tethered=False)
     sat = (math.sqrt(mission.satellite.area_m2) + COLLISION_SIZE_M) ** 2
     assert alone["expected_collisions_10cm"] == pytest.approx(F * sat * 10.0, rel=0.02)
+    # the manual's mission has drag off: the comparison says the natural decay has it on
+    assert natural_summary(mission, result)["notes"][0].startswith("the natural decay has drag")
 
 
 def test_compare_natural_meets_and_misses_the_rules(tmp_path: Path) -> None:

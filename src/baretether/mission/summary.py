@@ -176,14 +176,21 @@ def collision_ledger(
 
 def natural_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     """The key numbers of the satellite's natural decay (the result of
-    :func:`baretether.mission.deorbit.run_natural`)."""
+    :func:`baretether.mission.deorbit.run_natural`) for ``mission``, the tethered one."""
+    notes = list(result.notes)
+    if not mission.models.drag:
+        notes.insert(
+            0,
+            "the natural decay has drag on (nothing else lowers the orbit); the tethered run "
+            "has it off, as the mission sets it",
+        )
     return {
         "status": result.status,
         "integrator": result.integrator,
         "deorbit_time_days": result.deorbit_time_days,
         "lifetime": lifetime_verdict(result),
         "collisions": collision_ledger(mission, result, tethered=False),
-        "notes": list(result.notes),
+        "notes": notes,
     }
 
 
