@@ -33,11 +33,13 @@ NEAR_CIRCULAR = 0.01
 def test_averaged_matches_dromo(name: str) -> None:
     """Issue 15's tolerances: deorbit time within 3 % (near-circular) or 5 % (e ≤ 0.05), the
     inclination change within 0.2°; the cut probability follows the deorbit time (5 %). The
-    measured differences are in docs/validation.md ('Averaged model against DROMO')."""
+    measured differences are in docs/validation.md ('Averaged model against DROMO'). DROMO runs
+    at Δσ = 0.2 here (half the cost of the manual's 0.1; its deorbit time moves by 5e-7, issue
+    19's error per cost in docs/validation.md)."""
     from baretether.mission.comparison import case_mission
 
     e = case_mission(name, "dromo").orbit.e
-    c = compare(name)
+    c = compare(name, dromo_step=0.2)
     assert abs(c.time_difference) <= (0.03 if e < NEAR_CIRCULAR else 0.05), c
     assert c.averaged_delta_i_deg == pytest.approx(c.dromo_delta_i_deg, abs=0.2), c
     assert c.averaged_cut == pytest.approx(c.dromo_cut, rel=0.05), c

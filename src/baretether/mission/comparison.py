@@ -104,11 +104,13 @@ class Comparison:
         return self.averaged_days / self.dromo_days - 1.0
 
 
-def compare(name: str) -> Comparison:
-    """Run one case with DROMO and with the averaged model."""
+def compare(name: str, dromo_step: float | None = None) -> Comparison:
+    """Run one case with DROMO (Δσ = ``dromo_step``, default the manual's 0.1) and with the
+    averaged model."""
     from baretether.mission.deorbit import run_deorbit
 
-    runs = {k: run_deorbit(case_mission(name, k)) for k in ("dromo", "averaged")}
+    extra = {"dromo": [f"numerics.step={dromo_step}"] if dromo_step else [], "averaged": []}
+    runs = {k: run_deorbit(case_mission(name, k, *extra[k])) for k in ("dromo", "averaged")}
 
     def delta_i(run) -> float:
         incl = run.columns["inclination_deg"]
