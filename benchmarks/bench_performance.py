@@ -26,22 +26,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from baretether.mission.comparison import TEMPEST as TEMPEST_CASE
+
 ROOT = Path(__file__).resolve().parent.parent
 MANUAL = ROOT / "examples" / "betsma_manual.toml"
-TEMPEST = [
-    "satellite.mass_kg=1000",
-    "tether.length_km=3",
-    "tether.width_cm=4",
-    "tether.thickness_um=50",
-    "tether.hollow_cathodes=1",
-    "orbit.inclination_deg=60",
-    "orbit.eccentricity=0",
-    "orbit.apogee_altitude_km=800",
-    "orbit.final_altitude_km=500",
-    "epoch.start=2005-01-01T00:00:00Z",
-    "models.drag=true",
-    "models.j2=true",
-]
+TEMPEST = list(TEMPEST_CASE)  # issue 19's case (baretether.mission.comparison)
 CASES = {"TEMPEST case": TEMPEST, "manual example": []}
 REPEATS = 5
 TEMPEST_S_PER_DAY = 0.316  # issue 19: TEMPEST -O2 on this machine kind, wall time per day
