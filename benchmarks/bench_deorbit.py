@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
+from baretether.examples import example_text
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit

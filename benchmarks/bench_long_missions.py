@@ -14,8 +14,9 @@ import resource
 import sys
 import time
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
+from baretether.examples import example_text
+from baretether.io import runs
 from baretether.mission import scan as sc
 from baretether.mission.comparison import LONG_MISSION
 from baretether.mission.deorbit import run_deorbit
@@ -65,7 +66,7 @@ def bench_montecarlo(n: int) -> None:
     one = time.perf_counter() - t0
     cases = sc.montecarlo_cases(mission, MC_BASE, n)
     t0 = time.perf_counter()
-    rows = [sc.run_case(MC_TEXT, ".", case) for case in cases]
+    rows = [runs.run_case(MC_TEXT, ".", case) for case in cases]
     per_case = (time.perf_counter() - t0) / n
     days = sorted(r["deorbit_time_days"] for r in rows)
     print(

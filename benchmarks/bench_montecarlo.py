@@ -11,8 +11,9 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
+from baretether.examples import example_text
+from baretether.io import runs
 from baretether.mission import scan as sc
 
 TEXT = (
@@ -40,10 +41,10 @@ def main() -> None:
             sc.prewarm(mission)
             t0 = time.perf_counter()
             if label == "1 worker":
-                rows = sc.run_cases(cases, TEXT, ".", Path(out), None)
+                rows = runs.run_cases(cases, TEXT, ".", Path(out), None)
             elif label == "2 workers":
                 with ProcessPoolExecutor(max_workers=2) as pool:
-                    rows = sc.run_cases(cases, TEXT, ".", Path(out), pool)
+                    rows = runs.run_cases(cases, TEXT, ".", Path(out), pool)
             else:
                 from distributed import Client, LocalCluster
 
@@ -53,7 +54,7 @@ def main() -> None:
                     ) as cluster,
                     Client(cluster) as client,
                 ):
-                    rows = sc.run_cases(cases, TEXT, ".", Path(out), client.get_executor())
+                    rows = runs.run_cases(cases, TEXT, ".", Path(out), client.get_executor())
             timings[label] = time.perf_counter() - t0
             stats = sc.statistics(rows, None)
         print(

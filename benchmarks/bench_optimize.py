@@ -9,9 +9,9 @@ import os
 import tempfile
 import time
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
+from baretether.examples import example_text
 from baretether.mission.context import MissionContext
 
 

@@ -1,6 +1,7 @@
 """Start-up and DROMO speed on TEMPEST's case and the manual's example (issue 19), in one run.
 
 Run: python benchmarks/bench_performance.py [--accuracy] [--averaged]. Prints; asserts nothing.
+(``--accuracy`` or ``--averaged`` alone runs only that part.)
 Caches are warm (run a deorbit once first, or this script's first whole-process run warms them).
 Times are the best of ``REPEATS`` (the machine is shared: the median is printed too).
 
@@ -186,28 +187,58 @@ def _seconds(call) -> float:
     return time.perf_counter() - t0
 
 
-def accuracy_per_cost() -> None:
+ACCURACY_CASES = {
+    "TEMPEST's case": ("betsma_manual", TEMPEST),
+    "manual example": ("betsma_manual", ()),
+    "e = 0.04, 1000 km apogee": (
+        "betsma_manual",
+        ("orbit.apogee_altitude_km=1000.0", "orbit.eccentricity=0.04"),
+    ),
+    "retrograde, drag and J2, to 300 km": (
+        "betsma_manual",
+        (
+            "orbit.apogee_altitude_km=700.0",
+            "orbit.eccentricity=0.001",
+            "orbit.inclination_deg=98.0",
+            "orbit.final_altitude_km=300.0",
+            "models.drag=true",
+            "models.j2=true",
+            "satellite.mass_kg=300.0",
+        ),
+    ),
+    "hollow cathode in sunlight only": ("betsma_manual", ("circuit.emitter_sunlight_only=true",)),
+}
+"""The cases of the error-per-cost table: issue 19's, the manual's, an eccentric orbit, a
+decay ending deep in the atmosphere, and an emitter switching at every shadow crossing."""
+
+
+def accuracy_per_cost(cases: list[str] | None = None) -> None:
+    """Deorbit time and N_c against RK4 at Δσ = 0.0125, for fixed steps and tolerances."""
     from baretether.config import mission_from_toml
+    from baretether.examples import example_text
     from baretether.mission.deorbit import run_deorbit
 
-    print("accuracy per cost, TEMPEST case (reference: RK4, Δσ = 0.0125)")
+    for label in cases or list(ACCURACY_CASES):
+        example, overrides = ACCURACY_CASES[label]
+        print(f"accuracy per cost, {label} (reference: RK4, Δσ = 0.0125)")
 
-    def run(extra: list[str]) -> tuple[float, float, float]:
-        mission = mission_from_toml(MANUAL.read_text(), overrides=TEMPEST + extra)
-        run_deorbit(mission) if not extra else None
-        t0 = time.perf_counter()
-        result = run_deorbit(mission)
-        return result.deorbit_time_days, result.cut_probability, time.perf_counter() - t0
+        def run(extra: list[str], example=example, overrides=overrides):
+            mission = mission_from_toml(example_text(example), overrides=[*overrides, *extra])
+            t0 = time.perf_counter()
+            result = run_deorbit(mission)
+            return result.deorbit_time_days, result.cut_probability, time.perf_counter() - t0
 
-    ref_days, ref_nc, _ = run(["numerics.step=0.0125"])
-    settings = [f"numerics.step={h}" for h in (0.4, 0.2, 0.1, 0.05)]
-    settings += [f"numerics.tolerance={t}" for t in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10)]
-    for setting in settings:
-        days, nc, seconds = run([setting])
-        print(
-            f"  {setting:26s} t_d error {abs(days - ref_days) / ref_days:8.1e}  "
-            f"N_c error {abs(nc - ref_nc) / ref_nc:8.1e}  {1e3 * seconds / days:6.1f} ms/day"
-        )
+        run(["numerics.step=0.4"])  # compile and load once
+        ref_days, ref_nc, _ = run(["numerics.step=0.0125"])
+        settings = [f"numerics.step={h}" for h in (0.4, 0.3, 0.2, 0.1)]
+        settings += [f"numerics.tolerance={t}" for t in (1e-7, 1e-8)]
+        for setting in settings:
+            days, nc, seconds = run([setting])
+            print(
+                f"  {setting:26s} t_d error {abs(days - ref_days) / ref_days:8.1e}  "
+                f"N_c error {abs(nc - ref_nc) / ref_nc:8.1e}  {1e3 * seconds / days:6.1f} ms/day"
+                f"  ({ref_days:.2f} days)"
+            )
 
 
 def averaged_timings() -> None:
@@ -259,6 +290,9 @@ def main() -> None:
 
     if sys.argv[1:] == ["--averaged"]:
         averaged_timings()
+        return
+    if sys.argv[1:] == ["--accuracy"]:
+        accuracy_per_cost()
         return
 
     print(f"{platform.node()} · {platform.processor() or platform.machine()} · "

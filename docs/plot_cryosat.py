@@ -14,9 +14,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
+from baretether.examples import example_text
 
 OUT = Path(__file__).parent / "figures"
 

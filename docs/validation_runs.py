@@ -15,9 +15,9 @@ import time
 
 import numpy as np
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
+from baretether.examples import example_text
 from baretether.mission import perturbations as pt
 from baretether.mission.averaged import orbit_day_samples
 from baretether.mission.context import MissionContext

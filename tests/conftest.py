@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from baretether.cli import example_text
+from baretether.examples import example_text
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,6 +5,7 @@ checks the API gives the same, and the documented example script runs."""
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -12,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import baretether as bt
-from baretether.cli import example_text
+from baretether.examples import example_text
 from baretether.io.results import read_result
 
 SHORT = ['numerics.integrator="circular"', 'numerics.stop="time"']
@@ -74,3 +75,58 @@ def test_the_documented_example_runs(tmp_path: Path) -> None:
     ).stdout
     assert "final-altitude" in out and "run folder:" in out
     assert (tmp_path / "electrical.png").exists() and list(tmp_path.glob("run_*/summary.json"))
+
+
+def test_the_readme_one_liner_and_a_typed_summary(run: bt.DeorbitRun) -> None:
+    """Issue 17's "done when": ``r.summary.deorbit_time_days`` and ``r.history.shape``; the
+    typed summary is the record's numbers (summary.json), with units in the names."""
+    s = run.summary
+    assert s.deorbit_time_days == s["deorbit_time_days"] == run.result.deorbit_time_days
+    assert s.survival_probability == pytest.approx(math.exp(-s.cut_probability))
+    assert s.status == "time-limit" and s.integrator == "circular"
+    assert run.history.shape[0] == len(run.result.columns["time_s"])
+
+
+def test_api_and_cli_give_the_same_numbers_and_folder(run: bt.DeorbitRun, tmp_path: Path) -> None:
+    """The CLI is a shell over the API: the same mission gives the same summary and files."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    sets = [a for o in [*SHORT, "numerics.max_days=15.0"] for a in ("--set", o)]
+    result = CliRunner().invoke(app, ["deorbit", str(path), *sets, "--project", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    cli_folder = tmp_path / "run_0001"
+    api_folder = run.save(tmp_path / "api")
+    for name in ("mission.toml", "history.csv", "summary.json"):
+        assert (cli_folder / name).read_bytes() == (api_folder / name).read_bytes(), name
+
+
+def test_scan_and_montecarlo_from_python(tmp_path: Path) -> None:
+    """bt.scan and bt.montecarlo: the CLI's batch folders, a table of cases, figures; a bad
+    range or an empty [uncertainty] is a ValueError naming it."""
+    grid = bt.scan(
+        bt.example(),
+        ["tether.length_km=2.5:3:0.5"],
+        [*SHORT, "numerics.max_days=10.0"],
+        project=tmp_path,
+        histories=True,
+    )
+    assert grid.complete and grid.folder.name == "scan_0001" and grid.keys == ["tether.length_km"]
+    assert list(grid.table["tether.length_km"]) == [2.5, 3.0]
+    assert grid.summary["cases"][1]["deorbit_time_days"] == pytest.approx(10.0, abs=0.05)
+    assert (grid.folder / "cases" / "case_0001.csv").exists()
+    assert grid.plot().axes and (grid.folder / "scan_curve.png").exists()
+    with pytest.raises(ValueError, match="STEP > 0"):
+        bt.scan(bt.example(), ["tether.length_km=3:2:0.5"], project=tmp_path)
+    with pytest.raises(ValueError, match="uncertainty"):
+        bt.montecarlo(bt.example(), 2, project=tmp_path)
+    text = example_text("betsma_manual") + (
+        '\n[uncertainty]\nseed = 3\n[uncertainty.vary]\n"satellite.mass_kg" = '
+        '{distribution = "normal", mean = 500.0, std = 20.0}\n'
+    )
+    sample = bt.montecarlo(text, 2, [*SHORT, "numerics.max_days=10.0"], project=tmp_path)
+    assert sample.folder.name == "mc_0001" and len(sample.table) == 2
+    assert sample.summary["probability_deorbit_within_5_years"] == 0.0  # time-limited cases

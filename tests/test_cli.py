@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from baretether.cli import app, example_text
+from baretether.cli import app
 from baretether.config import mission_from_toml
+from baretether.examples import example_text
 
 runner = CliRunner()
 

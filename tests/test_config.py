@@ -12,10 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from baretether.cli import EXAMPLES, example_text
 from baretether.config import load_mission, mission_from_toml, mission_to_toml
 from baretether.constants import EARTH_RADIUS_M
 from baretether.errors import MissionError
+from baretether.examples import EXAMPLES, example_text
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -11,9 +11,9 @@ import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from baretether.cli import example_text
 from baretether.config import Mission, mission_from_dict, mission_from_toml
 from baretether.errors import MissionError
+from baretether.examples import example_text
 
 BASE = tomllib.loads(example_text("betsma_manual"))
 SECTIONS = list(Mission.model_fields)

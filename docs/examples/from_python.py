@@ -16,9 +16,10 @@ run = bt.deorbit(
         'numerics.integrator="circular"',
     ],
 )
-days = run.summary["deorbit_time_days"]
+summary = run.summary  # typed: units in the names, fractions 0–1
 print(
-    f"{run.summary['status']}: {days:.1f} days, N_c = {100 * run.summary['cut_probability']:.2f} %"
+    f"{summary.status}: {summary.deorbit_time_days:.1f} days, "
+    f"N_c = {100 * summary.cut_probability:.2f} %"
 )
 history = run.history  # a pandas DataFrame, units in the column names
 print(history[["time_days", "altitude_km", "I_av_A"]].describe().loc[["min", "max"]])

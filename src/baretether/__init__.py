@@ -4,7 +4,8 @@ The public API (:mod:`baretether.api`, imported on first use):
 
 - :func:`deorbit`, :func:`optimize`: run a mission (a Mission, a TOML path or TOML text, plus
   ``--set``-style overrides) into a result with ``.summary``, ``.history`` (pandas), ``.plot()``
-  and ``.save()``.
+  and ``.save()``; :func:`scan`, :func:`montecarlo`: batches of cases into a folder, with
+  ``.table`` (pandas), ``.summary`` and ``.plot()``.
 - :func:`load_mission`, :func:`example`, :class:`Mission`: read and validate a mission.
 - :class:`MissionError`: what a bad mission raises (field, value, what is allowed).
 """
@@ -57,6 +58,7 @@ _set_numba_cache_dir()
 __version__ = "0.1.0"
 
 __all__ = [
+    "BatchRun",
     "DeorbitRun",
     "DesignRun",
     "Mission",
@@ -67,10 +69,15 @@ __all__ = [
     "load_mission",
     "mission_from_toml",
     "mission_to_toml",
+    "montecarlo",
     "optimize",
+    "scan",
 ]
 
 _LAZY = {
+    "BatchRun": "baretether.api",
+    "scan": "baretether.api",
+    "montecarlo": "baretether.api",
     "DeorbitRun": "baretether.api",
     "DesignRun": "baretether.api",
     "deorbit": "baretether.api",

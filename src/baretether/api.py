@@ -1,22 +1,28 @@
-"""The Python API: what the CLI does, for notebooks and scripts (re-exported by ``baretether``).
+"""The Python API: what the CLI and the web page do, for notebooks and scripts (re-exported by
+``baretether``). The CLI and the web page are thin shells over these functions.
 
     import baretether as bt
     run = bt.deorbit(bt.example("betsma_manual"), overrides=["tether.length_km=3"])
     # or bt.deorbit("mission.toml"), or bt.deorbit(toml_text); bt.load_mission(...) validates
-    run.summary["deorbit_time_days"], run.history["altitude_km"]   # a dict, a pandas DataFrame
-    run.plot("electrical")                                          # a matplotlib Figure
-    run.save("baretether-runs")                                     # a run folder, as the CLI's
+    run.summary.deorbit_time_days, run.history["altitude_km"]  # typed summary, pandas DataFrame
+    run.plot("electrical")                                     # a matplotlib Figure
+    run.save("baretether-runs")                                # a run folder, as the CLI's
+    grid = bt.scan(bt.example(), ["tether.length_km=2:4:0.5"])  # a scan_NNNN folder
+    grid.table                                                 # one row per case
 
 Missions come as a :class:`~baretether.config.Mission`, a path to a TOML file or TOML text,
 plus ``overrides`` in the CLI's ``--set`` form (``"section.key=value"``). Errors are
 exceptions: :class:`~baretether.errors.MissionError` for a bad mission (it names the field, the
-value and what is allowed), ``ValueError`` for a bad argument. Units are those of the column and
-key names (SI inside; ``_km``, ``_deg``, ``_days`` where named).
+value and what is allowed), ``ValueError`` for a bad argument,
+:class:`~baretether.io.results.RunFolderError` for a folder that cannot be used. Units are
+those of the column and key names (SI inside; ``_km``, ``_deg``, ``_days`` where named).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import shutil
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -24,15 +30,29 @@ from typing import TYPE_CHECKING, Any
 from baretether.config import Mission, mission_from_toml, mission_to_toml
 from baretether.config import load_mission as _load_file
 from baretether.examples import EXAMPLES, example_text
+from baretether.interrupts import deferred_interrupts
+from baretether.io import DEFAULT_PROJECT
 
 if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.figure import Figure
 
     from baretether.design.optimize import DesignResult
-    from baretether.mission.result import DeorbitResult
+    from baretether.mission.result import DeorbitResult, Progress, ProgressReport
+    from baretether.mission.scan import Case
+    from baretether.mission.summary import DeorbitSummary
 
-__all__ = ["DeorbitRun", "DesignRun", "deorbit", "example", "load_mission", "optimize"]
+__all__ = [
+    "BatchRun",
+    "DeorbitRun",
+    "DesignRun",
+    "deorbit",
+    "example",
+    "load_mission",
+    "montecarlo",
+    "optimize",
+    "scan",
+]
 
 
 def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) -> Mission:
@@ -54,14 +74,22 @@ def example(name: str = "betsma_manual") -> Mission:
     return mission_from_toml(example_text(name))
 
 
+# ------------------------------------------------------------------------------------------------
+# One deorbit
+
+
 @dataclass
 class DeorbitRun:
     """A finished (or interrupted) deorbit: its mission, result and summary."""
 
     mission: Mission
     result: DeorbitResult
-    summary: dict[str, Any] = field(repr=False)
-    """The run's key numbers, as in summary.json (keys name their units)."""
+    summary: DeorbitSummary
+    """The run's key numbers, typed (``summary.record``: everything summary.json holds)."""
+    folder: Path | None = None
+    """The run folder, when the run was written to one."""
+    interrupted: bool = False
+    """Stopped by Ctrl-C (during the run or while its results were written)."""
 
     @property
     def history(self) -> pd.DataFrame:
@@ -75,34 +103,78 @@ class DeorbitRun:
         from baretether.io.plots import runs_figure
         from baretether.io.results import jsonable
 
-        return runs_figure([("run", self.result.columns, jsonable(self.summary))], kind)
+        return runs_figure([("run", self.result.columns, jsonable(self.summary.record))], kind)
 
-    def save(self, project: str | Path = "baretether-runs", figures: Sequence[str] = ()) -> Path:
+    def save(self, project: str | Path = DEFAULT_PROJECT, figures: Sequence[str] = ()) -> Path:
         """Write the run into a new numbered folder of ``project`` (the CLI's layout: mission,
         history, summary, run.log, and the figures asked for); returns the folder."""
         from baretether.io import results
-        from baretether.io.runs import write_deorbit_results
+        from baretether.io.runs import start_run_folder, write_deorbit_results
 
         folder = results.new_run_folder(Path(project), "run")
-        results.write_mission(folder, self.mission)
-        results.append_log(folder, "deorbit (Python API)")
-        write_deorbit_results(folder, self.mission, self.result, figures, self.summary)
+        start_run_folder(folder, self.mission, "deorbit (Python API)")
+        write_deorbit_results(folder, self.mission, self.result, figures, self.summary.record)
+        _log_outcome(folder, self.result.status, self.summary.deorbit_time_days)
         return folder
 
 
 def deorbit(
     source: Mission | str | Path,
     overrides: Sequence[str] = (),
-    progress: Callable[[float], None] | None = None,
+    progress: Progress | None = None,
+    *,
+    folder: str | Path | None = None,
+    figures: Sequence[str] = (),
+    natural: bool = False,
+    command: str = "deorbit (Python API)",
 ) -> DeorbitRun:
-    """Simulate the deorbit (the mission's integrator); ``progress`` receives the simulated
-    days as they pass. Ctrl-C stops it and returns what was computed (status "interrupted")."""
-    from baretether.io.runs import deorbit_record
-    from baretether.mission.deorbit import run_deorbit
+    """Simulate the deorbit with the mission's integrator.
+
+    ``progress`` receives a :class:`~baretether.mission.result.ProgressReport` (days, watched
+    altitude, fraction done) after each chunk. ``folder``: write the run there as it goes (the
+    mission first, then history, summary and the ``figures`` kinds; ``command`` is its run.log
+    line). ``natural``: also the satellite's natural decay (no tether, drag on, averaged model),
+    in the summary's ``natural_decay``. Ctrl-C stops the run and returns what was computed
+    (status "interrupted"); a Ctrl-C while the results are written waits until they are on disk.
+    """
+    from baretether.io.runs import deorbit_record, start_run_folder, write_deorbit_results
+    from baretether.mission.deorbit import run_deorbit, run_natural
+    from baretether.mission.summary import DeorbitSummary, natural_summary
 
     m = load_mission(source, overrides)
+    out = Path(folder) if folder is not None else None
+    if out is not None:
+        start_run_folder(out, m, command)
     result = run_deorbit(m, progress=progress)
-    return DeorbitRun(m, result, deorbit_record(m, result))
+    natural_result = None
+    if natural and result.status != "interrupted":
+        natural_result = run_natural(m, progress=progress and _relabelled(progress))
+    with deferred_interrupts() as late:
+        record = deorbit_record(m, result)
+        if natural_result is not None:
+            record["natural_decay"] = natural_summary(m, natural_result)
+        if out is not None:
+            write_deorbit_results(out, m, result, figures, record)
+            _log_outcome(out, result.status, result.deorbit_time_days)
+    interrupted = result.status == "interrupted" or late.raised
+    return DeorbitRun(m, result, DeorbitSummary.from_record(record), out, interrupted)
+
+
+def _relabelled(progress: Progress) -> Progress:
+    def report(r: ProgressReport) -> None:
+        progress(r._replace(run="natural decay"))
+
+    return report
+
+
+def _log_outcome(folder: Path, status: str, days: float) -> None:
+    from baretether.io import results
+
+    results.append_log(folder, f"case: {status}, {days:.2f} days")
+
+
+# ------------------------------------------------------------------------------------------------
+# The optimization module
 
 
 @dataclass
@@ -111,10 +183,13 @@ class DesignRun:
 
     mission: Mission
     result: DesignResult
+    folder: Path | None = None
 
     @property
     def optimum(self) -> dict[str, Any]:
-        """The chosen tape (length_km, width_cm, thickness_um) and its numbers."""
+        """The chosen tape (length_km, width_cm, thickness_um) and its numbers. Its deorbit
+        time is the module's own estimate (daily-mean profiles of the circular orbit), not a
+        propagation: :func:`deorbit` with the chosen tape gives the mission's."""
         return dict(self.result.optimum)
 
     @property
@@ -124,19 +199,202 @@ class DesignRun:
 
         return pd.DataFrame(self.result.table)
 
+    def chosen_tape(self) -> list[str]:
+        """The optimum as ``--set`` overrides (length, width, thickness), for :func:`deorbit`."""
+        o = self.result.optimum
+        return [
+            f"tether.length_km={o['length_km']!r}",
+            f"tether.width_cm={o['width_cm']!r}",
+            f"tether.thickness_um={o['thickness_um']!r}",
+        ]
+
 
 def optimize(
-    source: Mission | str | Path, overrides: Sequence[str] = (), risk: float | None = None
+    source: Mission | str | Path,
+    overrides: Sequence[str] = (),
+    risk: float | None = None,
+    *,
+    folder: str | Path | None = None,
+    command: str = "optimize (Python API)",
 ) -> DesignRun:
     """Find the tape minimizing Π = N_c · m_c/M_s on the mission's grid (``risk``: the target cut
-    probability, default the mission's). Raises ValueError when no design can be made."""
+    probability, default the mission's). ``folder``: write designs.csv, optimum.json and the
+    design figures there. Raises ValueError when no design can be made (after writing what was
+    computed)."""
     from baretether.design.optimize import optimize as run_optimize
+    from baretether.io.runs import start_run_folder, write_design_results
 
     m = load_mission(source, overrides)
     problem = m.optimization_grid_problem()
     if problem:
         raise ValueError(problem)
+    out = Path(folder) if folder is not None else None
+    if out is not None:
+        start_run_folder(out, m, command)
     result = run_optimize(m, risk=risk)
+    if out is not None:
+        write_design_results(out, result)
     if "optimal_L_over_h23" not in result.optimum:
         raise ValueError(f"optimization failed: {result.optimum.get('error')}")
-    return DesignRun(m, result)
+    return DesignRun(m, result, out)
+
+
+# ------------------------------------------------------------------------------------------------
+# Batches: scans and Monte Carlo
+
+
+@dataclass
+class BatchRun:
+    """A scan or Monte Carlo batch and its folder (``scan_NNNN`` / ``mc_NNNN``)."""
+
+    kind: str
+    """"scan" or "mc"."""
+    mission: Mission
+    folder: Path
+    keys: list[str]
+    """The scanned (or drawn) mission keys."""
+    rows: list[dict[str, Any]] = field(repr=False)
+    """One row per finished case: its number, inputs and key numbers."""
+    summary: dict[str, Any] = field(repr=False)
+    """As summary.json: the table of cases (a scan) or the sample's statistics (Monte Carlo)."""
+    total_cases: int = 0
+    interrupted: bool = False
+
+    @property
+    def complete(self) -> bool:
+        return len(self.rows) == self.total_cases and not self.interrupted
+
+    @property
+    def table(self) -> pd.DataFrame:
+        """The finished cases, one row each (inputs, then the numbers of ``mission.scan``'s
+        ``ROW_KEYS``)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.rows)
+
+    def plot(self, kind: str | None = None) -> Figure:
+        """A figure of the batch (``io.plots.BATCH_FIGURES``; default: the scan's curve or map,
+        the Monte Carlo's histograms)."""
+        from baretether.io.plots import BATCH_FIGURES, batch_figures
+
+        figures = batch_figures(self.rows, self.keys if self.kind == "scan" else [])
+        name = kind or next(n for n in ("scan_curve", "scan_map", "histograms") if n in figures)
+        if name not in figures:
+            raise ValueError(
+                f"figure {name!r}: this batch has {', '.join(figures)} (of {BATCH_FIGURES})"
+            )
+        return figures[name]
+
+    def save(self, project: str | Path = DEFAULT_PROJECT) -> Path:
+        """Copy the batch folder into a new numbered folder of ``project``; returns it."""
+        from baretether.io import results
+
+        target = results.new_run_folder(Path(project), self.kind)
+        shutil.copytree(self.folder, target, dirs_exist_ok=True)
+        return target
+
+
+ParamSpec = str | tuple[str, Sequence[float]]
+"""A scanned key: ``"section.key=START:STOP:STEP"`` or ``(key, values)``."""
+
+
+def scan(
+    source: Mission | str | Path,
+    params: Sequence[ParamSpec] | Mapping[str, Sequence[float]],
+    overrides: Sequence[str] = (),
+    **options: Any,
+) -> BatchRun:
+    """Deorbit every case of a grid over one or two mission keys (their cartesian product).
+
+    Options (also :func:`montecarlo`'s): ``out`` (the folder; default a new ``scan_NNNN`` of
+    ``project``), ``project``, ``workers`` (local processes, default 1) or ``executor`` (any
+    ``concurrent.futures.Executor``, e.g. a Dask client's), ``resume`` (continue the latest or
+    the given folder), ``deadline_years``, ``histories`` (also each case's history as
+    ``cases/case_NNNN.csv``), ``progress`` (called with (finished, total) cases), ``command``
+    (the run.log line). Each case is written as it finishes; Ctrl-C returns the finished cases
+    (``interrupted``).
+    """
+    from baretether.mission.scan import grid_cases, parse_range
+
+    items = list(params.items()) if isinstance(params, Mapping) else list(params)
+    parsed = [parse_range(p) if isinstance(p, str) else (p[0], list(p[1])) for p in items]
+    if not 1 <= len(parsed) <= 2:
+        raise ValueError(f"scan over {len(parsed)} keys: one or two")
+    m = load_mission(source, overrides)
+    cases = grid_cases(overrides, parsed)
+    return _batch("scan", m, cases, [k for k, _ in parsed], len(cases), **options)
+
+
+def montecarlo(
+    source: Mission | str | Path, samples: int, overrides: Sequence[str] = (), **options: Any
+) -> BatchRun:
+    """Deorbit ``samples`` cases drawn from the mission's ``[uncertainty]`` (its seed fixes the
+    sample; case k's draw does not depend on ``samples``). Options as :func:`scan`'s; the
+    summary holds percentiles and the probability of meeting the 5- and 25-year rules (and
+    ``deadline_years``)."""
+    from baretether.mission.scan import montecarlo_cases
+
+    if not 1 <= samples <= 100_000:
+        raise ValueError(f"samples = {samples}: must be 1 to 100000")
+    m = load_mission(source, overrides)
+    if not m.uncertainty.vary:
+        raise ValueError(
+            "[uncertainty.vary] is empty; declare distributions, e.g. "
+            '"satellite.mass_kg" = {distribution = "normal", mean = 500, std = 20}'
+        )
+    cases = montecarlo_cases(m, overrides, samples)
+    return _batch("mc", m, cases, list(m.uncertainty.vary), 200, **options)
+
+
+def _batch(
+    kind: str,
+    mission: Mission,
+    cases: list[Case],
+    keys: list[str],
+    checked: int,
+    *,
+    out: str | Path | None = None,
+    project: str | Path = DEFAULT_PROJECT,
+    workers: int = 1,
+    executor: Executor | None = None,
+    resume: bool = False,
+    deadline_years: float | None = None,
+    histories: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+    command: str | None = None,
+) -> BatchRun:
+    """The one batch path: check the first ``checked`` cases, prepare (or check, to resume) the
+    folder, build the caches, run the cases, write the tables and figures."""
+    from baretether.io import runs
+    from baretether.mission.scan import prewarm
+
+    text = mission_to_toml(mission)  # resolved: file paths are absolute, cases need no base
+    for case in cases[:checked]:  # every case a valid mission before any is computed
+        mission_from_toml(text, overrides=case.overrides)
+    folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
+    runs.prepare_batch_folder(
+        folder, mission, cases, resume, command or f"{kind} of {len(cases)} cases (Python API)"
+    )
+    prewarm(mission)
+    pool = None
+    if executor is None and workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        executor = pool = ProcessPoolExecutor(max_workers=workers)
+    interrupted = False
+    try:
+        rows = runs.run_cases(cases, text, ".", folder, executor, progress, resume, histories)
+    except KeyboardInterrupt:
+        interrupted = True
+        rows = runs.collect(folder)
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+    with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
+        complete = len(rows) == len(cases) and not interrupted
+        summary = runs.write_batch_results(
+            folder, kind, keys, rows, len(cases), complete, deadline_years
+        )
+    return BatchRun(
+        kind, mission, folder, keys, rows, summary, len(cases), interrupted or late.raised
+    )

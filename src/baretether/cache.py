@@ -281,3 +281,12 @@ def clear_cache(kind: str | None = None) -> tuple[int, int]:
             count += 1
             freed += entry["bytes"]
     return count, freed
+
+
+def kernels_compiled() -> bool:
+    """Whether this version's compiled numba kernels are in the cache (``NUMBA_CACHE_DIR``, set
+    by ``baretether/__init__``): a first run without them compiles for about a minute."""
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    if not folder or not Path(folder).is_dir():
+        return False
+    return any(Path(folder).rglob("*.nbi"))

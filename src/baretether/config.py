@@ -32,11 +32,10 @@ from pydantic import (
 )
 
 from baretether.constants import EARTH_RADIUS_M, SATELLITE_AREA_TO_MASS_M2_KG
-from baretether.environment.solar import (
+from baretether.environment.solar_levels import (
     SOLAR_LEVELS,
     SolarActivity,
     SpaceWeatherError,
-    drivers_from_record_file,
     record_span,
 )
 from baretether.errors import MissionError, Problem
@@ -71,17 +70,20 @@ DEBRIS_MODELS = (
 )
 """Flux models by name: a debris model, meteoroids alone, or a debris model plus meteoroids."""
 
-DEFAULT_STEP = {"dromo": 0.1, "averaged": 5 * 86400.0, "circular": 5 * 86400.0}
-"""Default integration step: Δσ = 0.1 rad for DROMO (manual §0.8.2); for the averaged model (and
-its e = 0 case, BETsMA's circular model) the longest step, 5 days (its error control chooses
-shorter ones where the state's rates need them)."""
+DEFAULT_STEP = {"dromo": 0.4, "averaged": 5 * 86400.0, "circular": 5 * 86400.0}
+"""Default integration step. DROMO: Δσ = 0.4 rad (16 RK4 steps an orbit). The manual's 0.1
+(§0.8.2) costs 4× more for nothing a mission sees: against Δσ = 0.0125 on five cases (circular,
+e = 0.04, drag to 300 km, an emitter switching at every shadow crossing) the deorbit time moved
+≤ 2e-5 and N_c ≤ 3e-4 (docs/validation.md, issue 19). The averaged model (and its e = 0 case,
+BETsMA's circular model): the longest step, 5 days (its error control chooses shorter ones
+where the state's rates need them)."""
 STEP_RANGE = {"dromo": (1e-4, 1.0), "averaged": (60.0, 30 * 86400.0)}
 STEP_RANGE["circular"] = STEP_RANGE["averaged"]
 INTEGRATOR_DEFAULTS = ("step", "save_every")
 """Numerics whose defaults depend on the integrator: a resolved mission writes them only when
 set, so that it reloads, and switches integrator with one override, without a stale step."""
-DEFAULT_SAVE_EVERY = {"dromo": 5, "averaged": 1, "circular": 1}
-"""Rows saved: every 5th DROMO step (half an orbit at Δσ = 0.1), every averaged step."""
+DEFAULT_SAVE_EVERY = {"dromo": 1, "averaged": 1, "circular": 1}
+"""Rows saved: every DROMO step (16 an orbit at Δσ = 0.4), every averaged step."""
 
 
 def _field(default: Any = ..., *, unit: str = "", doc: str = "", **constraints: Any) -> Any:
@@ -792,8 +794,8 @@ class Numerics(_Section):
     )
     step: float | None = _field(
         None,
-        doc="Step: Δσ [rad] for dromo (default 0.1); the longest Δt [s] for averaged and "
-        "circular (default 432000, 5 days)",
+        doc="Step: Δσ [rad] for dromo (default 0.4; the manual used 0.1); the longest Δt [s] "
+        "for averaged and circular (default 432000, 5 days)",
         gt=0.0,
     )
     tolerance: float | None = _field(
@@ -931,7 +933,10 @@ class Uncertainty(_Section):
             if (
                 not name
                 or section in ("uncertainty",)
-                or (model is not None and name not in _model_in(model.annotation).model_fields)
+                or (
+                    model is not None
+                    and name not in section_model_of(model.annotation).model_fields
+                )
             ):
                 raise ValueError(f"{key!r} is not a mission key (section.key)")
         return value
@@ -1110,6 +1115,8 @@ class Mission(BaseModel):
             return
         first, last = record_span()
         if self.models.space_weather_file is not None:
+            from baretether.environment.solar import drivers_from_record_file
+
             try:
                 drivers = drivers_from_record_file(self.models.space_weather_file)
             except SpaceWeatherError as exc:
@@ -1310,15 +1317,18 @@ def _model_at(loc: tuple[str, ...]) -> type[BaseModel] | None:
         if model is None or part not in model.model_fields:
             return None
         annotation = model.model_fields[part].annotation
-        model = _model_in(annotation)
+        model = section_model_of(annotation)
     return model
 
 
-def _model_in(annotation: Any) -> type[BaseModel] | None:
+def section_model_of(annotation: Any) -> type[BaseModel] | None:
+    """The pydantic model (a mission section) inside a field's annotation (``X | None``,
+    ``dict[str, X]``, ...), or None: the schema walk of error locations, ``show`` and the web
+    form."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return annotation
     for arg in getattr(annotation, "__args__", ()):
-        found = _model_in(arg)
+        found = section_model_of(arg)
         if found is not None:
             return found
     return None

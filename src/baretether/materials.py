@@ -27,10 +27,5 @@ PEEK_DENSITY_KG_M3: float = 1100.0
 """Density of PEEK, the inert tether material of the manual's example (§0.8.2)."""
 
 
-def conductive_material(name: str) -> ConductiveMaterial:
-    """The built-in conductive material called ``name`` (KeyError if there is none)."""
-    return CONDUCTIVE_MATERIALS[name]
-
-
 KAPTON_DENSITY_KG_M3: float = 1420.0
 """Kapton HN polyimide film, 1.42 g/cm³ (DuPont, Kapton HN technical data sheet)."""

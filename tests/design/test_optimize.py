@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
+from baretether.examples import example_text
 
 
 @pytest.fixture(scope="module")

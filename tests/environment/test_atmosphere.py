@@ -22,11 +22,11 @@ from baretether.environment.atmosphere import (
     msis_density,
 )
 from baretether.environment.solar import (
-    SolarActivity,
     SolarDrivers,
     constant_drivers,
     drivers_from_record_file,
 )
+from baretether.environment.solar_levels import SolarActivity
 from baretether.environment.time import seconds_since_j2000
 
 START = datetime(2013, 1, 10, tzinfo=UTC)

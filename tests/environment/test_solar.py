@@ -18,10 +18,7 @@ from baretether.environment.solar import (
     DAILY_PREDICTED,
     MONTHLY_PREDICTED,
     OBSERVED,
-    SOLAR_LEVELS,
     SYNTHETIC,
-    SolarActivity,
-    SpaceWeatherError,
     constant_drivers,
     drivers_from_record_file,
     load_record,
@@ -29,6 +26,7 @@ from baretether.environment.solar import (
     shipped_space_weather_path,
     smoothed_13_month,
 )
+from baretether.environment.solar_levels import SOLAR_LEVELS, SolarActivity, SpaceWeatherError
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from baretether.cli import app, example_text
+from baretether.cli import app
+from baretether.examples import example_text
 from baretether.io.export import HISTORY_COLUMNS, SUMMARY_COLUMNS
 from baretether.io.plots import PLOT_TYPES
 from baretether.io.results import (
@@ -105,7 +106,10 @@ def test_overlay_report_runs_show(run_folder: Path) -> None:
     listing = runner.invoke(app, ["runs", "--project", str(run_folder.parent)])
     assert listing.exit_code == 0 and "run_0001" in listing.output
     shown = runner.invoke(app, ["show", str(run_folder)])
-    assert shown.exit_code == 0 and "cut_probability" in shown.output
+    assert shown.exit_code == 0 and "cut probability" in shown.output  # words, units, %
+    rows = {line.split("│")[0].strip(): line for line in shown.output.splitlines() if "│" in line}
+    assert rows["cut probability"].rstrip().endswith("%")
+    assert rows["stability: max abs growth rate"].rstrip().endswith("1/s")
     missing = runner.invoke(app, ["show", str(run_folder.parent / "nope")])
     assert missing.exit_code == 2 and "not a baretether run folder" in missing.output
 

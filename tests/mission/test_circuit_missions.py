@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
+from baretether.examples import example_text
 from baretether.mission.deorbit import run_deorbit
 from baretether.mission.summary import circuit_totals
 

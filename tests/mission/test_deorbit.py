@@ -16,9 +16,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from baretether.cli import app, example_text
+from baretether.cli import app
 from baretether.config import mission_from_toml
 from baretether.constants import EARTH_RADIUS_M
+from baretether.examples import example_text
 from baretether.mission.deorbit import run_deorbit
 from baretether.mission.summary import deorbit_summary
 
@@ -133,9 +134,10 @@ def test_interrupt_keeps_partial_history() -> None:
     )
     calls = []
 
-    def progress(days: float) -> None:
-        calls.append(days)
-        if days > 20.0:
+    def progress(report) -> None:
+        calls.append(report.days)
+        assert 0.0 <= report.fraction <= 1.0
+        if report.days > 20.0:
             raise KeyboardInterrupt
 
     result = run_deorbit(mission, progress=progress)
@@ -165,10 +167,12 @@ def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
     mission_from_toml((folder / "mission.toml").read_text())  # the resolved mission reloads
     result = runner.invoke(app, [*args, "--scan", "tether.length_km=2.5:3.0:0.5"])
     assert result.exit_code == 0, result.output
-    folder = tmp_path / "runs" / "run_0002"
-    scan = (folder / "scan.csv").read_text().splitlines()
-    assert len(scan) == 3 and scan[1].startswith("tether.length_km=2.5")
-    assert (folder / "history_0000.csv").exists() and (folder / "history_0001.csv").exists()
+    folder = tmp_path / "runs" / "scan_0001"  # the layout of `scan` (one batch path)
+    scan = (folder / "cases.csv").read_text().splitlines()
+    assert len(scan) == 3 and scan[0].startswith("case,tether.length_km")
+    assert scan[1].startswith("0,2.5,")
+    assert (folder / "cases" / "case_0000.csv").exists()  # each case's history kept
+    assert (folder / "cases" / "case_0001.csv").exists()
     bad = runner.invoke(app, [*args, "--scan", "tether.length_km=3:2:0.5"])
     assert bad.exit_code == 2 and "STOP" in bad.output
     bad = runner.invoke(app, [*args, "--scan", "tether.length_km=-1:1:1"])

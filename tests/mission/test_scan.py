@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from baretether.cli import example_text
 from baretether.config import mission_from_toml
+from baretether.examples import example_text
+from baretether.io import runs
 from baretether.mission import scan as sc
 
 BASE = ['numerics.integrator="circular"', "orbit.final_altitude_km=600.0"]
@@ -36,7 +37,7 @@ def _cases():
 
 
 def _rows(folder: Path, executor) -> list[dict]:
-    return sc.run_cases(_cases(), TEXT, str(folder), folder, executor)
+    return runs.run_cases(_cases(), TEXT, str(folder), folder, executor)
 
 
 def _numbers(rows):
@@ -66,23 +67,23 @@ def test_same_results_on_every_executor(tmp_path: Path) -> None:
 
 def test_interrupted_scan_resumes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     computed: list[int] = []
-    real = sc.run_case
+    real = runs.run_case
 
-    def counting(text, base_dir, case):
+    def counting(text, base_dir, case, history_dir=None):
         computed.append(case.index)
-        return real(text, base_dir, case)
+        return real(text, base_dir, case, history_dir)
 
-    monkeypatch.setattr(sc, "run_case", counting)
+    monkeypatch.setattr(runs, "run_case", counting)
 
     def stop_after_two(done: int, total: int) -> None:
         if done == 2:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        sc.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, progress=stop_after_two)
+        runs.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, progress=stop_after_two)
     assert sorted(computed) == [0, 1]
     assert len(list((tmp_path / "cases").glob("case_*.json"))) == 2
-    rows = sc.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, resume=True)
+    rows = runs.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, resume=True)
     assert sorted(computed) == [0, 1, 2, 3]  # nothing computed twice
     assert [r["case"] for r in rows] == [0, 1, 2, 3]  # nothing lost
 
@@ -98,7 +99,7 @@ def test_montecarlo_seed(tmp_path: Path) -> None:
         m = mission_from_toml(TEXT, overrides=case.overrides)
         assert 15.0 <= m.tether.hc_potential_drop_V <= 30.0
         assert 0.5 <= m.models.debris_flux_scale <= 2.0
-    rows = sc.run_cases(a[:2], TEXT, str(tmp_path), tmp_path, None)
+    rows = runs.run_cases(a[:2], TEXT, str(tmp_path), tmp_path, None)
     stats = sc.statistics(rows, 1.0)
     assert stats["cases"] == 2 and "probability_deorbit_within_1_years" in stats
     assert json.loads((tmp_path / "cases" / "case_0000.json").read_text())["case"] == 0

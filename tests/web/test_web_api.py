@@ -172,3 +172,41 @@ def test_a_failed_job_leaves_no_run_folder(tmp_path: Path, monkeypatch: pytest.M
     state = _wait(client, job, lambda s: s["status"] not in ("queued", "running"))
     assert state["status"] == "failed" and "propagator exploded" in state["error"]
     assert not list((tmp_path / "project").glob("run_*"))
+
+
+def test_web_and_cli_write_the_same_run_folder(tmp_path: Path) -> None:
+    """Issue 17: one workflow and one folder writer (baretether.api, io.runs) under both shells:
+    a deorbit from the web page and the same mission from the CLI give the same files, the same
+    mission, history and summary; run.log differs only in its time stamps and command line."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    web = TestClient(create_app(tmp_path / "web"), base_url="http://127.0.0.1")
+    mission = web.get("/api/example").json()
+    mission["numerics"].update(integrator="circular", max_days=30.0)
+    job = web.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
+    for _ in range(1500):
+        state = web.get(f"/api/jobs/{job}").json()
+        if state["status"] not in ("queued", "running"):
+            break
+        time.sleep(0.2)
+    assert state["status"] == "done", state
+    web_folder = tmp_path / "web" / state["run"]
+    cli_folder = tmp_path / "cli" / "run_0001"
+    result = CliRunner().invoke(
+        app, ["deorbit", str(web_folder / "mission.toml"), "--project", str(tmp_path / "cli")]
+    )
+    assert result.exit_code == 0, result.output
+    names = sorted(p.name for p in web_folder.iterdir())
+    assert names == sorted(p.name for p in cli_folder.iterdir())
+    for name in names:
+        if name != "run.log":
+            assert (web_folder / name).read_bytes() == (cli_folder / name).read_bytes(), name
+
+    def log(folder: Path) -> list[str]:
+        return [line.split(" ", 1)[1] for line in (folder / "run.log").read_text().splitlines()]
+
+    web_log, cli_log = log(web_folder), log(cli_folder)
+    assert web_log[0] == "deorbit (web page)" and cli_log[0].startswith("deorbit ")
+    assert web_log[1:] == cli_log[1:]

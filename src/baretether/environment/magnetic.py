@@ -361,17 +361,6 @@ def dipole_point(
 MAGNETIC_MODELS = {"igrf": IGRF, "dipole": Dipole, "eccentric-dipole": EccentricDipole}
 
 
-def magnetic_model(name: str, epoch: datetime) -> IGRF | Dipole | EccentricDipole:
-    """The model the mission file names (``models.magnetic``), for a mission starting at epoch."""
-    if name == "igrf":
-        return IGRF()
-    if name == "dipole":
-        return Dipole(epoch)
-    if name == "eccentric-dipole":
-        return EccentricDipole(epoch)
-    raise ValueError(f"magnetic model {name!r}: must be one of {', '.join(MAGNETIC_MODELS)}")
-
-
 @njit(cache=True)
 def motional_field(r: np.ndarray, v: np.ndarray, b: np.ndarray, upward: bool) -> float:
     """E_m = u_t·((v − ω_E × r) × B) [V/m] for a vertical tether, u_t = ±r̂ (manual eq. 8).

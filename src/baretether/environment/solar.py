@@ -60,11 +60,15 @@ from pathlib import Path
 
 import numpy as np
 
+from baretether.environment.solar_levels import (
+    FIRST_RECORD_DAY,
+    LAST_DAY,
+    SolarActivity,
+    SpaceWeatherError,
+)
+
 OBSERVED, DAILY_PREDICTED, MONTHLY_PREDICTED, SYNTHETIC = 0, 1, 2, 3
 KIND_NAMES = ("observed", "daily predicted", "monthly predicted", "synthetic")
-LAST_DAY = date(2130, 12, 31)
-"""The drivers are built to this day (a mission may start until 2100 and last 25 years)."""
-LAST_START = date(2100, 12, 31)
 CYCLE_MINIMA = (
     date(1964, 10, 15),
     date(1976, 3, 15),
@@ -77,27 +81,6 @@ CYCLE_MINIMA = (
 Belgium), cycles 20 to 25; cycles 20–24 are complete in the record."""
 BLEND_DAYS = 365.25
 BURST_SFU = 400.0
-
-
-@dataclass(frozen=True)
-class SolarActivity:
-    """Solar and geomagnetic indices used by the ionosphere, atmosphere and debris models."""
-
-    f107: float
-    f107a: float
-    ap: float
-
-
-SOLAR_LEVELS: dict[str, SolarActivity] = {
-    "low": SolarActivity(f107=65.0, f107a=65.0, ap=0.0),
-    "mean": SolarActivity(f107=140.0, f107a=140.0, ap=15.0),
-    "high": SolarActivity(f107=250.0, f107a=250.0, ap=45.0),
-}
-
-
-class SpaceWeatherError(ValueError):
-    """A malformed space-weather file: the message names the file, the line and what was
-    expected."""
 
 
 # ------------------------------------------------------------------------------------------------
@@ -567,7 +550,7 @@ def record_drivers(record: DailyRecord, scale: float = 1.0) -> SolarDrivers:
 
 def constant_drivers(level: SolarActivity, description: str) -> SolarDrivers:
     """Drivers constant in time (a named level or explicit values) over 1957–2130."""
-    first = date(1957, 10, 2)
+    first = FIRST_RECORD_DAY
     n = (LAST_DAY - first).days + 1
     full = lambda value: np.full(n, float(value))  # noqa: E731
     return SolarDrivers(
@@ -595,8 +578,3 @@ def drivers_from_record_file(path: str | Path | None = None, scale: float = 1.0)
     except OSError as exc:
         raise SpaceWeatherError(f"{p}: cannot be read ({exc})") from None
     return _record_drivers_cached(str(p), mtime, float(scale))
-
-
-def record_span() -> tuple[date, date]:
-    """The first and last start day a mission on the record may have."""
-    return date(1957, 10, 2), LAST_START

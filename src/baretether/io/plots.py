@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -349,50 +350,46 @@ def _masses_figure(runs):
     return fig
 
 
-def plot_scan(rows: list[dict], parameter: str, stem: Path) -> list[Path]:
-    """Deorbit time and cut probability against the scanned parameter."""
-    values = [float(r["parameter"].split("=")[-1]) for r in rows]
-    fig, ax1 = plt.subplots(figsize=(6.5, 4.0), constrained_layout=True)
-    ax1.plot(values, [r["deorbit_time_days"] for r in rows], "o-", color="C0")
-    ax1.set_xlabel(parameter)
-    ax1.set_ylabel("deorbit time [days]", color="C0")
-    ax2 = ax1.twinx()
-    ax2.plot(values, [100 * r["cut_probability"] for r in rows], "s--", color="C3")
-    ax2.set_ylabel("cut probability [%]", color="C3")
-    ax1.grid(True, alpha=0.3)
-    ax1.set_title(f"Scan over {parameter}")
-    return _save(fig, stem)
+BATCH_FIGURES = ("histograms", "scan_curve", "scan_map")
+"""A batch's figures: histograms of every batch; the curve of a one-parameter scan; the map of
+a two-parameter scan."""
 
 
-def plot_scan_results(rows: list[dict], keys: list[str], stem_dir: Path) -> list[Path]:
-    """Histograms (Monte Carlo, or any scan), curves (one parameter) and a map (two)."""
+def batch_figures(rows: list[dict], keys: list[str]) -> dict[str, Any]:
+    """A batch's figures (matplotlib Figures by :data:`BATCH_FIGURES` name) from its rows:
+    histograms of deorbit time and cut probability; for a scan over one key, both against it;
+    over two, a map of the deorbit time."""
     import numpy as np
 
-    paths: list[Path] = []
+    figures: dict[str, Any] = {}
     t = np.array([r["deorbit_time_days"] for r in rows])
     nc = np.array([100 * r["cut_probability"] for r in rows])
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
-    a1.hist(t, bins=min(30, max(5, len(rows) // 3)), color="C0")
+    bins = min(30, max(5, len(rows) // 3))
+    a1.hist(t, bins=bins, color="C0", label="deorbit time")
     a1.set_xlabel("deorbit time [days]")
-    a2.hist(nc, bins=min(30, max(5, len(rows) // 3)), color="C3")
+    a2.hist(nc, bins=bins, color="C3", label="cut probability")
     a2.set_xlabel("cut probability [%]")
     for ax in (a1, a2):
         ax.set_ylabel("cases")
         ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right")
     fig.suptitle(f"{len(rows)} cases")
-    paths += _save(fig, stem_dir / "histograms")
+    figures["histograms"] = fig
     if len(keys) == 1:
         x = np.array([r[keys[0]] for r in rows], dtype=float)
         order = np.argsort(x)
         fig, ax1 = plt.subplots(figsize=(6.5, 4.0), constrained_layout=True)
-        ax1.plot(x[order], t[order], "o-", color="C0")
+        (time_line,) = ax1.plot(x[order], t[order], "o-", color="C0", label="deorbit time")
         ax1.set_xlabel(keys[0])
         ax1.set_ylabel("deorbit time [days]", color="C0")
         ax2 = ax1.twinx()
-        ax2.plot(x[order], nc[order], "s--", color="C3")
+        (cut_line,) = ax2.plot(x[order], nc[order], "s--", color="C3", label="cut probability")
         ax2.set_ylabel("cut probability [%]", color="C3")
         ax1.grid(True, alpha=0.3)
-        paths += _save(fig, stem_dir / "scan_curve")
+        ax1.legend(handles=[time_line, cut_line], loc="best")
+        ax1.set_title(f"Scan over {keys[0]}")
+        figures["scan_curve"] = fig
     elif len(keys) == 2:
         xs = np.unique([r[keys[0]] for r in rows])
         ys = np.unique([r[keys[1]] for r in rows])
@@ -406,5 +403,14 @@ def plot_scan_results(rows: list[dict], keys: list[str], stem_dir: Path) -> list
         fig.colorbar(mesh, ax=ax, label="deorbit time [days]")
         ax.set_xlabel(keys[0])
         ax.set_ylabel(keys[1])
-        paths += _save(fig, stem_dir / "scan_map")
+        ax.set_title(f"Deorbit time over {keys[0]} × {keys[1]}")
+        figures["scan_map"] = fig
+    return figures
+
+
+def plot_batch(rows: list[dict], keys: list[str], folder: Path) -> list[Path]:
+    """:func:`batch_figures`, written into ``folder`` as PNG and SVG."""
+    paths: list[Path] = []
+    for name, fig in batch_figures(rows, keys).items():
+        paths += _save(fig, folder / name)
     return paths

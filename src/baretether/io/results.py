@@ -24,7 +24,9 @@ from baretether.io.atomic import write_text_atomic
 
 __all__ = ["write_text_atomic"]  # re-exported for callers writing extra run files
 
-DEFAULT_PROJECT = Path("baretether-runs")
+
+RUN_KINDS = ("run", "opt", "scan", "mc")
+"""Folder prefixes: a deorbit, an optimization, a scan, a Monte Carlo sample."""
 
 
 class RunFolderError(ValueError):
@@ -171,12 +173,12 @@ def read_history(folder: Path, name: str = "history.csv") -> dict[str, np.ndarra
 
 
 def list_runs(project: Path) -> list[Path]:
-    """Run folders of a project (deorbit and optimization), in order."""
+    """Run folders of a project, every kind (run_, opt_, scan_, mc_), in order."""
     if not project.is_dir():
         return []
     # a symlinked folder is not a run of this project (it may point anywhere)
     return sorted(
         p
         for p in project.iterdir()
-        if p.is_dir() and not p.is_symlink() and p.name[:4] in ("run_", "opt_")
+        if p.is_dir() and not p.is_symlink() and p.name.split("_")[0] in RUN_KINDS
     )

@@ -1,19 +1,28 @@
-"""The one writer of a deorbit's results into a run folder, for the CLI, the web page and the
-Python API alike: ``summary.json`` (with the model versions), ``history.csv`` (and Parquet when
-pyarrow is installed) and the figures asked for. The folder itself comes from
+"""The one writer of run folders, for the CLI, the web page and the Python API alike.
+
+A deorbit (``run_NNNN``): ``summary.json`` (with the model versions), ``history.csv`` (and
+Parquet when pyarrow is installed) and the figures asked for. The folder itself comes from
 :func:`baretether.io.results.new_run_folder`, its ``mission.toml`` from
 :func:`~baretether.io.results.write_mission`, written before the run so an interrupted run
-keeps its inputs."""
+keeps its inputs. A batch of cases (``scan_NNNN``, ``mc_NNNN``): the layout below
+:data:`BATCH_KINDS`."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import json
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, as_completed
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from baretether.config import Mission
 from baretether.io import results
-from baretether.mission.result import DeorbitResult
+
+if TYPE_CHECKING:
+    from baretether.config import Mission
+    from baretether.design.optimize import DesignResult
+    from baretether.mission.result import DeorbitResult
+    from baretether.mission.scan import Case
 
 
 def deorbit_record(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
@@ -47,3 +56,239 @@ def write_deorbit_results(
         for kind in figures:
             plot_runs(data, kind, folder / kind)
     return summary
+
+
+# ------------------------------------------------------------------------------------------------
+# Batch folders (scan_NNNN, mc_NNNN): one layout for `scan`, `deorbit --scan`, `montecarlo` and
+# the Python API.
+#
+#   mission.toml   the base mission, resolved
+#   plan.json      the cases (number and overrides; a resume must find the same plan)
+#   cases/case_NNNN.json   one row per finished case (inputs and key numbers), written at once
+#   cases/case_NNNN.csv    the case's history, when asked (``histories``)
+#   cases.csv      the table of cases;  summary.json  kind, parameters, completeness, and the
+#                  cases (a scan) or their statistics (Monte Carlo);  figures (PNG and SVG)
+
+BATCH_KINDS = ("scan", "mc")
+"""Folder prefixes of batches: a grid scan, a Monte Carlo sample."""
+
+
+def run_case(
+    mission_text: str, base_dir: str, case: Case, history_dir: str | None = None
+) -> dict[str, Any]:
+    """Load and deorbit one case; return its table row (inputs and summary numbers). A plain
+    top-level function, so it pickles (process pools, Dask). ``history_dir``: also write the
+    case's history there as ``case_NNNN.csv``."""
+    from baretether.config import mission_from_toml
+    from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.scan import ROW_KEYS
+    from baretether.mission.summary import deorbit_summary
+
+    mission = mission_from_toml(mission_text, overrides=case.overrides, base_dir=base_dir)
+    result = run_deorbit(mission)
+    summary = deorbit_summary(mission, result)
+    if history_dir is not None:
+        results.write_text_atomic(
+            Path(history_dir) / f"case_{case.index:04d}.csv", results.history_csv(result.columns)
+        )
+    row = {"case": case.index, **case.inputs}
+    row.update({k: summary[k] for k in ROW_KEYS})
+    return row
+
+
+def run_cases(
+    cases: list[Case],
+    mission_text: str,
+    base_dir: str,
+    folder: Path,
+    executor: Executor | None,
+    progress: Callable[[int, int], None] | None = None,
+    resume: bool = False,
+    histories: bool = False,
+) -> list[dict[str, Any]]:
+    """Run the cases not yet in ``folder/cases`` on the executor (None: one by one in this
+    process); each row is written as soon as its case finishes, so a Ctrl-C (re-raised) loses
+    only the cases running. Returns every finished row, in case order."""
+    cases_dir = Path(folder) / "cases"
+    cases_dir.mkdir(parents=True, exist_ok=True)
+    done = (
+        {int(p.stem.split("_")[1]) for p in cases_dir.glob("case_[0-9]*.json")} if resume else set()
+    )
+    todo = [c for c in cases if c.index not in done]
+    history_dir = str(cases_dir) if histories else None
+    finished = len(done)
+    if progress:
+        progress(finished, len(cases))
+
+    def record(row: dict[str, Any]) -> None:
+        nonlocal finished
+        results.write_text_atomic(cases_dir / f"case_{row['case']:04d}.json", json.dumps(row))
+        finished += 1
+        if progress:
+            progress(finished, len(cases))
+
+    if executor is None:
+        for case in todo:
+            record(run_case(mission_text, base_dir, case, history_dir))
+        return collect(folder)
+    futures = [executor.submit(run_case, mission_text, base_dir, c, history_dir) for c in todo]
+    try:
+        for future in as_completed(futures):
+            record(future.result())
+    except KeyboardInterrupt:
+        for future in futures:
+            future.cancel()
+        raise
+    return collect(folder)
+
+
+def collect(folder: Path) -> list[dict[str, Any]]:
+    """Every finished case's row, in case order."""
+    paths = sorted((Path(folder) / "cases").glob("case_[0-9]*.json"))
+    return sorted((json.loads(p.read_text()) for p in paths), key=lambda r: r["case"])
+
+
+def batch_folder(project: Path, kind: str, out: Path | None = None, resume: bool = False) -> Path:
+    """The folder of a batch: ``out`` if given, else the project's latest ``<kind>_NNNN`` to
+    resume, else a new one. Raises RunFolderError when there is nothing to resume."""
+    if kind not in BATCH_KINDS:
+        raise ValueError(f"batch kind {kind!r}: must be one of {', '.join(BATCH_KINDS)}")
+    if out is not None:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        return Path(out)
+    if resume:
+        previous = sorted(Path(project).glob(f"{kind}_[0-9][0-9][0-9][0-9]"))
+        if not previous:
+            raise results.RunFolderError(f"resume: no {kind}_NNNN folder in {project} to resume")
+        return previous[-1]
+    return results.new_run_folder(Path(project), kind)
+
+
+def prepare_batch_folder(
+    folder: Path, mission: Mission, cases: list[Case], resume: bool, command: str
+) -> None:
+    """Write the batch's mission.toml and plan.json (and a run.log line); with ``resume``, first
+    check that the folder holds the same mission and the same cases (RunFolderError: why)."""
+    from baretether.config import mission_to_toml
+    from baretether.mission.scan import plan_difference, plan_of
+
+    plan_file = folder / "plan.json"
+    saved = folder / "mission.toml"
+    if resume and saved.exists() and saved.read_text() != mission_to_toml(mission):
+        raise results.RunFolderError(
+            f"resume: {folder} holds a different mission; resume with the same file"
+        )
+    if resume and plan_file.exists():
+        why = plan_difference(json.loads(plan_file.read_text()), cases)
+        if why:
+            raise results.RunFolderError(
+                f"resume: {folder} was started with another set of cases: {why}; resume "
+                "with the same --samples / --param, or start a new folder"
+            )
+    elif resume and any((folder / "cases").glob("case_*.json")):
+        raise results.RunFolderError(
+            f"resume: {folder} has no plan.json (made by an older version); start a new folder"
+        )
+    results.write_text_atomic(plan_file, json.dumps(plan_of(cases)))
+    results.write_mission(folder, mission)
+    results.append_log(folder, command)
+
+
+def write_batch_results(
+    folder: Path,
+    kind: str,
+    keys: Sequence[str],
+    rows: list[dict[str, Any]],
+    total_cases: int,
+    complete: bool,
+    deadline_years: float | None = None,
+    figures: bool = True,
+) -> dict[str, Any]:
+    """cases.csv, summary.json and the figures of a batch's finished rows; returns the summary.
+    A scan's summary holds its table of cases (each case's inputs and numbers); a Monte Carlo's,
+    the statistics of the sample (:func:`baretether.mission.scan.statistics`)."""
+    from baretether.mission.scan import ROW_KEYS, statistics
+
+    names = ["case", *keys, *ROW_KEYS]
+    lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]
+    results.write_text_atomic(folder / "cases.csv", "\n".join(lines) + "\n")
+    summary: dict[str, Any] = {
+        "kind": kind,
+        "parameters": list(keys),
+        "complete": complete,
+        "total_cases": total_cases,
+        "finished_cases": len(rows),
+    }
+    if kind == "scan":
+        summary["cases"] = [{n: r.get(n) for n in names} for r in rows]
+    else:
+        summary.update(statistics(rows, deadline_years) if rows else {"cases": 0})
+        summary["finished_cases"] = len(rows)
+    summary["versions"] = results.model_versions()
+    results.write_summary(folder, summary)
+    results.append_log(folder, f"{len(rows)} of {total_cases} cases finished")
+    if rows and figures:
+        from baretether.io.plots import plot_batch
+
+        plot_batch(rows, list(keys) if kind == "scan" else [], folder)
+    return summary
+
+
+# ------------------------------------------------------------------------------------------------
+# Optimization folders (opt_NNNN)
+
+
+def start_run_folder(folder: Path, mission: Mission, command: str) -> None:
+    """A run's inputs, written before it computes (an interrupted run keeps them): the resolved
+    mission.toml and the first run.log line."""
+    results.write_mission(folder, mission)
+    results.append_log(folder, command)
+
+
+def write_design_results(folder: Path, result: DesignResult) -> dict[str, Any]:
+    """An optimization's results: designs.csv (every evaluated tape), optimum.json (the optimum,
+    the notes, the model versions, the profile's f_τ and altitudes) and the design figures
+    (manual Figs. 12–14). Returns the optimum as written."""
+    from baretether.io.plots import plot_design
+
+    results.write_text_atomic(folder / "designs.csv", results.history_csv(result.table))
+    optimum = dict(
+        result.optimum,
+        notes=result.notes,
+        versions=results.model_versions(),
+        f_tau=result.profiles.f_tau.tolist(),
+        altitudes_km=(result.profiles.altitudes_m / 1e3).tolist(),
+    )
+    optimum = results.jsonable(optimum)
+    results.write_text_atomic(folder / "optimum.json", json.dumps(optimum, indent=2) + "\n")
+    plot_design(result, folder)
+    return optimum
+
+
+@dataclass(frozen=True)
+class BatchFolder:
+    """A batch folder read back (``show``, ``plot``): what :class:`baretether.api.BatchRun`
+    holds, without the mission object."""
+
+    kind: str
+    folder: Path
+    keys: list[str]
+    rows: list[dict[str, Any]]
+    summary: dict[str, Any]
+    total_cases: int
+    interrupted: bool
+
+
+def batch_view(folder: Path) -> BatchFolder:
+    """The batch in ``folder``: its summary and every finished case."""
+    summary = results.read_summary(folder)
+    rows = collect(folder)
+    return BatchFolder(
+        summary["kind"],
+        Path(folder),
+        list(summary.get("parameters", [])),
+        rows,
+        summary,
+        int(summary.get("total_cases", len(rows))),
+        not summary.get("complete", False),
+    )

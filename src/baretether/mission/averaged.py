@@ -59,7 +59,7 @@ from baretether.constants import (
 from baretether.environment.sun import in_sunlight
 from baretether.mission import perturbations as pt
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
-from baretether.mission.result import DeorbitResult, Progress, finished_result
+from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
 
 N_ANOMALY = 16
 N_ROTATION = 8
@@ -518,6 +518,12 @@ def mean_vectors_j2(r0: np.ndarray, v0: np.ndarray, samples: int = 256) -> np.nd
     return np.concatenate([h.mean(axis=0), e.mean(axis=0)])
 
 
+def _perigee_radius(y: np.ndarray) -> float:
+    """The mean perigee radius r_p = p/(1 + |e|), p = |h|²/μ, of the state (h, e) [m]."""
+    p = float(y[:3] @ y[:3]) / MU_EARTH_M3_S2
+    return p / (1.0 + float(np.linalg.norm(y[3:6])))
+
+
 def run_averaged(
     mission: Mission,
     progress: Progress | None = None,
@@ -538,6 +544,7 @@ def run_averaged(
     h = min(max_step, SECONDS_PER_DAY)
     tolerance = float(m.numerics.tolerance or DEFAULT_TOLERANCE)
     r_stop = ctx.final_radius_m
+    meter = ProgressMeter(ctx, progress, _perigee_radius(y))
     incl_ref = ctx.cut_inclination_rad
     save_every = int(m.numerics.save_every)
     steps, status = 0, STATUS_CHUNK
@@ -559,8 +566,7 @@ def run_averaged(
                 params, j2, env, save_every, steps, rows,
             )  # fmt: skip
             saved.append(rows[:n].copy())
-            if progress:
-                progress((t - ctx.t0) / SECONDS_PER_DAY)
+            meter(t, _perigee_radius(y))
             if status == STATUS_FINAL_ALTITUDE:
                 label = "final-altitude"
                 break

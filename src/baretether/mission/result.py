@@ -6,14 +6,57 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import timedelta
+from typing import NamedTuple
 
 import numpy as np
 
-from baretether.constants import SECONDS_PER_DAY
+from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.mission.context import MissionContext
 
-Progress = Callable[[float], None]
-"""Called with the simulated days so far."""
+
+class ProgressReport(NamedTuple):
+    """Where a running deorbit is, reported after each chunk of the propagation."""
+
+    days: float
+    """Simulated days so far."""
+    altitude_km: float
+    """The altitude the stop watches: the perigee's (a falling orbit), else the radius's [km]."""
+    fraction: float
+    """How far the run is, 0–1: the larger of the fraction of the altitude change to the final
+    (or target) altitude and the fraction of the time limit (an ETA's basis; the altitude part
+    speeds up as the orbit decays, so an early ETA is an upper bound)."""
+    run: str = "deorbit"
+    """Which run: "deorbit", or "natural decay" (:func:`baretether.api.deorbit`'s
+    comparison)."""
+
+
+Progress = Callable[[ProgressReport], None]
+"""Called with a :class:`ProgressReport` after each chunk of the propagation."""
+
+
+class ProgressMeter:
+    """Turns (time, altitude) of a driver into :class:`ProgressReport` for its ``progress``."""
+
+    def __init__(self, ctx: MissionContext, progress: Progress | None, radius_m: float) -> None:
+        m = ctx.mission
+        self.progress = progress
+        self.t0 = ctx.t0
+        self.max_s = m.numerics.max_days * SECONDS_PER_DAY
+        self.start_m = radius_m - EARTH_RADIUS_M
+        target = m.orbit.target_altitude_km
+        stop_km = target if target is not None else m.orbit.final_altitude_km
+        self.stop_m = stop_km * 1e3
+
+    def __call__(self, t: float, radius_m: float) -> None:
+        """Report the state at time ``t`` [s since J2000], watched radius ``radius_m`` [m]."""
+        if self.progress is None:
+            return
+        altitude = radius_m - EARTH_RADIUS_M
+        span = self.stop_m - self.start_m
+        by_altitude = (altitude - self.start_m) / span if span != 0.0 else 0.0
+        by_time = (t - self.t0) / self.max_s if self.max_s > 0 else 0.0
+        fraction = min(1.0, max(0.0, by_altitude, by_time))
+        self.progress(ProgressReport((t - self.t0) / SECONDS_PER_DAY, altitude / 1e3, fraction))
 
 
 @dataclass

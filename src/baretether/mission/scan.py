@@ -1,32 +1,26 @@
-"""Scans and Monte Carlo: lists of independent deorbit cases mapped over an executor.
+"""Scans and Monte Carlo: the cases of a batch and its statistics.
 
-A case is the mission file plus ``--set`` overrides; :func:`run_case` (a plain top-level function,
-so it pickles) loads it, runs the deorbit and returns one table row. The same code serves a local
-process pool and a Dask cluster (``distributed.Client.get_executor()`` gives the same
-``concurrent.futures`` interface). Environment caches live on disk (:mod:`baretether.cache`) and
-are shared by every worker; :func:`prewarm` builds the base mission's before the cases start, so
-no worker rebuilds them. Each finished case is written at once as ``cases/case_NNNN.json``
-(atomically), so an interrupted scan resumes (``resume=True``) without computing a case twice.
+A case is the mission plus ``--set`` overrides: a grid (:func:`grid_cases`, from ranges read by
+:func:`parse_range`) or draws from the mission's ``[uncertainty]`` (:func:`montecarlo_cases`).
+Running them over an executor and writing the batch folder is
+:func:`baretether.io.runs.run_cases` (a case is written as soon as it finishes, so an
+interrupted batch resumes); :func:`prewarm` builds the base mission's environment caches once
+before the cases start, so no worker rebuilds them.
 """
 
 from __future__ import annotations
 
 import itertools
-import json
 import math
-import os
 import zlib
-from collections.abc import Callable, Iterable
-from concurrent.futures import Executor, as_completed
+from collections.abc import Iterable
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from baretether.config import Mission, mission_from_toml
-from baretether.io.atomic import write_text_atomic
+from baretether.config import Mission
 
 ROW_KEYS = (
     "deorbit_time_days",
@@ -47,6 +41,29 @@ class Case:
     index: int
     overrides: tuple[str, ...]
     inputs: dict[str, Any]
+
+
+MAX_RANGE_VALUES = 1000
+
+
+def parse_range(spec: str) -> tuple[str, list[float]]:
+    """``section.key=START:STOP:STEP`` → (key, values), inclusive of STOP. Raises ValueError
+    naming the spec and what it must look like."""
+    key, sep, rng = spec.partition("=")
+    try:
+        start, stop, step = (float(x) for x in rng.split(":"))
+    except ValueError:
+        raise ValueError(f"{spec!r}: must look like section.key=START:STOP:STEP") from None
+    if not all(math.isfinite(x) for x in (start, stop, step)):
+        raise ValueError(f"{spec!r}: START, STOP and STEP must be finite numbers")
+    if not sep or "." not in key or step <= 0 or stop < start:
+        raise ValueError(
+            f"{spec!r}: must look like section.key=START:STOP:STEP with STEP > 0 and STOP ≥ START"
+        )
+    n = int((stop - start) / step + 1e-9) + 1
+    if n > MAX_RANGE_VALUES:
+        raise ValueError(f"{spec!r}: {n} values; at most {MAX_RANGE_VALUES}")
+    return key.strip(), [start + k * step for k in range(n)]
 
 
 def grid_cases(base: Iterable[str], params: list[tuple[str, list[float]]]) -> list[Case]:
@@ -122,72 +139,11 @@ def _plain(value: Any) -> Any:
     return value.isoformat() if isinstance(value, datetime) else float(value)
 
 
-def run_case(mission_text: str, base_dir: str, case: Case) -> dict[str, Any]:
-    """Load and deorbit one case; return its table row (inputs and summary numbers)."""
-    from baretether.mission.deorbit import run_deorbit
-    from baretether.mission.summary import deorbit_summary
-
-    mission = mission_from_toml(mission_text, overrides=case.overrides, base_dir=base_dir)
-    summary = deorbit_summary(mission, run_deorbit(mission))
-    row = {"case": case.index, **case.inputs}
-    row.update({k: summary[k] for k in ROW_KEYS})
-    return row
-
-
 def prewarm(mission: Mission) -> None:
     """Build the base mission's environment caches (ionosphere, atmosphere, tables) once."""
     from baretether.mission.context import MissionContext
 
     MissionContext.build(mission, window_days=min(mission.numerics.max_days, 120.0) + 1.0)
-
-
-def run_cases(
-    cases: list[Case],
-    mission_text: str,
-    base_dir: str,
-    folder: Path,
-    executor: Executor | None,
-    progress: Callable[[int, int], None] | None = None,
-    resume: bool = False,
-) -> list[dict[str, Any]]:
-    """Run the cases not yet in ``folder/cases`` on the executor (None: one by one in this
-    process); each row is written as soon as its case finishes."""
-    cases_dir = folder / "cases"
-    cases_dir.mkdir(parents=True, exist_ok=True)
-    done = (
-        {int(p.stem.split("_")[1]) for p in cases_dir.glob("case_[0-9]*.json")} if resume else set()
-    )
-    todo = [c for c in cases if c.index not in done]
-    if progress:
-        progress(len(done), len(cases))
-    finished = len(done)
-    if executor is None:
-        for case in todo:
-            row = run_case(mission_text, base_dir, case)
-            write_text_atomic(cases_dir / f"case_{row['case']:04d}.json", json.dumps(row))
-            finished += 1
-            if progress:
-                progress(finished, len(cases))
-        return collect(folder)
-    futures = {executor.submit(run_case, mission_text, base_dir, c): c for c in todo}
-    try:
-        for future in as_completed(futures):
-            row = future.result()
-            write_text_atomic(cases_dir / f"case_{row['case']:04d}.json", json.dumps(row))
-            finished += 1
-            if progress:
-                progress(finished, len(cases))
-    except KeyboardInterrupt:
-        for future in futures:
-            future.cancel()
-        raise
-    return collect(folder)
-
-
-def collect(folder: Path) -> list[dict[str, Any]]:
-    """Every finished case's row, in case order."""
-    rows = [json.loads(p.read_text()) for p in sorted((folder / "cases").glob("case_*.json"))]
-    return sorted(rows, key=lambda r: r["case"])
 
 
 def statistics(rows: list[dict[str, Any]], deadline_years: float | None) -> dict[str, Any]:
@@ -207,7 +163,3 @@ def statistics(rows: list[dict[str, Any]], deadline_years: float | None) -> dict
         ok = reached & (t <= years * 365.25)
         out[f"probability_deorbit_within_{years:g}_years"] = float(np.mean(ok))
     return out
-
-
-def default_workers() -> int:
-    return os.cpu_count() or 1

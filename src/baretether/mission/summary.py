@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -282,3 +283,49 @@ def add_stability_columns(
         "max_abs_growth_rate_1_s": float(np.max(np.abs(gamma))),
         "max_abs_epsilon_i": float(np.max(np.abs(eps))),
     }
+
+
+@dataclass(frozen=True)
+class DeorbitSummary:
+    """A deorbit's key numbers, typed (units in the names; fractions are 0–1, not %).
+
+    ``record`` is the whole summary as written to summary.json (masses, stability, lifetime,
+    collisions, solar activity, versions); ``summary["key"]`` reads it too.
+    """
+
+    status: str
+    """How the run ended: "final-altitude", "target-altitude", "time-limit" or "interrupted"."""
+    integrator: str
+    deorbit_time_days: float
+    """Time to the final altitude (or to the end of the run) [days]."""
+    cut_probability: float
+    """Expected number of fatal debris impacts on the tape, N_c (0–1 for small values)."""
+    survival_probability: float
+    """exp(−N_c)."""
+    conductive_mass_ratio: float
+    """Conductive tape mass over satellite mass, m_c/M_s."""
+    tether_system_mass_kg: float
+    """The whole tether system (tapes, deployer, cathode, power), parametric laws [kg]."""
+    tether_system_mass_ratio: float
+    max_current_A: float
+    mean_current_A: float
+    """Time-weighted mean of |I_av| [A]."""
+    max_voltage_V: float
+    """Largest anode bias over the run [V]."""
+    inclination_change_deg: float
+    final_altitude_km: float
+    warnings: tuple[str, ...]
+    record: dict[str, Any] = field(repr=False, compare=False)
+
+    @classmethod
+    def from_record(cls, record: dict[str, Any]) -> DeorbitSummary:
+        """The typed view of a summary dictionary (:func:`deorbit_summary`'s)."""
+        names = [f.name for f in fields(cls) if f.name not in ("warnings", "record")]
+        values = {name: record[name] for name in names}
+        return cls(**values, warnings=tuple(record.get("warnings", ())), record=record)
+
+    def __getitem__(self, key: str) -> Any:
+        return self.record[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.record

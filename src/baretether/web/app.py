@@ -11,7 +11,6 @@ project, the same as the CLI's.
 
 from __future__ import annotations
 
-import json
 import shutil
 import threading
 import uuid
@@ -19,11 +18,14 @@ from concurrent.futures import ThreadPoolExecutor
 from contextlib import asynccontextmanager
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
 from baretether.errors import MissionError, Problem
 from baretether.io.results import ResultFileError, read_result
+
+if TYPE_CHECKING:
+    from baretether.mission.result import ProgressReport
 
 SECTIONS_OPTIMIZE = (
     "satellite",
@@ -60,20 +62,20 @@ def form_schema() -> dict[str, Any]:
     """Sections and fields of the mission form: type, unit, default, allowed values, doc."""
     from pydantic import BaseModel
 
-    from baretether.config import _model_in
+    from baretether.config import section_model_of
 
     sections = {}
     for section, info in Mission.model_fields.items():
         if section == "uncertainty":
             continue
-        model = _model_in(info.annotation)
+        model = section_model_of(info.annotation)
         assert model is not None
         fields = []
         for name, f in model.model_fields.items():
             extra = f.json_schema_extra if isinstance(f.json_schema_extra, dict) else {}
             annotation = f.annotation
             kind, choices = _kind(annotation)
-            sub = _model_in(annotation)
+            sub = section_model_of(annotation)
             default = None if f.is_required() else f.get_default(call_default_factory=True)
             if isinstance(default, BaseModel):
                 default = default.model_dump()
@@ -189,45 +191,32 @@ class Jobs:
             self.state[job]["status"] = "running"
         stop = self.stop[job]
 
-        def progress(days: float) -> None:
+        def progress(report: ProgressReport) -> None:
             if stop.is_set():
                 raise KeyboardInterrupt  # the propagators keep what they computed, as on Ctrl-C
-            self._update(job, days=days)
+            self._update(job, days=report.days, fraction=report.fraction)
 
         folder = None
         try:
-            if kind == "deorbit":
-                from baretether.io.runs import write_deorbit_results
-                from baretether.mission.deorbit import run_deorbit
+            from baretether import api
 
+            # the same workflows and folder writer as the CLI's (baretether.api, io.runs)
+            if kind == "deorbit":
                 folder = results.new_run_folder(self.project, "run")
-                results.write_mission(folder, mission)
-                results.append_log(folder, "deorbit (web page)")
-                result = run_deorbit(mission, progress=progress)
-                summary = write_deorbit_results(folder, mission, result, figures=("mass",))
-                results.append_log(
-                    folder, f"case: {result.status}, {summary['deorbit_time_days']:.2f} days"
+                run = api.deorbit(
+                    mission, progress=progress, folder=folder, command="deorbit (web page)"
                 )
                 self._update(
                     job,
-                    status="cancelled" if result.status == "interrupted" else "done",
+                    status="cancelled" if run.result.status == "interrupted" else "done",
                     run=folder.name,
-                    result=results.jsonable(summary),
+                    result=results.jsonable(run.summary.record),
                 )
             else:
-                from baretether.design.optimize import optimize
-                from baretether.io.plots import plot_design
-
                 folder = results.new_run_folder(self.project, "opt")
-                results.write_mission(folder, mission)
-                result = optimize(mission)
-                optimum = results.jsonable(dict(result.optimum, notes=result.notes))
-                results.write_text_atomic(folder / "designs.csv", results.history_csv(result.table))
-                results.write_text_atomic(
-                    folder / "optimum.json", json.dumps(optimum, indent=2) + "\n"
-                )
-                plot_design(result, folder)
-                self._update(job, status="done", run=folder.name, result=optimum)
+                design = api.optimize(mission, folder=folder, command="optimize (web page)")
+                optimum = results.read_result(folder)[1]
+                self._update(job, status="done", run=design.folder.name, result=optimum)
         except Exception as exc:  # reported to the page; the server keeps running
             if folder is not None and not any(
                 (folder / name).exists() for name in ("summary.json", "optimum.json")

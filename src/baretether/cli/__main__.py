@@ -1,0 +1,5 @@
+"""``python -m baretether.cli``."""
+
+from baretether.cli import main
+
+main()

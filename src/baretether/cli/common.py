@@ -1,0 +1,123 @@
+"""What every command shares: the typer app, the consoles, the option declarations, reading a
+mission, user errors (one line, exit code 2) and the cache-building messages."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from baretether.errors import MissionError
+from baretether.io import DEFAULT_PROJECT
+
+if TYPE_CHECKING:
+    from baretether.config import Mission
+
+app = typer.Typer(
+    name="baretether",
+    help="Mission analysis for de-orbiting satellites with bare electrodynamic tape tethers.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # help texts are plain: "[uncertainty]" is a section, not markup
+)
+console = Console()
+err = Console(stderr=True)
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        help="Override a mission value, e.g. --set tether.length_km=3 (repeatable).",
+        metavar="SECTION.KEY=VALUE",
+    ),
+]
+MissionArg = Annotated[Path, typer.Argument(help="Mission file (TOML).", show_default=False)]
+RunArg = Annotated[Path, typer.Argument(help="A run folder (e.g. baretether-runs/run_0001).")]
+ProjectOption = Annotated[
+    Path, typer.Option("--project", help="Project folder holding numbered runs.")
+]
+OutOption = Annotated[
+    Path | None, typer.Option("--out", help="Run folder (default: the next in --project).")
+]
+ForceOption = Annotated[
+    bool, typer.Option("--force", help="Write into an existing non-empty --out folder.")
+]
+CPU_COUNT = os.cpu_count() or 1
+WorkersOption = Annotated[int, typer.Option("--workers", help="Local worker processes.", min=1)]
+SchedulerOption = Annotated[
+    str | None, typer.Option("--scheduler", help="Dask scheduler, tcp://host:port.")
+]
+DaskLocalOption = Annotated[
+    int | None, typer.Option("--dask-local", min=1, help="Start a Dask LocalCluster of N.")
+]
+ResumeOption = Annotated[bool, typer.Option("--resume", help="Continue an interrupted run.")]
+DeadlineOption = Annotated[
+    float | None,
+    typer.Option("--deadline-years", min=0.0, help="Deadline for the compliance verdict."),
+]
+HistoriesOption = Annotated[
+    bool,
+    typer.Option("--histories", help="Also keep each case's history (cases/case_NNNN.csv)."),
+]
+
+__all__ = ["DEFAULT_PROJECT"]
+
+
+def read_mission(path: Path, overrides: list[str] | None) -> Mission:
+    """Load a mission for a command; a user error ends the command with exit code 2."""
+    from baretether.config import load_mission
+
+    try:
+        return load_mission(path, overrides or ())
+    except MissionError as exc:
+        fail(str(exc))
+        raise  # unreachable: fail() exits
+
+
+def fail(message: str) -> None:
+    """Print a user error (no traceback) and exit with code 2."""
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code=2)
+
+
+def warn(message: str) -> None:
+    err.print(f"[yellow]warning:[/] {escape(message)}", highlight=False, soft_wrap=True)
+
+
+def output_folder(out: Path | None, force: bool, project: Path, prefix: str) -> Path:
+    """``--out`` if given (never overwriting a run unless --force), else the next numbered
+    folder of the project."""
+    from baretether.io import results
+
+    try:
+        if out is not None:
+            return results.chosen_run_folder(out, force)
+        return results.new_run_folder(project, prefix)
+    except results.RunFolderError as exc:
+        fail(str(exc))
+    except OSError as exc:
+        fail(f"--project {project}: cannot create a run folder there ({exc.strerror})")
+    raise AssertionError("unreachable")
+
+
+@contextmanager
+def cache_messages(printer: Any = None) -> Iterator[None]:
+    """Print the cache's messages ("building the ionosphere tables ...") while the block runs,
+    through ``printer`` (a progress bar's console, so the bar is not torn) or stderr."""
+    from baretether.cache import set_reporter
+
+    def report(message: str) -> None:
+        (printer or err).print(escape(message), highlight=False)
+
+    previous = set_reporter(report)
+    try:
+        yield
+    finally:
+        set_reporter(previous)

@@ -1,0 +1,222 @@
+"""The commands that compute one run: ``deorbit`` and ``optimize`` (thin shells over
+:mod:`baretether.api`)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+from rich.table import Table
+
+from baretether.cli.common import (
+    DEFAULT_PROJECT,
+    ForceOption,
+    MissionArg,
+    OutOption,
+    ProjectOption,
+    SetOption,
+    app,
+    cache_messages,
+    console,
+    err,
+    fail,
+    output_folder,
+    read_mission,
+)
+from baretether.cli.tables import print_natural, print_summary
+
+if TYPE_CHECKING:
+    from rich.progress import TaskID
+
+    from baretether.config import Mission
+    from baretether.mission.result import ProgressReport
+
+
+@app.command()
+def deorbit(
+    mission_file: MissionArg,
+    set_: SetOption = None,
+    out: OutOption = None,
+    project: ProjectOption = DEFAULT_PROJECT,
+    scan: Annotated[
+        str | None,
+        typer.Option(
+            "--scan",
+            help="One-parameter scan, e.g. tether.length_km=2:4:0.5 (as `scan --param`, one "
+            "process, each case's history kept).",
+            metavar="SECTION.KEY=START:STOP:STEP",
+        ),
+    ] = None,
+    force: ForceOption = False,
+    plots: Annotated[
+        bool,
+        typer.Option(
+            "--plots", help="Also draw the run's figures (as `baretether plot RUN` does)."
+        ),
+    ] = False,
+    years: Annotated[
+        float | None,
+        typer.Option(
+            "--years",
+            help="Time limit in years (sets numerics.max_days; e.g. 25 to check the 25-year rule).",
+            min=0.001,
+            max=100.0,
+        ),
+    ] = None,
+    compare_natural: Annotated[
+        bool,
+        typer.Option(
+            "--compare-natural",
+            help="Also run the satellite's natural decay (no tether, drag on, averaged model) "
+            "and print both side by side: lifetime rules and collision ledger.",
+        ),
+    ] = False,
+) -> None:
+    """Simulate the deorbit of the mission (DROMO or the averaged model) into a run folder."""
+    from baretether import api
+
+    if years is not None:
+        set_ = [*(set_ or []), f"numerics.max_days={years * 365.25!r}"]
+    if scan:
+        from baretether.cli.batch import run_batch
+
+        run_batch("scan", mission_file, set_, [scan], out=out, project=project, histories=True)
+        return
+    mission = read_mission(mission_file, set_)
+    folder = output_folder(out, force, project, "run")
+    figures: tuple[str, ...] = ()
+    if plots:  # matplotlib only when asked: it costs ~0.8 s of start-up (issue 19)
+        from baretether.io.plots import PLOT_TYPES
+
+        figures = PLOT_TYPES
+    with deorbit_progress(mission) as progress:
+        run = api.deorbit(
+            mission,
+            progress=progress,
+            folder=folder,
+            figures=figures,
+            natural=compare_natural,
+            command=f"deorbit {mission_file} {' '.join(set_ or [])}".rstrip(),
+        )
+    print_summary(None, run.summary.record)
+    if "natural_decay" in run.summary:
+        print_natural(run.summary.record)
+    err.print(
+        f"run folder: {folder}"
+        + (" (interrupted: partial results kept)" if run.interrupted else "")
+    )
+    if run.interrupted:
+        raise typer.Exit(code=130)
+
+
+@contextmanager
+def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], None]]:
+    """A progress callback for the block: a bar per run (the deorbit, then the natural decay)
+    with the percentage done (altitude change or time limit, whichever is further), simulated
+    days, the watched altitude, elapsed time and ETA; the cache's build messages above it, and a
+    word when the kernels are compiled."""
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TaskProgressColumn,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from baretether.cache import kernels_compiled
+
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TaskProgressColumn(),
+        TextColumn("{task.fields[days]:8.1f} days at {task.fields[altitude]:6.1f} km"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=err, transient=True) as bar, cache_messages(bar.console):
+        if not kernels_compiled():
+            bar.console.print("compiling the propagation kernels (once per version, ~1 min)")
+        tasks: dict[str, TaskID] = {}
+
+        def progress(report: ProgressReport) -> None:
+            if report.run not in tasks:
+                label = f"{report.run} ({mission.numerics.integrator})"
+                if report.run != "deorbit":
+                    label = report.run
+                tasks[report.run] = bar.add_task(label, total=1.0, days=0.0, altitude=0.0)
+            bar.update(
+                tasks[report.run],
+                completed=report.fraction,
+                days=report.days,
+                altitude=report.altitude_km,
+            )
+
+        yield progress
+
+
+@app.command()
+def optimize(
+    mission_file: MissionArg,
+    set_: SetOption = None,
+    out: OutOption = None,
+    project: ProjectOption = DEFAULT_PROJECT,
+    risk: Annotated[
+        float | None,
+        typer.Option(
+            "--risk", help="Target cut probability (default: the mission's).", min=1e-6, max=0.999
+        ),
+    ] = None,
+    then_deorbit: Annotated[
+        bool, typer.Option("--then-deorbit", help="Deorbit with the chosen geometry.")
+    ] = False,
+    force: ForceOption = False,
+) -> None:
+    """Find the tape geometry minimizing Π = N_c · m_c/M_s (BETsMA's optimization module)."""
+    from baretether import api
+
+    mission = read_mission(mission_file, set_)
+    problem = mission.optimization_grid_problem()
+    if problem:
+        fail(f"{mission_file}: {problem}")
+    folder = output_folder(out, force, project, "opt")
+    with err.status("evaluating the design grid ..."), cache_messages():
+        try:
+            design = api.optimize(
+                mission,
+                risk=risk,
+                folder=folder,
+                command=f"optimize {mission_file} {' '.join(set_ or [])}".rstrip(),
+            )
+        except ValueError as exc:
+            fail(str(exc))
+    o = design.optimum
+    table = Table(title="optimum", title_justify="left", show_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    table.add_row("optimal L/h^(2/3)", f"{o['optimal_L_over_h23']:.4g} m^(1/3)")
+    table.add_row("target N_c", f"{100 * o['target_cut_probability']:.2f} %")
+    table.add_row("length", f"{o['length_km']:.3f} km")
+    table.add_row(
+        "width",
+        f"{o['width_cm']:.3f} cm"
+        + ("" if o["design"]["meets_target"] else " (target not reachable)"),
+    )
+    table.add_row("thickness", f"{o['thickness_um']:.1f} µm")
+    table.add_row("deorbit time (module's estimate)", f"{o['deorbit_time_days']:.1f} days")
+    table.add_row("cut probability", f"{100 * o['cut_probability']:.2f} %")
+    table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
+    console.print(table)
+    err.print(f"run folder: {folder}")
+    if then_deorbit:
+        err.print(
+            "note: the optimization's deorbit time is its module's estimate (BETsMA's: daily-mean "
+            "profiles of a circular orbit, mean current and drag); the deorbit below propagates "
+            f"the chosen tape with the mission's integrator ({mission.numerics.integrator}), "
+            "so the two differ",
+            soft_wrap=True,
+        )
+        deorbit(mission_file, set_=[*(set_ or []), *design.chosen_tape()], project=project)

@@ -1,0 +1,216 @@
+"""Commands on run folders: ``runs``, ``show``, ``plot``, ``report``, ``export``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.table import Table
+
+from baretether.cli.common import DEFAULT_PROJECT, RunArg, app, console, err, fail, warn
+
+
+def _run_folder(path: Path) -> Path:
+    if not (path / "mission.toml").exists():
+        fail(f"{path} is not a baretether run folder (no mission.toml)")
+    return path
+
+
+@app.command()
+def runs(
+    project: Annotated[Path, typer.Option("--project", help="Project folder.")] = DEFAULT_PROJECT,
+) -> None:
+    """List the runs of a project (deorbits, optimizations, scans, Monte Carlo) with their key
+    numbers."""
+    from baretether.io.results import ResultFileError, list_runs, read_result
+
+    table = Table(title=str(project), title_justify="left", show_edge=False)
+    for name in ("run", "status", "integrator", "deorbit [days]", "N_c [%]", "m_c/M_s [%]"):
+        table.add_column(name)
+    table.add_column("I_max [A]")
+    for folder in list_runs(project):
+        try:
+            name, s = read_result(folder)
+        except ResultFileError as exc:
+            missing = (
+                not (folder / "summary.json").exists() and not (folder / "optimum.json").exists()
+            )
+            if not missing:
+                warn(str(exc))
+            table.add_row(folder.name, "incomplete" if missing else "unreadable", *[""] * 5)
+            continue
+        table.add_row(folder.name, *_run_row(name, s))
+    console.print(table)
+
+
+def _run_row(name: str, s: dict) -> list[str]:
+    """The columns of one folder in ``runs``, whatever its kind."""
+    if name == "optimum.json":
+        return [
+            "optimization",
+            "",
+            f"{s.get('deorbit_time_days', float('nan')):.1f}",
+            f"{100 * s.get('cut_probability', float('nan')):.2f}",
+            f"{100 * s.get('conductive_mass_ratio', float('nan')):.3f}",
+            "",
+        ]
+    if s.get("kind") in ("scan", "mc"):
+        word = "scan" if s["kind"] == "scan" else "Monte Carlo"
+        done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} cases"
+        status = f"{word}, {done}" + ("" if s.get("complete") else " (incomplete)")
+        times = s.get("deorbit_time_days_percentiles")
+        if times is None and s.get("cases"):
+            values = [c["deorbit_time_days"] for c in s["cases"]]
+            span = f"{min(values):.1f}–{max(values):.1f}"
+        else:
+            span = f"median {times['p50']:.1f}" if times else ""
+        return [status, "", span, "", "", ""]
+    return [
+        s["status"],
+        s["integrator"],
+        f"{s['deorbit_time_days']:.1f}",
+        f"{100 * s['cut_probability']:.2f}",
+        f"{100 * s['conductive_mass_ratio']:.3f}",
+        f"{s['max_current_A']:.2f}",
+    ]
+
+
+@app.command()
+def show(run: RunArg) -> None:
+    """Print a run's summary as a table: names, values with units, fractions as percentages."""
+    from baretether.io.results import ResultFileError, read_result
+
+    folder = _run_folder(run)
+    try:
+        _, data = read_result(folder)
+    except ResultFileError as exc:
+        fail(str(exc))
+    table = Table(title=folder.name, title_justify="left", show_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    for key, value in data.items():
+        if key in ("versions", "cases", "f_tau", "altitudes_km"):
+            continue
+        if isinstance(value, dict):
+            for sub, v in value.items():
+                if not isinstance(v, list | dict):
+                    table.add_row(f"{_words(key)}: {_words(sub)}", *_value_and_unit(sub, v))
+        elif not isinstance(value, list):
+            table.add_row(_words(key), *_value_and_unit(key, value))
+    console.print(table)
+    if data.get("kind") == "scan":
+        from baretether.cli.batch import print_batch
+        from baretether.io.runs import batch_view
+
+        print_batch(batch_view(folder))
+
+
+UNIT_SUFFIXES = (
+    ("_days", "days"), ("_km", "km"), ("_deg", "°"), ("_kg", "kg"), ("_A", "A"), ("_V", "V"),
+    ("_W", "W"), ("_kWh", "kWh"), ("_s", "s"), ("_m2_yr", "m² yr"), ("_1_s", "1/s"),
+    ("_m", "m"), ("_sfu", "sfu"), ("_per_day", "/day"),
+)  # fmt: skip
+"""Key suffixes and the units they name (the summaries' naming rule: unit in the name)."""
+UNIT_SUFFIXES = tuple(sorted(UNIT_SUFFIXES, key=lambda pair: -len(pair[0])))  # "_1_s" before "_s"
+FRACTION_WORDS = ("probability", "ratio", "fraction")
+"""Keys holding a fraction, shown as a percentage."""
+
+
+def _words(key: str) -> str:
+    """``max_current_A`` → "max current" (the unit goes to its own column)."""
+    for suffix, _ in UNIT_SUFFIXES:
+        if key.endswith(suffix):
+            key = key.removesuffix(suffix)
+            break
+    return key.replace("_", " ")
+
+
+def _value_and_unit(key: str, value: object) -> tuple[str, str]:
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return str(value), ""
+    if isinstance(value, int):
+        return str(value), ""
+    unit = next((u for suffix, u in UNIT_SUFFIXES if key.endswith(suffix)), "")
+    if not unit and any(word in key for word in FRACTION_WORDS) and isinstance(value, float):
+        return f"{100 * value:.4g}", "%"
+    return (f"{value:.6g}" if isinstance(value, float) else str(value)), unit
+
+
+@app.command()
+def plot(
+    run: Annotated[list[Path], typer.Argument(help="One or more run folders (overlaid).")],
+    type_: Annotated[
+        str | None,
+        typer.Option(
+            "--type",
+            help="elements, orbit, environment, electrical, power, mass or stability (default: "
+            "all); a scan or Monte Carlo folder gets its own figures.",
+        ),
+    ] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Folder for the figures.")] = None,
+) -> None:
+    """Draw the diagnostic figures of deorbit runs (PNG and SVG), or a batch's figures."""
+    from baretether.io.plots import PLOT_TYPES
+
+    folders = [_run_folder(p) for p in run]
+    if type_ is not None and type_ not in PLOT_TYPES:
+        fail(f"--type {type_!r}: must be one of {', '.join(PLOT_TYPES)}")
+    for path in _draw_figures(folders, type_, out or folders[0]):
+        err.print(f"wrote {path}")
+
+
+def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[Path]:
+    """The figures of run folders (overlaid when several; all kinds when ``kind`` is None), or a
+    batch's (histograms, the scan's curve or map), into ``target``."""
+    from baretether.io.plots import PLOT_TYPES, plot_batch, plot_runs
+    from baretether.io.results import read_history, read_summary
+    from baretether.io.runs import batch_view
+
+    kinds = PLOT_TYPES if kind is None else (kind,)
+    target.mkdir(parents=True, exist_ok=True)
+    first = read_summary(folders[0]) if (folders[0] / "summary.json").exists() else {}
+    if first.get("kind") in ("scan", "mc"):
+        batch = batch_view(folders[0])
+        return plot_batch(batch.rows, batch.keys if batch.kind == "scan" else [], target)
+    written: list[Path] = []
+    data = []
+    for folder in folders:
+        if not (folder / "history.csv").exists():
+            fail(
+                f"{folder} has no history.csv (an optimization run? its figures are "
+                "written by optimize)"
+            )
+        data.append((folder.name, read_history(folder), read_summary(folder)))
+    suffix = "" if len(folders) == 1 else "_compare"
+    for name in kinds:
+        written += plot_runs(data, name, target / f"{name}{suffix}")
+    return written
+
+
+@app.command()
+def report(run: RunArg) -> None:
+    """Write report.html: inputs, key numbers and all figures, in one self-contained page."""
+    from baretether.io.report import write_report
+    from baretether.io.results import ResultFileError
+
+    folder = _run_folder(run)
+    try:
+        path = write_report(folder)
+    except ResultFileError as exc:
+        fail(str(exc))
+    err.print(f"wrote {path}")
+
+
+@app.command()
+def export(run: RunArg) -> None:
+    """Write F_Orbit_0000.dat, BETsMA's text layout of a deorbit run (manual §0.6.2.2)."""
+    from baretether.io.atomic import write_text_atomic
+    from baretether.io.export import betsma_export
+
+    folder = _run_folder(run)
+    if not (folder / "history.csv").exists():
+        fail(f"{folder} has no deorbit history to export")
+    path = write_text_atomic(folder / "F_Orbit_0000.dat", betsma_export(folder))
+    err.print(f"wrote {path}")

@@ -1,0 +1,128 @@
+"""Commands on mission files: ``example`` and ``validate``."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from baretether.cli.common import MissionArg, SetOption, app, console, err, fail, read_mission
+from baretether.examples import EXAMPLES, example_text
+
+if TYPE_CHECKING:
+    from baretether.config import Mission
+
+
+@app.command()
+def example(
+    name: Annotated[str, typer.Argument(help=f"Which example: {', '.join(EXAMPLES)}.")] = (
+        "betsma_manual"
+    ),
+    output: Annotated[
+        Path | None, typer.Option("--output", "-o", help="Write to this file instead of stdout.")
+    ] = None,
+) -> None:
+    """Write a bundled example mission file (to stdout, or to a file)."""
+    if name not in EXAMPLES:
+        fail(f"example {name!r} does not exist; choose one of: {', '.join(EXAMPLES)}")
+    text = example_text(name)
+    if output is None:
+        sys.stdout.write(text)
+        return
+    if output.exists():
+        fail(f"{output} exists already; choose another name or remove it")
+    from baretether.io.atomic import write_text_atomic
+
+    write_text_atomic(output, text)
+    err.print(f"wrote {output}")
+
+
+@app.command()
+def validate(
+    mission_file: MissionArg,
+    set_: SetOption = None,
+    toml: Annotated[
+        bool, typer.Option("--toml", help="Print the resolved mission as TOML instead.")
+    ] = False,
+) -> None:
+    """Check a mission file and print it resolved, with units and defaults filled in."""
+    from baretether.config import Mission, mission_to_toml
+
+    mission = read_mission(mission_file, set_)
+    if toml:
+        sys.stdout.write(mission_to_toml(mission))
+        return
+    console.print(f"[bold]{mission_file}[/]: valid")
+    for section_name in Mission.model_fields:
+        console.print(_section_table(mission, section_name))
+    console.print(_derived_table(mission))
+
+
+# Values that a missing key stands for, shown instead of an empty cell.
+_IMPLIED: dict[tuple[str, str], Any] = {
+    ("satellite", "frontal_area_m2"): lambda m: f"{m.satellite.area_m2:g}",
+    ("tether", "density_kg_m3"): lambda m: f"{m.tether.conductor.density_kg_m3:g}",
+    ("tether", "conductivity_S_m"): lambda m: f"{m.tether.conductor.conductivity_S_m:g}",
+    ("tether", "inert_width_cm"): lambda m: f"{m.tether.inert_width_m * 1e2:g}",
+    ("tether", "inert_thickness_um"): lambda m: f"{m.tether.inert_thickness_m * 1e6:g}",
+    ("orbit", "eccentricity"): lambda m: f"{m.orbit.e:g}",
+    ("models", "solar_activity"): lambda m: "record" if m.models.uses_record else "—",
+    ("models", "f107"): lambda m: (
+        "from the record" if m.models.uses_record else f"{m.models.solar.f107:g}"
+    ),
+    ("models", "f107a"): lambda m: (
+        "from the record" if m.models.uses_record else f"{m.models.solar.f107a:g}"
+    ),
+    ("models", "ap"): lambda m: (
+        "from the record" if m.models.uses_record else f"{m.models.solar.ap:g}"
+    ),
+    ("models", "space_weather_file"): lambda m: (
+        "shipped CelesTrak SW-All.txt (2025-07-21)" if m.models.uses_record else "—"
+    ),
+}
+
+
+def _section_table(mission: Mission, name: str) -> Table:
+    from pydantic import BaseModel
+
+    section: BaseModel = getattr(mission, name)
+    title = escape(f"[{name}]")
+    table = Table(title=title, title_justify="left", show_edge=False, pad_edge=False)
+    table.add_column("key", style="cyan")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    table.add_column("", style="dim")
+    for key, info in type(section).model_fields.items():
+        value: Any = getattr(section, key)
+        extra = info.json_schema_extra if isinstance(info.json_schema_extra, dict) else {}
+        if isinstance(value, BaseModel):
+            value = ", ".join(f"{k} = {v:g}" for k, v in value.model_dump().items())
+        elif value is None:
+            implied = _IMPLIED.get((name, key))
+            value = implied(mission) if implied is not None else "—"
+        note = "" if key in section.model_fields_set else "default"
+        table.add_row(key, str(value), str(extra.get("unit", "")), note)
+    return table
+
+
+def _derived_table(mission: Mission) -> Table:
+    t, o = mission.tether, mission.orbit
+    rows = [
+        ("conductive tape mass m_c", f"{t.conductive_mass_kg:.3f}", "kg"),
+        ("m_c / M_S", f"{100 * t.conductive_mass_kg / mission.satellite.mass_kg:.3f}", "%"),
+        ("inert tether length", f"{t.inert_length_m / 1e3:.3f}", "km"),
+        ("semi-major axis", f"{o.semi_major_axis_m / 1e3:.2f}", "km"),
+        ("initial perigee altitude", f"{o.perigee_altitude_km:.2f}", "km"),
+        ("deployment", "upward (prograde)" if o.prograde else "downward (retrograde)", ""),
+    ]
+    table = Table(title="derived", title_justify="left", show_edge=False, pad_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    for row in rows:
+        table.add_row(*row)
+    return table

@@ -1,0 +1,151 @@
+"""The tables a deorbit prints: its summary, and beside its natural decay."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rich.markup import escape
+from rich.table import Table
+
+from baretether.cli.common import console, err, warn
+
+
+def solar_words(solar: dict) -> str:
+    """One line: the indices' source and where the run's days came from."""
+    text = str(solar.get("solar_indices", ""))
+    if "solar_source_file" in solar:
+        parts = [
+            f"{solar[key]} {name}"
+            for key, name in (
+                ("solar_days_observed", "observed"),
+                ("solar_days_daily_predicted", "daily predicted"),
+                ("solar_days_monthly_predicted", "monthly predicted"),
+                ("solar_days_synthetic", "synthetic-cycle"),
+            )
+            if solar.get(key)
+        ]
+        source = Path(str(solar["solar_source_file"])).name
+        text += f" ({source}, updated {solar.get('solar_source_updated')}): " + ", ".join(parts)
+        text += " days"
+    low, high = solar.get("iri_f107_range_sfu", [None, None])
+    if low is not None:
+        text += f"; smoothed F10.7 {low:g}–{high:g} sfu"
+    return text
+
+
+def print_summary(label: str | None, summary: dict) -> None:
+    """A deorbit's key numbers, with units (and its warnings on stderr)."""
+    table = Table(title=label or "deorbit", title_justify="left", show_edge=False)
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    rows = [
+        ("status", summary["status"]),
+        ("deorbit time", f"{summary['deorbit_time_days']:.1f} days"),
+        ("cut probability N_c", f"{100 * summary['cut_probability']:.2f} %"),
+        ("conductive tape m_c/M_s", f"{100 * summary['conductive_mass_ratio']:.3f} %"),
+        ("max current", f"{summary['max_current_A']:.3f} A"),
+        ("max anode voltage", f"{summary['max_voltage_V']:.1f} V"),
+        ("inclination change", f"{summary['inclination_change_deg']:+.3f} deg"),
+        (
+            "tether system mass",
+            f"{summary['tether_system_mass_kg']:.2f} kg "
+            f"({100 * summary['tether_system_mass_ratio']:.2f} %)",
+        ),
+        ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
+    ]
+    ledger = summary.get("collisions")
+    if ledger:
+        rows.append(
+            (
+                "expected collisions ≥ 10 cm",
+                f"{ledger['expected_collisions_10cm']:.2e} "
+                f"(area-time {ledger['area_time_m2_yr']:.3g} m² yr)",
+            )
+        )
+    if summary.get("energy_drawn_kWh", 0.0) > 0.0:
+        rows.append(
+            (
+                "power drawn (supply)",
+                f"{summary['mean_supply_power_W']:.1f} W mean, "
+                f"{summary['energy_drawn_kWh']:.1f} kWh",
+            )
+        )
+    if summary.get("energy_harvested_kWh", 0.0) > 0.0:
+        rows.append(
+            (
+                "power harvested",
+                f"{summary['mean_harvested_power_W']:.1f} W mean, "
+                f"{summary['energy_harvested_kWh']:.1f} kWh",
+            )
+        )
+    lifetime = summary.get("lifetime")
+    if lifetime:
+        from baretether.mission.summary import LIFETIME_RULES_YEARS
+
+        for rule in LIFETIME_RULES_YEARS:
+            met = lifetime[f"meets_{rule}_year_rule"]
+            words = {True: "met", False: "not met"}.get(
+                met, f"undecided (the run ended at {lifetime['years']:.2f} years)"
+            )
+            rows.append((f"{rule}-year rule", words))
+        if "mean_altitude_reached_km" in lifetime:
+            rows.append(
+                (
+                    "reached (mean altitude)",
+                    f"{lifetime['mean_altitude_reached_km']:.1f} km, falling "
+                    f"{lifetime['decay_rate_km_per_day']:.3g} km/day at the end",
+                )
+            )
+    solar = summary.get("solar_activity") or {}
+    if solar:
+        rows.append(("solar activity", solar_words(solar)))
+    for row in rows:
+        table.add_row(*row)
+    console.print(table)
+    for warning in summary.get("warnings", []):
+        warn(warning)
+
+
+def print_natural(summary: dict) -> None:
+    """The tethered deorbit beside the satellite's natural decay: time, rules, collisions."""
+    natural = summary["natural_decay"]
+    table = Table(
+        title="with the tether and without (natural decay)",
+        title_justify="left",
+        show_edge=False,
+    )
+    table.add_column("quantity", style="cyan")
+    table.add_column("with tether", justify="right")
+    table.add_column("natural decay", justify="right")
+
+    def time_words(s: dict) -> str:
+        days = s["deorbit_time_days"]
+        reached = s["status"] == "final-altitude"
+        span = f"{days / 365.25:.1f} years" if days > 730 else f"{days:.1f} days"
+        if reached:
+            return span
+        reached_km = s["lifetime"].get("mean_altitude_reached_km")
+        return f"not within {span} (at {reached_km:.0f} km)" if reached_km else f"> {span}"
+
+    table.add_row("time to the final altitude", time_words(summary), time_words(natural))
+    from baretether.mission.summary import LIFETIME_RULES_YEARS
+
+    for rule in LIFETIME_RULES_YEARS:
+        words = [
+            {True: "met", False: "not met"}.get(
+                s["lifetime"][f"meets_{rule}_year_rule"], "undecided"
+            )
+            for s in (summary, natural)
+        ]
+        table.add_row(f"{rule}-year rule", *words)
+    table.add_row(
+        "area-time product",
+        *(f"{s['collisions']['area_time_m2_yr']:.3g} m² yr" for s in (summary, natural)),
+    )
+    table.add_row(
+        "expected collisions ≥ 10 cm",
+        *(f"{s['collisions']['expected_collisions_10cm']:.2e}" for s in (summary, natural)),
+    )
+    console.print(table)
+    for note in natural.get("notes", []):
+        err.print(f"note: {escape(note)}", highlight=False, soft_wrap=True)
