@@ -127,10 +127,10 @@ def force_evaluations() -> None:
     ctx = MissionContext.build(mission, window_days=40.0)
     sigma, y, L_c, V_c = dr.state_to_dromo(*ctx.initial_state())
     hist = np.zeros((20002, dr.N_HIST))
-    n = dr.propagate(
-        sigma, y, 0.1, 0.0, 20000, 1, 0, L_c, V_c, ctx.t0, ctx.params, ctx.env, False,
-        ctx.stop_radius_m, 1e30, ctx.window_end, 1.0, 1.0, hist, True,
-    )[4]  # fmt: skip
+    stop = dr.StopRules(False, ctx.stop_radius_m, 1e30, ctx.window_end, 1.0, 1.0)
+    control = dr.StepControl(0.0, 20000, 1, True)
+    units = dr.DromoUnits(L_c, V_c, ctx.t0)
+    n = dr.propagate(sigma, y, 0.1, 0, control, units, ctx.params, ctx.env, stop, hist)[4]
     ts = np.ascontiguousarray(hist[:n, dr.HIST_T])
     rs = np.ascontiguousarray(hist[:n, dr.HIST_R : dr.HIST_R + 3])
     vs = np.ascontiguousarray(hist[:n, dr.HIST_V : dr.HIST_V + 3])
@@ -168,7 +168,7 @@ def force_evaluations() -> None:
 
     parts = {
         "whole evaluation": lambda: pt.evaluate_batch(ts, rs, vs, ctx.params, ctx.env, acc, diag),
-        "IGRF-14, degree 13": lambda: field(ctx.env, ts, rs, int(ctx.params[pt.P_NMAX])),
+        "IGRF-14, degree 13": lambda: field(ctx.env, ts, rs, ctx.params.igrf_degree),
         "n_e (PyIRI grid)": lambda: plasma(ctx.env, ts, lat, lon, alt),
         "ρ (MSIS tables)": lambda: air(ctx.env, ts, lat, lon, alt),
         "current (OML, 1 HC)": lambda: current(ctx.env, em, ne),

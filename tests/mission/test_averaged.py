@@ -120,8 +120,7 @@ def test_j2_secular_rates_against_the_averaged_force(incl_deg: float, ecc: float
     assert np.allclose(de, expected_de, atol=1e-3 * np.linalg.norm(expected_de))
     # and the kernel adds exactly that (Lorentz, drag and J2 in the samples all off)
     ctx = MissionContext.build(mission_from_toml(example_text("betsma_manual")), window_days=2.0)
-    p = ctx.params.copy()
-    p[pt.P_LORENTZ] = p[pt.P_DRAG] = p[pt.P_J2] = 0.0
+    p = ctx.params._replace(lorentz=False, drag=False, j2=False)
     fields = np.zeros(av.N_FIELDS)
     work, diag = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG)
     rates = av.averaged_rates(ctx.t0, y, p, True, ctx.env, work, diag, fields, False)
@@ -138,8 +137,7 @@ def test_no_perturbations_keep_the_elements_fixed() -> None:
     """With the tether's force, drag and J2 all off the averaged rates vanish and a 30-day
     integration returns the initial h and e exactly."""
     ctx = _context('numerics.integrator="averaged"')
-    p = ctx.params.copy()
-    p[pt.P_LORENTZ] = p[pt.P_DRAG] = p[pt.P_J2] = 0.0
+    p = ctx.params._replace(lorentz=False, drag=False, j2=False)
     y0 = av.initial_state(ctx, circular=False)
     y = y0.copy()
     rows = np.zeros((100, av.N_ROW))
@@ -165,7 +163,7 @@ DRAG_ONLY = (
 def _drag_only(*overrides: str) -> tuple[MissionContext, float]:
     """The deorbit time [days] with drag alone (the tether's force off in the kernel)."""
     ctx = _context(*DRAG_ONLY, *overrides)
-    ctx.params[pt.P_LORENTZ] = 0.0
+    ctx.params = ctx.params._replace(lorentz=False)
     return ctx, run_deorbit(ctx.mission, context=ctx).deorbit_time_days
 
 
@@ -175,7 +173,7 @@ def test_drag_only_decay_against_solve_ivp_and_dromo() -> None:
     and the stop as a terminal event (0.5 %: the averaged model holds the environment's time
     within each step), and against DROMO with drag alone (issue 15: 3 %)."""
     ctx, averaged_days = _drag_only()
-    p = ctx.params.copy()
+    p = ctx.params
     env = ctx.env._replace(schedule=pt.EmitterSchedule(1.0, 1.0, False, True, math.inf))
     work, diag, fields = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), np.zeros(av.N_FIELDS)
 
@@ -191,7 +189,7 @@ def test_drag_only_decay_against_solve_ivp_and_dromo() -> None:
     reference_days = sol.t_events[0][0] / SECONDS_PER_DAY
     assert averaged_days == pytest.approx(reference_days, rel=0.005)
     dromo = _context(*DRAG_ONLY, 'numerics.integrator="dromo"')
-    dromo.params[pt.P_LORENTZ] = 0.0
+    dromo.params = dromo.params._replace(lorentz=False)
     dromo_days = run_deorbit(dromo.mission, context=dromo).deorbit_time_days
     assert averaged_days == pytest.approx(dromo_days, rel=0.03)
 

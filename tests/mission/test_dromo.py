@@ -42,6 +42,10 @@ j2 = true
 """
 
 
+NO_STOP = dr.StopRules(False, 0.0, 1e30, 1e30, 0.0, 10.0)
+"""No stop but the number of steps (no altitude, time or window limit; inclination free)."""
+
+
 @pytest.fixture(scope="module")
 def ctx() -> MissionContext:
     return MissionContext.build(mission_from_toml(MISSION), window_days=8.0)
@@ -49,9 +53,7 @@ def ctx() -> MissionContext:
 
 def _run(ctx, r0, v0, sigma_span, *, step=0.1, lorentz=False, j2=False, save_every=1):
     """Fixed-step RK4 over exactly ``sigma_span`` of σ; rows saved every ``save_every`` steps."""
-    p = ctx.params.copy()
-    p[pt.P_LORENTZ] = 1.0 if lorentz else 0.0
-    p[pt.P_J2] = 1.0 if j2 else 0.0
+    p = ctx.params._replace(lorentz=lorentz, j2=j2)
     sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
     n_steps = math.ceil(sigma_span / step - 1e-9)
     step = sigma_span / n_steps  # land exactly on the end of the span
@@ -60,54 +62,32 @@ def _run(ctx, r0, v0, sigma_span, *, step=0.1, lorentz=False, j2=False, save_eve
         sigma,
         y,
         step,
-        0.0,
-        n_steps,
-        save_every,
         0,
-        L_c,
-        V_c,
-        ctx.t0,
+        dr.StepControl(0.0, n_steps, save_every, True),
+        dr.DromoUnits(L_c, V_c, ctx.t0),
         p,
         ctx.env,
-        False,
-        0.0,
-        1e30,
-        1e30,
-        0.0,
-        10.0,
+        NO_STOP,
         hist,
-        True,
     )
     return hist[:n], sigma, y, L_c, V_c
 
 
 def _run_adaptive(ctx, r0, v0, duration_s, tol):
-    p = ctx.params.copy()
-    p[pt.P_LORENTZ] = 0.0
-    p[pt.P_J2] = 0.0
+    p = ctx.params._replace(lorentz=False, j2=False)
     sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
     hist = np.zeros((200_000, dr.N_HIST))
     sigma, _, status, _, n = dr.propagate(
         sigma,
         y,
         0.05,
-        tol,
-        10**6,
-        1,
         0,
-        L_c,
-        V_c,
-        ctx.t0,
+        dr.StepControl(tol, 10**6, 1, True),
+        dr.DromoUnits(L_c, V_c, ctx.t0),
         p,
         ctx.env,
-        False,
-        0.0,
-        ctx.t0 + duration_s,
-        1e30,
-        0.0,
-        10.0,
+        NO_STOP._replace(t_stop=ctx.t0 + duration_s),
         hist,
-        True,
     )
     assert status == dr.STATUS_TIME
     return hist[:n], sigma, y, L_c, V_c
@@ -161,9 +141,7 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
     (the velocity tolerance then dominates) DOP853 itself scatters by 1–10 m with the tolerance,
     so it runs at rtol 1e-13, atol 1e-9."""
     _, (r0, v0) = _initial(30.0)
-    p = ctx.params.copy()
-    p[pt.P_J2] = 1.0
-    p[pt.P_LORENTZ] = 1.0
+    p = ctx.params._replace(j2=True, lorentz=True)
     work = np.zeros((4, 14, 14))
     diag = np.zeros(pt.N_DIAG)
 
@@ -182,23 +160,13 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
             sigma,
             y,
             h,
-            1e-12,
-            10**6,
-            10**9,
             0,
-            L_c,
-            V_c,
-            ctx.t0,
+            dr.StepControl(1e-12, 10**6, 10**9, True),
+            dr.DromoUnits(L_c, V_c, ctx.t0),
             p,
             ctx.env,
-            False,
-            0.0,
-            ctx.t0 + day,
-            1e30,
-            0.0,
-            10.0,
+            NO_STOP._replace(t_stop=ctx.t0 + day),
             hist,
-            True,
         )
         if status == dr.STATUS_TIME:
             break

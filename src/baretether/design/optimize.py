@@ -94,8 +94,7 @@ def daily_profiles(ctx: MissionContext) -> DailyProfiles:
     h0 = m.orbit.initial_altitude_km * 1e3
     hf = m.orbit.final_altitude_m
     altitudes = np.arange(hf, h0 + 0.5 * ALTITUDE_STEP_M, ALTITUDE_STEP_M)
-    params = ctx.params.copy()
-    params[pt.P_J2] = 0.0
+    params = ctx.params._replace(j2=False)
     e_rows, n_rows, f_rows = [], [], []
     for h in altitudes:
         ts, rs, vs = orbit_day_samples(ctx, ctx.t0, float(h))

@@ -197,7 +197,7 @@ def j2_secular_rates(a: float, e: float, cos_i: float) -> tuple[float, float]:
 def averaged_rates(
     t_env: float,
     y: np.ndarray,
-    p: np.ndarray,
+    p: pt.ForceParameters,
     j2: bool,
     env: pt.KernelEnvironment,
     work: np.ndarray,
@@ -271,7 +271,7 @@ def averaged_rates(
     out = np.empty(N_Y)
     out[0], out[1], out[2] = dh0, dh1, dh2
     out[3], out[4], out[5] = de0 / MU_EARTH_M3_S2, de1 / MU_EARTH_M3_S2, de2 / MU_EARTH_M3_S2
-    out[6] = p[pt.P_LENGTH] * cut / SECONDS_PER_YEAR
+    out[6] = p.length_m * cut / SECONDS_PER_YEAR
     if j2 and secular:
         W = orbit.W
         raan_rate, argp_rate = j2_secular_rates(a, orbit.e, W[2])
@@ -371,7 +371,7 @@ def integrate(
     tolerance: float,
     r_stop: float,
     incl_ref: float,
-    p: np.ndarray,
+    p: pt.ForceParameters,
     j2: bool,
     env: pt.KernelEnvironment,
     save_every: int,
@@ -534,8 +534,7 @@ def run_averaged(
     the time limit (module doc); ``circular``: BETsMA's circular model (e = 0 at the start)."""
     m = mission
     ctx = context or MissionContext.build(m, window_days=min(m.numerics.max_days, 60.0) + 1.0)
-    params = ctx.params.copy()
-    params[pt.P_J2] = 0.0
+    params = ctx.params._replace(j2=False)
     j2 = bool(m.models.j2)
     y = initial_state(ctx, circular)
     t = ctx.t0
@@ -594,7 +593,7 @@ def _row_capacity(save_every: int) -> int:
 
 
 def final_row(
-    ctx: MissionContext, t: float, y: np.ndarray, h: float, params: np.ndarray, j2: bool
+    ctx: MissionContext, t: float, y: np.ndarray, h: float, params: pt.ForceParameters, j2: bool
 ) -> np.ndarray:
     """The history row of the final state (its averaged fields computed here)."""
     env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))

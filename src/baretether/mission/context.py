@@ -113,8 +113,8 @@ class MissionContext:
     """The propagation inputs of one mission (mutable: window and cut table can be renewed)."""
 
     mission: Mission
-    params: np.ndarray
-    env: tuple
+    params: pt.ForceParameters
+    env: pt.KernelEnvironment
     t0: float
     window_end: float
     cut_inclination_rad: float
@@ -135,21 +135,22 @@ class MissionContext:
         m = mission
         start = m.epoch.start
         t0 = seconds_since_j2000(start)
-        p = np.zeros(pt.N_PARAMS)
-        p[pt.P_LENGTH] = m.tether.length_m
-        p[pt.P_MASS] = m.satellite.mass_kg
         tether_area = tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
         if natural:
             tether_area = 0.0
-        p[pt.P_DRAG_AREA_OVER_MASS] = (m.satellite.area_m2 + tether_area) / m.satellite.mass_kg
-        p[pt.P_UPWARD] = 1.0 if m.tether.deployed_upward(m.orbit.prograde) else 0.0
-        p[pt.P_MAGNETIC] = pt.MAGNETIC_IGRF if m.models.magnetic == "igrf" else pt.MAGNETIC_DIPOLE
-        p[pt.P_DRAG] = 1.0 if m.models.drag else 0.0
-        p[pt.P_J2] = 1.0 if m.models.j2 else 0.0
-        p[pt.P_T0] = t0
-        p[pt.P_YEAR0] = decimal_year(t0)
-        p[pt.P_NMAX] = 13
-        p[pt.P_LORENTZ] = 0.0 if natural else 1.0
+        p = pt.ForceParameters(
+            length_m=float(m.tether.length_m),
+            mass_kg=float(m.satellite.mass_kg),
+            drag_area_over_mass=(m.satellite.area_m2 + tether_area) / m.satellite.mass_kg,
+            upward=bool(m.tether.deployed_upward(m.orbit.prograde)),
+            magnetic=pt.MAGNETIC_IGRF if m.models.magnetic == "igrf" else pt.MAGNETIC_DIPOLE,
+            igrf_degree=13,
+            lorentz=not natural,
+            drag=bool(m.models.drag),
+            j2=bool(m.models.j2),
+            t0=float(t0),
+            year0=float(decimal_year(t0)),
+        )
         drivers = solar_drivers(m)
         flux = flux_model_of(m, drivers)
         ionosphere = IonosphereModel.build(drivers, m.models.topside)

@@ -69,6 +69,7 @@ def run_dromo(
     ctx = context or MissionContext.build(m, window_days=_first_window_days(m))
     r0, v0 = ctx.initial_state()
     sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
+    units = dr.DromoUnits(L_c, V_c, ctx.t0)
     tolerance = m.numerics.tolerance or 0.0
     h = m.numerics.step if tolerance == 0.0 else 0.05
     t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
@@ -88,27 +89,17 @@ def run_dromo(
                 save_every *= 2
                 notes.append(f"history thinned to one row every {save_every} steps")
             hist = np.zeros((CHUNK_STEPS // save_every + 2, dr.N_HIST))
-            sigma, h, status, steps, n = dr.propagate(
-                sigma,
-                y,
-                h,
-                tolerance,
-                CHUNK_STEPS,
-                save_every,
-                steps,
-                L_c,
-                V_c,
-                ctx.t0,
-                ctx.params,
-                ctx.env,
+            stop = dr.StopRules(
                 stop_on_perigee,
                 ctx.stop_radius_m,
                 t_stop,
                 ctx.window_end,
                 incl_ref,
                 INCLINATION_UPDATE_RAD,
-                hist,
-                True,
+            )
+            control = dr.StepControl(tolerance, CHUNK_STEPS, save_every, True)
+            sigma, h, status, steps, n = dr.propagate(
+                sigma, y, h, steps, control, units, ctx.params, ctx.env, stop, hist
             )
             rows.append(hist[:n].copy())
             kept += n

@@ -26,12 +26,19 @@ a mixed tolerance (absolute = relative = ``tolerance``) on the DROMO elements.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from baretether.constants import MU_EARTH_M3_S2, SECONDS_PER_YEAR
-from baretether.mission.perturbations import D_CUT_RATE, N_DIAG, P_LENGTH, evaluate
+from baretether.mission.perturbations import (
+    D_CUT_RATE,
+    N_DIAG,
+    ForceParameters,
+    KernelEnvironment,
+    evaluate,
+)
 
 N_STATE = 9
 HIST_T, HIST_SIGMA, HIST_R, HIST_V, HIST_NC, HIST_STEP, HIST_DIAG = 0, 1, 2, 5, 8, 9, 10
@@ -137,7 +144,7 @@ def rhs(
     L_c: float,
     V_c: float,
     t_origin: float,
-    p: np.ndarray,
+    p: ForceParameters,
     work: np.ndarray,
     env,
     diag: np.ndarray,
@@ -182,7 +189,7 @@ def rhs(
     dy[5] = 0.5 * az * (e3 * c + e4 * s_)
     dy[6] = -0.5 * az * (e2 * c - e1 * s_)
     dy[7] = -0.5 * az * (e1 * c + e2 * s_)
-    dy[8] = p[P_LENGTH] * diag[D_CUT_RATE] / SECONDS_PER_YEAR * dtau / omega_c
+    dy[8] = p.length_m * diag[D_CUT_RATE] / SECONDS_PER_YEAR * dtau / omega_c
     return dy
 
 
@@ -239,34 +246,61 @@ def _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
     return y5, err
 
 
+class DromoUnits(NamedTuple):
+    """DROMO's units and time origin (manual §0.4.1.4): lengths in L_c, speeds in V_c, time
+    τ = t·V_c/L_c from ``t_origin`` [s since J2000]."""
+
+    length_m: float
+    speed_m_s: float
+    t_origin: float
+
+
+class StepControl(NamedTuple):
+    """How :func:`propagate` steps: fixed RK4 (``tolerance`` ≤ 0) or adaptive Dormand–Prince,
+    at most ``max_steps`` accepted steps a call, a history row every ``save_every`` steps;
+    ``perturbed``: with the forces of ``perturbations.evaluate`` (else Kepler)."""
+
+    tolerance: float
+    max_steps: int
+    save_every: int
+    perturbed: bool
+
+
+class StopRules(NamedTuple):
+    """When :func:`propagate` returns before ``max_steps``: the final altitude (the radius, or
+    the osculating perigee's with ``on_perigee``; ``radius_m`` < 0 is a rising target, reached
+    when a ≥ −radius_m), the time limit, the end of the environment window, or an inclination
+    change beyond ``inclination_tolerance_rad`` from ``inclination_ref_rad`` (the cut-rate
+    table's)."""
+
+    on_perigee: bool
+    radius_m: float
+    t_stop: float
+    t_window: float
+    inclination_ref_rad: float
+    inclination_tolerance_rad: float
+
+
 @njit(cache=True)
 def propagate(
     sigma: float,
     y: np.ndarray,
     h: float,
-    tolerance: float,
-    max_steps: int,
-    save_every: int,
     steps_done: int,
-    L_c: float,
-    V_c: float,
-    t_origin: float,
-    p: np.ndarray,
-    env,
-    stop_on_perigee: bool,
-    r_stop: float,  # < 0: a rising target, stop when a ≥ −r_stop
-    t_stop: float,
-    t_window: float,
-    incl_ref: float,
-    incl_tol: float,
+    control: StepControl,
+    units: DromoUnits,
+    p: ForceParameters,
+    env: KernelEnvironment,
+    stop: StopRules,
     hist: np.ndarray,
-    perturbed: bool,
 ) -> tuple[float, float, int, int, int]:
-    """Advance up to ``max_steps`` accepted steps; fill ``hist`` every ``save_every`` steps.
-
-    Fixed RK4 when ``tolerance`` ≤ 0, else adaptive Dormand–Prince. ``y`` is updated in place.
-    Returns (σ, h, status, steps_done, rows saved); status is one of the STATUS_* codes.
-    """
+    """Advance up to ``control.max_steps`` accepted steps of Δσ = h (adapted when
+    ``control.tolerance`` > 0); fill ``hist`` every ``control.save_every`` steps. ``y`` is
+    updated in place. Returns (σ, h, status, steps_done, rows saved); status is one of the
+    STATUS_* codes (``stop`` says which)."""
+    tolerance, max_steps, save_every, perturbed = control
+    L_c, V_c, t_origin = units
+    stop_on_perigee, r_stop, t_stop, t_window, incl_ref, incl_tol = stop
     work = np.zeros((4, 14, 14))
     diag = np.zeros(N_DIAG)
     omega_c = V_c / L_c

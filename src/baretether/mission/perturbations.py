@@ -3,7 +3,7 @@
 :func:`evaluate` composes the force models of :mod:`baretether.physics.forces` with the
 environment look-ups (magnetic field, ionosphere, atmosphere, Sun) and the tether current (the one
 current kernel, :func:`baretether.physics.current.tether_current_kernel`), at one time and GEI
-state. Everything it needs arrives as ``params`` (indices ``P_*`` below) and the
+state. Everything it needs arrives by name: :class:`ForceParameters` and the
 :class:`KernelEnvironment` built by :class:`baretether.mission.context.MissionContext`.
 """
 
@@ -62,21 +62,24 @@ class KernelEnvironment(NamedTuple):
     cut_log: np.ndarray
 
 
-# indices into the float parameter vector
-(
-    P_LENGTH,
-    P_MASS,
-    P_DRAG_AREA_OVER_MASS,
-    P_UPWARD,
-    P_MAGNETIC,
-    P_DRAG,
-    P_J2,
-    P_T0,
-    P_YEAR0,
-    P_NMAX,
-    P_LORENTZ,
-) = range(11)
-N_PARAMS = 11
+class ForceParameters(NamedTuple):
+    """The satellite, the tether's mechanics and the force switches of :func:`evaluate`, by
+    name (built by :class:`baretether.mission.context.MissionContext`; change one with
+    ``params._replace(j2=False)``)."""
+
+    length_m: float  # conductive length L (Lorentz force, cut rate)
+    mass_kg: float  # satellite mass M_s
+    drag_area_over_mass: float  # (A_s + tether frontal area)/M_s [m²/kg]
+    upward: bool  # tether deployed upward (prograde orbits, manual Fig. 1)
+    magnetic: int  # MAGNETIC_IGRF or MAGNETIC_DIPOLE (the dipole tables of KernelEnvironment)
+    igrf_degree: int  # degree of the IGRF synthesis (13: all of IGRF-14)
+    lorentz: bool  # the tether's Lorentz force
+    drag: bool  # air drag
+    j2: bool  # the J2 acceleration
+    t0: float  # mission start [s since J2000] (emitter schedule phase)
+    year0: float  # decimal year at t0 (cut-rate table)
+
+
 MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
 
 # indices into the diagnostics vector
@@ -174,7 +177,7 @@ def evaluate(
     t: float,
     r: np.ndarray,
     v: np.ndarray,
-    p: np.ndarray,
+    p: ForceParameters,
     work: np.ndarray,
     env: KernelEnvironment,
     diag: np.ndarray,
@@ -188,9 +191,9 @@ def evaluate(
     xe = cos_th * r[0] + sin_th * r[1]
     ye = -sin_th * r[0] + cos_th * r[1]
     ze = r[2]
-    if p[P_MAGNETIC] == MAGNETIC_IGRF:
+    if p.magnetic == MAGNETIC_IGRF:
         bx, by, bz = igrf_point(
-            xe, ye, ze, t, env.mag_epochs, env.mag_g, env.mag_h, int(p[P_NMAX]), work
+            xe, ye, ze, t, env.mag_epochs, env.mag_g, env.mag_h, p.igrf_degree, work
         )
     else:
         bx, by, bz = dipole_point(xe, ye, ze, env.dip_um, env.dip_offset, env.dip_offset[3])
@@ -203,13 +206,13 @@ def evaluate(
     lon = math.atan2(ye, xe)
     alt = rn - EARTH_RADIUS_M
     n_e = electron_density(env.ion, t, lat, lon, alt)
-    upward = p[P_UPWARD] > 0.5
+    upward = p.upward
     E_m = motional_field(r, v, b, upward)
     # the Sun only where it matters: it costs ~40 % of a force evaluation here (the history's
     # sunlit column is computed afterwards from the saved states, environment.sun.sunlit_many)
     needs_sun = env.schedule.sunlight_only or env.circuit.model == MODEL_LWT
     sunlit = in_sunlight(r, t) if needs_sun else True
-    on = emitter_fraction(env.schedule, t, p[P_T0], sunlit)
+    on = emitter_fraction(env.schedule, t, p.t0, sunlit)
     if math.isfinite(env.schedule.keep_radius_m):
         # vis-viva: 1/a = 2/r − v²/μ; the supply rests once the orbit is high enough
         inv_a = 2.0 / rn - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / MU_EARTH_M3_S2
@@ -222,20 +225,20 @@ def evaluate(
         temperature, emission = _coating_emission(env.circuit, r, t, sunlit)
     state = tether_current_kernel(E_m, n_e, bmag, env.circuit, env.current_tables, on, emission)
     ax = ay = az = 0.0
-    if p[P_LORENTZ] > 0.5:
-        fx, fy, fz = lorentz_acceleration(r, b, state.current_A, p[P_LENGTH], p[P_MASS], upward)
+    if p.lorentz:
+        fx, fy, fz = lorentz_acceleration(r, b, state.current_A, p.length_m, p.mass_kg, upward)
         ax, ay, az = ax + fx, ay + fy, az + fz
     rho = 0.0
-    if p[P_DRAG] > 0.5:
+    if p.drag:
         rho = air_density(env.atm, t, lat, lon, alt)
-        fx, fy, fz = drag_acceleration(r, v, rho, p[P_DRAG_AREA_OVER_MASS])
+        fx, fy, fz = drag_acceleration(r, v, rho, p.drag_area_over_mass)
         ax, ay, az = ax + fx, ay + fy, az + fz
-    if p[P_J2] > 0.5:
+    if p.j2:
         fx, fy, fz = j2_acceleration(r)
         ax, ay, az = ax + fx, ay + fy, az + fz
     acc = np.empty(3)
     acc[0], acc[1], acc[2] = ax, ay, az
-    year = p[P_YEAR0] + (t - p[P_T0]) / SECONDS_PER_YEAR
+    year = p.year0 + (t - p.t0) / SECONDS_PER_YEAR
     diag[D_EM] = E_m
     diag[D_NE] = n_e
     diag[D_BX] = b[0] * 1e9
@@ -269,7 +272,7 @@ def evaluate_batch(
     ts: np.ndarray,
     rs: np.ndarray,
     vs: np.ndarray,
-    p: np.ndarray,
+    p: ForceParameters,
     env: KernelEnvironment,
     acc_out: np.ndarray,
     diag_out: np.ndarray,
