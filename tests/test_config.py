@@ -50,8 +50,8 @@ def test_manual_example_values(manual_toml: str) -> None:
 
 
 def test_defaults_are_filled(manual_toml: str) -> None:
-    """Defaults: the manual's A/M and step values, the recorded solar activity, inert =
-    conductive."""
+    """Defaults: the manual's A/M, DROMO's Δσ = 0.4 (issue 19's error per cost; the manual used
+    0.1), the recorded solar activity, inert = conductive."""
     m = mission_from_toml(manual_toml)
     assert m.numerics.tolerance is None and m.numerics.max_days == pytest.approx(25 * 365.25)
     minimal = """
@@ -68,7 +68,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
     start = "2020-06-01T12:00:00"
     """
     m = mission_from_toml(minimal)
-    assert m.numerics.integrator == "dromo" and m.numerics.step == 0.1
+    assert m.numerics.integrator == "dromo" and m.numerics.step == 0.4
     assert m.models.uses_record and m.models.solar_description == "record"
     assert m.tether.inert_width_m == pytest.approx(0.02)
     assert m.epoch.start.tzinfo is not None  # naive times are UTC
