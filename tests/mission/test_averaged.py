@@ -142,10 +142,11 @@ def test_no_perturbations_keep_the_elements_fixed() -> None:
     y = y0.copy()
     rows = np.zeros((100, av.N_ROW))
     t_end = ctx.t0 + 30 * SECONDS_PER_DAY
+    control = av.AveragedControl(1e-7, 5 * SECONDS_PER_DAY, 1, False)
+    stop = av.AveragedStops(t_end, ctx.window_end, ctx.final_radius_m, ctx.cut_inclination_rad)
     t, _, status, steps, _ = av.integrate(
-        ctx.t0, y, SECONDS_PER_DAY, t_end, ctx.window_end, 5 * SECONDS_PER_DAY, 1e-7,
-        ctx.final_radius_m, ctx.cut_inclination_rad, p, False, ctx.env, 1, 0, rows,
-    )  # fmt: skip
+        ctx.t0, y, SECONDS_PER_DAY, 0, control, p, ctx.env, stop, rows
+    )
     assert status == av.STATUS_CHUNK and t == pytest.approx(t_end) and steps >= 6
     assert np.array_equal(y[:6], y0[:6])
 

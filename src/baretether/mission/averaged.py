@@ -360,29 +360,48 @@ def _error_norm(err: np.ndarray, y: np.ndarray, tolerance: float) -> float:
     return max(eh, ee) / tolerance
 
 
+class AveragedControl(NamedTuple):
+    """How :func:`integrate` steps: BS3 with relative ``tolerance``, steps of at most
+    ``max_step_s``, a row every ``save_every`` steps, J2's secular turn and short-period radius
+    with ``j2``."""
+
+    tolerance: float
+    max_step_s: float
+    save_every: int
+    j2: bool
+
+
+class AveragedStops(NamedTuple):
+    """When :func:`integrate` returns: at ``t_limit`` (the chunk's end), at the final radius
+    ``radius_m`` (the lowest actual radius), when the inclination leaves 0.5° around
+    ``inclination_ref_rad`` (the cut-rate table's), or near the environment window's end
+    ``t_window``."""
+
+    t_limit: float
+    t_window: float
+    radius_m: float
+    inclination_ref_rad: float
+
+
 @njit(cache=True)
 def integrate(
     t: float,
     y: np.ndarray,
     h: float,
-    t_limit: float,
-    t_window: float,
-    max_step: float,
-    tolerance: float,
-    r_stop: float,
-    incl_ref: float,
-    p: pt.ForceParameters,
-    j2: bool,
-    env: pt.KernelEnvironment,
-    save_every: int,
     steps: int,
+    control: AveragedControl,
+    p: pt.ForceParameters,
+    env: pt.KernelEnvironment,
+    stop: AveragedStops,
     rows: np.ndarray,
 ):
-    """Adaptive BS3 steps from (t, y) (y updated in place) until t_limit (STATUS_CHUNK), the stop
-    (STATUS_FINAL_ALTITUDE, the last step ending on it), an inclination change of 0.5° from
-    ``incl_ref`` (STATUS_INCLINATION: the cut-rate table is renewed) or the environment window's
-    end (STATUS_WINDOW). A row (t, y, step, fields) is saved at the start of every
-    ``save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
+    """Adaptive BS3 steps from (t, y) (y updated in place) until ``stop.t_limit``
+    (STATUS_CHUNK), the stop (STATUS_FINAL_ALTITUDE, the last step ending on it), an inclination
+    change of 0.5° (STATUS_INCLINATION: the cut-rate table is renewed) or the environment
+    window's end (STATUS_WINDOW). A row (t, y, step, fields) is saved at the start of every
+    ``control.save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
+    tolerance, max_step, save_every, j2 = control
+    t_limit, t_window, r_stop, incl_ref = stop
     work = np.zeros((4, 14, 14))
     diag = np.zeros(pt.N_DIAG)
     fields = np.zeros(N_FIELDS)
@@ -546,6 +565,7 @@ def run_averaged(
     meter = ProgressMeter(ctx, progress, _perigee_radius(y))
     incl_ref = ctx.cut_inclination_rad
     save_every = int(m.numerics.save_every)
+    control = AveragedControl(tolerance, max_step, save_every, j2)
     steps, status = 0, STATUS_CHUNK
     saved: list[np.ndarray] = []
     notes: list[str] = []
@@ -560,10 +580,8 @@ def run_averaged(
                 )
                 continue
             rows = np.empty((_row_capacity(save_every), N_ROW))  # rows[:n] are written
-            t, h, status, steps, n = integrate(
-                t, y, h, t_limit, ctx.window_end, max_step, tolerance, r_stop, incl_ref,
-                params, j2, env, save_every, steps, rows,
-            )  # fmt: skip
+            stop = AveragedStops(t_limit, ctx.window_end, r_stop, incl_ref)
+            t, h, status, steps, n = integrate(t, y, h, steps, control, params, env, stop, rows)
             saved.append(rows[:n].copy())
             meter(t, _perigee_radius(y))
             if status == STATUS_FINAL_ALTITUDE:

@@ -31,15 +31,21 @@ stays bounded whatever the mission's length."""
 def run_deorbit(
     mission: Mission, progress: Progress | None = None, context: MissionContext | None = None
 ) -> DeorbitResult:
-    """Simulate the whole deorbit with the mission's integrator."""
+    """Simulate the whole deorbit with the mission's integrator; the history gets the dynamic
+    stability columns (f̂, ε_i, Γ: :func:`baretether.mission.summary.stability_analysis`)."""
+    from baretether.mission.summary import stability_analysis
+
     integrator = mission.numerics.integrator
     if integrator in ("averaged", "circular"):
         from baretether.mission.averaged import run_averaged
 
-        return run_averaged(
+        result = run_averaged(
             mission, progress=progress, context=context, circular=integrator == "circular"
         )
-    return run_dromo(mission, progress=progress, context=context)
+    else:
+        result = run_dromo(mission, progress=progress, context=context)
+    result.columns.update(stability_analysis(mission, result)[0])
+    return result
 
 
 def natural_mission(mission: Mission) -> Mission:

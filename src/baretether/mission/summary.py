@@ -21,7 +21,8 @@ from baretether.physics.stability import (
 
 
 def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
-    """Key numbers of a run: times, cut probability, currents, voltages, orbit changes."""
+    """Key numbers of a run: times, cut probability, currents, voltages, orbit changes, masses,
+    stability, lifetime and collisions. Reads the result, changes nothing."""
     c = result.columns
     n_c = result.cut_probability
     first, last = 0, -1
@@ -62,7 +63,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
     summary["tether_system_mass_ratio"] = budget.fraction
-    summary["stability"] = add_stability_columns(mission, result, budget)
+    summary["stability"] = stability_analysis(mission, result, budget)[1]
     return summary
 
 
@@ -245,12 +246,15 @@ def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
     )
 
 
-def add_stability_columns(
-    mission: Mission, result: DeorbitResult, budget: MassBudget
-) -> dict[str, Any]:
-    """Add f̂, ε_i and Γ to the history (manual eqs. 57–64); return the stability summary."""
+def stability_analysis(
+    mission: Mission, result: DeorbitResult, budget: MassBudget | None = None
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """f̂, ε_i and Γ along the history (manual eqs. 57–64): (their history columns ``f_hat``,
+    ``epsilon_i``, ``growth_rate_1_s``; the stability summary). Reads the result, changes
+    nothing."""
     c = result.columns
     t = mission.tether
+    budget = budget or budget_for(mission, result)
     dist = MassDistribution(
         satellite_kg=mission.satellite.mass_kg,
         tether_kg=budget.conductive_tether + budget.inert_tether,
@@ -268,12 +272,10 @@ def add_stability_columns(
         np.radians(c["inclination_deg"]),
         dipole_moment_T_m3(mission.epoch.start),
     )
-    c["f_hat"] = f_hat
-    c["epsilon_i"] = eps
-    c["growth_rate_1_s"] = gamma
     flowing = c["i_av"] > 0
     f_e_mean = float(np.mean(c["f_e"][flowing])) if np.any(flowing) else 0.5
-    return {
+    columns = {"f_hat": f_hat, "epsilon_i": eps, "growth_rate_1_s": gamma}
+    return columns, {
         "cos2_phi": dist.cos2_phi,
         "moment_of_inertia_kg_m2": dist.moment_of_inertia,
         "mean_f_e": f_e_mean,
