@@ -53,8 +53,11 @@ def demo() -> None:
 
 
 def test() -> None:
+    """Lint, then the suite: on every core (pytest-xdist, a test file per worker: module
+    fixtures are computed once) unless pytest arguments are given (then as they say)."""
     run(BIN / "ruff", "check", ROOT)
-    run(BIN / "python", "-m", "pytest", *sys.argv[2:])
+    args = sys.argv[2:] or ["-n", "auto", "--dist", "loadfile"]
+    run(BIN / "python", "-m", "pytest", *args)
 
 
 def bench() -> None:

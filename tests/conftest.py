@@ -26,10 +26,18 @@ def manual_file(tmp_path: Path, manual_toml: str) -> Path:
 
 @pytest.fixture(autouse=True, scope="session")
 def _isolated_cache(tmp_path_factory: pytest.TempPathFactory) -> None:
-    """Tests build their own caches (current tables, ...) instead of using the user's."""
+    """Tests build their own caches (current tables, environment tables, ...) instead of using
+    the user's. Under pytest-xdist the workers of one run share one folder (the cache's writes
+    are atomic renames, so concurrent builders keep one whole entry), so the tables are built
+    once per run, not once per worker."""
     import os
 
-    os.environ["BARETETHER_CACHE"] = str(tmp_path_factory.mktemp("cache"))
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        folder = tmp_path_factory.getbasetemp().parent / "shared-cache"
+        folder.mkdir(exist_ok=True)
+    else:
+        folder = tmp_path_factory.mktemp("cache")
+    os.environ["BARETETHER_CACHE"] = str(folder)
 
 
 @pytest.fixture
