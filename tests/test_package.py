@@ -110,3 +110,42 @@ def test_no_import_cycles() -> None:
         if v not in index:
             visit(v)
     assert cycles == []
+
+
+FORBIDDEN_IMPORTS = {
+    "environment": {"mission", "design", "io", "cli", "web", "api"},
+    "physics": {"mission", "design", "io", "cli", "web", "api"},
+    "mission": {"design", "io", "cli", "web", "api"},
+    "design": {"io", "cli", "web", "api"},
+    "io": {"cli", "web", "api"},
+    "api": {"cli", "web"},
+    "web": {"cli"},
+}
+"""The layers (docs/architecture.md): each imports only those below it; the CLI and the web
+page are shells over the API, and the web page never imports the CLI."""
+
+
+def test_no_upward_imports() -> None:
+    """Issue 17: no module imports an upper layer (imports inside functions and under
+    TYPE_CHECKING count), read from the sources."""
+    import baretether
+
+    root = Path(baretether.__file__).parent
+    modules = {}
+    for path in sorted(root.rglob("*.py")):
+        name = ".".join(path.relative_to(root.parent).with_suffix("").parts)
+        modules[name.removesuffix(".__init__")] = path
+
+    def layer(name: str) -> str:
+        return name.split(".")[1] if "." in name else ""
+
+    upward = sorted(
+        (name, imported)
+        for name, path in modules.items()
+        for imported in _imports_of(path, "baretether", root)
+        if imported in modules and layer(imported) in FORBIDDEN_IMPORTS.get(layer(name), set())
+    )
+    assert upward == []
+    assert {"baretether.environment.solar", "baretether.cli.deorbit", "baretether.api"} <= set(
+        modules
+    )  # the walk sees the layers it checks
