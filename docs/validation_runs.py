@@ -19,9 +19,9 @@ from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
 from baretether.examples import example_text
 from baretether.mission import perturbations as pt
-from baretether.mission.averaged import orbit_day_samples
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit
+from baretether.mission.sampling import orbit_day_samples
 from baretether.mission.summary import deorbit_summary
 
 MANUAL = example_text("betsma_manual")

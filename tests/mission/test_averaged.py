@@ -20,6 +20,7 @@ from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECON
 from baretether.environment.time import elements_to_state
 from baretether.examples import example_text
 from baretether.mission import averaged as av
+from baretether.mission import averaged_kernels as avk
 from baretether.mission import perturbations as pt
 from baretether.mission.comparison import CASES, compare
 from baretether.mission.context import MissionContext
@@ -85,7 +86,7 @@ def test_j2_short_period_radius_against_a_numerical_orbit(incl_deg: float) -> No
     basis = np.column_stack([np.ones_like(u), np.cos(u), np.sin(u), np.cos(2 * u), np.sin(2 * u)])
     c = np.linalg.lstsq(basis, rn, rcond=None)[0]
     cos_i = math.cos(math.radians(incl_deg))
-    model = np.array([av.j2_radius_offset(a_mean, cos_i, x) for x in (0.0, math.sqrt(s2))])
+    model = np.array([avk.j2_radius_offset(a_mean, cos_i, x) for x in (0.0, math.sqrt(s2))])
     # at u = 0 (sin φ = 0) and u = 90° (sin φ = sin i): mean ± the cos 2u amplitude
     assert (model[0] + model[1]) / 2 == pytest.approx(c[0] - a_mean, abs=0.02 * unit)
     assert (model[0] - model[1]) / 2 == pytest.approx(c[3], abs=0.02 * unit)
@@ -99,19 +100,19 @@ def test_j2_secular_rates_against_the_averaged_force(incl_deg: float, ecc: float
     a = EARTH_RADIUS_M + 700e3
     r0, v0 = elements_to_state(a, ecc, math.radians(incl_deg), 0.4, 1.1, 0.0)
     y = np.array([*np.cross(r0, v0), *av._laplace(r0, v0), 0.0])
-    orbit = av.mean_orbit(y)
+    orbit = avk.mean_orbit(y)
     h = y[:3]
     dh, de = np.zeros(3), np.zeros(3)
     r, v = np.empty(3), np.empty(3)
     n = 720
     for k in range(n):
-        weight = av.orbit_point(orbit, 2 * math.pi * k / n, False, r, v) / n
+        weight = avk.orbit_point(orbit, 2 * math.pi * k / n, False, r, v) / n
         f = np.array(j2_acceleration(r))
         dh += weight * np.cross(r, f)
         de += weight * (np.cross(f, h) + np.cross(v, np.cross(r, f))) / MU_EARTH_M3_S2
     hn = np.linalg.norm(h)
     w = h / hn
-    raan_rate, argp_rate = av.j2_secular_rates(orbit.a, orbit.e, w[2])
+    raan_rate, argp_rate = avk.j2_secular_rates(orbit.a, orbit.e, w[2])
     # the numerical averages against the analytic vector form Ω̇ ẑ × h, Ω̇ ẑ × e + ω̇ ĥ × e
     z = np.array([0.0, 0.0, 1.0])
     e = y[3:6]
@@ -121,9 +122,9 @@ def test_j2_secular_rates_against_the_averaged_force(incl_deg: float, ecc: float
     # and the kernel adds exactly that (Lorentz, drag and J2 in the samples all off)
     ctx = MissionContext.build(mission_from_toml(example_text("betsma_manual")), window_days=2.0)
     p = ctx.params._replace(lorentz=False, drag=False, j2=False)
-    fields = np.zeros(av.N_FIELDS)
+    fields = np.zeros(avk.N_FIELDS)
     work, diag = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG)
-    rates = av.averaged_rates(ctx.t0, y, p, True, ctx.env, work, diag, fields, False)
+    rates = avk.averaged_rates(ctx.t0, y, p, True, ctx.env, work, diag, fields, False)
     assert np.allclose(rates[:3], raan_rate * np.cross(z, h), rtol=1e-12, atol=0.0)
     assert np.allclose(rates[3:6], expected_de, rtol=1e-12, atol=1e-30)
 
@@ -140,14 +141,14 @@ def test_no_perturbations_keep_the_elements_fixed() -> None:
     p = ctx.params._replace(lorentz=False, drag=False, j2=False)
     y0 = av.initial_state(ctx, circular=False)
     y = y0.copy()
-    rows = np.zeros((100, av.N_ROW))
+    rows = np.zeros((100, avk.N_ROW))
     t_end = ctx.t0 + 30 * SECONDS_PER_DAY
-    control = av.AveragedControl(1e-7, 5 * SECONDS_PER_DAY, 1, False)
-    stop = av.AveragedStops(t_end, ctx.window_end, ctx.final_radius_m, ctx.cut_inclination_rad)
-    t, _, status, steps, _ = av.integrate(
+    control = avk.AveragedControl(1e-7, 5 * SECONDS_PER_DAY, 1, False)
+    stop = avk.AveragedStops(t_end, ctx.window_end, ctx.final_radius_m, ctx.cut_inclination_rad)
+    t, _, status, steps, _ = avk.integrate(
         ctx.t0, y, SECONDS_PER_DAY, 0, control, p, ctx.env, stop, rows
     )
-    assert status == av.STATUS_CHUNK and t == pytest.approx(t_end) and steps >= 6
+    assert status == avk.STATUS_CHUNK and t == pytest.approx(t_end) and steps >= 6
     assert np.array_equal(y[:6], y0[:6])
 
 
@@ -176,13 +177,13 @@ def test_drag_only_decay_against_solve_ivp_and_dromo() -> None:
     ctx, averaged_days = _drag_only()
     p = ctx.params
     env = ctx.env._replace(schedule=pt.EmitterSchedule(1.0, 1.0, False, True, math.inf))
-    work, diag, fields = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), np.zeros(av.N_FIELDS)
+    work, diag, fields = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), np.zeros(avk.N_FIELDS)
 
     def rhs(t, y):
-        return av.averaged_rates(ctx.t0 + t, y, p, False, env, work, diag, fields, False)
+        return avk.averaged_rates(ctx.t0 + t, y, p, False, env, work, diag, fields, False)
 
     def arrived(_t, y):
-        return av.stop_gap(y, ctx.final_radius_m, False)
+        return avk.stop_gap(y, ctx.final_radius_m, False)
 
     arrived.terminal = True
     y0 = av.initial_state(ctx, circular=False)
@@ -202,6 +203,6 @@ def test_mean_elements_of_a_j2_start() -> None:
     ctx = MissionContext.build(mission_from_toml(example_text("cryosat")), window_days=2.0)
     y = av.initial_state(ctx, circular=False)
     a0 = EARTH_RADIUS_M + 720e3
-    drop = a0 - av.mean_orbit(y).a
+    drop = a0 - avk.mean_orbit(y).a
     unit = J2_EARTH * EARTH_RADIUS_M**2 / a0
     assert drop == pytest.approx(1.5 * unit * math.sin(math.radians(92.0)) ** 2, rel=0.02)

@@ -2,7 +2,7 @@
 Sanmartín & Khan's design paper, eqs. 9–12).
 
 Daily-averaged profiles. For each altitude H (every 10 km from H_f to H₀) the environment is
-sampled as in the averaged model at e = 0 (:func:`baretether.mission.averaged.orbit_day_samples`: 24
+sampled as in the averaged model at e = 0 (:func:`baretether.mission.sampling.orbit_day_samples`: 24
 points around the circular orbit × 12 times across the mission's first day), giving E_m,j and
 n_e,j. The paper's profiles follow: f_τ(H) = fraction of samples in which the current can flow
 (E_m pointing away from the hollow cathode, or always with two), ⟨E_m²⟩, and
@@ -41,8 +41,8 @@ from baretether.config import OPTIMIZATION_KEYS, Mission
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY, SECONDS_PER_YEAR
 from baretether.environment.time import decimal_year
 from baretether.mission import perturbations as pt
-from baretether.mission.averaged import orbit_day_samples
 from baretether.mission.context import MissionContext, tether_circuit_of
+from baretether.mission.sampling import orbit_day_samples
 from baretether.physics.current import (
     MODEL_OML,
     CurrentTables,
