@@ -159,3 +159,17 @@ def test_each_case_draw_is_independent_of_the_sample_size() -> None:
     large = sc.montecarlo_cases(mission, BASE, 12)
     assert [c.inputs for c in small] == [c.inputs for c in large[:4]]
     assert len({tuple(c.inputs.values()) for c in large}) == 12  # distinct draws
+
+
+def test_a_used_batch_folder_is_resumed_or_refused(tmp_path: Path) -> None:
+    """An --out folder that holds a batch is continued with resume, never written over (its old
+    cases would mix with the new ones)."""
+    from baretether.io.results import RunFolderError
+
+    used = tmp_path / "batch"
+    used.mkdir()
+    (used / "plan.json").write_text("{}")
+    with pytest.raises(RunFolderError, match="not empty"):
+        runs.batch_folder(tmp_path, "scan", used)
+    assert runs.batch_folder(tmp_path, "scan", used, resume=True) == used
+    assert runs.batch_folder(tmp_path, "scan", tmp_path / "new") == tmp_path / "new"

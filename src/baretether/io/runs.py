@@ -150,12 +150,18 @@ def collect(folder: Path) -> list[dict[str, Any]]:
 
 def batch_folder(project: Path, kind: str, out: Path | None = None, resume: bool = False) -> Path:
     """The folder of a batch: ``out`` if given, else the project's latest ``<kind>_NNNN`` to
-    resume, else a new one. Raises RunFolderError when there is nothing to resume."""
+    resume, else a new one. Raises RunFolderError when there is nothing to resume, and for an
+    ``out`` that holds something but is not resumed (its old cases would mix with the new)."""
     if kind not in BATCH_KINDS:
         raise ValueError(f"batch kind {kind!r}: must be one of {', '.join(BATCH_KINDS)}")
     if out is not None:
-        Path(out).mkdir(parents=True, exist_ok=True)
-        return Path(out)
+        out = Path(out)
+        if out.is_dir() and any(out.iterdir()) and not resume:
+            raise results.RunFolderError(
+                f"--out {out}: the folder exists and is not empty; give --resume to continue "
+                "its batch, or choose a new folder"
+            )
+        return results.chosen_run_folder(out, force=True)
     if resume:
         previous = sorted(Path(project).glob(f"{kind}_[0-9][0-9][0-9][0-9]"))
         if not previous:
