@@ -27,6 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from baretether.mission.comparison import CASES as COMPARISON_CASES
 from baretether.mission.comparison import TEMPEST as TEMPEST_CASE
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -188,24 +189,10 @@ def _seconds(call) -> float:
 
 
 ACCURACY_CASES = {
-    "TEMPEST's case": ("betsma_manual", TEMPEST),
-    "manual example": ("betsma_manual", ()),
-    "e = 0.04, 1000 km apogee": (
-        "betsma_manual",
-        ("orbit.apogee_altitude_km=1000.0", "orbit.eccentricity=0.04"),
-    ),
-    "retrograde, drag and J2, to 300 km": (
-        "betsma_manual",
-        (
-            "orbit.apogee_altitude_km=700.0",
-            "orbit.eccentricity=0.001",
-            "orbit.inclination_deg=98.0",
-            "orbit.final_altitude_km=300.0",
-            "models.drag=true",
-            "models.j2=true",
-            "satellite.mass_kg=300.0",
-        ),
-    ),
+    "TEMPEST's case": COMPARISON_CASES["60°, TEMPEST's case (drag and J2)"],
+    "manual example": COMPARISON_CASES["manual example (e = 0.005, 71°)"],
+    "e = 0.04, 1000 km apogee": COMPARISON_CASES["manual example, e = 0.04, 1000 km apogee"],
+    "retrograde, drag and J2, to 300 km": COMPARISON_CASES["retrograde 98°, 700 km, drag and J2"],
     "hollow cathode in sunlight only": ("betsma_manual", ("circuit.emitter_sunlight_only=true",)),
 }
 """The cases of the error-per-cost table: issue 19's, the manual's, an eccentric orbit, a

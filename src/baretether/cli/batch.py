@@ -97,7 +97,6 @@ def run_batch(
     )
 
     from baretether import api
-    from baretether.io.results import RunFolderError
 
     mission = read_mission(mission_file, set_)
     command = f"{kind} {mission_file} " + " ".join([*(set_ or []), *(params or [])])
@@ -127,7 +126,7 @@ def run_batch(
                 run = api.scan(mission, params or [], set_ or [], **options)
             else:
                 run = api.montecarlo(mission, samples, set_ or [], **options)
-    except (MissionError, ValueError, RunFolderError) as exc:
+    except (MissionError, ValueError) as exc:  # RunFolderError is a ValueError
         fail(f"{mission_file}: {exc}" if isinstance(exc, MissionError) else str(exc))
     except OSError as exc:
         fail(f"--project {project} / --out: cannot write the batch folder ({exc.strerror})")

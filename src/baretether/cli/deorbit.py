@@ -144,9 +144,9 @@ def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], No
 
         def progress(report: ProgressReport) -> None:
             if report.run not in tasks:
-                label = f"{report.run} ({mission.numerics.integrator})"
-                if report.run != "deorbit":
-                    label = report.run
+                label = report.run
+                if report.run == "deorbit":
+                    label += f" ({mission.numerics.integrator})"
                 tasks[report.run] = bar.add_task(label, total=1.0, days=0.0, altitude=0.0)
             bar.update(
                 tasks[report.run],

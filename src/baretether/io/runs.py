@@ -229,7 +229,6 @@ def write_batch_results(
         summary["cases"] = [{n: r.get(n) for n in names} for r in rows]
     else:
         summary.update(statistics(rows, deadline_years) if rows else {"cases": 0})
-        summary["finished_cases"] = len(rows)
     summary["versions"] = results.model_versions()
     results.write_summary(folder, summary)
     results.append_log(folder, f"{len(rows)} of {total_cases} cases finished")

@@ -35,6 +35,7 @@ from baretether.mission.averaged_kernels import (
     AveragedStops,
     averaged_rates,
     integrate,
+    stop_gap,
 )
 from baretether.mission.context import MissionContext
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
@@ -102,12 +103,6 @@ def mean_vectors_j2(r0: np.ndarray, v0: np.ndarray, samples: int = 256) -> np.nd
     return np.concatenate([h.mean(axis=0), e.mean(axis=0)])
 
 
-def _perigee_radius(y: np.ndarray) -> float:
-    """The mean perigee radius r_p = p/(1 + |e|), p = |h|²/μ, of the state (h, e) [m]."""
-    p = float(y[:3] @ y[:3]) / MU_EARTH_M3_S2
-    return p / (1.0 + float(np.linalg.norm(y[3:6])))
-
-
 def run_averaged(
     mission: Mission,
     progress: Progress | None = None,
@@ -127,7 +122,7 @@ def run_averaged(
     h = min(max_step, SECONDS_PER_DAY)
     tolerance = float(m.numerics.tolerance or DEFAULT_TOLERANCE)
     r_stop = ctx.final_radius_m
-    meter = ProgressMeter(ctx, progress, _perigee_radius(y))
+    meter = ProgressMeter(ctx, progress, stop_gap(y, 0.0, False))
     incl_ref = ctx.cut_inclination_rad
     save_every = int(m.numerics.save_every)
     control = AveragedControl(tolerance, max_step, save_every, j2)
@@ -148,7 +143,7 @@ def run_averaged(
             stop = AveragedStops(t_limit, ctx.window_end, r_stop, incl_ref)
             t, h, status, steps, n = integrate(t, y, h, steps, control, params, env, stop, rows)
             saved.append(rows[:n].copy())
-            meter(t, _perigee_radius(y))
+            meter(t, stop_gap(y, 0.0, False))
             if status == STATUS_FINAL_ALTITUDE:
                 label = "final-altitude"
                 break

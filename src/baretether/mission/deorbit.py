@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from baretether.config import Mission
-from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY
+from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.environment.sun import sunlit_many
 from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
@@ -81,7 +81,7 @@ def run_dromo(
     t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
     stop_on_perigee = m.orbit.e > 0.0
     rows: list[np.ndarray] = [_initial_row(ctx, sigma, y, L_c, V_c)]
-    meter = ProgressMeter(ctx, progress, _watched_radius(sigma, y, L_c, V_c, stop_on_perigee))
+    meter = ProgressMeter(ctx, progress, dr.watched_radius(sigma, y, L_c, stop_on_perigee))
     steps, status = 0, dr.STATUS_CHUNK
     incl_ref = ctx.cut_inclination_rad
     notes: list[str] = []
@@ -110,7 +110,7 @@ def run_dromo(
             rows.append(hist[:n].copy())
             kept += n
             t_now = ctx.t0 + y[0] * L_c / V_c
-            meter(t_now, _watched_radius(sigma, y, L_c, V_c, stop_on_perigee))
+            meter(t_now, dr.watched_radius(sigma, y, L_c, stop_on_perigee))
             if status in (dr.STATUS_FINAL_ALTITUDE, dr.STATUS_TIME, dr.STATUS_TARGET_ALTITUDE):
                 break
             if status == dr.STATUS_WINDOW:
@@ -143,19 +143,6 @@ def _thin(chunks: list[np.ndarray]) -> list[np.ndarray]:
 
 def _first_window_days(m: Mission) -> float:
     return min(m.numerics.max_days, 120.0) + 1.0
-
-
-def _watched_radius(sigma: float, y: np.ndarray, L_c: float, V_c: float, perigee: bool) -> float:
-    """The radius the stop watches: the osculating perigee's (eccentric orbits), else the
-    satellite's [m] (for the progress report)."""
-    r, v = dr.dromo_to_state(sigma, y, L_c, V_c)
-    rn = float(np.linalg.norm(r))
-    if not perigee:
-        return rn
-    h = np.cross(r, v)
-    e = np.cross(v, h) / MU_EARTH_M3_S2 - r / rn
-    p = float(h @ h) / MU_EARTH_M3_S2
-    return p / (1.0 + float(np.linalg.norm(e)))
 
 
 def _initial_row(

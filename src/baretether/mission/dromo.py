@@ -378,13 +378,19 @@ def _stop_gap(
     """How far the state is from the stop [m], ≤ 0 once reached: the radius (the perigee radius
     for an eccentric orbit) above ``r_stop``, or for a reboost (r_stop < 0) the semi-major axis
     still missing to −r_stop."""
-    ecc2 = y[1] ** 2 + y[2] ** 2
     if r_stop < 0.0:
-        return -r_stop - L_c / (y[3] ** 2 * (1.0 - ecc2))
-    if stop_on_perigee:
-        return L_c / (y[3] ** 2 * (1.0 + math.sqrt(ecc2))) - r_stop
+        return -r_stop - L_c / (y[3] ** 2 * (1.0 - y[1] ** 2 - y[2] ** 2))
+    return watched_radius(sigma, y, L_c, stop_on_perigee) - r_stop
+
+
+@njit(cache=True)
+def watched_radius(sigma: float, y: np.ndarray, L_c: float, on_perigee: bool) -> float:
+    """The radius a falling orbit's stop watches [m]: the osculating perigee's, p/(1 + e), with
+    ``on_perigee`` (eccentric orbits), else the satellite's, p/(1 + e cos ν)."""
+    if on_perigee:
+        return L_c / (y[3] ** 2 * (1.0 + math.sqrt(y[1] ** 2 + y[2] ** 2)))
     s = 1.0 + y[1] * math.cos(sigma) + y[2] * math.sin(sigma)
-    return L_c / (y[3] ** 2 * s) - r_stop
+    return L_c / (y[3] ** 2 * s)
 
 
 STOP_GAP_TOLERANCE_M = 1.0
