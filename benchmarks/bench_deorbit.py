@@ -15,6 +15,7 @@ import numpy as np
 
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
+from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit
@@ -47,7 +48,7 @@ def main() -> None:
         vs = np.cross(rs, [0.0, 0.0, 1.0])
         vs *= (7.4e3 / np.linalg.norm(vs, axis=1))[:, None]
         ts = ctx.t0 + rng.uniform(0, 5 * 86400.0, n)
-        acc, diag = np.empty((n, 3)), np.empty((n, pt.N_DIAG))
+        acc, diag = np.empty((n, 3)), np.empty((n, dg.N_DIAG))
         pt.evaluate_batch(ts[:10], rs[:10], vs[:10], ctx.params, ctx.env, acc[:10], diag[:10])
         t0 = time.perf_counter()
         pt.evaluate_batch(ts, rs, vs, ctx.params, ctx.env, acc, diag)

@@ -27,6 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from baretether.environment.magnetic import synthesis_workspace
 from baretether.mission.comparison import CASES as COMPARISON_CASES
 from baretether.mission.comparison import TEMPEST as TEMPEST_CASE
 
@@ -119,6 +120,7 @@ def force_evaluations() -> None:
     from baretether.environment.atmosphere import air_density
     from baretether.environment.ionosphere import electron_density
     from baretether.environment.magnetic import igrf_point
+    from baretether.mission import diagnostics as dg
     from baretether.mission import dromo as dr
     from baretether.mission import perturbations as pt
     from baretether.mission.context import MissionContext
@@ -135,15 +137,15 @@ def force_evaluations() -> None:
     ts = np.ascontiguousarray(hist[:n, dr.HIST_T])
     rs = np.ascontiguousarray(hist[:n, dr.HIST_R : dr.HIST_R + 3])
     vs = np.ascontiguousarray(hist[:n, dr.HIST_V : dr.HIST_V + 3])
-    acc, diag = np.empty((n, 3)), np.empty((n, pt.N_DIAG))
+    acc, diag = np.empty((n, 3)), np.empty((n, dg.N_DIAG))
     pt.evaluate_batch(ts, rs, vs, ctx.params, ctx.env, acc, diag)
-    em, ne = diag[:, pt.D_EM].copy(), diag[:, pt.D_NE].copy()
-    lat, lon = np.radians(diag[:, pt.D_LAT]), np.radians(diag[:, pt.D_LON])
-    alt = diag[:, pt.D_ALT] * 1e3
+    em, ne = diag[:, dg.DIAG.E_m_V_m].copy(), diag[:, dg.DIAG.n_e_m3].copy()
+    lat, lon = np.radians(diag[:, dg.DIAG.latitude_deg]), np.radians(diag[:, dg.DIAG.longitude_deg])
+    alt = diag[:, dg.DIAG.altitude_km] * 1e3
 
     @njit
     def field(env, ts, rs, nmax):
-        work, total = np.zeros((4, 14, 14)), 0.0
+        work, total = synthesis_workspace(), 0.0
         for k in range(ts.size):  # the Earth-fixed position is close enough for timing
             total += igrf_point(rs[k, 0], rs[k, 1], rs[k, 2], ts[k], env.mag_epochs,
                                 env.mag_g, env.mag_h, nmax, work)[0]  # fmt: skip

@@ -18,6 +18,7 @@ import numpy as np
 from baretether.config import mission_from_toml
 from baretether.design.optimize import optimize
 from baretether.examples import example_text
+from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit
@@ -75,12 +76,12 @@ def _f_tau(overrides: list[str]) -> tuple[float, float, float, float]:
     for h in np.arange(300e3, 720e3 + 1, 20e3):
         ts, rs, vs = orbit_day_samples(ctx, ctx.t0, float(h))
         acc = np.empty((ts.size, 3))
-        diag = np.empty((ts.size, pt.N_DIAG))
+        diag = np.empty((ts.size, dg.N_DIAG))
         pt.evaluate_batch(ts, rs, vs, ctx.params, ctx.env, acc, diag)
-        b = diag[:, pt.D_BX : pt.D_BZ + 1] * 1e-9
+        b = diag[:, dg.DIAG.B_x_nT : dg.DIAG.B_z_nT + 1] * 1e-9
         e_inertial = np.einsum("ij,ij->i", rs, np.cross(vs, b)) / np.linalg.norm(rs, axis=1)
         e_inertial = e_inertial if upward else -e_inertial
-        with_rot.append(np.mean(diag[:, pt.D_EM] > 0))
+        with_rot.append(np.mean(diag[:, dg.DIAG.E_m_V_m] > 0))
         without.append(np.mean(e_inertial > 0))
     return min(with_rot), max(with_rot), min(without), max(without)
 

@@ -17,10 +17,12 @@ from scipy.integrate import solve_ivp
 
 from baretether.config import mission_from_toml
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2, SECONDS_PER_DAY
+from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.time import elements_to_state
 from baretether.examples import example_text
 from baretether.mission import averaged as av
 from baretether.mission import averaged_kernels as avk
+from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
 from baretether.mission.comparison import CASES, compare
 from baretether.mission.context import MissionContext
@@ -123,7 +125,7 @@ def test_j2_secular_rates_against_the_averaged_force(incl_deg: float, ecc: float
     ctx = MissionContext.build(mission_from_toml(example_text("betsma_manual")), window_days=2.0)
     p = ctx.params._replace(lorentz=False, drag=False, j2=False)
     fields = np.zeros(avk.N_FIELDS)
-    work, diag = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG)
+    work, diag = synthesis_workspace(), np.zeros(dg.N_DIAG)
     rates = avk.averaged_rates(ctx.t0, y, p, True, ctx.env, work, diag, fields, False)
     assert np.allclose(rates[:3], raan_rate * np.cross(z, h), rtol=1e-12, atol=0.0)
     assert np.allclose(rates[3:6], expected_de, rtol=1e-12, atol=1e-30)
@@ -177,7 +179,7 @@ def test_drag_only_decay_against_solve_ivp_and_dromo() -> None:
     ctx, averaged_days = _drag_only()
     p = ctx.params
     env = ctx.env._replace(schedule=pt.EmitterSchedule(1.0, 1.0, False, True, math.inf))
-    work, diag, fields = np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), np.zeros(avk.N_FIELDS)
+    work, diag, fields = synthesis_workspace(), np.zeros(dg.N_DIAG), np.zeros(avk.N_FIELDS)
 
     def rhs(t, y):
         return avk.averaged_rates(ctx.t0 + t, y, p, False, env, work, diag, fields, False)

@@ -33,7 +33,7 @@ def test_duty_cycle_scales_the_averaged_decay() -> None:
     full = _run(*CIRCULAR)
     duty = _run(*CIRCULAR, "circuit.emitter_duty_cycle=0.3")
     # at the same altitude and date (the first row) the averaged rate is exactly 30 %
-    rate_full, rate_duty = full.columns["dr_dt_m_s"][0], duty.columns["dr_dt_m_s"][0]
+    rate_full, rate_duty = full.columns["da_dt_m_s"][0], duty.columns["da_dt_m_s"][0]
     assert rate_duty / rate_full == pytest.approx(0.3, rel=1e-9)
     # later the 30 % run stays higher, where this orbit decays a little more slowly
     drop_full = full.columns["altitude_km"][0] - full.columns["altitude_km"][-1]
@@ -42,8 +42,8 @@ def test_duty_cycle_scales_the_averaged_decay() -> None:
     on = duty.columns["emitter_on"]
     assert np.allclose(on[on > 0], 0.3)
     # the rows fall at different times (the steps adapt to each decay): compare the first
-    assert duty.columns["current_fraction"][0] == pytest.approx(
-        0.3 * full.columns["current_fraction"][0], rel=1e-9
+    assert duty.columns["current_on_fraction"][0] == pytest.approx(
+        0.3 * full.columns["current_on_fraction"][0], rel=1e-9
     )
 
 

@@ -16,7 +16,9 @@ from scipy.integrate import solve_ivp
 
 from baretether.config import mission_from_toml
 from baretether.constants import EARTH_RADIUS_M, J2_EARTH, MU_EARTH_M3_S2
+from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.time import elements_of_states, elements_to_state
+from baretether.mission import diagnostics as dg
 from baretether.mission import dromo as dr
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
@@ -142,8 +144,8 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
     so it runs at rtol 1e-13, atol 1e-9."""
     _, (r0, v0) = _initial(30.0)
     p = ctx.params._replace(j2=True, lorentz=True)
-    work = np.zeros((4, 14, 14))
-    diag = np.zeros(pt.N_DIAG)
+    work = synthesis_workspace()
+    diag = np.zeros(dg.N_DIAG)
 
     def cowell(t, s):
         r, v = s[:3], s[3:]
@@ -208,8 +210,8 @@ def test_energy_decay_with_lorentz_only(ctx: MissionContext) -> None:
     hist, *_ = _run(ctx, r0, v0, 6 * math.pi, step=0.01, lorentz=True)
     r, v = hist[:, 2:5], hist[:, 5:8]
     eps = 0.5 * np.sum(v * v, axis=1) - MU_EARTH_M3_S2 / np.linalg.norm(r, axis=1)
-    b = hist[:, dr.HIST_DIAG + pt.D_BX : dr.HIST_DIAG + pt.D_BZ + 1] * 1e-9
-    current = hist[:, dr.HIST_DIAG + pt.D_IAV]
+    b = hist[:, dr.HIST_DIAG + dg.DIAG.B_x_nT : dr.HIST_DIAG + dg.DIAG.B_z_nT + 1] * 1e-9
+    current = hist[:, dr.HIST_DIAG + dg.DIAG.I_av_A]
     m = ctx.mission
     u_t = r / np.linalg.norm(r, axis=1)[:, None]
     power = (
@@ -222,7 +224,7 @@ def test_energy_decay_with_lorentz_only(ctx: MissionContext) -> None:
     integrated = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t))])
     assert eps - eps[0] == pytest.approx(integrated, rel=1e-4, abs=1e-6 * abs(eps[0]) * 1e-3)
     assert eps[-1] < eps[0]
-    E_m = hist[:, dr.HIST_DIAG + pt.D_EM]
+    E_m = hist[:, dr.HIST_DIAG + dg.DIAG.E_m_V_m]
     manual = -np.abs(current) * E_m * np.sign(current) * m.tether.length_m / m.satellite.mass_kg
     ratio = np.trapezoid(manual, t) / np.trapezoid(power, t)
     assert 0.85 < ratio < 1.15

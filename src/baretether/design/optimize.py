@@ -42,6 +42,7 @@ from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY
 from baretether.environment.time import decimal_year
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext, tether_circuit_of
+from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.mission.sampling import orbit_day_samples
 from baretether.physics.current import (
     MODEL_OML,
@@ -99,12 +100,12 @@ def daily_profiles(ctx: MissionContext) -> DailyProfiles:
     for h in altitudes:
         ts, rs, vs = orbit_day_samples(ctx, ctx.t0, float(h))
         acc = np.empty((ts.size, 3))
-        diag = np.empty((ts.size, pt.N_DIAG))
+        diag = np.empty((ts.size, N_DIAG))
         pt.evaluate_batch(ts, rs, vs, params, ctx.env, acc, diag)
-        E = diag[:, pt.D_EM]
+        E = diag[:, DIAG.E_m_V_m]
         flows = (E > 0.0) | (m.tether.hollow_cathodes == 2)
         e_rows.append(np.abs(E))
-        n_rows.append(np.maximum(diag[:, pt.D_NE], 1.0))
+        n_rows.append(np.maximum(diag[:, DIAG.n_e_m3], 1.0))
         f_rows.append(flows & (E != 0.0))
     return DailyProfiles(
         altitudes,

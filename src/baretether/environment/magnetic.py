@@ -103,12 +103,19 @@ def coefficients_at(
 
 
 @njit(cache=True)
+def synthesis_workspace(nmax: int = NMAX) -> np.ndarray:
+    """Scratch space of the synthesis up to degree ``nmax``: P, dP/dθ, cos mφ, sin mφ, each
+    (nmax + 1, nmax + 1); allocate once per kernel call and reuse it at every point."""
+    return np.zeros((4, nmax + 1, nmax + 1))
+
+
+@njit(cache=True)
 def synthesize(
     x: float, y: float, z: float, g: np.ndarray, h: np.ndarray, nmax: int
 ) -> tuple[float, float, float]:
     """B = −∇V of the spherical-harmonic potential (manual eq. 39) at an Earth-fixed point [m],
     in Earth-fixed Cartesian components [T]. g, h [T] indexed [n, m]."""
-    work = np.zeros((4, nmax + 1, nmax + 1))
+    work = synthesis_workspace(nmax)
     return _synthesize(x, y, z, g, g, h, h, 0.0, nmax, work)
 
 
@@ -223,7 +230,7 @@ def igrf_field_kernel(
 ) -> np.ndarray:
     """B [T] (Earth-fixed) at positions (N, 3) [m] and times (N,) [s since J2000]."""
     out = np.empty((positions.shape[0], 3))
-    work = np.zeros((4, nmax + 1, nmax + 1))
+    work = synthesis_workspace(nmax)
     for k in range(positions.shape[0]):
         out[k, 0], out[k, 1], out[k, 2] = igrf_point(
             positions[k, 0],

@@ -1,7 +1,9 @@
 """BETsMA-compatible text export of a deorbit run: the ``F_Orbit_0000.dat`` layout of the manual
 §0.6.2.2: the number of points N_p, then N_p rows of the 30 documented columns, then the summary
-row of 28 columns. Columns baretether does not compute are written as 0 (numerical error [9]);
-temperatures [21–22] are the mission's T_i, T_e in eV (PyIRI has none).
+row of 28 columns. Columns are mapped by name from the run's history; baretether's numerical
+error [9] is written as 0, the temperatures [21–22] are the mission's T_i, T_e in eV (PyIRI has
+none), and a quantity the run's integrator does not give (the averaged models keep |B| but no
+field components B_x, B_y, B_z) is written as NaN.
 """
 
 from __future__ import annotations
@@ -90,25 +92,26 @@ def betsma_export(folder: Path) -> str:
     mission = mission_from_toml((folder / "mission.toml").read_text(encoding="utf-8"))
     n = h["time_s"].size
     zeros = np.zeros(n)
-    flows = h.get("current_flows", h.get("current_fraction", zeros))
+    missing = np.full(n, np.nan)  # a quantity this run's integrator does not give
+    flows = h["current_on_fraction"]
     on_time = np.concatenate(
         [[0.0], np.cumsum(0.5 * (flows[1:] + flows[:-1]) * np.diff(h["time_s"]))]
     )
     xenon = mission.masses.hc_flow_sccm * XENON_MG_PER_S_PER_SCCM * 1e-6 * on_time
     to_ev = BOLTZMANN_J_K / ELEMENTARY_CHARGE_C
-    b = h.get("B_nT", zeros)
     derived = {
         "numerical_error": zeros,
         "xenon_mass_kg": xenon,
-        "B_x_nT": h.get("B_x_nT", b),  # the circular model keeps |B| only
-        "B_y_nT": h.get("B_y_nT", zeros),
-        "B_z_nT": h.get("B_z_nT", zeros),
+        # BETsMA's [12] is dr/dt: the radial speed, or for the averaged models (r = a on
+        # average) the mean da/dt
+        "dr_dt_m_s": h["radial_speed_m_s"] if "radial_speed_m_s" in h else h["da_dt_m_s"],
         "T_i_eV": np.full(n, mission.models.ion_temperature_K * to_ev),
         "T_e_eV": np.full(n, mission.models.electron_temperature_K * to_ev),
         "anodic_fraction": h.get("anodic_length_m", zeros) / mission.tether.length_m,
         "growth_rate_1_s": h.get("growth_rate_1_s", zeros),
     }
-    columns = [derived.get(name, h.get(name, zeros)) for name in HISTORY_COLUMNS]
+    # by name; the averaged models keep no field components (B_x, B_y, B_z): NaN, not |B|
+    columns = [derived.get(name, h.get(name, missing)) for name in HISTORY_COLUMNS]
     masses = dict(s.get("masses", {}))
     masses["tether_system_percent"] = 100.0 * masses.get("tether_system_fraction", 0.0)
     summary_values = {

@@ -150,7 +150,7 @@ PANELS = {
     ],
     "electrical": [
         ("i_av", "i_av", 1.0),
-        ("I_av_A", "|I_av| [mA]", 1e3),
+        ("abs_I_av_A", "|I_av| [mA]", 1e3),
         ("I_max_A", "I_max [mA]", 1e3),
         ("V_max_V", "V_max [V]", 1.0),
         ("L_star_m", "L* [km]", 1e-3),
@@ -216,7 +216,7 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):
         for k, (run_label, h, _) in enumerate(runs):
             if name not in h:
                 continue
-            y = (np.abs(h[name]) if name == "I_av_A" else h[name]) * scale
+            y = h[name] * scale
             if name in ANGLE_COLUMNS:
                 y = continuous_degrees(y)
             days = h["time_days"]

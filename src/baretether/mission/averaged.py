@@ -15,9 +15,9 @@ from baretether.constants import (
     MU_EARTH_M3_S2,
     SECONDS_PER_DAY,
 )
+from baretether.environment.magnetic import synthesis_workspace
 from baretether.mission import perturbations as pt
 from baretether.mission.averaged_kernels import (
-    AVERAGED_FIELDS,
     CHUNK_DAYS,
     MIN_STEP_S,
     N_FIELDS,
@@ -38,6 +38,7 @@ from baretether.mission.averaged_kernels import (
     stop_gap,
 )
 from baretether.mission.context import MissionContext
+from baretether.mission.diagnostics import AVERAGED_COLUMNS, N_DIAG
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
 
 
@@ -176,7 +177,7 @@ def final_row(
     """The history row of the final state (its averaged fields computed here)."""
     env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
     fields = np.zeros(N_FIELDS)
-    averaged_rates(t, y, params, j2, env, np.zeros((4, 14, 14)), np.zeros(pt.N_DIAG), fields, True)
+    averaged_rates(t, y, params, j2, env, synthesis_workspace(), np.zeros(N_DIAG), fields, True)
     row = np.zeros((1, N_ROW))
     row[0, ROW_T] = t
     row[0, ROW_Y : ROW_Y + N_Y] = y
@@ -209,7 +210,7 @@ def _columns(rows: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
         [[0.0], np.cumsum(0.5 * (n[1:] + n[:-1]) * np.diff(t))]
     )
     nu = _true_anomaly(M, e)
-    fields = {name: rows[:, ROW_DIAG + k] for k, name in enumerate(AVERAGED_FIELDS)}
+    fields = {name: rows[:, ROW_DIAG + k] for name, k in AVERAGED_COLUMNS}
     cols = {
         "time_s": t - ctx.t0,
         "time_days": (t - ctx.t0) / SECONDS_PER_DAY,
@@ -223,7 +224,6 @@ def _columns(rows: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
         "altitude_km": (a - EARTH_RADIUS_M) / 1e3,
         "cut_probability": rows[:, ROW_Y + 6],
         "time_step_s": rows[:, ROW_STEP],
-        "dr_dt_m_s": fields.pop("da_dt_m_s"),
     }
     cols.update(fields)
     return cols

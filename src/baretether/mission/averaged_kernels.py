@@ -55,7 +55,9 @@ from baretether.constants import (
     SECONDS_PER_DAY,
     SECONDS_PER_YEAR,
 )
+from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import in_sunlight
+from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
 from baretether.mission.context import INCLINATION_UPDATE_RAD
 
@@ -76,33 +78,9 @@ STOP_GAP_TOLERANCE_M = 1.0
 N_Y = 7  # h (3), e (3), N_c
 # history rows: t, y, step, then the averaged diagnostics
 ROW_T, ROW_Y, ROW_STEP, ROW_DIAG = 0, 1, 1 + N_Y, 2 + N_Y
-AVERAGED_FIELDS = (
-    "da_dt_m_s",
-    "I_av_A",
-    "I_max_A",
-    "V_max_V",
-    "i_av",
-    "n_e_m3",
-    "E_m_V_m",
-    "L_star_m",
-    "f_e",
-    "air_density_kg_m3",
-    "oml_efficiency",
-    "current_fraction",
-    "anodic_length_m",
-    "B_nT",
-    "emitter_current_A",
-    "supply_power_W",
-    "harvested_power_W",
-    "sunlit",
-    "emitter_on",
-    "tape_temperature_K",
-    "emitted_fraction",
-    "cut_rate_per_m_yr",
-)
-"""The averaged diagnostics kept per row: time-weighted means over the orbit and the day, except
-the maxima I_max and V_max, L* and f_e over the samples where current flows."""
-N_FIELDS = len(AVERAGED_FIELDS)
+N_FIELDS = dg.N_AVERAGED_FIELDS
+"""The averaged fields kept per row (:data:`baretether.mission.diagnostics.AVERAGED_COLUMNS`):
+one slot per diagnostic, averaged as the registry says, then da/dt."""
 N_ROW = ROW_DIAG + N_FIELDS
 
 STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_INCLINATION, STATUS_WINDOW = range(4)
@@ -208,17 +186,16 @@ def averaged_rates(
     times of the day from ``t_env`` (module doc); ``p`` must have J2 off: with ``j2`` the
     samples lie on the J2 short-period radius, and (``secular``) J2's secular rates are added
     (the integrator leaves them out and turns the orbit exactly, :func:`j2_turn`). With
-    ``with_fields`` also the AVERAGED_FIELDS into ``fields``."""
+    ``with_fields`` also the averaged diagnostics into ``fields`` (:func:`accumulate_fields`)."""
     orbit = mean_orbit(y)
     a = orbit.a
     r = np.empty(3)
     v = np.empty(3)
     hx, hy, hz = y[0], y[1], y[2]
     dh0 = dh1 = dh2 = de0 = de1 = de2 = power = cut = 0.0
+    counts = np.zeros(dg.N_DIAG)  # samples counted by the plain means of the fields
     if with_fields:
         fields[:] = 0.0
-    i_max = v_max = lstar = fe = flow = 0.0
-    n_lstar = n_flow = 0
     norm = 1.0 / (N_ANOMALY * N_ROTATION)
     for j in range(N_ROTATION):
         t = t_env + j * (SECONDS_PER_DAY / N_ROTATION)
@@ -237,35 +214,13 @@ def averaged_rates(
             de1 += w * ((f[2] * hx - f[0] * hz) + (v[2] * c0 - v[0] * c2))
             de2 += w * ((f[0] * hy - f[1] * hx) + (v[0] * c1 - v[1] * c0))
             power += w * (f[0] * v[0] + f[1] * v[1] + f[2] * v[2])
-            cut += w * diag[pt.D_CUT_RATE]
+            cut += w * diag[dg.DIAG.cut_rate_per_m_yr]
             if with_fields:
-                current = diag[pt.D_IAV]
-                i_max = max(i_max, diag[pt.D_IMAX])
-                v_max = max(v_max, diag[pt.D_VMAX])
-                if math.isfinite(diag[pt.D_LSTAR]):
-                    lstar += diag[pt.D_LSTAR]
-                    n_lstar += 1
-                if current != 0.0:
-                    n_flow += 1
-                    fe += diag[pt.D_FE]
-                    flow += w * diag[pt.D_EMITTER_ON]  # the averaged duty cycle's share
-                fields[1] += w * abs(current)
-                fields[4] += w * diag[pt.D_IAV_NORM]
-                fields[5] += w * diag[pt.D_NE]
-                fields[6] += w * diag[pt.D_EM]
-                fields[9] += w * diag[pt.D_RHO]
-                fields[10] += w * diag[pt.D_G]
-                fields[12] += w * diag[pt.D_LAB]
-                fields[13] += w * math.sqrt(  # diag holds B in nT
-                    diag[pt.D_BX] ** 2 + diag[pt.D_BY] ** 2 + diag[pt.D_BZ] ** 2
-                )
-                fields[14] += w * diag[pt.D_EMITTER]
-                fields[15] += w * diag[pt.D_SUPPLY]
-                fields[16] += w * diag[pt.D_HARVEST]
-                fields[17] += w * (1.0 if in_sunlight(r, t) else 0.0)  # evaluate may skip it
-                fields[18] += w * diag[pt.D_EMITTER_ON]
-                fields[19] += w * diag[pt.D_TAPE_T]
-                fields[20] += w * diag[pt.D_EMITTED]
+                # evaluate skips the Sun where nothing depends on it: the average does not
+                diag[dg.DIAG.sunlit] = 1.0 if in_sunlight(r, t) else 0.0
+                accumulate_fields(fields, counts, diag, w)
+    if with_fields:
+        finish_fields(fields, counts)
     out = np.empty(N_Y)
     out[0], out[1], out[2] = dh0, dh1, dh2
     out[3], out[4], out[5] = de0 / MU_EARTH_M3_S2, de1 / MU_EARTH_M3_S2, de2 / MU_EARTH_M3_S2
@@ -280,14 +235,41 @@ def averaged_rates(
         out[4] += raan_rate * ex + argp_rate * (W[2] * ex - W[0] * ez)
         out[5] += argp_rate * (W[0] * ey - W[1] * ex)
     if with_fields:
-        fields[0] = 2.0 * a * a * power / MU_EARTH_M3_S2  # da/dt from the energy rate
-        fields[2] = i_max
-        fields[3] = v_max
-        fields[7] = lstar / n_lstar if n_lstar > 0 else math.inf
-        fields[8] = fe / n_flow if n_flow > 0 else 0.5
-        fields[11] = flow
-        fields[21] = cut
+        fields[dg.F_DA_DT] = 2.0 * a * a * power / MU_EARTH_M3_S2  # da/dt from the energy rate
     return out
+
+
+@njit(cache=True)
+def accumulate_fields(fields: np.ndarray, counts: np.ndarray, diag: np.ndarray, w: float) -> None:
+    """Add one sample (time weight w) of the diagnostics to the averaged fields, each as the
+    registry's averaging code says (:mod:`baretether.mission.diagnostics`)."""
+    flowing = diag[dg.DIAG.I_av_A] != 0.0
+    for k in range(dg.N_DIAG):
+        mode = dg.AVERAGING[k]
+        x = diag[k]
+        if mode == dg.AVG_MEAN:
+            fields[k] += w * x
+        elif mode == dg.AVG_MAX:
+            fields[k] = max(fields[k], x)
+        elif mode == dg.AVG_FLOW_MEAN:
+            if flowing:
+                fields[k] += x
+                counts[k] += 1.0
+        elif mode == dg.AVG_FINITE_MEAN and math.isfinite(x):
+            fields[k] += x
+            counts[k] += 1.0
+
+
+@njit(cache=True)
+def finish_fields(fields: np.ndarray, counts: np.ndarray) -> None:
+    """Turn the plain sums of :func:`accumulate_fields` into means (their empty values where no
+    sample counted)."""
+    for k in range(dg.N_DIAG):
+        mode = dg.AVERAGING[k]
+        if mode == dg.AVG_FLOW_MEAN:
+            fields[k] = fields[k] / counts[k] if counts[k] > 0 else dg.FLOW_MEAN_EMPTY
+        elif mode == dg.AVG_FINITE_MEAN:
+            fields[k] = fields[k] / counts[k] if counts[k] > 0 else math.inf
 
 
 @njit(cache=True)
@@ -400,8 +382,8 @@ def integrate(
     ``control.save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
     tolerance, max_step, save_every, j2 = control
     t_limit, t_window, r_stop, incl_ref = stop
-    work = np.zeros((4, 14, 14))
-    diag = np.zeros(pt.N_DIAG)
+    work = synthesis_workspace()
+    diag = np.zeros(dg.N_DIAG)
     fields = np.zeros(N_FIELDS)
     n = 0
     status = STATUS_CHUNK

@@ -13,11 +13,13 @@ import numpy as np
 
 from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import sunlit_many
 from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
-from baretether.mission.perturbations import DIAGNOSTIC_NAMES
+from baretether.mission.diagnostics import N_DIAG, NAMES
+from baretether.mission.perturbations import evaluate
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
 
 __all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo", "run_natural"]
@@ -149,12 +151,10 @@ def _initial_row(
     ctx: MissionContext, sigma: float, y: np.ndarray, L_c: float, V_c: float
 ) -> np.ndarray:
     """The history row at t₀ (the kernel saves only after steps)."""
-    from baretether.mission.perturbations import N_DIAG, evaluate
-
     row = np.zeros((1, dr.N_HIST))
     r, v = dr.dromo_to_state(sigma, y, L_c, V_c)
     diag = np.zeros(N_DIAG)
-    evaluate(ctx.t0, r, v, ctx.params, np.zeros((4, 14, 14)), ctx.env, diag)
+    evaluate(ctx.t0, r, v, ctx.params, synthesis_workspace(), ctx.env, diag)
     row[0, dr.HIST_T] = ctx.t0
     row[0, dr.HIST_SIGMA] = sigma
     row[0, dr.HIST_R : dr.HIST_R + 3] = r
@@ -183,15 +183,11 @@ def _dromo_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarra
         "perigee_altitude_km": (elements[:, 0] * (1 - elements[:, 1]) - EARTH_RADIUS_M) / 1e3,
         "cut_probability": hist[:, dr.HIST_NC],
         "time_step_s": hist[:, dr.HIST_STEP],
-        "dr_dt_m_s": radial_speed,
+        "radial_speed_m_s": radial_speed,
     }
-    for k, name in enumerate(DIAGNOSTIC_NAMES):
+    for k, name in enumerate(NAMES):
         cols[name] = hist[:, dr.HIST_DIAG + k]
     cols["altitude_km"] = (radius - EARTH_RADIUS_M) / 1e3
-    cols["B_nT"] = np.linalg.norm(
-        np.column_stack([cols["B_x_nT"], cols["B_y_nT"], cols["B_z_nT"]]), axis=1
-    )
-    cols["current_flows"] = (np.abs(cols["I_av_A"]) > 0).astype(float)
     # the kernel skips the Sun when nothing depends on it: the saved states give the column
     cols["sunlit"] = sunlit_many(np.ascontiguousarray(r), np.ascontiguousarray(t))
     return cols

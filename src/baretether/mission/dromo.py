@@ -32,9 +32,9 @@ import numpy as np
 from numba import njit
 
 from baretether.constants import MU_EARTH_M3_S2, SECONDS_PER_YEAR
+from baretether.environment.magnetic import synthesis_workspace
+from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.mission.perturbations import (
-    D_CUT_RATE,
-    N_DIAG,
     ForceParameters,
     KernelEnvironment,
     evaluate,
@@ -189,7 +189,7 @@ def rhs(
     dy[5] = 0.5 * az * (e3 * c + e4 * s_)
     dy[6] = -0.5 * az * (e2 * c - e1 * s_)
     dy[7] = -0.5 * az * (e1 * c + e2 * s_)
-    dy[8] = p.length_m * diag[D_CUT_RATE] / SECONDS_PER_YEAR * dtau / omega_c
+    dy[8] = p.length_m * diag[DIAG.cut_rate_per_m_yr] / SECONDS_PER_YEAR * dtau / omega_c
     return dy
 
 
@@ -301,7 +301,7 @@ def propagate(
     tolerance, max_steps, save_every, perturbed = control
     L_c, V_c, t_origin = units
     stop_on_perigee, r_stop, t_stop, t_window, incl_ref, incl_tol = stop
-    work = np.zeros((4, 14, 14))
+    work = synthesis_workspace()
     diag = np.zeros(N_DIAG)
     omega_c = V_c / L_c
     n_saved = 0

@@ -18,9 +18,15 @@ from numba import njit
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_YEAR
 from baretether.environment.atmosphere import AtmosphereKernel, air_density
 from baretether.environment.ionosphere import IonosphereKernel, electron_density
-from baretether.environment.magnetic import dipole_point, igrf_point, motional_field
+from baretether.environment.magnetic import (
+    dipole_point,
+    igrf_point,
+    motional_field,
+    synthesis_workspace,
+)
 from baretether.environment.sun import in_sunlight, sun_direction
 from baretether.environment.time import gmst_rad
+from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.physics.current import (
     MODEL_LWT,
     CurrentTables,
@@ -81,63 +87,6 @@ class ForceParameters(NamedTuple):
 
 
 MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
-
-# indices into the diagnostics vector
-(
-    D_EM,
-    D_NE,
-    D_BX,
-    D_BY,
-    D_BZ,
-    D_IAV_NORM,
-    D_IAV,
-    D_IMAX,
-    D_VMAX,
-    D_LSTAR,
-    D_LAB,
-    D_FE,
-    D_RHO,
-    D_CUT_RATE,
-    D_ALT,
-    D_LAT,
-    D_LON,
-    D_G,
-    D_EMITTER,
-    D_SUPPLY,
-    D_HARVEST,
-    D_SUNLIT,
-    D_EMITTER_ON,
-    D_TAPE_T,
-    D_EMITTED,
-) = range(25)
-N_DIAG = 25
-DIAGNOSTIC_NAMES = (
-    "E_m_V_m",
-    "n_e_m3",
-    "B_x_nT",
-    "B_y_nT",
-    "B_z_nT",
-    "i_av",
-    "I_av_A",
-    "I_max_A",
-    "V_max_V",
-    "L_star_m",
-    "anodic_length_m",
-    "f_e",
-    "air_density_kg_m3",
-    "cut_rate_per_m_yr",
-    "altitude_km",
-    "latitude_deg",
-    "longitude_deg",
-    "oml_efficiency",
-    "emitter_current_A",
-    "supply_power_W",
-    "harvested_power_W",
-    "sunlit",
-    "emitter_on",
-    "tape_temperature_K",
-    "emitted_fraction",
-)
 
 
 @njit(cache=True)
@@ -239,31 +188,35 @@ def evaluate(
     acc = np.empty(3)
     acc[0], acc[1], acc[2] = ax, ay, az
     year = p.year0 + (t - p.t0) / SECONDS_PER_YEAR
-    diag[D_EM] = E_m
-    diag[D_NE] = n_e
-    diag[D_BX] = b[0] * 1e9
-    diag[D_BY] = b[1] * 1e9
-    diag[D_BZ] = b[2] * 1e9
-    diag[D_IAV_NORM] = state.i_av
-    diag[D_IAV] = state.current_A
-    diag[D_IMAX] = state.max_current_A
-    diag[D_VMAX] = state.max_bias_V
-    diag[D_LSTAR] = state.L_star_m
-    diag[D_LAB] = state.anodic_length_m
-    diag[D_FE] = state.f_e
-    diag[D_RHO] = rho
-    diag[D_CUT_RATE] = cut_rate_kernel(env.cut_alts, env.cut_years, env.cut_log, alt, year)
-    diag[D_ALT] = alt / 1e3
-    diag[D_LAT] = math.degrees(lat)
-    diag[D_LON] = math.degrees(lon)
-    diag[D_G] = state.oml_efficiency
-    diag[D_EMITTER] = state.emitter_current_A
-    diag[D_SUPPLY] = state.supply_power_W
-    diag[D_HARVEST] = state.harvested_power_W
-    diag[D_SUNLIT] = (1.0 if sunlit else 0.0) if needs_sun else math.nan
-    diag[D_EMITTER_ON] = on
-    diag[D_TAPE_T] = temperature
-    diag[D_EMITTED] = state.emitted_fraction
+    d = DIAG
+    diag[d.E_m_V_m] = E_m
+    diag[d.n_e_m3] = n_e
+    diag[d.B_x_nT] = b[0] * 1e9
+    diag[d.B_y_nT] = b[1] * 1e9
+    diag[d.B_z_nT] = b[2] * 1e9
+    diag[d.B_nT] = bmag * 1e9
+    diag[d.i_av] = state.i_av
+    diag[d.I_av_A] = state.current_A
+    diag[d.abs_I_av_A] = abs(state.current_A)
+    diag[d.I_max_A] = state.max_current_A
+    diag[d.V_max_V] = state.max_bias_V
+    diag[d.L_star_m] = state.L_star_m
+    diag[d.anodic_length_m] = state.anodic_length_m
+    diag[d.f_e] = state.f_e
+    diag[d.air_density_kg_m3] = rho
+    diag[d.cut_rate_per_m_yr] = cut_rate_kernel(env.cut_alts, env.cut_years, env.cut_log, alt, year)
+    diag[d.altitude_km] = alt / 1e3
+    diag[d.latitude_deg] = math.degrees(lat)
+    diag[d.longitude_deg] = math.degrees(lon)
+    diag[d.oml_efficiency] = state.oml_efficiency
+    diag[d.emitter_current_A] = state.emitter_current_A
+    diag[d.supply_power_W] = state.supply_power_W
+    diag[d.harvested_power_W] = state.harvested_power_W
+    diag[d.sunlit] = (1.0 if sunlit else 0.0) if needs_sun else math.nan
+    diag[d.emitter_on] = on
+    diag[d.current_on_fraction] = on if state.current_A != 0.0 else 0.0
+    diag[d.tape_temperature_K] = temperature
+    diag[d.emitted_fraction] = state.emitted_fraction
     return acc
 
 
@@ -278,7 +231,7 @@ def evaluate_batch(
     diag_out: np.ndarray,
 ) -> None:
     """:func:`evaluate` at many states (rows of rs, vs)."""
-    work = np.zeros((4, 14, 14))
+    work = synthesis_workspace()
     diag = np.zeros(N_DIAG)
     for k in range(ts.size):
         a = evaluate(ts[k], rs[k], vs[k], p, work, env, diag)

@@ -115,7 +115,7 @@ def environment_notes(
         notes.append(
             f"{synthetic} days use the synthetic solar cycle (beyond CelesTrak's predictions)"
         )
-    if not np.any(np.abs(columns["I_av_A"]) > 0):
+    if not np.any(columns["abs_I_av_A"] > 0):
         notes.append("the tether carried no current during the whole run")
     return notes
 

@@ -42,7 +42,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "conductive_mass_kg": mission.tether.conductive_mass_kg,
         "conductive_mass_ratio": mission.tether.conductive_mass_kg / mission.satellite.mass_kg,
         "max_current_A": float(np.max(c["I_max_A"])),
-        "mean_current_A": time_mean(c, "I_av_A", absolute=True),
+        "mean_current_A": time_mean(c, "abs_I_av_A"),
         "max_voltage_V": float(np.max(c["V_max_V"])),
         "altitude_change_km": change("altitude_km"),
         "eccentricity_change": change("eccentricity"),
@@ -67,11 +67,10 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     return summary
 
 
-def time_mean(columns: dict[str, np.ndarray], name: str, absolute: bool = False) -> float:
+def time_mean(columns: dict[str, np.ndarray], name: str) -> float:
     """The time-weighted mean of a history column (trapezoid rule): the averaged model's rows
     are not evenly spaced in time."""
     t, x = columns["time_s"], columns[name]
-    x = np.abs(x) if absolute else x
     if t.size < 2 or t[-1] == t[0]:
         return float(np.mean(x))
     return float(np.trapezoid(x, t) / (t[-1] - t[0]))
@@ -220,10 +219,9 @@ def circuit_totals(result: DeorbitResult) -> dict[str, float]:
 
 
 def current_on_time_s(result: DeorbitResult) -> float:
-    """Time with current flowing: ∫ (current flows) dt over the history."""
+    """Time with current flowing: ∫ (current on fraction) dt over the history."""
     c = result.columns
-    flows = c["current_flows"] if "current_flows" in c else c["current_fraction"]
-    return float(np.trapezoid(flows, c["time_s"]))
+    return float(np.trapezoid(c["current_on_fraction"], c["time_s"]))
 
 
 def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:

@@ -26,7 +26,7 @@ DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
 
 def _series(h: dict, name: str, scale: float) -> list[dict]:
     days = h["time_days"]
-    y = (np.abs(h[name]) if name == "I_av_A" else h[name]) * scale
+    y = h[name] * scale
     if name in ANGLE_COLUMNS:
         y = continuous_degrees(y)
     if days.size > 20 * max(days[-1], 1.0):
