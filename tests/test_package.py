@@ -10,10 +10,12 @@ from pathlib import Path
 
 
 def test_numba_cache_keyed_by_sources(tmp_path: Path) -> None:
+    """The jit policy (baretether/jit.py): the first kernel points numba at
+    numba/<16 hex digits of the sources' hash> in the package cache; NUMBA_CACHE_DIR wins."""
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["BARETETHER_CACHE"] = str(tmp_path)
     code = (
-        "import baretether, os; from numba.core import config; "
+        "import baretether.physics.forces, os; from numba.core import config; "
         "print(os.environ['NUMBA_CACHE_DIR']); print(config.CACHE_DIR)"
     )
     out = subprocess.run(
@@ -27,6 +29,48 @@ def test_numba_cache_keyed_by_sources(tmp_path: Path) -> None:
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
     ).stdout.split()
     assert out[0] == str(tmp_path / "mine")
+
+
+def test_import_has_no_side_effects(tmp_path: Path) -> None:
+    """Issue 29: `import baretether` (and the API's names) neither hashes the sources, nor sets
+    numba's folder, nor creates or deletes anything in the cache; importing the plots module
+    leaves matplotlib's backend alone."""
+    old = tmp_path / "numba" / "0123456789abcdef"
+    old.mkdir(parents=True)
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "MPLBACKEND")}
+    env["BARETETHER_CACHE"] = str(tmp_path)
+    code = (
+        "import os, baretether, baretether.api, baretether.io.plots; "
+        "print('NUMBA_CACHE_DIR' in os.environ); "
+        "import sys; print('matplotlib.pyplot' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert out == ["False", "False"]
+    assert sorted(p.name for p in (tmp_path / "numba").iterdir()) == [old.name]
+
+
+def test_pure_python_switch_gives_the_compiled_result() -> None:
+    """BARETETHER_JIT=0 runs the kernels as plain Python (coverage, debugging): the J2
+    acceleration (manual eq. 13) is a Python function there and equals the compiled one."""
+    code = (
+        "import baretether.physics.forces as f; "
+        "print(type(f.j2_acceleration).__name__, repr(f.j2_acceleration([7e6, 1e5, 2e6])))"
+    )
+    plain = subprocess.run(
+        [sys.executable, "-c", code],
+        env={**os.environ, "BARETETHER_JIT": "0"},
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split(" ", 1)
+    assert plain[0] == "function"
+    import numpy as np
+
+    from baretether.physics.forces import j2_acceleration
+
+    assert plain[1].strip() == repr(j2_acceleration(np.array([7e6, 1e5, 2e6])))
 
 
 def test_start_up_imports_only_what_a_command_needs() -> None:
@@ -112,22 +156,36 @@ def test_no_import_cycles() -> None:
     assert cycles == []
 
 
-FORBIDDEN_IMPORTS = {
-    "environment": {"mission", "design", "io", "cli", "web", "api"},
-    "physics": {"mission", "design", "io", "cli", "web", "api"},
-    "mission": {"design", "io", "cli", "web", "api"},
-    "design": {"io", "cli", "web", "api"},
-    "io": {"cli", "web", "api"},
-    "api": {"cli", "web"},
-    "web": {"cli"},
-}
-"""The layers (docs/architecture.md): each imports only those below it; the CLI and the web
-page are shells over the API, and the web page never imports the CLI."""
+LAYERS = (
+    ("constants", "errors", "materials", "_fs", "jit", "numerics", "interrupts"),
+    ("cache",),
+    ("environment",),
+    ("physics",),
+    ("tle", "config", "examples"),
+    ("mission",),
+    ("design",),
+    ("io",),
+    ("api",),
+    ("web",),
+    ("cli",),
+)
+"""The layers, lowest first (docs/architecture.md): a module imports only its own layer and
+those below it. The core (constants, file writes, the numba policy) needs nothing of the
+package; the mission file's schema sits above the models it names and below the drivers; the
+CLI and the web page are shells over the API, and the web page never imports the CLI."""
+
+
+def _rank(module: str) -> int:
+    unit = module.split(".")[1]
+    for rank, names in enumerate(LAYERS):
+        if unit in names:
+            return rank
+    raise AssertionError(f"{module} is in no layer of LAYERS: add its package or module there")
 
 
 def test_no_upward_imports() -> None:
-    """Issue 17: no module imports an upper layer (imports inside functions and under
-    TYPE_CHECKING count), read from the sources."""
+    """Issues 17 and 29: every module of the package has a layer and imports no upper one
+    (imports inside functions and under TYPE_CHECKING count), read from the sources."""
     import baretether
 
     root = Path(baretether.__file__).parent
@@ -135,15 +193,12 @@ def test_no_upward_imports() -> None:
     for path in sorted(root.rglob("*.py")):
         name = ".".join(path.relative_to(root.parent).with_suffix("").parts)
         modules[name.removesuffix(".__init__")] = path
-
-    def layer(name: str) -> str:
-        return name.split(".")[1] if "." in name else ""
-
+    modules.pop("baretether")  # the package root only names the API lazily
     upward = sorted(
         (name, imported)
         for name, path in modules.items()
         for imported in _imports_of(path, "baretether", root)
-        if imported in modules and layer(imported) in FORBIDDEN_IMPORTS.get(layer(name), set())
+        if imported in modules and _rank(imported) > _rank(name)
     )
     assert upward == []
     assert {"baretether.environment.solar", "baretether.cli.deorbit", "baretether.api"} <= set(

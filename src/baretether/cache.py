@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from baretether.io.atomic import write_bytes_atomic
+from baretether._fs import write_bytes_atomic
 
 _reporter: Callable[[str], None] | None = None
 
@@ -255,7 +255,9 @@ def evict() -> list[Path]:
     entries = cache_entries()
     total = sum(e["bytes"] for e in entries)
     limit = limit_bytes()
-    current_numba = os.environ.get("NUMBA_CACHE_DIR", "")
+    from baretether.jit import kernel_cache_folder
+
+    current_numba = os.environ.get("NUMBA_CACHE_DIR") or str(kernel_cache_folder())
     removed = []
     for entry in entries:
         if total <= limit:
@@ -284,9 +286,12 @@ def clear_cache(kind: str | None = None) -> tuple[int, int]:
 
 
 def kernels_compiled() -> bool:
-    """Whether this version's compiled numba kernels are in the cache (``NUMBA_CACHE_DIR``, set
-    by ``baretether/__init__``): a first run without them compiles for about a minute."""
-    folder = os.environ.get("NUMBA_CACHE_DIR")
-    if not folder or not Path(folder).is_dir():
+    """Whether this version's compiled numba kernels are in the cache (``NUMBA_CACHE_DIR``, or
+    :func:`baretether.jit.kernel_cache_folder`): a first run without them compiles for about a
+    minute."""
+    from baretether.jit import kernel_cache_folder
+
+    folder = os.environ.get("NUMBA_CACHE_DIR") or str(kernel_cache_folder())
+    if not Path(folder).is_dir():
         return False
     return any(Path(folder).rglob("*.nbi"))

@@ -45,7 +45,3 @@ SECONDS_PER_YEAR: float = 365.25 * SECONDS_PER_DAY
 ATOMIC_MASS_KG: float = 1.66053906660e-27
 """Unified atomic mass unit (CODATA 2018)."""
 
-SAFE_FASTMATH: set[str] = {"nsz", "arcp", "contract", "reassoc"}
-"""numba ``fastmath`` flags for hot arithmetic kernels: reassociation, contraction into FMAs,
-reciprocals and signless zeros (results change in the last bits only), but *not* the no-NaN and
-no-infinity assumptions, so a NaN still propagates and ``math.isfinite`` still works (issue 19)."""

@@ -206,7 +206,7 @@ def report(run: RunArg) -> None:
 @app.command()
 def export(run: RunArg) -> None:
     """Write F_Orbit_0000.dat, BETsMA's text layout of a deorbit run (manual §0.6.2.2)."""
-    from baretether.io.atomic import write_text_atomic
+    from baretether._fs import write_text_atomic
     from baretether.io.export import betsma_export
 
     folder = _run_folder(run)

@@ -35,7 +35,7 @@ def example(
         return
     if output.exists():
         fail(f"{output} exists already; choose another name or remove it")
-    from baretether.io.atomic import write_text_atomic
+    from baretether._fs import write_text_atomic
 
     write_text_atomic(output, text)
     err.print(f"wrote {output}")

@@ -35,11 +35,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from baretether.config import OPTIMIZATION_KEYS, Mission
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY, SECONDS_PER_YEAR
 from baretether.environment.time import decimal_year
+from baretether.jit import njit
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext, tether_circuit_of
 from baretether.mission.diagnostics import DIAG, N_DIAG

@@ -38,11 +38,11 @@ from datetime import UTC, datetime, timedelta
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from baretether.cache import shared_arrays
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
+from baretether.jit import njit
 
 
 def msis_density(

@@ -52,12 +52,11 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from baretether.cache import shared_arrays
-from baretether.constants import SAFE_FASTMATH
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
+from baretether.jit import SAFE_FASTMATH, njit
 
 TOPSIDE_MODELS = ("iri", "nequick2")
 URSI = 1

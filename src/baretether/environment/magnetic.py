@@ -24,10 +24,10 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
-from baretether.constants import IGRF_REFERENCE_RADIUS_M, SAFE_FASTMATH
+from baretether.constants import IGRF_REFERENCE_RADIUS_M
 from baretether.environment.time import corotation_velocity, seconds_since_j2000
+from baretether.jit import SAFE_FASTMATH, njit
 
 NMAX = 13
 
@@ -134,7 +134,7 @@ def _synthesize(
 ) -> tuple[float, float, float]:
     """The synthesis with coefficients (1 − w) g0 + w g1 (likewise h), interpolated on the fly;
     ``work`` is scratch space (4, nmax + 1, nmax + 1) reused across calls. Safe fast-math
-    (constants.SAFE_FASTMATH) makes it ~30 % faster, the field changing by 1e-15 relative."""
+    (jit.SAFE_FASTMATH) makes it ~30 % faster, the field changing by 1e-15 relative."""
     a = IGRF_REFERENCE_RADIUS_M
     rho2 = x * x + y * y
     r = math.sqrt(rho2 + z * z)

@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.jit import njit
 
 
 @njit(cache=True)

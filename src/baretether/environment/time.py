@@ -24,9 +24,9 @@ import math
 from datetime import UTC, datetime
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import EARTH_ROTATION_RAD_S, MU_EARTH_M3_S2
+from baretether.jit import njit
 
 J2000 = datetime(2000, 1, 1, 12, 0, 0, tzinfo=UTC)
 """The time origin: J2000.0 (UTC, JD 2451545.0)."""

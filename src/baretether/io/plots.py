@@ -1,16 +1,17 @@
-"""Figures of a run (matplotlib, Agg backend: no screen needed), written as PNG and SVG."""
+"""Figures of a run (matplotlib), written as PNG and SVG.
+
+The figures are :class:`matplotlib.figure.Figure` objects made without pyplot: no backend is
+chosen or changed (a notebook keeps its own), no screen is needed, and nothing is kept in
+pyplot's figure registry (no figure to close, no memory growing over a batch of plots)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-from baretether.io.atomic import write_bytes_atomic
+from baretether._fs import write_bytes_atomic
 from baretether.physics.masses import MassBudget
 
 
@@ -22,8 +23,14 @@ def _save(fig, stem: Path) -> list[Path]:
         buffer = io.BytesIO()
         fig.savefig(buffer, format=ext, dpi=110)
         paths.append(write_bytes_atomic(stem.with_suffix(f".{ext}"), buffer.getvalue()))
-    plt.close(fig)
     return paths
+
+
+def _subplots(*grid: int, figsize: tuple[float, float], **options: Any):
+    """(figure, axes) as ``pyplot.subplots`` makes them, with constrained layout, but a bare
+    Figure (module doc)."""
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplots(*grid, **options)
 
 
 def plot_mass_budget(budget: MassBudget, stem: Path) -> list[Path]:
@@ -36,7 +43,7 @@ def plot_mass_budget(budget: MassBudget, stem: Path) -> list[Path]:
         ("power\nsystem", budget.power_system),
         ("total", budget.total),
     ]
-    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     labels, values = zip(*items, strict=True)
     bars = ax.bar(labels, values, color=["C0", "C1", "C2", "C3", "C4", "0.4"])
     for bar, value in zip(bars, values, strict=True):
@@ -71,7 +78,7 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
         ("Pi", r"$\Pi = N_c\, m_c/M_s$", "design_pi"),
         ("mass_ratio_x_time", r"$m_c/M_s \times t_d$ [days]", "design_mass_time"),
     ):
-        fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+        fig, ax = _subplots(figsize=(7.5, 4.8))
         for w in result.widths_cm:
             rows = sel & (t["width_cm"] == w)
             ax.plot(t["L_over_h23"][rows], t[key][rows], label=f"w = {w:g} cm")
@@ -104,7 +111,7 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
             lo, hi = np.min(finite), np.percentile(finite, 80)
             return np.unique(np.round(np.geomspace(lo * 1.05, hi, 7), 3))
 
-        fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
+        fig, ax = _subplots(figsize=(8, 5.5))
         c1 = ax.contour(
             xs, ws, grid["deorbit_time_days"], levels=levels(grid["deorbit_time_days"]), colors="C0"
         )
@@ -208,9 +215,7 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):
     panels = PANELS[kind]
     cols = 3 if len(panels) > 4 else 2
     rows = -(-len(panels) // cols)
-    fig, axes = plt.subplots(
-        rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False, constrained_layout=True
-    )
+    fig, axes = _subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
     dense = False
     for ax, (name, label, scale) in zip(axes.flat, panels, strict=False):
         for k, (run_label, h, _) in enumerate(runs):
@@ -271,9 +276,7 @@ def daily_mean_and_max(days, y):
 
 
 def _orbit_figure(runs):
-    fig, (ax1, ax2) = plt.subplots(
-        1, 2, figsize=(11, 4.2), constrained_layout=True, gridspec_kw={"width_ratios": [1.6, 1]}
-    )
+    fig, (ax1, ax2) = _subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1.6, 1]})
     import numpy as np
 
     for k, (label, h, _) in enumerate(runs):
@@ -326,7 +329,7 @@ def _masses_figure(runs):
         ("power_system_kg", "power\nsystem"),
         ("tether_system_kg", "total"),
     ]
-    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     width = 0.8 / max(len(runs), 1)
     x = np.arange(len(keys))
     for k, (label, _, summary) in enumerate(runs):
@@ -364,7 +367,7 @@ def batch_figures(rows: list[dict], keys: list[str]) -> dict[str, Any]:
     figures: dict[str, Any] = {}
     t = np.array([r["deorbit_time_days"] for r in rows])
     nc = np.array([100 * r["cut_probability"] for r in rows])
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+    fig, (a1, a2) = _subplots(1, 2, figsize=(10, 3.8))
     bins = min(30, max(5, len(rows) // 3))
     a1.hist(t, bins=bins, color="C0", label="deorbit time")
     a1.set_xlabel("deorbit time [days]")
@@ -379,7 +382,7 @@ def batch_figures(rows: list[dict], keys: list[str]) -> dict[str, Any]:
     if len(keys) == 1:
         x = np.array([r[keys[0]] for r in rows], dtype=float)
         order = np.argsort(x)
-        fig, ax1 = plt.subplots(figsize=(6.5, 4.0), constrained_layout=True)
+        fig, ax1 = _subplots(figsize=(6.5, 4.0))
         (time_line,) = ax1.plot(x[order], t[order], "o-", color="C0", label="deorbit time")
         ax1.set_xlabel(keys[0])
         ax1.set_ylabel("deorbit time [days]", color="C0")
@@ -398,7 +401,7 @@ def batch_figures(rows: list[dict], keys: list[str]) -> dict[str, Any]:
             grid[np.searchsorted(ys, r[keys[1]]), np.searchsorted(xs, r[keys[0]])] = r[
                 "deorbit_time_days"
             ]
-        fig, ax = plt.subplots(figsize=(6.5, 4.8), constrained_layout=True)
+        fig, ax = _subplots(figsize=(6.5, 4.8))
         mesh = ax.pcolormesh(xs, ys, grid, shading="nearest", cmap="viridis")
         fig.colorbar(mesh, ax=ax, label="deorbit time [days]")
         ax.set_xlabel(keys[0])

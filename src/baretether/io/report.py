@@ -65,7 +65,7 @@ def write_report(folder: Path) -> Path:
     """Draw a run's figures (every kind, for a deorbit) and write its report.html; returns its
     path. Raises io.results.ResultFileError when the folder has no readable result. The one
     writer of reports: ``baretether report`` and the web page's download both call it."""
-    from baretether.io.atomic import write_text_atomic
+    from baretether._fs import write_text_atomic
     from baretether.io.plots import PLOT_TYPES, plot_runs
     from baretether.io.results import read_history, read_summary
 

@@ -2,7 +2,7 @@
 
 A project folder (default ``./baretether-runs``) holds numbered runs (``run_0001`` for deorbits,
 ``opt_0001`` for optimizations); a number is never reused, so nothing is overwritten. Every file
-is written atomically (:mod:`baretether.io.atomic`).
+is written atomically (:mod:`baretether._fs`).
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from baretether._fs import write_text_atomic
 from baretether.config import Mission, mission_to_toml
-from baretether.io.atomic import write_text_atomic
 
 __all__ = ["write_text_atomic"]  # re-exported for callers writing extra run files
 

@@ -46,7 +46,6 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import (
     EARTH_RADIUS_M,
@@ -57,9 +56,11 @@ from baretether.constants import (
 )
 from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import in_sunlight
+from baretether.jit import njit
 from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
 from baretether.mission.context import INCLINATION_UPDATE_RAD
+from baretether.numerics import rk, roots
 
 N_ANOMALY = 16
 N_ROTATION = 8
@@ -287,14 +288,14 @@ def stop_gap(y: np.ndarray, r_stop: float, j2: bool) -> float:
 
 @njit(cache=True)
 def _bs3(t_env, y, h, k1, p, j2, env, work, diag, fields):
-    """One Bogacki–Shampine 3(2) step of length h from y (k1 = rates at y) of the rates without
-    J2's secular part: (y_new, error)."""
-    k2 = averaged_rates(t_env, y + 0.5 * h * k1, p, j2, env, work, diag, fields, False, False)
-    k3 = averaged_rates(t_env, y + 0.75 * h * k2, p, j2, env, work, diag, fields, False, False)
-    y_new = y + h * (2.0 / 9.0 * k1 + 1.0 / 3.0 * k2 + 4.0 / 9.0 * k3)
+    """One Bogacki–Shampine 3(2) step (numerics.rk) of length h from y (k1 = rates at y) of the
+    rates without J2's secular part: (y_new, error)."""
+    c = rk.BS3_C
+    k2 = averaged_rates(t_env, y + c[1] * h * k1, p, j2, env, work, diag, fields, False, False)
+    k3 = averaged_rates(t_env, y + c[2] * h * k2, p, j2, env, work, diag, fields, False, False)
+    y_new = rk.bs3_solution(y, h, k1, k2, k3)
     k4 = averaged_rates(t_env, y_new, p, j2, env, work, diag, fields, False, False)
-    err = h * (-5.0 / 72.0 * k1 + 1.0 / 12.0 * k2 + 1.0 / 9.0 * k3 - 0.125 * k4)
-    return y_new, err
+    return y_new, rk.bs3_error(h, k1, k2, k3, k4)
 
 
 @njit(cache=True)
@@ -333,11 +334,12 @@ def _split_step(t_env, y, h, j2, p, env, work, diag, fields, with_fields):
 
 @njit(cache=True)
 def _error_norm(err: np.ndarray, y: np.ndarray, tolerance: float) -> float:
-    """The step's error against the tolerance (≤ 1 to accept): relative on |h|, absolute on e."""
-    hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
-    eh = math.sqrt(err[0] ** 2 + err[1] ** 2 + err[2] ** 2) / hn
-    ee = math.sqrt(err[3] ** 2 + err[4] ** 2 + err[5] ** 2)
-    return max(eh, ee) / tolerance
+    """The step's error against the tolerance (≤ 1 to accept): relative on the vector h, absolute
+    on the vector e (numerics.rk.error_ratio over the two 3-vectors; N_c is not controlled)."""
+    scale = np.empty(2)
+    scale[0] = tolerance * math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
+    scale[1] = tolerance
+    return rk.error_ratio(err, scale, 3)
 
 
 class AveragedControl(NamedTuple):
@@ -395,7 +397,7 @@ def integrate(
             ratio = _error_norm(err, y, tolerance)
             if ratio <= 1.0 or hh <= MIN_STEP_S:
                 break
-            h = max(hh * max(0.2, 0.9 * ratio ** (-1.0 / 3.0)), MIN_STEP_S)
+            h = max(hh * rk.step_factor(ratio, -1.0 / 3.0), MIN_STEP_S)
         if save:  # the fields are those of the step's first stage (half a J2 turn ahead)
             rows[n, ROW_T] = t
             rows[n, ROW_Y : ROW_Y + N_Y] = y
@@ -410,7 +412,7 @@ def integrate(
         t += hh
         y[:] = y_new
         steps += 1
-        h = hh * (min(5.0, 0.9 * ratio ** (-1.0 / 3.0)) if ratio > 0.0 else 5.0)
+        h = hh * rk.step_factor(ratio, -1.0 / 3.0)
         if status == STATUS_FINAL_ALTITUDE:
             break
         hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
@@ -436,19 +438,12 @@ def _step_to_stop(t, y, h, gap0, gap1, r_stop, p, j2, env, work, diag, fields):
     for _ in range(60):
         if -STOP_GAP_TOLERANCE_M < g_hi <= 0.0 or hi - lo < 1e-3:
             break
-        s = hi - g_hi * (hi - lo) / (g_hi - g_lo)
+        s = roots.false_position(lo, hi, g_lo, g_hi)
         y_s, _ = _split_step(t, y, s, j2, p, env, work, diag, fields, False)
         g_s = stop_gap(y_s, r_stop, j2)
+        lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, s, g_s, g_s > 0.0)
         if g_s <= 0.0:
-            hi, g_hi, y_hi = s, g_s, y_s
-            if side == -1:
-                g_lo *= 0.5
-            side = -1
-        else:
-            lo, g_lo = s, g_s
-            if side == 1:
-                g_hi *= 0.5
-            side = 1
+            y_hi = y_s
     return hi, y_hi
 
 

@@ -29,16 +29,17 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import MU_EARTH_M3_S2, SECONDS_PER_YEAR
 from baretether.environment.magnetic import synthesis_workspace
+from baretether.jit import njit
 from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.mission.perturbations import (
     ForceParameters,
     KernelEnvironment,
     evaluate,
 )
+from baretether.numerics import rk, roots
 
 N_STATE = 9
 HIST_T, HIST_SIGMA, HIST_R, HIST_V, HIST_NC, HIST_STEP, HIST_DIAG = 0, 1, 2, 5, 8, 9, 10
@@ -193,57 +194,41 @@ def rhs(
     return dy
 
 
-# Dormand–Prince 5(4) tableau (Dormand & Prince, J. Comput. Appl. Math. 6, 1980)
-_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
-_A = np.array(
-    [
-        [0, 0, 0, 0, 0, 0],
-        [1 / 5, 0, 0, 0, 0, 0],
-        [3 / 40, 9 / 40, 0, 0, 0, 0],
-        [44 / 45, -56 / 15, 32 / 9, 0, 0, 0],
-        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0, 0],
-        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0],
-        [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
-    ]
-)
-_B5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
-_B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
-
-
 @njit(cache=True)
 def _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
-    """One classical Runge–Kutta step; the stage states in one scratch array (no temporaries)."""
+    """One classical Runge–Kutta step (numerics.rk); the stage states in one scratch array."""
     stage = np.empty(N_STATE)
     k1 = rhs(sigma, y, L_c, V_c, t0, p, work, env, diag, perturbed)
-    for i in range(N_STATE):
-        stage[i] = y[i] + 0.5 * h * k1[i]
-    k2 = rhs(sigma + 0.5 * h, stage, L_c, V_c, t0, p, work, env, diag, perturbed)
-    for i in range(N_STATE):
-        stage[i] = y[i] + 0.5 * h * k2[i]
-    k3 = rhs(sigma + 0.5 * h, stage, L_c, V_c, t0, p, work, env, diag, perturbed)
-    for i in range(N_STATE):
-        stage[i] = y[i] + h * k3[i]
-    k4 = rhs(sigma + h, stage, L_c, V_c, t0, p, work, env, diag, perturbed)
-    for i in range(N_STATE):
-        stage[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return stage
+    k2 = rhs(sigma + 0.5 * h, rk.stage_state(y, 0.5 * h, k1, stage), L_c, V_c, t0, p, work, env,
+             diag, perturbed)  # fmt: skip
+    k3 = rhs(sigma + 0.5 * h, rk.stage_state(y, 0.5 * h, k2, stage), L_c, V_c, t0, p, work, env,
+             diag, perturbed)  # fmt: skip
+    k4 = rhs(sigma + h, rk.stage_state(y, h, k3, stage), L_c, V_c, t0, p, work, env, diag,
+             perturbed)  # fmt: skip
+    return rk.rk4_solution(y, h, k1, k2, k3, k4, stage)
 
 
 @njit(cache=True)
 def _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
-    """One Dormand–Prince step: (5th-order solution, error estimate vector)."""
-    k = np.zeros((7, N_STATE))
-    for i in range(7):
-        yi = y.copy()
-        for j in range(i):
-            yi += h * _A[i, j] * k[j]
-        k[i] = rhs(sigma + _C[i] * h, yi, L_c, V_c, t0, p, work, env, diag, perturbed)
-    y5 = y.copy()
-    err = np.zeros(N_STATE)
-    for i in range(7):
-        y5 += h * _B5[i] * k[i]
-        err += h * (_B5[i] - _B4[i]) * k[i]
-    return y5, err
+    """One Dormand–Prince 5(4) step (numerics.rk): (5th-order solution, error estimate)."""
+    k = np.zeros((rk.DOPRI5_STAGES, N_STATE))
+    for i in range(rk.DOPRI5_STAGES):
+        yi = rk.dopri5_stage_state(y, h, k, i)
+        k[i] = rhs(sigma + rk.DOPRI5_C[i] * h, yi, L_c, V_c, t0, p, work, env, diag, perturbed)
+    return rk.dopri5_solution(y, h, k)
+
+
+N_CONTROLLED = 8
+"""The adaptive step controls τ, z₁–z₃ and η (not N_c)."""
+
+
+@njit(cache=True)
+def _error_ratio(err: np.ndarray, y: np.ndarray, y_new: np.ndarray, tolerance: float) -> float:
+    """The componentwise error over tolerance·(1 + |y|) of the controlled components."""
+    scale = np.empty(N_CONTROLLED)
+    for i in range(N_CONTROLLED):
+        scale[i] = tolerance * (1.0 + max(abs(y[i]), abs(y_new[i])))
+    return rk.error_ratio(err, scale, 1)
 
 
 class DromoUnits(NamedTuple):
@@ -311,15 +296,12 @@ def propagate(
         if tolerance > 0.0:
             while True:
                 y_new, err = _dopri(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
-                norm = 0.0
-                for i in range(8):
-                    sc = tolerance * (1.0 + max(abs(y[i]), abs(y_new[i])))
-                    norm = max(norm, abs(err[i]) / sc)
+                norm = _error_ratio(err, y, y_new, tolerance)
                 if norm <= 1.0:
                     taken = h
-                    h *= min(5.0, max(0.2, 0.9 * norm**-0.2)) if norm > 0 else 5.0
+                    h *= rk.step_factor(norm, -0.2)
                     break
-                h *= max(0.2, 0.9 * norm**-0.25)
+                h *= rk.step_factor(norm, -0.25)
         else:
             taken = h
             y_new = _rk4(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
@@ -413,27 +395,18 @@ def _step_to_stop(
     best_h = h
     side = 0
     for _ in range(30):
-        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
-        if not (lo < x < hi):
-            x = 0.5 * (lo + hi)
+        x = roots.false_position(lo, hi, g_lo, g_hi)
         if tolerance > 0.0:
             y_x, _ = _dopri(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
         else:
             y_x = _rk4(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
         _normalize(y_x)
         g_x = _stop_gap(sigma + x, y_x, L_c, stop_on_perigee, r_stop)
+        lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, x, g_x, g_x > 0.0)
         if g_x <= 0.0:
-            hi, g_hi, best, best_h = x, g_x, y_x, x
-            if side == -1:
-                g_lo *= 0.5
-            side = -1
+            best, best_h = y_x, x
             if g_x > -STOP_GAP_TOLERANCE_M:
                 break
-        else:
-            lo, g_lo = x, g_x
-            if side == 1:
-                g_hi *= 0.5
-            side = 1
         if hi - lo < 1e-12 * h:
             break
     if best.size == 0:  # never inside the tolerance: the full step (it has reached the stop)

@@ -13,7 +13,6 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_YEAR
 from baretether.environment.atmosphere import AtmosphereKernel, air_density
@@ -26,6 +25,7 @@ from baretether.environment.magnetic import (
 )
 from baretether.environment.sun import in_sunlight, sun_direction
 from baretether.environment.time import gmst_rad
+from baretether.jit import njit
 from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.physics.current import (
     MODEL_LWT,

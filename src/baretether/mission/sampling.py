@@ -7,9 +7,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.jit import njit
 from baretether.mission.averaged import initial_state
 from baretether.mission.averaged_kernels import (
     PROFILE_ANOMALY,

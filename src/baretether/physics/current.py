@@ -59,7 +59,6 @@ from functools import cache
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import (
     ATOMIC_MASS_KG,
@@ -68,6 +67,7 @@ from baretether.constants import (
     ELEMENTARY_CHARGE_C,
     VACUUM_PERMITTIVITY_F_M,
 )
+from baretether.jit import njit
 from baretether.physics.emission import NO_COATING, Coating
 from baretether.physics.laframboise import (
     CURRENT_AT_ETA_25,

@@ -30,9 +30,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from numba import njit
-
 from baretether.constants import EARTH_RADIUS_M
+from baretether.jit import njit
 
 RICHARDSON_A_M2_K2 = 1.20173e6
 """A_RD = 4π m_e k_B² e / h³ (Richardson–Dushman constant)."""

@@ -17,7 +17,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import (
     DRAG_COEFFICIENT,
@@ -26,6 +25,7 @@ from baretether.constants import (
     J2_EARTH,
     MU_EARTH_M3_S2,
 )
+from baretether.jit import njit
 
 
 @njit(cache=True)

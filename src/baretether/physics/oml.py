@@ -38,7 +38,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
+
+from baretether.jit import njit
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(24)
 _GL_X = np.ascontiguousarray(_GL_X)

@@ -32,9 +32,10 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
-from numba import njit
 
 from baretether.cache import cached_arrays
+from baretether.jit import njit
+from baretether.numerics import roots
 from baretether.physics.oml import (
     SATURATION_LENGTH,
     all_anodic_end_bias,
@@ -384,28 +385,6 @@ def _all_anodic_residual(i_C: float, xi_L: float, phi_C0: float, rho: float, pow
     return all_anodic_profile(i_C, -_circuit_drop(phi_C0, rho, power, i_C))[0] - xi_L
 
 
-@njit(cache=True, inline="always")
-def _illinois_point(lo: float, hi: float, f_lo: float, f_hi: float) -> float:
-    """The next point of a bracketed false-position search (f < 0 at lo, > 0 at hi), or the
-    midpoint when the secant fails (an infinite end, a flat residual, a point outside)."""
-    if math.isfinite(f_hi) and math.isfinite(f_lo) and f_hi != f_lo:
-        x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
-        if lo < x < hi:
-            return x
-    return 0.5 * (lo + hi)
-
-
-@njit(cache=True, inline="always")
-def _illinois_keep(
-    lo: float, hi: float, f_lo: float, f_hi: float, side: int, x: float, f: float
-) -> tuple[float, float, float, float, int]:
-    """The bracket after evaluating f(x): the Illinois rule halves the value kept at the end
-    that stayed twice in a row, so that false position converges superlinearly."""
-    if f < 0.0:
-        return x, hi, f, f_hi * 0.5 if side == -1 else f_hi, -1
-    return lo, x, f_lo * 0.5 if side == 1 else f_lo, f, 1
-
-
 @njit(cache=True)
 def _equilibrium_edge(phi_C0: float, rho: float, power: float) -> float:
     """The largest end current i_b > 1 that an all-anodic profile can reach with the circuit's
@@ -449,11 +428,11 @@ def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power
         return i_b  # resting on the equilibrium over the extra length
     side = 0
     for _ in range(300):
-        x = _illinois_point(lo, hi, f_lo, f_hi)
+        x = roots.false_position(lo, hi, f_lo, f_hi)
         f = _all_anodic_residual(x, xi_L, phi_C0, rho, power)
         if f == 0.0:
             return x
-        lo, hi, f_lo, f_hi, side = _illinois_keep(lo, hi, f_lo, f_hi, side, x, f)
+        lo, hi, f_lo, f_hi, side = roots.illinois_keep(lo, hi, f_lo, f_hi, side, x, f, f < 0.0)
         if hi - lo <= 4e-16 * hi or abs(f) <= 1e-15 * xi_L:
             break
     return lo if f_lo == 0.0 or not math.isfinite(f_hi) else (hi if abs(f_hi) < abs(f_lo) else lo)
@@ -650,11 +629,11 @@ def lookup_emitting(
         side = 0
         x = lo
         for _ in range(200):
-            x = _illinois_point(lo, hi, f_lo, f_hi)
+            x = roots.false_position(lo, hi, f_lo, f_hi)
             f = _emitting_length(anodic, math.exp(x), e2, d43, cathode, phi_C0, rho) - xi_L
             if f == 0.0:
                 break
-            lo, hi, f_lo, f_hi, side = _illinois_keep(lo, hi, f_lo, f_hi, side, x, f)
+            lo, hi, f_lo, f_hi, side = roots.illinois_keep(lo, hi, f_lo, f_hi, side, x, f, f < 0.0)
             if hi - lo <= 1e-15 or abs(f) <= 1e-15 * xi_L:
                 break
         i_B = math.exp(x)

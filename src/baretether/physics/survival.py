@@ -22,10 +22,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from baretether.constants import SECONDS_PER_YEAR
 from baretether.environment.debris import FluxModel, PowerLawParameters
+from baretether.jit import njit
 
 F_M = 1.0 / 3.0
 """Fraction of the projected width a particle must have to cut the tape (manual eq. 53)."""

@@ -1,5 +1,8 @@
 """Atomic file output: write to a temporary name in the same folder, then rename.
 
+The lowest layer of the package (beside constants): the cache, the run folders and the CLI's
+files all write through it.
+
 An interrupted or failed write never leaves a half-written file under the final name
 (``os.replace`` is atomic on POSIX and Windows within one file system).
 """
