@@ -16,8 +16,7 @@ import time
 
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
-from baretether.io import runs
-from baretether.mission import scan as sc
+from baretether.mission import batch as sc
 from baretether.mission.comparison import LONG_MISSION
 from baretether.mission.deorbit import run_deorbit
 
@@ -64,9 +63,9 @@ def bench_montecarlo(n: int) -> None:
     t0 = time.perf_counter()
     single = run_deorbit(mission)
     one = time.perf_counter() - t0
-    cases = sc.montecarlo_cases(mission, MC_BASE, n)
+    cases = sc.montecarlo_cases(mission, n)
     t0 = time.perf_counter()
-    rows = [runs.run_case(MC_TEXT, ".", case) for case in cases]
+    rows = [sc.run_case(mission, case).row for case in cases]
     per_case = (time.perf_counter() - t0) / n
     days = sorted(r["deorbit_time_days"] for r in rows)
     print(

@@ -14,7 +14,7 @@ from pathlib import Path
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
 from baretether.io import runs
-from baretether.mission import scan as sc
+from baretether.mission import batch as sc
 
 TEXT = (
     example_text("betsma_manual")
@@ -30,10 +30,16 @@ seed = 1
 BASE = ['numerics.integrator="circular"', "numerics.step=3600.0"]
 
 
+def _run(mission, cases, out: Path, executor) -> list[dict]:
+    """The API's batch loop (baretether.api): the engine, each case written as it finishes."""
+    sc.run_cases(mission, cases, executor, runs.CaseWriter(out, len(cases)))
+    return runs.collect(out)
+
+
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 100
     mission = mission_from_toml(TEXT, overrides=BASE)
-    cases = sc.montecarlo_cases(mission, BASE, n)
+    cases = sc.montecarlo_cases(mission, n)
     timings = {}
     for label in ("1 worker", "2 workers", "Dask LocalCluster (2)"):
         with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as out:
@@ -41,10 +47,10 @@ def main() -> None:
             sc.prewarm(mission)
             t0 = time.perf_counter()
             if label == "1 worker":
-                rows = runs.run_cases(cases, TEXT, ".", Path(out), None)
+                rows = _run(mission, cases, Path(out), None)
             elif label == "2 workers":
                 with ProcessPoolExecutor(max_workers=2) as pool:
-                    rows = runs.run_cases(cases, TEXT, ".", Path(out), pool)
+                    rows = _run(mission, cases, Path(out), pool)
             else:
                 from distributed import Client, LocalCluster
 
@@ -54,7 +60,7 @@ def main() -> None:
                     ) as cluster,
                     Client(cluster) as client,
                 ):
-                    rows = runs.run_cases(cases, TEXT, ".", Path(out), client.get_executor())
+                    rows = _run(mission, cases, Path(out), client.get_executor())
             timings[label] = time.perf_counter() - t0
             stats = sc.statistics(rows, None)
         print(

@@ -102,7 +102,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
         ('optimization.parameters=["thickness"]', "optimization", "no range"),
         ("bogus.key=1", "bogus", "unknown key"),
         ("models.topside=chapman", "models.topside", "one of"),
-        ('models.space_weather_file="nofile.csv"', "models", "not a readable file"),
+        ('models.space_weather_file="x.csv"', "models.space_weather_file", "not a readable"),
         ("models.electron_temperature_K=50", "models.electron_temperature_K", "≥ 100"),
         ("tether.anode_radius_m=0", "tether.anode_radius_m", "> 0"),
     ],

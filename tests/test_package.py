@@ -157,7 +157,7 @@ def test_no_import_cycles() -> None:
 
 
 LAYERS = (
-    ("constants", "errors", "materials", "_fs", "jit", "numerics", "interrupts"),
+    ("constants", "names", "errors", "materials", "_fs", "jit", "numerics", "interrupts"),
     ("cache",),
     ("environment",),
     ("physics",),

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from baretether.config import Mission, mission_from_toml, mission_to_toml
+from baretether.config import Mission, mission_from_toml, with_overrides
 from baretether.config import load_mission as _load_file
 from baretether.examples import EXAMPLES, example_text
 from baretether.interrupts import deferred_interrupts
@@ -38,8 +38,8 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from baretether.design.optimize import DesignResult
+    from baretether.mission.batch import Case
     from baretether.mission.result import DeorbitResult, Progress, ProgressReport
-    from baretether.mission.scan import Case
     from baretether.mission.summary import DeorbitSummary
 
 __all__ = [
@@ -59,9 +59,7 @@ def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) ->
     """A validated mission from a Mission (overrides applied to it), a TOML file's path, or TOML
     text. Raises MissionError naming what is wrong."""
     if isinstance(source, Mission):
-        if not overrides:
-            return source
-        return mission_from_toml(mission_to_toml(source), overrides=list(overrides))
+        return with_overrides(source, overrides)
     if isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):
         return _load_file(Path(source), list(overrides))
     return mission_from_toml(source, overrides=list(overrides))
@@ -314,14 +312,14 @@ def scan(
     (the run.log line). Each case is written as it finishes; Ctrl-C returns the finished cases
     (``interrupted``).
     """
-    from baretether.mission.scan import grid_cases, parse_range
+    from baretether.mission.batch import grid_cases, parse_range
 
     items = list(params.items()) if isinstance(params, Mapping) else list(params)
     parsed = [parse_range(p) if isinstance(p, str) else (p[0], list(p[1])) for p in items]
     if not 1 <= len(parsed) <= 2:
         raise ValueError(f"scan over {len(parsed)} keys: one or two")
     m = load_mission(source, overrides)
-    cases = grid_cases(overrides, parsed)
+    cases = grid_cases(parsed)
     return _batch("scan", m, cases, [k for k, _ in parsed], len(cases), **options)
 
 
@@ -332,7 +330,7 @@ def montecarlo(
     sample; case k's draw does not depend on ``samples``). Options as :func:`scan`'s; the
     summary holds percentiles and the probability of meeting the 5- and 25-year rules (and
     ``deadline_years``)."""
-    from baretether.mission.scan import montecarlo_cases
+    from baretether.mission.batch import montecarlo_cases
 
     if not 1 <= samples <= 100_000:
         raise ValueError(f"samples = {samples}: must be 1 to 100000")
@@ -342,7 +340,7 @@ def montecarlo(
             "[uncertainty.vary] is empty; declare distributions, e.g. "
             '"satellite.mass_kg" = {distribution = "normal", mean = 500, std = 20}'
         )
-    cases = montecarlo_cases(m, overrides, samples)
+    cases = montecarlo_cases(m, samples)
     return _batch("mc", m, cases, list(m.uncertainty.vary), 200, **options)
 
 
@@ -366,11 +364,9 @@ def _batch(
     """The one batch path: check the first ``checked`` cases, prepare (or check, to resume) the
     folder, build the caches, run the cases, write the tables and figures."""
     from baretether.io import runs
-    from baretether.mission.scan import prewarm
+    from baretether.mission.batch import check_cases, prewarm, run_cases
 
-    text = mission_to_toml(mission)  # resolved: file paths are absolute, cases need no base
-    for case in cases[:checked]:  # every case a valid mission before any is computed
-        mission_from_toml(text, overrides=case.overrides)
+    check_cases(mission, cases[:checked])  # valid missions before any case is computed
     folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
     runs.prepare_batch_folder(
         folder, mission, cases, resume, command or f"{kind} of {len(cases)} cases (Python API)"
@@ -383,13 +379,15 @@ def _batch(
         executor = pool = ProcessPoolExecutor(max_workers=workers)
     interrupted = False
     try:
-        rows = runs.run_cases(cases, text, ".", folder, executor, progress, resume, histories)
+        todo = runs.pending_cases(folder, cases, resume)
+        writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
+        run_cases(mission, todo, executor, writer, keep_histories=histories)
     except KeyboardInterrupt:
         interrupted = True
-        rows = runs.collect(folder)
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
+    rows = runs.collect(folder)
     with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
         complete = len(rows) == len(cases) and not interrupted
         summary = runs.write_batch_results(

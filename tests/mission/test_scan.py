@@ -1,4 +1,4 @@
-"""Scans and Monte Carlo (baretether.mission.scan): executors agree, resume loses nothing,
+"""Scans and Monte Carlo (baretether.mission.batch): executors agree, resume loses nothing,
 the seed fixes the sample."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import pytest
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
 from baretether.io import runs
-from baretether.mission import scan as sc
+from baretether.mission import batch as sc
 
 BASE = ['numerics.integrator="circular"', "orbit.final_altitude_km=600.0"]
 TEXT = (
@@ -33,11 +33,22 @@ max = "2013-03-01T00:00:00Z"
 
 
 def _cases():
-    return sc.grid_cases(BASE, [("tether.length_km", [2.5, 3.0]), ("tether.width_cm", [1.0, 1.5])])
+    return sc.grid_cases([("tether.length_km", [2.5, 3.0]), ("tether.width_cm", [1.0, 1.5])])
+
+
+BASE_MISSION = mission_from_toml(TEXT, overrides=BASE)
+
+
+def _run(cases, folder: Path, executor=None, progress=None, resume=False) -> list[dict]:
+    """The API's batch loop: the pending cases on the engine, each written as it finishes."""
+    todo = runs.pending_cases(folder, cases, resume)
+    writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
+    sc.run_cases(BASE_MISSION, todo, executor, writer)
+    return runs.collect(folder)
 
 
 def _rows(folder: Path, executor) -> list[dict]:
-    return runs.run_cases(_cases(), TEXT, str(folder), folder, executor)
+    return _run(_cases(), folder, executor)
 
 
 def _numbers(rows):
@@ -45,7 +56,7 @@ def _numbers(rows):
 
 
 def test_same_results_on_every_executor(tmp_path: Path) -> None:
-    sc.prewarm(mission_from_toml(TEXT, overrides=BASE))
+    sc.prewarm(BASE_MISSION)
     serial = _rows(tmp_path / "a", None)
     with ProcessPoolExecutor(max_workers=2) as pool:
         parallel = _rows(tmp_path / "b", pool)
@@ -67,39 +78,39 @@ def test_same_results_on_every_executor(tmp_path: Path) -> None:
 
 def test_interrupted_scan_resumes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     computed: list[int] = []
-    real = runs.run_case
+    real = sc.run_case
 
-    def counting(text, base_dir, case, history_dir=None):
+    def counting(mission, case, keep_history=False):
         computed.append(case.index)
-        return real(text, base_dir, case, history_dir)
+        return real(mission, case, keep_history)
 
-    monkeypatch.setattr(runs, "run_case", counting)
+    monkeypatch.setattr(sc, "run_case", counting)
 
     def stop_after_two(done: int, total: int) -> None:
         if done == 2:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        runs.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, progress=stop_after_two)
+        _run(_cases(), tmp_path, progress=stop_after_two)
     assert sorted(computed) == [0, 1]
     assert len(list((tmp_path / "cases").glob("case_*.json"))) == 2
-    rows = runs.run_cases(_cases(), TEXT, str(tmp_path), tmp_path, None, resume=True)
+    rows = _run(_cases(), tmp_path, resume=True)
     assert sorted(computed) == [0, 1, 2, 3]  # nothing computed twice
     assert [r["case"] for r in rows] == [0, 1, 2, 3]  # nothing lost
 
 
 def test_montecarlo_seed(tmp_path: Path) -> None:
-    mission = mission_from_toml(TEXT)
-    a = sc.montecarlo_cases(mission, BASE, 5)
-    b = sc.montecarlo_cases(mission, BASE, 5)
+    mission = BASE_MISSION
+    a = sc.montecarlo_cases(mission, 5)
+    b = sc.montecarlo_cases(mission, 5)
     assert [c.overrides for c in a] == [c.overrides for c in b]
     other = mission_from_toml(TEXT.replace("seed = 7", "seed = 8"))
-    assert [c.overrides for c in sc.montecarlo_cases(other, BASE, 5)] != [c.overrides for c in a]
+    assert [c.overrides for c in sc.montecarlo_cases(other, 5)] != [c.overrides for c in a]
     for case in a:  # every sample is a valid mission
-        m = mission_from_toml(TEXT, overrides=case.overrides)
+        m = sc.case_mission(mission, case)
         assert 15.0 <= m.tether.hc_potential_drop_V <= 30.0
         assert 0.5 <= m.models.debris_flux_scale <= 2.0
-    rows = runs.run_cases(a[:2], TEXT, str(tmp_path), tmp_path, None)
+    rows = _run(a[:2], tmp_path)
     stats = sc.statistics(rows, 1.0)
     assert stats["cases"] == 2 and "probability_deorbit_within_1_years" in stats
     assert json.loads((tmp_path / "cases" / "case_0000.json").read_text())["case"] == 0

@@ -80,6 +80,8 @@ def test_error_ratio_blocks_and_step_factor() -> None:
     assert rk.error_ratio(err, np.array([1.0, 1.0]), 3) == 5.0  # |(3, 4, 0)|
     assert rk.error_ratio(err, np.array([10.0, 0.5]), 3) == 2.0  # |(1, 0, 0)| / 0.5
     assert rk.error_ratio(err, np.full(6, 2.0), 1) == 2.0  # max |err_i| / 2
+    assert math.isnan(rk.error_ratio(np.array([0.0, math.nan, 0.0]), np.ones(3), 1))
+    assert rk.step_factor(math.nan, -0.2) == 0.2
     assert rk.step_factor(0.0, -0.2) == 5.0
     assert rk.step_factor(1e-12, -0.2) == 5.0
     assert rk.step_factor(1e12, -0.25) == 0.2

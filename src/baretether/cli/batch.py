@@ -123,9 +123,9 @@ def run_batch(
                 command=command.strip(),
             )
             if kind == "scan":
-                run = api.scan(mission, params or [], set_ or [], **options)
+                run = api.scan(mission, params or [], **options)  # --set is in the mission
             else:
-                run = api.montecarlo(mission, samples, set_ or [], **options)
+                run = api.montecarlo(mission, samples, **options)
     except (MissionError, ValueError) as exc:  # RunFolderError is a ValueError
         fail(f"{mission_file}: {exc}" if isinstance(exc, MissionError) else str(exc))
     except OSError as exc:

@@ -57,8 +57,8 @@ from baretether.cache import shared_arrays
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 from baretether.jit import SAFE_FASTMATH, njit
+from baretether.names import TOPSIDE_MODELS
 
-TOPSIDE_MODELS = ("iri", "nequick2")
 URSI = 1
 """foF2 from the URSI-88 maps, IRI-2016's default (PyIRI's default is CCIR). With CCIR, NmF2
 differed from IRI-2016 by up to 1.8× at our test points; with URSI, by 1–14 %."""
@@ -147,7 +147,7 @@ LOWER_KEYS = (
     ("E", "B_bot"),
     ("E", "B_top"),
 )
-TOPSIDE_CODES = {"iri": 0, "nequick2": 1}
+TOPSIDE_CODES = {name: code for code, name in enumerate(TOPSIDE_MODELS)}
 MODEL_VERSION = "ionosphere-model-3"
 F107_GRID = np.arange(30.0, 500.0 + 1e-9, 0.05)
 """F10.7 nodes of the tabulated IG12 and R12 (smooth quadratic roots: interpolation error

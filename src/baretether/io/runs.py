@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Sequence
-from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -21,8 +20,8 @@ from baretether.io import results
 if TYPE_CHECKING:
     from baretether.config import Mission
     from baretether.design.optimize import DesignResult
+    from baretether.mission.batch import Case, CaseOutcome
     from baretether.mission.result import DeorbitResult
-    from baretether.mission.scan import Case
 
 
 def deorbit_record(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
@@ -73,73 +72,43 @@ BATCH_KINDS = ("scan", "mc")
 """Folder prefixes of batches: a grid scan, a Monte Carlo sample."""
 
 
-def run_case(
-    mission_text: str, base_dir: str, case: Case, history_dir: str | None = None
-) -> dict[str, Any]:
-    """Load and deorbit one case; return its table row (inputs and summary numbers). A plain
-    top-level function, so it pickles (process pools, Dask). ``history_dir``: also write the
-    case's history there as ``case_NNNN.csv``."""
-    from baretether.config import mission_from_toml
-    from baretether.mission.deorbit import run_deorbit
-    from baretether.mission.scan import ROW_KEYS
-    from baretether.mission.summary import deorbit_summary
-
-    mission = mission_from_toml(mission_text, overrides=case.overrides, base_dir=base_dir)
-    result = run_deorbit(mission)
-    summary = deorbit_summary(mission, result)
-    if history_dir is not None:
-        results.write_text_atomic(
-            Path(history_dir) / f"case_{case.index:04d}.csv", results.history_csv(result.columns)
-        )
-    row = {"case": case.index, **case.inputs}
-    row.update({k: summary[k] for k in ROW_KEYS})
-    return row
+def pending_cases(folder: Path, cases: list[Case], resume: bool) -> list[Case]:
+    """The cases still to run: all of them, or (``resume``) those without a row in
+    ``folder/cases``."""
+    if not resume:
+        return list(cases)
+    done = {int(p.stem.split("_")[1]) for p in (Path(folder) / "cases").glob("case_[0-9]*.json")}
+    return [c for c in cases if c.index not in done]
 
 
-def run_cases(
-    cases: list[Case],
-    mission_text: str,
-    base_dir: str,
-    folder: Path,
-    executor: Executor | None,
-    progress: Callable[[int, int], None] | None = None,
-    resume: bool = False,
-    histories: bool = False,
-) -> list[dict[str, Any]]:
-    """Run the cases not yet in ``folder/cases`` on the executor (None: one by one in this
-    process); each row is written as soon as its case finishes, so a Ctrl-C (re-raised) loses
-    only the cases running. Returns every finished row, in case order."""
-    cases_dir = Path(folder) / "cases"
-    cases_dir.mkdir(parents=True, exist_ok=True)
-    done = (
-        {int(p.stem.split("_")[1]) for p in cases_dir.glob("case_[0-9]*.json")} if resume else set()
-    )
-    todo = [c for c in cases if c.index not in done]
-    history_dir = str(cases_dir) if histories else None
-    finished = len(done)
-    if progress:
-        progress(finished, len(cases))
+class CaseWriter:
+    """Writes each finished case into the batch folder at once (its row as
+    ``cases/case_NNNN.json``, its history as ``cases/case_NNNN.csv`` when it carries one) and
+    reports (finished, total) to ``progress``."""
 
-    def record(row: dict[str, Any]) -> None:
-        nonlocal finished
-        results.write_text_atomic(cases_dir / f"case_{row['case']:04d}.json", json.dumps(row))
-        finished += 1
+    def __init__(
+        self,
+        folder: Path,
+        total: int,
+        finished: int = 0,
+        progress: Callable[[int, int], None] | None = None,
+    ):
+        self.cases_dir = Path(folder) / "cases"
+        self.cases_dir.mkdir(parents=True, exist_ok=True)
+        self.total, self.finished, self.progress = total, finished, progress
         if progress:
-            progress(finished, len(cases))
+            progress(finished, total)
 
-    if executor is None:
-        for case in todo:
-            record(run_case(mission_text, base_dir, case, history_dir))
-        return collect(folder)
-    futures = [executor.submit(run_case, mission_text, base_dir, c, history_dir) for c in todo]
-    try:
-        for future in as_completed(futures):
-            record(future.result())
-    except KeyboardInterrupt:
-        for future in futures:
-            future.cancel()
-        raise
-    return collect(folder)
+    def __call__(self, outcome: CaseOutcome) -> None:
+        stem = f"case_{outcome.row['case']:04d}"
+        if outcome.history is not None:
+            results.write_text_atomic(
+                self.cases_dir / f"{stem}.csv", results.history_csv(outcome.history)
+            )
+        results.write_text_atomic(self.cases_dir / f"{stem}.json", json.dumps(outcome.row))
+        self.finished += 1
+        if self.progress:
+            self.progress(self.finished, self.total)
 
 
 def collect(folder: Path) -> list[dict[str, Any]]:
@@ -176,7 +145,7 @@ def prepare_batch_folder(
     """Write the batch's mission.toml and plan.json (and a run.log line); with ``resume``, first
     check that the folder holds the same mission and the same cases (RunFolderError: why)."""
     from baretether.config import mission_to_toml
-    from baretether.mission.scan import plan_difference, plan_of
+    from baretether.mission.batch import plan_difference, plan_of
 
     plan_file = folder / "plan.json"
     saved = folder / "mission.toml"
@@ -212,8 +181,8 @@ def write_batch_results(
 ) -> dict[str, Any]:
     """cases.csv, summary.json and the figures of a batch's finished rows; returns the summary.
     A scan's summary holds its table of cases (each case's inputs and numbers); a Monte Carlo's,
-    the statistics of the sample (:func:`baretether.mission.scan.statistics`)."""
-    from baretether.mission.scan import ROW_KEYS, statistics
+    the statistics of the sample (:func:`baretether.mission.batch.statistics`)."""
+    from baretether.mission.batch import ROW_KEYS, statistics
 
     names = ["case", *keys, *ROW_KEYS]
     lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]

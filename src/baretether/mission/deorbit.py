@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from baretether.config import Mission
+from baretether.config import Mission, with_overrides
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import sunlit_many
@@ -21,6 +21,7 @@ from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.diagnostics import N_DIAG, NAMES
 from baretether.mission.perturbations import evaluate
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
+from baretether.names import AVERAGED_INTEGRATORS
 
 __all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo", "run_natural"]
 
@@ -34,11 +35,11 @@ def run_deorbit(
     mission: Mission, progress: Progress | None = None, context: MissionContext | None = None
 ) -> DeorbitResult:
     """Simulate the whole deorbit with the mission's integrator; the history gets the dynamic
-    stability columns (f̂, ε_i, Γ: :func:`baretether.mission.summary.stability_analysis`)."""
-    from baretether.mission.summary import stability_analysis
+    stability columns (f̂, ε_i, Γ: :func:`baretether.mission.summary.stability_columns`)."""
+    from baretether.mission.summary import stability_columns
 
     integrator = mission.numerics.integrator
-    if integrator in ("averaged", "circular"):
+    if integrator in AVERAGED_INTEGRATORS:
         from baretether.mission.averaged import run_averaged
 
         result = run_averaged(
@@ -46,19 +47,17 @@ def run_deorbit(
         )
     else:
         result = run_dromo(mission, progress=progress, context=context)
-    result.columns.update(stability_analysis(mission, result)[0])
+    result.columns.update(stability_columns(mission, result))
     return result
 
 
 def natural_mission(mission: Mission) -> Mission:
     """The mission for the same satellite's natural decay: drag on (without it nothing decays)
     and the averaged model (decades of decay in seconds), same span and final altitude."""
-    from baretether.config import mission_from_toml, mission_to_toml
-
     overrides = ["models.drag=true"]
     if mission.numerics.integrator == "dromo":
         overrides.append('numerics.integrator="averaged"')
-    return mission_from_toml(mission_to_toml(mission), overrides=overrides)
+    return with_overrides(mission, overrides, source="natural decay")
 
 
 def run_natural(mission: Mission, progress: Progress | None = None) -> DeorbitResult:

@@ -63,7 +63,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
     summary["tether_system_mass_ratio"] = budget.fraction
-    summary["stability"] = stability_analysis(mission, result, budget)[1]
+    summary["stability"] = stability_summary(mission, result, budget)
     return summary
 
 
@@ -244,25 +244,29 @@ def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
     )
 
 
-def stability_analysis(
-    mission: Mission, result: DeorbitResult, budget: MassBudget | None = None
-) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-    """f̂, ε_i and Γ along the history (manual eqs. 57–64): (their history columns ``f_hat``,
-    ``epsilon_i``, ``growth_rate_1_s``; the stability summary). Reads the result, changes
-    nothing."""
-    c = result.columns
+def _mass_distribution(mission: Mission, budget: MassBudget) -> MassDistribution:
     t = mission.tether
-    budget = budget or budget_for(mission, result)
-    dist = MassDistribution(
+    return MassDistribution(
         satellite_kg=mission.satellite.mass_kg,
         tether_kg=budget.conductive_tether + budget.inert_tether,
         end_mass_kg=budget.deployer,
         conductive_length_m=t.length_m,
         inert_length_m=t.inert_length_m,
     )
+
+
+def stability_columns(
+    mission: Mission, result: DeorbitResult, budget: MassBudget | None = None
+) -> dict[str, np.ndarray]:
+    """f̂, ε_i and Γ along the history (manual eqs. 57–64): the history columns ``f_hat``,
+    ``epsilon_i``, ``growth_rate_1_s`` (added by :func:`baretether.mission.deorbit.run_deorbit`).
+    Reads the result, changes nothing."""
+    c = result.columns
+    t = mission.tether
+    budget = budget or budget_for(mission, result)
     I_star = t.conductor.conductivity_S_m * np.abs(c["E_m_V_m"]) * t.width_m * t.thickness_m
     f_hat, eps, gamma = stability_indicators(
-        dist,
+        _mass_distribution(mission, budget),
         I_star,
         c["i_av"],
         c["f_e"],
@@ -270,18 +274,29 @@ def stability_analysis(
         np.radians(c["inclination_deg"]),
         dipole_moment_T_m3(mission.epoch.start),
     )
+    return {"f_hat": f_hat, "epsilon_i": eps, "growth_rate_1_s": gamma}
+
+
+def stability_summary(mission: Mission, result: DeorbitResult, budget: MassBudget) -> dict:
+    """The stability numbers of a run: the mass distribution's cos²φ and moment of inertia, the
+    mean f_e and f̂, self-balance and the end mass that would balance it, and the largest |Γ| and
+    |ε_i| of the history's columns (:func:`stability_columns`, computed here only for a result
+    that lacks them)."""
+    c = result.columns
+    if "growth_rate_1_s" not in c:
+        c = {**c, **stability_columns(mission, result, budget)}
+    dist = _mass_distribution(mission, budget)
     flowing = c["i_av"] > 0
     f_e_mean = float(np.mean(c["f_e"][flowing])) if np.any(flowing) else 0.5
-    columns = {"f_hat": f_hat, "epsilon_i": eps, "growth_rate_1_s": gamma}
-    return columns, {
+    return {
         "cos2_phi": dist.cos2_phi,
         "moment_of_inertia_kg_m2": dist.moment_of_inertia,
         "mean_f_e": f_e_mean,
         "mean_f_hat": dist.cos2_phi - f_e_mean,
         "self_balanced": abs(dist.cos2_phi - f_e_mean) < 0.01,
         "balancing_end_mass_kg": dist.balancing_end_mass(f_e_mean),
-        "max_abs_growth_rate_1_s": float(np.max(np.abs(gamma))),
-        "max_abs_epsilon_i": float(np.max(np.abs(eps))),
+        "max_abs_growth_rate_1_s": float(np.max(np.abs(c["growth_rate_1_s"]))),
+        "max_abs_epsilon_i": float(np.max(np.abs(c["epsilon_i"]))),
     }
 
 

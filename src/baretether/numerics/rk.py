@@ -109,20 +109,27 @@ def error_ratio(err: np.ndarray, scale: np.ndarray, block: int) -> float:
     """The step's error against its tolerance, ≤ 1 to accept: the largest, over consecutive
     blocks of ``block`` components of ``err`` (as many blocks as ``scale`` has), of the block's
     Euclidean norm over its scale (block 1: the componentwise max norm of Hairer et al. §II.4;
-    block 3: a vector's length, frame-independent)."""
+    block 3: a vector's length, frame-independent). NaN when any block is NaN (a state gone
+    bad must be rejected, not hidden by the max)."""
     ratio = 0.0
     for b in range(scale.size):
         s = 0.0
         for i in range(b * block, (b + 1) * block):
             s += err[i] * err[i]
-        ratio = max(ratio, math.sqrt(s) / scale[b])
+        r = math.sqrt(s) / scale[b]
+        if math.isnan(r):
+            return math.nan
+        ratio = max(ratio, r)
     return ratio
 
 
 @njit
 def step_factor(ratio: float, exponent: float) -> float:
     """The factor on the next step: 0.9 ratio^exponent (exponent −1/(q+1) for an error of
-    order q), kept within [0.2, 5] (Hairer et al., eq. II.4.13); 5 for an error of 0."""
+    order q), kept within [0.2, 5] (Hairer et al., eq. II.4.13); 5 for an error of 0, 0.2 for a
+    NaN error."""
+    if math.isnan(ratio):
+        return 0.2
     if ratio <= 0.0:
         return 5.0
     return min(5.0, max(0.2, 0.9 * ratio**exponent))

@@ -68,6 +68,7 @@ from baretether.constants import (
     VACUUM_PERMITTIVITY_F_M,
 )
 from baretether.jit import njit
+from baretether.names import CURRENT_MODELS
 from baretether.physics.emission import NO_COATING, Coating
 from baretether.physics.laframboise import (
     CURRENT_AT_ETA_25,
@@ -77,7 +78,6 @@ from baretether.physics.oml import thrust_profile
 from baretether.physics.oml_table import lookup_circuit, lookup_emitting, lookup_oml, oml_table
 from baretether.physics.plasma import DEFAULT_ANODE_RADIUS_M, DEFAULT_ELECTRON_TEMPERATURE_K
 
-CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated", "lwt")
 MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED, MODEL_LWT = range(5)
 OXYGEN_ION_MASS_KG = 16.0 * ATOMIC_MASS_KG
 """O⁺, the dominant ion of the F region and the topside (the default ion mass)."""

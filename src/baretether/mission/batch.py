@@ -1,11 +1,12 @@
-"""Scans and Monte Carlo: the cases of a batch and its statistics.
+"""The one batch engine (scans, Monte Carlo): the cases, their seeds, running them, statistics.
 
-A case is the mission plus ``--set`` overrides: a grid (:func:`grid_cases`, from ranges read by
-:func:`parse_range`) or draws from the mission's ``[uncertainty]`` (:func:`montecarlo_cases`).
-Running them over an executor and writing the batch folder is
-:func:`baretether.io.runs.run_cases` (a case is written as soon as it finishes, so an
-interrupted batch resumes); :func:`prewarm` builds the base mission's environment caches once
-before the cases start, so no worker rebuilds them.
+A case is the base mission plus the overrides that define it: a grid (:func:`grid_cases`, from
+ranges read by :func:`parse_range`) or draws from the mission's ``[uncertainty]``
+(:func:`montecarlo_cases`). :func:`run_cases` runs them here or on any
+``concurrent.futures.Executor`` (a process pool, a Dask client's) and hands each outcome, in
+this process, to the caller as soon as it finishes (the API writes it at once through
+:mod:`baretether.io.runs`, so an interrupted batch resumes); :func:`prewarm` builds the base
+mission's environment caches once before the cases start, so no worker rebuilds them.
 """
 
 from __future__ import annotations
@@ -13,14 +14,15 @@ from __future__ import annotations
 import itertools
 import math
 import zlib
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
 from typing import Any
 
 import numpy as np
 
-from baretether.config import Mission
+from baretether.config import Mission, with_overrides
 
 ROW_KEYS = (
     "deorbit_time_days",
@@ -66,17 +68,18 @@ def parse_range(spec: str) -> tuple[str, list[float]]:
     return key.strip(), [start + k * step for k in range(n)]
 
 
-def grid_cases(base: Iterable[str], params: list[tuple[str, list[float]]]) -> list[Case]:
-    """The one- or two-parameter grid (cartesian product) of ``params``."""
+def grid_cases(params: list[tuple[str, list[float]]]) -> list[Case]:
+    """The one- or two-parameter grid (cartesian product) of ``params``; each case's overrides
+    are its grid values only (the base mission carries the rest)."""
     keys = [k for k, _ in params]
     cases = []
     for index, values in enumerate(itertools.product(*(v for _, v in params))):
-        overrides = tuple(base) + tuple(f"{k}={v!r}" for k, v in zip(keys, values, strict=True))
+        overrides = tuple(f"{k}={v!r}" for k, v in zip(keys, values, strict=True))
         cases.append(Case(index, overrides, dict(zip(keys, values, strict=True))))
     return cases
 
 
-def montecarlo_cases(mission: Mission, base: Iterable[str], samples: int) -> list[Case]:
+def montecarlo_cases(mission: Mission, samples: int) -> list[Case]:
     """``samples`` cases drawn from the mission's ``[uncertainty]`` with its seed.
 
     Each (case, key) pair has its own stream, seeded by (seed, case index, a hash of the key):
@@ -88,7 +91,7 @@ def montecarlo_cases(mission: Mission, base: Iterable[str], samples: int) -> lis
     cases = []
     for index in range(samples):
         inputs = {key: _draw(dist, _stream(seed, index, key)) for key, dist in vary.items()}
-        overrides = tuple(base) + tuple(_override(k, v) for k, v in inputs.items())
+        overrides = tuple(_override(k, v) for k, v in inputs.items())
         cases.append(Case(index, overrides, {k: _plain(v) for k, v in inputs.items()}))
     return cases
 
@@ -137,6 +140,65 @@ def _override(key: str, value: Any) -> str:
 
 def _plain(value: Any) -> Any:
     return value.isoformat() if isinstance(value, datetime) else float(value)
+
+
+@dataclass(frozen=True)
+class CaseOutcome:
+    """A finished case: its table row (inputs and key numbers) and, when kept, its history."""
+
+    case: Case
+    row: dict[str, Any]
+    history: dict[str, np.ndarray] | None
+
+
+def case_mission(mission: Mission, case: Case) -> Mission:
+    """The mission of one case: the base mission with the case's overrides (validated)."""
+    return with_overrides(mission, case.overrides, source=f"case {case.index}")
+
+
+def check_cases(mission: Mission, cases: Iterable[Case]) -> None:
+    """Validate the cases' missions (a MissionError names the first bad one) before any runs."""
+    for case in cases:
+        case_mission(mission, case)
+
+
+def run_case(mission: Mission, case: Case, keep_history: bool = False) -> CaseOutcome:
+    """Deorbit one case of the base ``mission``. A plain top-level function of picklable
+    arguments, so it runs on process pools and Dask workers."""
+    from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.summary import deorbit_summary
+
+    m = case_mission(mission, case)
+    result = run_deorbit(m)
+    summary = deorbit_summary(m, result)
+    row = {"case": case.index, **case.inputs}
+    row.update({k: summary[k] for k in ROW_KEYS})
+    return CaseOutcome(case, row, result.columns if keep_history else None)
+
+
+def run_cases(
+    mission: Mission,
+    cases: Iterable[Case],
+    executor: Executor | None,
+    done: Callable[[CaseOutcome], None],
+    keep_histories: bool = False,
+) -> None:
+    """Run ``cases`` here (``executor`` None: one after the other) or on the executor, calling
+    ``done`` in this process with each outcome as it finishes. A Ctrl-C cancels the cases not
+    started and is re-raised: every case already handed to ``done`` is kept."""
+    cases = list(cases)
+    if executor is None:
+        for case in cases:
+            done(run_case(mission, case, keep_histories))
+        return
+    futures = [executor.submit(run_case, mission, case, keep_histories) for case in cases]
+    try:
+        for future in as_completed(futures):
+            done(future.result())
+    except KeyboardInterrupt:
+        for future in futures:
+            future.cancel()
+        raise
 
 
 def prewarm(mission: Mission) -> None:

@@ -1,0 +1,33 @@
+"""The schema's building blocks: a field with its unit and doc, and the strict section base."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+def field(default: Any = ..., *, unit: str = "", doc: str = "", **constraints: Any) -> Any:
+    """A schema field with its unit (shown by ``baretether validate``) and its documentation."""
+    return Field(default, description=doc, json_schema_extra={"unit": unit}, **constraints)
+
+
+class Section(BaseModel):
+    """A mission file section: unknown keys, wrong types and non-finite numbers are errors; the
+    models are frozen (a validated mission cannot be changed behind its checks: derive a new one
+    with ``model_copy(update=...)`` or :func:`baretether.config.with_overrides`)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
+
+
+def section_model_of(annotation: Any) -> type[BaseModel] | None:
+    """The pydantic model (a mission section) inside a field's annotation (``X | None``,
+    ``dict[str, X]``, ...), or None: the schema walk of error locations, ``show`` and the web
+    form."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()):
+        found = section_model_of(arg)
+        if found is not None:
+            return found
+    return None

@@ -1,0 +1,141 @@
+"""The whole mission: its sections and the checks across them (validation only: nothing is read
+from files here; :func:`baretether.config.resolve` does that)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from baretether.config.circuit import Circuit, Coating
+from baretether.config.fields import section_model_of
+from baretether.config.models import Models
+from baretether.config.numerics import Numerics
+from baretether.config.orbit import Orbit
+from baretether.config.sections import Epoch, Masses, OtherSystems, Satellite, Tether
+from baretether.config.study import Optimization, Uncertainty
+
+
+class Mission(BaseModel):
+    """A whole mission file: every default filled in, every range checked. The missions the
+    loaders return (:func:`baretether.config.mission_from_toml` and the others) are also
+    resolved (:func:`baretether.config.resolve`): an orbit given by a TLE or a state vector has
+    its elements and epoch, and the files it names have been read and checked."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
+
+    satellite: Satellite
+    tether: Tether
+    orbit: Orbit
+    epoch: Epoch = Field(default_factory=Epoch)
+    models: Models = Field(default_factory=Models)
+    circuit: Circuit = Field(default_factory=Circuit)
+    coating: Coating = Field(default_factory=Coating)
+    numerics: Numerics = Field(default_factory=Numerics)
+    other_systems: OtherSystems = Field(default_factory=OtherSystems)
+    optimization: Optimization = Field(default_factory=Optimization)
+    masses: Masses = Field(default_factory=Masses)  # type: ignore[valid-type]
+    uncertainty: Uncertainty = Field(default_factory=Uncertainty)
+
+    @model_validator(mode="after")
+    def _check(self) -> Mission:
+        source = self.orbit.start_source
+        if self.epoch.start is None and source in (None, "state"):
+            if source == "state":
+                raise ValueError("epoch.start is missing: a state vector needs its date")
+            raise ValueError("epoch.start is missing (it may be left out with orbit.tle)")
+        self._check_electrical()
+        self._check_uncertainty_keys()
+        if source is None:
+            self.check_with_elements()
+        return self
+
+    def _check_uncertainty_keys(self) -> None:
+        for key in self.uncertainty.vary:
+            section, _, name = key.partition(".")
+            model = type(self).model_fields.get(section)
+            if (
+                not name
+                or section == "uncertainty"
+                or (
+                    model is not None
+                    and name not in section_model_of(model.annotation).model_fields
+                )
+            ):
+                raise ValueError(f"uncertainty.vary: {key!r} is not a mission key (section.key)")
+
+    def check_with_elements(self) -> None:
+        """The checks that need the initial elements (after :func:`baretether.config.resolve`
+        for an orbit given by a TLE or a state vector)."""
+        target = self.orbit.target_altitude_km
+        if target is not None and target <= self.orbit.initial_altitude_km:
+            raise ValueError(
+                f"orbit.target_altitude_km = {target} km must be above the initial altitude "
+                f"({self.orbit.initial_altitude_km:g} km)"
+            )
+
+    def optimization_grid_problem(self) -> str | None:
+        """What makes the optimization grid impossible (a thickness above a width), or None.
+        Only the optimization uses the grid, so only it refuses a mission for it."""
+        opt = self.optimization
+        widths = (
+            opt.width_cm.values()
+            if "width" in opt.parameters and opt.width_cm
+            else [self.tether.width_cm]
+        )
+        thicknesses = (
+            opt.thickness_um.values()
+            if "thickness" in opt.parameters and opt.thickness_um
+            else [self.tether.thickness_um]
+        )
+        if max(thicknesses) * 1e-6 > min(widths) * 1e-2:
+            return (
+                f"optimization: the grid has a thickness {max(thicknesses)} µm larger than a "
+                f"width {min(widths)} cm (a tape is thinner than it is wide)"
+            )
+        return None
+
+    def _check_electrical(self) -> None:
+        """Combinations of current model, cathodes and circuit that are not (yet) possible."""
+        current, t, c = self.models.current, self.tether, self.circuit
+        if t.hollow_cathodes == 0 and current != "lwt":
+            raise ValueError(
+                f"tether.hollow_cathodes = 0 needs models.current = 'lwt' (a floating tether "
+                f"emits through its coating); models.current is {current!r}: give 1 or 2"
+            )
+        emitting = current == "lwt" or self.models.ion_collection
+        if emitting and c.element == "power-supply":
+            raise ValueError(
+                "circuit.element = 'power-supply' is not yet supported with models.current = "
+                "'lwt' or models.ion_collection = true: use 'none' or 'resistor'"
+            )
+        if emitting and (t.insulated_length_km > 0 or c.max_current_A is not None):
+            raise ValueError(
+                "tether.insulated_length_km and circuit.max_current_A are not yet supported with "
+                "models.current = 'lwt' or models.ion_collection = true: give 0 and no cap"
+            )
+        target = self.orbit.target_altitude_km
+        if (target is not None or c.keep_altitude_km is not None) and c.mode != "active":
+            raise ValueError(
+                "orbit.target_altitude_km and circuit.keep_altitude_km go with circuit.mode = "
+                "'active' (a passive tether only descends)"
+            )
+        if c.mode == "active":
+            if current not in ("oml", "beyond-oml"):
+                raise ValueError(
+                    f"circuit.mode = 'active' goes with models.current = 'oml' or 'beyond-oml' "
+                    f"(not {current!r})"
+                )
+            if t.insulated_length_km > 0 or c.max_current_A is not None or emitting:
+                raise ValueError(
+                    "circuit.mode = 'active' does not yet take tether.insulated_length_km, "
+                    "circuit.max_current_A or models.ion_collection"
+                )
+            if self.numerics.integrator != "dromo":
+                raise ValueError(
+                    "circuit.mode = 'active' needs numerics.integrator = 'dromo' (the averaged "
+                    "model follows a decaying orbit only)"
+                )
+        if emitting and current not in ("oml", "lwt"):
+            raise ValueError(
+                f"models.ion_collection = true goes with models.current = 'oml' or 'lwt' "
+                f"(not {current!r})"
+            )

@@ -1,0 +1,155 @@
+"""Which environment and current models a mission uses, and the solar activity they see."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import ValidationInfo, field_validator, model_validator
+
+from baretether.config.fields import Section, field
+from baretether.environment.solar_levels import SOLAR_LEVELS, SolarActivity
+from baretether.names import CURRENT_MODELS, DEBRIS_MODELS, MAGNETIC_MODELS, TOPSIDE_MODELS
+from baretether.physics.plasma import DEFAULT_ELECTRON_TEMPERATURE_K, DEFAULT_ION_TEMPERATURE_K
+
+
+class Models(Section):
+    """Which environment and current models to use, and the solar activity they see."""
+
+    magnetic: Literal[MAGNETIC_MODELS] = field(  # type: ignore[valid-type]
+        "igrf", doc="Geomagnetic field model (manual §0.4.2.1; IGRF-14 from ppigrf)"
+    )
+    current: Literal[CURRENT_MODELS] = field(  # type: ignore[valid-type]
+        "oml",
+        doc="Tether current model (manual §0.4.3; 'lwt': a low-work-function coated tape that "
+        "emits electrons, BETsMA v2.0)",
+    )
+    ion_collection: bool = field(
+        False, doc="OML ion collection on the cathodic segment (physics-notes §8)"
+    )
+    ion_mass_amu: float = field(
+        16.0, unit="u", doc="Ion mass for ion collection (default O⁺)", ge=1.0, le=300.0
+    )
+    debris: Literal[DEBRIS_MODELS] = field(  # type: ignore[valid-type]
+        "nasa91", doc="Debris/meteoroid flux model (physics-notes §3)"
+    )
+    debris_table: str | None = field(
+        None,
+        doc="Flux table for debris = 'table' (CSV, or a manifest of MASTER-8 files), or the "
+        "(n0, n1, δ*, F*) table for 'power-law' (without one: fitted to NASA-91)",
+    )
+    drag: bool = field(True, doc="Air drag on satellite and tether (manual eq. 12)")
+    j2: bool = field(True, doc="J2 perturbation (manual eq. 13)")
+    solar_activity: Literal["record", "low", "mean", "high"] | None = field(
+        None,
+        doc="'record' (default: the recorded daily indices, then predictions, then a synthetic "
+        "cycle) or a constant named level (see baretether.environment.solar)",
+    )
+    f107: float | None = field(
+        None,
+        unit="sfu",
+        doc="Daily F10.7 solar flux (with ap, instead of solar_activity)",
+        ge=50.0,
+        le=400.0,
+    )
+    f107a: float | None = field(
+        None, unit="sfu", doc="81-day average F10.7; default: f107", ge=50.0, le=400.0
+    )
+    ap: float | None = field(None, doc="Daily Ap geomagnetic index (with f107)", ge=0.0, le=400.0)
+    debris_flux_scale: float = field(
+        1.0, doc="Factor on the debris/meteoroid flux (Monte Carlo uncertainty)", ge=0.0, le=100.0
+    )
+    solar_flux_scale: float = field(
+        1.0, doc="Factor on every F10.7 (Monte Carlo uncertainty)", gt=0.0, le=5.0
+    )
+    space_weather_file: str | None = field(
+        None,
+        doc="A newer CelesTrak space-weather file (SW-All.txt or SW-All.csv) for the record "
+        "(default: the copy shipped with the package)",
+    )
+    topside: Literal[TOPSIDE_MODELS] = field(  # type: ignore[valid-type]
+        "iri", doc="Ionosphere topside: IRI-2016's formula on PyIRI's peak, or PyIRI's own"
+    )
+    electron_temperature_K: float = field(
+        DEFAULT_ELECTRON_TEMPERATURE_K,
+        unit="K",
+        doc="T_e for beyond-oml and insulated (PyIRI has none; see physics.plasma)",
+        ge=100.0,
+        le=20000.0,
+    )
+    ion_temperature_K: float = field(
+        DEFAULT_ION_TEMPERATURE_K,
+        unit="K",
+        doc="T_i (reported; see physics.plasma)",
+        ge=100.0,
+        le=20000.0,
+    )
+
+    @field_validator("debris_table", "space_weather_file")
+    @classmethod
+    def _resolve_table(cls, value: str | None, info: ValidationInfo) -> str | None:
+        if value is None:
+            return None
+        base = (info.context or {}).get("base_dir")
+        path = Path(value).expanduser()
+        if not path.is_absolute() and base is not None:
+            path = Path(base) / path
+        return str(path.resolve())
+
+    @model_validator(mode="after")
+    def _check(self) -> Models:
+        uses_table = self.debris.startswith("table")
+        takes_table = uses_table or self.debris.startswith("power-law")
+        if uses_table and self.debris_table is None:
+            raise ValueError(f"debris = {self.debris!r} needs debris_table (a file path)")
+        if not takes_table and self.debris_table is not None:
+            raise ValueError(
+                f"debris_table is used only with debris = 'table' or 'power-law' "
+                f"(not {self.debris!r})"
+            )
+        numeric = [k for k in ("f107", "f107a", "ap") if getattr(self, k) is not None]
+        if self.space_weather_file is not None and (
+            numeric or self.solar_activity not in (None, "record")
+        ):
+            raise ValueError(
+                "space_weather_file is the record's source: it goes with solar_activity = "
+                "'record' (the default), not with a named level or f107/ap"
+            )
+        if numeric and self.solar_activity is not None:
+            raise ValueError(
+                f"give either solar_activity = {self.solar_activity!r} or {', '.join(numeric)}, "
+                "not both"
+            )
+        if numeric and (self.f107 is None or self.ap is None):
+            raise ValueError("f107 and ap go together: give both (f107a is optional)")
+        return self
+
+    @property
+    def uses_record(self) -> bool:
+        """The indices come from the space-weather record (no constant level, no f107/ap)."""
+        return self.f107 is None and self.solar_activity in (None, "record")
+
+    @property
+    def solar_description(self) -> str:
+        """How the solar activity was chosen, in words (for summaries)."""
+        if self.uses_record:
+            scale = f" × {self.solar_flux_scale:g}" if self.solar_flux_scale != 1.0 else ""
+            return "record" + scale
+        s = self.solar
+        name = f"{self.solar_activity!r} level" if self.solar_activity else "explicit"
+        return f"constant, {name}: F10.7 {s.f107:g}, F10.7a {s.f107a:g}, Ap {s.ap:g}"
+
+    @property
+    def solar(self) -> SolarActivity:
+        """The constant indices: the named level's, or the given f107/f107a/ap
+        (× solar_flux_scale). With the record, see :mod:`baretether.environment.solar`."""
+        if self.f107 is not None and self.ap is not None:
+            f107a = self.f107a if self.f107a is not None else self.f107
+            level = SolarActivity(f107=self.f107, f107a=f107a, ap=self.ap)
+        else:
+            name = self.solar_activity if self.solar_activity != "record" else None
+            if name is None:
+                raise ValueError("the record has no single constant level")
+            level = SOLAR_LEVELS[name]
+        k = self.solar_flux_scale
+        return SolarActivity(f107=k * level.f107, f107a=k * level.f107a, ap=level.ap)

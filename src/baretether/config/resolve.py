@@ -1,0 +1,150 @@
+"""Resolution: what a validated mission names, read and converted, into a new Mission.
+
+Validation (the schema, :mod:`baretether.config.mission`) checks what the mission file says and
+reads nothing. :func:`resolve` then does the work that needs files, SGP4 or a frame conversion:
+
+- the orbit: a TLE (given, or from a catalogue file) is propagated by SGP4 to the epoch (which
+  defaults to the TLE's), a state vector (GEI/TEME, or Earth-fixed turned to GEI) becomes the
+  initial elements; the checks that need the elements run then;
+- the files: the debris table and a user's space-weather file must be readable, and the
+  space-weather file is parsed (its span bounds the epoch);
+- the epoch against the solar-activity record's span.
+
+It never changes the mission it is given: it returns a new one (``model_copy(update=...)``).
+Errors come out as :class:`~baretether.errors.MissionError` naming the field.
+"""
+
+from __future__ import annotations
+
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+from baretether.config.mission import Mission
+from baretether.config.orbit import Orbit
+from baretether.environment.solar_levels import SpaceWeatherError, record_span
+from baretether.errors import MissionError, Problem
+
+
+def resolve(mission: Mission, source: str = "<mission>") -> Mission:
+    """The mission with its orbit's elements and epoch derived and its files checked (module
+    doc); ``source`` names the mission in error messages."""
+    try:
+        mission = _resolve_orbit(mission)
+        mission.check_with_elements()
+    except _FieldError as exc:
+        raise MissionError(source, [Problem(exc.field, exc.message)]) from None
+    except ValueError as exc:
+        raise MissionError(source, [Problem("orbit", str(exc))]) from None
+    problems = _file_problems(mission)
+    if not problems:
+        problems = _solar_span_problems(mission)
+    if problems:
+        raise MissionError(source, problems)
+    return mission
+
+
+class _FieldError(ValueError):
+    def __init__(self, field: str, message: str):
+        super().__init__(message)
+        self.field, self.message = field, message
+
+
+def _resolve_orbit(mission: Mission) -> Mission:
+    """The epoch and the initial elements of an orbit given by a TLE or a state vector (SGP4 to
+    the epoch; TEME used as the project's GEI, see :mod:`baretether.tle`)."""
+    orbit, source = mission.orbit, mission.orbit.start_source
+    if source is None:
+        return mission
+    if source == "state":
+        r = [1e3 * x for x in orbit.position_km or ()]
+        v = [1e3 * x for x in orbit.velocity_km_s or ()]
+        start = mission.epoch.start
+        assert start is not None  # the schema requires it with a state vector
+        if orbit.state_frame == "ecef":
+            r, v = earth_fixed_to_gei(r, v, start)
+        return mission.model_copy(update={"orbit": _with_state(orbit, r, v, "position_km")})
+    from baretether.tle import parse_tle, read_tle_file, teme_state
+
+    try:
+        if source == "tle":
+            tle = parse_tle(orbit.tle or [])
+        else:
+            tle = read_tle_file(orbit.tle_file or "", orbit.norad_id and str(orbit.norad_id))
+    except ValueError as exc:
+        raise _FieldError(f"orbit.{source}", str(exc)) from None
+    epoch = mission.epoch
+    if epoch.start is None:
+        epoch = epoch.model_copy(update={"start": tle.epoch})
+    assert epoch.start is not None
+    try:
+        r, v = teme_state(tle, epoch.start)
+    except ValueError as exc:
+        raise _FieldError(f"orbit.{source}", str(exc)) from None
+    # the resolved mission carries the TLE itself (a run folder needs no catalogue file)
+    carried = orbit.model_copy(update={"tle": [tle.line1, tle.line2], "tle_file": None,
+                                       "norad_id": None})  # fmt: skip
+    return mission.model_copy(
+        update={"orbit": _with_state(carried, r, v, f"orbit.{source}"), "epoch": epoch}
+    )
+
+
+def _with_state(orbit: Orbit, r: Any, v: Any, field: str) -> Orbit:
+    try:
+        return orbit.with_state(r, v)
+    except ValueError as exc:
+        raise _FieldError(field if field.startswith("orbit.") else "orbit", str(exc)) from None
+
+
+def earth_fixed_to_gei(r: list[float], v: list[float], when: datetime) -> tuple[Any, Any]:
+    """An Earth-fixed state at ``when`` in GEI: r = R₃(−θ) r_E, v = R₃(−θ)(v_E + ω_E × r_E)."""
+    import numpy as np
+
+    from baretether.constants import EARTH_ROTATION_RAD_S
+    from baretether.environment.time import ecef_to_gei, seconds_since_j2000
+
+    t = seconds_since_j2000(when)
+    r_e, v_e = np.asarray(r, dtype=float), np.asarray(v, dtype=float)
+    v_inertial = v_e + np.cross([0.0, 0.0, EARTH_ROTATION_RAD_S], r_e)
+    return np.asarray(ecef_to_gei(r_e, t)), np.asarray(ecef_to_gei(v_inertial, t))
+
+
+def _file_problems(mission: Mission) -> list[Problem]:
+    models = mission.models
+    problems = []
+    for name in ("debris_table", "space_weather_file"):
+        path = getattr(models, name)
+        if path is not None and not Path(path).is_file():
+            problems.append(Problem(f"models.{name}", "is not a readable file", path, True))
+    return problems
+
+
+def _solar_span_problems(mission: Mission) -> list[Problem]:
+    """With the record, the epoch must lie in the span of the record + predictions + synthetic
+    cycle; a user's space-weather file is read (and checked) here."""
+    models = mission.models
+    if not models.uses_record:
+        return []
+    first, last = record_span()
+    if models.space_weather_file is not None:
+        from baretether.environment.solar import drivers_from_record_file
+
+        try:
+            drivers = drivers_from_record_file(models.space_weather_file)
+        except SpaceWeatherError as exc:
+            return [Problem("models.space_weather_file", str(exc))]
+        first = drivers.first_day
+    start = mission.epoch.start
+    assert start is not None
+    day = start.date()
+    if first <= day <= last:
+        return []
+    return [
+        Problem(
+            "epoch.start",
+            f"{day.isoformat()} is outside the solar-activity record's span "
+            f"({first.isoformat()} to {last.isoformat()}: observed, predicted, then the "
+            "synthetic cycle); give models.solar_activity = 'mean' (or 'low', 'high') or "
+            "explicit models.f107 and models.ap for this epoch",
+        )
+    ]

@@ -1,0 +1,142 @@
+"""Loading, overrides and writing: TOML text or a file in, a validated and resolved Mission out,
+and back."""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+from pydantic import ValidationError
+
+from baretether.config.messages import problem_of
+from baretether.config.mission import Mission
+from baretether.config.numerics import INTEGRATOR_DEFAULTS
+from baretether.config.orbit import ORBIT_ELEMENT_FIELDS
+from baretether.config.resolve import resolve
+from baretether.errors import MissionError, Problem
+
+
+def load_mission(path: str | Path, overrides: Iterable[str] = ()) -> Mission:
+    """Read, override and validate a mission file; any user error is a :class:`MissionError`."""
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark is not an error
+    except FileNotFoundError:
+        raise MissionError(source, [Problem("", "file not found")]) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MissionError(source, [Problem("", f"cannot be read ({exc})")]) from None
+    return mission_from_toml(text, source=source, overrides=overrides, base_dir=path.parent)
+
+
+def mission_from_toml(
+    text: str,
+    *,
+    source: str = "<string>",
+    overrides: Iterable[str] = (),
+    base_dir: str | Path | None = None,
+) -> Mission:
+    """Validate a mission given as TOML text (see :func:`load_mission`)."""
+    try:
+        data = tomllib.loads(text.removeprefix("\ufeff"))
+    except tomllib.TOMLDecodeError as exc:
+        raise MissionError(source, [Problem("", f"is not valid TOML: {exc}")]) from None
+    data = apply_overrides(data, overrides)
+    return mission_from_dict(data, source=source, base_dir=base_dir)
+
+
+def mission_from_dict(
+    data: Mapping[str, Any], *, source: str = "<dict>", base_dir: str | Path | None = None
+) -> Mission:
+    """Validate a mission given as nested dictionaries (the parsed TOML), then resolve it
+    (:func:`baretether.config.resolve`: TLEs, state vectors and files)."""
+    context = {"base_dir": str(base_dir) if base_dir is not None else None}
+    try:
+        mission = Mission.model_validate(data, context=context)
+    except ValidationError as exc:
+        raise MissionError(source, [problem_of(err) for err in exc.errors()]) from None
+    return resolve(mission, source)
+
+
+def with_overrides(mission: Mission, overrides: Iterable[str], source: str = "--set") -> Mission:
+    """A new mission: ``mission`` with each ``section.key=value`` override, validated and
+    resolved again (the mission itself is not changed). No overrides: the mission itself."""
+    overrides = list(overrides)
+    if not overrides:
+        return mission
+    return mission_from_dict(apply_overrides(mission_to_dict(mission), overrides), source=source)
+
+
+def parse_override(item: str) -> tuple[list[str], Any]:
+    """Split ``section.key=value`` into its key path and a TOML-typed value.
+
+    The value is read as a TOML value (``3.5``, ``true``, ``[\"length\"]``,
+    ``2013-01-01T00:00:00Z``); anything that is not valid TOML is taken as a bare string
+    (``models.debris=nasa91``).
+    """
+    key, sep, raw = item.partition("=")
+    path = [part.strip() for part in key.split(".")]
+    if not sep or len(path) < 2 or not all(path):
+        raise MissionError(
+            "--set",
+            [
+                Problem(
+                    key.strip(),
+                    "must look like section.key=value (e.g. tether.length_km=3)",
+                    item,
+                    True,
+                )
+            ],
+        )
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return path, value
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
+    """A copy of ``data`` with each ``section.key=value`` override set (validated later)."""
+    result = _deep_copy(data)
+    for item in overrides:
+        path, value = parse_override(item)
+        node: dict[str, Any] = result
+        for depth, part in enumerate(path[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                where = ".".join(path[: depth + 1])
+                raise MissionError(
+                    "--set", [Problem(where, "is a value, not a section", child, True)]
+                )
+            node = child
+        node[path[-1]] = value
+    return result
+
+
+def mission_to_dict(mission: Mission) -> dict[str, Any]:
+    """The resolved mission as plain TOML-ready dictionaries (None fields left out; an orbit
+    given by a TLE or a state vector keeps it, not the elements derived from it)."""
+    data = mission.model_dump(mode="python", exclude_none=True)
+    for name in INTEGRATOR_DEFAULTS:  # a default follows the integrator (one override away)
+        if mission.numerics.is_default(name):
+            data["numerics"].pop(name, None)
+    if mission.orbit.start_source is not None:
+        for name in ORBIT_ELEMENT_FIELDS:
+            data["orbit"].pop(name, None)
+    if mission.orbit.start_source != "state":
+        data["orbit"].pop("state_frame", None)
+    return data
+
+
+def mission_to_toml(mission: Mission) -> str:
+    """The resolved mission as a TOML document that loads back to an equal mission."""
+    header = "# baretether mission, resolved\n\n"
+    return header + tomli_w.dumps(mission_to_dict(mission))
+
+
+def _deep_copy(data: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: _deep_copy(v) if isinstance(v, Mapping) else v for k, v in data.items()}
