@@ -166,8 +166,8 @@ def test_each_case_draw_is_independent_of_the_sample_size() -> None:
     """Issue 18, defect 2: per-case streams, so the first cases of a 12-sample draw are those of
     a 4-sample draw (the old shared stream shifted them), and adding a key shifts nothing."""
     mission = mission_from_toml(TEXT)
-    small = sc.montecarlo_cases(mission, BASE, 4)
-    large = sc.montecarlo_cases(mission, BASE, 12)
+    small = sc.montecarlo_cases(mission, 4)
+    large = sc.montecarlo_cases(mission, 12)
     assert [c.inputs for c in small] == [c.inputs for c in large[:4]]
     assert len({tuple(c.inputs.values()) for c in large}) == 12  # distinct draws
 
