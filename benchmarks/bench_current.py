@@ -50,10 +50,10 @@ def _lookup_only(E, n, tables, h_eff, sigma, length, drop) -> float:
         total += lookup_oml(
             tables.oml_anodic,
             tables.oml_root,
-            g[0],
-            g[1],
-            g[2],
-            g[3],
+            g.x0,
+            g.dx,
+            g.z0,
+            g.dz,
             length / L_star,
             drop / (E[k] * L_star),
         )[0]

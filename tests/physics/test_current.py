@@ -170,7 +170,7 @@ def test_with_tape_keeps_every_other_field() -> None:
     from baretether.physics.current import MODEL_OML, tether_circuit, with_tape
 
     c = tether_circuit("beyond-oml", TAPE, Contactor(2, 33.0), insulated_length_m=12.0)
-    d = with_tape(c, MODEL_OML, 100.0, 2e-5, 3e-7)
-    changed = {"model", "bare_length_m", "h_eff_m", "area_m2"}
-    assert (d.model, d.bare_length_m, d.h_eff_m, d.area_m2) == (MODEL_OML, 100.0, 2e-5, 3e-7)
-    assert all(getattr(d, f) == getattr(c, f) for f in c._fields if f not in changed)
+    tape = c.tape._replace(bare_length_m=100.0, h_eff_m=2e-5, area_m2=3e-7)
+    d = with_tape(c, MODEL_OML, tape)
+    assert (d.model, d.tape) == (MODEL_OML, tape)
+    assert all(getattr(d, f) == getattr(c, f) for f in c._fields if f not in ("model", "tape"))

@@ -47,6 +47,7 @@ from baretether.mission.sampling import orbit_day_samples
 from baretether.physics.current import (
     MODEL_OML,
     CurrentTables,
+    TapeInputs,
     TetherCircuit,
     characteristic_length,
     current_tables,
@@ -137,12 +138,25 @@ def mean_power_factor(
     out = np.zeros((lengths.size, n_alt))
     for p in range(lengths.size):
         L, h = lengths[p], thicknesses[p]
-        bare = L - circuit.insulated_length_m
+        base = circuit.tape
+        bare = L - base.insulated_length_m
         if bare <= 0.0:
             continue
-        area = circuit.width_m * h
-        tape = with_tape(circuit, MODEL_OML, bare, h, area)
-        sigma_A = circuit.conductivity_S_m * area
+        area = base.width_m * h
+        tape = with_tape(
+            circuit,
+            MODEL_OML,
+            TapeInputs(
+                bare_length_m=bare,
+                insulated_length_m=base.insulated_length_m,
+                width_m=base.width_m,
+                h_eff_m=h,
+                area_m2=area,
+                perimeter_m=base.perimeter_m,
+                conductivity_S_m=base.conductivity_S_m,
+            ),
+        )
+        sigma_A = base.conductivity_S_m * area
         for a in range(n_alt):
             acc = 0.0
             for j in range(n_s):

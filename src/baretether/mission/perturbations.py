@@ -116,7 +116,7 @@ def _coating_emission(
     lit = 2.0 / math.pi * math.sqrt(max(1.0 - cos_psi * cos_psi, 0.0)) if sunlit else 0.0
     temperature = tape_temperature(circuit.coating, lit, cos_psi, rn, au)
     emission = emission_per_length(
-        circuit.coating, circuit.width_m, circuit.perimeter_m, temperature, lit, au
+        circuit.coating, circuit.tape.width_m, circuit.tape.perimeter_m, temperature, lit, au
     )
     return temperature, emission
 

@@ -1,0 +1,100 @@
+"""The one current kernel: which model a state needs, and the cached tables it reads.
+
+:func:`tether_current_kernel` is the only place where the current is computed: the propagators,
+the averaged model, the optimization module and the tests all call it (the friendly
+:func:`baretether.physics.current.tether_current` wraps it for scalar use).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+
+from baretether.jit import njit
+from baretether.physics.current.inputs import (
+    MODEL_INSULATED,
+    MODEL_LWT,
+    MODEL_SHORT,
+    CurrentState,
+    CurrentTables,
+    OMLGrid,
+    TetherCircuit,
+    no_current,
+)
+from baretether.physics.current.models import (
+    bare_tape_current,
+    characteristic_length,
+    emitting_current,
+    insulated_current,
+    oml_efficiency,
+    passive_load,
+    short_circuit_current,
+    thrust_current,
+)
+from baretether.physics.laframboise import CURRENT_AT_ETA_25, oml_reduction_factors
+from baretether.physics.oml_table import oml_table
+
+
+@njit(cache=True)
+def tether_current_kernel(
+    E_m: float,
+    n_e: float,
+    B_T: float,
+    circuit: TetherCircuit,
+    tables: CurrentTables,
+    emitter_on: float,
+    emission_A_m: float,
+) -> CurrentState:
+    """The tether's current for motional field E_m [V/m] (along u_t), electron density n_e
+    [m⁻³], field magnitude B_T [T] (``insulated`` only) and, for ``lwt``, the coating's emission
+    per unit length [A/m] (:func:`baretether.physics.emission.emission_per_length`). Never NaN
+    for finite inputs."""
+    G = oml_efficiency(circuit, tables, n_e)
+    E = abs(E_m)
+    tape = circuit.tape
+    L_star = characteristic_length(E, n_e, tape.h_eff_m, tape.conductivity_S_m, G)
+    collects = E > 0.0 and n_e > 0.0 and math.isfinite(L_star)
+    if circuit.element.active:
+        if collects and emitter_on > 0.0:
+            return thrust_current(E_m, L_star, G, circuit, emitter_on)
+        return no_current(L_star, G)
+    if circuit.model == MODEL_LWT or circuit.plasma.ion_collection:
+        if collects:
+            return emitting_current(E_m, L_star, G, circuit, tables, emitter_on, emission_A_m)
+        return no_current(L_star, G)
+    # a hollow-cathode contactor: current one way, or either way with two cathodes
+    one_way = E_m > 0.0 or circuit.contactor.hollow_cathodes > 1
+    if not (E > 0.0 and n_e > 0.0 and emitter_on > 0.0 and one_way):
+        return no_current(L_star, G)
+    load = passive_load(circuit, E_m)
+    sign = 1.0 if E_m > 0.0 else -1.0
+    if circuit.model == MODEL_SHORT:
+        return short_circuit_current(load, L_star, sign, emitter_on)
+    if circuit.model == MODEL_INSULATED:
+        return insulated_current(load, circuit, E, n_e, B_T, L_star, sign, emitter_on)
+    return bare_tape_current(load, circuit, tables, E, L_star, G, sign, emitter_on)
+
+
+@cache
+def current_tables() -> CurrentTables:
+    """The kernel's tables: the OML table and G on 2001 radii, both cached on disk (G is cached
+    so that a start-up needs no scipy, issue 19)."""
+    from baretether.cache import cached_arrays
+
+    table = oml_table()
+    inputs = {"version": 1, "radii": [0.0, 100.0, 2001], "current": CURRENT_AT_ETA_25.tolist()}
+
+    def build() -> dict[str, np.ndarray]:
+        radius = np.linspace(0.0, 100.0, 2001)
+        return {"radius": radius, "values": oml_reduction_factors(radius)}
+
+    g = cached_arrays("laframboise-g", inputs, build, single=True)
+    return CurrentTables(
+        oml_anodic=table.anodic,
+        oml_root=table.root,
+        oml_grid=OMLGrid(x0=table.x0, dx=table.dx, z0=table.z0, dz=table.dz),
+        g_radius=g["radius"],
+        g_values=g["values"],
+    )
