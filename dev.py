@@ -2,7 +2,8 @@
 """Developer tasks with nothing but Python ≥ 3.11: set up a virtual environment and run a job.
 
     python3 dev.py demo     # set up, then run the main job on the bundled example mission
-    python3 dev.py test     # set up, then lint (ruff) and run the test suite (pytest)
+    python3 dev.py test     # set up, then lint (ruff), type-check (mypy) and run the suite (pytest)
+    python3 dev.py test --cov   # ... with a coverage report
     python3 dev.py bench    # set up, then run the benchmark scripts (timings, no pass/fail)
 
 The environment lives in ``.venv`` (or ``$BARETETHER_VENV``) and is reinstalled when
@@ -53,11 +54,30 @@ def demo() -> None:
 
 
 def test() -> None:
-    """Lint, then the suite: on every core (pytest-xdist, a test file per worker: module
-    fixtures are computed once) unless pytest arguments are given (then as they say)."""
+    """Lint (ruff), type-check (mypy), then the suite: on every core (pytest-xdist, a test file
+    per worker: module fixtures are computed once) unless pytest arguments are given (then as
+    they say). ``--cov``: with a coverage report (the numba kernels counted by a second pass of
+    their unit tests as plain Python, ``BARETETHER_JIT=0``)."""
+    args = sys.argv[2:]
+    cov = "--cov" in args
+    args = [a for a in args if a != "--cov"]
     run(BIN / "ruff", "check", ROOT)
-    args = sys.argv[2:] or ["-n", "auto", "--dist", "loadfile"]
-    run(BIN / "python", "-m", "pytest", *args)
+    run(BIN / "mypy")
+    args = args or ["-n", "auto", "--dist", "loadfile"]
+    if not cov:
+        run(BIN / "python", "-m", "pytest", *args)
+        return
+    report = ["--cov=baretether", "--cov-report="]
+    run(BIN / "python", "-m", "pytest", *report, *args)
+    kernels = ["tests/physics", "tests/numerics", "tests/environment", "-m", "not slow"]
+    env = {**os.environ, "BARETETHER_JIT": "0"}
+    print("+ (BARETETHER_JIT=0) pytest", *kernels, flush=True)
+    code = subprocess.call(
+        [BIN / "python", "-m", "pytest", *report, "--cov-append", "-q", *kernels], cwd=ROOT, env=env
+    )
+    run(BIN / "python", "-m", "coverage", "report", "--skip-covered", "--sort=cover")
+    if code:
+        sys.exit(code)
 
 
 def bench() -> None:

@@ -6,6 +6,10 @@ a version string of the code that builds it), under ``$BARETETHER_CACHE`` or the
 so concurrent workers never read a half-written file. A corrupt or truncated entry (the zip
 container's CRC-32 of every array is checked on load) is reported and rebuilt.
 
+A build holds a lock on its entry (``.<key>.lock`` beside it, :func:`building`): a second
+process that needs the same entry meanwhile (another worker of a batch or of the test suite, a
+second command) waits for it and loads it instead of building it again.
+
 Long builds announce themselves: :func:`set_reporter` installs a function that receives a
 message when a labelled entry starts building (the CLI shows it beside its progress bar).
 
@@ -86,20 +90,50 @@ def cached_arrays(
     kind (older versions are deleted when a new one is written)."""
     path = cache_dir() / f"{cache_key(kind, inputs)}.npz"
     _in_use.add(path)
-    if path.exists():
-        try:
-            with np.load(path) as data:
-                arrays = {name: data[name] for name in data.files}
-            _touch(path)
-            return arrays
-        except (OSError, ValueError, zipfile.BadZipFile, EOFError):
-            path.unlink(missing_ok=True)
-            report(f"cache entry {path.name} is corrupt: rebuilding it")
+    arrays = _load_npz(path)
+    if arrays is not None:
+        return arrays
+    with building(path):
+        arrays = _load_npz(path)  # built by another process while this one waited
+        return arrays if arrays is not None else _build_npz(path, kind, build, label, single)
+
+
+@contextlib.contextmanager
+def building(entry: Path):
+    """Hold the build lock of a cache entry (module doc)."""
+    from filelock import FileLock
+
+    with FileLock(str(entry.parent / f".{entry.name}.lock")):
+        yield
+
+
+def _load_npz(path: Path) -> dict[str, np.ndarray] | None:
+    """The arrays of an entry, or None when it is missing or corrupt (then removed)."""
+    if not path.exists():
+        return None
+    try:
+        with np.load(path) as data:
+            arrays = {name: data[name] for name in data.files}
+        _touch(path)
+        return arrays
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError):
+        path.unlink(missing_ok=True)
+        report(f"cache entry {path.name} is corrupt: rebuilding it")
+        return None
+
+
+def _build_npz(
+    path: Path,
+    kind: str,
+    build: Callable[[], Mapping[str, np.ndarray]],
+    label: str | None,
+    single: bool,
+) -> dict[str, np.ndarray]:
     if label:
         report(f"building the {label} cache (once)")
     arrays = {name: np.asarray(value) for name, value in build().items()}
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    np.savez(buffer, **arrays)  # type: ignore[arg-type]  # the stub: a key may be allow_pickle
     write_bytes_atomic(path, buffer.getvalue())
     if single:
         for older in cache_dir().glob(f"{kind}-*.npz"):
@@ -130,20 +164,38 @@ def shared_arrays(
         _in_use.add(folder)
         arrays = _load_mapped(folder)
         if arrays is None:
-            stored = cached_arrays(kind, inputs, build, label=label, single=True)
-            _write_mapped(folder, convert(stored))
-            (cache_dir() / f"{key}.npz").unlink(missing_ok=True)  # the mapped copy replaces it
-            for older in cache_dir().glob(f"{kind}-*.mapped"):
-                if older != folder:
-                    shutil.rmtree(older, ignore_errors=True)
-            arrays = _load_mapped(folder)
-            if arrays is None:
-                raise OSError(f"cache entry {folder} cannot be read back after writing it")
-            evict()
+            with building(folder):
+                arrays = _load_mapped(folder)  # made by another process while this one waited
+                if arrays is None:
+                    arrays = _make_mapped(folder, kind, inputs, build, label, convert)
         else:
             _touch(folder)
         _shared[key] = arrays
     return _shared[key]
+
+
+def _make_mapped(
+    folder: Path,
+    kind: str,
+    inputs: Mapping[str, Any],
+    build: Callable[[], Mapping[str, np.ndarray]],
+    label: str,
+    convert: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]],
+) -> dict[str, np.ndarray]:
+    """Build (or load from its .npz) the arrays of a mapped entry, write the mapped copy and
+    read it back; the .npz and older mapped entries of the kind are removed."""
+    key = folder.name.removesuffix(".mapped")
+    stored = cached_arrays(kind, inputs, build, label=label, single=True)
+    _write_mapped(folder, convert(stored))
+    (cache_dir() / f"{key}.npz").unlink(missing_ok=True)  # the mapped copy replaces it
+    for older in cache_dir().glob(f"{kind}-*.mapped"):
+        if older != folder:
+            shutil.rmtree(older, ignore_errors=True)
+    arrays = _load_mapped(folder)
+    if arrays is None:
+        raise OSError(f"cache entry {folder} cannot be read back after writing it")
+    evict()
+    return arrays
 
 
 def _load_mapped(folder: Path) -> dict[str, np.ndarray] | None:

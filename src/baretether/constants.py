@@ -44,4 +44,3 @@ SECONDS_PER_YEAR: float = 365.25 * SECONDS_PER_DAY
 """Julian year [s]: the 'year' of the debris flux units (impacts per m² per year)."""
 ATOMIC_MASS_KG: float = 1.66053906660e-27
 """Unified atomic mass unit (CODATA 2018)."""
-

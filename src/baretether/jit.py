@@ -85,7 +85,10 @@ def use_kernel_cache_folder() -> str | None:
         from numba.core import config
 
         # numba reads the variable once, at its own import, which may have come first
-        config.CACHE_DIR = os.environ.get("NUMBA_CACHE_DIR", config.CACHE_DIR)
+        config.CACHE_DIR = os.environ.get(  # type: ignore[attr-defined]
+            "NUMBA_CACHE_DIR",
+            config.CACHE_DIR,  # type: ignore[attr-defined]
+        )
     return os.environ.get("NUMBA_CACHE_DIR")
 
 

@@ -107,7 +107,7 @@ def show(run: RunArg) -> None:
         print_batch(batch_view(folder))
 
 
-UNIT_SUFFIXES = (
+UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
     ("_days", "days"), ("_km", "km"), ("_deg", "°"), ("_kg", "kg"), ("_A", "A"), ("_V", "V"),
     ("_W", "W"), ("_kWh", "kWh"), ("_s", "s"), ("_m2_yr", "m² yr"), ("_1_s", "1/s"),
     ("_m", "m"), ("_sfu", "sfu"), ("_per_day", "/day"),

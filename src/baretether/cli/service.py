@@ -55,8 +55,9 @@ def cache_info() -> None:
         title_justify="left",
         show_edge=False,
     )
-    for name, justify in (("kind", "left"), ("size", "right"), ("last used", "right")):
-        table.add_column(name, justify=justify)
+    table.add_column("kind", justify="left")
+    table.add_column("size", justify="right")
+    table.add_column("last used", justify="right")
     for e in entries:
         used = dt.datetime.fromtimestamp(e["used"]).strftime("%Y-%m-%d %H:%M")
         table.add_row(e["kind"], f"{e['bytes'] / 1e6:.1f} MB", used)

@@ -3,6 +3,8 @@ from files here; :func:`baretether.config.resolve` does that)."""
 
 from __future__ import annotations
 
+from datetime import datetime
+
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from baretether.config.circuit import Circuit, Coating
@@ -32,7 +34,7 @@ class Mission(BaseModel):
     numerics: Numerics = Field(default_factory=Numerics)
     other_systems: OtherSystems = Field(default_factory=OtherSystems)
     optimization: Optimization = Field(default_factory=Optimization)
-    masses: Masses = Field(default_factory=Masses)  # type: ignore[valid-type]
+    masses: Masses = Field(default_factory=Masses)
     uncertainty: Uncertainty = Field(default_factory=Uncertainty)
 
     @model_validator(mode="after")
@@ -52,15 +54,18 @@ class Mission(BaseModel):
         for key in self.uncertainty.vary:
             section, _, name = key.partition(".")
             model = type(self).model_fields.get(section)
-            if (
-                not name
-                or section == "uncertainty"
-                or (
-                    model is not None
-                    and name not in section_model_of(model.annotation).model_fields
-                )
-            ):
+            found = section_model_of(model.annotation) if model is not None else None
+            keys = found.model_fields if found is not None else {}
+            if not name or section == "uncertainty" or (model is not None and name not in keys):
                 raise ValueError(f"uncertainty.vary: {key!r} is not a mission key (section.key)")
+
+    @property
+    def start(self) -> datetime:
+        """The mission's start (UTC); a resolved mission always has one (an orbit given by a TLE
+        takes the TLE's epoch)."""
+        if self.epoch.start is None:
+            raise ValueError("the mission is not resolved: no epoch.start yet (config.resolve)")
+        return self.epoch.start
 
     def check_with_elements(self) -> None:
         """The checks that need the initial elements (after :func:`baretether.config.resolve`

@@ -88,5 +88,5 @@ class Numerics(Section):
 
     def is_default(self, name: str) -> bool:
         """Whether ``step`` or ``save_every`` is the integrator's default."""
-        defaults = {"step": DEFAULT_STEP, "save_every": DEFAULT_SAVE_EVERY}[name]
+        defaults: dict[str, float] = dict(DEFAULT_STEP if name == "step" else DEFAULT_SAVE_EVERY)
         return getattr(self, name) == defaults[self.integrator]

@@ -12,7 +12,7 @@ from baretether.config.fields import Section, field
 from baretether.config.limits import ALTITUDE_MAX_KM, ALTITUDE_MIN_KM
 from baretether.constants import EARTH_RADIUS_M
 
-_ANGLE = {"unit": "deg", "ge": 0.0, "lt": 360.0}
+_ANGLE: dict[str, Any] = {"unit": "deg", "ge": 0.0, "lt": 360.0}
 
 
 ORBIT_ELEMENT_FIELDS = (
@@ -215,10 +215,17 @@ class Orbit(Section):
         return self.final_altitude_km * 1e3
 
     @property
+    def inclination(self) -> float:
+        """The initial inclination [deg] (a resolved orbit always has one)."""
+        if self.inclination_deg is None:
+            raise ValueError("the orbit is not resolved: no inclination yet (config.resolve)")
+        return self.inclination_deg
+
+    @property
     def inclination_rad(self) -> float:
-        return math.radians(self.inclination_deg)
+        return math.radians(self.inclination)
 
     @property
     def prograde(self) -> bool:
         """Prograde (i < 90°): tether deployed upward; retrograde: downward (manual Fig. 1)."""
-        return self.inclination_deg < 90.0
+        return self.inclination < 90.0

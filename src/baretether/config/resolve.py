@@ -57,12 +57,10 @@ def _resolve_orbit(mission: Mission) -> Mission:
     if source is None:
         return mission
     if source == "state":
-        r = [1e3 * x for x in orbit.position_km or ()]
-        v = [1e3 * x for x in orbit.velocity_km_s or ()]
-        start = mission.epoch.start
-        assert start is not None  # the schema requires it with a state vector
+        r: Any = [1e3 * x for x in orbit.position_km or ()]
+        v: Any = [1e3 * x for x in orbit.velocity_km_s or ()]
         if orbit.state_frame == "ecef":
-            r, v = earth_fixed_to_gei(r, v, start)
+            r, v = earth_fixed_to_gei(r, v, mission.start)
         return mission.model_copy(update={"orbit": _with_state(orbit, r, v, "position_km")})
     from baretether.tle import parse_tle, read_tle_file, teme_state
 
@@ -70,15 +68,16 @@ def _resolve_orbit(mission: Mission) -> Mission:
         if source == "tle":
             tle = parse_tle(orbit.tle or [])
         else:
-            tle = read_tle_file(orbit.tle_file or "", orbit.norad_id and str(orbit.norad_id))
+            norad = str(orbit.norad_id) if orbit.norad_id is not None else None
+            tle = read_tle_file(orbit.tle_file or "", norad)
     except ValueError as exc:
         raise _FieldError(f"orbit.{source}", str(exc)) from None
     epoch = mission.epoch
+    start = epoch.start if epoch.start is not None else tle.epoch
     if epoch.start is None:
-        epoch = epoch.model_copy(update={"start": tle.epoch})
-    assert epoch.start is not None
+        epoch = epoch.model_copy(update={"start": start})
     try:
-        r, v = teme_state(tle, epoch.start)
+        r, v = teme_state(tle, start)
     except ValueError as exc:
         raise _FieldError(f"orbit.{source}", str(exc)) from None
     # the resolved mission carries the TLE itself (a run folder needs no catalogue file)
@@ -134,9 +133,7 @@ def _solar_span_problems(mission: Mission) -> list[Problem]:
         except SpaceWeatherError as exc:
             return [Problem("models.space_weather_file", str(exc))]
         first = drivers.first_day
-    start = mission.epoch.start
-    assert start is not None
-    day = start.date()
+    day = mission.start.date()
     if first <= day <= last:
         return []
     return [

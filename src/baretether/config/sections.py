@@ -267,7 +267,11 @@ def _masses_section() -> type[BaseModel]:
         )
         for f in dataclass_fields(MassLaws)
     }
-    return create_model("Masses", __base__=Section, __doc__=_masses_section.__doc__, **spec)
+    # a model built from the dataclass: mypy cannot follow the keyword fields
+    return create_model(  # type: ignore[call-overload]
+        "Masses", __base__=Section, __doc__=_masses_section.__doc__, **spec
+    )
 
 
-Masses = _masses_section()
+Masses: Any = _masses_section()
+"""[masses]: the coefficients of :class:`baretether.physics.masses.MassLaws`."""

@@ -311,12 +311,12 @@ def _optimum(res: DesignResult, target: float, rho: float, mass_kg: float) -> di
     length_m = x_opt * h ** (2.0 / 3.0)
     widths = res.widths_cm
     rows = t["thickness_um"] == h_um
-    nc_at = []
+    at_x_opt = []
     for wc in widths:
         sel = rows & (t["width_cm"] == wc)
         xs, ys = t["L_over_h23"][sel], t["cut_probability"][sel]
-        nc_at.append(float(np.exp(np.interp(np.log(x_opt), np.log(xs), np.log(ys)))))
-    nc_at = np.array(nc_at)
+        at_x_opt.append(float(np.exp(np.interp(np.log(x_opt), np.log(xs), np.log(ys)))))
+    nc_at = np.array(at_x_opt)
     design: dict[str, Any] = {"thickness_um": h_um, "length_km": length_m / 1e3}
     if widths.size > 1 and nc_at.min() <= target <= nc_at.max():
         order = np.argsort(nc_at)

@@ -331,7 +331,7 @@ def _epstein(peak4: float, hm: float, thickness: float, alt_km: float) -> float:
 
 
 @njit(cache=True, fastmath=SAFE_FASTMATH)
-def electron_density(
+def electron_density(  # noqa: C901  (one numba kernel: a call per branch costs in the hot loop)
     ion: IonosphereKernel, t: float, lat: float, lon: float, alt_m: float
 ) -> float:
     """n_e [m⁻³] from the layer parameters (module doc; PyIRI's EDP_builder on the interpolated

@@ -96,8 +96,7 @@ def coefficients_at(
     t_s: float, epochs: np.ndarray, g: np.ndarray, h: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """g, h at time t: linear between epochs, the last interval's slope continued outside."""
-    k = np.searchsorted(epochs, t_s) - 1
-    k = min(max(k, 0), epochs.size - 2)
+    k = min(max(int(np.searchsorted(epochs, t_s)) - 1, 0), epochs.size - 2)
     w = (t_s - epochs[k]) / (epochs[k + 1] - epochs[k])
     return (1.0 - w) * g[k] + w * g[k + 1], (1.0 - w) * h[k] + w * h[k + 1]
 
@@ -214,7 +213,7 @@ def igrf_point(
     work: np.ndarray,
 ) -> tuple[float, float, float]:
     """IGRF B [T] (Earth-fixed) at one point and time, for use inside propagation kernels."""
-    k = min(max(np.searchsorted(epochs, t_s) - 1, 0), epochs.size - 2)
+    k = min(max(int(np.searchsorted(epochs, t_s)) - 1, 0), epochs.size - 2)
     w = (t_s - epochs[k]) / (epochs[k + 1] - epochs[k])
     return _synthesize(x, y, z, g_all[k], g_all[k + 1], h_all[k], h_all[k + 1], w, nmax, work)
 

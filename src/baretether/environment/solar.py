@@ -134,7 +134,7 @@ def _f107_columns(line: str, path: Path, number: int) -> tuple[float, float, flo
     return obs, adj, c81
 
 
-def _parse_txt(path: Path, lines: list[str]) -> tuple[_Knots, str]:
+def _parse_txt(path: Path, lines: list[str]) -> tuple[_Knots, str]:  # noqa: C901 (fixed format)
     """CelesTrak's SpaceWx text format: FORMAT(I4,I3,I3,I5,I3,8I3,I4,8I4,I4,F4.1,I2,I4,F6.1,I2,
     5F6.1) inside BEGIN/END OBSERVED, DAILY_PREDICTED and MONTHLY_PREDICTED blocks."""
     if not lines or not lines[0].startswith("DATATYPE CssiSpaceWeather"):

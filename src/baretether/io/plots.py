@@ -201,7 +201,7 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
     return _save(runs_figure(runs, kind), stem)
 
 
-def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):
+def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (panel loop)
     """One diagnostic figure (a matplotlib Figure) for one or several runs overlaid. ``runs``
     holds (label, history columns, summary) for each run; x axis in days."""
     import numpy as np

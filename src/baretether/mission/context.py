@@ -133,7 +133,7 @@ class MissionContext:
         """The context of ``mission``; ``natural``: of the same satellite without its tether
         (the tether carries no current and adds no area: its natural decay)."""
         m = mission
-        start = m.epoch.start
+        start = m.start
         t0 = seconds_since_j2000(start)
         tether_area = tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
         if natural:
@@ -225,10 +225,11 @@ class MissionContext:
         m = self.mission
         epochs, g, h = igrf_coefficients()
         if m.models.magnetic == "eccentric-dipole":
-            b0, u_m, offset = EccentricDipole(m.epoch.start).parameters()
+            b0, u_m, offset = EccentricDipole(m.start).parameters()
         else:
-            b0, u_m, offset = Dipole(m.epoch.start).b_eq, np.array([0.0, 0.0, -1.0]), np.zeros(3)
+            b0, u_m, offset = Dipole(m.start).b_eq, np.array([0.0, 0.0, -1.0]), np.zeros(3)
         cut = self._cut
+        assert cut is not None, "the cut-rate table is built with the window"
         self.env = pt.KernelEnvironment(
             mag_epochs=epochs,
             mag_g=g,

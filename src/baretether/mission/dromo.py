@@ -97,8 +97,8 @@ def quaternion_of(R: np.ndarray) -> np.ndarray:
     else:
         s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
         q = [(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s]
-    q = np.array(q)
-    return q / np.linalg.norm(q)
+    quaternion = np.array(q)
+    return quaternion / np.linalg.norm(quaternion)
 
 
 def state_to_dromo(r: np.ndarray, v: np.ndarray) -> tuple[float, np.ndarray, float, float]:

@@ -122,6 +122,6 @@ def environment_notes(
 
 def solar_summary(ctx: MissionContext, columns: dict[str, np.ndarray]) -> dict[str, object]:
     """The solar indices over the days the history covers (for the run summary)."""
-    start = ctx.mission.epoch.start
+    start = ctx.mission.start
     end = start + timedelta(seconds=float(columns["time_s"][-1]))
     return ctx.drivers.summary(start.date(), end.date())

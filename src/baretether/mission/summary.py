@@ -152,7 +152,7 @@ def collision_ledger(
     times = np.linspace(float(t_s[0]), float(t_s[-1]), LEDGER_SAMPLES)
     altitude = np.interp(times, t_s, c["semi_major_axis_km"]) * 1e3 - EARTH_RADIUS_M
     incl = np.radians(np.interp(times, t_s, c["inclination_deg"]))
-    year0 = decimal_year(seconds_since_j2000(mission.epoch.start))
+    year0 = decimal_year(seconds_since_j2000(mission.start))
     sample_years = year0 + times / (JULIAN_YEAR_DAYS * 86400.0)
     flux = flux_model_of(mission)
     size = np.array([COLLISION_SIZE_M])
@@ -272,7 +272,7 @@ def stability_columns(
         c["f_e"],
         c["semi_major_axis_km"] * 1e3,
         np.radians(c["inclination_deg"]),
-        dipole_moment_T_m3(mission.epoch.start),
+        dipole_moment_T_m3(mission.start),
     )
     return {"f_hat": f_hat, "epsilon_i": eps, "growth_rate_1_s": gamma}
 

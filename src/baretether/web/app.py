@@ -214,9 +214,9 @@ class Jobs:
                 )
             else:
                 folder = results.new_run_folder(self.project, "opt")
-                design = api.optimize(mission, folder=folder, command="optimize (web page)")
+                api.optimize(mission, folder=folder, command="optimize (web page)")
                 optimum = results.read_result(folder)[1]
-                self._update(job, status="done", run=design.folder.name, result=optimum)
+                self._update(job, status="done", run=folder.name, result=optimum)
         except Exception as exc:  # reported to the page; the server keeps running
             if folder is not None and not any(
                 (folder / name).exists() for name in ("summary.json", "optimum.json")
@@ -296,7 +296,7 @@ def allowed_hosts(bound: str) -> list[str]:
     return sorted({*LOOPBACK_HOSTS, bound})
 
 
-def create_app(project: Path, host: str = "127.0.0.1"):
+def create_app(project: Path, host: str = "127.0.0.1"):  # noqa: C901 (its routes, each small)
     """The FastAPI application serving the page and the JSON API for one project folder, bound
     to ``host`` (which sets the Host headers it answers)."""
     from fastapi import FastAPI, HTTPException
