@@ -130,7 +130,7 @@ def force_evaluations() -> None:
     ctx = MissionContext.build(mission, window_days=40.0)
     sigma, y, L_c, V_c = dr.state_to_dromo(*ctx.initial_state())
     hist = np.zeros((20002, dr.N_HIST))
-    stop = dr.StopRules(False, ctx.stop_radius_m, 1e30, ctx.window_end, 1.0, 1.0)
+    stop = dr.StopRules(False, ctx.stop_radius_m, ctx.stop_rising, 1e30, ctx.window_end, 1.0, 1.0)
     control = dr.StepControl(0.0, 20000, 1, True)
     units = dr.DromoUnits(L_c, V_c, ctx.t0)
     n = dr.propagate(sigma, y, 0.1, 0, control, units, ctx.params, ctx.env, stop, hist)[4]

@@ -232,8 +232,8 @@ def optimize(
     result = run_optimize(m, risk=risk)
     if out is not None:
         write_design_results(out, result)
-    if "optimal_L_over_h23" not in result.optimum:
-        raise ValueError(f"optimization failed: {result.optimum.get('error')}")
+    if result.optimum["status"] == "failed":
+        raise ValueError(f"optimization failed: {result.optimum['error']}")
     return DesignRun(m, result, out)
 
 

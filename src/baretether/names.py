@@ -9,6 +9,9 @@ from __future__ import annotations
 
 CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated", "lwt")
 """Tether current models (physics.current; the kernel's ``model`` code is the index here)."""
+CIRCUIT_ELEMENTS = ("none", "power-supply", "resistor")
+"""Circuit elements between the tether and its emitter (BETsMA v2.0; the kernel's code is the
+index here)."""
 MAGNETIC_MODELS = ("dipole", "eccentric-dipole", "igrf")
 """Geomagnetic field models (environment.magnetic, manual §0.4.2.1)."""
 TOPSIDE_MODELS = ("iri", "nequick2")

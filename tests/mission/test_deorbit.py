@@ -44,8 +44,8 @@ def test_circular_model_agrees_with_dromo(circular_runs) -> None:
 def test_dromo_ends_on_the_final_altitude(circular_runs) -> None:
     """The last step is shortened to end on the stop (regula falsi on the step length): the
     final radius is the mission's to the 1 m tolerance of dromo.STOP_GAP_TOLERANCE_M, not the
-    first state past it (a whole Δσ = 0.1 step decays ~0.1 km here). Source: the stop's own
-    definition, radius = R_E + final altitude."""
+    first state past it (a whole step of the default Δσ = 0.4 decays ~0.4 km here). Source: the
+    stop's own definition, radius = R_E + final altitude."""
     dromo, _, _ = circular_runs
     assert dromo.columns["altitude_km"][-1] == pytest.approx(350.0, abs=1.5e-3)
     assert dromo.columns["altitude_km"][-1] <= 350.0

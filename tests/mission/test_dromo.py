@@ -44,7 +44,7 @@ j2 = true
 """
 
 
-NO_STOP = dr.StopRules(False, 0.0, 1e30, 1e30, 0.0, 10.0)
+NO_STOP = dr.StopRules(False, 0.0, False, 1e30, 1e30, 0.0, 10.0)
 """No stop but the number of steps (no altitude, time or window limit; inclination free)."""
 
 

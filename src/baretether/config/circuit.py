@@ -7,13 +7,14 @@ from typing import Literal
 from pydantic import model_validator
 
 from baretether.config.fields import Section, field
+from baretether.names import CIRCUIT_ELEMENTS
 
 
 class Circuit(Section):
     """The element between the tether and its emitter, and when the emitter runs (BETsMA v2.0;
     physics-notes §8)."""
 
-    element: Literal["none", "power-supply", "resistor"] = field(
+    element: Literal[CIRCUIT_ELEMENTS] = field(  # type: ignore[valid-type]
         "none", doc="A power supply (more current) or a resistor (power for the satellite)"
     )
     mode: Literal["passive", "active"] = field(

@@ -285,12 +285,13 @@ def optimize(
 
 
 def _optimum(res: DesignResult, target: float, rho: float, mass_kg: float) -> dict[str, Any]:
-    """Optimal L/h^{2/3} (min of Π, log-averaged over widths) and the design meeting the risk."""
+    """Optimal L/h^{2/3} (min of Π, log-averaged over widths) and the design meeting the risk;
+    ``status`` says whether one was found (``"found"``) or not (``"failed"``, with ``error``)."""
     t = res.table
-    out: dict[str, Any] = {"target_cut_probability": target}
+    out: dict[str, Any] = {"status": "found", "target_cut_probability": target}
     finite = np.isfinite(t["Pi"]) & (t["Pi"] > 0)
     if not np.any(finite):
-        out["error"] = "no geometry gives a finite deorbit"
+        out.update(status="failed", error="no geometry gives a finite deorbit")
         return out
     x = np.unique(t["L_over_h23"][finite])
     mean_log = np.array([np.mean(np.log(t["Pi"][finite & (t["L_over_h23"] == v)])) for v in x])

@@ -12,7 +12,7 @@ from typing import Any
 from matplotlib.figure import Figure
 
 from baretether._fs import write_bytes_atomic
-from baretether.physics.masses import MassBudget
+from baretether.physics.masses import MASS_BARS, MassBudget
 
 
 def _save(fig, stem: Path) -> list[Path]:
@@ -35,14 +35,8 @@ def _subplots(*grid: int, figsize: tuple[float, float], **options: Any):
 
 def plot_mass_budget(budget: MassBudget, stem: Path) -> list[Path]:
     """Bar chart of the subsystem masses, kg on top of each bar (manual Figs. 4 and 17)."""
-    items = [
-        ("conductive\ntether", budget.conductive_tether),
-        ("inert\ntether", budget.inert_tether),
-        ("deployer", budget.deployer),
-        ("hollow\ncathode", budget.hollow_cathode),
-        ("power\nsystem", budget.power_system),
-        ("total", budget.total),
-    ]
+    masses = budget.as_dict()
+    items = [(label.replace(" ", "\n"), masses[key]) for key, label in MASS_BARS]
     fig, ax = _subplots(figsize=(7.5, 4.2))
     labels, values = zip(*items, strict=True)
     bars = ax.bar(labels, values, color=["C0", "C1", "C2", "C3", "C4", "0.4"])
@@ -321,14 +315,7 @@ def _orbit_figure(runs):
 def _masses_figure(runs):
     import numpy as np
 
-    keys = [
-        ("conductive_tether_kg", "conductive\ntether"),
-        ("inert_tether_kg", "inert\ntether"),
-        ("deployer_kg", "deployer"),
-        ("hollow_cathode_wet_kg", "hollow\ncathode"),
-        ("power_system_kg", "power\nsystem"),
-        ("tether_system_kg", "total"),
-    ]
+    keys = [(key, label.replace(" ", "\n")) for key, label in MASS_BARS]
     fig, ax = _subplots(figsize=(7.5, 4.2))
     width = 0.8 / max(len(runs), 1)
     x = np.arange(len(keys))

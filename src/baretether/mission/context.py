@@ -270,10 +270,15 @@ class MissionContext:
         return EARTH_RADIUS_M + self.mission.orbit.final_altitude_m
 
     @property
+    def stop_rising(self) -> bool:
+        """A reboost: the run stops when the semi-major axis rises to :attr:`stop_radius_m`."""
+        return self.mission.orbit.target_altitude_km is not None
+
+    @property
     def stop_radius_m(self) -> float:
-        """The DROMO kernel's stop: the final radius (falling), or minus the target's
-        semi-major axis for a reboost (rising: stop when a reaches it)."""
+        """The DROMO kernel's stop: the final radius (falling), or the target's semi-major axis
+        for a reboost (:attr:`stop_rising`)."""
         target = self.mission.orbit.target_altitude_km
         if target is not None:
-            return -(EARTH_RADIUS_M + target * 1e3)
+            return EARTH_RADIUS_M + target * 1e3
         return self.final_radius_m

@@ -97,12 +97,13 @@ def run_dromo(
                 notes.append(f"history thinned to one row every {save_every} steps")
             hist = np.zeros((CHUNK_STEPS // save_every + 2, dr.N_HIST))
             stop = dr.StopRules(
-                stop_on_perigee,
-                ctx.stop_radius_m,
-                t_stop,
-                ctx.window_end,
-                incl_ref,
-                INCLINATION_UPDATE_RAD,
+                on_perigee=stop_on_perigee,
+                radius_m=ctx.stop_radius_m,
+                rising=ctx.stop_rising,
+                t_stop=t_stop,
+                t_window=ctx.window_end,
+                inclination_ref_rad=incl_ref,
+                inclination_tolerance_rad=INCLINATION_UPDATE_RAD,
             )
             control = dr.StepControl(tolerance, CHUNK_STEPS, save_every, True)
             sigma, h, status, steps, n = dr.propagate(

@@ -253,13 +253,14 @@ class StepControl(NamedTuple):
 
 class StopRules(NamedTuple):
     """When :func:`propagate` returns before ``max_steps``: the final altitude (the radius, or
-    the osculating perigee's with ``on_perigee``; ``radius_m`` < 0 is a rising target, reached
-    when a ≥ −radius_m), the time limit, the end of the environment window, or an inclination
-    change beyond ``inclination_tolerance_rad`` from ``inclination_ref_rad`` (the cut-rate
-    table's)."""
+    the osculating perigee's with ``on_perigee``, falling to ``radius_m``; or, ``rising``, a
+    reboost target reached when a ≥ ``radius_m``), the time limit, the end of the environment
+    window, or an inclination change beyond ``inclination_tolerance_rad`` from
+    ``inclination_ref_rad`` (the cut-rate table's)."""
 
     on_perigee: bool
     radius_m: float
+    rising: bool
     t_stop: float
     t_window: float
     inclination_ref_rad: float
@@ -285,13 +286,14 @@ def propagate(
     STATUS_* codes (``stop`` says which)."""
     tolerance, max_steps, save_every, perturbed = control
     L_c, V_c, t_origin = units
-    stop_on_perigee, r_stop, t_stop, t_window, incl_ref, incl_tol = stop
+    t_stop, t_window = stop.t_stop, stop.t_window
+    incl_ref, incl_tol = stop.inclination_ref_rad, stop.inclination_tolerance_rad
     work = synthesis_workspace()
     diag = np.zeros(N_DIAG)
     omega_c = V_c / L_c
     n_saved = 0
     status = STATUS_CHUNK
-    gap = _stop_gap(sigma, y, L_c, stop_on_perigee, r_stop)
+    gap = _stop_gap(sigma, y, L_c, stop)
     for _ in range(max_steps):
         if tolerance > 0.0:
             while True:
@@ -306,14 +308,14 @@ def propagate(
             taken = h
             y_new = _rk4(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
         _normalize(y_new)
-        new_gap = _stop_gap(sigma + taken, y_new, L_c, stop_on_perigee, r_stop)
+        new_gap = _stop_gap(sigma + taken, y_new, L_c, stop)
         reached = new_gap <= 0.0
         if reached and gap > 0.0:
             # end on the stop itself, not on the first step past it (the deorbit time is then
             # not quantized by the step: issue 19's error-per-cost measurement)
             taken, y_new = _step_to_stop(
                 sigma, y, taken, gap, new_gap, tolerance, L_c, V_c, t_origin, p, work, env,
-                diag, perturbed, stop_on_perigee, r_stop,
+                diag, perturbed, stop,
             )  # fmt: skip
         sigma += taken
         y[:] = y_new
@@ -322,7 +324,7 @@ def propagate(
         t = t_origin + y[0] / omega_c
         incl = math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))))
         if reached:
-            status = STATUS_TARGET_ALTITUDE if r_stop < 0.0 else STATUS_FINAL_ALTITUDE
+            status = STATUS_TARGET_ALTITUDE if stop.rising else STATUS_FINAL_ALTITUDE
         elif t >= t_stop:
             status = STATUS_TIME
         elif t >= t_window:
@@ -354,15 +356,13 @@ def _normalize(y: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def _stop_gap(
-    sigma: float, y: np.ndarray, L_c: float, stop_on_perigee: bool, r_stop: float
-) -> float:
+def _stop_gap(sigma: float, y: np.ndarray, L_c: float, stop: StopRules) -> float:
     """How far the state is from the stop [m], ≤ 0 once reached: the radius (the perigee radius
-    for an eccentric orbit) above ``r_stop``, or for a reboost (r_stop < 0) the semi-major axis
-    still missing to −r_stop."""
-    if r_stop < 0.0:
-        return -r_stop - L_c / (y[3] ** 2 * (1.0 - y[1] ** 2 - y[2] ** 2))
-    return watched_radius(sigma, y, L_c, stop_on_perigee) - r_stop
+    for an eccentric orbit) above ``stop.radius_m``, or for a reboost (``stop.rising``) the
+    semi-major axis still missing to it."""
+    if stop.rising:
+        return stop.radius_m - L_c / (y[3] ** 2 * (1.0 - y[1] ** 2 - y[2] ** 2))
+    return watched_radius(sigma, y, L_c, stop.on_perigee) - stop.radius_m
 
 
 @njit(cache=True)
@@ -382,7 +382,7 @@ STOP_GAP_TOLERANCE_M = 1.0
 @njit(cache=True)
 def _step_to_stop(
     sigma, y, h, gap0, gap1, tolerance, L_c, V_c, t0, p, work, env, diag, perturbed,
-    stop_on_perigee, r_stop,
+    stop,
 ):  # fmt: skip
     """(Δσ, state) of the partial step from (σ, y) that ends on the stop, inside a step of Δσ = h
     whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0): regula falsi with the
@@ -401,7 +401,7 @@ def _step_to_stop(
         else:
             y_x = _rk4(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
         _normalize(y_x)
-        g_x = _stop_gap(sigma + x, y_x, L_c, stop_on_perigee, r_stop)
+        g_x = _stop_gap(sigma + x, y_x, L_c, stop)
         lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, x, g_x, g_x > 0.0)
         if g_x <= 0.0:
             best, best_h = y_x, x

@@ -123,6 +123,18 @@ class MassBudget:
         return out
 
 
+MASS_BARS: tuple[tuple[str, str], ...] = (
+    ("conductive_tether_kg", "conductive tether"),
+    ("inert_tether_kg", "inert tether"),
+    ("deployer_kg", "deployer"),
+    ("hollow_cathode_wet_kg", "hollow cathode"),
+    ("power_system_kg", "power system"),
+    ("tether_system_kg", "total"),
+)
+"""The subsystems a mass chart shows (keys of :meth:`MassBudget.as_dict`, labels), the total
+last: the manual's Figs. 4 and 17."""
+
+
 def mass_budget(
     *,
     satellite_kg: float,

@@ -20,6 +20,7 @@ from baretether.io.plots import (
     daily_mean_and_max,
 )
 from baretether.io.results import read_history
+from baretether.physics.masses import MASS_BARS
 
 DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
 
@@ -57,19 +58,12 @@ def figure(folder: Path, kind: str) -> dict:
     h = read_history(folder)
     if kind == "mass":
         masses = json.loads((folder / "summary.json").read_text()).get("masses", {})
-        keys = [
-            "conductive_tether_kg",
-            "inert_tether_kg",
-            "deployer_kg",
-            "hollow_cathode_wet_kg",
-            "power_system_kg",
-            "tether_system_kg",
-        ]
+        keys = [key for key, _ in MASS_BARS]
         return {
             "data": [
                 {
                     "type": "bar",
-                    "x": [k.removesuffix("_kg").replace("_", " ") for k in keys],
+                    "x": [label for _, label in MASS_BARS],
                     "y": [masses.get(k, 0.0) for k in keys],
                     "text": [f"{masses.get(k, 0.0):.2f}" for k in keys],
                     "textposition": "outside",

@@ -1,7 +1,7 @@
 """The tether current: one numba kernel for every current model, circuit element and contactor.
 
 :func:`tether_current_kernel` is the only place where the current is computed: the propagators,
-the circular model, the optimization module and the tests all call it (the friendly
+the averaged model, the optimization module and the tests all call it (the friendly
 :func:`tether_current` wraps it for scalar use). Its inputs carry names: the mission's
 :class:`TetherCircuit`, the cached :class:`CurrentTables`; its result is a :class:`CurrentState`.
 

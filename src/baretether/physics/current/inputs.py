@@ -13,7 +13,7 @@ import numpy as np
 
 from baretether.constants import ATOMIC_MASS_KG
 from baretether.jit import njit
-from baretether.names import CURRENT_MODELS
+from baretether.names import CIRCUIT_ELEMENTS, CURRENT_MODELS
 from baretether.physics.emission import Coating
 
 MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED, MODEL_LWT = (
@@ -22,8 +22,9 @@ MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED, MODEL_LWT = (
 )
 OXYGEN_ION_MASS_KG = 16.0 * ATOMIC_MASS_KG
 """O⁺, the dominant ion of the F region and the topside (the default ion mass)."""
-CIRCUIT_ELEMENTS = ("none", "power-supply", "resistor")
-ELEMENT_NONE, ELEMENT_SUPPLY, ELEMENT_RESISTOR = range(3)
+ELEMENT_NONE, ELEMENT_SUPPLY, ELEMENT_RESISTOR = (
+    CIRCUIT_ELEMENTS.index(name) for name in ("none", "power-supply", "resistor")
+)
 
 
 class TapeInputs(NamedTuple):
