@@ -40,6 +40,35 @@ def _isolated_cache(tmp_path_factory: pytest.TempPathFactory) -> None:
     os.environ["BARETETHER_CACHE"] = str(folder)
 
 
+ENVIRONMENT_USERS = ("tests/mission", "tests/design", "test_api.py", "test_cli.py", "test_tle.py")
+"""Test paths whose tests build MissionContexts (the ionosphere and atmosphere tables)."""
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _environment_tables(_isolated_cache: None, request: pytest.FixtureRequest) -> None:
+    """The environment tables of the run's cache, built at start-up in parallel: under
+    pytest-xdist worker gw0 builds the ionosphere's and gw1 the atmosphere's (about half a
+    minute each); every other user waits on the cache's build lock for the one being built
+    instead of building it again (the tables are still made once per run, from the code under
+    test). Only when the run holds tests that use them."""
+    import os
+
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    paths = {str(item.path) for item in request.session.items}
+    if worker not in ("gw0", "gw1") or not any(
+        use in path for path in paths for use in ENVIRONMENT_USERS
+    ):
+        return
+    if worker == "gw0":
+        from baretether.environment.ionosphere import layer_parameters
+
+        layer_parameters()
+    else:
+        from baretether.environment.atmosphere import density_tables
+
+        density_tables()
+
+
 @pytest.fixture
 def no_network(monkeypatch: pytest.MonkeyPatch) -> None:
     """Fail any attempt to open a network connection (the models must work offline)."""

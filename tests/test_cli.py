@@ -199,6 +199,7 @@ def test_scan_rejects_non_finite_ranges(tmp_path: Path, spec: str) -> None:
     assert result.exit_code == 2 and "finite" in result.output, result.output
 
 
+@pytest.mark.slow
 def test_ctrl_c_while_writing_keeps_the_results(
     manual_file: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -86,6 +86,7 @@ def test_export_layout(run_folder: Path) -> None:
     assert last_summary[0] == 500.0  # satellite mass
 
 
+@pytest.mark.slow
 def test_plots_every_type(run_folder: Path) -> None:
     result = runner.invoke(app, ["plot", str(run_folder)])
     assert result.exit_code == 0, result.output
@@ -97,6 +98,7 @@ def test_plots_every_type(run_folder: Path) -> None:
     assert bad.exit_code == 2 and "mass" in bad.output
 
 
+@pytest.mark.slow
 def test_overlay_report_runs_show(run_folder: Path) -> None:
     result = runner.invoke(app, ["plot", str(run_folder), str(run_folder), "--type", "elements"])
     assert result.exit_code == 0 and (run_folder / "elements_compare.png").exists()

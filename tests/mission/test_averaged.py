@@ -32,6 +32,7 @@ from baretether.physics.forces import j2_acceleration
 NEAR_CIRCULAR = 0.01
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(CASES))
 def test_averaged_matches_dromo(name: str) -> None:
     """Issue 15's tolerances: deorbit time within 3 % (near-circular) or 5 % (e ≤ 0.05), the

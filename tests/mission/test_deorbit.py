@@ -145,6 +145,7 @@ def test_interrupt_keeps_partial_history() -> None:
     assert 20.0 < result.deorbit_time_days < 60.0 and len(result.columns["time_s"]) > 5
 
 
+@pytest.mark.slow
 def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
     runner = CliRunner()
     path = tmp_path / "m.toml"

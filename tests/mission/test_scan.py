@@ -55,6 +55,7 @@ def _numbers(rows):
     return [(r["case"], r["deorbit_time_days"], r["cut_probability"]) for r in rows]
 
 
+@pytest.mark.slow
 def test_same_results_on_every_executor(tmp_path: Path) -> None:
     sc.prewarm(BASE_MISSION)
     serial = _rows(tmp_path / "a", None)

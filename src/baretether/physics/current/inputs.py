@@ -147,26 +147,3 @@ def with_tape(circuit: TetherCircuit, model: int, tape: TapeInputs) -> TetherCir
         coating=circuit.coating,
     )
 
-
-__all__ = [
-    "CIRCUIT_ELEMENTS",
-    "ELEMENT_NONE",
-    "ELEMENT_RESISTOR",
-    "ELEMENT_SUPPLY",
-    "MODEL_BEYOND",
-    "MODEL_INSULATED",
-    "MODEL_LWT",
-    "MODEL_OML",
-    "MODEL_SHORT",
-    "OXYGEN_ION_MASS_KG",
-    "ContactorInputs",
-    "CurrentState",
-    "CurrentTables",
-    "ElementInputs",
-    "OMLGrid",
-    "PlasmaInputs",
-    "TapeInputs",
-    "TetherCircuit",
-    "no_current",
-    "with_tape",
-]
