@@ -524,9 +524,8 @@ def web_mission(data: Any, project: Path) -> Mission:
         if not isinstance(values, dict) or values.get(key) is None:
             continue
         given = str(values[key])
-        candidate = (root / given).resolve()  # an absolute path stays itself, then is checked
-        if candidate.is_relative_to(root) and candidate.is_file():
-            values[key] = str(candidate)
+        if _project_file(root, given) is not None:
+            values[key] = str(_project_file(root, given))
         else:
             problems.append(
                 Problem(
@@ -538,6 +537,17 @@ def web_mission(data: Any, project: Path) -> Mission:
     if problems:
         raise MissionError("request", problems)
     return mission_from_dict(cleaned, base_dir=root)
+
+
+def _project_file(root: Path, given: str) -> Path | None:
+    """The regular file ``given`` names inside the project ``root`` (resolved: an absolute path
+    stays itself, then is checked), or None: outside, missing, or no possible file name (too
+    long, a NUL byte)."""
+    try:
+        candidate = (root / given).resolve()
+        return candidate if candidate.is_relative_to(root) and candidate.is_file() else None
+    except (OSError, ValueError):
+        return None
 
 
 def _clean(payload: dict) -> dict:
