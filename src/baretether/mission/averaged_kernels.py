@@ -337,9 +337,9 @@ def _error_norm(err: np.ndarray, y: np.ndarray, tolerance: float) -> float:
     """The step's error against the tolerance (≤ 1 to accept): relative on the vector h, absolute
     on the vector e (numerics.rk.error_ratio over the two 3-vectors; N_c is not controlled)."""
     scale = np.empty(2)
-    scale[0] = tolerance * math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
-    scale[1] = tolerance
-    return rk.error_ratio(err, scale, 3)
+    scale[0] = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
+    scale[1] = 1.0
+    return rk.error_ratio(err, scale, 3, tolerance)
 
 
 class AveragedControl(NamedTuple):

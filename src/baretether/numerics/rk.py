@@ -105,12 +105,12 @@ def bs3_error(
 
 
 @njit
-def error_ratio(err: np.ndarray, scale: np.ndarray, block: int) -> float:
+def error_ratio(err: np.ndarray, scale: np.ndarray, block: int, tolerance: float = 1.0) -> float:
     """The step's error against its tolerance, ≤ 1 to accept: the largest, over consecutive
     blocks of ``block`` components of ``err`` (as many blocks as ``scale`` has), of the block's
-    Euclidean norm over its scale (block 1: the componentwise max norm of Hairer et al. §II.4;
-    block 3: a vector's length, frame-independent). NaN when any block is NaN (a state gone
-    bad must be rejected, not hidden by the max)."""
+    Euclidean norm over its scale, divided by ``tolerance`` (block 1: the componentwise max norm
+    of Hairer et al. §II.4; block 3: a vector's length, frame-independent). NaN when any block
+    is NaN (a state gone bad must be rejected, not hidden by the max)."""
     ratio = 0.0
     for b in range(scale.size):
         s = 0.0
@@ -120,7 +120,7 @@ def error_ratio(err: np.ndarray, scale: np.ndarray, block: int) -> float:
         if math.isnan(r):
             return math.nan
         ratio = max(ratio, r)
-    return ratio
+    return ratio / tolerance
 
 
 @njit
