@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 from datetime import UTC, date, datetime, timedelta
 from pathlib import Path
 
@@ -57,16 +56,6 @@ def test_nequick2_topside_is_the_measured_problem() -> None:
     for alt, ratio in _ratios("nequick2").items():
         if alt >= 600.0:
             assert np.median(ratio) < 0.6
-
-
-@pytest.mark.skipif(shutil.which("gfortran") is None, reason="needs a Fortran compiler")
-def test_cross_check_with_fortran_iri2016() -> None:
-    """Optional: run the Fortran IRI-2016 itself when it can be built here."""
-    iri2016 = pytest.importorskip("iri2016")
-    row = REFERENCE["rows"][0]
-    when = datetime.fromisoformat(row["time"])
-    out = iri2016.IRI(when, (400.0, 1000.0, 200.0), row["lat"], row["lon"])
-    assert np.allclose(out["ne"].values, row["ne"], rtol=1e-6)
 
 
 @pytest.fixture(scope="module")

@@ -129,3 +129,21 @@ def test_angle_panels_have_no_wrap_jumps() -> None:
     assert np.allclose(continuous_degrees(wrapped), [-1.0, -0.2, 0.5, 1.5, 0.2, -0.1])
     turning = np.mod(np.arange(0.0, 1000.0, 7.0), 360.0)  # ω advancing through several turns
     assert np.allclose(np.diff(continuous_degrees(turning)), 7.0)
+
+
+def test_histories_written_before_the_registry_read_in_todays_names() -> None:
+    """Old run folders keep working: the renamed columns of mission/diagnostics.py are mapped
+    (a DROMO history has field components; an averaged one has none)."""
+    from baretether.io.results import with_current_names
+
+    one = np.array([1.0, -2.0])
+    dromo = with_current_names(
+        {"I_av_A": one, "B_x_nT": one, "current_flows": one, "dr_dt_m_s": one}
+    )
+    assert set(dromo) == {"I_av_A", "B_x_nT", "current_on_fraction", "radial_speed_m_s",
+                          "abs_I_av_A"}  # fmt: skip
+    assert list(dromo["abs_I_av_A"]) == [1.0, 2.0]
+    averaged = with_current_names({"I_av_A": one, "current_fraction": one, "dr_dt_m_s": one})
+    assert {"current_on_fraction", "da_dt_m_s", "abs_I_av_A"} <= set(averaged)
+    today = {"I_av_A": one, "abs_I_av_A": np.abs(one), "radial_speed_m_s": one}
+    assert with_current_names(today) is today

@@ -169,7 +169,27 @@ def read_history(folder: Path, name: str = "history.csv") -> dict[str, np.ndarra
     with open(path, encoding="utf-8") as handle:
         header = handle.readline().strip().split(",")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {key: data[:, k] for k, key in enumerate(header)}
+    return with_current_names({key: data[:, k] for k, key in enumerate(header)})
+
+
+def with_current_names(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A history written before the diagnostics registry (2026-12-18) in today's names
+    (mission/diagnostics.py: one name, one quantity): ``current_flows`` and
+    ``current_fraction`` are ``current_on_fraction``; ``dr_dt_m_s`` was DROMO's radial speed
+    (``radial_speed_m_s``, a history with field components) or the averaged model's da/dt
+    (``da_dt_m_s``); the averaged model's ``I_av_A`` was the mean of |I_av| (``abs_I_av_A``).
+    A current history is returned as it is."""
+    if "abs_I_av_A" in columns or "I_av_A" not in columns:
+        return columns
+    out = dict(columns)
+    propagated = "B_x_nT" in out  # DROMO keeps the field's components; the averaged models not
+    for old in ("current_flows", "current_fraction"):
+        if old in out:
+            out["current_on_fraction"] = out.pop(old)
+    if "dr_dt_m_s" in out:
+        out["radial_speed_m_s" if propagated else "da_dt_m_s"] = out.pop("dr_dt_m_s")
+    out["abs_I_av_A"] = np.abs(out["I_av_A"])
+    return out
 
 
 def list_runs(project: Path) -> list[Path]:
