@@ -4,7 +4,7 @@ with and without plasma corotation in E_m, with IGRF and with a dipole; deorbit 
 epochs 1990–2029; the inclination sweep of the manual's §0.7.4 style. Nothing is tuned.
 
 Run: python docs/validation_runs.py [manual|cryosat|epochs|inclinations|circuits|lwt_map|averaged
-...]
+|field_extrapolation ...]
 (default: all).
 """
 
@@ -259,6 +259,48 @@ def averaged() -> None:
         )
 
 
+def field_extrapolation() -> None:
+    """Issue 26, item 1: what an extrapolated field costs. ppigrf ships IGRF-14 alone (no older
+    generation to extrapolate and compare with its successor), so the scale is IGRF-14's own
+    change over 5 and 10 years at 800 km (|ΔB| of the vector, 20 000 points uniform on the
+    sphere), and the manual's example deorbited with the field of 5 and 10 years later at every
+    instant (a field error of that size); an SV forecast's error is a fraction of the change."""
+    from datetime import UTC, datetime
+
+    from baretether.constants import EARTH_RADIUS_M
+    from baretether.environment.magnetic import IGRF
+    from baretether.environment.time import seconds_since_j2000
+
+    rng = np.random.default_rng(1)
+    u = rng.normal(size=(20_000, 3))
+    pos = u / np.linalg.norm(u, axis=1)[:, None] * (EARTH_RADIUS_M + 800e3)
+
+    def field(year: int) -> np.ndarray:
+        return IGRF().field_ecef(pos, seconds_since_j2000(datetime(year, 1, 1, tzinfo=UTC)))
+
+    print("| change of IGRF-14 at 800 km | RMS |ΔB| | max |ΔB| | RMS |ΔB|/|B| |")
+    print("|---|---|---|---|")
+    for a, b in ((2020, 2025), (2020, 2030), (2025, 2030)):
+        d = np.linalg.norm(field(b) - field(a), axis=1) * 1e9
+        rel = d / (np.linalg.norm(field(a), axis=1) * 1e9)
+        rms, top = np.sqrt(np.mean(d**2)), np.max(d)
+        print(
+            f"| {a} → {b} | {rms:.0f} nT | {top:.0f} nT | {100 * np.sqrt(np.mean(rel**2)):.2f} % |"
+        )
+    year_s = 365.25 * 86400.0
+    mission = mission_from_toml(MANUAL)
+    print("\n| the manual's example (DROMO) with the field of | deorbit time | change |")
+    print("|---|---|---|")
+    base = None
+    for ahead in (0, 5, 10):
+        ctx = MissionContext.build(mission, window_days=200.0)  # one window: the env is kept
+        ctx.env = ctx.env._replace(mag_epochs=ctx.env.mag_epochs - ahead * year_s)
+        days = run_deorbit(mission, context=ctx).deorbit_time_days
+        base = days if base is None else base
+        change = f"{100 * (days / base - 1):+.2f} %" if ahead else "—"
+        print(f"| t + {ahead} years | {days:.2f} days | {change} |")
+
+
 if __name__ == "__main__":
     chosen = sys.argv[1:] or [
         "manual",
@@ -268,6 +310,7 @@ if __name__ == "__main__":
         "circuits",
         "lwt_map",
         "averaged",
+        "field_extrapolation",
     ]
     for name in chosen:
         t0 = time.perf_counter()

@@ -249,6 +249,9 @@ def test_byte_order_mark_is_accepted(tmp_path, manual_toml: str) -> None:
 
 
 def test_epoch_range_error_quotes_the_value(manual_toml: str) -> None:
-    """Issue 18, defect 12: the message says which epoch was refused."""
-    text = str(_error(manual_toml, "epoch.start=2031-06-01T00:00:00Z"))
-    assert "2031-06-01" in text and "IGRF-14" in text
+    """Issue 18, defect 12: the message says which epoch was refused (issue 26: the span is
+    1900 to 2100; a mission of 2031 is accepted)."""
+    text = str(_error(manual_toml, "epoch.start=2100-06-01T00:00:00Z"))
+    assert "2100-06-01" in text and "2100-01-01" in text
+    later = mission_from_toml(manual_toml, overrides=["epoch.start=2031-06-01T00:00:00Z"])
+    assert later.start.year == 2031

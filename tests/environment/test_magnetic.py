@@ -17,9 +17,11 @@ import pytest
 
 from baretether.constants import IGRF_REFERENCE_RADIUS_M
 from baretether.environment.magnetic import (
+    EXTRAPOLATION_S,
     IGRF,
     Dipole,
     EccentricDipole,
+    beyond_coefficients,
     coefficients_at,
     igrf_coefficients,
     motional_field,
@@ -86,12 +88,27 @@ def test_igrf_notes_reference_point() -> None:
     assert np.linalg.norm(B) * 1e9 == pytest.approx(math.hypot(bn, be, bu), abs=0.05)
 
 
-def test_secular_variation_continues_after_2030() -> None:
+def test_secular_variation_continues_after_2030_then_the_field_is_held() -> None:
+    """Issue 26, item 1 (environment.magnetic's rule): IGRF-14's 2025–2030 slope continues to
+    2035; from 2035 on the field is that of 2035, in the coefficients and in the synthesis."""
     epochs, g, h = igrf_coefficients()
     t = seconds_since_j2000(datetime(2032, 1, 1, tzinfo=UTC))
     g_t, _ = coefficients_at(t, epochs, g, h)
     slope = (g[-1, 1, 0] - g[-2, 1, 0]) / (epochs[-1] - epochs[-2])
     assert g_t[1, 0] == pytest.approx(g[-1, 1, 0] + slope * (t - epochs[-1]))
+    hold = epochs[-1] + EXTRAPOLATION_S
+    g_hold, h_hold = coefficients_at(hold, epochs, g, h)
+    assert g_hold[1, 0] == pytest.approx(g[-1, 1, 0] + slope * EXTRAPOLATION_S)
+    for year in (2036, 2060, 2099):
+        t_late = seconds_since_j2000(datetime(year, 1, 1, tzinfo=UTC))
+        g_late, h_late = coefficients_at(t_late, epochs, g, h)
+        assert np.array_equal(g_late, g_hold) and np.array_equal(h_late, h_hold)
+    pos = np.array([[7.1e6, 0.3e6, 0.5e6]])
+    late = seconds_since_j2000(datetime(2070, 1, 1, tzinfo=UTC))
+    assert np.array_equal(IGRF().field_ecef(pos, late), IGRF().field_ecef(pos, hold))
+    assert beyond_coefficients(epochs[-1] - 1e7, hold + 3.15576e7, epochs) == pytest.approx(
+        (5.0, 1.0)
+    )
 
 
 def test_dipole_closed_form_and_igrf_low_degree() -> None:

@@ -145,5 +145,5 @@ def test_histories_written_before_the_registry_read_in_todays_names() -> None:
     assert list(dromo["abs_I_av_A"]) == [1.0, 2.0]
     averaged = with_current_names({"I_av_A": one, "current_fraction": one, "dr_dt_m_s": one})
     assert {"current_on_fraction", "da_dt_m_s", "abs_I_av_A"} <= set(averaged)
-    today = {"I_av_A": one, "abs_I_av_A": np.abs(one), "radial_speed_m_s": one}
+    today = {"I_av_A": one, "current_on_fraction": one, "radial_speed_m_s": one}
     assert with_current_names(today) is today

@@ -258,6 +258,38 @@ def test_warnings_for_extrapolated_field_synthetic_cycle_and_no_current() -> Non
     assert "the tether carried no current during the whole run" in run_deorbit(short).warnings
 
 
+@pytest.mark.parametrize(("start", "extrapolated"), [("2032-03-01", 2.84), ("2060-06-01", 0.0)])
+def test_missions_after_igrf_run_warn_and_say_which_field(start: str, extrapolated: float) -> None:
+    """Issue 26, item 1: a mission from 2032 or 2060 runs (averaged model, 400 days), warns
+    that it goes past IGRF-14, and its summary says which field and which indices it used: from
+    2032-03-01 the secular variation continues for 2.84 years (to 2035-01-01, within a day), the
+    rest on the held 2035 field; from 2060 all of it is held. The indices after CelesTrak's
+    predictions (2041-10) are the synthetic cycle's."""
+    from baretether.mission.summary import deorbit_summary
+
+    mission = mission_from_toml(
+        example_text("betsma_manual"),
+        overrides=[
+            'numerics.integrator="averaged"',
+            f"epoch.start={start}T00:00:00Z",
+            "numerics.max_days=400.0",
+            'numerics.stop="time"',
+        ],
+    )
+    result = run_deorbit(mission)
+    summary = deorbit_summary(mission, result)
+    field = summary["magnetic_field"]
+    span = result.deorbit_time_days / 365.25
+    assert field["model"] == "igrf" and "IGRF-14" in field["coefficients"]
+    assert field["years_extrapolated"] == pytest.approx(min(extrapolated, span), abs=0.01)
+    assert field["years_held"] == pytest.approx(span - field["years_extrapolated"], abs=0.01)
+    assert any("past the end of IGRF-14" in w for w in result.warnings), result.warnings
+    solar = summary["solar_activity"]
+    if start.startswith("2060"):
+        assert solar["solar_days_synthetic"] > 0 and solar["solar_days_observed"] == 0
+    assert np.all(np.isfinite(result.columns["semi_major_axis_km"]))
+
+
 def test_lifetime_verdict(circular_runs) -> None:
     """Issue 15, item 5: the 5- and 25-year rules (IADC/ISO 24113 and FCC 2022: reach the
     final altitude within the span). A deorbit of 161–196 days meets both; a run stopped by its

@@ -5,8 +5,11 @@ from __future__ import annotations
 from datetime import UTC, datetime
 
 EPOCH_MIN = datetime(1900, 1, 1, tzinfo=UTC)
-EPOCH_MAX = datetime(2030, 1, 1, tzinfo=UTC)
-"""Mission start range: the span of the IGRF-14 coefficients (1900–2030) that ``ppigrf`` ships."""
+EPOCH_MAX = datetime(2100, 1, 1, tzinfo=UTC)
+"""Mission start range: from IGRF-14's first epoch (1900) to 2100. After IGRF-14's last epoch
+(2030) the field continues its secular variation to 2035 and is held after
+(:mod:`baretether.environment.magnetic`); the solar-activity record's synthetic cycle reaches
+2130 (a run on the record must start within it, :func:`baretether.config.resolve`)."""
 
 ALTITUDE_MIN_KM = 100.0
 ALTITUDE_MAX_KM = 2000.0

@@ -213,8 +213,8 @@ class Epoch(Section):
     start: datetime | None = field(
         None,
         unit="UTC",
-        doc="Start of the deorbit, ISO 8601 (UTC unless an offset is given); with orbit.tle, "
-        "the TLE's epoch by default",
+        doc="Start of the deorbit, ISO 8601 (UTC unless an offset is given), 1900–2099; with "
+        "orbit.tle, the TLE's epoch by default",
     )
 
     @field_validator("start", mode="before")
@@ -237,8 +237,8 @@ class Epoch(Section):
             raise ValueError("is outside the representable date range") from None
         if not EPOCH_MIN <= value < EPOCH_MAX:
             raise ValueError(
-                f"{value:%Y-%m-%dT%H:%M:%SZ} is outside the span of the IGRF-14 coefficients: "
-                f"must be from {EPOCH_MIN:%Y-%m-%d} to before {EPOCH_MAX:%Y-%m-%d}"
+                f"{value:%Y-%m-%dT%H:%M:%SZ} is outside the supported span: must be from "
+                f"{EPOCH_MIN:%Y-%m-%d} (IGRF-14's first epoch) to before {EPOCH_MAX:%Y-%m-%d}"
             )
         return value
 

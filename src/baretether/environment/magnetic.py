@@ -3,8 +3,17 @@ Cartesian positions [m] and a time [s since J2000]: ``model.field_ecef(positions
 
 - :class:`IGRF`: IGRF-14 to degree 13 with its secular variation (manual eq. 39). Coefficients
   from the ``IGRF14.shc`` file that ``ppigrf`` ships, read with ``ppigrf.read_shc``; between the
-  5-year epochs they vary linearly in time, as ppigrf interpolates them; after 2030 the 2025–2030
-  secular variation continues linearly (an extrapolation IGRF does not endorse). The synthesis is
+  5-year epochs they vary linearly in time, as ppigrf interpolates them (the file's last epoch,
+  2030, is IGRF-2025 plus five years of its predicted secular variation). After 2030 the rule is
+  :func:`field_time`: the 2025–2030 secular variation continues to 2035, and the 2035 field is
+  held after that. Why: a secular-variation forecast is a straight line fitted to the core
+  field's recent change; its error grows with time (IGRF's own prediction is for five years;
+  for scale, the 2020→2025 change of IGRF-14 at 800 km is |ΔB| = 258 nT RMS, 635 nT at most,
+  1.1 % of |B|, and a field five years off moves the manual's example's deorbit time by 0.11 %,
+  ten years off by 0.27 %: docs/validation.md), and a line continued to 2100 would move the
+  field by ~15 % (1 % per 5 years, fourteen times over) in a direction nobody can predict.
+  Holding the field bounds that: beyond 2035 the field is a plausible present-day one, not a
+  growing extrapolation. The summary warns with the years that use it. The synthesis is
   a numba kernel: Schmidt semi-normalized associated Legendre functions by the standard
   recursions (e.g. Davis, *Mathematical modeling of Earth's magnetic field*, 2004), B = −∇V.
 - :class:`Dipole`: the centred axial dipole of manual eq. 30, B_eq = |g₁⁰(t)| at IGRF's
@@ -30,6 +39,10 @@ from baretether.environment.time import corotation_velocity, seconds_since_j2000
 from baretether.jit import SAFE_FASTMATH, njit
 
 NMAX = 13
+EXTRAPOLATION_YEARS = 5.0
+"""How far past the file's last epoch (2030) its last secular variation is continued; the field
+is held at that time after (module doc)."""
+EXTRAPOLATION_S = EXTRAPOLATION_YEARS * 365.25 * 86400.0
 
 
 def _recursion_coefficients(nmax: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -92,10 +105,30 @@ def igrf_coefficients() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @njit(cache=True)
+def field_time(t_s: float, epochs: np.ndarray) -> float:
+    """The time whose coefficients the field at ``t_s`` uses: ``t_s`` itself up to
+    EXTRAPOLATION_YEARS past the last epoch (the last secular variation continued), that time
+    after (the field held; module doc)."""
+    return min(t_s, epochs[-1] + EXTRAPOLATION_S)
+
+
+def beyond_coefficients(t_start: float, t_end: float, epochs: np.ndarray) -> tuple[float, float]:
+    """How many years of [t_start, t_end] [s since J2000] lie past the last epoch: (years on
+    the continued secular variation, years on the held field) of :func:`field_time`."""
+    year = 365.25 * 86400.0
+    last, hold = float(epochs[-1]), float(epochs[-1]) + EXTRAPOLATION_S
+    extrapolated = max(0.0, min(t_end, hold) - max(t_start, last)) / year
+    held = max(0.0, t_end - max(t_start, hold)) / year
+    return extrapolated, held
+
+
+@njit(cache=True)
 def coefficients_at(
     t_s: float, epochs: np.ndarray, g: np.ndarray, h: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """g, h at time t: linear between epochs, the last interval's slope continued outside."""
+    """g, h at time t: linear between epochs, the last interval's slope continued outside (to
+    :func:`field_time`'s hold after the last epoch)."""
+    t_s = field_time(t_s, epochs)
     k = min(max(int(np.searchsorted(epochs, t_s)) - 1, 0), epochs.size - 2)
     w = (t_s - epochs[k]) / (epochs[k + 1] - epochs[k])
     return (1.0 - w) * g[k] + w * g[k + 1], (1.0 - w) * h[k] + w * h[k + 1]
@@ -212,7 +245,9 @@ def igrf_point(
     nmax: int,
     work: np.ndarray,
 ) -> tuple[float, float, float]:
-    """IGRF B [T] (Earth-fixed) at one point and time, for use inside propagation kernels."""
+    """IGRF B [T] (Earth-fixed) at one point and time, for use inside propagation kernels
+    (after the last epoch: :func:`field_time`)."""
+    t_s = field_time(t_s, epochs)
     k = min(max(int(np.searchsorted(epochs, t_s)) - 1, 0), epochs.size - 2)
     w = (t_s - epochs[k]) / (epochs[k + 1] - epochs[k])
     return _synthesize(x, y, z, g_all[k], g_all[k + 1], h_all[k], h_all[k + 1], w, nmax, work)

@@ -178,17 +178,18 @@ def with_current_names(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     ``current_fraction`` are ``current_on_fraction``; ``dr_dt_m_s`` was DROMO's radial speed
     (``radial_speed_m_s``, a history with field components) or the averaged model's da/dt
     (``da_dt_m_s``); the averaged model's ``I_av_A`` was the mean of |I_av| (``abs_I_av_A``).
-    A current history is returned as it is."""
-    if "abs_I_av_A" in columns or "I_av_A" not in columns:
+    A history is old when it has ``current_flows`` or ``current_fraction`` (every deorbit
+    history before wrote one); any other is returned as it is."""
+    old_names = [name for name in ("current_flows", "current_fraction") if name in columns]
+    if not old_names:
         return columns
     out = dict(columns)
     propagated = "B_x_nT" in out  # DROMO keeps the field's components; the averaged models not
-    for old in ("current_flows", "current_fraction"):
-        if old in out:
-            out["current_on_fraction"] = out.pop(old)
+    out["current_on_fraction"] = out.pop(old_names[0])
     if "dr_dt_m_s" in out:
         out["radial_speed_m_s" if propagated else "da_dt_m_s"] = out.pop("dr_dt_m_s")
-    out["abs_I_av_A"] = np.abs(out["I_av_A"])
+    if "I_av_A" in out:
+        out["abs_I_av_A"] = np.abs(out["I_av_A"])
     return out
 
 

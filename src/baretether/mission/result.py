@@ -11,6 +11,7 @@ from typing import NamedTuple
 import numpy as np
 
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
+from baretether.environment.magnetic import beyond_coefficients
 from baretether.mission.context import MissionContext
 
 
@@ -71,6 +72,8 @@ class DeorbitResult:
     """Which solar indices the run used (SolarDrivers.summary over its days)."""
     warnings: list[str] = field(default_factory=list)
     """What a user must see beside the numbers (environment_notes)."""
+    magnetic_field: dict[str, object] = field(default_factory=dict)
+    """Which field the run used (:func:`field_summary`)."""
 
     @property
     def deorbit_time_days(self) -> float:
@@ -91,25 +94,46 @@ def finished_result(
     """The result of a run, with its solar summary and warnings (the one place both integrators
     end)."""
     solar = solar_summary(ctx, columns)
-    warnings = environment_notes(ctx, columns, solar)
-    return DeorbitResult(columns, status, integrator, list(notes or []), solar, warnings)
+    magnetic = field_summary(ctx, columns)
+    warnings = environment_notes(ctx, columns, solar, magnetic)
+    return DeorbitResult(columns, status, integrator, list(notes or []), solar, warnings, magnetic)
+
+
+def field_summary(ctx: MissionContext, columns: dict[str, np.ndarray]) -> dict[str, object]:
+    """The geomagnetic field of the run: the model, its coefficients' source and the years of
+    the run (for a dipole, of its epoch) on IGRF-14's continued secular variation and on the
+    held 2035 field (:func:`baretether.environment.magnetic.field_time`)."""
+    model = ctx.mission.models.magnetic
+    t_end = ctx.t0 + float(columns["time_s"][-1])
+    span_end = t_end if model == "igrf" else ctx.t0  # a dipole is the field of the start
+    extrapolated, held = beyond_coefficients(ctx.t0, span_end, ctx.env.mag_epochs)
+    return {
+        "model": model,
+        "coefficients": "IGRF-14 (ppigrf's IGRF14.shc, epochs 1900–2030)",
+        "years_extrapolated": extrapolated,
+        "years_held": held,
+    }
 
 
 def environment_notes(
-    ctx: MissionContext, columns: dict[str, np.ndarray], solar: dict[str, object]
+    ctx: MissionContext,
+    columns: dict[str, np.ndarray],
+    solar: dict[str, object],
+    magnetic: dict[str, object],
 ) -> list[str]:
-    """Warnings a user must see beside the numbers: a history past the end of IGRF-14 (its
-    secular variation extrapolated), days from the synthetic solar cycle (``solar``: the run's
-    :func:`solar_summary`), a tether that never carried current."""
+    """Warnings a user must see beside the numbers: a history past the end of IGRF-14
+    (``magnetic``: the run's :func:`field_summary`), days from the synthetic solar cycle
+    (``solar``: the run's :func:`solar_summary`), a tether that never carried current."""
     notes = []
-    t_end = ctx.t0 + float(columns["time_s"][-1])
-    last_epoch = float(ctx.env.mag_epochs[-1])
-    if ctx.mission.models.magnetic == "igrf" and t_end > last_epoch:
-        years = (t_end - last_epoch) / (365.25 * SECONDS_PER_DAY)
-        notes.append(
-            f"the run goes {years:.1f} years past the end of IGRF-14 (2030-01-01): the field is "
-            "extrapolated with its last secular variation"
-        )
+    extrapolated = float(magnetic["years_extrapolated"])  # type: ignore[arg-type]
+    held = float(magnetic["years_held"])  # type: ignore[arg-type]
+    if extrapolated > 0.0 or held > 0.0:
+        parts = []
+        if extrapolated > 0.0:
+            parts.append(f"{extrapolated:.1f} years on its 2025–2030 secular variation continued")
+        if held > 0.0:
+            parts.append(f"{held:.1f} years on its 2035 field, held")
+        notes.append("the run goes past the end of IGRF-14 (2030-01-01): " + " and ".join(parts))
     synthetic = int(solar.get("solar_days_synthetic", 0) or 0)  # type: ignore[call-overload]
     if synthetic:
         notes.append(

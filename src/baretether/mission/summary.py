@@ -54,6 +54,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "notes": list(result.notes),
         "warnings": list(result.warnings),
         "solar_activity": dict(result.solar),
+        "magnetic_field": dict(result.magnetic_field),
     }
     summary.update(circuit_totals(result))
     if mission.orbit.target_altitude_km is None:  # a reboost has no lifetime to judge
