@@ -9,7 +9,13 @@ from pydantic import ValidationInfo, field_validator, model_validator
 
 from baretether.config.fields import Section, field
 from baretether.environment.solar_levels import SOLAR_LEVELS, SolarActivity
-from baretether.names import CURRENT_MODELS, DEBRIS_MODELS, MAGNETIC_MODELS, TOPSIDE_MODELS
+from baretether.names import (
+    CURRENT_MODELS,
+    DEBRIS_MODELS,
+    MAGNETIC_MODELS,
+    SOLAR_FORECASTS,
+    TOPSIDE_MODELS,
+)
 from baretether.physics.plasma import DEFAULT_ELECTRON_TEMPERATURE_K, DEFAULT_ION_TEMPERATURE_K
 
 
@@ -61,6 +67,12 @@ class Models(Section):
     )
     solar_flux_scale: float = field(
         1.0, doc="Factor on every F10.7 (Monte Carlo uncertainty)", gt=0.0, le=5.0
+    )
+    solar_forecast: Literal[SOLAR_FORECASTS] = field(  # type: ignore[valid-type]
+        "predicted",
+        doc="With the record, what follows its last observed day: 'predicted' (CelesTrak's "
+        "predictions, then the mean recorded cycle) or the cycles of the 5/50/95 % amplitude "
+        "of the recorded ones, 'p05' (low activity: the longest deorbit), 'p50', 'p95'",
     )
     space_weather_file: str | None = field(
         None,
@@ -115,6 +127,11 @@ class Models(Section):
                 "space_weather_file is the record's source: it goes with solar_activity = "
                 "'record' (the default), not with a named level or f107/ap"
             )
+        if self.solar_forecast != "predicted" and not self.uses_record:
+            raise ValueError(
+                f"solar_forecast = {self.solar_forecast!r} is the record's future: it goes with "
+                "solar_activity = 'record' (the default), not with a named level or f107/ap"
+            )
         if numeric and self.solar_activity is not None:
             raise ValueError(
                 f"give either solar_activity = {self.solar_activity!r} or {', '.join(numeric)}, "
@@ -134,7 +151,8 @@ class Models(Section):
         """How the solar activity was chosen, in words (for summaries)."""
         if self.uses_record:
             scale = f" × {self.solar_flux_scale:g}" if self.solar_flux_scale != 1.0 else ""
-            return "record" + scale
+            future = f", {self.solar_forecast} cycles" if self.solar_forecast != "predicted" else ""
+            return "record" + future + scale
         s = self.solar
         name = f"{self.solar_activity!r} level" if self.solar_activity else "explicit"
         return f"constant, {name}: F10.7 {s.f107:g}, F10.7a {s.f107a:g}, Ap {s.ap:g}"

@@ -60,6 +60,7 @@ from pathlib import Path
 
 import numpy as np
 
+from baretether.environment.solar_cycles import CycleStatistics, cycle_statistics, scaled_cycle
 from baretether.environment.solar_levels import (
     FIRST_RECORD_DAY,
     LAST_DAY,
@@ -99,6 +100,7 @@ class DailyRecord:
     kind: np.ndarray  # int8: OBSERVED, DAILY_PREDICTED, MONTHLY_PREDICTED, SYNTHETIC
     source: str
     updated: str
+    forecast: str = "predicted"  # what follows the observed days (SOLAR_FORECASTS)
 
     @property
     def last_day(self) -> date:
@@ -305,17 +307,26 @@ def _distance_factor(days: np.ndarray) -> np.ndarray:
     return (1.0 - 0.01672 * np.cos(2.0 * np.pi * (days - 4.0) / 365.25)) ** -2
 
 
-def _daily_record(knots: _Knots, source: str, updated: str, last_day: date) -> DailyRecord:
+def _daily_record(
+    knots: _Knots, source: str, updated: str, last_day: date, forecast: str = "predicted"
+) -> DailyRecord:
     d = np.array(knots.daily, dtype=float)
     obs, adj, c81, ap, kind = d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(np.int8)
     bad = ~(obs > 0.0) | (obs > BURST_SFU)
     obs = np.where(bad, c81, obs)
     adj = np.where(~(adj > 0.0) | (adj > BURST_SFU), c81, adj)
     first = knots.first_day
+    if forecast != "predicted":  # a percentile cycle follows the observed days (solar_cycles)
+        n_obs = int(np.sum(kind == OBSERVED))
+        obs, adj, c81, ap, kind = obs[:n_obs], adj[:n_obs], c81[:n_obs], ap[:n_obs], kind[:n_obs]
+        knots = _Knots(first, knots.daily[:n_obs], [])
     n_days = (last_day - first).days + 1
     if n_days <= len(obs):
         raise SpaceWeatherError(f"{source}: the file already reaches {last_day}")
     f_cycle, a_cycle = _mean_cycle(first, adj, ap)
+    if forecast != "predicted":
+        stats = cycle_statistics(first, smoothed_13_month(first, adj), adj.size, CYCLE_MINIMA)
+        f_cycle = scaled_cycle(f_cycle, stats.amplitude(forecast))
     period = (CYCLE_MINIMA[-1] - CYCLE_MINIMA[0]).days / (len(CYCLE_MINIMA) - 1)
     day_numbers = np.arange(n_days, dtype=float)
     phase = ((day_numbers - (CYCLE_MINIMA[-1] - first).days) / period) % 1.0
@@ -360,13 +371,28 @@ def _daily_record(knots: _Knots, source: str, updated: str, last_day: date) -> D
     c81_rest = centred[last + 1 :]
     offset81 = out["c81"][last] - c81_rest[0] if c81_rest.size else 0.0
     out["c81"][last + 1 :] = c81_rest + offset81 * np.exp(-(rest - last) / 81.0)
-    return DailyRecord(first, out["obs"], out["adj"], out["c81"], out["ap"], kinds, source, updated)
+    return DailyRecord(
+        first, out["obs"], out["adj"], out["c81"], out["ap"], kinds, source, updated, forecast
+    )
 
 
-def read_space_weather(path: str | Path, last_day: date = LAST_DAY) -> DailyRecord:
+def record_cycle_statistics(path: str | Path | None = None) -> CycleStatistics:
+    """The cycle statistics of a record's observed days (:mod:`.solar_cycles`)."""
+    record = load_record(path)
+    n_obs = int(np.sum(record.kind == OBSERVED))
+    adj = record.f107_adj[:n_obs]
+    smooth = smoothed_13_month(record.first_day, adj)
+    return cycle_statistics(record.first_day, smooth, n_obs, CYCLE_MINIMA)
+
+
+def read_space_weather(
+    path: str | Path, last_day: date = LAST_DAY, forecast: str = "predicted"
+) -> DailyRecord:
     """A CelesTrak space-weather file (SpaceWx text or CSV), extended to ``last_day`` by its
-    predictions and the synthetic cycle (module doc). Malformed files raise
-    :class:`SpaceWeatherError` naming the file, the line and what was expected."""
+    predictions and the synthetic cycle (module doc), or after its observed days by a forecast
+    percentile's cycles (``forecast``: ``p05``, ``p50``, ``p95``; :mod:`.solar_cycles`).
+    Malformed files raise :class:`SpaceWeatherError` naming the file, the line and what was
+    expected."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -378,7 +404,7 @@ def read_space_weather(path: str | Path, last_day: date = LAST_DAY) -> DailyReco
         knots, updated = _parse_csv(path, text)
     else:
         knots, updated = _parse_txt(path, text.splitlines())
-    return _daily_record(knots, str(path), updated, last_day)
+    return _daily_record(knots, str(path), updated, last_day, forecast)
 
 
 def shipped_space_weather_path() -> Path:
@@ -389,13 +415,14 @@ def shipped_space_weather_path() -> Path:
 RECORD_VERSION = "space-weather-1"
 
 
-@lru_cache(maxsize=4)
-def _cached_record(path: str, mtime: float) -> DailyRecord:
-    """The parsed record, also cached on disk (keyed by the file's path, size and time)."""
+@lru_cache(maxsize=8)
+def _cached_record(path: str, mtime: float, forecast: str = "predicted") -> DailyRecord:
+    """The parsed record, also cached on disk (keyed by the file's path, size and time, and the
+    forecast)."""
     from baretether.cache import cached_arrays
 
     def build() -> dict[str, np.ndarray]:
-        r = read_space_weather(path)
+        r = read_space_weather(path, forecast=forecast)
         return {
             "first_day": np.array(r.first_day.toordinal()),
             "f107_obs": r.f107_obs,
@@ -407,6 +434,8 @@ def _cached_record(path: str, mtime: float) -> DailyRecord:
         }
 
     inputs = {"version": RECORD_VERSION, "path": path, "mtime": mtime, "size": _size(path)}
+    if forecast != "predicted":  # the default keeps its key: caches of before stay valid
+        inputs["forecast"] = forecast
     a = cached_arrays("space-weather", inputs, build)
     return DailyRecord(
         date.fromordinal(int(a["first_day"])),
@@ -417,6 +446,7 @@ def _cached_record(path: str, mtime: float) -> DailyRecord:
         a["kind"],
         path,
         str(a["updated"]),
+        forecast,
     )
 
 
@@ -424,14 +454,15 @@ def _size(path: str) -> int:
     return Path(path).stat().st_size
 
 
-def load_record(path: str | Path | None = None) -> DailyRecord:
-    """The daily record of ``path`` (default: the shipped file), parsed once per process."""
+def load_record(path: str | Path | None = None, forecast: str = "predicted") -> DailyRecord:
+    """The daily record of ``path`` (default: the shipped file), parsed once per process, its
+    future after the observed days as ``forecast`` says."""
     p = Path(path) if path else shipped_space_weather_path()
     try:
         mtime = p.stat().st_mtime
     except OSError as exc:
         raise SpaceWeatherError(f"{p}: cannot be read ({exc})") from None
-    return _cached_record(str(p), mtime)
+    return _cached_record(str(p), mtime, forecast)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -542,7 +573,9 @@ def record_drivers(record: DailyRecord, scale: float = 1.0) -> SolarDrivers:
         scale * smooth[k:],
         scale * year_before[k:],
         record.kind[k:].copy(),
-        "record" + (f" × {scale:g}" if scale != 1.0 else ""),
+        "record"
+        + (f", {record.forecast} cycles" if record.forecast != "predicted" else "")
+        + (f" × {scale:g}" if scale != 1.0 else ""),
         record.source,
         record.updated,
     )
@@ -566,15 +599,20 @@ def constant_drivers(level: SolarActivity, description: str) -> SolarDrivers:
 
 
 @lru_cache(maxsize=16)
-def _record_drivers_cached(path: str | None, mtime: float, scale: float) -> SolarDrivers:
-    return record_drivers(load_record(path), scale)
+def _record_drivers_cached(
+    path: str | None, mtime: float, scale: float, forecast: str
+) -> SolarDrivers:
+    return record_drivers(load_record(path, forecast), scale)
 
 
-def drivers_from_record_file(path: str | Path | None = None, scale: float = 1.0) -> SolarDrivers:
-    """Record drivers of ``path`` (default: the shipped file), built once per process."""
+def drivers_from_record_file(
+    path: str | Path | None = None, scale: float = 1.0, forecast: str = "predicted"
+) -> SolarDrivers:
+    """Record drivers of ``path`` (default: the shipped file), built once per process; after
+    the observed days as ``forecast`` says (``predicted``, or a percentile's cycles)."""
     p = Path(path) if path else shipped_space_weather_path()
     try:
         mtime = p.stat().st_mtime
     except OSError as exc:
         raise SpaceWeatherError(f"{p}: cannot be read ({exc})") from None
-    return _record_drivers_cached(str(p), mtime, float(scale))
+    return _record_drivers_cached(str(p), mtime, float(scale), forecast)

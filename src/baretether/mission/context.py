@@ -50,10 +50,13 @@ INCLINATION_UPDATE_RAD = math.radians(0.5)
 
 def solar_drivers(mission: Mission) -> SolarDrivers:
     """The mission's per-day solar drivers: the record (the shipped file or
-    ``models.space_weather_file``) or a constant level, × ``solar_flux_scale``."""
+    ``models.space_weather_file``; its future as ``solar_forecast`` says) or a constant level,
+    × ``solar_flux_scale``."""
     models = mission.models
     if models.uses_record:
-        return drivers_from_record_file(models.space_weather_file, models.solar_flux_scale)
+        return drivers_from_record_file(
+            models.space_weather_file, models.solar_flux_scale, models.solar_forecast
+        )
     return constant_drivers(models.solar, models.solar_description)
 
 

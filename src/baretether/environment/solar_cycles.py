@@ -1,0 +1,104 @@
+"""Solar-cycle statistics from the record, and the forecast cycles at a percentile of activity.
+
+**The statistic.** A cycle's amplitude is the peak of the 13-month smoothed adjusted F10.7
+[sfu] between its minima (:data:`baretether.environment.solar.CYCLE_MINIMA`, SILSO's), the
+quantity NASA Marshall's MSAFE forecasts bounds of (physics-notes §10); its length is the time
+between its minima. A peak counts only where the record observed it with the 13-month window
+inside the observations and at least six months from either end of that span: cycles 20–24
+(measured with the shipped file: 156.3, 204.6, 213.0, 197.6, 145.6 sfu; lengths 11.41, 10.50,
+9.92, 12.33, 11.00 years). Cycle 19's peak lies at the record's start (1958) and cycle 25's
+(late 2024) less than six months before the end of the smoothed record: a later file adds 25.
+With five amplitudes the percentiles come from a normal fit (mean 183.4, standard deviation
+30.4 sfu; z = ±1.645 for 5 % and 95 %: 133.5, 183.4, 233.4 sfu), not from the empirical quantiles
+of five numbers.
+
+**The forecast cycles** (``models.solar_forecast``): from the day after the last observed day,
+the mean recorded cycle's shape (:func:`baretether.environment.solar.mean_cycle`, in phase from
+the 2019-12 minimum with the mean period) scaled about its minimum so that its peak is the
+percentile's amplitude, F(φ) = F_min + (F̄(φ) − F_min)(A_q − F_min)/(max F̄ − F_min), joined to
+the last observed value by the same one-year decaying offset as the synthetic cycle. CelesTrak's
+predictions are not used by them. The p05 cycle (low activity: thin air, low n_e) gives the
+*longest* deorbit. Length and Ap follow the mean cycle (the spread of the lengths is reported,
+not drawn here). The scaling is about the minimum, so near a minimum the three cycles hardly
+differ: a mission that starts at the 2030 minimum and ends within it is not bracketed by them
+(docs/validation.md); what a minimum's level and timing leave open is not modelled here.
+"""
+
+from __future__ import annotations
+
+from datetime import date
+from itertools import pairwise
+from typing import NamedTuple
+
+import numpy as np
+
+FORECAST_Z = {"p05": -1.6448536269514722, "p50": 0.0, "p95": 1.6448536269514722}
+"""The standard normal quantiles of the forecast percentiles (scipy.stats.norm.ppf)."""
+EDGE_DAYS = 180
+"""A peak within this many days of the edge of the smoothed, observed span is not a peak yet."""
+
+
+class CycleStatistics(NamedTuple):
+    """The record's cycles: numbers, amplitudes [sfu] and the complete cycles' lengths [years]."""
+
+    cycles: tuple[int, ...]
+    amplitudes_sfu: tuple[float, ...]
+    length_cycles: tuple[int, ...]
+    lengths_years: tuple[float, ...]
+
+    @property
+    def amplitude_mean_sfu(self) -> float:
+        return float(np.mean(self.amplitudes_sfu))
+
+    @property
+    def amplitude_std_sfu(self) -> float:
+        return float(np.std(self.amplitudes_sfu, ddof=1))
+
+    def amplitude(self, forecast: str) -> float:
+        """The amplitude [sfu] at a forecast percentile (``p05``, ``p50``, ``p95``)."""
+        return self.amplitude_mean_sfu + FORECAST_Z[forecast] * self.amplitude_std_sfu
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "cycles": list(self.cycles),
+            "amplitudes_sfu": [round(a, 1) for a in self.amplitudes_sfu],
+            "amplitude_mean_sfu": round(self.amplitude_mean_sfu, 1),
+            "amplitude_std_sfu": round(self.amplitude_std_sfu, 1),
+            "amplitude_p05_p50_p95_sfu": [round(self.amplitude(q), 1) for q in FORECAST_Z],
+            "length_cycles": list(self.length_cycles),
+            "lengths_years": [round(x, 2) for x in self.lengths_years],
+        }
+
+
+def cycle_statistics(
+    first_day: date, smoothed_adj: np.ndarray, observed_days: int, minima: tuple[date, ...]
+) -> CycleStatistics:
+    """The statistics (module doc) of a smoothed adjusted F10.7 series from ``first_day``, of
+    which the first ``observed_days`` are observed; ``minima`` are the cycle minima from cycle
+    20's on. The smoothed value is trusted six months inside the observed span."""
+    lo, hi = 183, observed_days - 183  # the 13-month window inside the observations
+    bounds = [0, *[(m - first_day).days for m in minima], smoothed_adj.size]
+    first_cycle = 20 - 1  # the days before the first listed minimum are cycle 19's
+    cycles, amplitudes = [], []
+    for k in range(len(bounds) - 1):
+        a, b = max(bounds[k], lo), min(bounds[k + 1], hi)
+        if b - a < 2 * EDGE_DAYS:
+            continue
+        peak = a + int(np.argmax(smoothed_adj[a:b]))
+        if peak - a < EDGE_DAYS or b - peak < EDGE_DAYS:
+            continue  # the series still rises (or fell from before) at an edge: no peak seen
+        cycles.append(first_cycle + k)
+        amplitudes.append(float(smoothed_adj[peak]))
+    lengths = [(b - a).days / 365.25 for a, b in pairwise(minima)]
+    return CycleStatistics(
+        tuple(cycles),
+        tuple(amplitudes),
+        tuple(range(20, 20 + len(lengths))),
+        tuple(lengths),
+    )
+
+
+def scaled_cycle(cycle: np.ndarray, amplitude_sfu: float) -> np.ndarray:
+    """The cycle shape scaled about its minimum so that its peak is ``amplitude_sfu``."""
+    low = float(np.min(cycle))
+    return low + (cycle - low) * (amplitude_sfu - low) / (float(np.max(cycle)) - low)
