@@ -255,3 +255,22 @@ def test_epoch_range_error_quotes_the_value(manual_toml: str) -> None:
     assert "2100-06-01" in text and "2100-01-01" in text
     later = mission_from_toml(manual_toml, overrides=["epoch.start=2031-06-01T00:00:00Z"])
     assert later.start.year == 2031
+
+
+def test_validated_missions_are_frozen(manual_toml: str) -> None:
+    """Issue 29 (and 31's misuse list): a validated mission cannot be changed behind its checks
+    (an assignment raises); a variant is a new, validated mission (config.with_overrides)."""
+    import pydantic
+
+    from baretether.config import with_overrides
+
+    mission = mission_from_toml(manual_toml)
+    with pytest.raises(pydantic.ValidationError):
+        mission.numerics.integrator = "bogus"  # type: ignore[misc]
+    with pytest.raises(pydantic.ValidationError):
+        mission.satellite.mass_kg = -1.0  # type: ignore[misc]
+    variant = with_overrides(mission, ['numerics.integrator="averaged"'])
+    assert variant.numerics.integrator == "averaged" and mission.numerics.integrator == "dromo"
+    assert variant.numerics.step == 5 * 86400.0  # the averaged model's default, not DROMO's
+    with pytest.raises(MissionError, match=r"numerics\.integrator"):
+        with_overrides(mission, ['numerics.integrator="bogus"'])
