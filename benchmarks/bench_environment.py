@@ -66,8 +66,9 @@ def bench_representations() -> None:
         t0 = time.perf_counter()
         model = build()
         t1 = time.perf_counter()
-        newest = max(cache_dir().glob(f"{name}-model-*.npz"), key=lambda p: p.stat().st_mtime)
-        size = newest.stat().st_size
+        # the entry is kept converted, one .npy per array in a <key>.mapped folder (cache.py)
+        newest = max(cache_dir().glob(f"{name}-model-*.mapped"), key=lambda p: p.stat().st_mtime)
+        size = sum(f.stat().st_size for f in newest.iterdir())
         print(f"{name} build or load:      {t1 - t0:8.2f} s   ({size / 1e6:.0f} MB on disk)")
         for label, points in (
             ("along an orbit", _orbit(1_000_000, model.kernel.t_first)),
