@@ -167,7 +167,7 @@ def shared_arrays(
             with building(folder):
                 arrays = _load_mapped(folder)  # made by another process while this one waited
                 if arrays is None:
-                    arrays = _make_mapped(folder, kind, inputs, build, label, convert)
+                    arrays = _make_mapped(folder, key, kind, inputs, build, label, convert)
         else:
             _touch(folder)
         _shared[key] = arrays
@@ -176,6 +176,7 @@ def shared_arrays(
 
 def _make_mapped(
     folder: Path,
+    key: str,
     kind: str,
     inputs: Mapping[str, Any],
     build: Callable[[], Mapping[str, np.ndarray]],
@@ -184,7 +185,6 @@ def _make_mapped(
 ) -> dict[str, np.ndarray]:
     """Build (or load from its .npz) the arrays of a mapped entry, write the mapped copy and
     read it back; the .npz and older mapped entries of the kind are removed."""
-    key = folder.name.removesuffix(".mapped")
     stored = cached_arrays(kind, inputs, build, label=label, single=True)
     _write_mapped(folder, convert(stored))
     (cache_dir() / f"{key}.npz").unlink(missing_ok=True)  # the mapped copy replaces it

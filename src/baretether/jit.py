@@ -25,6 +25,7 @@ from __future__ import annotations
 import hashlib
 import os
 from collections.abc import Callable
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -45,8 +46,10 @@ JIT_ENABLED = os.environ.get("BARETETHER_JIT", "1").strip() not in ("0", "false"
 """False when ``BARETETHER_JIT=0``: kernels run as plain Python."""
 
 
+@cache
 def _sources_digest() -> str:
-    """SHA-256 over the package's Python sources (relative path and contents), 16 hex digits."""
+    """SHA-256 over the package's Python sources (relative path and contents), 16 hex digits;
+    once per process (the cache's eviction and the CLI ask for the folder again)."""
     root = Path(__file__).parent
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):

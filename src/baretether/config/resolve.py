@@ -61,7 +61,7 @@ def _resolve_orbit(mission: Mission) -> Mission:
         v: Any = [1e3 * x for x in orbit.velocity_km_s or ()]
         if orbit.state_frame == "ecef":
             r, v = earth_fixed_to_gei(r, v, mission.start)
-        return mission.model_copy(update={"orbit": _with_state(orbit, r, v, "position_km")})
+        return mission.model_copy(update={"orbit": _with_state(orbit, r, v, "orbit")})
     from baretether.tle import parse_tle, read_tle_file, teme_state
 
     try:
@@ -89,10 +89,11 @@ def _resolve_orbit(mission: Mission) -> Mission:
 
 
 def _with_state(orbit: Orbit, r: Any, v: Any, field: str) -> Orbit:
+    """``orbit.with_state``, its refusal named by ``field``."""
     try:
         return orbit.with_state(r, v)
     except ValueError as exc:
-        raise _FieldError(field if field.startswith("orbit.") else "orbit", str(exc)) from None
+        raise _FieldError(field, str(exc)) from None
 
 
 def earth_fixed_to_gei(r: list[float], v: list[float], when: datetime) -> tuple[Any, Any]:

@@ -324,9 +324,8 @@ def _daily_record(
     if n_days <= len(obs):
         raise SpaceWeatherError(f"{source}: the file already reaches {last_day}")
     f_cycle, a_cycle = _mean_cycle(first, adj, ap)
-    if forecast != "predicted":
-        stats = cycle_statistics(first, smoothed_13_month(first, adj), adj.size, CYCLE_MINIMA)
-        f_cycle = scaled_cycle(f_cycle, stats.amplitude(forecast))
+    if forecast != "predicted":  # adj holds the observed days alone here
+        f_cycle = scaled_cycle(f_cycle, _observed_statistics(first, adj).amplitude(forecast))
     period = (CYCLE_MINIMA[-1] - CYCLE_MINIMA[0]).days / (len(CYCLE_MINIMA) - 1)
     day_numbers = np.arange(n_days, dtype=float)
     phase = ((day_numbers - (CYCLE_MINIMA[-1] - first).days) / period) % 1.0
@@ -380,9 +379,13 @@ def record_cycle_statistics(path: str | Path | None = None) -> CycleStatistics:
     """The cycle statistics of a record's observed days (:mod:`.solar_cycles`)."""
     record = load_record(path)
     n_obs = int(np.sum(record.kind == OBSERVED))
-    adj = record.f107_adj[:n_obs]
-    smooth = smoothed_13_month(record.first_day, adj)
-    return cycle_statistics(record.first_day, smooth, n_obs, CYCLE_MINIMA)
+    return _observed_statistics(record.first_day, record.f107_adj[:n_obs])
+
+
+def _observed_statistics(first: date, observed_adj: np.ndarray) -> CycleStatistics:
+    """:func:`~.solar_cycles.cycle_statistics` of the observed adjusted F10.7 from ``first``."""
+    smooth = smoothed_13_month(first, observed_adj)
+    return cycle_statistics(first, smooth, observed_adj.size, CYCLE_MINIMA)
 
 
 def read_space_weather(
