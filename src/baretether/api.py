@@ -38,7 +38,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from baretether.design.optimize import DesignResult
-    from baretether.mission.batch import Case
+    from baretether.mission.batch import Case, CaseRunner
     from baretether.mission.result import DeorbitResult, Progress, ProgressReport
     from baretether.mission.summary import DeorbitSummary
 
@@ -243,10 +243,11 @@ def optimize(
 
 @dataclass
 class BatchRun:
-    """A scan or Monte Carlo batch and its folder (``scan_NNNN`` / ``mc_NNNN``)."""
+    """A scan, Monte Carlo or compliance batch and its folder (``scan_NNNN`` / ``mc_NNNN`` /
+    ``cmp_NNNN``)."""
 
     kind: str
-    """"scan" or "mc"."""
+    """"scan", "mc" or "cmp" (a compliance study)."""
     mission: Mission
     folder: Path
     keys: list[str]
@@ -275,8 +276,9 @@ class BatchRun:
         the Monte Carlo's histograms)."""
         from baretether.io.plots import BATCH_FIGURES, batch_figures
 
-        figures = batch_figures(self.rows, self.keys if self.kind == "scan" else [])
-        name = kind or next(n for n in ("scan_curve", "scan_map", "histograms") if n in figures)
+        figures = batch_figures(self.rows, self.keys if self.kind == "scan" else [], self.kind)
+        preferred = ("reentry_cdf", "scan_curve", "scan_map", "histograms")
+        name = kind or next(n for n in preferred if n in figures)
         if name not in figures:
             raise ValueError(
                 f"figure {name!r}: this batch has {', '.join(figures)} (of {BATCH_FIGURES})"
@@ -344,6 +346,30 @@ def montecarlo(
     return _batch("mc", m, cases, list(m.uncertainty.vary), 200, **options)
 
 
+def compliance(
+    source: Mission | str | Path, samples: int, overrides: Sequence[str] = (), **options: Any
+) -> BatchRun:
+    """The compliance study (:mod:`baretether.mission.compliance`): ``samples`` deorbits, each
+    with its own draws of the mission's ``[uncertainty]``, future solar cycles and tape cuts,
+    beside the satellite's natural decay in the same drawn environment. Runs on any mission (no
+    ``[uncertainty]`` block: the cycles and cuts vary alone). Options as :func:`scan`'s; the
+    summary holds ``p_within_5_years``/``p_within_25_years``, their 90 % intervals and
+    verdicts, the re-entry percentiles, the fraction cut, the collision ledger and the same
+    under ``natural``."""
+    from baretether.mission.compliance import compliance_cases, run_compliance_case, study_mission
+
+    if not 1 <= samples <= 100_000:
+        raise ValueError(f"samples = {samples}: must be 1 to 100000")
+    m, notes = study_mission(load_mission(source, overrides))
+    cases = compliance_cases(m, samples)
+    keys = list(m.uncertainty.vary) + (
+        ["cycle_25_amplitude_sfu", "cycle_26_amplitude_sfu"]
+        if cases and "cycle_25_amplitude_sfu" in cases[0].inputs
+        else []
+    )
+    return _batch("cmp", m, cases, keys, 200, runner=run_compliance_case, notes=notes, **options)
+
+
 def _batch(
     kind: str,
     mission: Mission,
@@ -351,6 +377,8 @@ def _batch(
     keys: list[str],
     checked: int,
     *,
+    runner: CaseRunner | None = None,
+    notes: Sequence[str] = (),
     out: str | Path | None = None,
     project: str | Path = DEFAULT_PROJECT,
     workers: int = 1,
@@ -364,7 +392,7 @@ def _batch(
     """The one batch path: check the first ``checked`` cases, prepare (or check, to resume) the
     folder, build the caches, run the cases, write the tables and figures."""
     from baretether.io import runs
-    from baretether.mission.batch import check_cases, prewarm, run_cases
+    from baretether.mission.batch import check_cases, prewarm, run_case, run_cases
 
     check_cases(mission, cases[:checked])  # valid missions before any case is computed
     folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
@@ -381,7 +409,9 @@ def _batch(
     try:
         todo = runs.pending_cases(folder, cases, resume)
         writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
-        run_cases(mission, todo, executor, writer, keep_histories=histories)
+        run_cases(
+            mission, todo, executor, writer, keep_histories=histories, runner=runner or run_case
+        )
     except KeyboardInterrupt:
         interrupted = True
     finally:
@@ -391,7 +421,7 @@ def _batch(
     with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
         complete = len(rows) == len(cases) and not interrupted
         summary = runs.write_batch_results(
-            folder, kind, keys, rows, len(cases), complete, deadline_years
+            folder, kind, keys, rows, len(cases), complete, deadline_years, notes=notes
         )
     return BatchRun(
         kind, mission, folder, keys, rows, summary, len(cases), interrupted or late.raised

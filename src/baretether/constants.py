@@ -40,7 +40,8 @@ SATELLITE_AREA_TO_MASS_M2_KG: float = 0.01
 """Default satellite frontal area to mass ratio [m²/kg] (manual eq. 12)."""
 
 SECONDS_PER_DAY: float = 86400.0
-SECONDS_PER_YEAR: float = 365.25 * SECONDS_PER_DAY
+JULIAN_YEAR_DAYS: float = 365.25
+SECONDS_PER_YEAR: float = JULIAN_YEAR_DAYS * SECONDS_PER_DAY
 """Julian year [s]: the 'year' of the debris flux units (impacts per m² per year)."""
 ATOMIC_MASS_KG: float = 1.66053906660e-27
 """Unified atomic mass unit (CODATA 2018)."""

@@ -26,7 +26,7 @@ DEBRIS_MODELS = (
     "table+meteoroids",
 )
 """Flux models: a debris model, meteoroids alone, or a debris model plus meteoroids."""
-SOLAR_FORECASTS = ("predicted", "p05", "p50", "p95")
+SOLAR_FORECASTS = ("predicted", "p05", "p50", "p95", "cycles")
 """What follows the record's observed days: CelesTrak's predictions then the mean cycle, or the
 cycles of the 5/50/95 % amplitudes of the recorded ones (environment.solar_cycles)."""
 INTEGRATORS = ("dromo", "averaged", "circular")

@@ -91,3 +91,75 @@ def test_a_forecast_needs_the_record() -> None:
             example_text("betsma_manual"),
             overrides=['models.solar_activity="mean"', 'models.solar_forecast="p05"'],
         )
+
+
+def test_drawn_cycles_follow_the_record_spread(stats) -> None:
+    """20 000 draws: amplitude and length means and standard deviations are the record's (the
+    normal fits of the module doc; the clip at about ±3.5σ barely moves them), within 4 standard
+    errors."""
+    from baretether.environment.solar_cycles import draw_cycles
+
+    rng = np.random.default_rng(7)
+    drawn = [draw_cycles(stats, rng, 1.0) for _ in range(20_000)]  # one cycle each
+    a = np.array([c.amplitudes_sfu[0] for c in drawn])
+    t = np.array([c.lengths_years[0] for c in drawn])
+    n = a.size
+    assert abs(a.mean() - stats.amplitude_mean_sfu) < 4 * stats.amplitude_std_sfu / np.sqrt(n)
+    assert a.std(ddof=1) == pytest.approx(stats.amplitude_std_sfu, rel=0.03)
+    assert abs(t.mean() - stats.length_mean_years) < 4 * stats.length_std_years / np.sqrt(n)
+    assert t.std(ddof=1) == pytest.approx(stats.length_std_years, rel=0.03)
+    # enough cycles to span the years asked for
+    assert sum(draw_cycles(stats, rng, 111.0).lengths_years) >= 111.0
+
+
+def test_given_cycles_have_their_amplitudes_and_lengths() -> None:
+    """cycle_series: each listed cycle peaks at its amplitude, and its minimum (the shape's) is
+    at its start, so the cycles follow each other at their lengths; beyond them the last
+    repeats."""
+    from baretether.environment.solar import mean_cycle
+    from baretether.environment.solar_cycles import FutureCycles, cycle_series
+
+    record = load_record()
+    n_obs = int(np.sum(record.kind == OBSERVED))
+    shape, _ = mean_cycle(record.first_day, record.f107_adj[:n_obs], record.ap[:n_obs])
+    cycles = FutureCycles((120.0, 240.0), (9.0, 13.0))
+    days = np.arange(0, int(40 * 365.25), dtype=float)
+    series, _ = cycle_series(shape, days, cycles)
+    first, second = days < 9 * 365.25, (days >= 9 * 365.25) & (days < 22 * 365.25)
+    assert series[first].max() == pytest.approx(120.0, abs=1e-9)
+    assert series[second].max() == pytest.approx(240.0, abs=1e-9)
+    assert series[days >= 22 * 365.25].max() == pytest.approx(240.0, abs=1e-9)  # repeats
+    low = float(np.min(shape))
+    k = int(np.ceil(9 * 365.25))
+    assert series[k] - low < 0.05 * (240.0 - low)  # the second cycle starts at a minimum
+
+
+def test_percentile_forecast_is_one_repeated_cycle(stats) -> None:
+    """solar_forecast = 'p05' and 'cycles' with the p05 amplitude and the mean period give the
+    same drivers (the percentile forecasts are the special case of the module doc)."""
+    from baretether.environment.solar import CYCLE_MINIMA, drivers_from_record_file
+
+    period = (CYCLE_MINIMA[-1] - CYCLE_MINIMA[0]).days / (len(CYCLE_MINIMA) - 1) / 365.25
+    p05 = drivers_from_record_file(None, 1.0, "p05")
+    given = drivers_from_record_file(None, 1.0, "cycles", stats.percentile_cycles("p05", period))
+    assert np.allclose(given.iri_f107, p05.iri_f107, rtol=1e-12)
+    assert np.allclose(given.msis_f107, p05.msis_f107, rtol=1e-12)
+    assert np.array_equal(given.msis_ap, p05.msis_ap)
+
+
+def test_given_cycles_are_checked() -> None:
+    from baretether.errors import MissionError
+
+    with pytest.raises(MissionError, match="solar_cycle_lengths_years"):
+        mission_from_toml(
+            example_text("betsma_manual"),
+            overrides=[
+                'models.solar_forecast="cycles"',
+                "models.solar_cycle_amplitudes_sfu=[150.0, 160.0]",
+                "models.solar_cycle_lengths_years=[11.0]",
+            ],
+        )
+    with pytest.raises(MissionError, match="go with"):
+        mission_from_toml(
+            example_text("betsma_manual"), overrides=["models.solar_cycle_lengths_years=[11.0]"]
+        )

@@ -22,7 +22,7 @@ from baretether.examples import example_text
 from baretether.mission.context import flux_model_of
 from baretether.mission.result import DeorbitResult
 from baretether.mission.summary import (
-    COLLISION_SIZE_M,
+    COLLISION_SIZES_M,
     collision_cross_section_m2,
     collision_ledger,
     natural_summary,
@@ -44,6 +44,7 @@ def test_ledger_of_a_constant_orbit() -> None:
     result = DeorbitResult(columns, "time-limit", "averaged")
     ledger = collision_ledger(mission, result)
     flux = flux_model_of(mission)
+    COLLISION_SIZE_M = COLLISION_SIZES_M["10cm"]
     F = float(
         flux.cumulative_flux(np.array([COLLISION_SIZE_M]), 800e3, math.radians(71.0), 2018.0)[0]
     )
@@ -54,6 +55,17 @@ def test_ledger_of_a_constant_orbit() -> None:
     alone = collision_ledger(mission, result, tethered=False)
     sat = (math.sqrt(mission.satellite.area_m2) + COLLISION_SIZE_M) ** 2
     assert alone["expected_collisions_10cm"] == pytest.approx(F * sat * 10.0, rel=0.02)
+    # ≥ 1 cm: the same integral with that size's flux and cross-section
+    F1 = float(flux.cumulative_flux(np.array([0.01]), 800e3, math.radians(71.0), 2018.0)[0])
+    area1 = collision_cross_section_m2(mission, size_m=0.01)
+    assert ledger["expected_collisions_1cm"] == pytest.approx(F1 * area1 * 10.0, rel=0.02)
+    # a tape cut to a tenth at year 5 (a compliance sample): half the years at each length
+    cut = DeorbitResult(columns, "time-limit", "averaged", cuts=[
+        {"time_days": 5 * 365.25, "kept_length_km": mission.tether.length_km / 10}])  # fmt: skip
+    short = collision_cross_section_m2(mission, length_m=mission.tether.length_m / 10)
+    assert collision_ledger(mission, cut)["expected_collisions_10cm"] == pytest.approx(
+        F * (area + short) / 2 * 10.0, rel=0.03
+    )
     # the manual's mission has drag off: the comparison says the natural decay has it on
     assert natural_summary(mission, result)["notes"][0].startswith("the natural decay has drag")
 

@@ -1,6 +1,7 @@
-"""The batch commands: ``scan`` and ``montecarlo`` (and ``deorbit --scan``), thin shells over
-:func:`baretether.api.scan` and :func:`baretether.api.montecarlo`: one folder layout
-(:mod:`baretether.io.runs`), one table of cases."""
+"""The batch commands: ``scan``, ``montecarlo`` and ``compliance`` (and ``deorbit --scan``),
+thin shells over :func:`baretether.api.scan`, :func:`baretether.api.montecarlo` and
+:func:`baretether.api.compliance`: one folder layout (:mod:`baretether.io.runs`), one table of
+cases."""
 
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ from baretether.cli.common import (
 )
 from baretether.errors import MissionError
 
+BATCH_WORDS = {"scan": "scan", "mc": "Monte Carlo", "cmp": "compliance study"}
 MAX_TABLE_ROWS = 40
 """Cases printed in a scan's table (all are in cases.csv)."""
 
@@ -101,8 +103,9 @@ def run_batch(
     mission = read_mission(mission_file, set_)
     command = f"{kind} {mission_file} " + " ".join([*(set_ or []), *(params or [])])
     executor, close = _executor(workers, scheduler, dask_local)
+    label = BATCH_WORDS.get(kind, kind)
     columns = (
-        TextColumn(kind),
+        TextColumn(label),
         BarColumn(),
         MofNCompleteColumn(),
         TimeElapsedColumn(),
@@ -124,6 +127,8 @@ def run_batch(
             )
             if kind == "scan":
                 run = api.scan(mission, params or [], **options)  # --set is in the mission
+            elif kind == "cmp":
+                run = api.compliance(mission, samples, **options)
             else:
                 run = api.montecarlo(mission, samples, **options)
     except (MissionError, ValueError) as exc:  # RunFolderError is a ValueError
@@ -143,7 +148,7 @@ def run_batch(
 def print_batch(run: Any) -> None:
     """A scan's table of cases (inputs and numbers, with units), or a Monte Carlo's
     statistics."""
-    title = f"{run.kind}: {len(run.rows)} of {run.total_cases} cases"
+    title = f"{BATCH_WORDS.get(run.kind, run.kind)}: {len(run.rows)} of {run.total_cases} cases"
     table = Table(title=title, title_justify="left", show_edge=False)
     if run.kind == "scan":
         columns = [
@@ -170,6 +175,13 @@ def print_batch(run: Any) -> None:
     s = run.summary
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
+    if run.kind == "cmp":
+        if s.get("samples"):
+            compliance_rows(table, s)
+        console.print(table)
+        for note in s.get("notes", []):
+            err.print(f"note: {note}")
+        return
     if s.get("cases"):
         t = s["deorbit_time_days_percentiles"]
         nc = s["cut_probability_percentiles"]
@@ -189,6 +201,69 @@ def print_batch(run: Any) -> None:
                 years = key.removeprefix("probability_deorbit_within_").replace("_", " ")
                 table.add_row(f"deorbit within {years}", f"{100 * value:.1f} %")
     console.print(table)
+
+
+def compliance_rows(table: Table, s: dict[str, Any]) -> None:
+    """A compliance study's rows: each rule's probability, interval and verdict, tethered and
+    natural; the re-entry percentiles; the cuts; the collision ledger."""
+    natural = s["natural"]
+    table.add_column("natural decay", justify="right")
+    for years in ("5", "25"):
+
+        def rule(side: dict[str, Any], years: str = years) -> str:
+            lo, hi = side[f"p_within_{years}_years_interval"]
+            p = side[f"p_within_{years}_years"]
+            return (f"{100 * p:.1f} % ({100 * lo:.1f}–{100 * hi:.1f} %): "
+                    f"{side[f'verdict_{years}_years']}")  # fmt: skip
+
+        table.add_row(f"re-entry within {years} years (90 % interval)", rule(s), rule(natural))
+
+    def pct(side: dict[str, Any]) -> str:
+        q = side["reentry_years_percentiles"]
+        if q["p5"] is None:
+            return "none re-entered within the run"
+        word = lambda v: "later" if v is None else f"{v:.2f}"  # noqa: E731
+        return f"{word(q['p50'])} ({word(q['p5'])}–{word(q['p95'])}) years"
+
+    table.add_row("re-entry time, median (5–95 %)", pct(s), pct(natural))
+    table.add_row("samples re-entered", f"{100 * s['fraction_reentered']:.1f} %",
+                  f"{100 * natural['fraction_reentered']:.1f} %")  # fmt: skip
+    table.add_row("samples whose tape was cut", f"{100 * s['fraction_cut']:.1f} %", "")
+    limit = s["collision_limit"]
+
+    def collisions(side: dict[str, Any], size: str) -> str:
+        word = "below" if side[f"expected_collisions_{size}_below_limit"] else "above"
+        return f"{side[f'expected_collisions_{size}']:.2e} ({word} {limit:g})"
+
+    for size, label in (("1cm", "≥ 1 cm"), ("10cm", "≥ 10 cm")):
+        table.add_row(
+            f"expected collisions {label}", collisions(s, size), collisions(natural, size)
+        )
+    table.add_row("samples", str(s["samples"]), "")
+
+
+@app.command("compliance")
+def compliance_command(
+    mission_file: MissionArg,
+    samples: Annotated[
+        int, typer.Option("--samples", help="Number of samples.", min=1, max=100000)
+    ] = 200,
+    set_: SetOption = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Compliance folder.")] = None,
+    project: ProjectOption = DEFAULT_PROJECT,
+    workers: WorkersOption = CPU_COUNT,
+    scheduler: SchedulerOption = None,
+    dask_local: DaskLocalOption = None,
+    resume: ResumeOption = False,
+    histories: HistoriesOption = False,
+) -> None:
+    """Will the satellite re-enter within 5 and 25 years, and how sure is that? A Monte Carlo
+    over the mission's [uncertainty], the future solar cycles and the tape's cuts, beside the
+    satellite's natural decay (a cmp_NNNN folder)."""
+    run_batch(
+        "cmp", mission_file, set_, None, samples, out, project, workers, scheduler, dask_local,
+        resume, None, histories,
+    )  # fmt: skip
 
 
 @app.command("scan")

@@ -55,6 +55,15 @@ def _run_row(name: str, s: dict) -> list[str]:
             f"{100 * s.get('conductive_mass_ratio', float('nan')):.3f}",
             "",
         ]
+    if s.get("kind") == "cmp":
+        done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} samples"
+        status = f"compliance, {done}" + ("" if s.get("complete") else " (incomplete)")
+        verdicts = (
+            f"5 y: {s['verdict_5_years']}, 25 y: {s['verdict_25_years']}"
+            if s.get("samples")
+            else ""
+        )
+        return [status, "", verdicts, "", "", ""]
     if s.get("kind") in ("scan", "mc"):
         word = "scan" if s["kind"] == "scan" else "Monte Carlo"
         done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} cases"
@@ -86,6 +95,12 @@ def show(run: RunArg) -> None:
         _, data = read_result(folder)
     except ResultFileError as exc:
         fail(str(exc))
+    if data.get("kind") == "cmp":  # the verdicts' own table (tethered beside natural)
+        from baretether.cli.batch import print_batch
+        from baretether.io.runs import batch_view
+
+        print_batch(batch_view(folder))
+        return
     table = Table(title=folder.name, title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
@@ -171,9 +186,10 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
     kinds = PLOT_TYPES if kind is None else (kind,)
     target.mkdir(parents=True, exist_ok=True)
     first = read_summary(folders[0]) if (folders[0] / "summary.json").exists() else {}
-    if first.get("kind") in ("scan", "mc"):
+    if first.get("kind") in ("scan", "mc", "cmp"):
         batch = batch_view(folders[0])
-        return plot_batch(batch.rows, batch.keys if batch.kind == "scan" else [], target)
+        keys = batch.keys if batch.kind == "scan" else []
+        return plot_batch(batch.rows, keys, target, batch.kind)
     written: list[Path] = []
     data = []
     for folder in folders:

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from baretether.config.fields import Section, field
+from baretether.environment.solar_cycles import FutureCycles
 from baretether.environment.solar_levels import SOLAR_LEVELS, SolarActivity
 from baretether.names import (
     CURRENT_MODELS,
@@ -72,7 +73,19 @@ class Models(Section):
         "predicted",
         doc="With the record, what follows its last observed day: 'predicted' (CelesTrak's "
         "predictions, then the mean recorded cycle) or the cycles of the 5/50/95 % amplitude "
-        "of the recorded ones, 'p05' (low activity: the longest deorbit), 'p50', 'p95'",
+        "of the recorded ones, 'p05' (low activity: the longest deorbit), 'p50', 'p95', or "
+        "'cycles' (solar_cycle_amplitudes_sfu and solar_cycle_lengths_years)",
+    )
+    solar_cycle_amplitudes_sfu: list[Annotated[float, Field(ge=50.0, le=400.0)]] = field(
+        default_factory=list,
+        unit="sfu",
+        doc="With solar_forecast = 'cycles': the peak smoothed F10.7 of each cycle from the one "
+        "in progress (begun 2019-12) on; the last repeats",
+    )
+    solar_cycle_lengths_years: list[Annotated[float, Field(ge=5.0, le=20.0)]] = field(
+        default_factory=list,
+        unit="years",
+        doc="With solar_forecast = 'cycles': each cycle's length, minimum to minimum",
     )
     space_weather_file: str | None = field(
         None,
@@ -132,6 +145,17 @@ class Models(Section):
                 f"solar_forecast = {self.solar_forecast!r} is the record's future: it goes with "
                 "solar_activity = 'record' (the default), not with a named level or f107/ap"
             )
+        n_a, n_t = len(self.solar_cycle_amplitudes_sfu), len(self.solar_cycle_lengths_years)
+        if self.solar_forecast == "cycles" and (n_a == 0 or n_a != n_t):
+            raise ValueError(
+                "solar_forecast = 'cycles' needs solar_cycle_amplitudes_sfu and "
+                f"solar_cycle_lengths_years of one length (given {n_a} and {n_t} values)"
+            )
+        if self.solar_forecast != "cycles" and (n_a or n_t):
+            raise ValueError(
+                "solar_cycle_amplitudes_sfu and solar_cycle_lengths_years go with "
+                f"solar_forecast = 'cycles' (not {self.solar_forecast!r})"
+            )
         if numeric and self.solar_activity is not None:
             raise ValueError(
                 f"give either solar_activity = {self.solar_activity!r} or {', '.join(numeric)}, "
@@ -140,6 +164,15 @@ class Models(Section):
         if numeric and (self.f107 is None or self.ap is None):
             raise ValueError("f107 and ap go together: give both (f107a is optional)")
         return self
+
+    @property
+    def future_cycles(self) -> FutureCycles | None:
+        """The given cycles of solar_forecast = 'cycles' (None otherwise)."""
+        if self.solar_forecast != "cycles":
+            return None
+        return FutureCycles(
+            tuple(self.solar_cycle_amplitudes_sfu), tuple(self.solar_cycle_lengths_years)
+        )
 
     @property
     def uses_record(self) -> bool:
@@ -151,7 +184,9 @@ class Models(Section):
         """How the solar activity was chosen, in words (for summaries)."""
         if self.uses_record:
             scale = f" × {self.solar_flux_scale:g}" if self.solar_flux_scale != 1.0 else ""
-            future = f", {self.solar_forecast} cycles" if self.solar_forecast != "predicted" else ""
+            future = {"predicted": "", "cycles": ", given cycles"}.get(
+                self.solar_forecast, f", {self.solar_forecast} cycles"
+            )
             return "record" + future + scale
         s = self.solar
         name = f"{self.solar_activity!r} level" if self.solar_activity else "explicit"

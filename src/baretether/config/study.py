@@ -69,6 +69,15 @@ class Uncertainty(Section):
     vary: dict[str, Distribution] = field(
         default_factory=dict, doc='Distributions by mission key, e.g. "satellite.mass_kg"'
     )
+    solar_cycles: bool | None = field(
+        None,
+        doc="Draw each sample's future solar cycles (amplitude, length) from the record's "
+        "spread; default: yes in a compliance study, no in a Monte Carlo",
+    )
+    cuts: bool | None = field(
+        None,
+        doc="Draw each sample's tape cuts along its trajectory (a compliance study; default yes)",
+    )
 
 
 OPTIMIZATION_KEYS = {"length": "length_km", "width": "width_cm", "thickness": "thickness_um"}

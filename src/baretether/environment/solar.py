@@ -60,7 +60,12 @@ from pathlib import Path
 
 import numpy as np
 
-from baretether.environment.solar_cycles import CycleStatistics, cycle_statistics, scaled_cycle
+from baretether.environment.solar_cycles import (
+    CycleStatistics,
+    FutureCycles,
+    cycle_series,
+    cycle_statistics,
+)
 from baretether.environment.solar_levels import (
     FIRST_RECORD_DAY,
     LAST_DAY,
@@ -281,7 +286,7 @@ def _parse_csv(path: Path, text: str) -> tuple[_Knots, str]:
     return _Knots(first, daily, monthly), "unknown (CSV)"
 
 
-def _mean_cycle(
+def mean_cycle(
     first: date, adj: np.ndarray, ap: np.ndarray, bins: int = 132
 ) -> tuple[np.ndarray, np.ndarray]:
     """(F10.7_adj, Ap) of the mean recorded cycle on ``bins`` phase bins (module doc)."""
@@ -308,7 +313,12 @@ def _distance_factor(days: np.ndarray) -> np.ndarray:
 
 
 def _daily_record(
-    knots: _Knots, source: str, updated: str, last_day: date, forecast: str = "predicted"
+    knots: _Knots,
+    source: str,
+    updated: str,
+    last_day: date,
+    forecast: str = "predicted",
+    cycles: FutureCycles | None = None,
 ) -> DailyRecord:
     d = np.array(knots.daily, dtype=float)
     obs, adj, c81, ap, kind = d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(np.int8)
@@ -323,13 +333,18 @@ def _daily_record(
     n_days = (last_day - first).days + 1
     if n_days <= len(obs):
         raise SpaceWeatherError(f"{source}: the file already reaches {last_day}")
-    f_cycle, a_cycle = _mean_cycle(first, adj, ap)
-    if forecast != "predicted":  # adj holds the observed days alone here
-        f_cycle = scaled_cycle(f_cycle, _observed_statistics(first, adj).amplitude(forecast))
+    f_cycle, a_cycle = mean_cycle(first, adj, ap)
     period = (CYCLE_MINIMA[-1] - CYCLE_MINIMA[0]).days / (len(CYCLE_MINIMA) - 1)
     day_numbers = np.arange(n_days, dtype=float)
-    phase = ((day_numbers - (CYCLE_MINIMA[-1] - first).days) / period) % 1.0
-    bins = (phase * f_cycle.size).astype(int) % f_cycle.size
+    from_minimum = day_numbers - (CYCLE_MINIMA[-1] - first).days
+    if forecast == "predicted":
+        bins = ((from_minimum / period) % 1.0 * f_cycle.size).astype(int) % f_cycle.size
+        future_adj = f_cycle[bins]
+    else:  # adj holds the observed days alone here
+        if forecast != "cycles":
+            cycles = _observed_statistics(first, adj).percentile_cycles(forecast, period / 365.25)
+        assert cycles is not None, "solar_forecast 'cycles' comes with its cycles"
+        future_adj, bins = cycle_series(f_cycle, from_minimum, cycles)
     days = np.datetime64(first.isoformat(), "D") + np.arange(n_days)
     doy = (days - days.astype("datetime64[Y]")).astype(float) + 1.0
     dist = _distance_factor(doy)
@@ -358,8 +373,8 @@ def _daily_record(
         last = end
     # the synthetic cycle, joined by a decaying offset
     rest = day_numbers[last + 1 :]
-    synth_adj = f_cycle[bins[last + 1 :]]
-    offset = out["adj"][last] - f_cycle[bins[last]]
+    synth_adj = future_adj[last + 1 :]
+    offset = out["adj"][last] - future_adj[last]
     adj_rest = synth_adj + offset * np.exp(-(rest - last) / BLEND_DAYS)
     out["adj"][last + 1 :] = adj_rest
     ratio = out["obs"][last] / (out["adj"][last] * dist[last])  # continuity of the observed
@@ -389,13 +404,22 @@ def _observed_statistics(first: date, observed_adj: np.ndarray) -> CycleStatisti
 
 
 def read_space_weather(
-    path: str | Path, last_day: date = LAST_DAY, forecast: str = "predicted"
+    path: str | Path,
+    last_day: date = LAST_DAY,
+    forecast: str = "predicted",
+    cycles: FutureCycles | None = None,
 ) -> DailyRecord:
     """A CelesTrak space-weather file (SpaceWx text or CSV), extended to ``last_day`` by its
     predictions and the synthetic cycle (module doc), or after its observed days by a forecast
-    percentile's cycles (``forecast``: ``p05``, ``p50``, ``p95``; :mod:`.solar_cycles`).
-    Malformed files raise :class:`SpaceWeatherError` naming the file, the line and what was
-    expected."""
+    percentile's cycles (``forecast``: ``p05``, ``p50``, ``p95``) or by given ``cycles``
+    (``forecast = "cycles"``; :mod:`.solar_cycles`). Malformed files raise
+    :class:`SpaceWeatherError` naming the file, the line and what was expected."""
+    knots, updated = _parsed_file(str(path))
+    return _daily_record(knots, str(path), updated, last_day, forecast, cycles)
+
+
+def _parsed_file(path: str | Path) -> tuple[_Knots, str]:
+    """The file's knots and its update line (the parsing of :func:`read_space_weather`)."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -404,10 +428,13 @@ def read_space_weather(
     if not text.strip():
         raise SpaceWeatherError(f"{path}: empty")
     if text.lstrip().startswith("DATE"):
-        knots, updated = _parse_csv(path, text)
-    else:
-        knots, updated = _parse_txt(path, text.splitlines())
-    return _daily_record(knots, str(path), updated, last_day, forecast)
+        return _parse_csv(path, text)
+    return _parse_txt(path, text.splitlines())
+
+
+@lru_cache(maxsize=4)
+def _parsed_once(path: str, mtime: float) -> tuple[_Knots, str]:
+    return _parsed_file(path)
 
 
 def shipped_space_weather_path() -> Path:
@@ -576,12 +603,16 @@ def record_drivers(record: DailyRecord, scale: float = 1.0) -> SolarDrivers:
         scale * smooth[k:],
         scale * year_before[k:],
         record.kind[k:].copy(),
-        "record"
-        + (f", {record.forecast} cycles" if record.forecast != "predicted" else "")
-        + (f" × {scale:g}" if scale != 1.0 else ""),
+        "record" + _forecast_words(record.forecast) + (f" × {scale:g}" if scale != 1.0 else ""),
         record.source,
         record.updated,
     )
+
+
+def _forecast_words(forecast: str) -> str:
+    if forecast == "predicted":
+        return ""
+    return ", given cycles" if forecast == "cycles" else f", {forecast} cycles"
 
 
 def constant_drivers(level: SolarActivity, description: str) -> SolarDrivers:
@@ -609,13 +640,24 @@ def _record_drivers_cached(
 
 
 def drivers_from_record_file(
-    path: str | Path | None = None, scale: float = 1.0, forecast: str = "predicted"
+    path: str | Path | None = None,
+    scale: float = 1.0,
+    forecast: str = "predicted",
+    cycles: FutureCycles | None = None,
 ) -> SolarDrivers:
     """Record drivers of ``path`` (default: the shipped file), built once per process; after
-    the observed days as ``forecast`` says (``predicted``, or a percentile's cycles)."""
+    the observed days as ``forecast`` says (``predicted``, a percentile's cycles, or the given
+    ``cycles`` with ``forecast = "cycles"``: built each time, in memory, a few milliseconds
+    once the file is parsed)."""
     p = Path(path) if path else shipped_space_weather_path()
     try:
         mtime = p.stat().st_mtime
     except OSError as exc:
         raise SpaceWeatherError(f"{p}: cannot be read ({exc})") from None
+    if forecast == "cycles":
+        if cycles is None:
+            raise ValueError("solar forecast 'cycles' needs its cycles")
+        knots, updated = _parsed_once(str(p), mtime)
+        record = _daily_record(knots, str(p), updated, LAST_DAY, forecast, cycles)
+        return record_drivers(record, float(scale))
     return _record_drivers_cached(str(p), mtime, float(scale), forecast)

@@ -22,6 +22,19 @@ predictions are not used by them. The p05 cycle (low activity: thin air, low n_e
 not drawn here). The scaling is about the minimum, so near a minimum the three cycles hardly
 differ: a mission that starts at the 2030 minimum and ends within it is not bracketed by them
 (docs/validation.md); what a minimum's level and timing leave open is not modelled here.
+
+**Given cycles** (``solar_forecast = "cycles"``, :class:`FutureCycles`): a list of amplitudes
+and lengths, from the cycle in progress (begun at the last listed minimum, 2019-12) on; cycle k
+runs from the end of cycle k − 1 for its own length, in phase φ = (t − t_k)/T_k of the mean
+shape scaled to its amplitude (the formula above); the last listed cycle repeats. The
+percentile forecasts are the special case of one cycle of the percentile's amplitude and the
+mean period. **Drawn cycles** (``[uncertainty] solar_cycles``, :func:`draw_cycles`): each
+future cycle's amplitude from the normal fit above, its length from a normal fit of the
+recorded lengths (mean 11.03, standard deviation 0.92 years), independently, clipped to
+[AMPLITUDE_MIN_SFU, AMPLITUDE_MAX_SFU] and [LENGTH_MIN_YEARS, LENGTH_MAX_YEARS] (about ±4σ:
+the clip is a guard, not a model). The Waldmeier effect (strong cycles rise faster and are
+shorter) and the correlation of consecutive cycles are not modelled: with five cycles neither
+can be estimated from this record.
 """
 
 from __future__ import annotations
@@ -34,8 +47,20 @@ import numpy as np
 
 FORECAST_Z = {"p05": -1.6448536269514722, "p50": 0.0, "p95": 1.6448536269514722}
 """The standard normal quantiles of the forecast percentiles (scipy.stats.norm.ppf)."""
+AMPLITUDE_MIN_SFU, AMPLITUDE_MAX_SFU = 90.0, 300.0
+"""The drawn amplitudes' clip [sfu] (the normal fit's ±3.5σ ≈ 77–290 sfu)."""
+LENGTH_MIN_YEARS, LENGTH_MAX_YEARS = 8.0, 15.0
+"""The drawn lengths' clip [years] (the recorded cycles since 1755 lasted 9 to 14 years)."""
 EDGE_DAYS = 180
 """A peak within this many days of the edge of the smoothed, observed span is not a peak yet."""
+
+
+class FutureCycles(NamedTuple):
+    """The cycles after the observed days (module doc): amplitudes [sfu] and lengths [years],
+    from the cycle in progress on; the last one repeats."""
+
+    amplitudes_sfu: tuple[float, ...]
+    lengths_years: tuple[float, ...]
 
 
 class CycleStatistics(NamedTuple):
@@ -57,6 +82,19 @@ class CycleStatistics(NamedTuple):
     def amplitude(self, forecast: str) -> float:
         """The amplitude [sfu] at a forecast percentile (``p05``, ``p50``, ``p95``)."""
         return self.amplitude_mean_sfu + FORECAST_Z[forecast] * self.amplitude_std_sfu
+
+    @property
+    def length_mean_years(self) -> float:
+        return float(np.mean(self.lengths_years))
+
+    @property
+    def length_std_years(self) -> float:
+        return float(np.std(self.lengths_years, ddof=1))
+
+    def percentile_cycles(self, forecast: str, period_years: float) -> FutureCycles:
+        """The percentile forecast as given cycles: one of the percentile's amplitude and the
+        mean period, repeated."""
+        return FutureCycles((self.amplitude(forecast),), (period_years,))
 
     def as_dict(self) -> dict[str, object]:
         return {
@@ -98,7 +136,40 @@ def cycle_statistics(
     )
 
 
-def scaled_cycle(cycle: np.ndarray, amplitude_sfu: float) -> np.ndarray:
-    """The cycle shape scaled about its minimum so that its peak is ``amplitude_sfu``."""
-    low = float(np.min(cycle))
-    return low + (cycle - low) * (amplitude_sfu - low) / (float(np.max(cycle)) - low)
+def draw_cycles(stats: CycleStatistics, rng: np.random.Generator, years: float) -> FutureCycles:
+    """Future cycles drawn from the record's spread (module doc) until they span ``years``
+    from the start of the cycle in progress."""
+    amplitudes: list[float] = []
+    lengths: list[float] = []
+    while sum(lengths) < years:
+        a = rng.normal(stats.amplitude_mean_sfu, stats.amplitude_std_sfu)
+        t = rng.normal(stats.length_mean_years, stats.length_std_years)
+        amplitudes.append(round(float(np.clip(a, AMPLITUDE_MIN_SFU, AMPLITUDE_MAX_SFU)), 2))
+        lengths.append(round(float(np.clip(t, LENGTH_MIN_YEARS, LENGTH_MAX_YEARS)), 3))
+    return FutureCycles(tuple(amplitudes), tuple(lengths))
+
+
+def cycle_series(
+    shape: np.ndarray, days_from_minimum: np.ndarray, cycles: FutureCycles
+) -> tuple[np.ndarray, np.ndarray]:
+    """(F10.7 of the given cycles, phase bin of ``shape``) on days counted from the minimum
+    that began the first listed cycle (days before it get the first cycle, in phase from the
+    minimum backwards: only their Ap phase matters, the record holds them)."""
+    lengths = np.array(cycles.lengths_years) * 365.25
+    amplitudes = np.array(cycles.amplitudes_sfu)
+    starts = np.concatenate([[0.0], np.cumsum(lengths)])
+    # beyond the listed cycles the last repeats
+    last_start, last_length = starts[-2], lengths[-1]
+    k = np.searchsorted(starts[1:], days_from_minimum, side="right")
+    beyond = k >= lengths.size
+    k = np.minimum(k, lengths.size - 1)
+    phase = (days_from_minimum - starts[k]) / lengths[k]
+    phase = np.where(
+        beyond,
+        ((days_from_minimum - last_start) / last_length) % 1.0,
+        np.where(days_from_minimum < 0.0, (days_from_minimum / lengths[0]) % 1.0, phase),
+    )
+    bins = (phase * shape.size).astype(int) % shape.size
+    low, high = float(np.min(shape)), float(np.max(shape))
+    gain = (amplitudes[k] - low) / (high - low)
+    return low + (shape[bins] - low) * gain, bins

@@ -340,18 +340,62 @@ def _masses_figure(runs):
     return fig
 
 
-BATCH_FIGURES = ("histograms", "scan_curve", "scan_map")
+BATCH_FIGURES = ("histograms", "scan_curve", "scan_map", "reentry_cdf")
 """A batch's figures: histograms of every batch; the curve of a one-parameter scan; the map of
-a two-parameter scan."""
+a two-parameter scan; the re-entry time's distribution of a compliance study."""
 
 
-def batch_figures(rows: list[dict], keys: list[str]) -> dict[str, Any]:
+def reentry_cdf_figure(rows: list[dict]) -> Figure:
+    """The compliance study's figure: the fraction of samples re-entered by each time, tethered
+    and natural (samples that did not re-enter within the run never reach the curve), with the
+    5- and 25-year rules and the 0.9 probability line."""
+    import numpy as np
+
+    fig, ax = _subplots(figsize=(7.5, 4.4))
+    n = len(rows)
+    for prefix, label, colour in (
+        ("", "with the tether", "C0"),
+        ("natural_", "natural decay", "C3"),
+    ):
+        years = np.sort(
+            [
+                r[f"{prefix}deorbit_time_days"] / 365.25
+                for r in rows
+                if r[f"{prefix}status"] == "final-altitude"
+            ]
+        )
+        share = np.arange(1, years.size + 1) / n
+        ax.step(
+            np.concatenate([[0.0], years]),
+            np.concatenate([[0.0], share]),
+            where="post",
+            color=colour,
+            label=f"{label} ({100 * years.size / n:.0f} % re-entered)",
+        )
+    for rule, style in ((5.0, "--"), (25.0, ":")):
+        ax.axvline(rule, color="0.3", linestyle=style, label=f"{rule:g}-year rule")
+    ax.axhline(0.9, color="C2", linewidth=0.8, label="probability 0.9")
+    ax.set_xscale("log")
+    ax.set_xlim(left=min(0.05, ax.get_xlim()[0]))
+    ax.set_ylim(0.0, 1.02)
+    ax.set_xlabel("time to re-entry [years]")
+    ax.set_ylabel("fraction of samples re-entered")
+    ax.set_title(f"Compliance study: {n} samples")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    return fig
+
+
+def batch_figures(rows: list[dict], keys: list[str], kind: str = "") -> dict[str, Any]:
     """A batch's figures (matplotlib Figures by :data:`BATCH_FIGURES` name) from its rows:
     histograms of deorbit time and cut probability; for a scan over one key, both against it;
-    over two, a map of the deorbit time."""
+    over two, a map of the deorbit time; for a compliance study (``kind`` "cmp"), the re-entry
+    time's distribution."""
     import numpy as np
 
     figures: dict[str, Any] = {}
+    if kind == "cmp":
+        figures["reentry_cdf"] = reentry_cdf_figure(rows)
     t = np.array([r["deorbit_time_days"] for r in rows])
     nc = np.array([100 * r["cut_probability"] for r in rows])
     fig, (a1, a2) = _subplots(1, 2, figsize=(10, 3.8))
@@ -398,9 +442,9 @@ def batch_figures(rows: list[dict], keys: list[str]) -> dict[str, Any]:
     return figures
 
 
-def plot_batch(rows: list[dict], keys: list[str], folder: Path) -> list[Path]:
+def plot_batch(rows: list[dict], keys: list[str], folder: Path, kind: str = "") -> list[Path]:
     """:func:`batch_figures`, written into ``folder`` as PNG and SVG."""
     paths: list[Path] = []
-    for name, fig in batch_figures(rows, keys).items():
+    for name, fig in batch_figures(rows, keys, kind).items():
         paths += _save(fig, folder / name)
     return paths

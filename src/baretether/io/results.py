@@ -25,7 +25,7 @@ from baretether.config import Mission, mission_to_toml
 __all__ = ["write_text_atomic"]  # re-exported for callers writing extra run files
 
 
-RUN_KINDS = ("run", "opt", "scan", "mc")
+RUN_KINDS = ("run", "opt", "scan", "mc", "cmp")
 """Folder prefixes: a deorbit, an optimization, a scan, a Monte Carlo sample."""
 
 

@@ -68,8 +68,8 @@ def write_deorbit_results(
 #   cases.csv      the table of cases;  summary.json  kind, parameters, completeness, and the
 #                  cases (a scan) or their statistics (Monte Carlo);  figures (PNG and SVG)
 
-BATCH_KINDS = ("scan", "mc")
-"""Folder prefixes of batches: a grid scan, a Monte Carlo sample."""
+BATCH_KINDS = ("scan", "mc", "cmp")
+"""Folder prefixes of batches: a grid scan, a Monte Carlo sample, a compliance study."""
 
 
 def pending_cases(folder: Path, cases: list[Case], resume: bool) -> list[Case]:
@@ -178,13 +178,17 @@ def write_batch_results(
     complete: bool,
     deadline_years: float | None = None,
     figures: bool = True,
+    notes: Sequence[str] = (),
 ) -> dict[str, Any]:
     """cases.csv, summary.json and the figures of a batch's finished rows; returns the summary.
     A scan's summary holds its table of cases (each case's inputs and numbers); a Monte Carlo's,
-    the statistics of the sample (:func:`baretether.mission.batch.statistics`)."""
+    the statistics of the sample (:func:`baretether.mission.batch.statistics`); a compliance
+    study's, its verdicts (:func:`baretether.mission.compliance.compliance_statistics`) and
+    ``notes``."""
     from baretether.mission.batch import ROW_KEYS, statistics
+    from baretether.mission.compliance import COMPLIANCE_ROW_KEYS, compliance_statistics
 
-    names = ["case", *keys, *ROW_KEYS]
+    names = ["case", *keys, *(COMPLIANCE_ROW_KEYS if kind == "cmp" else ROW_KEYS)]
     lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]
     results.write_text_atomic(folder / "cases.csv", "\n".join(lines) + "\n")
     summary: dict[str, Any] = {
@@ -196,6 +200,9 @@ def write_batch_results(
     }
     if kind == "scan":
         summary["cases"] = [{n: r.get(n) for n in names} for r in rows]
+    elif kind == "cmp":
+        summary.update(compliance_statistics(rows) if rows else {"samples": 0})
+        summary["notes"] = list(notes)
     else:
         summary.update(statistics(rows, deadline_years) if rows else {"cases": 0})
     summary["versions"] = results.model_versions()
@@ -204,7 +211,7 @@ def write_batch_results(
     if rows and figures:
         from baretether.io.plots import plot_batch
 
-        plot_batch(rows, list(keys) if kind == "scan" else [], folder)
+        plot_batch(rows, list(keys) if kind == "scan" else [], folder, kind)
     return summary
 
 

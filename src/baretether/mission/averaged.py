@@ -6,6 +6,8 @@ columns. The equations, the averages and the numba kernels are
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -28,6 +30,7 @@ from baretether.mission.averaged_kernels import (
     ROW_T,
     ROW_Y,
     STATUS_CHUNK,
+    STATUS_CUT,
     STATUS_FINAL_ALTITUDE,
     STATUS_INCLINATION,
     STATUS_WINDOW,
@@ -104,14 +107,27 @@ def mean_vectors_j2(r0: np.ndarray, v0: np.ndarray, samples: int = 256) -> np.nd
     return np.concatenate([h.mean(axis=0), e.mean(axis=0)])
 
 
+class TetherCut(NamedTuple):
+    """One drawn cut of the tape (a compliance sample, :mod:`baretether.mission.compliance`):
+    it happens when the cut number accumulated since the previous cut (or the start) reaches
+    ``hazard`` (an Exp(1) draw: the cut time of a Poisson process of rate ṅ_c), at ``position``
+    (0–1) of the conductive length then flying, counted from the satellite."""
+
+    hazard: float
+    position: float
+
+
 def run_averaged(
     mission: Mission,
     progress: Progress | None = None,
     context: MissionContext | None = None,
     circular: bool = False,
+    cuts: Sequence[TetherCut] = (),
 ) -> DeorbitResult:
     """Integrate the averaged equations from the initial orbit to the final perigee altitude or
-    the time limit (module doc); ``circular``: BETsMA's circular model (e = 0 at the start)."""
+    the time limit (module doc); ``circular``: BETsMA's circular model (e = 0 at the start).
+    ``cuts``: the tape is cut as each says, in turn (:meth:`MissionContext.cut_tether`), and the
+    run goes on with the piece still attached; the result's ``cuts`` lists them."""
     m = mission
     ctx = context or MissionContext.build(m, window_days=min(m.numerics.max_days, 60.0) + 1.0)
     params = ctx.params._replace(j2=False)
@@ -131,6 +147,9 @@ def run_averaged(
     saved: list[np.ndarray] = []
     notes: list[str] = []
     label = "time-limit"
+    pending = list(cuts)
+    cut_threshold = pending[0].hazard if pending else math.inf
+    cut_events: list[dict[str, float]] = []
     try:
         while t < t_stop - 1e-6:
             env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
@@ -141,13 +160,27 @@ def run_averaged(
                 )
                 continue
             rows = np.empty((_row_capacity(save_every), N_ROW))  # rows[:n] are written
-            stop = AveragedStops(t_limit, ctx.window_end, r_stop, incl_ref)
+            stop = AveragedStops(t_limit, ctx.window_end, r_stop, incl_ref, cut_threshold)
             t, h, status, steps, n = integrate(t, y, h, steps, control, params, env, stop, rows)
             saved.append(rows[:n].copy())
             meter(t, stop_gap(y, 0.0, False))
             if status == STATUS_FINAL_ALTITUDE:
                 label = "final-altitude"
                 break
+            if status == STATUS_CUT:
+                cut = pending.pop(0)
+                kept_m = cut.position * ctx.params.length_m
+                ctx.cut_tether(kept_m)
+                params = ctx.params._replace(j2=False)
+                cut_events.append(
+                    {"time_days": (t - ctx.t0) / SECONDS_PER_DAY, "kept_length_km": kept_m / 1e3}
+                )
+                notes.append(
+                    f"the tape was cut on day {(t - ctx.t0) / SECONDS_PER_DAY:.1f}: "
+                    f"{kept_m / 1e3:.3f} km stay attached"
+                    + ("" if ctx.collecting else " (no bare tape left: a natural decay from here)")
+                )
+                cut_threshold = y[N_Y - 1] + pending[0].hazard if pending else math.inf
             if status == STATUS_INCLINATION:
                 incl_ref = math.acos(min(1.0, max(-1.0, y[2] / float(np.linalg.norm(y[:3])))))
                 ctx.update_inclination(incl_ref)
@@ -158,7 +191,9 @@ def run_averaged(
         label = "interrupted"
     saved.append(final_row(ctx, t, y, h, params, j2))
     columns = _columns(np.vstack(saved), ctx)
-    return finished_result(ctx, columns, label, "circular" if circular else "averaged", notes)
+    result = finished_result(ctx, columns, label, "circular" if circular else "averaged", notes)
+    result.cuts = cut_events
+    return result
 
 
 DEFAULT_TOLERANCE = 1e-6

@@ -84,7 +84,7 @@ N_FIELDS = dg.N_AVERAGED_FIELDS
 one slot per diagnostic, averaged as the registry says, then da/dt."""
 N_ROW = ROW_DIAG + N_FIELDS
 
-STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_INCLINATION, STATUS_WINDOW = range(4)
+STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_INCLINATION, STATUS_WINDOW, STATUS_CUT = range(5)
 
 
 class MeanOrbit(NamedTuple):
@@ -357,12 +357,14 @@ class AveragedStops(NamedTuple):
     """When :func:`integrate` returns: at ``t_limit`` (the chunk's end), at the final radius
     ``radius_m`` (the lowest actual radius), when the inclination leaves 0.5° around
     ``inclination_ref_rad`` (the cut-rate table's), or near the environment window's end
-    ``t_window``."""
+    ``t_window``, or when the accumulated cut number N_c reaches ``cut_threshold`` (the drawn
+    cut of a compliance sample; ∞: never)."""
 
     t_limit: float
     t_window: float
     radius_m: float
     inclination_ref_rad: float
+    cut_threshold: float = math.inf
 
 
 @njit(cache=True)
@@ -380,10 +382,12 @@ def integrate(
     """Adaptive BS3 steps from (t, y) (y updated in place) until ``stop.t_limit``
     (STATUS_CHUNK), the stop (STATUS_FINAL_ALTITUDE, the last step ending on it), an inclination
     change of 0.5° (STATUS_INCLINATION: the cut-rate table is renewed) or the environment
-    window's end (STATUS_WINDOW). A row (t, y, step, fields) is saved at the start of every
-    ``control.save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
+    window's end (STATUS_WINDOW), or the cut (STATUS_CUT: N_c = ``stop.cut_threshold``, the
+    last step shortened to end on it, N_c being linear in time within a step to second order).
+    A row (t, y, step, fields) is saved at the start of every ``control.save_every``-th step.
+    Returns (t, next step, status, steps, rows saved)."""
     tolerance, max_step, save_every, j2 = control
-    t_limit, t_window, r_stop, incl_ref = stop
+    t_limit, t_window, r_stop, incl_ref, cut_threshold = stop
     work = synthesis_workspace()
     diag = np.zeros(dg.N_DIAG)
     fields = np.zeros(N_FIELDS)
@@ -409,11 +413,16 @@ def integrate(
             hh, y_new = _step_to_stop(t, y, hh, stop_gap(y, r_stop, j2), gap1, r_stop, p, j2,
                                       env, work, diag, fields)  # fmt: skip
             status = STATUS_FINAL_ALTITUDE
+        h_next = hh * rk.step_factor(ratio, -1.0 / 3.0)
+        if status != STATUS_FINAL_ALTITUDE and y_new[N_Y - 1] >= cut_threshold:
+            hh, y_new = _step_to_cut(t, y, hh, y_new, cut_threshold, p, j2, env, work, diag,
+                                     fields)  # fmt: skip
+            status = STATUS_CUT
         t += hh
         y[:] = y_new
         steps += 1
-        h = hh * rk.step_factor(ratio, -1.0 / 3.0)
-        if status == STATUS_FINAL_ALTITUDE:
+        h = h_next if status == STATUS_CUT else hh * rk.step_factor(ratio, -1.0 / 3.0)
+        if status in (STATUS_FINAL_ALTITUDE, STATUS_CUT):
             break
         hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
         if abs(math.acos(min(1.0, max(-1.0, y[2] / hn))) - incl_ref) > INCLINATION_UPDATE_RAD:
@@ -423,6 +432,29 @@ def integrate(
             status = STATUS_WINDOW
             break
     return t, h, status, steps, n
+
+
+@njit(cache=True)
+def _step_to_cut(t, y, h, y_end, threshold, p, j2, env, work, diag, fields):
+    """(length, state) of the partial step from y on which N_c reaches ``threshold`` (to 1e-9
+    of the step's increment): regula falsi with the Illinois modification, as
+    :func:`_step_to_stop` (N_c's rate changes with the decaying orbit: a linear guess is off by
+    a few % of the increment on steps of days)."""
+    lo, hi = 0.0, h
+    g_lo, g_hi = y[N_Y - 1] - threshold, y_end[N_Y - 1] - threshold
+    y_hi = y_end
+    side = 0
+    tolerance = 1e-9 * (g_hi - g_lo)
+    for _ in range(30):
+        if g_hi <= tolerance or hi - lo < 1e-3:
+            break
+        s = roots.false_position(lo, hi, g_lo, g_hi)
+        y_s, _ = _split_step(t, y, s, j2, p, env, work, diag, fields, False)
+        g_s = y_s[N_Y - 1] - threshold
+        lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, s, g_s, g_s < 0.0)
+        if g_s >= 0.0:
+            y_hi = y_s
+    return hi, y_hi
 
 
 @njit(cache=True)

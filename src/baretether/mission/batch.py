@@ -38,11 +38,14 @@ ROW_KEYS = (
 
 @dataclass(frozen=True)
 class Case:
-    """One case: its number, the overrides that define it and the input values (for the table)."""
+    """One case: its number, the overrides that define it, the input values (for the table)
+    and, in a compliance study, the tape's drawn cuts ((hazard, position) pairs:
+    :class:`baretether.mission.averaged.TetherCut`)."""
 
     index: int
     overrides: tuple[str, ...]
     inputs: dict[str, Any]
+    cuts: tuple[tuple[float, float], ...] = ()
 
 
 MAX_RANGE_VALUES = 1000
@@ -79,8 +82,11 @@ def grid_cases(params: list[tuple[str, list[float]]]) -> list[Case]:
     return cases
 
 
-def montecarlo_cases(mission: Mission, samples: int) -> list[Case]:
-    """``samples`` cases drawn from the mission's ``[uncertainty]`` with its seed.
+def montecarlo_cases(mission: Mission, samples: int, cycles: bool | None = None) -> list[Case]:
+    """``samples`` cases drawn from the mission's ``[uncertainty]`` with its seed, and (with
+    ``cycles``, default ``uncertainty.solar_cycles``) each case's future solar cycles
+    (:func:`~baretether.environment.solar_cycles.draw_cycles`, to the record's last day) as
+    ``models.solar_forecast = "cycles"`` overrides.
 
     Each (case, key) pair has its own stream, seeded by (seed, case index, a hash of the key):
     case k's draw does not depend on how many cases there are, nor on the other keys, so a
@@ -88,15 +94,43 @@ def montecarlo_cases(mission: Mission, samples: int) -> list[Case]:
     """
     vary = mission.uncertainty.vary
     seed = mission.uncertainty.seed
+    if cycles is None:
+        cycles = bool(mission.uncertainty.solar_cycles)
+    if cycles and not mission.models.uses_record:
+        raise ValueError(
+            "uncertainty.solar_cycles draws the record's future cycles: it needs "
+            "models.solar_activity = 'record' (the default), not a constant level"
+        )
     cases = []
     for index in range(samples):
-        inputs = {key: _draw(dist, _stream(seed, index, key)) for key, dist in vary.items()}
+        inputs = {key: _draw(dist, stream(seed, index, key)) for key, dist in vary.items()}
         overrides = tuple(_override(k, v) for k, v in inputs.items())
-        cases.append(Case(index, overrides, {k: _plain(v) for k, v in inputs.items()}))
+        plain = {k: _plain(v) for k, v in inputs.items()}
+        if cycles:
+            drawn = _cycles(mission, stream(seed, index, "solar_cycles"))
+            overrides += (
+                'models.solar_forecast="cycles"',
+                f"models.solar_cycle_amplitudes_sfu={list(drawn.amplitudes_sfu)!r}",
+                f"models.solar_cycle_lengths_years={list(drawn.lengths_years)!r}",
+            )
+            plain["cycle_25_amplitude_sfu"] = drawn.amplitudes_sfu[0]
+            plain["cycle_26_amplitude_sfu"] = drawn.amplitudes_sfu[1]
+        cases.append(Case(index, overrides, plain))
     return cases
 
 
-def _stream(seed: int, index: int, key: str) -> np.random.Generator:
+def _cycles(mission: Mission, rng: np.random.Generator):
+    """One case's future cycles, from the cycle in progress to the record's last day."""
+    from baretether.constants import JULIAN_YEAR_DAYS
+    from baretether.environment.solar import CYCLE_MINIMA, record_cycle_statistics
+    from baretether.environment.solar_cycles import draw_cycles
+    from baretether.environment.solar_levels import LAST_DAY
+
+    stats = record_cycle_statistics(mission.models.space_weather_file)
+    return draw_cycles(stats, rng, (LAST_DAY - CYCLE_MINIMA[-1]).days / JULIAN_YEAR_DAYS)
+
+
+def stream(seed: int, index: int, key: str) -> np.random.Generator:
     """The generator of one case's draw of one key (a stable CRC-32 of the key's name)."""
     return np.random.default_rng([seed, index, zlib.crc32(key.encode())])
 
@@ -118,7 +152,10 @@ def _draw(dist: Any, rng: np.random.Generator) -> Any:
 def plan_of(cases: list[Case]) -> dict[str, Any]:
     """Everything that defines a batch: the number of cases and each one's overrides (written
     as ``plan.json`` in the folder; a resume must find the same plan)."""
-    return {"cases": len(cases), "overrides": [list(c.overrides) for c in cases]}
+    plan: dict[str, Any] = {"cases": len(cases), "overrides": [list(c.overrides) for c in cases]}
+    if any(c.cuts for c in cases):
+        plan["cuts"] = [[list(cut) for cut in c.cuts] for c in cases]
+    return plan
 
 
 def plan_difference(saved: dict[str, Any], cases: list[Case]) -> str | None:
@@ -129,6 +166,8 @@ def plan_difference(saved: dict[str, Any], cases: list[Case]) -> str | None:
     for k, (old, new) in enumerate(zip(saved.get("overrides", []), plan["overrides"], strict=True)):
         if old != new:
             return f"case {k} differs ({' '.join(old)} vs {' '.join(new)})"
+    if saved.get("cuts") != plan.get("cuts"):
+        return "the cases' drawn cuts differ"
     return None
 
 
@@ -176,22 +215,28 @@ def run_case(mission: Mission, case: Case, keep_history: bool = False) -> CaseOu
     return CaseOutcome(case, row, result.columns if keep_history else None)
 
 
+CaseRunner = Callable[[Mission, Case, bool], CaseOutcome]
+"""Runs one case (:func:`run_case`; a compliance sample's runner): a top-level function."""
+
+
 def run_cases(
     mission: Mission,
     cases: Iterable[Case],
     executor: Executor | None,
     done: Callable[[CaseOutcome], None],
     keep_histories: bool = False,
+    runner: CaseRunner = run_case,
 ) -> None:
-    """Run ``cases`` here (``executor`` None: one after the other) or on the executor, calling
-    ``done`` in this process with each outcome as it finishes. A Ctrl-C cancels the cases not
-    started and is re-raised: every case already handed to ``done`` is kept."""
+    """Run ``cases`` with ``runner`` here (``executor`` None: one after the other) or on the
+    executor, calling ``done`` in this process with each outcome as it finishes. A Ctrl-C
+    cancels the cases not started and is re-raised: every case already handed to ``done`` is
+    kept."""
     cases = list(cases)
     if executor is None:
         for case in cases:
-            done(run_case(mission, case, keep_histories))
+            done(runner(mission, case, keep_histories))
         return
-    futures = [executor.submit(run_case, mission, case, keep_histories) for case in cases]
+    futures = [executor.submit(runner, mission, case, keep_histories) for case in cases]
     try:
         for future in as_completed(futures):
             done(future.result())

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baretether.config import Mission
+from baretether.config import Mission, with_overrides
 from baretether.constants import ATOMIC_MASS_KG, EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.environment.atmosphere import AtmosphereModel
 from baretether.environment.debris import FluxModel, build_flux_model
@@ -44,6 +44,8 @@ from baretether.physics.emission import Coating
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.survival import CutRateTable, build_cut_rate_table
 
+MIN_BARE_LENGTH_M = 1.0
+"""A cut piece with less bare tape than this collects nothing (a natural decay)."""
 INCLINATION_UPDATE_RAD = math.radians(0.5)
 """BETsMA updates ṅ_c(H, i) each time the inclination changes by 0.5° (manual §0.4.4)."""
 
@@ -55,7 +57,10 @@ def solar_drivers(mission: Mission) -> SolarDrivers:
     models = mission.models
     if models.uses_record:
         return drivers_from_record_file(
-            models.space_weather_file, models.solar_flux_scale, models.solar_forecast
+            models.space_weather_file,
+            models.solar_flux_scale,
+            models.solar_forecast,
+            models.future_cycles,
         )
     return constant_drivers(models.solar, models.solar_description)
 
@@ -251,6 +256,38 @@ class MissionContext:
             cut_years=cut.years,
             cut_log=cut.log_rate,
         )
+
+    @property
+    def collecting(self) -> bool:
+        """The tether can carry current (False for the natural decay and once a cut left no
+        bare tape)."""
+        return not self.natural
+
+    def cut_tether(self, kept_length_m: float) -> None:
+        """The tape is cut ``kept_length_m`` from the satellite: the piece between the cut and
+        the far end (the inert segment and a far hollow cathode with it) is gone. The kept
+        piece keeps collecting, its contactor being the satellite's (the insulated part, at the
+        satellite end, stays whole up to its length); a piece no longer than the insulated
+        part collects nothing and the run becomes the satellite's natural decay with the piece's
+        drag area. The cut-rate table (per metre, of the tape's width and thickness) stays; the
+        satellite mass M_S (the dynamics' mass, the tape's excluded) does not change."""
+        m = self.mission
+        t = m.tether
+        kept_length_m = max(float(kept_length_m), 0.0)
+        if kept_length_m > t.insulated_length_m + MIN_BARE_LENGTH_M:
+            changes = [f"tether.length_km={kept_length_m / 1e3!r}"]
+            if t.hollow_cathodes == 2:
+                changes.append("tether.hollow_cathodes=1")  # the far one went with the piece
+            self.mission = with_overrides(m, changes, source="the cut tape")
+        else:
+            self.natural = True
+        area = tether_frontal_area_m2(t.width_m, kept_length_m)
+        self.params = self.params._replace(
+            length_m=kept_length_m,
+            drag_area_over_mass=(m.satellite.area_m2 + area) / m.satellite.mass_kg,
+            lorentz=not self.natural,
+        )
+        self._assemble()
 
     # -- conveniences ----------------------------------------------------------------------------
 

@@ -8,6 +8,8 @@ computed (the result is then marked ``interrupted``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +25,9 @@ from baretether.mission.perturbations import evaluate
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
 from baretether.names import AVERAGED_INTEGRATORS
 
+if TYPE_CHECKING:
+    from baretether.mission.averaged import TetherCut
+
 __all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo", "run_natural"]
 
 CHUNK_STEPS = 20_000
@@ -32,20 +37,29 @@ stays bounded whatever the mission's length."""
 
 
 def run_deorbit(
-    mission: Mission, progress: Progress | None = None, context: MissionContext | None = None
+    mission: Mission,
+    progress: Progress | None = None,
+    context: MissionContext | None = None,
+    cuts: Sequence[TetherCut] = (),
 ) -> DeorbitResult:
     """Simulate the whole deorbit with the mission's integrator; the history gets the dynamic
-    stability columns (f̂, ε_i, Γ: :func:`baretether.mission.summary.stability_columns`)."""
+    stability columns (f̂, ε_i, Γ: :func:`baretether.mission.summary.stability_columns`).
+    ``cuts``: the tape's drawn cuts (the averaged integrators only)."""
+    from baretether.mission.averaged import run_averaged
     from baretether.mission.summary import stability_columns
 
     integrator = mission.numerics.integrator
     if integrator in AVERAGED_INTEGRATORS:
-        from baretether.mission.averaged import run_averaged
-
         result = run_averaged(
-            mission, progress=progress, context=context, circular=integrator == "circular"
+            mission,
+            progress=progress,
+            context=context,
+            circular=integrator == "circular",
+            cuts=cuts,
         )
     else:
+        if cuts:
+            raise ValueError("drawn tape cuts go with the averaged integrators, not DROMO")
         result = run_dromo(mission, progress=progress, context=context)
     result.columns.update(stability_columns(mission, result))
     return result

@@ -74,6 +74,8 @@ class DeorbitResult:
     """What a user must see beside the numbers (environment_notes)."""
     magnetic_field: dict[str, object] = field(default_factory=dict)
     """Which field the run used (:func:`field_summary`)."""
+    cuts: list[dict[str, float]] = field(default_factory=list)
+    """The tape's cuts of a compliance sample: day and the conductive length kept [km]."""
 
     @property
     def deorbit_time_days(self) -> float:

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission
-from baretether.constants import EARTH_RADIUS_M
+from baretether.constants import EARTH_RADIUS_M, JULIAN_YEAR_DAYS
 from baretether.mission.result import DeorbitResult
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
@@ -81,7 +81,6 @@ LIFETIME_RULES_YEARS = (5, 25)
 """The post-mission disposal rules a deorbit is judged by: 25 years (IADC Space Debris
 Mitigation Guidelines §5.3.2, ISO 24113) and 5 years (US FCC, 47 CFR §25.114(d)(14)(vii), 2022;
 ESA's Zero Debris approach)."""
-JULIAN_YEAR_DAYS = 365.25
 
 
 def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
@@ -115,65 +114,82 @@ def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
     return verdict
 
 
-COLLISION_SIZE_M = 0.1
-"""The collision ledger counts objects of 10 cm and more: the tracked population, large enough
-to break a satellite up (IADC's 'catastrophic collision' size class)."""
+COLLISION_SIZES_M = {"1cm": 0.01, "10cm": 0.1}
+"""The collision ledger's size classes: ≥ 10 cm, the tracked population, large enough to break a
+satellite up (IADC's 'catastrophic collision' size class); ≥ 1 cm, the lethal-to-a-satellite
+class of ESA's collision requirements (and what cuts a tape)."""
 LEDGER_SAMPLES = 400
 
 
-def collision_cross_section_m2(mission: Mission, tethered: bool = True) -> float:
-    """The area within which the centre of an object of size δ = COLLISION_SIZE_M hits the
-    system: (√A_s + δ)² for the satellite (frontal area A_s) and L (δ + 2w/π) for the vertical
-    tape (its mean width across a horizontal flux of random azimuth, manual eq. 12, widened by
-    δ: a 10 cm object hits a 2.5 cm tape from 12.5 cm of its axis)."""
-    d = COLLISION_SIZE_M
+def collision_cross_section_m2(
+    mission: Mission, tethered: bool = True, size_m: float = 0.1, length_m: float | None = None
+) -> float:
+    """The area within which the centre of an object of size δ = ``size_m`` hits the system:
+    (√A_s + δ)² for the satellite (frontal area A_s) and L (δ + 2w/π) for the vertical tape
+    (its mean width across a horizontal flux of random azimuth, manual eq. 12, widened by δ: a
+    10 cm object hits a 2.5 cm tape from 12.5 cm of its axis); ``length_m``: the tape's length
+    (default the mission's; a cut tape's kept piece)."""
+    d = size_m
     area = (math.sqrt(mission.satellite.area_m2) + d) ** 2
     if tethered:
         t = mission.tether
-        area += t.length_m * (d + 2.0 * t.width_m / math.pi)
+        length = t.length_m if length_m is None else length_m
+        area += length * (d + 2.0 * t.width_m / math.pi)
     return area
+
+
+def tether_length_history(
+    mission: Mission, result: DeorbitResult, times_s: np.ndarray
+) -> np.ndarray:
+    """The conductive length [m] at ``times_s``: the mission's, then each cut's kept piece."""
+    length = np.full(times_s.shape, mission.tether.length_m)
+    for cut in result.cuts:
+        length[times_s >= cut["time_days"] * 86400.0] = cut["kept_length_km"] * 1e3
+    return length
 
 
 def collision_ledger(
     mission: Mission, result: DeorbitResult, tethered: bool = True
 ) -> dict[str, float]:
     """The collision side of the lifetime ledger over the run: the area-time product
-    ∫ (A_s + 2wL/π) dt [m² yr] and the expected number of collisions with objects ≥ 10 cm,
-    ∫ F(≥ δ; H, i, year) A_c dt, with F the mission's flux model (models.debris) at the
-    history's mean altitude and inclination and A_c :func:`collision_cross_section_m2`
-    (sampled at LEDGER_SAMPLES times; trapezoid rule). ``tethered``: False for the satellite
-    alone (its natural decay)."""
+    ∫ (A_s + 2wL/π) dt [m² yr] and the expected number of collisions with objects ≥ 1 cm and
+    ≥ 10 cm, ∫ F(≥ δ; H, i, year) A_c(δ, L(t)) dt, with F the mission's flux model
+    (models.debris) at the history's mean altitude and inclination, A_c
+    :func:`collision_cross_section_m2` and L(t) the tape's length (shortened by a compliance
+    sample's cuts), sampled at LEDGER_SAMPLES times (trapezoid rule). ``tethered``: False for
+    the satellite alone (its natural decay)."""
     from baretether.environment.time import decimal_year, seconds_since_j2000
     from baretether.mission.context import flux_model_of
 
     c = result.columns
     t_s = c["time_s"]
+    empty = {"area_time_m2_yr": 0.0}
+    empty.update({f"expected_collisions_{name}": 0.0 for name in COLLISION_SIZES_M})
     if t_s.size < 2:
-        return {"area_time_m2_yr": 0.0, "expected_collisions_10cm": 0.0}
+        return empty
     times = np.linspace(float(t_s[0]), float(t_s[-1]), LEDGER_SAMPLES)
     altitude = np.interp(times, t_s, c["semi_major_axis_km"]) * 1e3 - EARTH_RADIUS_M
     incl = np.radians(np.interp(times, t_s, c["inclination_deg"]))
     year0 = decimal_year(seconds_since_j2000(mission.start))
     sample_years = year0 + times / (JULIAN_YEAR_DAYS * 86400.0)
     flux = flux_model_of(mission)
-    size = np.array([COLLISION_SIZE_M])
-    rate = np.array(
+    sizes = np.array(list(COLLISION_SIZES_M.values()))
+    rates = np.array(
         [
-            float(flux.cumulative_flux(size, float(h), float(i), float(y))[0])
+            flux.cumulative_flux(sizes, float(h), float(i), float(y))
             for h, i, y in zip(altitude, incl, sample_years, strict=True)
         ]
-    )
-    area = mission.satellite.area_m2
-    if tethered:
-        area += tether_frontal_area_m2(mission.tether.width_m, mission.tether.length_m)
+    )  # (time, size) [1/m²/yr]
+    length = tether_length_history(mission, result, times) if tethered else np.zeros_like(times)
+    area = mission.satellite.area_m2 + tether_frontal_area_m2(mission.tether.width_m, length)
     elapsed_years = (times - times[0]) / (JULIAN_YEAR_DAYS * 86400.0)
-    collisions = float(np.trapezoid(rate, elapsed_years)) * collision_cross_section_m2(
-        mission, tethered
-    )
-    return {
-        "area_time_m2_yr": area * float(elapsed_years[-1]),
-        "expected_collisions_10cm": collisions,
-    }
+    out = {"area_time_m2_yr": float(np.trapezoid(area, elapsed_years))}
+    for k, (name, size) in enumerate(COLLISION_SIZES_M.items()):
+        cross = np.array(
+            [collision_cross_section_m2(mission, tethered, size, float(x)) for x in length]
+        )
+        out[f"expected_collisions_{name}"] = float(np.trapezoid(rates[:, k] * cross, elapsed_years))
+    return out
 
 
 def natural_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:

@@ -15,6 +15,7 @@ which runs four times per DROMO step (issue 19).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -73,6 +74,6 @@ def lorentz_acceleration(
     )
 
 
-def tether_frontal_area_m2(width_m: float, length_m: float) -> float:
-    """2wL/π (manual eq. 12)."""
+def tether_frontal_area_m2(width_m: float, length_m: Any) -> Any:
+    """2wL/π (manual eq. 12); ``length_m`` a number or an array of lengths."""
     return 2.0 * width_m * length_m / math.pi

@@ -146,4 +146,3 @@ def with_tape(circuit: TetherCircuit, model: int, tape: TapeInputs) -> TetherCir
         plasma=circuit.plasma,
         coating=circuit.coating,
     )
-

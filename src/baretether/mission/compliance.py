@@ -1,0 +1,218 @@
+"""The compliance study: will the satellite re-enter within 5 years (ESA's Zero Debris approach,
+the FCC's rule) and within 25 years (ISO 24113, IADC) after its end of life, and how sure is
+that?
+
+A Monte Carlo over what is not known (physics-notes §10):
+
+- the mission's ``[uncertainty.vary]`` draws (the drag area, the mass, the start …), as
+  :func:`baretether.mission.batch.montecarlo_cases` draws them;
+- the future solar cycles (``[uncertainty] solar_cycles``, default true here): each sample's
+  cycles from the cycle in progress on, amplitude and length drawn from the record's spread
+  (:func:`baretether.environment.solar_cycles.draw_cycles`), given to the run as
+  ``models.solar_forecast = "cycles"``;
+- the tape's cuts (``[uncertainty] cuts``, default true here): the lethal impacts are a Poisson
+  process of rate ṅ_c along the sample's own trajectory, so a cut happens when the accumulated
+  N_c = ∫ṅ_c dt since the previous cut reaches an Exp(1) draw; it falls uniformly along the
+  conductive length (the fatal-impact rate per unit length is uniform, manual §0.4.4), and the
+  piece between the cut and the satellite stays (:meth:`MissionContext.cut_tether`). CUTS_DRAWN
+  cuts are drawn per sample (a fourth needs N_c ≥ 4 hazards: for N_c of a few % never seen).
+
+Each sample runs the tethered deorbit (the averaged model: DROMO missions are run averaged) and
+the satellite's natural decay in the same drawn environment, to re-entry or to at least 25 years
+and a day. The verdicts use exact (Clopper–Pearson) 90 % binomial intervals of the fraction that
+re-enters in time: ``compliant`` when the interval's lower end ≥ 0.9 (STELA's "lifetime < 25
+years with probability ≥ 0.9"), ``not compliant`` when its upper end < 0.9, else more samples
+are needed. The interval is the exact binomial one (not Wilson's): it never covers less than
+90 %, the side to err on for a compliance claim.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from baretether.config import Mission, with_overrides
+from baretether.constants import JULIAN_YEAR_DAYS
+from baretether.mission.averaged import TetherCut
+from baretether.mission.batch import Case, CaseOutcome, case_mission, montecarlo_cases, stream
+
+RULE_YEARS = (5.0, 25.0)
+"""The re-entry rules judged: 5 years (Zero Debris, FCC), 25 years (ISO 24113, IADC)."""
+REQUIRED_PROBABILITY = 0.9
+"""A rule is met with probability ≥ 0.9 (STELA's criterion, CNES)."""
+CONFIDENCE = 0.90
+"""The binomial interval's confidence."""
+CUTS_DRAWN = 3
+COLLISION_LIMIT = 1e-3
+"""The expected-collision figure the ledger is weighed against (Zero Debris' 1e-3)."""
+MIN_SPAN_DAYS = 25.0 * JULIAN_YEAR_DAYS + 1.0
+"""A compliance run lasts at least 25 years and a day: the 25-year rule must be decided."""
+COMPLIANCE_ROW_KEYS = (
+    "deorbit_time_days",
+    "status",
+    "cut_probability",
+    "cuts",
+    "first_cut_days",
+    "kept_length_km",
+    "expected_collisions_1cm",
+    "expected_collisions_10cm",
+    "natural_deorbit_time_days",
+    "natural_status",
+    "natural_expected_collisions_1cm",
+    "natural_expected_collisions_10cm",
+)
+"""A compliance sample's numbers (its table row, after the drawn inputs)."""
+INTEGRATOR_NOTE = "DROMO missions are run with the averaged model in a compliance study"
+
+
+def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
+    """The base mission of a compliance study and what was changed for it: the averaged model
+    (the only one with drawn cuts, and decades in seconds) and a span of at least 25 years and
+    a day."""
+    changes, notes = [], []
+    if mission.numerics.integrator == "dromo":
+        changes.append('numerics.integrator="averaged"')
+        notes.append(INTEGRATOR_NOTE)
+    if mission.numerics.max_days < MIN_SPAN_DAYS:
+        changes.append(f"numerics.max_days={MIN_SPAN_DAYS!r}")
+        notes.append(
+            f"numerics.max_days raised from {mission.numerics.max_days:g} to "
+            f"{MIN_SPAN_DAYS:g} days (the 25-year rule must be decided)"
+        )
+    return with_overrides(mission, changes, source="compliance study"), notes
+
+
+def draws_cycles(mission: Mission) -> bool:
+    """Whether the study draws the solar cycles (default true; only with the record)."""
+    wanted = mission.uncertainty.solar_cycles
+    return (wanted is None or wanted) and mission.models.uses_record
+
+
+def draws_cuts(mission: Mission) -> bool:
+    """Whether the study draws the tape's cuts (default true)."""
+    return mission.uncertainty.cuts is None or mission.uncertainty.cuts
+
+
+def compliance_cases(mission: Mission, samples: int) -> list[Case]:
+    """``samples`` cases: the ``[uncertainty.vary]`` draws and each sample's solar cycles of
+    :func:`~baretether.mission.batch.montecarlo_cases`, plus each sample's cuts, from its own
+    stream of (seed, case, "cuts")."""
+    cases = montecarlo_cases(mission, samples, cycles=draws_cycles(mission))
+    if draws_cuts(mission):
+        seed = mission.uncertainty.seed
+        for k, case in enumerate(cases):
+            rng = stream(seed, case.index, "cuts")
+            cuts = tuple(
+                (round(float(rng.exponential()), 9), round(float(rng.uniform()), 9))
+                for _ in range(CUTS_DRAWN)
+            )
+            cases[k] = replace(case, cuts=cuts)
+    return cases
+
+
+def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False) -> CaseOutcome:
+    """One sample: the tethered deorbit with its cuts and the natural decay, in the sample's
+    environment. A top-level function of picklable arguments (process pools, Dask)."""
+    from baretether.mission.deorbit import run_deorbit, run_natural
+    from baretether.mission.summary import collision_ledger
+
+    m = case_mission(mission, case)
+    cuts = [TetherCut(hazard, position) for hazard, position in case.cuts]
+    tethered = run_deorbit(m, cuts=cuts)
+    natural = run_natural(m)
+    ledger = collision_ledger(m, tethered)
+    natural_ledger = collision_ledger(m, natural, tethered=False)
+    first_cut = tethered.cuts[0] if tethered.cuts else None
+    row: dict[str, Any] = {"case": case.index, **case.inputs}
+    row.update(
+        {
+            "deorbit_time_days": tethered.deorbit_time_days,
+            "status": tethered.status,
+            "cut_probability": tethered.cut_probability,
+            "cuts": len(tethered.cuts),
+            "first_cut_days": first_cut["time_days"] if first_cut else None,
+            "kept_length_km": tethered.cuts[-1]["kept_length_km"] if first_cut else None,
+            "expected_collisions_1cm": ledger["expected_collisions_1cm"],
+            "expected_collisions_10cm": ledger["expected_collisions_10cm"],
+            "natural_deorbit_time_days": natural.deorbit_time_days,
+            "natural_status": natural.status,
+            "natural_expected_collisions_1cm": natural_ledger["expected_collisions_1cm"],
+            "natural_expected_collisions_10cm": natural_ledger["expected_collisions_10cm"],
+        }
+    )
+    return CaseOutcome(case, row, tethered.columns if keep_history else None)
+
+
+def binomial_interval(successes: int, trials: int, confidence: float = CONFIDENCE):
+    """The exact (Clopper–Pearson) two-sided interval of a binomial proportion:
+    [B⁻¹(α/2; k, n − k + 1), B⁻¹(1 − α/2; k + 1, n − k)], α = 1 − confidence, B⁻¹ the beta
+    distribution's quantile (Clopper & Pearson, Biometrika 26, 1934); 0 and 1 at the ends."""
+    from scipy.stats import beta
+
+    k, n = int(successes), int(trials)
+    alpha = 1.0 - confidence
+    lower = 0.0 if k == 0 else float(beta.ppf(alpha / 2.0, k, n - k + 1))
+    upper = 1.0 if k == n else float(beta.ppf(1.0 - alpha / 2.0, k + 1, n - k))
+    return lower, upper
+
+
+def verdict(interval: tuple[float, float], required: float = REQUIRED_PROBABILITY) -> str:
+    """``compliant`` (lower end ≥ required), ``not compliant`` (upper end < required), else
+    ``undecided: more samples``."""
+    lower, upper = interval
+    if lower >= required:
+        return "compliant"
+    if upper < required:
+        return "not compliant"
+    return "undecided: more samples"
+
+
+def _reentry_years(rows: list[dict[str, Any]], prefix: str) -> np.ndarray:
+    """Each sample's re-entry time [years]; ∞ where it did not re-enter within the run."""
+    days = np.array([r[f"{prefix}deorbit_time_days"] for r in rows], float)
+    reached = np.array([r[f"{prefix}status"] == "final-altitude" for r in rows])
+    return np.where(reached, days / JULIAN_YEAR_DAYS, math.inf)
+
+
+def _side(years: np.ndarray) -> dict[str, Any]:
+    """The rule probabilities, intervals, verdicts and re-entry percentiles of one side."""
+    n = years.size
+    out: dict[str, Any] = {}
+    for rule in RULE_YEARS:
+        k = int(np.sum(years <= rule))
+        interval = binomial_interval(k, n)
+        name = f"{rule:g}_years"
+        out[f"p_within_{name}"] = k / n
+        out[f"p_within_{name}_interval"] = list(interval)
+        out[f"verdict_{name}"] = verdict(interval)
+    # a sample's own value (no interpolation: ∞, not re-entered, stays ∞ → None)
+    quantiles = np.percentile(years, (5, 25, 50, 75, 95), method="inverted_cdf")
+    out["reentry_years_percentiles"] = {
+        f"p{p}": (float(v) if math.isfinite(v) else None)
+        for p, v in zip((5, 25, 50, 75, 95), quantiles, strict=True)
+    }
+    out["fraction_reentered"] = float(np.mean(np.isfinite(years)))
+    return out
+
+
+def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The study's summary (module doc): samples, the rule probabilities with their intervals
+    and verdicts, re-entry percentiles [years] (None: beyond the run's span), the fraction of
+    samples cut, the collision ledger, and the same for the natural decay under ``natural``."""
+    n = len(rows)
+    tethered = _side(_reentry_years(rows, ""))
+    natural = _side(_reentry_years(rows, "natural_"))
+    out: dict[str, Any] = {"samples": n, **tethered}
+    out["fraction_cut"] = float(np.mean([r["cuts"] > 0 for r in rows]))
+    out["mean_cut_probability"] = float(np.mean([r["cut_probability"] for r in rows]))
+    for prefix, side in (("", out), ("natural_", natural)):
+        for size in ("1cm", "10cm"):
+            mean = float(np.mean([r[f"{prefix}expected_collisions_{size}"] for r in rows]))
+            side[f"expected_collisions_{size}"] = mean
+            side[f"expected_collisions_{size}_below_limit"] = mean < COLLISION_LIMIT
+    out["collision_limit"] = COLLISION_LIMIT
+    out["natural"] = natural
+    return out

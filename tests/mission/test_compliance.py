@@ -1,0 +1,187 @@
+"""The compliance study (mission.compliance, issue 26 items 3 and 5): drawn tape cuts, the exact
+binomial intervals and verdicts, and the study's folder (resume identity).
+
+Sources: Clopper & Pearson (Biometrika 26, 1934) for the interval's definition, checked against
+scipy's binomial distribution (an independent computation, not the beta quantiles used by the
+code); conservation-style limits for the cuts: a cut at the satellite end leaves the satellite
+alone (its natural decay), a cut that never comes leaves the plain deorbit.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.stats import binom
+
+from baretether.config import mission_from_toml
+from baretether.examples import example_text
+from baretether.mission.averaged import TetherCut
+from baretether.mission.compliance import (
+    binomial_interval,
+    compliance_cases,
+    compliance_statistics,
+    study_mission,
+    verdict,
+)
+from baretether.mission.deorbit import run_deorbit, run_natural
+
+LOW_ORBIT = [
+    "models.drag=true",
+    'numerics.integrator="averaged"',
+    "orbit.apogee_altitude_km=450.0",
+    "orbit.eccentricity=0.0",
+    "orbit.final_altitude_km=250.0",
+]
+"""The manual's satellite and tape from a 450 km circular orbit: a natural decay of ~1.4 years
+(seconds of averaged model), so tethered and natural runs fit a test."""
+
+
+def low_orbit(*extra: str):
+    return mission_from_toml(example_text("betsma_manual"), overrides=[*LOW_ORBIT, *extra])
+
+
+@pytest.mark.parametrize(("k", "n"), [(0, 10), (3, 10), (9, 10), (10, 10), (95, 100), (480, 500)])
+def test_interval_is_the_exact_binomial_one(k: int, n: int) -> None:
+    """Clopper–Pearson at 90 %: P(X ≥ k | p_lo) = 0.05 and P(X ≤ k | p_hi) = 0.05 (binomial
+    tails from scipy.stats.binom), p_lo = 0 for k = 0 and p_hi = 1 for k = n."""
+    lo, hi = binomial_interval(k, n)
+    assert lo <= k / n <= hi
+    if k == 0:
+        assert lo == 0.0
+    else:
+        assert binom.sf(k - 1, n, lo) == pytest.approx(0.05, abs=1e-9)
+    if k == n:
+        assert hi == 1.0
+    else:
+        assert binom.cdf(k, n, hi) == pytest.approx(0.05, abs=1e-9)
+
+
+def test_verdicts() -> None:
+    """Compliant only when the interval's lower end reaches 0.9; 30 of 30 is not enough
+    (lower end 0.905), 29 of 30 is undecided, 200 of 200 compliant, 150 of 200 not."""
+    assert verdict(binomial_interval(30, 30)) == "compliant"
+    assert verdict(binomial_interval(29, 30)) == "undecided: more samples"
+    assert verdict(binomial_interval(200, 200)) == "compliant"
+    assert verdict(binomial_interval(150, 200)) == "not compliant"
+    assert binomial_interval(30, 30)[0] == pytest.approx(0.05 ** (1 / 30))
+
+
+def test_a_cut_that_never_comes_is_the_plain_deorbit() -> None:
+    m = low_orbit()
+    plain = run_deorbit(m)
+    uncut = run_deorbit(m, cuts=[TetherCut(1e9, 0.5)])
+    assert uncut.cuts == []
+    for name in ("time_s", "semi_major_axis_km", "cut_probability", "I_av_A"):
+        assert np.array_equal(uncut.columns[name], plain.columns[name])
+
+
+def test_a_cut_at_the_satellite_is_the_natural_decay() -> None:
+    """Cut at once at position 0: nothing stays attached, the satellite decays alone. Same
+    days as run_natural within 0.1 % (tolerance 1e-8: at the default 1e-6 the two step
+    sequences differ by 0.14 %, the averaged model's own integration error)."""
+    m = low_orbit("numerics.tolerance=1e-8")
+    natural = run_natural(m)
+    cut = run_deorbit(m, cuts=[TetherCut(1e-12, 0.0)])
+    assert cut.cuts[0]["kept_length_km"] == 0.0 and "natural decay" in cut.notes[0]
+    assert natural.status == cut.status == "final-altitude"
+    assert cut.deorbit_time_days == pytest.approx(natural.deorbit_time_days, rel=1e-3)
+
+
+def test_a_cut_happens_at_its_hazard_and_shortens_the_tape() -> None:
+    """The cut comes when the accumulated N_c reaches the drawn hazard (the history has a row
+    there); half the tape kept → a slower deorbit than the uncut one, faster than the natural
+    decay; successive cuts count from the previous one; a cut within the insulated part (at
+    the satellite end) leaves no bare tape: natural decay."""
+    m = low_orbit()
+    plain = run_deorbit(m)
+    hazard = plain.cut_probability / 2
+    half = run_deorbit(m, cuts=[TetherCut(hazard, 0.5)])
+    (event,) = half.cuts
+    assert event["kept_length_km"] == pytest.approx(m.tether.length_km / 2)
+    k = int(np.argmin(np.abs(half.columns["time_days"] - event["time_days"])))
+    assert half.columns["time_days"][k] == pytest.approx(event["time_days"], abs=1e-9)
+    assert half.columns["cut_probability"][k] == pytest.approx(hazard, rel=1e-3)
+    assert plain.deorbit_time_days < half.deorbit_time_days < 300.0
+    # after the cut N_c grows at half the rate (the kept piece is half as long)
+    twice = run_deorbit(m, cuts=[TetherCut(hazard, 0.5), TetherCut(hazard / 4, 0.5)])
+    assert len(twice.cuts) == 2 and twice.cuts[1]["kept_length_km"] == pytest.approx(0.6875)
+    insulated = run_deorbit(
+        low_orbit("tether.insulated_length_km=1.0"), cuts=[TetherCut(hazard, 0.3)]
+    )
+    assert "no bare tape left" in insulated.notes[0]
+    assert np.all(insulated.columns["abs_I_av_A"][insulated.columns["time_days"] > 10.0] == 0.0)
+
+
+def test_cases_draw_cycles_and_cuts_per_sample() -> None:
+    """Case k's draws do not depend on the number of samples (a resumed or extended study
+    keeps them); each case's mission validates; cycles and cuts are drawn by default."""
+    m, notes = study_mission(low_orbit("epoch.start=2032-01-01T00:00:00Z"))
+    assert m.numerics.max_days >= 25 * 365.25 and notes
+    five, three = compliance_cases(m, 5), compliance_cases(m, 3)
+    assert [c.overrides for c in five[:3]] == [c.overrides for c in three]
+    assert [c.cuts for c in five[:3]] == [c.cuts for c in three]
+    assert len({c.inputs["cycle_26_amplitude_sfu"] for c in five}) == 5
+    assert all(len(c.cuts) == 3 and 0.0 <= c.cuts[0][1] <= 1.0 for c in five)
+    from baretether.mission.batch import case_mission
+
+    drawn = case_mission(m, five[0])
+    assert drawn.models.solar_forecast == "cycles"
+    assert sum(drawn.models.solar_cycle_lengths_years) > 100.0
+    off = study_mission(low_orbit("uncertainty.solar_cycles=false", "uncertainty.cuts=false"))[0]
+    assert compliance_cases(off, 2)[1].overrides == () and compliance_cases(off, 2)[1].cuts == ()
+
+
+def test_statistics_of_rows() -> None:
+    """The summary's numbers from a table of samples: 8 of 10 in 5 years, 10 of 10 in 25; the
+    natural decay never re-enters (percentiles None)."""
+    rows = []
+    for k in range(10):
+        years = 3.0 if k < 8 else 12.0
+        rows.append(
+            {
+                "deorbit_time_days": years * 365.25,
+                "status": "final-altitude",
+                "cut_probability": 0.02,
+                "cuts": int(k == 0),
+                "expected_collisions_1cm": 1e-3,
+                "expected_collisions_10cm": 1e-4,
+                "natural_deorbit_time_days": 9132.25,
+                "natural_status": "time-limit",
+                "natural_expected_collisions_1cm": 1e-2,
+                "natural_expected_collisions_10cm": 1e-3,
+            }
+        )
+    s = compliance_statistics(rows)
+    assert s["p_within_5_years"] == 0.8 and s["p_within_25_years"] == 1.0
+    assert s["p_within_5_years_interval"] == list(binomial_interval(8, 10))
+    assert s["verdict_5_years"] == "undecided: more samples"  # 8 of 10: [0.493, 0.963]
+    assert s["verdict_25_years"] == "undecided: more samples"  # 10 of 10: lower end 0.741
+    assert s["fraction_cut"] == 0.1
+    assert s["reentry_years_percentiles"]["p50"] == pytest.approx(3.0)
+    assert s["natural"]["reentry_years_percentiles"]["p50"] is None
+    assert s["natural"]["verdict_25_years"] == "not compliant"
+    assert not s["natural"]["expected_collisions_10cm_below_limit"]
+
+
+@pytest.mark.slow
+def test_study_folder_resumes_to_the_same_table(tmp_path) -> None:
+    """A study of 3 samples, and one stopped after 2 and resumed: the same rows; summary.json
+    holds the keys the issue asks for; the figure is written."""
+    import baretether as bt
+
+    m = low_orbit("epoch.start=2032-01-01T00:00:00Z")
+    whole = bt.compliance(m, 3, project=tmp_path / "a")
+    assert whole.complete and whole.folder.name == "cmp_0001"
+    for key in ("samples", "p_within_5_years", "p_within_25_years", "p_within_5_years_interval",
+                "p_within_25_years_interval", "verdict_5_years", "verdict_25_years",
+                "reentry_years_percentiles", "fraction_cut", "natural"):  # fmt: skip
+        assert key in whole.summary
+    assert (whole.folder / "reentry_cdf.png").exists()
+    part = bt.compliance(m, 3, project=tmp_path / "b")
+    (part.folder / "cases" / "case_0002.json").unlink()
+    resumed = bt.compliance(m, 3, project=tmp_path / "b", resume=True)
+    assert resumed.rows == whole.rows
+    saved = json.loads((resumed.folder / "summary.json").read_text())
+    assert saved["samples"] == 3 and saved["verdict_25_years"] == whole.summary["verdict_25_years"]
