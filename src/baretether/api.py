@@ -116,6 +116,12 @@ class DeorbitRun:
         return folder
 
 
+ALONE_NOTE = (
+    "the satellite alone, without its tether: its natural decay (drag on, the averaged model); "
+    "the tether masses in this summary are the mission's, not flown"
+)
+
+
 def deorbit(
     source: Mission | str | Path,
     overrides: Sequence[str] = (),
@@ -124,6 +130,7 @@ def deorbit(
     folder: str | Path | None = None,
     figures: Sequence[str] = (),
     natural: bool = False,
+    alone: bool = False,
     command: str = "deorbit (Python API)",
 ) -> DeorbitRun:
     """Simulate the deorbit with the mission's integrator.
@@ -132,7 +139,9 @@ def deorbit(
     altitude, fraction done) after each chunk. ``folder``: write the run there as it goes (the
     mission first, then history, summary and the ``figures`` kinds; ``command`` is its run.log
     line). ``natural``: also the satellite's natural decay (no tether, drag on, averaged model),
-    in the summary's ``natural_decay``. Ctrl-C stops the run and returns what was computed
+    in the summary's ``natural_decay``. ``alone``: instead, the satellite alone (that natural
+    decay is the run; its summary says so in ``run``). Ctrl-C stops the run and returns what
+    was computed
     (status "interrupted"); a Ctrl-C while the results are written waits until they are on disk.
     """
     from baretether.io.runs import deorbit_record, start_run_folder, write_deorbit_results
@@ -143,12 +152,26 @@ def deorbit(
     out = Path(folder) if folder is not None else None
     if out is not None:
         start_run_folder(out, m, command)
-    result = run_deorbit(m, progress=progress)
+    if natural and alone:
+        raise ValueError(
+            "natural (a comparison) and alone (the natural decay only) exclude each other"
+        )
+    if alone:
+        result = run_natural(m, progress=progress)
+        result.notes.insert(0, ALONE_NOTE)
+    else:
+        result = run_deorbit(m, progress=progress)
     natural_result = None
     if natural and result.status != "interrupted":
         natural_result = run_natural(m, progress=progress and _relabelled(progress))
     with deferred_interrupts() as late:
         record = deorbit_record(m, result)
+        record["run"] = "natural decay" if alone else "deorbit"
+        if alone:  # no tether flies: nothing to cut, the satellite's own collision ledger
+            from baretether.mission.summary import collision_ledger
+
+            record["cut_probability"] = 0.0
+            record["collisions"] = collision_ledger(m, result, tethered=False)
         if natural_result is not None:
             record["natural_decay"] = natural_summary(m, natural_result)
         if out is not None:
@@ -392,7 +415,7 @@ def _batch(
     """The one batch path: check the first ``checked`` cases, prepare (or check, to resume) the
     folder, build the caches, run the cases, write the tables and figures."""
     from baretether.io import runs
-    from baretether.mission.batch import check_cases, prewarm, run_case, run_cases
+    from baretether.mission.batch import check_cases, prewarm, run_cases
 
     check_cases(mission, cases[:checked])  # valid missions before any case is computed
     folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
@@ -409,9 +432,7 @@ def _batch(
     try:
         todo = runs.pending_cases(folder, cases, resume)
         writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
-        run_cases(
-            mission, todo, executor, writer, keep_histories=histories, runner=runner or run_case
-        )
+        run_cases(mission, todo, executor, writer, keep_histories=histories, runner=runner)
     except KeyboardInterrupt:
         interrupted = True
     finally:

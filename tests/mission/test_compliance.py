@@ -185,3 +185,37 @@ def test_study_folder_resumes_to_the_same_table(tmp_path) -> None:
     assert resumed.rows == whole.rows
     saved = json.loads((resumed.folder / "summary.json").read_text())
     assert saved["samples"] == 3 and saved["verdict_25_years"] == whole.summary["verdict_25_years"]
+
+
+@pytest.mark.slow
+def test_compliance_and_natural_on_the_command_line(tmp_path) -> None:
+    """`compliance` writes cmp_0001 and prints the verdicts beside the natural decay; `show`
+    and `runs` know the folder; `deorbit --natural` runs the satellite alone (the same days as
+    run_natural); both at once are refused with exit code 2."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    runner = CliRunner()
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    sets = [x for item in LOW_ORBIT for x in ("--set", item)]
+    project = str(tmp_path / "p")
+    result = runner.invoke(app, ["compliance", str(path), "--samples", "2", "--workers", "1",
+                                 "--project", project, *sets])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "re-entry within 25 years" in result.output and "natural decay" in result.output
+    assert (tmp_path / "p" / "cmp_0001" / "summary.json").exists()
+    shown = runner.invoke(app, ["show", str(tmp_path / "p" / "cmp_0001")])
+    assert shown.exit_code == 0 and "re-entry within 5 years" in shown.output
+    listed = runner.invoke(app, ["runs", "--project", project])
+    assert listed.exit_code == 0 and "cmp_0001" in listed.output and "complian" in listed.output
+    alone = runner.invoke(app, ["deorbit", str(path), "--natural", "--project", project, *sets])
+    assert alone.exit_code == 0, alone.output
+    assert "natural decay (the satellite alone)" in alone.output
+    summary = json.loads((tmp_path / "p" / "run_0001" / "summary.json").read_text())
+    expected = run_natural(low_orbit()).deorbit_time_days
+    assert summary["run"] == "natural decay"
+    assert summary["deorbit_time_days"] == pytest.approx(expected, rel=1e-12)
+    both = runner.invoke(app, ["deorbit", str(path), "--natural", "--compare-natural"])
+    assert both.exit_code == 2 and "give one" in both.output

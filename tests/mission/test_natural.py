@@ -63,8 +63,12 @@ def test_ledger_of_a_constant_orbit() -> None:
     cut = DeorbitResult(columns, "time-limit", "averaged", cuts=[
         {"time_days": 5 * 365.25, "kept_length_km": mission.tether.length_km / 10}])  # fmt: skip
     short = collision_cross_section_m2(mission, length_m=mission.tether.length_m / 10)
+    F_half = [
+        float(flux.cumulative_flux(np.array([COLLISION_SIZE_M]), 800e3, math.radians(71.0), y)[0])
+        for y in (2015.5, 2020.5)  # each half's middle year
+    ]
     assert collision_ledger(mission, cut)["expected_collisions_10cm"] == pytest.approx(
-        F * (area + short) / 2 * 10.0, rel=0.03
+        (F_half[0] * area + F_half[1] * short) * 5.0, rel=0.02
     )
     # the manual's mission has drag off: the comparison says the natural decay has it on
     assert natural_summary(mission, result)["notes"][0].startswith("the natural decay has drag")

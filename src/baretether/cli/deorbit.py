@@ -73,6 +73,14 @@ def deorbit(
             "and print both side by side: lifetime rules and collision ledger.",
         ),
     ] = False,
+    natural: Annotated[
+        bool,
+        typer.Option(
+            "--natural",
+            help="Run the satellite alone (no tether, drag on, averaged model): its natural "
+            "decay to re-entry or the time limit.",
+        ),
+    ] = False,
 ) -> None:
     """Simulate the deorbit of the mission (DROMO or the averaged model) into a run folder."""
     from baretether import api
@@ -84,6 +92,9 @@ def deorbit(
 
         run_batch("scan", mission_file, set_, [scan], out=out, project=project, histories=True)
         return
+    if natural and compare_natural:
+        fail("--natural runs the natural decay alone; --compare-natural runs it beside the "
+             "deorbit: give one")  # fmt: skip
     mission = read_mission(mission_file, set_)
     folder = output_folder(out, force, project, "run")
     figures: tuple[str, ...] = ()
@@ -98,6 +109,7 @@ def deorbit(
             folder=folder,
             figures=figures,
             natural=compare_natural,
+            alone=natural,
             command=f"deorbit {mission_file} {' '.join(set_ or [])}".rstrip(),
         )
     print_summary(None, run.summary.record)

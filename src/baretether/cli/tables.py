@@ -35,7 +35,9 @@ def solar_words(solar: dict) -> str:
 
 def print_summary(label: str | None, summary: dict) -> None:
     """A deorbit's key numbers, with units (and its warnings on stderr)."""
-    table = Table(title=label or "deorbit", title_justify="left", show_edge=False)
+    alone = summary.get("run") == "natural decay"
+    title = label or ("natural decay (the satellite alone)" if alone else "deorbit")
+    table = Table(title=title, title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
     rows = [
@@ -53,6 +55,9 @@ def print_summary(label: str | None, summary: dict) -> None:
         ),
         ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
     ]
+    if alone:  # no tether: none of its rows
+        tether_rows = ("cut", "conductive", "current", "voltage", "tether", "growth")
+        rows = [(k, v) for k, v in rows if not any(w in k for w in tether_rows)]
     ledger = summary.get("collisions")
     if ledger:
         rows.append(

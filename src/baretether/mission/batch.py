@@ -225,13 +225,14 @@ def run_cases(
     executor: Executor | None,
     done: Callable[[CaseOutcome], None],
     keep_histories: bool = False,
-    runner: CaseRunner = run_case,
+    runner: CaseRunner | None = None,
 ) -> None:
     """Run ``cases`` with ``runner`` here (``executor`` None: one after the other) or on the
     executor, calling ``done`` in this process with each outcome as it finishes. A Ctrl-C
     cancels the cases not started and is re-raised: every case already handed to ``done`` is
     kept."""
     cases = list(cases)
+    runner = runner or run_case
     if executor is None:
         for case in cases:
             done(runner(mission, case, keep_histories))

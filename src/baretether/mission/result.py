@@ -141,7 +141,7 @@ def environment_notes(
         notes.append(
             f"{synthetic} days use the synthetic solar cycle (beyond CelesTrak's predictions)"
         )
-    if not np.any(columns["abs_I_av_A"] > 0):
+    if not ctx.natural and not np.any(columns["abs_I_av_A"] > 0):
         notes.append("the tether carried no current during the whole run")
     return notes
 

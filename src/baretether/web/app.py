@@ -114,7 +114,8 @@ def _kind(annotation) -> tuple[str, list]:
     if origin is typing.Literal:
         return "choice", list(args)
     if origin is list:
-        inner = typing.get_args(args[0]) if args else ()
+        literal = bool(args) and typing.get_origin(args[0]) is typing.Literal
+        inner = typing.get_args(args[0]) if literal else ()
         # a list of given choices (checkboxes), or a free list (TLE lines, a vector) as JSON
         return ("multi", list(inner)) if inner else ("list", [])
     if args:  # Optional[...] / unions
