@@ -31,6 +31,7 @@ from baretether.physics.current import (
     MODEL_LWT,
     CurrentTables,
     TetherCircuit,
+    no_current,
     tether_current_kernel,
 )
 from baretether.physics.emission import emission_per_length, tape_temperature
@@ -140,7 +141,9 @@ def evaluate(
     xe = cos_th * r[0] + sin_th * r[1]
     ye = -sin_th * r[0] + cos_th * r[1]
     ze = r[2]
-    if p.magnetic == MAGNETIC_IGRF:
+    if not p.lorentz:  # no tether (a natural decay): the field and the plasma are not needed
+        bx = by = bz = math.nan
+    elif p.magnetic == MAGNETIC_IGRF:
         bx, by, bz = igrf_point(
             xe, ye, ze, t, env.mag_epochs, env.mag_g, env.mag_h, p.igrf_degree, work
         )
@@ -154,9 +157,9 @@ def evaluate(
     lat = math.asin(ze / rn)
     lon = math.atan2(ye, xe)
     alt = rn - EARTH_RADIUS_M
-    n_e = electron_density(env.ion, t, lat, lon, alt)
+    n_e = electron_density(env.ion, t, lat, lon, alt) if p.lorentz else math.nan
     upward = p.upward
-    E_m = motional_field(r, v, b, upward)
+    E_m = motional_field(r, v, b, upward) if p.lorentz else 0.0
     # the Sun only where it matters: it costs ~40 % of a force evaluation here (the history's
     # sunlit column is computed afterwards from the saved states, environment.sun.sunlit_many)
     needs_sun = env.schedule.sunlight_only or env.circuit.model == MODEL_LWT
@@ -172,7 +175,10 @@ def evaluate(
     temperature = 0.0
     if env.circuit.model == MODEL_LWT:
         temperature, emission = _coating_emission(env.circuit, r, t, sunlit)
-    state = tether_current_kernel(E_m, n_e, bmag, env.circuit, env.current_tables, on, emission)
+    if p.lorentz:
+        state = tether_current_kernel(E_m, n_e, bmag, env.circuit, env.current_tables, on, emission)
+    else:
+        state = no_current(0.0, 0.0)
     ax = ay = az = 0.0
     if p.lorentz:
         fx, fy, fz = lorentz_acceleration(r, b, state.current_A, p.length_m, p.mass_kg, upward)
