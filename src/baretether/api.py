@@ -24,10 +24,11 @@ import shutil
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from baretether.config import Mission, mission_from_toml, with_overrides
+from baretether.config import Mission, mission_from_toml, mission_to_toml, with_overrides
 from baretether.config import load_mission as _load_file
 from baretether.examples import EXAMPLES, example_text
 from baretether.interrupts import deferred_interrupts
@@ -39,6 +40,7 @@ if TYPE_CHECKING:
 
     from baretether.design.optimize import DesignResult
     from baretether.mission.batch import Case, CaseRunner
+    from baretether.mission.drag_fit import DragFit
     from baretether.mission.result import DeorbitResult, Progress, ProgressReport
     from baretether.mission.summary import DeorbitSummary
 
@@ -57,12 +59,59 @@ __all__ = [
 
 def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) -> Mission:
     """A validated mission from a Mission (overrides applied to it), a TOML file's path, or TOML
-    text. Raises MissionError naming what is wrong."""
+    text, its drag area fitted to ``satellite.drag_history_file`` when it has one and no
+    ``frontal_area_m2`` (:func:`fit_drag`). Raises MissionError naming what is wrong."""
     if isinstance(source, Mission):
-        return with_overrides(source, overrides)
-    if isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):
-        return _load_file(Path(source), list(overrides))
-    return mission_from_toml(source, overrides=list(overrides))
+        m = with_overrides(source, overrides)
+    elif isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):
+        m = _load_file(Path(source), list(overrides))
+    else:
+        m = mission_from_toml(source, overrides=list(overrides))
+    s = m.satellite
+    if s.drag_history_file is None or s.frontal_area_m2 is not None:
+        return m
+    from baretether.errors import MissionError, Problem
+
+    try:
+        fit = fit_drag(s.drag_history_file, s.drag_history_norad_id, m)
+    except ValueError as exc:
+        raise MissionError(
+            "satellite", [Problem("satellite.drag_history_file", str(exc), s.drag_history_file)]
+        ) from None
+    return with_overrides(m, [f"satellite.frontal_area_m2={fit.area_m2!r}"], source="drag fit")
+
+
+def fit_drag(
+    history_file: str | Path,
+    norad_id: int | str | None = None,
+    mission: Mission | str | Path | None = None,
+    mass_kg: float | None = None,
+) -> DragFit:
+    """C_D·A/M of an object from its element sets (TLEs or OMM; :mod:`baretether.mission.
+    drag_fit`), in the environment of ``mission`` (default: the manual's example's models);
+    the area is for ``mass_kg`` (default the mission's satellite mass). Fits are kept per
+    process (a file read twice is fitted once). Raises ValueError with one line on a bad
+    history or a fit that does not converge."""
+    base = example() if mission is None else (
+        mission if isinstance(mission, Mission) else _load_file(Path(mission), [])
+    )  # fmt: skip
+    if mass_kg is not None:
+        base = with_overrides(base, [f"satellite.mass_kg={float(mass_kg)!r}"])
+    path = Path(history_file)
+    try:
+        mtime = path.stat().st_mtime
+    except OSError as exc:
+        raise ValueError(f"cannot read {path}: {exc.strerror}") from None
+    number = None if norad_id is None else str(norad_id)
+    return _fit_once(str(path), mtime, number, mission_to_toml(base))
+
+
+@lru_cache(maxsize=32)
+def _fit_once(path: str, mtime: float, norad_id: str | None, base_toml: str) -> DragFit:
+    from baretether.mission.drag_fit import fit_drag as fit
+    from baretether.tle import read_element_history
+
+    return fit(mission_from_toml(base_toml), read_element_history(path, norad_id))
 
 
 def example(name: str = "betsma_manual") -> Mission:

@@ -149,3 +149,116 @@ def teme_state(tle: TwoLineElements, when: datetime) -> tuple[np.ndarray, np.nda
             f"{tle.epoch:%Y-%m-%dT%H:%M:%SZ}): {SGP4_ERRORS.get(code, code)}"
         )
     return np.array(r_km) * 1e3, np.array(v_km_s) * 1e3
+
+
+@dataclass(frozen=True)
+class ElementSet:
+    """One element set of an object's history: its catalogue number, its epoch (UTC) and the
+    SGP4 state at that epoch (TEME, taken as GEI: module doc) [m, m/s]."""
+
+    catalogue_number: str
+    epoch: datetime
+    position_m: tuple[float, float, float]
+    velocity_m_s: tuple[float, float, float]
+
+
+def read_element_history(path: str | Path, catalogue_number: str | None = None) -> list[ElementSet]:
+    """The element sets of one object in ``path``: TLEs (two- or three-line sets) or CelesTrak's
+    OMM as CSV, JSON or XML (read by sgp4.omm), in the file's order. With several objects in
+    the file, ``catalogue_number`` chooses one. Raises ValueError with one line for: an
+    unreadable file, no element set, mixed objects (and no number given), fewer than two
+    epochs, epochs out of order, an object already decayed at an epoch."""
+    try:
+        text = Path(path).read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    try:
+        sats = [(str(sat.satnum), sat) for sat in _omm_satrecs(path, text)] or _tle_satrecs(text)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    if not sats:
+        raise ValueError(f"{path} holds no element set (TLE lines, or OMM as CSV, JSON or XML)")
+    numbers = sorted({n.lstrip("0") for n, _ in sats})
+    if catalogue_number is not None:
+        wanted = str(catalogue_number).strip().lstrip("0")
+        sats = [(n, s) for n, s in sats if n.lstrip("0") == wanted]
+        if not sats:
+            raise ValueError(f"{path} holds no element set of object {catalogue_number}")
+    elif len(numbers) > 1:
+        raise ValueError(
+            f"{path} mixes {len(numbers)} objects ({', '.join(numbers[:5])}"
+            f"{'…' if len(numbers) > 5 else ''}): give the catalogue number of one"
+        )
+    history: list[ElementSet] = []
+    for k, (number, sat) in enumerate(sats):
+        code, r_km, v_km_s = sat.sgp4(sat.jdsatepoch, sat.jdsatepochF)
+        epoch = _jd_datetime(sat.jdsatepoch, sat.jdsatepochF)
+        if code:
+            raise ValueError(
+                f"{path}: element set {k + 1} (epoch {epoch:%Y-%m-%d}): SGP4 fails at its own "
+                f"epoch: {SGP4_ERRORS.get(code, code)}"
+            )
+        if history and epoch <= history[-1].epoch:
+            raise ValueError(
+                f"{path}: element set {k + 1} (epoch {epoch:%Y-%m-%dT%H:%M}) is not after the "
+                f"one before ({history[-1].epoch:%Y-%m-%dT%H:%M}): epochs must increase"
+            )
+        r = tuple(1e3 * x for x in r_km)
+        v = tuple(1e3 * x for x in v_km_s)
+        history.append(ElementSet(number, epoch, r, v))
+    if len(history) < 2:
+        raise ValueError(
+            f"{path}: one epoch of object {history[0].catalogue_number}; a fit needs two or more"
+        )
+    return history
+
+
+def _tle_satrecs(text: str) -> list:
+    """(catalogue number, sgp4 satellite) of each checked TLE of a text, in order."""
+    from sgp4.api import WGS72, Satrec
+
+    rows = [line.rstrip() for line in text.splitlines() if line.strip()]
+    sats: list[tuple[str, Satrec]] = []
+    for k, line in enumerate(rows):
+        if line.startswith("1 ") and k + 1 < len(rows) and rows[k + 1].startswith("2 "):
+            try:
+                tle = parse_tle([line, rows[k + 1]])
+            except ValueError as exc:
+                raise ValueError(f"element set {len(sats) + 1}: {exc}") from None
+            sats.append((tle.catalogue_number, Satrec.twoline2rv(line, rows[k + 1], WGS72)))
+    return sats
+
+
+def _omm_satrecs(path: str | Path, text: str) -> list:
+    """sgp4 satellites of an OMM file (CSV with a NORAD_CAT_ID column, JSON, XML); [] when the
+    text is none of these."""
+    import io
+    import json
+
+    from sgp4 import omm
+    from sgp4.api import Satrec
+
+    stripped = text.lstrip()
+    try:
+        if stripped.startswith(("[", "{")):
+            data = json.loads(text)
+            records = data if isinstance(data, list) else [data]
+        elif stripped.startswith("<"):
+            records = list(omm.parse_xml(io.StringIO(text)))
+        elif "NORAD_CAT_ID" in stripped.splitlines()[0]:
+            records = list(omm.parse_csv(io.StringIO(text)))
+        else:
+            return []
+        sats = []
+        for fields in records:
+            sat = Satrec()
+            omm.initialize(sat, {k: str(v) for k, v in fields.items()})
+            sats.append(sat)
+        return sats
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"not a readable OMM file ({exc})") from None
+
+
+def _jd_datetime(jd: float, fraction: float) -> datetime:
+    """The UTC date-time of a Julian date (whole part and fraction)."""
+    return datetime(2000, 1, 1, 12, tzinfo=UTC) + timedelta(days=(jd - 2451545.0) + fraction)

@@ -71,8 +71,9 @@ __all__ = ["DEFAULT_PROJECT"]
 
 
 def read_mission(path: Path, overrides: list[str] | None) -> Mission:
-    """Load a mission for a command; a user error ends the command with exit code 2."""
-    from baretether.config import load_mission
+    """Load a mission for a command (:func:`baretether.api.load_mission`: its drag area fitted
+    to a drag history file); a user error ends the command with exit code 2."""
+    from baretether.api import load_mission
 
     try:
         return load_mission(path, overrides or ())

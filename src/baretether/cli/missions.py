@@ -126,3 +126,54 @@ def _derived_table(mission: Mission) -> Table:
     for row in rows:
         table.add_row(*row)
     return table
+
+
+@app.command("fit-drag")
+def fit_drag_command(
+    history_file: Annotated[
+        Path, typer.Argument(help="Element sets of one object: TLEs, or OMM (CSV, JSON, XML).")
+    ],
+    norad: Annotated[
+        int | None, typer.Option("--norad", help="The object, when the file holds several.")
+    ] = None,
+    mass_kg: Annotated[
+        float | None,
+        typer.Option("--mass-kg", help="Satellite mass for the area (default 500 kg).", min=1e-3),
+    ] = None,
+    mission: Annotated[
+        Path | None,
+        typer.Option("--mission", help="A mission whose models (solar indices...) the fit uses."),
+    ] = None,
+) -> None:
+    """Fit the satellite's ballistic coefficient C_D·A/M to its element-set history (the
+    averaged model's natural decay reproducing the later mean semi-major axes) and print a
+    [satellite] snippet."""
+    from rich.status import Status
+
+    from baretether import api
+
+    try:
+        with Status("fitting the drag area (a natural decay per arc and trial)…", console=err):
+            fit = api.fit_drag(history_file, norad, mission, mass_kg)
+    except ValueError as exc:
+        fail(str(exc))
+    d = fit.as_dict()
+    table = Table(title=f"drag fit: object {fit.catalogue_number}", title_justify="left",
+                  show_edge=False)  # fmt: skip
+    table.add_column("quantity", style="cyan")
+    table.add_column("value", justify="right")
+    table.add_row(
+        "element sets", f"{fit.epochs} ({d['first_epoch'][:10]} → {d['last_epoch'][:10]})"
+    )
+    table.add_row("C_D·A/M, whole history", f"{fit.ballistic_coefficient_m2_kg:.4g} m²/kg")
+    lo, hi = d["pairs_min_max_m2_kg"]
+    table.add_row(
+        "C_D·A/M, consecutive pairs",
+        f"median {d['pairs_median_m2_kg']:.4g}, std {d['pairs_std_m2_kg']:.2g} "
+        f"({lo:.4g}–{hi:.4g}) m²/kg",
+    )
+    table.add_row(
+        f"area at C_D = {fit.drag_coefficient:g}, {fit.mass_kg:g} kg", f"{fit.area_m2:.4g} m²"
+    )
+    console.print(table)
+    console.print(escape(fit.snippet()), end="")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from datetime import UTC, date, datetime, time
+from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import BaseModel, field_validator, model_validator
@@ -30,6 +31,25 @@ class Satellite(Section):
         gt=0,
         le=1e4,
     )
+    drag_history_file: str | None = field(
+        None,
+        doc="Element sets (TLEs, or OMM as CSV/JSON/XML) of the satellite itself: when "
+        "frontal_area_m2 is not given, it is fitted to their decay (baretether fit-drag)",
+    )
+    drag_history_norad_id: int | None = field(
+        None, doc="The object of drag_history_file when it holds several", ge=1, le=999_999_999
+    )
+
+    @field_validator("drag_history_file")
+    @classmethod
+    def _resolve_history(cls, value: str | None, info: Any) -> str | None:
+        if value is None:
+            return None
+        base = (info.context or {}).get("base_dir")
+        path = Path(value).expanduser()
+        if not path.is_absolute() and base is not None:
+            path = Path(base) / path
+        return str(path.resolve())
 
     @property
     def area_m2(self) -> float:
