@@ -133,3 +133,36 @@ def test_cli_optimize_then_deorbit(tmp_path) -> None:
     assert run["status"] == "final-altitude"
     bad = runner.invoke(app, ["optimize", str(path), "--risk", "2"])
     assert bad.exit_code == 2
+
+
+@pytest.mark.parametrize(
+    "circuit",
+    [
+        [],
+        ['circuit.element="resistor"', "circuit.resistance_ohm=150.0"],
+        ['circuit.element="power-supply"', "circuit.supply_power_W=200.0"],
+        ["circuit.max_current_A=0.8"],
+    ],
+    ids=["short", "resistor", "supply", "cap"],
+)
+def test_every_grid_point_is_its_own_tape(circuit: list[str]) -> None:
+    """Issue 28's defect: with a circuit element the grid's points used the mission's width in
+    the normalized current. Each point of a 2 × 2 × 2 grid must equal the optimization of a
+    mission whose tape has that point's geometry (to 1e-9 relative), whatever the mission's
+    own width (1 cm here: the grid's widths are 2 and 3 cm)."""
+    text = example_text("betsma_manual")
+    grid = [
+        'optimization.parameters=["length", "width"]',
+        "optimization.length_km={min = 2.0, max = 3.0, step = 1.0}",
+        "optimization.width_cm={min = 2.0, max = 3.0, step = 1.0}",
+    ]
+    table = optimize(mission_from_toml(text, overrides=[*circuit, *grid])).table
+    for k in range(table["length_km"].size):
+        point = [
+            f"tether.length_km={float(table['length_km'][k])!r}",
+            f"tether.width_cm={float(table['width_cm'][k])!r}",
+            "optimization.parameters=[]",
+        ]
+        alone = optimize(mission_from_toml(text, overrides=[*circuit, *point])).table
+        for name in ("deorbit_time_days", "cut_probability", "Pi"):
+            assert table[name][k] == pytest.approx(alone[name][0], rel=1e-9), (name, k)

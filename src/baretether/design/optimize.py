@@ -45,6 +45,7 @@ from baretether.mission.context import MissionContext, tether_circuit_of
 from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.mission.sampling import orbit_day_samples
 from baretether.physics.current import (
+    ELEMENT_NONE,
     MODEL_OML,
     CurrentTables,
     TapeInputs,
@@ -123,36 +124,42 @@ def mean_power_factor(
     n_e: np.ndarray,
     flows: np.ndarray,
     lengths: np.ndarray,
+    widths: np.ndarray,
     thicknesses: np.ndarray,
+    perimeters: np.ndarray,
     circuit: TetherCircuit,
     tables: CurrentTables,
     emitter_on: float,
 ) -> np.ndarray:
-    """⟨E_m I_av⟩/(σA) [V²/m²] for each (length, thickness) pair and altitude: (n_pairs, n_alt).
+    """⟨E_m I_av⟩/(σA) [V²/m²] for each (length, width, thickness) triple and altitude:
+    (n_triples, n_alt).
 
-    For the bare tape with no circuit element this is ⟨E_m² i_av⟩ of the paper's eq. 9; the
-    current comes from the one current kernel, with the mission's circuit (OML model, h = the
-    thickness as in the paper, the conductive length split as the mission's).
+    For the bare tape with no circuit element this is ⟨E_m² i_av⟩ of the paper's eq. 9 (the
+    width drops out: i_av depends on L/L*, L* on h); with a circuit element it does not (the
+    element's resistance or power set against the tape's, R_t = L/(σwh)), so each triple has
+    its own tape. The current comes from the one current kernel, with the mission's circuit
+    (OML model, h = the thickness as in the paper, the conductive length split as the
+    mission's).
     """
     n_alt, n_s = E.shape
     out = np.zeros((lengths.size, n_alt))
     for p in range(lengths.size):
-        L, h = lengths[p], thicknesses[p]
+        L, w, h, perimeter = lengths[p], widths[p], thicknesses[p], perimeters[p]
         base = circuit.tape
         bare = L - base.insulated_length_m
         if bare <= 0.0:
             continue
-        area = base.width_m * h
+        area = w * h
         tape = with_tape(
             circuit,
             MODEL_OML,
             TapeInputs(
                 bare_length_m=bare,
                 insulated_length_m=base.insulated_length_m,
-                width_m=base.width_m,
+                width_m=w,
                 h_eff_m=h,
                 area_m2=area,
-                perimeter_m=base.perimeter_m,
+                perimeter_m=perimeter,
                 conductivity_S_m=base.conductivity_S_m,
             ),
         )
@@ -217,19 +224,27 @@ def optimize(
     h = thick_um * 1e-6
     sigma = m.tether.conductor.conductivity_S_m
     rho = m.tether.conductor.density_kg_m3
-    pairs = list(itertools.product(range(L.size), range(h.size)))
-    pair_L = np.array([L[i] for i, _ in pairs])
-    pair_h = np.array([h[k] for _, k in pairs])
-    power = mean_power_factor(
+    circuit = tether_circuit_of(m)
+    # the width drops out of the normalized current unless a circuit element sets a resistance,
+    # a power or a cap against the tape's own (mean_power_factor): then each width has its own
+    width_free = circuit.element.kind == ELEMENT_NONE and math.isinf(circuit.element.max_current_A)
+    tape = circuit.tape
+    triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
+    evaluated = [(i, 0, k) for i, _, k in triples] if width_free else triples
+    unique = sorted(set(evaluated))
+    power_unique = mean_power_factor(
         prof.E_m,
         prof.n_e,
         prof.flows,
-        pair_L,
-        pair_h,
-        tether_circuit_of(m),
+        np.array([L[i] for i, _, _ in unique]),
+        np.array([tape.width_m if width_free else w[j] for _, j, _ in unique]),
+        np.array([h[k] for _, _, k in unique]),
+        np.array([tape.perimeter_m if width_free else 2.0 * (w[j] + h[k]) for _, j, k in unique]),
+        circuit,
         current_tables(),
         float(m.circuit.emitter_duty_cycle),
-    )  # (pairs, alt)
+    )  # (unique triples, alt)
+    power = power_unique[[unique.index(x) for x in evaluated]]  # (triples, alt)
     H = prof.altitudes_m
     r = EARTH_RADIUS_M + H
     year = decimal_year(ctx.t0)
@@ -257,7 +272,7 @@ def optimize(
         n_dot = np.exp(np.interp(H, coarse, np.log(np.maximum(rates, 1e-300))))
         n_dot_s = n_dot / SECONDS_PER_YEAR  # per metre per second
         for k_l in range(L.size):
-            p = pairs.index((k_l, k_h))
+            p = triples.index((k_l, k_w, k_h))
             with np.errstate(divide="ignore"):
                 dt_dh = (
                     MU_EARTH_M3_S2
