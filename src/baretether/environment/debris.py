@@ -20,6 +20,7 @@ import csv
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Protocol
 
@@ -92,12 +93,18 @@ class NASA91:
         phi_1 = 10.0 ** (h_km / 200.0 - self.solar_flux_at(year) / 140.0 - 1.5)
         phi = phi_1 / (phi_1 + 1.0)
         psi = float(np.interp(math.degrees(inclination_rad), NASA91_INCLINATION_DEG, NASA91_PSI))
-        H = nasa91_size_factor(d)
-        F1 = 1.22e-5 * d**-2.5
-        F2 = 8.1e10 * (d + 700.0) ** -6
+        HF1, F2 = _nasa91_size_terms(d.tobytes(), d.shape)
         g1 = 1.02 ** (year - 1988.0) if year < 2011.0 else 1.02**23 * 1.04 ** (year - 2011.0)
         g2 = 1.0 + 0.05 * (year - 1988.0)
-        return self.k * phi * psi * (H * F1 * g1 + F2 * g2)
+        return self.k * phi * psi * (HF1 * g1 + F2 * g2)
+
+
+@lru_cache(maxsize=64)
+def _nasa91_size_terms(d_bytes: bytes, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """NASA-91's size terms H(d) F₁(d) and F₂(d) of a diameter array [cm] (kept: a cut-rate
+    table asks for the same tape's diameters at every altitude and year)."""
+    d = np.frombuffer(d_bytes, dtype=float).reshape(shape)
+    return nasa91_size_factor(d) * 1.22e-5 * d**-2.5, 8.1e10 * (d + 700.0) ** -6
 
 
 # ------------------------------------------------------------------------------------------------

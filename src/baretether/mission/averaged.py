@@ -183,7 +183,7 @@ def run_averaged(
                 cut_threshold = y[N_Y - 1] + pending[0].hazard if pending else math.inf
             if status == STATUS_INCLINATION:
                 incl_ref = math.acos(min(1.0, max(-1.0, y[2] / float(np.linalg.norm(y[:3])))))
-                ctx.update_inclination(incl_ref)
+                ctx.update_inclination(incl_ref, t)
                 notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
             elif status == STATUS_WINDOW:
                 ctx.extend_window(max(t + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))

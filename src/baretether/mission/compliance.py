@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission, with_overrides
-from baretether.constants import JULIAN_YEAR_DAYS
+from baretether.constants import JULIAN_YEAR_DAYS, SECONDS_PER_DAY
 from baretether.mission.averaged import TetherCut
 from baretether.mission.batch import Case, CaseOutcome, case_mission, montecarlo_cases, stream
 
@@ -65,13 +65,21 @@ COMPLIANCE_ROW_KEYS = (
     "natural_expected_collisions_10cm",
 )
 """A compliance sample's numbers (its table row, after the drawn inputs)."""
+STUDY_STEP_S = 10.0 * SECONDS_PER_DAY
+"""The averaged model's longest step in a study (the default is 5 days): the seven comparison
+cases move by −0.70 … +0.48 % (docs/validation.md), far less than a drawn solar cycle moves a
+sample, and a 25-year sample costs 30 % less (steps of days are then set by the 10-day limit)."""
+STEP_NOTE = (
+    "the averaged model steps at most 10 days in a compliance study (the 5-day default moves "
+    "the comparison cases by less than 0.7 %)"
+)
 INTEGRATOR_NOTE = "DROMO missions are run with the averaged model in a compliance study"
 
 
 def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
     """The base mission of a compliance study and what was changed for it: the averaged model
-    (the only one with drawn cuts, and decades in seconds) and a span of at least 25 years and
-    a day."""
+    (the only one with drawn cuts, and decades in seconds), a span of at least 25 years and
+    a day, and (when the step is the integrator's default) steps of at most STUDY_STEP_S."""
     changes, notes = [], []
     if mission.numerics.integrator == "dromo":
         changes.append('numerics.integrator="averaged"')
@@ -82,7 +90,11 @@ def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
             f"numerics.max_days raised from {mission.numerics.max_days:g} to "
             f"{MIN_SPAN_DAYS:g} days (the 25-year rule must be decided)"
         )
-    return with_overrides(mission, changes, source="compliance study"), notes
+    m = with_overrides(mission, changes, source="compliance study")
+    if m.numerics.is_default("step") and m.numerics.step < STUDY_STEP_S:
+        m = with_overrides(m, [f"numerics.step={STUDY_STEP_S!r}"], source="compliance study")
+        notes.append(STEP_NOTE)
+    return m, notes
 
 
 def draws_cycles(mission: Mission) -> bool:

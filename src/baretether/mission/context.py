@@ -193,16 +193,19 @@ class MissionContext:
         self._cut = self._cut_table(self.cut_inclination_rad)
         self._assemble()
 
-    def _cut_table(self, inclination_rad: float) -> CutRateTable:
-        """ṅ_c on (altitude, year) over the window; a longer window at the same inclination
-        computes only the new years."""
+    def _cut_table(self, inclination_rad: float, from_s: float | None = None) -> CutRateTable:
+        """ṅ_c on (altitude, year) over the window from ``from_s`` (default the start: a table
+        rebuilt for a new inclination needs no past years); a longer window at the same
+        inclination computes only the new years."""
         m = self.mission
         lo, hi = self._altitude_range_km()
+        first = self.t0 if from_s is None else max(self.t0, from_s)
         years = np.arange(
-            math.floor(decimal_year(self.t0)), math.ceil(decimal_year(self.window_end)) + 1.0
+            math.floor(decimal_year(first)), math.ceil(decimal_year(self.window_end)) + 1.0
         )
         old = self._cut
         if old is not None and old.inclination_rad == inclination_rad:
+            years = years[years >= old.years[0]]  # a table rebuilt mid-run needs no earlier year
             new_years = years[~np.isin(years, old.years)]
             if new_years.size == 0:
                 return old
@@ -223,10 +226,11 @@ class MissionContext:
         log_rate = np.concatenate([old.log_rate, new.log_rate], axis=1)[:, order]
         return CutRateTable(old.altitudes_m, all_years[order], log_rate, inclination_rad)
 
-    def update_inclination(self, inclination_rad: float) -> None:
-        """Rebuild ṅ_c(H) for a new inclination (BETsMA's 0.5° rule)."""
+    def update_inclination(self, inclination_rad: float, now_s: float | None = None) -> None:
+        """Rebuild ṅ_c(H) for a new inclination (BETsMA's 0.5° rule), from the year of
+        ``now_s`` [s since J2000] on (default: the start)."""
         self.cut_inclination_rad = inclination_rad
-        self._cut = self._cut_table(inclination_rad)
+        self._cut = self._cut_table(inclination_rad, now_s)
         self._assemble()
 
     def _assemble(self) -> None:

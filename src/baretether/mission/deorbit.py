@@ -133,7 +133,7 @@ def run_dromo(
                 ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
             elif status == dr.STATUS_INCLINATION:
                 incl_ref = math.acos(min(1.0, max(-1.0, dr.frame(y[4:8])[2, 2])))
-                ctx.update_inclination(incl_ref)
+                ctx.update_inclination(incl_ref, t_now)
                 notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
     except KeyboardInterrupt:
         status = -1
