@@ -44,6 +44,8 @@ from baretether.physics.emission import Coating
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.survival import CutRateTable, build_cut_rate_table
 
+NO_RATE_LOG = -690.0
+"""ln ṅ_c of the natural decay's table (e^−690 ≈ 1e-300 per metre per year: no tape, no cut)."""
 MIN_BARE_LENGTH_M = 1.0
 """A cut piece with less bare tape than this collects nothing (a natural decay)."""
 INCLINATION_UPDATE_RAD = math.radians(0.5)
@@ -197,6 +199,11 @@ class MissionContext:
         """ṅ_c on (altitude, year) over the window from ``from_s`` (default the start: a table
         rebuilt for a new inclination needs no past years); a longer window at the same
         inclination computes only the new years."""
+        if self.natural and self._cut is None:  # no tape flies from the start: nothing to cut
+            return CutRateTable(
+                np.array([0.0, 1e7]), np.array([1900.0, 2200.0]), np.full((2, 2), NO_RATE_LOG),
+                inclination_rad,
+            )  # fmt: skip
         m = self.mission
         lo, hi = self._altitude_range_km()
         first = self.t0 if from_s is None else max(self.t0, from_s)
@@ -204,6 +211,8 @@ class MissionContext:
             math.floor(decimal_year(first)), math.ceil(decimal_year(self.window_end)) + 1.0
         )
         old = self._cut
+        if self.natural and old is not None and old.log_rate[0, 0] == NO_RATE_LOG:
+            return old  # the natural decay's empty table stays empty
         if old is not None and old.inclination_rad == inclination_rad:
             years = years[years >= old.years[0]]  # a table rebuilt mid-run needs no earlier year
             new_years = years[~np.isin(years, old.years)]
