@@ -133,3 +133,39 @@ def test_two_tabs_at_once(server, browser) -> None:
         values.append(float(cell.text_content()))
         page.close()
     assert values[0] > values[1] > 0  # the longer tether deorbits faster
+
+
+def test_compliance_view(server, browser) -> None:
+    """A compliance folder (written by the one batch writer from ten samples) is listed with its
+    verdicts and opens the Compliance view: the rules' table, tethered beside natural, and the
+    re-entry figure (the image loads)."""
+    from baretether.config import mission_from_toml
+    from baretether.examples import example_text
+    from baretether.io import results, runs
+
+    url, project = server
+    folder = results.new_run_folder(project, "cmp")
+    results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
+    rows = [
+        {"case": k, "deorbit_time_days": 200.0 + k, "status": "final-altitude",
+         "cut_probability": 0.02, "cuts": int(k == 0), "first_cut_days": None,
+         "kept_length_km": None, "expected_collisions_1cm": 1e-3,
+         "expected_collisions_10cm": 1e-4, "natural_deorbit_time_days": 9132.25,
+         "natural_status": "time-limit", "natural_expected_collisions_1cm": 1e-2,
+         "natural_expected_collisions_10cm": 1e-3}
+        for k in range(10)
+    ]  # fmt: skip
+    runs.write_batch_results(folder, "cmp", [], rows, 10, True)
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto(url)
+    page.wait_for_selector("a.compliance")
+    page.click("a.compliance")
+    page.wait_for_selector("#compliance-title")
+    view = page.inner_text("#compliance-view")
+    assert f"Compliance: {folder.name} (10 samples)" in view
+    assert "undecided: more samples" in view and "not compliant" in view
+    page.wait_for_function(
+        "document.querySelector('#compliance-view img') && "
+        "document.querySelector('#compliance-view img').naturalWidth > 0"
+    )
+    page.close()

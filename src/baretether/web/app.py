@@ -55,6 +55,8 @@ DOWNLOADS = (
     "optimum.json",
     "designs.csv",
     "report.html",
+    "cases.csv",
+    "reentry_cdf.png",
 )
 
 
