@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from baretether.config.fields import Section, field
+from baretether.config.fields import Section, field, file_path
 from baretether.environment.solar_cycles import FutureCycles
 from baretether.environment.solar_levels import SOLAR_LEVELS, SolarActivity
 from baretether.names import (
@@ -113,13 +112,7 @@ class Models(Section):
     @field_validator("debris_table", "space_weather_file")
     @classmethod
     def _resolve_table(cls, value: str | None, info: ValidationInfo) -> str | None:
-        if value is None:
-            return None
-        base = (info.context or {}).get("base_dir")
-        path = Path(value).expanduser()
-        if not path.is_absolute() and base is not None:
-            path = Path(base) / path
-        return str(path.resolve())
+        return file_path(value, info)
 
     @model_validator(mode="after")
     def _check(self) -> Models:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 from datetime import UTC, date, datetime, time
-from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import BaseModel, field_validator, model_validator
 
-from baretether.config.fields import Section, field
+from baretether.config.fields import Section, field, file_path
 from baretether.config.limits import EPOCH_MAX, EPOCH_MIN
 from baretether.constants import SATELLITE_AREA_TO_MASS_M2_KG
 from baretether.materials import (
@@ -43,13 +42,7 @@ class Satellite(Section):
     @field_validator("drag_history_file")
     @classmethod
     def _resolve_history(cls, value: str | None, info: Any) -> str | None:
-        if value is None:
-            return None
-        base = (info.context or {}).get("base_dir")
-        path = Path(value).expanduser()
-        if not path.is_absolute() and base is not None:
-            path = Path(base) / path
-        return str(path.resolve())
+        return file_path(value, info)
 
     @property
     def area_m2(self) -> float:
