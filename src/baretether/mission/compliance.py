@@ -90,6 +90,10 @@ def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
             f"numerics.max_days raised from {mission.numerics.max_days:g} to "
             f"{MIN_SPAN_DAYS:g} days (the 25-year rule must be decided)"
         )
+    if mission.uncertainty.solar_cycles is not False and not mission.models.uses_record:
+        notes.append(
+            "the solar activity is a constant level, not the record: no future cycles drawn"
+        )
     m = with_overrides(mission, changes, source="compliance study")
     if m.numerics.is_default("step") and m.numerics.step < STUDY_STEP_S:
         m = with_overrides(m, [f"numerics.step={STUDY_STEP_S!r}"], source="compliance study")
