@@ -301,3 +301,45 @@ def test_out_or_project_that_cannot_hold_a_run(manual_file: Path, tmp_path: Path
         assert str(a_file) in " ".join(result.output.split()).replace(" ", "") or "afile" in (
             result.output
         )
+
+
+def test_version() -> None:
+    from baretether import __version__
+
+    result = runner.invoke(app, ["--version"])
+    assert result.exit_code == 0 and result.output.strip() == f"baretether {__version__}"
+
+
+def test_words_of_a_time_limited_run_and_its_angle_changes(tmp_path: Path) -> None:
+    """A run that hits its time limit says so (not "deorbit time"); the node's and perigee's
+    changes are accumulated along the history (unwrapped), so a small drift is small; a start
+    far from its TLE's epoch is warned about."""
+    import numpy as np
+
+    from baretether import api
+
+    run = api.deorbit(
+        bt_example_mission(["numerics.max_days=20", 'numerics.integrator="averaged"'])
+    )
+    s = run.summary.record
+    c = run.result.columns
+    for key, col in (
+        ("raan_change_deg", "raan_deg"),
+        ("arg_perigee_change_deg", "arg_perigee_deg"),
+    ):
+        unwrapped = np.unwrap(c[col], period=360.0)
+        assert s[key] == pytest.approx(unwrapped[-1] - unwrapped[0])
+        assert abs(s[key]) < 180.0  # 20 days at 71°: small drifts
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    sets = ["--set", "numerics.max_days=20", "--set", 'numerics.integrator="averaged"']
+    result = runner.invoke(app, ["deorbit", str(path), "--project", str(tmp_path), *sets])
+    assert result.exit_code == 0 and "time limit reached" in result.output
+    tle = api.deorbit(
+        example_text("tle"), ["epoch.start=2007-06-01T00:00:00Z", "numerics.max_days=5"]
+    )
+    assert any("days after the TLE's epoch" in w for w in tle.result.warnings)
+
+
+def bt_example_mission(overrides: list[str]):
+    return mission_from_toml(example_text("betsma_manual"), overrides=overrides)

@@ -75,7 +75,11 @@ def test_tle_fields_and_checksum() -> None:
 @pytest.mark.parametrize(
     "lines, words",
     [
-        ((VANGUARD[0][:-1] + "4", VANGUARD[1]), "checksum"),
+        (
+            (VANGUARD[0][:-1] + "4", VANGUARD[1]),
+            r"line 1: its checksum digit \(column 69\) is 4, "
+            "but its columns 1–68 give 3",
+        ),
         ((VANGUARD[0][:60], VANGUARD[1]), "characters"),
         ((VANGUARD[1], VANGUARD[0]), "must start with '1 '"),
         ((VANGUARD[0], DELTA_DEB[1]), "different satellites"),

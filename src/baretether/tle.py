@@ -84,8 +84,8 @@ def parse_tle(lines: list[str] | tuple[str, ...] | str) -> TwoLineElements:
             raise ValueError(f"line {number}: column 69 must be the checksum digit")
         if checksum(line) != int(line[68]):
             raise ValueError(
-                f"line {number}: checksum {line[68]} does not match the line's {checksum(line)} "
-                "(a mistyped or truncated TLE)"
+                f"line {number}: its checksum digit (column 69) is {line[68]}, but its columns "
+                f"1–68 give {checksum(line)} (a mistyped or truncated TLE)"
             )
     if rows[0][2:7] != rows[1][2:7]:
         raise ValueError(

@@ -24,15 +24,23 @@ from baretether.cli import missions, deorbit, batch, folders, service  # noqa: F
 __all__ = ["app", "main"]
 
 
+def _print_version(value: bool) -> None:
+    """``--version``: printed while the options are parsed, before a command is required."""
+    if value:
+        console.print(f"baretether {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
 def _root(
     version: Annotated[
-        bool, typer.Option("--version", help="Print the version and exit.", is_eager=True)
+        bool,
+        typer.Option(
+            "--version", help="Print the version and exit.", is_eager=True, callback=_print_version
+        ),
     ] = False,
 ) -> None:
-    if version:
-        console.print(f"baretether {__version__}")
-        raise typer.Exit()
+    """Mission analysis for de-orbiting satellites with bare electrodynamic tape tethers."""
 
 
 def main() -> None:

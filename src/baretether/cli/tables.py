@@ -42,7 +42,11 @@ def print_summary(label: str | None, summary: dict) -> None:
     table.add_column("value", justify="right")
     rows = [
         ("status", summary["status"]),
-        ("deorbit time", f"{summary['deorbit_time_days']:.1f} days"),
+        (
+            ("deorbit time", f"{summary['deorbit_time_days']:.1f} days")
+            if summary["status"] != "time-limit"
+            else ("time limit reached", f"at {summary['deorbit_time_days']:.1f} days (no re-entry)")
+        ),
         ("cut probability N_c", f"{100 * summary['cut_probability']:.2f} %"),
         ("conductive tape m_c/M_s", f"{100 * summary['conductive_mass_ratio']:.3f} %"),
         ("max current", f"{summary['max_current_A']:.3f} A"),

@@ -86,6 +86,11 @@ class DeorbitResult:
         return float(self.columns["cut_probability"][-1])
 
 
+TLE_AGE_WARNING_DAYS = 30.0
+"""A start further than this from its TLE's epoch gets a warning (SGP4's errors grow by
+kilometres a day in low orbits)."""
+
+
 def finished_result(
     ctx: MissionContext,
     columns: dict[str, np.ndarray],
@@ -141,6 +146,17 @@ def environment_notes(
         notes.append(
             f"{synthetic} days use the synthetic solar cycle (beyond CelesTrak's predictions)"
         )
+    tle = ctx.mission.orbit.tle
+    if tle:
+        from baretether.tle import parse_tle
+
+        days = (ctx.mission.start - parse_tle(tle).epoch).total_seconds() / SECONDS_PER_DAY
+        if abs(days) > TLE_AGE_WARNING_DAYS:
+            notes.append(
+                f"the start is {abs(days):.0f} days {'after' if days > 0 else 'before'} the "
+                "TLE's epoch: SGP4's state is good to a few days about it (give a TLE of the "
+                "start's epoch)"
+            )
     if not ctx.natural and not np.any(columns["abs_I_av_A"] > 0):
         notes.append("the tether carried no current during the whole run")
     return notes

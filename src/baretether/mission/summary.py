@@ -30,6 +30,12 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     def change(name: str) -> float:
         return float(c[name][last] - c[name][first])
 
+    def angle_change(name: str) -> float:
+        """The accumulated change of an angle [deg], unwrapped along the history (a −1.3°
+        drift of ω is −1.3°, not 358.7°; a node precessing by 400° is 400°)."""
+        unwrapped = np.unwrap(np.asarray(c[name], dtype=float), period=360.0)
+        return float(unwrapped[last] - unwrapped[first])
+
     summary: dict[str, Any] = {
         "status": result.status,
         "integrator": result.integrator,
@@ -47,8 +53,8 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "altitude_change_km": change("altitude_km"),
         "eccentricity_change": change("eccentricity"),
         "inclination_change_deg": change("inclination_deg"),
-        "raan_change_deg": change("raan_deg"),
-        "arg_perigee_change_deg": change("arg_perigee_deg"),
+        "raan_change_deg": angle_change("raan_deg"),
+        "arg_perigee_change_deg": angle_change("arg_perigee_deg"),
         "final_altitude_km": float(c["altitude_km"][last]),
         "points": int(len(c["time_s"])),
         "notes": list(result.notes),
