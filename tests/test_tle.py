@@ -186,3 +186,42 @@ def test_a_state_vector_needs_an_epoch() -> None:
     text = text[: text.rindex("[epoch]")]
     with pytest.raises(MissionError, match=r"epoch\.start"):
         mission_from_toml(text)
+
+
+def test_a_mission_from_an_omm_file(tmp_path: Path) -> None:
+    """orbit.omm_file: the CBERS 2 TLE written as OMM JSON and CSV by sgp4's own exporter
+    (sgp4.exporter.export_omm) starts the same orbit as the TLE (the TLE's text rounds its
+    elements: within 1e-6 relative in a), at the set's epoch; a run folder's mission carries the
+    state, not the file; an OMM of two objects without norad_id is refused naming the field."""
+    import csv
+    import json
+
+    from sgp4.api import WGS72, Satrec
+    from sgp4.exporter import export_omm
+
+    from baretether.config import mission_from_toml, mission_to_toml
+    from baretether.errors import MissionError
+    from baretether.examples import example_text
+
+    by_tle = mission_from_toml(example_text("tle"))
+    line1, line2 = by_tle.orbit.tle
+    fields = export_omm(Satrec.twoline2rv(line1, line2, WGS72), "CBERS 2")
+    (tmp_path / "cbers.json").write_text(json.dumps([fields]))
+    with (tmp_path / "cbers.csv").open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(fields))
+        writer.writeheader()
+        writer.writerow(fields)
+    text = example_text("tle")
+    start = text.index("tle = [")
+    end = text.index("]", start) + 1
+    for name in ("cbers.json", "cbers.csv"):
+        m = mission_from_toml(text[:start] + f'omm_file = "{name}"' + text[end:], base_dir=tmp_path)
+        assert abs((m.start - by_tle.start).total_seconds()) < 1e-3
+        assert m.orbit.semi_major_axis_m == pytest.approx(by_tle.orbit.semi_major_axis_m, rel=1e-6)
+        assert m.orbit.omm_file is None and m.orbit.position_km is not None
+        again = mission_from_toml(mission_to_toml(m))
+        assert again.orbit.semi_major_axis_m == pytest.approx(m.orbit.semi_major_axis_m, rel=1e-12)
+    other = dict(fields, NORAD_CAT_ID="40000")
+    (tmp_path / "two.json").write_text(json.dumps([fields, other]))
+    with pytest.raises(MissionError, match=r"orbit\.omm_file.*2 objects"):
+        mission_from_toml(text[:start] + 'omm_file = "two.json"' + text[end:], base_dir=tmp_path)

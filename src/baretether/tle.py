@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -211,6 +212,48 @@ def read_element_history(path: str | Path, catalogue_number: str | None = None) 
             f"{path}: one epoch of object {history[0].catalogue_number}; a fit needs two or more"
         )
     return history
+
+
+def omm_satellite(path: str | Path, catalogue_number: str | None = None) -> tuple[Any, datetime]:
+    """(sgp4 satellite, epoch) of the latest element set of one object in a CelesTrak OMM file
+    (CSV, JSON or XML; ``catalogue_number`` chooses the object when it holds several). Raises
+    ValueError as :func:`read_element_history` does."""
+    try:
+        text = Path(path).read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    try:
+        sats = _omm_satrecs(path, text)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    if not sats:
+        raise ValueError(f"{path} is not an OMM file (CSV with NORAD_CAT_ID, JSON or XML)")
+    numbers = sorted({str(s.satnum) for s in sats})
+    if catalogue_number is not None:
+        wanted = str(catalogue_number).strip().lstrip("0")
+        sats = [s for s in sats if str(s.satnum) == wanted]
+        if not sats:
+            raise ValueError(f"{path} holds no element set of object {catalogue_number}")
+    elif len(numbers) > 1:
+        raise ValueError(f"{path} holds {len(numbers)} objects: give orbit.norad_id to choose one")
+    sat = max(sats, key=lambda s: s.jdsatepoch + s.jdsatepochF)
+    return sat, _jd_datetime(sat.jdsatepoch, sat.jdsatepochF)
+
+
+def satellite_state(sat: Any, when: datetime, source: str) -> tuple[np.ndarray, np.ndarray]:
+    """(r [m], v [m/s]) in TEME at ``when`` (UTC) of an sgp4 satellite; ValueError naming
+    ``source`` when SGP4 fails."""
+    from sgp4.api import jday
+
+    when = when.astimezone(UTC)
+    seconds = when.second + when.microsecond * 1e-6
+    jd, fraction = jday(when.year, when.month, when.day, when.hour, when.minute, seconds)
+    code, r_km, v_km_s = sat.sgp4(jd, fraction)
+    if code:
+        raise ValueError(
+            f"SGP4 fails at {when:%Y-%m-%dT%H:%M:%SZ} from {source}: {SGP4_ERRORS.get(code, code)}"
+        )
+    return np.array(r_km) * 1e3, np.array(v_km_s) * 1e3
 
 
 def _tle_satrecs(text: str) -> list:

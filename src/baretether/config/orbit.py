@@ -6,9 +6,9 @@ from __future__ import annotations
 import math
 from typing import Any, Literal
 
-from pydantic import model_validator
+from pydantic import ValidationInfo, field_validator, model_validator
 
-from baretether.config.fields import Section, field
+from baretether.config.fields import Section, field, file_path
 from baretether.config.limits import ALTITUDE_MAX_KM, ALTITUDE_MIN_KM
 from baretether.constants import EARTH_RADIUS_M
 
@@ -75,7 +75,14 @@ class Orbit(Section):
     tle_file: str | None = field(
         None, doc="A NORAD catalogue file holding the satellite's TLE (with norad_id if several)"
     )
-    norad_id: int | None = field(None, doc="Catalogue number of the TLE in tle_file", ge=1)
+    omm_file: str | None = field(
+        None,
+        doc="CelesTrak OMM (CSV, JSON or XML) holding the satellite's element sets (with "
+        "norad_id if several objects; the latest set of the object is used)",
+    )
+    norad_id: int | None = field(
+        None, doc="Catalogue number of the satellite in tle_file or omm_file", ge=1
+    )
     position_km: list[float] | None = field(
         None, unit="km", doc="Initial position (with velocity_km_s, state_frame and epoch.start)"
     )
@@ -86,13 +93,21 @@ class Orbit(Section):
         "frame turned to Earth-fixed by GMST, see baretether.tle), or 'ecef' (Earth-fixed)",
     )
 
+    @field_validator("omm_file")
+    @classmethod
+    def _resolve_omm(cls, value: str | None, info: ValidationInfo) -> str | None:
+        return file_path(value, info)
+
     @property
     def start_source(self) -> str | None:
-        """'tle', 'tle_file' or 'state' when the orbit comes from one (None: from elements)."""
+        """'tle', 'tle_file', 'omm_file' or 'state' when the orbit comes from one (None: from
+        elements)."""
         if self.tle is not None:
             return "tle"
         if self.tle_file is not None:
             return "tle_file"
+        if self.omm_file is not None:
+            return "omm_file"
         if self.position_km is not None or self.velocity_km_s is not None:
             return "state"
         return None
@@ -104,7 +119,11 @@ class Orbit(Section):
             for name, given in (
                 ("tle", self.tle is not None),
                 ("tle_file", self.tle_file is not None),
-                ("position_km/velocity_km_s", self.start_source == "state"),
+                ("omm_file", self.omm_file is not None),
+                (
+                    "position_km/velocity_km_s",
+                    self.position_km is not None or self.velocity_km_s is not None,
+                ),
             )
             if given
         ]
@@ -122,8 +141,8 @@ class Orbit(Section):
                 raise ValueError(
                     f"orbit.{sources[0]} gives the orbit: leave out {', '.join(elements)}"
                 )
-            if self.norad_id is not None and self.tle_file is None:
-                raise ValueError("norad_id goes with tle_file")
+            if self.norad_id is not None and self.tle_file is None and self.omm_file is None:
+                raise ValueError("norad_id goes with tle_file or omm_file")
             if self.start_source == "state":
                 for name in ("position_km", "velocity_km_s"):
                     value = getattr(self, name)

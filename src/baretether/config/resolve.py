@@ -62,6 +62,8 @@ def _resolve_orbit(mission: Mission) -> Mission:
         if orbit.state_frame == "ecef":
             r, v = earth_fixed_to_gei(r, v, mission.start)
         return mission.model_copy(update={"orbit": _with_state(orbit, r, v, "orbit")})
+    if source == "omm_file":
+        return _resolve_omm(mission)
     from baretether.tle import parse_tle, read_tle_file, teme_state
 
     try:
@@ -85,6 +87,37 @@ def _resolve_orbit(mission: Mission) -> Mission:
                                        "norad_id": None})  # fmt: skip
     return mission.model_copy(
         update={"orbit": _with_state(carried, r, v, f"orbit.{source}"), "epoch": epoch}
+    )
+
+
+def _resolve_omm(mission: Mission) -> Mission:
+    """An orbit from an OMM file: SGP4 from the object's latest element set to the epoch (which
+    defaults to the set's); the resolved mission carries the state it gave (TEME), so a run
+    folder needs no OMM file."""
+    from baretether.tle import omm_satellite, satellite_state
+
+    orbit = mission.orbit
+    norad = str(orbit.norad_id) if orbit.norad_id is not None else None
+    try:
+        sat, set_epoch = omm_satellite(orbit.omm_file or "", norad)
+        epoch = mission.epoch
+        start = epoch.start if epoch.start is not None else set_epoch
+        r, v = satellite_state(sat, start, f"the OMM element set of {set_epoch:%Y-%m-%d}")
+    except ValueError as exc:
+        raise _FieldError("orbit.omm_file", str(exc)) from None
+    if epoch.start is None:
+        epoch = epoch.model_copy(update={"start": start})
+    carried = orbit.model_copy(
+        update={
+            "omm_file": None,
+            "norad_id": None,
+            "position_km": [float(x) / 1e3 for x in r],
+            "velocity_km_s": [float(x) / 1e3 for x in v],
+            "state_frame": "teme",
+        }
+    )
+    return mission.model_copy(
+        update={"orbit": _with_state(carried, r, v, "orbit.omm_file"), "epoch": epoch}
     )
 
 
