@@ -220,13 +220,35 @@ def report(run: RunArg) -> None:
 
 
 @app.command()
-def export(run: RunArg) -> None:
-    """Write F_Orbit_0000.dat, BETsMA's text layout of a deorbit run (manual §0.6.2.2)."""
+def export(
+    run: RunArg,
+    format_: Annotated[
+        str,
+        typer.Option(
+            "--format",
+            help="betsma: F_Orbit_0000.dat, BETsMA's text layout (manual §0.6.2.2); oem: the "
+            "trajectory as a CCSDS OEM (KVN), for a DROMO run.",
+        ),
+    ] = "betsma",
+) -> None:
+    """Write a deorbit run for other tools: BETsMA's text layout, or a CCSDS OEM."""
     from baretether._fs import write_text_atomic
-    from baretether.io.export import betsma_export
 
     folder = _run_folder(run)
+    if format_ not in ("betsma", "oem"):
+        fail(f"--format {format_!r}: must be betsma or oem")
     if not (folder / "history.csv").exists():
         fail(f"{folder} has no deorbit history to export")
-    path = write_text_atomic(folder / "F_Orbit_0000.dat", betsma_export(folder))
+    if format_ == "oem":
+        from baretether.io.oem import NotATrajectoryError, oem_text
+
+        try:
+            text = oem_text(folder)
+        except NotATrajectoryError as exc:
+            fail(str(exc))
+        path = write_text_atomic(folder / f"{folder.name}.oem", text)
+    else:
+        from baretether.io.export import betsma_export
+
+        path = write_text_atomic(folder / "F_Orbit_0000.dat", betsma_export(folder))
     err.print(f"wrote {path}")
