@@ -343,3 +343,10 @@ def test_words_of_a_time_limited_run_and_its_angle_changes(tmp_path: Path) -> No
 
 def bt_example_mission(overrides: list[str]):
     return mission_from_toml(example_text("betsma_manual"), overrides=overrides)
+
+
+def test_help_summaries_are_not_cut() -> None:
+    """Every command's one-line summary fits an 80-column terminal (no "..." in the list)."""
+    result = runner.invoke(app, ["--help"], terminal_width=80)
+    commands = result.output.split("Commands:")[1]
+    assert result.exit_code == 0 and "..." not in commands, commands

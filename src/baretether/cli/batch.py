@@ -244,7 +244,7 @@ def compliance_rows(table: Table, s: dict[str, Any]) -> None:
     table.add_row("samples", str(s["samples"]), "")
 
 
-@app.command("compliance")
+@app.command("compliance", short_help="Will it re-enter within 5 and 25 years? (a study)")
 def compliance_command(
     mission_file: MissionArg,
     samples: Annotated[
@@ -268,7 +268,7 @@ def compliance_command(
     )  # fmt: skip
 
 
-@app.command("scan")
+@app.command("scan", short_help="Deorbit a grid over one or two mission keys.")
 def scan_command(
     mission_file: MissionArg,
     param: Annotated[list[str], typer.Option("--param", help="KEY=START:STOP:STEP (1 or 2).")],
@@ -291,7 +291,7 @@ def scan_command(
     )  # fmt: skip
 
 
-@app.command("montecarlo")
+@app.command("montecarlo", short_help="Deorbit samples of the mission's [uncertainty].")
 def montecarlo_command(
     mission_file: MissionArg,
     samples: Annotated[

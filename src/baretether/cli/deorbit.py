@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from baretether.mission.result import ProgressReport
 
 
-@app.command()
+@app.command(short_help="Simulate the deorbit into a run folder.")
 def deorbit(
     mission_file: MissionArg,
     set_: SetOption = None,
@@ -170,7 +170,7 @@ def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], No
         yield progress
 
 
-@app.command()
+@app.command(short_help="Find the tape minimizing Π = N_c·m_c/M_s.")
 def optimize(
     mission_file: MissionArg,
     set_: SetOption = None,

@@ -17,7 +17,7 @@ def _run_folder(path: Path) -> Path:
     return path
 
 
-@app.command()
+@app.command(short_help="List the runs of a project, one line each.")
 def runs(
     project: Annotated[Path, typer.Option("--project", help="Project folder.")] = DEFAULT_PROJECT,
 ) -> None:
@@ -85,7 +85,7 @@ def _run_row(name: str, s: dict) -> list[str]:
     ]
 
 
-@app.command()
+@app.command(short_help="Print a run's summary as a table.")
 def show(run: RunArg) -> None:
     """Print a run's summary as a table: names, values with units, fractions as percentages."""
     from baretether.io.results import ResultFileError, read_result
@@ -153,7 +153,7 @@ def _value_and_unit(key: str, value: object) -> tuple[str, str]:
     return (f"{value:.6g}" if isinstance(value, float) else str(value)), unit
 
 
-@app.command()
+@app.command(short_help="Draw the figures of runs or a batch.")
 def plot(
     run: Annotated[list[Path], typer.Argument(help="One or more run folders (overlaid).")],
     type_: Annotated[
@@ -205,7 +205,7 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
     return written
 
 
-@app.command()
+@app.command(short_help="Write a run's report.html (one page).")
 def report(run: RunArg) -> None:
     """Write report.html: inputs, key numbers and all figures, in one self-contained page."""
     from baretether.io.report import write_report
@@ -219,7 +219,7 @@ def report(run: RunArg) -> None:
     err.print(f"wrote {path}")
 
 
-@app.command()
+@app.command(short_help="Write a run for other tools (BETsMA, OEM).")
 def export(
     run: RunArg,
     format_: Annotated[

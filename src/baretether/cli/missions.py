@@ -17,7 +17,7 @@ if TYPE_CHECKING:
     from baretether.config import Mission
 
 
-@app.command()
+@app.command(short_help="Write a bundled example mission file.")
 def example(
     name: Annotated[str, typer.Argument(help=f"Which example: {', '.join(EXAMPLES)}.")] = (
         "betsma_manual"
@@ -41,7 +41,7 @@ def example(
     err.print(f"wrote {output}")
 
 
-@app.command()
+@app.command(short_help="Check a mission file, print it resolved.")
 def validate(
     mission_file: MissionArg,
     set_: SetOption = None,
@@ -128,7 +128,7 @@ def _derived_table(mission: Mission) -> Table:
     return table
 
 
-@app.command("fit-drag")
+@app.command("fit-drag", short_help="Fit C_D·A/M to a satellite's element sets.")
 def fit_drag_command(
     history_file: Annotated[
         Path, typer.Argument(help="Element sets of one object: TLEs, or OMM (CSV, JSON, XML).")

@@ -11,7 +11,7 @@ from rich.table import Table
 from baretether.cli.common import DEFAULT_PROJECT, app, console, err, fail
 
 
-@app.command()
+@app.command(short_help="Start the web interface.")
 def serve(
     port: Annotated[int, typer.Option("--port", min=1, max=65535)] = 8050,
     host: Annotated[
