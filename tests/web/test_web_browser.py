@@ -1,7 +1,9 @@
 """End-to-end tests of the web interface in a real headless browser (Debian's chromium driven by
 Playwright): the form for the example mission, an optimization and a circular-model deorbit with
 their plots and numbers, a field error shown beside its field, two tabs computing at once, and a
-saved run reopened. Skipped when chromium or playwright is missing (.ci/run installs both)."""
+saved run reopened, a compliance folder's view; the server has a token, the page is opened by its
+``/?token=`` link as `serve` prints it. Skipped when chromium or playwright is missing
+(.ci/run installs both)."""
 
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ import pytest
 playwright_api = pytest.importorskip("playwright.sync_api")
 uvicorn = pytest.importorskip("uvicorn")
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+TOKEN = "browser-test-token-0123456789"
 pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM), reason="needs Debian's chromium")
 ARGS = [
     "--no-sandbox",
@@ -37,7 +40,8 @@ def server(tmp_path_factory):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    config = uvicorn.Config(create_app(project), host="127.0.0.1", port=port, log_level="warning")
+    app = create_app(project, token=TOKEN)  # as `serve` runs it: the page opens by its link
+    config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning")
     srv = uvicorn.Server(config)
     thread = threading.Thread(target=srv.run, daemon=True)
     thread.start()
@@ -45,7 +49,7 @@ def server(tmp_path_factory):
         if srv.started:
             break
         time.sleep(0.1)
-    yield f"http://127.0.0.1:{port}", project
+    yield f"http://127.0.0.1:{port}/?token={TOKEN}", project
     srv.should_exit = True
     thread.join(timeout=10)
 

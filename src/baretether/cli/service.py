@@ -18,19 +18,44 @@ def serve(
         str, typer.Option("--host", help="Interface (default: this machine only).")
     ] = "127.0.0.1",
     project: Annotated[Path, typer.Option("--project")] = DEFAULT_PROJECT,
+    token: Annotated[
+        str | None,
+        typer.Option(
+            "--token",
+            envvar="BARETETHER_TOKEN",
+            help="The token every request must carry (default: a new random one, printed).",
+        ),
+    ] = None,
+    no_token: Annotated[
+        bool,
+        typer.Option("--no-token", help="No token (only on a loopback address; not advised)."),
+    ] = False,
 ) -> None:
-    """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT."""
+    """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT; print
+    its URL with the token (every request but /health needs it)."""
     try:
         import uvicorn
 
-        from baretether.web.app import create_app
+        from baretether.web.app import LOOPBACK_HOSTS, create_app
+        from baretether.web.auth import new_token
     except ImportError:
         fail("the web interface needs its extra: pip install 'baretether[web]'")
-    err.print(f"baretether web interface on http://{host}:{port} (project {project})")
+    if no_token and host not in LOOPBACK_HOSTS:
+        fail(f"--no-token is refused with --host {host}: anyone who reaches it could run jobs")
+    if token is not None and len(token) < 16:
+        fail("--token: at least 16 characters (or leave it out for a random one)")
+    secret = None if no_token else (token or new_token())
+    if no_token:
+        err.print("[yellow]warning:[/] no token: every local user can use this server")
+    if host not in LOOPBACK_HOSTS:
+        err.print(f"[yellow]warning:[/] --host {host}: the server is reachable from other machines")
+    address = f"http://{host}:{port}/" + (f"?token={secret}" if secret else "")
+    err.print(f"baretether web interface on {address} (project {project})", soft_wrap=True)
     try:
         # Ctrl-C: uvicorn stops serving, then the app's shutdown cancels the jobs (running
         # deorbits keep what they computed) and waits for them
-        uvicorn.run(create_app(project, host=host), host=host, port=port, log_level="warning")
+        app_ = create_app(project, host=host, token=secret)
+        uvicorn.run(app_, host=host, port=port, log_level="warning")
     except KeyboardInterrupt:  # a second Ctrl-C during that wait
         err.print("stopped")
         raise typer.Exit(code=130) from None

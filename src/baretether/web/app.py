@@ -299,9 +299,13 @@ def allowed_hosts(bound: str) -> list[str]:
     return sorted({*LOOPBACK_HOSTS, bound})
 
 
-def create_app(project: Path, host: str = "127.0.0.1"):  # noqa: C901 (its routes, each small)
+def create_app(  # noqa: C901 (its routes, each small)
+    project: Path, host: str = "127.0.0.1", token: str | None = None
+):
     """The FastAPI application serving the page and the JSON API for one project folder, bound
-    to ``host`` (which sets the Host headers it answers)."""
+    to ``host`` (which sets the Host headers it answers); with ``token``, every request but
+    ``/health`` must carry it (:mod:`baretether.web.auth`; ``serve`` always gives one unless
+    told not to)."""
     from fastapi import FastAPI, HTTPException
     from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse
     from starlette.middleware.trustedhost import TrustedHostMiddleware
@@ -320,7 +324,16 @@ def create_app(project: Path, host: str = "127.0.0.1"):  # noqa: C901 (its route
     )
     app.add_middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts(host))
     app.add_middleware(BodyLimit)
+    if token is not None:  # outermost: nothing is read before the token is checked
+        from baretether.web.auth import TokenGate
+
+        app.add_middleware(TokenGate, token=token)
     app.state.jobs = jobs
+
+    @app.get("/health")
+    def health() -> dict:
+        """The one route without a token: is the server up."""
+        return {"ok": True}
 
     @app.get("/", response_class=HTMLResponse)
     def index() -> str:
