@@ -274,3 +274,14 @@ def test_validated_missions_are_frozen(manual_toml: str) -> None:
     assert variant.numerics.step == 5 * 86400.0  # the averaged model's default, not DROMO's
     with pytest.raises(MissionError, match=r"numerics\.integrator"):
         with_overrides(mission, ['numerics.integrator="bogus"'])
+
+
+def test_a_tape_heavier_than_its_satellite_is_refused() -> None:
+    """Issue 31, item 4: a 1 ng satellite "deorbiting" with a 4 kg tape sent the averaged model
+    into a loop of minimum steps; the schema refuses it, naming both masses (the manual's tape:
+    3.71 kg conductive + 0.30 kg PEEK inert)."""
+    from baretether.errors import MissionError
+
+    with pytest.raises(MissionError, match=r"the tape \(4\.01 kg: 3\.71 kg conductive"):
+        mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=1e-9"])
+    mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=5"])

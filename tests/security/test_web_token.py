@@ -76,3 +76,23 @@ def test_serve_prints_a_token_and_refuses_no_token_off_loopback(monkeypatch) -> 
     given = runner.invoke(app, ["serve", "--host", "0.0.0.0"], env={"BARETETHER_TOKEN": TOKEN})
     assert given.exit_code == 0 and f"?token={TOKEN}" in given.output
     assert "reachable from other machines" in given.output
+
+
+def test_no_route_is_forgotten(client: TestClient) -> None:
+    """Every route the app has (enumerated, so a new one cannot be missed) answers 401 without
+    the token, whatever its method; /health alone answers."""
+    import re
+
+    checked = 0
+    for route in client.app.routes:
+        path = getattr(route, "path", None)
+        methods = getattr(route, "methods", None) or {"GET"}
+        if path is None:
+            continue
+        concrete = re.sub(r"\{[^}]+\}", "x", path)
+        for method in methods - {"HEAD"}:
+            answer = client.request(method, concrete)
+            expected = 200 if path == "/health" else 401
+            assert answer.status_code == expected, (method, path, answer.status_code)
+            checked += 1
+    assert checked >= 15

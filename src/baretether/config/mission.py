@@ -46,9 +46,23 @@ class Mission(BaseModel):
             raise ValueError("epoch.start is missing (it may be left out with orbit.tle)")
         self._check_electrical()
         self._check_uncertainty_keys()
+        self._check_tape_mass()
         if source is None:
             self.check_with_elements()
         return self
+
+    def _check_tape_mass(self) -> None:
+        """A tape heavier than its satellite is not a deorbit kit (and the dynamics, which move
+        the satellite's mass M_S alone, do not hold for it): refused with both masses."""
+        t = self.tether
+        inert = t.inert_density_kg_m3 * t.inert_length_m * t.inert_width_m * t.inert_thickness_m
+        tape = t.conductive_mass_kg + inert + t.insulation_mass_kg
+        if tape >= self.satellite.mass_kg:
+            raise ValueError(
+                f"satellite.mass_kg = {self.satellite.mass_kg:g} kg: the tape ({tape:.3g} kg: "
+                f"{t.conductive_mass_kg:.3g} kg conductive, {inert:.3g} kg inert) is heavier "
+                "than the satellite it should deorbit"
+            )
 
     def _check_uncertainty_keys(self) -> None:
         for key in self.uncertainty.vary:

@@ -31,6 +31,7 @@ from baretether.mission.averaged_kernels import (
     ROW_Y,
     STATUS_CHUNK,
     STATUS_CUT,
+    STATUS_DIVERGED,
     STATUS_FINAL_ALTITUDE,
     STATUS_INCLINATION,
     STATUS_WINDOW,
@@ -167,6 +168,13 @@ def run_averaged(
             if status == STATUS_FINAL_ALTITUDE:
                 label = "final-altitude"
                 break
+            if status == STATUS_DIVERGED:
+                label = "failed"
+                notes.append(
+                    f"failed on day {(t - ctx.t0) / SECONDS_PER_DAY:.2f}: the mean orbit became "
+                    "unbound or not finite (forces beyond the averaged model)"
+                )
+                break
             if status == STATUS_CUT:
                 cut = pending.pop(0)
                 kept_m = cut.position * ctx.params.length_m
@@ -189,7 +197,8 @@ def run_averaged(
                 ctx.extend_window(max(t + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
     except KeyboardInterrupt:
         label = "interrupted"
-    saved.append(final_row(ctx, t, y, h, params, j2))
+    if label != "failed":  # a diverged state has no averaged fields to compute
+        saved.append(final_row(ctx, t, y, h, params, j2))
     columns = _columns(np.vstack(saved), ctx)
     result = finished_result(ctx, columns, label, "circular" if circular else "averaged", notes)
     result.cuts = cut_events

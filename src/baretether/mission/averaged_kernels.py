@@ -84,7 +84,14 @@ N_FIELDS = dg.N_AVERAGED_FIELDS
 one slot per diagnostic, averaged as the registry says, then da/dt."""
 N_ROW = ROW_DIAG + N_FIELDS
 
-STATUS_CHUNK, STATUS_FINAL_ALTITUDE, STATUS_INCLINATION, STATUS_WINDOW, STATUS_CUT = range(5)
+(
+    STATUS_CHUNK,
+    STATUS_FINAL_ALTITUDE,
+    STATUS_INCLINATION,
+    STATUS_WINDOW,
+    STATUS_CUT,
+    STATUS_DIVERGED,
+) = range(6)
 
 
 class MeanOrbit(NamedTuple):
@@ -384,8 +391,9 @@ def integrate(
     change of 0.5° (STATUS_INCLINATION: the cut-rate table is renewed) or the environment
     window's end (STATUS_WINDOW), or the cut (STATUS_CUT: N_c = ``stop.cut_threshold``, the
     last step shortened to end on it, N_c being linear in time within a step to second order).
-    A row (t, y, step, fields) is saved at the start of every ``control.save_every``-th step.
-    Returns (t, next step, status, steps, rows saved)."""
+    A mean orbit that becomes unbound or not finite ends it (STATUS_DIVERGED: forces beyond
+    the model, never a loop of minimum steps). A row (t, y, step, fields) is saved at the start
+    of every ``control.save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
     tolerance, max_step, save_every, j2 = control
     t_limit, t_window, r_stop, incl_ref, cut_threshold = stop
     work = synthesis_workspace()
@@ -423,6 +431,10 @@ def integrate(
         steps += 1
         h = h_next if status == STATUS_CUT else hh * rk.step_factor(ratio, -1.0 / 3.0)
         if status in (STATUS_FINAL_ALTITUDE, STATUS_CUT):
+            break
+        e2 = y[3] * y[3] + y[4] * y[4] + y[5] * y[5]
+        if not (e2 < 1.0 and math.isfinite(y[0] + y[1] + y[2])):  # NaN fails both
+            status = STATUS_DIVERGED
             break
         hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
         if abs(math.acos(min(1.0, max(-1.0, y[2] / hn))) - incl_ref) > INCLINATION_UPDATE_RAD:
