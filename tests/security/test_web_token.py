@@ -96,3 +96,34 @@ def test_no_route_is_forgotten(client: TestClient) -> None:
             assert answer.status_code == expected, (method, path, answer.status_code)
             checked += 1
     assert checked >= 15
+
+
+def test_the_queue_is_bounded_and_finished_records_pruned(tmp_path: Path, monkeypatch) -> None:
+    """Issue 31, item 3 (part): beyond ``max_queued`` waiting jobs a POST gets a 429 with the
+    numbers; finished job records beyond ``kept_finished`` are forgotten, oldest first (their
+    run folders are not touched). The pool is stubbed: no job computes here."""
+    import threading
+
+    from baretether.web.app import Jobs
+
+    jobs = Jobs(tmp_path / "p", workers=1, max_queued=2, kept_finished=2)
+    monkeypatch.setattr(jobs.pool, "submit", lambda *a, **k: None)
+    for k in range(5):
+        jobs.state[f"old{k}"] = {"id": f"old{k}", "kind": "deorbit", "status": "done"}
+        jobs.stop[f"old{k}"] = threading.Event()
+    first = jobs.submit("deorbit", None)  # type: ignore[arg-type]
+    assert [j for j in jobs.state if j.startswith("old")] == ["old3", "old4"]
+    jobs.submit("deorbit", None)  # type: ignore[arg-type]
+    with pytest.raises(RuntimeError, match="2 jobs are waiting"):
+        jobs.submit("deorbit", None)  # type: ignore[arg-type]
+    assert jobs.get(first)["status"] == "queued"
+
+    app = create_app(tmp_path / "web", token=TOKEN, max_queued=1)
+    monkeypatch.setattr(app.state.jobs.pool, "submit", lambda *a, **k: None)
+    web = TestClient(app, base_url="http://127.0.0.1")
+    auth = {"Authorization": f"Bearer {TOKEN}"}
+    mission = web.get("/api/example", headers=auth).json()
+    body = {"kind": "deorbit", "mission": mission}
+    assert web.post("/api/jobs", json=body, headers=auth).status_code == 200
+    full = web.post("/api/jobs", json=body, headers=auth)
+    assert full.status_code == 429 and "at most 1" in full.json()["detail"]

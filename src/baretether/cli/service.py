@@ -30,6 +30,9 @@ def serve(
         bool,
         typer.Option("--no-token", help="No token (only on a loopback address; not advised)."),
     ] = False,
+    max_queued: Annotated[
+        int, typer.Option("--max-queued", help="Jobs that may wait at once (then 429).", min=1)
+    ] = 20,
 ) -> None:
     """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT; print
     its URL with the token (every request but /health needs it)."""
@@ -54,7 +57,7 @@ def serve(
     try:
         # Ctrl-C: uvicorn stops serving, then the app's shutdown cancels the jobs (running
         # deorbits keep what they computed) and waits for them
-        app_ = create_app(project, host=host, token=secret)
+        app_ = create_app(project, host=host, token=secret, max_queued=max_queued)
         uvicorn.run(app_, host=host, port=port, log_level="warning")
     except KeyboardInterrupt:  # a second Ctrl-C during that wait
         err.print("stopped")

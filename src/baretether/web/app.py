@@ -131,6 +131,17 @@ def _kind(annotation) -> tuple[str, list]:
     return "text", []
 
 
+MAX_QUEUED = 20
+"""Jobs that may wait at once (``serve --max-queued``); one more gets a 429."""
+KEPT_FINISHED = 100
+"""Finished jobs whose records the server keeps (their run folders stay in the project)."""
+FINISHED = ("done", "failed", "cancelled")
+
+
+class QueueFullError(RuntimeError):
+    """Too many jobs wait: the message says how many and the limit."""
+
+
 class Jobs:
     """Background computations, their progress and their results.
 
@@ -141,20 +152,43 @@ class Jobs:
     once running (it has no progress reports). :meth:`shutdown` cancels everything (the server's
     Ctrl-C)."""
 
-    def __init__(self, project: Path, workers: int = 2):
+    def __init__(
+        self,
+        project: Path,
+        workers: int = 2,
+        max_queued: int = MAX_QUEUED,
+        kept_finished: int = KEPT_FINISHED,
+    ):
         self.project = project
         self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="baretether-job")
         self.state: dict[str, dict[str, Any]] = {}
         self.stop: dict[str, threading.Event] = {}
         self.lock = threading.Lock()
+        self.max_queued, self.kept_finished = max_queued, kept_finished
 
     def submit(self, kind: str, mission: Mission) -> str:
+        """Queue a job; QueueFullError when ``max_queued`` jobs already wait (the run folders of
+        finished jobs are never touched: only their records here are pruned)."""
         job = uuid.uuid4().hex[:12]
         with self.lock:
+            waiting = sum(1 for st in self.state.values() if st["status"] == "queued")
+            if waiting >= self.max_queued:
+                raise QueueFullError(
+                    f"{waiting} jobs are waiting (at most {self.max_queued}): try again when "
+                    "some have finished"
+                )
+            self._prune()
             self.state[job] = {"id": job, "kind": kind, "status": "queued", "days": 0.0}
             self.stop[job] = threading.Event()
         self.pool.submit(self._run, job, kind, mission)
         return job
+
+    def _prune(self) -> None:
+        """Forget the oldest finished jobs beyond ``kept_finished`` (the lock is held)."""
+        finished = [j for j, st in self.state.items() if st["status"] in FINISHED]
+        for job in finished[: max(0, len(finished) - self.kept_finished)]:
+            del self.state[job]
+            del self.stop[job]
 
     def _update(self, job: str, **values: Any) -> None:
         with self.lock:
@@ -300,7 +334,7 @@ def allowed_hosts(bound: str) -> list[str]:
 
 
 def create_app(  # noqa: C901 (its routes, each small)
-    project: Path, host: str = "127.0.0.1", token: str | None = None
+    project: Path, host: str = "127.0.0.1", token: str | None = None, max_queued: int = MAX_QUEUED
 ):
     """The FastAPI application serving the page and the JSON API for one project folder, bound
     to ``host`` (which sets the Host headers it answers); with ``token``, every request but
@@ -312,7 +346,7 @@ def create_app(  # noqa: C901 (its routes, each small)
 
     # no generated API docs: the page is the interface (and the schema would expose nothing more)
     project.mkdir(parents=True, exist_ok=True)
-    jobs = Jobs(project)
+    jobs = Jobs(project, max_queued=max_queued)
 
     @asynccontextmanager
     async def lifespan(_app):
@@ -373,7 +407,11 @@ def create_app(  # noqa: C901 (its routes, each small)
             mission = web_mission(payload.get("mission", {}), project)
         except MissionError as exc:
             return JSONResponse({"ok": False, "problems": _problems(exc)}, status_code=422)
-        return JSONResponse({"ok": True, "job": jobs.submit(kind, mission)})
+        try:
+            job = jobs.submit(kind, mission)
+        except QueueFullError as exc:
+            raise HTTPException(429, str(exc)) from None
+        return JSONResponse({"ok": True, "job": job})
 
     @app.get("/api/jobs/{job}")
     def status(job: str) -> dict:
