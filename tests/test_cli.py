@@ -350,3 +350,25 @@ def test_help_summaries_are_not_cut() -> None:
     result = runner.invoke(app, ["--help"], terminal_width=80)
     commands = result.output.split("Commands:")[1]
     assert result.exit_code == 0 and "..." not in commands, commands
+
+
+def test_misuse_gets_a_clear_refusal(tmp_path: Path) -> None:
+    """Issue 31, item 4 (part): `validate /dev/zero` stops at 10 MiB; `plot` on a run stopped
+    between history.csv and summary.json says "incomplete run" (exit 2); the API names a
+    source or overrides of the wrong type (one string is not split into characters)."""
+    import baretether as bt
+
+    if Path("/dev/zero").exists():
+        zero = runner.invoke(app, ["validate", "/dev/zero"])
+        assert zero.exit_code == 2 and "larger than 10 MiB" in zero.output
+    run = tmp_path / "run_0001"
+    run.mkdir()
+    (run / "history.csv").write_text("time_s,time_days\n0,0\n")
+    (run / "mission.toml").write_text(example_text("betsma_manual"))
+    result = runner.invoke(app, ["plot", str(run)])
+    assert result.exit_code == 2 and "incomplete run" in result.output
+    for bad in (None, 123, b"x", ""):
+        with pytest.raises(TypeError, match="source"):
+            bt.load_mission(bad)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="overrides"):
+        bt.load_mission(bt.example(), "tether.length_km=3")  # type: ignore[arg-type]

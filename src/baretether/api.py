@@ -61,6 +61,13 @@ def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) ->
     """A validated mission from a Mission (overrides applied to it), a TOML file's path, or TOML
     text, its drag area fitted to ``satellite.drag_history_file`` when it has one and no
     ``frontal_area_m2`` (:func:`fit_drag`). Raises MissionError naming what is wrong."""
+    if isinstance(overrides, str | bytes) or not all(isinstance(o, str) for o in overrides):
+        raise TypeError(
+            f"overrides = {overrides!r}: a list of 'section.key=value' strings (one string is "
+            "not split into overrides)"
+        )
+    if not isinstance(source, Mission | str | Path) or (isinstance(source, str) and not source):
+        raise TypeError(f"source = {source!r}: a Mission, a mission file's path or TOML text")
     if isinstance(source, Mission):
         m = with_overrides(source, overrides)
     elif isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):

@@ -198,6 +198,11 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
                 f"{folder} has no history.csv (an optimization run? its figures are "
                 "written by optimize)"
             )
+        if not (folder / "summary.json").exists():
+            fail(
+                f"{folder} is an incomplete run: history.csv without summary.json (stopped "
+                "before its results were written); run it again"
+            )
         data.append((folder.name, read_history(folder), read_summary(folder)))
     suffix = "" if len(folders) == 1 else "_compare"
     for name in kinds:

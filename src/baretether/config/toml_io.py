@@ -18,13 +18,23 @@ from baretether.config.orbit import ORBIT_ELEMENT_FIELDS
 from baretether.config.resolve import resolve
 from baretether.errors import MissionError, Problem
 
+MAX_MISSION_BYTES = 10 * 2**20
+"""A mission file larger than 10 MiB is refused unread (a mission is a few kB)."""
+
 
 def load_mission(path: str | Path, overrides: Iterable[str] = ()) -> Mission:
     """Read, override and validate a mission file; any user error is a :class:`MissionError`."""
     path = Path(path)
     source = str(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark is not an error
+        with path.open("rb") as f:  # bounded: /dev/zero or a huge file is not read to the end
+            raw = f.read(MAX_MISSION_BYTES + 1)
+        if len(raw) > MAX_MISSION_BYTES:
+            raise MissionError(
+                source,
+                [Problem("", f"is larger than {MAX_MISSION_BYTES // 2**20} MiB: not a mission")],
+            )
+        text = raw.decode("utf-8-sig")  # a byte-order mark is not an error
     except FileNotFoundError:
         raise MissionError(source, [Problem("", "file not found")]) from None
     except (OSError, UnicodeDecodeError) as exc:
