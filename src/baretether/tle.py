@@ -137,19 +137,8 @@ def _satrec(tle: TwoLineElements):
 def teme_state(tle: TwoLineElements, when: datetime) -> tuple[np.ndarray, np.ndarray]:
     """(r [m], v [m/s]) in TEME at ``when`` (UTC) by SGP4. Raises ValueError when SGP4 fails
     (e.g. the satellite has decayed before that date)."""
-    from sgp4.api import jday
-
-    sat = _satrec(tle)
-    when = when.astimezone(UTC)
-    seconds = when.second + when.microsecond * 1e-6
-    jd, fraction = jday(when.year, when.month, when.day, when.hour, when.minute, seconds)
-    code, r_km, v_km_s = sat.sgp4(jd, fraction)
-    if code:
-        raise ValueError(
-            f"SGP4 fails at {when:%Y-%m-%dT%H:%M:%SZ} from this TLE (epoch "
-            f"{tle.epoch:%Y-%m-%dT%H:%M:%SZ}): {SGP4_ERRORS.get(code, code)}"
-        )
-    return np.array(r_km) * 1e3, np.array(v_km_s) * 1e3
+    source = f"this TLE (epoch {tle.epoch:%Y-%m-%dT%H:%M:%SZ})"
+    return satellite_state(_satrec(tle), when, source)
 
 
 @dataclass(frozen=True)
