@@ -285,3 +285,20 @@ def test_a_tape_heavier_than_its_satellite_is_refused() -> None:
     with pytest.raises(MissionError, match=r"the tape \(4\.01 kg: 3\.71 kg conductive"):
         mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=1e-9"])
     mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=5"])
+
+
+def test_many_unknown_keys_are_refused_unvalidated() -> None:
+    """Issue 31, item 4: 60 000 unknown keys cost 3.4 s of validation on the server; past 50
+    the mission is refused before validating, the first 50 named and the rest counted (pydantic
+    would report every one of them, as "Extra inputs are not permitted")."""
+    import tomllib
+
+    from baretether.config import mission_from_dict
+
+    data = tomllib.loads(example_text("betsma_manual"))
+    data["tether"].update({f"bogus_{k}": 1 for k in range(60_000)})
+    with pytest.raises(MissionError) as info:
+        mission_from_dict(data)
+    problems = info.value.problems
+    assert len(problems) == 51 and problems[0].field == "tether.bogus_0"
+    assert "and 59950 more unknown keys" in problems[-1].message

@@ -11,6 +11,7 @@ from typing import Any
 import tomli_w
 from pydantic import ValidationError
 
+from baretether.config.fields import section_model_of
 from baretether.config.messages import problem_of
 from baretether.config.mission import Mission
 from baretether.config.numerics import INTEGRATOR_DEFAULTS
@@ -64,11 +65,36 @@ def mission_from_dict(
     """Validate a mission given as nested dictionaries (the parsed TOML), then resolve it
     (:func:`baretether.config.resolve`: TLEs, state vectors and files)."""
     context = {"base_dir": str(base_dir) if base_dir is not None else None}
+    unknown = _unknown_keys(data)
+    if len(unknown) > MAX_UNKNOWN_KEYS:  # refused before validating: cost bounded by the count
+        problems = [Problem(key, "is not a mission key") for key in unknown[:MAX_UNKNOWN_KEYS]]
+        problems.append(Problem("", f"and {len(unknown) - MAX_UNKNOWN_KEYS} more unknown keys"))
+        raise MissionError(source, problems)
     try:
         mission = Mission.model_validate(data, context=context)
     except ValidationError as exc:
         raise MissionError(source, [problem_of(err) for err in exc.errors()]) from None
     return resolve(mission, source)
+
+
+MAX_UNKNOWN_KEYS = 50
+"""More unknown keys than this and a mission is refused unvalidated (the first 50 named)."""
+
+
+def _unknown_keys(data: Mapping[str, Any]) -> list[str]:
+    """The ``section`` and ``section.key`` names of ``data`` that the schema does not have."""
+    if not isinstance(data, Mapping):
+        return []
+    out = []
+    for section, value in data.items():
+        info = Mission.model_fields.get(str(section))
+        if info is None:
+            out.append(str(section))
+            continue
+        model = section_model_of(info.annotation)
+        if model is not None and isinstance(value, Mapping):
+            out += [f"{section}.{k}" for k in value if str(k) not in model.model_fields]
+    return out
 
 
 def with_overrides(mission: Mission, overrides: Iterable[str], source: str = "--set") -> Mission:
