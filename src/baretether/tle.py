@@ -158,27 +158,7 @@ def read_element_history(path: str | Path, catalogue_number: str | None = None) 
     the file, ``catalogue_number`` chooses one. Raises ValueError with one line for: an
     unreadable file, no element set, mixed objects (and no number given), fewer than two
     epochs, epochs out of order, an object already decayed at an epoch."""
-    try:
-        text = Path(path).read_text()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
-    try:
-        sats = [(str(sat.satnum), sat) for sat in _omm_satrecs(path, text)] or _tle_satrecs(text)
-    except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
-    if not sats:
-        raise ValueError(f"{path} holds no element set (TLE lines, or OMM as CSV, JSON or XML)")
-    numbers = sorted({n.lstrip("0") for n, _ in sats})
-    if catalogue_number is not None:
-        wanted = str(catalogue_number).strip().lstrip("0")
-        sats = [(n, s) for n, s in sats if n.lstrip("0") == wanted]
-        if not sats:
-            raise ValueError(f"{path} holds no element set of object {catalogue_number}")
-    elif len(numbers) > 1:
-        raise ValueError(
-            f"{path} mixes {len(numbers)} objects ({', '.join(numbers[:5])}"
-            f"{'…' if len(numbers) > 5 else ''}): give the catalogue number of one"
-        )
+    sats = _sets_of_one_object(path, catalogue_number, omm_only=False)
     history: list[ElementSet] = []
     for k, (number, sat) in enumerate(sats):
         code, r_km, v_km_s = sat.sgp4(sat.jdsatepoch, sat.jdsatepochF)
@@ -207,26 +187,43 @@ def omm_satellite(path: str | Path, catalogue_number: str | None = None) -> tupl
     """(sgp4 satellite, epoch) of the latest element set of one object in a CelesTrak OMM file
     (CSV, JSON or XML; ``catalogue_number`` chooses the object when it holds several). Raises
     ValueError as :func:`read_element_history` does."""
+    sats = [sat for _, sat in _sets_of_one_object(path, catalogue_number, omm_only=True)]
+    sat = max(sats, key=lambda s: s.jdsatepoch + s.jdsatepochF)
+    return sat, _jd_datetime(sat.jdsatepoch, sat.jdsatepochF)
+
+
+def _sets_of_one_object(
+    path: str | Path, catalogue_number: str | None, omm_only: bool
+) -> list[tuple[str, Any]]:
+    """(catalogue number, sgp4 satellite) of every element set of one object in a file: OMM
+    (CSV, JSON, XML) or, unless ``omm_only``, TLEs; ``catalogue_number`` chooses the object.
+    ValueError: unreadable, empty, no set of that object, several objects and no number."""
     try:
         text = Path(path).read_text()
     except (OSError, UnicodeDecodeError) as exc:
         raise ValueError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
     try:
-        sats = _omm_satrecs(path, text)
+        sats = [(str(sat.satnum), sat) for sat in _omm_satrecs(path, text)]
+        if not sats and not omm_only:
+            sats = _tle_satrecs(text)
     except ValueError as exc:
         raise ValueError(f"{path}: {exc}") from None
     if not sats:
-        raise ValueError(f"{path} is not an OMM file (CSV with NORAD_CAT_ID, JSON or XML)")
-    numbers = sorted({str(s.satnum) for s in sats})
+        kinds = "OMM (CSV with NORAD_CAT_ID, JSON or XML)" + ("" if omm_only else " or TLE lines")
+        raise ValueError(f"{path} holds no element set: it must be {kinds}")
+    numbers = sorted({n.lstrip("0") for n, _ in sats})
     if catalogue_number is not None:
         wanted = str(catalogue_number).strip().lstrip("0")
-        sats = [s for s in sats if str(s.satnum) == wanted]
+        sats = [(n, s) for n, s in sats if n.lstrip("0") == wanted]
         if not sats:
             raise ValueError(f"{path} holds no element set of object {catalogue_number}")
     elif len(numbers) > 1:
-        raise ValueError(f"{path} holds {len(numbers)} objects: give orbit.norad_id to choose one")
-    sat = max(sats, key=lambda s: s.jdsatepoch + s.jdsatepochF)
-    return sat, _jd_datetime(sat.jdsatepoch, sat.jdsatepochF)
+        raise ValueError(
+            f"{path} mixes {len(numbers)} objects ({', '.join(numbers[:5])}"
+            f"{'…' if len(numbers) > 5 else ''}): give the catalogue number of one "
+            "(--norad, orbit.norad_id)"
+        )
+    return sats
 
 
 def satellite_state(sat: Any, when: datetime, source: str) -> tuple[np.ndarray, np.ndarray]:
