@@ -351,19 +351,16 @@ def reentry_cdf_figure(rows: list[dict]) -> Figure:
     5- and 25-year rules and the 0.9 probability line."""
     import numpy as np
 
+    from baretether.mission.compliance import reentry_years
+
     fig, ax = _subplots(figsize=(7.5, 4.4))
     n = len(rows)
     for prefix, label, colour in (
         ("", "with the tether", "C0"),
         ("natural_", "natural decay", "C3"),
     ):
-        years = np.sort(
-            [
-                r[f"{prefix}deorbit_time_days"] / 365.25
-                for r in rows
-                if r[f"{prefix}status"] == "final-altitude"
-            ]
-        )
+        years = np.sort(reentry_years(rows, prefix))
+        years = years[np.isfinite(years)]
         share = np.arange(1, years.size + 1) / n
         ax.step(
             np.concatenate([[0.0], years]),

@@ -186,8 +186,9 @@ def verdict(interval: tuple[float, float], required: float = REQUIRED_PROBABILIT
     return "undecided: more samples"
 
 
-def _reentry_years(rows: list[dict[str, Any]], prefix: str) -> np.ndarray:
-    """Each sample's re-entry time [years]; ∞ where it did not re-enter within the run."""
+def reentry_years(rows: list[dict[str, Any]], prefix: str = "") -> np.ndarray:
+    """Each sample's re-entry time [years], tethered (``prefix`` "") or natural ("natural_");
+    ∞ where it did not re-enter within the run."""
     days = np.array([r[f"{prefix}deorbit_time_days"] for r in rows], float)
     reached = np.array([r[f"{prefix}status"] == "final-altitude" for r in rows])
     return np.where(reached, days / JULIAN_YEAR_DAYS, math.inf)
@@ -219,8 +220,8 @@ def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
     and verdicts, re-entry percentiles [years] (None: beyond the run's span), the fraction of
     samples cut, the collision ledger, and the same for the natural decay under ``natural``."""
     n = len(rows)
-    tethered = _side(_reentry_years(rows, ""))
-    natural = _side(_reentry_years(rows, "natural_"))
+    tethered = _side(reentry_years(rows, ""))
+    natural = _side(reentry_years(rows, "natural_"))
     out: dict[str, Any] = {"samples": n, **tethered}
     out["fraction_cut"] = float(np.mean([r["cuts"] > 0 for r in rows]))
     out["mean_cut_probability"] = float(np.mean([r["cut_probability"] for r in rows]))

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission
-from baretether.constants import EARTH_RADIUS_M, JULIAN_YEAR_DAYS
+from baretether.constants import EARTH_RADIUS_M, JULIAN_YEAR_DAYS, SECONDS_PER_DAY
 from baretether.mission.result import DeorbitResult
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
@@ -150,7 +150,7 @@ def tether_length_history(
     """The conductive length [m] at ``times_s``: the mission's, then each cut's kept piece."""
     length = np.full(times_s.shape, mission.tether.length_m)
     for cut in result.cuts:
-        length[times_s >= cut["time_days"] * 86400.0] = cut["kept_length_km"] * 1e3
+        length[times_s >= cut["time_days"] * SECONDS_PER_DAY] = cut["kept_length_km"] * 1e3
     return length
 
 
