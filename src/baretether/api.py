@@ -422,7 +422,7 @@ def montecarlo(
             '"satellite.mass_kg" = {distribution = "normal", mean = 500, std = 20}'
         )
     cases = montecarlo_cases(m, samples)
-    return _batch("mc", m, cases, list(m.uncertainty.vary), 200, **options)
+    return _batch("mc", m, cases, _drawn_keys(m, cases), 200, **options)
 
 
 def compliance(
@@ -441,12 +441,14 @@ def compliance(
         raise ValueError(f"samples = {samples}: must be 1 to 100000")
     m, notes = study_mission(load_mission(source, overrides))
     cases = compliance_cases(m, samples)
-    keys = list(m.uncertainty.vary) + (
-        ["cycle_25_amplitude_sfu", "cycle_26_amplitude_sfu"]
-        if cases and "cycle_25_amplitude_sfu" in cases[0].inputs
-        else []
-    )
+    keys = _drawn_keys(m, cases)
     return _batch("cmp", m, cases, keys, 200, runner=run_compliance_case, notes=notes, **options)
+
+
+def _drawn_keys(mission: Mission, cases: list[Case]) -> list[str]:
+    """The table's input columns of a sample: what each case drew (the ``[uncertainty.vary]``
+    keys, and the cycle amplitudes when cycles are drawn)."""
+    return list(cases[0].inputs) if cases else list(mission.uncertainty.vary)
 
 
 def _batch(
