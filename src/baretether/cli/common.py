@@ -73,10 +73,19 @@ __all__ = ["DEFAULT_PROJECT"]
 def read_mission(path: Path, overrides: list[str] | None) -> Mission:
     """Load a mission for a command (:func:`baretether.api.load_mission`: its drag area fitted
     to a drag history file); a user error ends the command with exit code 2."""
+    from rich.status import Status
+
     from baretether.api import load_mission
+    from baretether.config import load_mission as load_file
 
     try:
-        return load_mission(path, overrides or ())
+        mission = load_file(path, overrides or ())
+        s = mission.satellite
+        if s.drag_history_file is None or s.frontal_area_m2 is not None:
+            return mission
+        # the fit runs a natural decay per arc and trial: seconds to a minute, not silent
+        with Status(f"fitting the drag area to {Path(s.drag_history_file).name}…", console=err):
+            return load_mission(mission)
     except MissionError as exc:
         fail(str(exc))
         raise  # unreachable: fail() exits
