@@ -133,7 +133,9 @@ def force_evaluations() -> None:
     stop = dr.StopRules(False, ctx.stop_radius_m, ctx.stop_rising, 1e30, ctx.window_end, 1.0, 1.0)
     control = dr.StepControl(0.0, 20000, 1, True)
     units = dr.DromoUnits(L_c, V_c, ctx.t0)
-    n = dr.propagate(sigma, y, 0.1, 0, control, units, ctx.params, ctx.env, stop, hist)[4]
+    n = dr.propagate(
+        sigma, y, 0.1, 0, control, units, ctx.params, ctx.env, stop, hist, dr.new_watch()
+    )[4]
     ts = np.ascontiguousarray(hist[:n, dr.HIST_T])
     rs = np.ascontiguousarray(hist[:n, dr.HIST_R : dr.HIST_R + 3])
     vs = np.ascontiguousarray(hist[:n, dr.HIST_V : dr.HIST_V + 3])

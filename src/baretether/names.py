@@ -7,8 +7,15 @@ numpy, so that ``baretether validate`` stays fast.
 
 from __future__ import annotations
 
-CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated", "lwt")
-"""Tether current models (physics.current; the kernel's ``model`` code is the index here)."""
+CURRENT_MODELS = ("short-circuit", "oml", "beyond-oml", "insulated", "lwt", "off")
+"""Tether current models (physics.current; the kernel's ``model`` code is the index here).
+``off``: the tape carries no current (a failed contactor; the attitude tests)."""
+ATTITUDE_MODELS = ("vertical", "rigid")
+"""The tether's attitude: fixed on the local vertical (BETsMA) or a rigid rod librating about
+it (physics.attitude; DROMO only)."""
+ATTITUDE_CONTROLS = ("none", "switch")
+"""Attitude control by the current: none, or the contactor switched off while the libration
+energy is high (Corsi & Iess, Acta Astronautica 48, 2001)."""
 CIRCUIT_ELEMENTS = ("none", "power-supply", "resistor")
 """Circuit elements between the tether and its emitter (BETsMA v2.0; the kernel's code is the
 index here)."""

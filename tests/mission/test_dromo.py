@@ -71,6 +71,7 @@ def _run(ctx, r0, v0, sigma_span, *, step=0.1, lorentz=False, j2=False, save_eve
         ctx.env,
         NO_STOP,
         hist,
+        dr.new_watch(),
     )
     return hist[:n], sigma, y, L_c, V_c
 
@@ -90,6 +91,7 @@ def _run_adaptive(ctx, r0, v0, duration_s, tol):
         ctx.env,
         NO_STOP._replace(t_stop=ctx.t0 + duration_s),
         hist,
+        dr.new_watch(),
     )
     assert status == dr.STATUS_TIME
     return hist[:n], sigma, y, L_c, V_c
@@ -169,6 +171,7 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
             ctx.env,
             NO_STOP._replace(t_stop=ctx.t0 + day),
             hist,
+            dr.new_watch(),
         )
         if status == dr.STATUS_TIME:
             break

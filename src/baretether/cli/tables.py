@@ -57,8 +57,12 @@ def print_summary(label: str | None, summary: dict) -> None:
             f"{summary['tether_system_mass_kg']:.2f} kg "
             f"({100 * summary['tether_system_mass_ratio']:.2f} %)",
         ),
-        ("max growth rate Γ", f"{summary['stability']['max_abs_growth_rate_1_s']:.3g} 1/s"),
+        (
+            "growth rate Γ (orbit mean)",
+            f"{summary['stability']['max_orbit_mean_growth_rate_1_s']:.3g} 1/s max",
+        ),
     ]
+    rows += attitude_rows(summary.get("attitude"))
     if alone:  # no tether: none of its rows
         tether_rows = ("cut", "conductive", "current", "voltage", "tether", "growth")
         rows = [(k, v) for k, v in rows if not any(w in k for w in tether_rows)]
@@ -158,3 +162,26 @@ def print_natural(summary: dict) -> None:
     console.print(table)
     for note in natural.get("notes", []):
         err.print(f"note: {escape(note)}", highlight=False, soft_wrap=True)
+
+
+def attitude_rows(att: dict | None) -> list[tuple[str, str]]:
+    """The rigid tether's rows of the summary table (none for the vertical tether)."""
+    if not att:
+        return []
+    rows = [
+        (
+            "libration (rigid tether)",
+            f"max {att['max_inplane_deg']:.1f}° in-plane, "
+            f"{att['max_outofplane_deg']:.1f}° out-of-plane",
+        )
+    ]
+    if att["tumbled"]:
+        rows.append(("TUMBLED", f"at day {att['tumble_time_days']:.2f} (passed the horizontal)"))
+    if att["control"] != "none":
+        rows.append(
+            (
+                f"control ({att['control']})",
+                f"contactor closed {100 * att['contactor_closed_fraction']:.1f} % of the time",
+            )
+        )
+    return rows

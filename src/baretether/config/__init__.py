@@ -3,7 +3,7 @@ resolution.
 
 A mission file is TOML with the sections ``[satellite]``, ``[tether]``, ``[orbit]``, ``[epoch]``,
 ``[models]``, ``[circuit]``, ``[coating]``, ``[numerics]``, ``[other_systems]``, ``[masses]``,
-``[optimization]`` and ``[uncertainty]``; together they hold every input of BETsMA's
+``[optimization]``, ``[uncertainty]`` and ``[attitude]``; together they hold every input of BETsMA's
 optimization and deorbiting modules (manual §0.6.2) and of the studies over them. Keys carry
 their unit in their name (``length_km``, ``hc_potential_drop_V``); inside the code everything is
 SI, through the ``*_m``/``*_s`` properties of the sections.
@@ -18,6 +18,7 @@ space-weather files), runs SGP4 and converts frames, and returns a new Mission. 
 (:mod:`.toml_io`) do both; validated models are frozen.
 """
 
+from baretether.config.attitude import Attitude
 from baretether.config.circuit import Circuit, Coating
 from baretether.config.fields import section_model_of
 from baretether.config.limits import ALTITUDE_MAX_KM, ALTITUDE_MIN_KM, EPOCH_MAX, EPOCH_MIN
@@ -55,6 +56,7 @@ __all__ = [
     "OPTIMIZATION_KEYS",
     "ORBIT_ELEMENT_FIELDS",
     "STEP_RANGE",
+    "Attitude",
     "Circuit",
     "Coating",
     "Distribution",

@@ -7,6 +7,7 @@ from datetime import datetime
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from baretether.config.attitude import Attitude
 from baretether.config.circuit import Circuit, Coating
 from baretether.config.fields import section_model_of
 from baretether.config.models import Models
@@ -36,6 +37,7 @@ class Mission(BaseModel):
     optimization: Optimization = Field(default_factory=Optimization)
     masses: Masses = Field(default_factory=Masses)
     uncertainty: Uncertainty = Field(default_factory=Uncertainty)
+    attitude: Attitude = Field(default_factory=Attitude)
 
     @model_validator(mode="after")
     def _check(self) -> Mission:
@@ -47,6 +49,7 @@ class Mission(BaseModel):
         self._check_electrical()
         self._check_uncertainty_keys()
         self._check_tape_mass()
+        self._check_attitude()
         if source is None:
             self.check_with_elements()
         return self
@@ -62,6 +65,23 @@ class Mission(BaseModel):
                 f"satellite.mass_kg = {self.satellite.mass_kg:g} kg: the tape ({tape:.3g} kg: "
                 f"{t.conductive_mass_kg:.3g} kg conductive, {inert:.3g} kg inert) is heavier "
                 "than the satellite it should deorbit"
+            )
+
+    def _check_attitude(self) -> None:
+        """The rigid rod librates within an orbit: the averaged models cannot carry it."""
+        if self.models.attitude == "rigid" and self.numerics.integrator != "dromo":
+            raise ValueError(
+                f"models.attitude = 'rigid' needs numerics.integrator = 'dromo' (not "
+                f"{self.numerics.integrator!r}): the libration is not orbit-averaged; the "
+                "averaged models keep the vertical tether and its growth-rate indicator"
+            )
+        a = self.attitude
+        moved = a.initial_inplane_deg or a.initial_outofplane_deg or a.initial_inplane_rate
+        moved = moved or a.initial_outofplane_rate or a.control != "none" or a.tip_mass_kg
+        if moved and self.models.attitude != "rigid":
+            raise ValueError(
+                "the [attitude] inputs act only with models.attitude = 'rigid' (it is "
+                f"{self.models.attitude!r})"
             )
 
     def _check_uncertainty_keys(self) -> None:

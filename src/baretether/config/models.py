@@ -10,6 +10,7 @@ from baretether.config.fields import Section, field, file_path
 from baretether.environment.solar_cycles import FutureCycles
 from baretether.environment.solar_levels import SOLAR_LEVELS, SolarActivity
 from baretether.names import (
+    ATTITUDE_MODELS,
     CURRENT_MODELS,
     DEBRIS_MODELS,
     MAGNETIC_MODELS,
@@ -29,6 +30,11 @@ class Models(Section):
         "oml",
         doc="Tether current model (manual §0.4.3; 'lwt': a low-work-function coated tape that "
         "emits electrons, BETsMA v2.0)",
+    )
+    attitude: Literal[ATTITUDE_MODELS] = field(  # type: ignore[valid-type]
+        "vertical",
+        doc="Tether attitude: 'vertical' (fixed on the local vertical, BETsMA) or 'rigid' (a "
+        "rigid rod librating under gravity gradient and Lorentz torques; dromo only)",
     )
     ion_collection: bool = field(
         False, doc="OML ion collection on the cathodic segment (physics-notes §8)"

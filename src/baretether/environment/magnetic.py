@@ -409,11 +409,20 @@ def motional_field(r: np.ndarray, v: np.ndarray, b: np.ndarray, upward: bool) ->
     All three vectors in the same inertial frame (GEI); ``upward`` for a tether deployed up
     (prograde orbits, manual Fig. 1).
     """
+    rn = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
+    sign = 1.0 if upward else -1.0
+    return motional_field_along(r, v, b, sign * r[0] / rn, sign * r[1] / rn, sign * r[2] / rn)
+
+
+@njit(cache=True)
+def motional_field_along(
+    r: np.ndarray, v: np.ndarray, b: np.ndarray, ux: float, uy: float, uz: float
+) -> float:
+    """E_m = u·((v − ω_E × r) × B) [V/m] along the tether's unit axis u = (ux, uy, uz) (GEI):
+    the vertical's ±r̂ or a librating rod's direction (physics.attitude)."""
     w = corotation_velocity(r)
     rel0, rel1, rel2 = v[0] - w[0], v[1] - w[1], v[2] - w[2]
     c0 = rel1 * b[2] - rel2 * b[1]
     c1 = rel2 * b[0] - rel0 * b[2]
     c2 = rel0 * b[1] - rel1 * b[0]
-    rn = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
-    e = (r[0] * c0 + r[1] * c1 + r[2] * c2) / rn
-    return e if upward else -e
+    return ux * c0 + uy * c1 + uz * c2

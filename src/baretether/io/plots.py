@@ -131,8 +131,19 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
     return paths
 
 
-PLOT_TYPES = ("elements", "orbit", "environment", "electrical", "power", "mass", "stability")
-"""The manual's six diagnostic types (§0.6.2.2 item 7(d)) and the circuit's electrical power."""
+PLOT_TYPES = (
+    "elements", "orbit", "environment", "electrical", "power", "mass", "stability", "libration",
+)  # fmt: skip
+"""The manual's six diagnostic types (§0.6.2.2 item 7(d)), the circuit's electrical power and
+the rigid tether's libration (models.attitude = 'rigid')."""
+LIBRATION_COLUMNS = ("inplane_angle_deg", "outofplane_angle_deg", "libration_energy_J")
+
+
+def plot_types_of(history: dict) -> tuple[str, ...]:
+    """The plot types a run's history has columns for (``libration``: a rigid tether's)."""
+    rigid = all(name in history for name in LIBRATION_COLUMNS)
+    return tuple(k for k in PLOT_TYPES if k != "libration" or rigid)
+
 
 PANELS = {
     "elements": [
@@ -165,10 +176,16 @@ PANELS = {
         ("tape_temperature_K", "tape temperature [K] (lwt)", 1.0),
         ("emitted_fraction", "share returned by coating/ions", 1.0),
     ],
+    "libration": [
+        ("inplane_angle_deg", "in-plane angle θ [deg]", 1.0),
+        ("outofplane_angle_deg", "out-of-plane angle φ [deg]", 1.0),
+        ("libration_energy_J", "libration energy [J]", 1.0),
+        ("contactor_closed", "contactor closed (switch control)", 1.0),
+    ],
     "stability": [
         ("f_e", "f_e", 1.0),
-        ("epsilon_i", "ε_i", 1.0),
-        ("growth_rate_1_s", "Γ [1/s]", 1.0),
+        ("orbit_mean_epsilon_i", "ε_i, orbit mean", 1.0),
+        ("orbit_mean_growth_rate_1_s", "Γ [1/s], from the orbit-mean ε_i", 1.0),
     ],
 }
 _LOG = {"n_e_m3", "air_density_kg_m3"}
@@ -206,6 +223,8 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
         return _masses_figure(runs)
     if kind == "orbit":
         return _orbit_figure(runs)
+    if kind == "libration":
+        return _libration_figure(runs)
     panels = PANELS[kind]
     cols = 3 if len(panels) > 4 else 2
     rows = -(-len(panels) // cols)
@@ -254,6 +273,51 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
             "stability": "Dynamic stability indicators",
         }[kind]
     )
+    return fig
+
+
+def _libration_figure(runs):
+    """The rigid tether's angles and libration energy against time, and its portrait (out-of-
+    plane against in-plane angle); the horizontal (|θ| = 90°, the tumble) marked."""
+    import numpy as np
+
+    fig, axes = _subplots(2, 2, figsize=(11, 7.0))
+    (ax_in, ax_port), (ax_out, ax_energy) = axes
+    for k, (label, h, summary) in enumerate(runs):
+        if not all(name in h for name in LIBRATION_COLUMNS):
+            continue
+        days = h["time_days"]
+        stride = max(1, days.size // 20000)  # the figure's resolution: no more points than that
+        color = f"C{k}"
+        tumble = (summary.get("attitude") or {}).get("tumble_time_days")
+        tag = f"{label} (tumbled at day {tumble:.1f})" if tumble is not None else label
+        ax_in.plot(days[::stride], h["inplane_angle_deg"][::stride], lw=0.5, color=color, label=tag)
+        ax_out.plot(
+            days[::stride], h["outofplane_angle_deg"][::stride], lw=0.5, color=color, label=tag
+        )
+        ax_energy.semilogy(
+            days[::stride], np.maximum(h["libration_energy_J"][::stride], 1e-12), lw=0.5,
+            color=color, label=tag,
+        )  # fmt: skip
+        ax_port.plot(
+            h["inplane_angle_deg"][::stride], h["outofplane_angle_deg"][::stride], lw=0.3,
+            color=color, label=tag,
+        )  # fmt: skip
+    for ax in (ax_in, ax_port):
+        for edge in (-90.0, 90.0):
+            (ax.axhline if ax is ax_in else ax.axvline)(edge, color="0.4", ls=":", lw=1)
+    ax_in.set_ylabel("in-plane angle θ [deg]")
+    ax_out.set_ylabel("out-of-plane angle φ [deg]")
+    ax_energy.set_ylabel("libration energy [J]")
+    for ax in (ax_in, ax_out, ax_energy):
+        ax.set_xlabel("time [days]")
+    ax_port.set_xlabel("in-plane angle θ [deg] (±90°: horizontal)")
+    ax_port.set_ylabel("out-of-plane angle φ [deg]")
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    fig.suptitle("Tether libration (rigid rod)")
     return fig
 
 

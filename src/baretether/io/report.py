@@ -66,7 +66,7 @@ def write_report(folder: Path) -> Path:
     path. Raises io.results.ResultFileError when the folder has no readable result. The one
     writer of reports: ``baretether report`` and the web page's download both call it."""
     from baretether._fs import write_text_atomic
-    from baretether.io.plots import PLOT_TYPES, plot_runs
+    from baretether.io.plots import plot_runs, plot_types_of
     from baretether.io.results import read_history, read_summary
 
     folder = Path(folder)
@@ -74,7 +74,7 @@ def write_report(folder: Path) -> Path:
     if (folder / "history.csv").exists() and (folder / "summary.json").exists():
         data = [(folder.name, read_history(folder), read_summary(folder))]
         figures = []
-        for kind in PLOT_TYPES:
+        for kind in plot_types_of(data[0][1]):
             figures += plot_runs(data, kind, folder / kind)
         figures += sorted(p for p in folder.glob("design*.png"))
     return write_text_atomic(folder / "report.html", html_report(folder, figures))

@@ -49,11 +49,13 @@ def write_deorbit_results(
     results.write_history(folder, result.columns)
     results.write_summary(folder, summary)
     if figures:
-        from baretether.io.plots import plot_runs
+        from baretether.io.plots import plot_runs, plot_types_of
 
         data = [(folder.name, result.columns, results.jsonable(summary))]
+        drawable = plot_types_of(result.columns)
         for kind in figures:
-            plot_runs(data, kind, folder / kind)
+            if kind in drawable:
+                plot_runs(data, kind, folder / kind)
     return summary
 
 

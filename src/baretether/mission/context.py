@@ -32,6 +32,7 @@ from baretether.environment.solar import (
 )
 from baretether.environment.time import decimal_year, seconds_since_j2000
 from baretether.mission import perturbations as pt
+from baretether.mission.rod import attitude_parameters
 from baretether.physics.current import (
     Contactor,
     Element,
@@ -160,6 +161,7 @@ class MissionContext:
             j2=bool(m.models.j2),
             t0=float(t0),
             year0=float(decimal_year(t0)),
+            attitude=attitude_parameters(m),
         )
         drivers = solar_drivers(m)
         flux = flux_model_of(m, drivers)

@@ -21,9 +21,9 @@ from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.diagnostics import N_DIAG, NAMES
-from baretether.mission.perturbations import evaluate
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
 from baretether.names import AVERAGED_INTEGRATORS
+from baretether.physics.attitude import initial_attitude, libration_many
 
 if TYPE_CHECKING:
     from baretether.mission.averaged import TetherCut
@@ -90,6 +90,17 @@ def run_dromo(
     ctx = context or MissionContext.build(m, window_days=_first_window_days(m))
     r0, v0 = ctx.initial_state()
     sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
+    rigid = ctx.params.attitude.rigid
+    if rigid:
+        a = m.attitude
+        u0, w0 = initial_attitude(
+            r0, v0, 1.0 if ctx.params.upward else -1.0,
+            math.radians(a.initial_inplane_deg), math.radians(a.initial_outofplane_deg),
+            a.initial_inplane_rate, a.initial_outofplane_rate,
+        )  # fmt: skip
+        y[dr.Y_U : dr.Y_U + 3] = u0
+        y[dr.Y_W : dr.Y_W + 3] = w0 * (L_c / V_c)  # in units of ω_c
+    watch = dr.new_watch()
     units = dr.DromoUnits(L_c, V_c, ctx.t0)
     tolerance = m.numerics.tolerance or 0.0
     h = m.numerics.step if tolerance == 0.0 else 0.05
@@ -121,7 +132,7 @@ def run_dromo(
             )
             control = dr.StepControl(tolerance, CHUNK_STEPS, save_every, True)
             sigma, h, status, steps, n = dr.propagate(
-                sigma, y, h, steps, control, units, ctx.params, ctx.env, stop, hist
+                sigma, y, h, steps, control, units, ctx.params, ctx.env, stop, hist, watch
             )
             rows.append(hist[:n].copy())
             kept += n
@@ -143,7 +154,50 @@ def run_dromo(
         dr.STATUS_TARGET_ALTITUDE: "target-altitude",
     }.get(status, "interrupted")
     columns = _dromo_columns(np.vstack(rows), ctx)
-    return finished_result(ctx, columns, label, "dromo", notes)
+    result = finished_result(ctx, columns, label, "dromo", notes)
+    if rigid:
+        result.attitude = _attitude_watch(watch, ctx, columns)
+        tumble = result.attitude["tumble_time_days"]
+        if tumble is not None:
+            result.warnings.insert(
+                0,
+                f"the tether TUMBLED at day {tumble:.2f} (it passed the local horizontal): "
+                "from then on it no longer deorbits as a gravity-gradient-stable tether "
+                "(attitude.control = 'switch' bounds the libration)",
+            )
+    return result
+
+
+def _attitude_watch(
+    watch: np.ndarray, ctx: MissionContext, columns: dict[str, np.ndarray]
+) -> dict[str, object]:
+    """The rigid tether's record of every step (the kernel's watch), for the summary."""
+    tumble = float(watch[dr.WATCH_TUMBLE_T])
+    span = float(columns["time_s"][-1])
+    return {
+        "max_inplane_deg": math.degrees(float(watch[dr.WATCH_MAX_INPLANE])),
+        "max_outofplane_deg": math.degrees(float(watch[dr.WATCH_MAX_OUTOFPLANE])),
+        "tumbled": not math.isnan(tumble),
+        "tumble_time_days": None if math.isnan(tumble) else (tumble - ctx.t0) / SECONDS_PER_DAY,
+        "contactor_closed_fraction": float(watch[dr.WATCH_CLOSED_S]) / span if span > 0 else 1.0,
+    }
+
+
+def _libration_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
+    """The rigid tether's history columns: its angles from the deployment's vertical, its
+    libration energy (physics.attitude) and the contactor's state."""
+    state = [
+        np.ascontiguousarray(hist[:, k : k + 3])
+        for k in (dr.HIST_R, dr.HIST_V, dr.HIST_U, dr.HIST_W)
+    ]
+    sign = 1.0 if ctx.params.upward else -1.0
+    theta, phi, energy = libration_many(*state, ctx.params.attitude.inertia_kg_m2, sign)
+    return {
+        "inplane_angle_deg": np.degrees(theta),
+        "outofplane_angle_deg": np.degrees(phi),
+        "libration_energy_J": energy,
+        "contactor_closed": hist[:, dr.HIST_CONTACTOR],
+    }
 
 
 def _thin(chunks: list[np.ndarray]) -> list[np.ndarray]:
@@ -168,11 +222,14 @@ def _initial_row(
     row = np.zeros((1, dr.N_HIST))
     r, v = dr.dromo_to_state(sigma, y, L_c, V_c)
     diag = np.zeros(N_DIAG)
-    evaluate(ctx.t0, r, v, ctx.params, synthesis_workspace(), ctx.env, diag)
+    dr.rhs(sigma, y, L_c, V_c, ctx.t0, ctx.params, synthesis_workspace(), ctx.env, diag, True)
     row[0, dr.HIST_T] = ctx.t0
     row[0, dr.HIST_SIGMA] = sigma
     row[0, dr.HIST_R : dr.HIST_R + 3] = r
     row[0, dr.HIST_V : dr.HIST_V + 3] = v
+    row[0, dr.HIST_U : dr.HIST_U + 3] = y[dr.Y_U : dr.Y_U + 3]
+    row[0, dr.HIST_W : dr.HIST_W + 3] = y[dr.Y_W : dr.Y_W + 3] * (V_c / L_c)
+    row[0, dr.HIST_CONTACTOR] = y[dr.Y_CONTACTOR]
     row[0, dr.HIST_DIAG :] = diag
     return row
 
@@ -202,6 +259,8 @@ def _dromo_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarra
     for k, name in enumerate(NAMES):
         cols[name] = hist[:, dr.HIST_DIAG + k]
     cols["altitude_km"] = (radius - EARTH_RADIUS_M) / 1e3
+    if ctx.params.attitude.rigid:
+        cols.update(_libration_columns(hist, ctx))
     # the kernel skips the Sun when nothing depends on it: the saved states give the column
     cols["sunlit"] = sunlit_many(np.ascontiguousarray(r), np.ascontiguousarray(t))
     return cols

@@ -67,6 +67,12 @@ DIAGNOSTICS: tuple[Diagnostic, ...] = (
     Diagnostic("L_star_m", "m", "OML characteristic length L*", AVG_FINITE_MEAN),
     Diagnostic("anodic_length_m", "m", "length of the anodic (electron-collecting) segment"),
     Diagnostic("f_e", "1", "centre of the current profile over the length (eq. 60)", AVG_FLOW_MEAN),
+    Diagnostic(
+        "current_moment_A_m2",
+        "A m²",
+        "first moment of the current about the centre of mass, ∫ (s − s_G) I ds (the Lorentz "
+        "torque's, physics.attitude)",
+    ),
     Diagnostic("air_density_kg_m3", "kg/m³", "air density (0 when drag is off)"),
     Diagnostic("cut_rate_per_m_yr", "1/(m yr)", "fatal-impact rate per unit tape length"),
     Diagnostic("altitude_km", "km", "altitude above the spherical Earth", AVG_NONE),

@@ -20,7 +20,7 @@ from baretether.environment.ionosphere import IonosphereKernel, electron_density
 from baretether.environment.magnetic import (
     dipole_point,
     igrf_point,
-    motional_field,
+    motional_field_along,
     synthesis_workspace,
 )
 from baretether.environment.sun import in_sunlight, sun_direction
@@ -69,6 +69,21 @@ class KernelEnvironment(NamedTuple):
     cut_log: np.ndarray
 
 
+class AttitudeParameters(NamedTuple):
+    """The tether's attitude model and mass geometry (physics.attitude), by name: ``rigid``
+    (the rod librates; else it stays on the deployment's vertical), its moment of inertia I_G
+    and centre of mass s_G (from the satellite, along the tether), and the switch control's
+    libration energies: the contactor opens above ``switch_off_J`` and closes below
+    ``switch_on_J`` (``switch`` False: no control)."""
+
+    rigid: bool
+    inertia_kg_m2: float
+    centre_of_mass_m: float
+    switch: bool
+    switch_off_J: float
+    switch_on_J: float
+
+
 class ForceParameters(NamedTuple):
     """The satellite, the tether's mechanics and the force switches of :func:`evaluate`, by
     name (built by :class:`baretether.mission.context.MissionContext`; change one with
@@ -85,6 +100,7 @@ class ForceParameters(NamedTuple):
     j2: bool  # the J2 acceleration
     t0: float  # mission start [s since J2000] (emitter schedule phase)
     year0: float  # decimal year at t0 (cut-rate table)
+    attitude: AttitudeParameters  # the rod's model, mass geometry and current control
 
 
 MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
@@ -132,7 +148,33 @@ def evaluate(
     env: KernelEnvironment,
     diag: np.ndarray,
 ) -> np.ndarray:
-    """Total perturbing acceleration [m/s²] (GEI) at time t [s since J2000], filling ``diag``.
+    """:func:`evaluate_along` for the tether on the deployment's vertical, u = ±r̂, with the
+    contactor closed (BETsMA's tether; the averaged model's)."""
+    rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    sign = 1.0 if p.upward else -1.0
+    return evaluate_along(
+        t, r, v, sign * r[0] / rn, sign * r[1] / rn, sign * r[2] / rn, 1.0, p, work, env, diag
+    )
+
+
+@njit(cache=True)
+def evaluate_along(
+    t: float,
+    r: np.ndarray,
+    v: np.ndarray,
+    ux: float,
+    uy: float,
+    uz: float,
+    contactor: float,
+    p: ForceParameters,
+    work: np.ndarray,
+    env: KernelEnvironment,
+    diag: np.ndarray,
+) -> np.ndarray:
+    """Total perturbing acceleration [m/s²] (GEI) at time t [s since J2000], filling ``diag``,
+    for the tether along the unit axis u = (ux, uy, uz) (from the satellite to the far end:
+    E_m = u·(v_rel × B), force I_av L u × B) with the contactor's state ``contactor`` (1
+    closed, 0 open: the attitude control's switch).
 
     Only ``b`` and the returned acceleration are arrays: the frame rotation is done once, in
     place, and the forces return tuples (allocations cost ~10 % of an evaluation, issue 19)."""
@@ -158,13 +200,12 @@ def evaluate(
     lon = math.atan2(ye, xe)
     alt = rn - EARTH_RADIUS_M
     n_e = electron_density(env.ion, t, lat, lon, alt) if p.lorentz else math.nan
-    upward = p.upward
-    E_m = motional_field(r, v, b, upward) if p.lorentz else 0.0
+    E_m = motional_field_along(r, v, b, ux, uy, uz) if p.lorentz else 0.0
     # the Sun only where it matters: it costs ~40 % of a force evaluation here (the history's
     # sunlit column is computed afterwards from the saved states, environment.sun.sunlit_many)
     needs_sun = env.schedule.sunlight_only or env.circuit.model == MODEL_LWT
     sunlit = in_sunlight(r, t) if needs_sun else True
-    on = emitter_fraction(env.schedule, t, p.t0, sunlit)
+    on = emitter_fraction(env.schedule, t, p.t0, sunlit) * contactor
     if math.isfinite(env.schedule.keep_radius_m):
         # vis-viva: 1/a = 2/r − v²/μ; the supply rests once the orbit is high enough
         inv_a = 2.0 / rn - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / MU_EARTH_M3_S2
@@ -181,7 +222,7 @@ def evaluate(
         state = no_current(0.0, 0.0)
     ax = ay = az = 0.0
     if p.lorentz:
-        fx, fy, fz = lorentz_acceleration(r, b, state.current_A, p.length_m, p.mass_kg, upward)
+        fx, fy, fz = lorentz_acceleration(ux, uy, uz, b, state.current_A, p.length_m, p.mass_kg)
         ax, ay, az = ax + fx, ay + fy, az + fz
     rho = 0.0
     if p.drag:
@@ -209,6 +250,10 @@ def evaluate(
     diag[d.L_star_m] = state.L_star_m
     diag[d.anodic_length_m] = state.anodic_length_m
     diag[d.f_e] = state.f_e
+    # ∫ (s − s_G) I ds: the charge I_av L about the centre of mass (physics.attitude)
+    diag[d.current_moment_A_m2] = (
+        state.current_A * p.length_m * (state.centroid_m - p.attitude.centre_of_mass_m)
+    )
     diag[d.air_density_kg_m3] = rho
     diag[d.cut_rate_per_m_yr] = cut_rate_kernel(env.cut_alts, env.cut_years, env.cut_log, alt, year)
     diag[d.altitude_km] = alt / 1e3

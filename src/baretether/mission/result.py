@@ -76,6 +76,10 @@ class DeorbitResult:
     """Which field the run used (:func:`field_summary`)."""
     cuts: list[dict[str, float]] = field(default_factory=list)
     """The tape's cuts of a compliance sample: day and the conductive length kept [km]."""
+    attitude: dict[str, object] = field(default_factory=dict)
+    """The rigid tether's watch over every step (DROMO with models.attitude = 'rigid'): the
+    largest libration angles [deg], whether and when it tumbled, the time with the contactor
+    closed."""
 
     @property
     def deorbit_time_days(self) -> float:

@@ -9,7 +9,12 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission
-from baretether.constants import EARTH_RADIUS_M, JULIAN_YEAR_DAYS, SECONDS_PER_DAY
+from baretether.constants import (
+    EARTH_RADIUS_M,
+    JULIAN_YEAR_DAYS,
+    MU_EARTH_M3_S2,
+    SECONDS_PER_DAY,
+)
 from baretether.mission.result import DeorbitResult
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
@@ -71,7 +76,24 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary["tether_system_mass_kg"] = budget.total
     summary["tether_system_mass_ratio"] = budget.fraction
     summary["stability"] = stability_summary(mission, result, budget)
+    if result.attitude:
+        summary["attitude"] = attitude_summary(mission, result)
     return summary
+
+
+def attitude_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
+    """The rigid tether's numbers: the largest libration angles and energy, whether and when it
+    tumbled (passed the horizontal), the control and the time with the contactor closed (the
+    kernel's watch over every step, :attr:`DeorbitResult.attitude`)."""
+    c = result.columns
+    a = mission.attitude
+    return {
+        "model": mission.models.attitude,
+        "control": a.control,
+        **result.attitude,
+        "max_libration_energy_J": float(np.max(c["libration_energy_J"])),
+        "tip_mass_kg": a.tip_mass_kg,
+    }
 
 
 def time_mean(columns: dict[str, np.ndarray], name: str) -> float:
@@ -282,35 +304,69 @@ def stability_columns(
     mission: Mission, result: DeorbitResult, budget: MassBudget | None = None
 ) -> dict[str, np.ndarray]:
     """f̂, ε_i and Γ along the history (manual eqs. 57–64): the history columns ``f_hat``,
-    ``epsilon_i``, ``growth_rate_1_s`` (added by :func:`baretether.mission.deorbit.run_deorbit`).
-    Reads the result, changes nothing."""
+    ``epsilon_i``, ``orbit_mean_epsilon_i`` and ``orbit_mean_growth_rate_1_s`` (added by
+    :func:`baretether.mission.deorbit.run_deorbit`). Reads the result, changes nothing.
+
+    ε_i takes the current as the force's, |I_av| L (for a bare tape I* i_av L; it includes the
+    emitter's duty and the contactor). Γ ~ ε̄³ n cos i sin² i is a growth rate over orbits
+    (Peláez et al. 2000: the libration is pumped by the orbit-periodic torque), so ε̄ is ε_i's
+    mean over one orbit: a DROMO history's running mean over the orbital period, the averaged
+    model's own column (already an orbit mean). Cubing DROMO's instantaneous ε_i instead, and
+    taking its largest value, gave a Γ 35× the averaged model's on the manual's example."""
     c = result.columns
-    t = mission.tether
     budget = budget or budget_for(mission, result)
-    I_star = t.conductor.conductivity_S_m * np.abs(c["E_m_V_m"]) * t.width_m * t.thickness_m
-    f_hat, eps, gamma = stability_indicators(
-        _mass_distribution(mission, budget),
-        I_star,
-        c["i_av"],
+    dist = _mass_distribution(mission, budget)
+    a = c["semi_major_axis_km"] * 1e3
+    f_hat, eps, _ = stability_indicators(
+        dist,
+        c["abs_I_av_A"],  # as I* i_av with i_av = 1 below
+        np.ones_like(a),
         c["f_e"],
-        c["semi_major_axis_km"] * 1e3,
+        a,
         np.radians(c["inclination_deg"]),
         dipole_moment_T_m3(mission.start),
     )
-    return {"f_hat": f_hat, "epsilon_i": eps, "growth_rate_1_s": gamma}
+    if result.integrator == "dromo":
+        eps_orbit = orbit_mean(c["time_s"], eps, 2.0 * np.pi * np.sqrt(a**3 / MU_EARTH_M3_S2))
+    else:
+        eps_orbit = eps
+    inc = np.radians(c["inclination_deg"])
+    gamma = eps_orbit**3 * np.sqrt(MU_EARTH_M3_S2 / a**3) * np.cos(inc) * np.sin(inc) ** 2
+    return {
+        "f_hat": f_hat,
+        "epsilon_i": eps,
+        "orbit_mean_epsilon_i": eps_orbit,
+        "orbit_mean_growth_rate_1_s": gamma,
+    }
+
+
+def orbit_mean(t: np.ndarray, x: np.ndarray, period: np.ndarray) -> np.ndarray:
+    """The time mean of x over the orbital period centred on each row (trapezoid rule on the
+    rows; the window shortened at the history's ends)."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.size < 2:
+        return x.copy()
+    area = np.concatenate([[0.0], np.cumsum(0.5 * (x[1:] + x[:-1]) * np.diff(t))])
+    lo = np.maximum(t - 0.5 * period, t[0])
+    hi = np.minimum(t + 0.5 * period, t[-1])
+    span = hi - lo
+    mean = (np.interp(hi, t, area) - np.interp(lo, t, area)) / np.where(span > 0, span, 1.0)
+    return np.where(span > 0, mean, x)
 
 
 def stability_summary(mission: Mission, result: DeorbitResult, budget: MassBudget) -> dict:
     """The stability numbers of a run: the mass distribution's cos²φ and moment of inertia, the
-    mean f_e and f̂, self-balance and the end mass that would balance it, and the largest |Γ| and
-    |ε_i| of the history's columns (:func:`stability_columns`, computed here only for a result
-    that lacks them)."""
+    mean f_e and f̂, self-balance and the end mass that would balance it, and the largest and
+    the time-mean |Γ| and the largest |ε̄_i| of the orbit means (:func:`stability_columns`,
+    computed here only for a result that lacks them)."""
     c = result.columns
-    if "growth_rate_1_s" not in c:
+    if "orbit_mean_growth_rate_1_s" not in c:
         c = {**c, **stability_columns(mission, result, budget)}
     dist = _mass_distribution(mission, budget)
     flowing = c["i_av"] > 0
     f_e_mean = float(np.mean(c["f_e"][flowing])) if np.any(flowing) else 0.5
+    gamma = np.abs(c["orbit_mean_growth_rate_1_s"])
     return {
         "cos2_phi": dist.cos2_phi,
         "moment_of_inertia_kg_m2": dist.moment_of_inertia,
@@ -318,8 +374,9 @@ def stability_summary(mission: Mission, result: DeorbitResult, budget: MassBudge
         "mean_f_hat": dist.cos2_phi - f_e_mean,
         "self_balanced": abs(dist.cos2_phi - f_e_mean) < 0.01,
         "balancing_end_mass_kg": dist.balancing_end_mass(f_e_mean),
-        "max_abs_growth_rate_1_s": float(np.max(np.abs(c["growth_rate_1_s"]))),
-        "max_abs_epsilon_i": float(np.max(np.abs(c["epsilon_i"]))),
+        "max_orbit_mean_growth_rate_1_s": float(np.max(gamma)),
+        "mean_orbit_mean_growth_rate_1_s": time_mean({**c, "g": gamma}, "g"),
+        "max_abs_orbit_mean_epsilon_i": float(np.max(np.abs(c["orbit_mean_epsilon_i"]))),
     }
 
 

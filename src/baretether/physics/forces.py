@@ -6,7 +6,8 @@
   v_rel = v − ω_E × r, A_tether = 2wL/π (the mean frontal area of a tape of random attitude about
   the vertical), C_D = 2.2.
 - Lorentz drag (manual eqs. 7–9): a = I_av L (u_t × B)/M with u_t = ±r̂ the fixed tether
-  direction and I_av signed along u_t (see :mod:`baretether.physics.current`).
+  direction (or the librating rod's axis, physics.attitude) and I_av signed along u_t (see
+  :mod:`baretether.physics.current`).
 
 Each returns its three GEI components as a tuple: no array is allocated in the force evaluation,
 which runs four times per DROMO step (issue 19).
@@ -56,21 +57,21 @@ def drag_acceleration(
 
 @njit(cache=True)
 def lorentz_acceleration(
-    r: np.ndarray,
+    ux: float,
+    uy: float,
+    uz: float,
     b: np.ndarray,
     signed_current_A: float,
     length_m: float,
     mass_kg: float,
-    upward: bool,
 ) -> tuple[float, float, float]:
-    """I_av L (u_t × B)/M [m/s²] with u_t = ±r̂ (upward or downward deployment)."""
-    rn = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
-    sign = 1.0 if upward else -1.0
-    k = sign * signed_current_A * length_m / (mass_kg * rn)
+    """I_av L (u × B)/M [m/s²] along the tether's unit axis u (GEI): ±r̂ for the vertical
+    tether (upward or downward deployment), the rod's direction when it librates."""
+    k = signed_current_A * length_m / mass_kg
     return (
-        k * (r[1] * b[2] - r[2] * b[1]),
-        k * (r[2] * b[0] - r[0] * b[2]),
-        k * (r[0] * b[1] - r[1] * b[0]),
+        k * (uy * b[2] - uz * b[1]),
+        k * (uz * b[0] - ux * b[2]),
+        k * (ux * b[1] - uy * b[0]),
     )
 
 

@@ -36,6 +36,7 @@ end, carries no current.
 
 Models, selected by name as in BETsMA:
 
+- ``off``: no current at all (a failed or open contactor).
 - ``short-circuit``: the upper bound I = I* (ideal collection and contactor, no drop).
 - ``oml``: the bare tape in the orbital-motion-limited regime, G = 1 (fast exact table).
 - ``beyond-oml``: OML with L* ∝ G^{-2/3}, G from Laframboise's cylinder results at the tape's
@@ -66,6 +67,7 @@ from baretether.physics.current.inputs import (
     MODEL_BEYOND,
     MODEL_INSULATED,
     MODEL_LWT,
+    MODEL_OFF,
     MODEL_OML,
     MODEL_SHORT,
     OXYGEN_ION_MASS_KG,
@@ -77,6 +79,7 @@ from baretether.physics.current.inputs import (
     PlasmaInputs,
     TapeInputs,
     TetherCircuit,
+    current_centroid,
     no_current,
     with_tape,
 )
@@ -107,6 +110,7 @@ __all__ = [
     "MODEL_BEYOND",
     "MODEL_INSULATED",
     "MODEL_LWT",
+    "MODEL_OFF",
     "MODEL_OML",
     "MODEL_SHORT",
     "OXYGEN_ION_MASS_KG",
@@ -122,6 +126,7 @@ __all__ = [
     "TapeInputs",
     "TetherCircuit",
     "characteristic_length",
+    "current_centroid",
     "current_tables",
     "no_current",
     "oml_efficiency",

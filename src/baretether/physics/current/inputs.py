@@ -16,9 +16,9 @@ from baretether.jit import njit
 from baretether.names import CIRCUIT_ELEMENTS, CURRENT_MODELS
 from baretether.physics.emission import Coating
 
-MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED, MODEL_LWT = (
+MODEL_SHORT, MODEL_OML, MODEL_BEYOND, MODEL_INSULATED, MODEL_LWT, MODEL_OFF = (
     CURRENT_MODELS.index(name)
-    for name in ("short-circuit", "oml", "beyond-oml", "insulated", "lwt")
+    for name in ("short-circuit", "oml", "beyond-oml", "insulated", "lwt", "off")
 )
 OXYGEN_ION_MASS_KG = 16.0 * ATOMIC_MASS_KG
 """O⁺, the dominant ion of the F region and the topside (the default ion mass)."""
@@ -112,12 +112,13 @@ class CurrentState(NamedTuple):
     supply_power_W: float  # drawn from the supply
     harvested_power_W: float  # delivered by the resistor and the current limiter
     emitted_fraction: float  # of the collected electrons, the share returned by the coating/ions
+    centroid_m: float  # ∫ s I ds / ∫ I ds over the conductive tape, s from its satellite end
 
 
 @njit(cache=True)
 def no_current(L_star_m: float, G: float) -> CurrentState:
     """The state of a tether that carries no current (L* and G still reported; f_e at the
-    midpoint)."""
+    midpoint; the centroid 0, its first moment is 0 anyway)."""
     return CurrentState(
         current_A=0.0,
         i_av=0.0,
@@ -131,7 +132,19 @@ def no_current(L_star_m: float, G: float) -> CurrentState:
         supply_power_W=0.0,
         harvested_power_W=0.0,
         emitted_fraction=0.0,
+        centroid_m=0.0,
     )
+
+
+@njit(cache=True)
+def current_centroid(f_e: float, anode_far: bool, start_m: float, span_m: float) -> float:
+    """The current's centroid [m from the satellite end of the conductive tape] of a profile
+    spanning [start, start + span] whose torque factor f_e is measured from the anodic end A:
+    A at the far end when the current runs along u_t (away from the satellite), else at the
+    near end (manual Fig. 1: the satellite at the cathodic end)."""
+    if anode_far:
+        return start_m + (1.0 - f_e) * span_m
+    return start_m + f_e * span_m
 
 
 @njit(cache=True)

@@ -16,6 +16,7 @@ from baretether.jit import njit
 from baretether.physics.current.inputs import (
     MODEL_INSULATED,
     MODEL_LWT,
+    MODEL_OFF,
     MODEL_SHORT,
     CurrentState,
     CurrentTables,
@@ -51,6 +52,8 @@ def tether_current_kernel(
     [m⁻³], field magnitude B_T [T] (``insulated`` only) and, for ``lwt``, the coating's emission
     per unit length [A/m] (:func:`baretether.physics.emission.emission_per_length`). Never NaN
     for finite inputs."""
+    if circuit.model == MODEL_OFF:
+        return no_current(math.inf, 1.0)
     G = oml_efficiency(circuit, tables, n_e)
     E = abs(E_m)
     tape = circuit.tape

@@ -31,6 +31,7 @@ from baretether.physics.current.inputs import (
     CurrentState,
     CurrentTables,
     TetherCircuit,
+    current_centroid,
     no_current,
 )
 from baretether.physics.oml import thrust_profile
@@ -197,6 +198,7 @@ def short_circuit_current(load: PassiveLoad, L_star: float, sign: float, on: flo
         supply_power_W=0.0,
         harvested_power_W=0.0,
         emitted_fraction=0.0,
+        centroid_m=0.5 * load.length_m,  # uniform
     )
 
 
@@ -243,6 +245,7 @@ def insulated_current(
         supply_power_W=drawn * on,
         harvested_power_W=harvested * on,
         emitted_fraction=0.0,
+        centroid_m=0.5 * length,  # uniform along the insulated tether
     )
 
 
@@ -298,6 +301,11 @@ def bare_tape_current(
         current = i_av * I_star * L_b / length if length != L_b else i_av * I_star
     drawn = V_ps * I_C + P_ps
     harvested = R * I_C * I_C + cap * E * L_star * I_C
+    if load.forward:  # f_e over the whole conductive length from A, at its far end
+        centroid = current_centroid(f_e, True, 0.0, length)
+    else:  # reversed: A at the bare segment's near end; the insulated part carries nothing
+        L_ins = circuit.tape.insulated_length_m
+        centroid = current_centroid(f_e, False, L_ins, L_b)
     return CurrentState(
         current_A=sign * current * on,
         i_av=i_av,
@@ -311,6 +319,7 @@ def bare_tape_current(
         supply_power_W=drawn * on,
         harvested_power_W=harvested * on,
         emitted_fraction=0.0,
+        centroid_m=centroid,
     )
 
 
@@ -384,6 +393,9 @@ def emitting_current(
         supply_power_W=0.0,
         harvested_power_W=harvested,
         emitted_fraction=emitted_share(emitter, top),
+        centroid_m=current_centroid(
+            f_e / weight_sum, forward, circuit.tape.insulated_length_m, L_b
+        ),
     )
 
 
@@ -453,6 +465,9 @@ def thrust_current(
         supply_power_W=V_ps * I_C * emitter_on,
         harvested_power_W=0.0,
         emitted_fraction=0.0,
+        centroid_m=current_centroid(
+            f_e, direction > 0.0, circuit.tape.insulated_length_m, circuit.tape.bare_length_m
+        ),
     )
 
 
