@@ -3,7 +3,9 @@ DROMO deorbit, and the optimization module's design figures. Anyone can run it:
 
     .venv/bin/python docs/make_figures.py        (about a minute the first time)
 
-It writes docs/figures/example_<type>.png and docs/figures/example_design_*.png.
+It writes docs/figures/example_<type>.png, docs/figures/example_design_*.png and
+docs/figures/libration.png (the example with a rigid tether, 20 days, without and with the switch
+control).
 """
 
 from __future__ import annotations
@@ -24,10 +26,15 @@ def main() -> None:
     runner = CliRunner()
     mission = ROOT / "examples" / "betsma_manual.toml"
     with tempfile.TemporaryDirectory() as project:
+        rigid = ["--set", 'models.attitude="rigid"', "--set", 'numerics.stop="time"',
+                 "--set", "numerics.max_days=20.0"]  # fmt: skip
         for args in (
             ["deorbit", str(mission), "--project", project],
             ["optimize", str(mission), "--project", project],
-        ):
+            ["deorbit", str(mission), "--project", project, *rigid],
+            ["deorbit", str(mission), "--project", project, *rigid,
+             "--set", 'attitude.control="switch"'],
+        ):  # fmt: skip
             result = runner.invoke(app, args)
             if result.exit_code:
                 raise SystemExit(result.output)
@@ -40,6 +47,11 @@ def main() -> None:
             shutil.copy(png, OUT / f"example_{png.name}")
         for png in (Path(project) / "opt_0001").glob("design*.png"):
             shutil.copy(png, OUT / f"example_{png.name}")
+        tumbling, switched = (str(Path(project) / name) for name in ("run_0002", "run_0003"))
+        result = runner.invoke(app, ["plot", tumbling, switched, "--type", "libration"])
+        if result.exit_code:
+            raise SystemExit(result.output)
+        shutil.copy(Path(project) / "run_0002" / "libration_compare.png", OUT / "libration.png")
     print(f"wrote the figures to {OUT}")
 
 

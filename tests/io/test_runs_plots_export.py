@@ -93,6 +93,9 @@ def test_plots_every_type(run_folder: Path) -> None:
     for kind in PLOT_TYPES:
         for ext in ("png", "svg"):
             path = run_folder / f"{kind}.{ext}"
+            if kind == "libration":  # a vertical tether has no libration to draw
+                assert not path.exists()
+                continue
             assert path.exists() and path.stat().st_size > 5000, path
     bad = runner.invoke(app, ["plot", str(run_folder), "--type", "bogus"])
     assert bad.exit_code == 2 and "mass" in bad.output
@@ -111,7 +114,8 @@ def test_overlay_report_runs_show(run_folder: Path) -> None:
     assert shown.exit_code == 0 and "cut probability" in shown.output  # words, units, %
     rows = {line.split("│")[0].strip(): line for line in shown.output.splitlines() if "│" in line}
     assert rows["cut probability"].rstrip().endswith("%")
-    assert rows["stability: max abs growth rate"].rstrip().endswith("1/s")
+    growth = next(k for k in rows if k.startswith("stability: max orbit mean growth"))
+    assert rows[growth].rstrip().endswith("1/s")
     missing = runner.invoke(app, ["show", str(run_folder.parent / "nope")])
     assert missing.exit_code == 2 and "not a baretether run folder" in missing.output
 

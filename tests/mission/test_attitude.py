@@ -146,7 +146,7 @@ def test_self_balanced_tether_deorbits_as_the_vertical(manual) -> None:
     assert rigid.attitude["max_inplane_deg"] < 1.0 and rigid.attitude["max_outofplane_deg"] < 1.0
 
 
-def test_switch_control_keeps_the_manual_example_from_tumbling(manual) -> None:
+def test_switch_control_keeps_the_manual_example_from_tumbling(manual, tmp_path) -> None:
     """The manual's tether (ε_i ~ 0.3–1) tumbles within days; with the switch it does not."""
     limit = ['models.attitude="rigid"', 'numerics.stop="time"', "numerics.max_days=20.0"]
     free = run_deorbit(with_overrides(manual, limit))
@@ -156,6 +156,25 @@ def test_switch_control_keeps_the_manual_example_from_tumbling(manual) -> None:
     assert not held.attitude["tumbled"]
     assert held.attitude["max_inplane_deg"] < 60.0
     assert 0.2 < held.attitude["contactor_closed_fraction"] < 1.0
+    from baretether.io.plots import plot_runs, plot_types_of
+
+    assert "libration" in plot_types_of(held.columns)
+    runs = [("free", free.columns, {"attitude": free.attitude}), ("held", held.columns, {})]
+    png, svg = plot_runs(runs, "libration", tmp_path / "libration")
+    assert png.stat().st_size > 20_000 and svg.exists()
+    # the run folder: the summary's attitude block, the CLI rows, the web page's figure
+    from baretether.cli.tables import attitude_rows
+    from baretether.io.runs import write_deorbit_results
+    from baretether.web.figures import figure
+
+    m = with_overrides(manual, limit)
+    record = write_deorbit_results(tmp_path / "run", m, free)
+    assert record["attitude"]["tumbled"] and record["attitude"]["control"] == "none"
+    assert any(label == "TUMBLED" for label, _ in attitude_rows(record["attitude"]))
+    web = figure(tmp_path / "run", "libration")
+    titles = [v["title"]["text"] for k, v in web["layout"].items() if k.startswith("yaxis")]
+    assert titles[:3] == ["in-plane angle θ [deg]", "out-of-plane angle φ [deg]",
+                          "libration energy [J]"] and len(web["data"]) >= 3  # fmt: skip
 
 
 def test_rigid_needs_dromo_and_attitude_inputs_need_rigid(manual) -> None:
@@ -163,3 +182,13 @@ def test_rigid_needs_dromo_and_attitude_inputs_need_rigid(manual) -> None:
         with_overrides(manual, ['models.attitude="rigid"', 'numerics.integrator="averaged"'])
     with pytest.raises(MissionError, match=r"act only with models.attitude = 'rigid'"):
         with_overrides(manual, ["attitude.initial_inplane_deg=5.0"])
+    # the averaged runs made from a rigid mission (natural decay, compliance) drop the rod
+    from baretether.mission.compliance import study_mission
+    from baretether.mission.deorbit import natural_mission
+
+    rigid = with_overrides(
+        manual, ['models.attitude="rigid"', 'attitude.control="switch"', "attitude.tip_mass_kg=5.0"]
+    )
+    for m in (natural_mission(rigid), study_mission(rigid)[0]):
+        assert m.models.attitude == "vertical" and m.attitude.tip_mass_kg == 0.0
+    assert "vertical" in study_mission(rigid)[1][0]

@@ -58,7 +58,7 @@ class Mission(BaseModel):
         """A tape heavier than its satellite is not a deorbit kit (and the dynamics, which move
         the satellite's mass M_S alone, do not hold for it): refused with both masses."""
         t = self.tether
-        inert = t.inert_density_kg_m3 * t.inert_length_m * t.inert_width_m * t.inert_thickness_m
+        inert = t.inert_mass_kg
         tape = t.conductive_mass_kg + inert + t.insulation_mass_kg
         if tape >= self.satellite.mass_kg:
             raise ValueError(
@@ -83,6 +83,20 @@ class Mission(BaseModel):
                 "the [attitude] inputs act only with models.attitude = 'rigid' (it is "
                 f"{self.models.attitude!r})"
             )
+
+    def vertical_overrides(self) -> list[str]:
+        """The overrides that make this mission's tether the vertical one (models.attitude and
+        every [attitude] input back to its default): for the averaged models, which cannot
+        carry the rigid rod (a compliance study, the natural decay beside a run)."""
+        if self.models.attitude == "vertical":
+            return []
+        defaults = Attitude()
+        changed = [
+            f"attitude.{name}={getattr(defaults, name)!r}"
+            for name in type(defaults).model_fields
+            if getattr(self.attitude, name) != getattr(defaults, name)
+        ]
+        return ['models.attitude="vertical"', *(c.replace("'", '"') for c in changed)]
 
     def _check_uncertainty_keys(self) -> None:
         for key in self.uncertainty.vary:

@@ -219,6 +219,16 @@ class Tether(Section):
         """Mass of the conductive tape m_c = ρ L w h."""
         return self.conductor.density_kg_m3 * self.length_m * self.width_m * self.thickness_m
 
+    @property
+    def inert_mass_kg(self) -> float:
+        """Mass of the inert tape m_i = ρ_i L_i w_i h_i (manual §0.3)."""
+        return (
+            self.inert_density_kg_m3
+            * self.inert_length_m
+            * self.inert_width_m
+            * self.inert_thickness_m
+        )
+
 
 class Epoch(Section):
     """Start of the mission."""

@@ -289,20 +289,22 @@ def _libration_figure(runs):
         days = h["time_days"]
         stride = max(1, days.size // 20000)  # the figure's resolution: no more points than that
         color = f"C{k}"
-        tumble = (summary.get("attitude") or {}).get("tumble_time_days")
-        tag = f"{label} (tumbled at day {tumble:.1f})" if tumble is not None else label
-        ax_in.plot(days[::stride], h["inplane_angle_deg"][::stride], lw=0.5, color=color, label=tag)
-        ax_out.plot(
-            days[::stride], h["outofplane_angle_deg"][::stride], lw=0.5, color=color, label=tag
-        )
+        attitude = summary.get("attitude") or {}
+        tumble = attitude.get("tumble_time_days")
+        control = attitude.get("control", "none")
+        tag = label if control == "none" else f"{label}, {control} control"
+        tag += f" (tumbled at day {tumble:.1f})" if tumble is not None else ""
+        theta = np.array(h["inplane_angle_deg"][::stride], dtype=float)
+        theta[1:][np.abs(np.diff(theta)) > 180.0] = np.nan  # no line across the ±180° wrap
+        phi = h["outofplane_angle_deg"][::stride]
+        energy = h["libration_energy_J"][::stride]
+        ax_in.plot(days[::stride], theta, lw=0.5, color=color, label=tag)
+        ax_out.plot(days[::stride], phi, lw=0.5, color=color, label=tag)
+        floor = 1e-6 * max(float(np.max(energy)), 1e-300)
         ax_energy.semilogy(
-            days[::stride], np.maximum(h["libration_energy_J"][::stride], 1e-12), lw=0.5,
-            color=color, label=tag,
-        )  # fmt: skip
-        ax_port.plot(
-            h["inplane_angle_deg"][::stride], h["outofplane_angle_deg"][::stride], lw=0.3,
-            color=color, label=tag,
-        )  # fmt: skip
+            days[::stride], np.maximum(energy, floor), lw=0.5, color=color, label=tag
+        )
+        ax_port.plot(theta, phi, lw=0.3, color=color, label=tag)
     for ax in (ax_in, ax_port):
         for edge in (-90.0, 90.0):
             (ax.axhline if ax is ax_in else ax.axvline)(edge, color="0.4", ls=":", lw=1)

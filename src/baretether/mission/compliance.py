@@ -81,6 +81,12 @@ def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
     (the only one with drawn cuts, and decades in seconds), a span of at least 25 years and
     a day, and (when the step is the integrator's default) steps of at most STUDY_STEP_S."""
     changes, notes = [], []
+    if mission.models.attitude == "rigid":
+        changes += mission.vertical_overrides()
+        notes.append(
+            "the rigid tether's libration is DROMO's: the study's averaged model keeps the "
+            "tether on the vertical (run the mission with DROMO to see its attitude)"
+        )
     if mission.numerics.integrator == "dromo":
         changes.append('numerics.integrator="averaged"')
         notes.append(INTEGRATOR_NOTE)

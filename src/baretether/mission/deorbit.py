@@ -68,7 +68,7 @@ def run_deorbit(
 def natural_mission(mission: Mission) -> Mission:
     """The mission for the same satellite's natural decay: drag on (without it nothing decays)
     and the averaged model (decades of decay in seconds), same span and final altitude."""
-    overrides = ["models.drag=true"]
+    overrides = ["models.drag=true", *mission.vertical_overrides()]
     if mission.numerics.integrator == "dromo":
         overrides.append('numerics.integrator="averaged"')
     return with_overrides(mission, overrides, source="natural decay")

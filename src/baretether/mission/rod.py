@@ -18,7 +18,7 @@ def tether_rod(mission: Mission) -> RodInertia:
     deployer (the manual's tip mass; its law in physics.masses does not depend on the current)
     plus ``attitude.tip_mass_kg``."""
     t = mission.tether
-    inert_kg = t.inert_density_kg_m3 * t.inert_length_m * t.inert_width_m * t.inert_thickness_m
+    inert_kg = t.inert_mass_kg
     budget = mass_budget(
         satellite_kg=mission.satellite.mass_kg,
         conductive_kg=t.conductive_mass_kg,

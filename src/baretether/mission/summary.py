@@ -271,7 +271,7 @@ def current_on_time_s(result: DeorbitResult) -> float:
 
 def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
     t = mission.tether
-    inert = t.inert_density_kg_m3 * t.inert_length_m * t.inert_width_m * t.inert_thickness_m
+    inert = t.inert_mass_kg
     laws = MassLaws(**mission.masses.model_dump())
     return mass_budget(
         satellite_kg=mission.satellite.mass_kg,
