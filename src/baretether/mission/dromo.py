@@ -283,7 +283,8 @@ def _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
     A rigid rod's attitude then takes :data:`ATTITUDE_SUBSTEPS` substeps of its own."""
     stage = np.empty(N_STATE)
     rigid = p.attitude.rigid and perturbed
-    samples = np.empty((4, 4))  # B (GEI) [T] and the current moment [A m²] at the stages
+    # B (GEI) [T] and the current moment [A m²] at the stages (the vertical tether needs none)
+    samples = np.empty((4 if rigid else 0, 4))
     k1 = rhs(sigma, y, L_c, V_c, t0, p, work, env, diag, perturbed)
     if rigid:
         _sample_torque(diag, samples[0])
@@ -507,7 +508,8 @@ def propagate(
         gap = new_gap
         steps_done += 1
         t = t_origin + y[0] / omega_c
-        _watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
+        if p.attitude.rigid:
+            _watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
         incl = math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))))
         if reached:
             status = STATUS_TARGET_ALTITUDE if stop.rising else STATUS_FINAL_ALTITUDE

@@ -157,7 +157,7 @@ def evaluate(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def evaluate_along(
     t: float,
     r: np.ndarray,
