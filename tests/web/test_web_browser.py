@@ -173,3 +173,31 @@ def test_compliance_view(server, browser) -> None:
         "document.querySelector('#compliance-view img').naturalWidth > 0"
     )
     page.close()
+
+
+def test_rigid_tether_run(server, browser) -> None:
+    """A rigid tether's run (the manual's example tumbles at day 10): the page says TUMBLED
+    first, lists the libration numbers and draws the libration figure."""
+    from baretether.config import mission_from_toml, with_overrides
+    from baretether.examples import example_text
+    from baretether.io import results, runs
+    from baretether.mission.deorbit import run_deorbit
+
+    url, project = server
+    mission = with_overrides(
+        mission_from_toml(example_text("betsma_manual")),
+        ['models.attitude="rigid"', 'numerics.stop="time"', "numerics.max_days=12.0"],
+    )
+    folder = results.new_run_folder(project, "run")
+    results.write_mission(folder, mission)
+    runs.write_deorbit_results(folder, mission, run_deorbit(mission))
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto(url)
+    page.wait_for_selector("#runs .reopen")
+    page.locator("#runs .reopen", has_text=folder.name).click()
+    page.wait_for_selector("#tumbled-deorbit")
+    assert "TUMBLED at day 10." in page.inner_text("#tumbled-deorbit")
+    cell = page.locator('#result-deorbit [data-key="attitude.max_inplane_deg"]')
+    assert float(cell.text_content()) > 90.0
+    page.wait_for_selector("#plots-deorbit #plot-libration .main-svg", timeout=60_000)
+    page.close()
