@@ -151,3 +151,33 @@ def test_histories_written_before_the_registry_read_in_todays_names() -> None:
     assert {"current_on_fraction", "da_dt_m_s", "abs_I_av_A"} <= set(averaged)
     today = {"I_av_A": one, "current_on_fraction": one, "radial_speed_m_s": one}
     assert with_current_names(today) is today
+
+
+def test_envelope_keeps_the_extrema() -> None:
+    """A dense history is drawn at the figure's resolution: at most ENVELOPE_BINS columns, each
+    the min and max of its span, so the global extrema survive (and a short one is drawn as
+    is)."""
+    from baretether.io.plots import ENVELOPE_BINS, envelope
+
+    x = np.linspace(0.0, 100.0, 36_001)
+    y = np.sin(37.0 * x) * (1.0 + 0.01 * x)
+    y[12_345] = 7.0  # one spike between samples of any regular decimation
+    cx, lo, hi = envelope(x, y)
+    assert cx.size <= ENVELOPE_BINS and np.all(lo <= hi)
+    assert hi.max() == 7.0 and lo.min() == y.min()
+    assert np.all(np.diff(cx) > 0)
+    short = np.arange(10.0)
+    assert envelope(short, short)[1] is not None and envelope(short, short)[0].size == 10
+
+
+@pytest.mark.slow
+def test_report_reuses_figures(run_folder: Path) -> None:
+    """report draws only the figures missing or older than the history (issue 30, item 3)."""
+    assert runner.invoke(app, ["report", str(run_folder)]).exit_code == 0
+    stamps = {p.name: p.stat().st_mtime_ns for p in run_folder.glob("*.png")}
+    assert runner.invoke(app, ["report", str(run_folder)]).exit_code == 0
+    assert {p.name: p.stat().st_mtime_ns for p in run_folder.glob("*.png")} == stamps
+    (run_folder / "mass.png").unlink()
+    assert runner.invoke(app, ["report", str(run_folder)]).exit_code == 0
+    assert (run_folder / "mass.png").exists()
+    assert (run_folder / "elements.png").stat().st_mtime_ns == stamps["elements.png"]

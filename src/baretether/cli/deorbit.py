@@ -107,11 +107,20 @@ def deorbit(
             mission,
             progress=progress,
             folder=folder,
-            figures=figures,
             natural=compare_natural,
             alone=natural,
             command=f"deorbit {mission_file} {' '.join(set_ or [])}".rstrip(),
         )
+    if figures and not run.interrupted:
+        # after the progress bar (its refresh thread gone: the figures are drawn on every core)
+        import time
+
+        from baretether.io.runs import write_figures
+
+        err.print("drawing the run's figures …")
+        start = time.perf_counter()
+        written = write_figures(folder, run.result.columns, run.summary.record, figures)
+        err.print(f"drew {len(written) // 2} figures in {time.perf_counter() - start:.1f} s")
     print_summary(None, run.summary.record)
     if "natural_decay" in run.summary:
         print_natural(run.summary.record)

@@ -179,7 +179,7 @@ def plot(
 def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[Path]:
     """The figures of run folders (overlaid when several; all kinds when ``kind`` is None), or a
     batch's (histograms, the scan's curve or map), into ``target``."""
-    from baretether.io.plots import plot_batch, plot_runs, plot_types_of
+    from baretether.io.plots import plot_batch, plot_many, plot_types_of
     from baretether.io.results import read_history, read_summary
     from baretether.io.runs import batch_view
 
@@ -205,9 +205,7 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
         data.append((folder.name, read_history(folder), read_summary(folder)))
     suffix = "" if len(folders) == 1 else "_compare"
     kinds = (kind,) if kind is not None else plot_types_of(data[0][1])
-    for name in kinds:
-        written += plot_runs(data, name, target / f"{name}{suffix}")
-    return written
+    return written + plot_many(data, [(name, target / f"{name}{suffix}") for name in kinds])
 
 
 @app.command(short_help="Write a run's report.html (one page).")

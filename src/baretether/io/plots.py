@@ -23,6 +23,8 @@ def _save(fig, stem: Path) -> list[Path]:
         buffer = io.BytesIO()
         fig.savefig(buffer, format=ext, dpi=110)
         paths.append(write_bytes_atomic(stem.with_suffix(f".{ext}"), buffer.getvalue()))
+        # the layout is solved: keep it for the SVG (constrained layout cost half of a save)
+        fig.set_layout_engine("none")
     return paths
 
 
@@ -212,6 +214,41 @@ def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list
     return _save(runs_figure(runs, kind), stem)
 
 
+_PENDING: tuple[list, list[tuple[str, Path]]] = ([], [])
+"""The figures a forked worker of :func:`plot_many` draws (inherited, not pickled)."""
+
+
+def _draw_pending(k: int) -> list[Path]:
+    runs, jobs = _PENDING
+    kind, stem = jobs[k]
+    return plot_runs(runs, kind, stem)
+
+
+def plot_many(runs: list[tuple[str, dict, dict]], jobs: list[tuple[str, Path]]) -> list[Path]:
+    """:func:`plot_runs` for each (kind, stem) of ``jobs``, each figure written as soon as it is
+    drawn. Where the process can fork safely (Linux, no other thread running: not inside the
+    web server or under a live progress bar) the figures are drawn by forked workers, one per
+    core: matplotlib renders on one core, and a run's seven figures took ~4 s one after the
+    other."""
+    import multiprocessing
+    import os
+    import sys
+    import threading
+
+    global _PENDING
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
+    workers = min(cores, len(jobs))
+    if workers < 2 or sys.platform != "linux" or threading.active_count() > 1:
+        return [p for kind, stem in jobs for p in plot_runs(runs, kind, stem)]
+    _PENDING = (runs, jobs)
+    try:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            drawn = pool.map(_draw_pending, range(len(jobs)), chunksize=1)
+    finally:
+        _PENDING = ([], [])
+    return [p for paths in drawn for p in paths]
+
+
 def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (panel loop)
     """One diagnostic figure (a matplotlib Figure) for one or several runs overlaid. ``runs``
     holds (label, history columns, summary) for each run; x axis in days."""
@@ -240,9 +277,13 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
             days = h["time_days"]
             color = f"C{k}"
             if days.size > 20 * max(days[-1], 1.0):
-                # a propagated history oscillates within each orbit: show it faintly, and its
-                # daily mean (and maximum, for the peak quantities) on top
-                ax.plot(days, y, lw=0.3, alpha=0.25, color=color, label=f"{run_label} along orbit")
+                # a propagated history oscillates within each orbit: its range along the orbit
+                # faintly (the envelope at the figure's resolution, extrema kept), and its daily
+                # mean (and maximum, for the peak quantities) on top
+                x, lo, hi = envelope(days, y)
+                ax.fill_between(
+                    x, lo, hi, lw=0, alpha=0.25, color=color, label=f"{run_label} along orbit"
+                )
                 dense = True
                 day, mean, peak = daily_mean_and_max(days, y)
                 ax.plot(day, mean, lw=1.4, color=color, label=f"{run_label} daily mean")
@@ -321,6 +362,29 @@ def _libration_figure(runs):
             ax.legend(fontsize=7)
     fig.suptitle("Tether libration (rigid rod)")
     return fig
+
+
+ENVELOPE_BINS = 600
+"""Columns of a figure's envelope: about one per pixel of a 4-inch panel at 110 dpi and more."""
+
+
+def envelope(x, y, bins: int = ENVELOPE_BINS):
+    """(x, min, max) of y over ``bins`` equal spans of the sorted x: a dense history drawn at
+    the figure's resolution, its extrema kept (drawing every point of a 36 000-row history
+    cost seconds a figure, most of it in the SVG)."""
+    import numpy as np
+
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.size <= 2 * bins:
+        return x, y, y
+    edges = np.linspace(x[0], x[-1], bins + 1)
+    starts = np.unique(np.searchsorted(x, edges[:-1], side="left"))
+    starts = starts[starts < x.size]
+    lo = np.fmin.reduceat(y, starts)
+    hi = np.fmax.reduceat(y, starts)
+    ends = np.append(starts[1:], x.size) - 1
+    return 0.5 * (x[starts] + x[ends]), lo, hi
 
 
 def daily_mean_and_max(days, y):

@@ -66,15 +66,22 @@ def write_report(folder: Path) -> Path:
     path. Raises io.results.ResultFileError when the folder has no readable result. The one
     writer of reports: ``baretether report`` and the web page's download both call it."""
     from baretether._fs import write_text_atomic
-    from baretether.io.plots import plot_runs, plot_types_of
+    from baretether.io.plots import plot_many, plot_types_of
     from baretether.io.results import read_history, read_summary
 
     folder = Path(folder)
     figures = sorted(folder.glob("*.png"))
-    if (folder / "history.csv").exists() and (folder / "summary.json").exists():
+    history = folder / "history.csv"
+    if history.exists() and (folder / "summary.json").exists():
         data = [(folder.name, read_history(folder), read_summary(folder))]
-        figures = []
-        for kind in plot_types_of(data[0][1]):
-            figures += plot_runs(data, kind, folder / kind)
+        kinds = plot_types_of(data[0][1])
+        # a figure drawn after the history was written is reused, not drawn again
+        age = history.stat().st_mtime
+        stale = [
+            k for k in kinds
+            if not (folder / f"{k}.png").exists() or (folder / f"{k}.png").stat().st_mtime < age
+        ]  # fmt: skip
+        plot_many(data, [(kind, folder / kind) for kind in stale])
+        figures = [folder / f"{kind}.png" for kind in kinds]
         figures += sorted(p for p in folder.glob("design*.png"))
     return write_text_atomic(folder / "report.html", html_report(folder, figures))

@@ -49,14 +49,20 @@ def write_deorbit_results(
     results.write_history(folder, result.columns)
     results.write_summary(folder, summary)
     if figures:
-        from baretether.io.plots import plot_runs, plot_types_of
-
-        data = [(folder.name, result.columns, results.jsonable(summary))]
-        drawable = plot_types_of(result.columns)
-        for kind in figures:
-            if kind in drawable:
-                plot_runs(data, kind, folder / kind)
+        write_figures(folder, result.columns, summary, figures)
     return summary
+
+
+def write_figures(
+    folder: Path, columns: dict[str, Any], summary: dict[str, Any], kinds: Sequence[str]
+) -> list[Path]:
+    """A run's figures of the ``kinds`` its history has columns for, into its folder (each
+    written as it is drawn; io.plots.plot_many)."""
+    from baretether.io.plots import plot_many, plot_types_of
+
+    data = [(Path(folder).name, columns, results.jsonable(summary))]
+    drawable = plot_types_of(columns)
+    return plot_many(data, [(kind, Path(folder) / kind) for kind in kinds if kind in drawable])
 
 
 # ------------------------------------------------------------------------------------------------

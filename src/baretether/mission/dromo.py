@@ -508,8 +508,7 @@ def propagate(
         gap = new_gap
         steps_done += 1
         t = t_origin + y[0] / omega_c
-        if p.attitude.rigid:
-            _watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
+        _watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
         incl = math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))))
         if reached:
             status = STATUS_TARGET_ALTITUDE if stop.rising else STATUS_FINAL_ALTITUDE
