@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import threading
 import time
 from pathlib import Path
 
@@ -126,52 +125,61 @@ def _wait(client: TestClient, job: str, until, tries: int = 3000) -> dict:
 
 
 def test_jobs_queue_cancel_and_stop_with_the_server(tmp_path: Path) -> None:
-    """Issue 18, defect 10: with two workers a third job is "queued"; cancelling it means it
-    never runs; cancelling a running deorbit stops it at its next progress report, keeping what
-    it computed (a run marked interrupted, as Ctrl-C in the CLI); the server's shutdown cancels
-    the rest and waits for them; a running optimization cannot be stopped (409)."""
+    """Issue 18, defect 10, and issue 31, item 2: with one worker a second job is "queued";
+    cancelling it means it never runs; a job computes in a process of its own, not the server's;
+    cancelling a running deorbit stops it at its next progress report, keeping what it computed
+    (a run marked interrupted, as Ctrl-C in the CLI); a running optimization is cancelled too
+    (its process terminated, no folder left); the server's shutdown cancels the rest."""
+    import os
+
     app = create_app(tmp_path / "project")
     with TestClient(app, base_url="http://127.0.0.1") as client:  # with the app's lifespan
         mission = client.get("/api/example").json()
+        # a slow decay (a short tape, a high orbit) for ten years: it runs until cancelled
+        mission["orbit"].update(apogee_altitude_km=1400.0)
+        mission["tether"].update(length_km=0.5)
         mission["numerics"].update(max_days=3650.0, stop="time")
         body = {"kind": "deorbit", "mission": mission}
-        first, second, third = (client.post("/api/jobs", json=body).json()["job"] for _ in "123")
-        assert client.get(f"/api/jobs/{third}").json()["status"] == "queued"
-        assert client.post(f"/api/jobs/{third}/cancel").json()["status"] == "cancelled"
+        first, second = (client.post("/api/jobs", json=body).json()["job"] for _ in "12")
+        assert client.get(f"/api/jobs/{second}").json()["status"] == "queued"
+        assert client.post(f"/api/jobs/{second}/cancel").json()["status"] == "cancelled"
         _wait(client, first, lambda s: s["status"] == "running" and s["days"] > 0.0)
         assert client.post(f"/api/jobs/{first}/cancel").json()["status"] == "cancelling"
         state = _wait(client, first, lambda s: s["status"] not in ("running", "cancelling"))
         assert state["status"] == "cancelled" and state["result"]["status"] == "interrupted"
         assert 0.0 < state["result"]["deorbit_time_days"] < 3650.0
+        assert state["worker_pid"] != os.getpid()
+        assert (tmp_path / "project" / state["run"]).is_dir()
         assert client.post("/api/jobs/nope/cancel").status_code == 404
-        jobs = app.state.jobs
-        with jobs.lock:  # an optimization in progress (its state, without running one)
-            jobs.state["opt"] = {"id": "opt", "kind": "optimize", "status": "running"}
-            jobs.stop["opt"] = threading.Event()
-        refused = client.post("/api/jobs/opt/cancel")
-        assert refused.status_code == 409 and "cannot be stopped" in refused.json()["detail"]
-        with jobs.lock:
-            jobs.state["opt"]["status"] = "done"
-    # leaving the client ran the shutdown: the second job was stopped, the third never ran
-    assert jobs.get(second)["status"] in ("cancelled", "done")
-    assert jobs.get(third)["status"] == "cancelled" and "run" not in jobs.get(third)
+        optimization = client.post("/api/jobs", json={"kind": "optimize", "mission": mission})
+        job = optimization.json()["job"]
+        _wait(client, job, lambda s: s["status"] == "running")
+        assert client.post(f"/api/jobs/{job}/cancel").json()["status"] == "cancelling"
+        assert _wait(client, job, lambda s: s["status"] != "cancelling")["status"] == "cancelled"
+        assert not list((tmp_path / "project").glob("opt_*"))
+        third = client.post("/api/jobs", json=body).json()["job"]
+        _wait(client, third, lambda s: s["status"] == "running")
+    # leaving the client ran the shutdown: the third job was stopped, the second never ran
+    jobs = app.state.jobs
+    assert jobs.get(third)["status"] in ("cancelled", "done")
+    assert jobs.get(second)["status"] == "cancelled" and "run" not in jobs.get(second)
 
 
-def test_a_failed_job_leaves_no_run_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Issue 18, defect 5: a job that fails after its folder was made removes the folder (it
-    would hold a mission and no results) and reports the error."""
-    import baretether.mission.deorbit as deorbit
+def test_a_job_beyond_its_limits_fails_and_leaves_no_run_folder(tmp_path: Path) -> None:
+    """Issue 18, defect 5, and issue 31, item 3: a job over its time limit, or over its memory
+    limit, is ended as failed, says which, and leaves no run folder (it would hold a mission and
+    no results)."""
+    from baretether.web.worker import JobLimits
 
-    def broken(*args, **kwargs):
-        raise RuntimeError("propagator exploded")
-
-    monkeypatch.setattr(deorbit, "run_deorbit", broken)
-    client = TestClient(create_app(tmp_path / "project"), base_url="http://127.0.0.1")
-    mission = client.get("/api/example").json()
-    job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
-    state = _wait(client, job, lambda s: s["status"] not in ("queued", "running"))
-    assert state["status"] == "failed" and "propagator exploded" in state["error"]
-    assert not list((tmp_path / "project").glob("run_*"))
+    for limits, words in ((JobLimits(timeout_s=1.0), "time limit"),
+                          (JobLimits(memory_mb=600), "memory limit")):  # fmt: skip
+        project = tmp_path / words.replace(" ", "_")
+        client = TestClient(create_app(project, limits=limits), base_url="http://127.0.0.1")
+        mission = client.get("/api/example").json()
+        job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
+        state = _wait(client, job, lambda s: s["status"] not in ("queued", "running"))
+        assert state["status"] == "failed" and words in state["error"], state
+        assert not list(project.glob("run_*"))
 
 
 def test_web_and_cli_write_the_same_run_folder(tmp_path: Path) -> None:

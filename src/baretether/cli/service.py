@@ -33,14 +33,25 @@ def serve(
     max_queued: Annotated[
         int, typer.Option("--max-queued", help="Jobs that may wait at once (then 429).", min=1)
     ] = 20,
+    workers: Annotated[
+        int, typer.Option("--workers", help="Jobs computing at once, each in its process.", min=1)
+    ] = 1,
+    job_timeout: Annotated[
+        float, typer.Option("--job-timeout", help="A job's time limit [s].", min=1.0)
+    ] = 3600.0,
+    job_memory_mb: Annotated[
+        int, typer.Option("--job-memory-mb", help="A job's address-space limit [MiB].", min=512)
+    ] = 8192,
 ) -> None:
     """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT; print
-    its URL with the token (every request but /health needs it)."""
+    its URL with the token (every request but /health needs it). Jobs compute in processes of
+    their own (--workers at once), never in the server's."""
     try:
         import uvicorn
 
         from baretether.web.app import LOOPBACK_HOSTS, create_app
         from baretether.web.auth import new_token
+        from baretether.web.worker import JobLimits
     except ImportError:
         fail("the web interface needs its extra: pip install 'baretether[web]'")
     if no_token and host not in LOOPBACK_HOSTS:
@@ -57,7 +68,11 @@ def serve(
     try:
         # Ctrl-C: uvicorn stops serving, then the app's shutdown cancels the jobs (running
         # deorbits keep what they computed) and waits for them
-        app_ = create_app(project, host=host, token=secret, max_queued=max_queued)
+        limits = JobLimits(timeout_s=job_timeout, memory_mb=job_memory_mb)
+        app_ = create_app(
+            project, host=host, token=secret, max_queued=max_queued, workers=workers,
+            limits=limits,
+        )  # fmt: skip
         uvicorn.run(app_, host=host, port=port, log_level="warning")
     except KeyboardInterrupt:  # a second Ctrl-C during that wait
         err.print("stopped")

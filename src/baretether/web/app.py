@@ -18,14 +18,12 @@ from concurrent.futures import ThreadPoolExecutor
 from contextlib import asynccontextmanager
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
 from baretether.errors import MissionError, Problem
 from baretether.io.results import ResultFileError, read_result
-
-if TYPE_CHECKING:
-    from baretether.mission.result import ProgressReport
+from baretether.web.worker import JobLimits, JobOutcome, run_job
 
 SECTIONS_OPTIMIZE = (
     "satellite",
@@ -146,25 +144,31 @@ class Jobs:
     """Background computations, their progress and their results.
 
     A job is ``queued`` until a worker takes it, then ``running``, then ``done``, ``failed`` or
-    ``cancelled``. Cancelling a queued job means it never runs; a running deorbit stops at its
-    next progress report (a chunk of the propagation: seconds) exactly as Ctrl-C stops the CLI's:
-    what it computed is written as a run marked interrupted. An optimization cannot be stopped
-    once running (it has no progress reports). :meth:`shutdown` cancels everything (the server's
-    Ctrl-C)."""
+    ``cancelled``. Each running job computes in a process of its own
+    (:func:`baretether.web.worker.run_job`, at most ``workers`` at once), never in the server's:
+    whatever a job does, the server keeps answering. Cancelling a queued job means it never
+    runs; a running deorbit stops at its next progress report (a chunk of the propagation:
+    seconds) exactly as Ctrl-C stops the CLI's: what it computed is written as a run marked
+    interrupted; an optimization, or a deorbit that does not stop in time, is terminated. A job
+    beyond ``limits`` (time, address space) ends as "failed: time limit" / "failed: memory
+    limit". :meth:`shutdown` cancels everything (the server's Ctrl-C)."""
 
     def __init__(
         self,
         project: Path,
-        workers: int = 2,
+        workers: int = 1,
         max_queued: int = MAX_QUEUED,
         kept_finished: int = KEPT_FINISHED,
+        limits: JobLimits | None = None,
     ):
         self.project = project
+        # threads that only wait for their job's process
         self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="baretether-job")
         self.state: dict[str, dict[str, Any]] = {}
         self.stop: dict[str, threading.Event] = {}
         self.lock = threading.Lock()
         self.max_queued, self.kept_finished = max_queued, kept_finished
+        self.limits = limits or JobLimits()
 
     def submit(self, kind: str, mission: Mission) -> str:
         """Queue a job; QueueFullError when ``max_queued`` jobs already wait (the run folders of
@@ -195,8 +199,7 @@ class Jobs:
             self.state[job].update(values)
 
     def cancel(self, job: str) -> dict[str, Any] | None:
-        """Ask a job to stop; its state afterwards (None: no such job). Raises ValueError for a
-        running optimization."""
+        """Ask a job to stop; its state afterwards (None: no such job)."""
         with self.lock:
             state = self.state.get(job)
             if state is None:
@@ -204,8 +207,6 @@ class Jobs:
             if state["status"] == "queued":
                 state["status"] = "cancelled"
             elif state["status"] == "running":
-                if state["kind"] == "optimize":
-                    raise ValueError("an optimization cannot be stopped once it runs")
                 state["status"] = "cancelling"
             self.stop[job].set()
             return dict(state)
@@ -227,39 +228,29 @@ class Jobs:
                 return  # cancelled while queued
             self.state[job]["status"] = "running"
         stop = self.stop[job]
-
-        def progress(report: ProgressReport) -> None:
-            if stop.is_set():
-                raise KeyboardInterrupt  # the propagators keep what they computed, as on Ctrl-C
-            self._update(job, days=report.days, fraction=report.fraction)
-
-        folder = None
+        folder = results.new_run_folder(self.project, "run" if kind == "deorbit" else "opt")
         try:
-            from baretether import api
-
-            # the same workflows and folder writer as the CLI's (baretether.api, io.runs)
-            if kind == "deorbit":
-                folder = results.new_run_folder(self.project, "run")
-                run = api.deorbit(
-                    mission, progress=progress, folder=folder, command="deorbit (web page)"
-                )
-                self._update(
-                    job,
-                    status="cancelled" if run.result.status == "interrupted" else "done",
-                    run=folder.name,
-                    result=results.jsonable(run.summary.record),
-                )
-            else:
-                folder = results.new_run_folder(self.project, "opt")
-                api.optimize(mission, folder=folder, command="optimize (web page)")
-                optimum = results.read_result(folder)[1]
-                self._update(job, status="done", run=folder.name, result=optimum)
-        except Exception as exc:  # reported to the page; the server keeps running
-            if folder is not None and not any(
-                (folder / name).exists() for name in ("summary.json", "optimum.json")
-            ):
-                shutil.rmtree(folder, ignore_errors=True)  # no run folder without results
-            self._update(job, status="failed", error=f"{type(exc).__name__}: {exc}")
+            outcome = run_job(
+                kind,
+                mission,
+                folder,
+                on_progress=lambda report: self._update(job, **report),
+                should_stop=stop.is_set,
+                limits=self.limits,
+            )
+        except Exception as exc:  # the process could not start: reported, the server runs on
+            outcome = JobOutcome("failed", error=f"{type(exc).__name__}: {exc}")
+        done = any((folder / name).exists() for name in ("summary.json", "optimum.json"))
+        if not done:
+            shutil.rmtree(folder, ignore_errors=True)  # no run folder without results
+        values: dict[str, Any] = {"status": outcome.status, "worker_pid": outcome.pid}
+        if outcome.error is not None:
+            values["error"] = outcome.error
+        if done:
+            values["run"] = folder.name
+        if outcome.result is not None:
+            values["result"] = outcome.result
+        self._update(job, **values)
 
     def get(self, job: str) -> dict[str, Any] | None:
         with self.lock:
@@ -334,7 +325,12 @@ def allowed_hosts(bound: str) -> list[str]:
 
 
 def create_app(  # noqa: C901 (its routes, each small)
-    project: Path, host: str = "127.0.0.1", token: str | None = None, max_queued: int = MAX_QUEUED
+    project: Path,
+    host: str = "127.0.0.1",
+    token: str | None = None,
+    max_queued: int = MAX_QUEUED,
+    workers: int = 1,
+    limits: JobLimits | None = None,
 ):
     """The FastAPI application serving the page and the JSON API for one project folder, bound
     to ``host`` (which sets the Host headers it answers); with ``token``, every request but
@@ -346,7 +342,7 @@ def create_app(  # noqa: C901 (its routes, each small)
 
     # no generated API docs: the page is the interface (and the schema would expose nothing more)
     project.mkdir(parents=True, exist_ok=True)
-    jobs = Jobs(project, max_queued=max_queued)
+    jobs = Jobs(project, workers=workers, max_queued=max_queued, limits=limits)
 
     @asynccontextmanager
     async def lifespan(_app):

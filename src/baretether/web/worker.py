@@ -1,0 +1,188 @@
+"""A web job in its own process: the server's process only answers HTTP (issue 31, item 2).
+
+:func:`run_job` starts one child process per job (``spawn``: the server has threads, a fork of
+it is not safe), sends it the mission and its run folder, and relays what the child reports
+through a pipe: progress, then the result or the failure. The child runs the same API
+workflows as the CLI (:func:`baretether.api.deorbit`, :func:`baretether.api.optimize`) under an
+address-space limit (``resource.RLIMIT_AS``). A stop request reaches a running deorbit at its
+next progress report, as Ctrl-C does in the CLI (what it computed is written as an interrupted
+run); a job that does not stop within :data:`STOP_GRACE_S` (an optimization has no progress
+reports), or that outlives its time limit, is terminated.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+JOB_TIMEOUT_S = 3600.0
+"""A job's default time limit (``serve --job-timeout``)."""
+JOB_MEMORY_MB = 8192
+"""A job's default address-space limit (``serve --job-memory-mb``): numba and the environment
+tables reserve ~2 GB of address space before a run allocates anything."""
+STOP_GRACE_S = 20.0
+"""How long a stopped deorbit may take to its next progress report before it is terminated."""
+POLL_S = 0.2
+
+
+@dataclass(frozen=True)
+class JobLimits:
+    """The bounds of one job's process: wall time [s] and address space [MiB]."""
+
+    timeout_s: float = JOB_TIMEOUT_S
+    memory_mb: int = JOB_MEMORY_MB
+
+
+@dataclass(frozen=True)
+class JobOutcome:
+    """How a job's process ended: ``status`` "done", "cancelled" or "failed", the result (the
+    deorbit's summary, the optimum) or the error, and the process id it ran in."""
+
+    status: str
+    result: dict[str, Any] | None = None
+    error: str | None = None
+    pid: int | None = None
+
+
+def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) -> None:
+    """The child: limit the address space, run the workflow, report on ``conn``."""
+    import os
+    import resource
+
+    try:
+        limit = int(memory_mb) * 2**20
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    except (ValueError, OSError):  # a hard limit below ours: keep the system's
+        pass
+
+    stopped = []  # a stop request received (a KeyboardInterrupt without one is a failure)
+
+    def progress(report: Any) -> None:
+        if conn.poll() and conn.recv() == "stop":
+            stopped.append(True)
+            raise KeyboardInterrupt  # the propagators keep what they computed, as on Ctrl-C
+        conn.send(("progress", {"days": report.days, "fraction": report.fraction}))
+
+    try:
+        from baretether import api
+        from baretether.io import results
+
+        if kind == "deorbit":
+            run = api.deorbit(
+                mission, progress=progress, folder=folder, command="deorbit (web page)"
+            )
+            status = "cancelled" if run.result.status == "interrupted" else "done"
+            conn.send((status, results.jsonable(run.summary.record)))
+        else:
+            api.optimize(mission, folder=folder, command="optimize (web page)")
+            conn.send(("done", results.read_result(folder)[1]))
+    except (Exception, KeyboardInterrupt) as exc:  # reported to the page
+        if isinstance(exc, KeyboardInterrupt) and stopped:
+            conn.send(("cancelled", None))
+        elif isinstance(exc, MemoryError) or _near_limit(int(memory_mb) * 2**20):
+            # an allocation refused shows as MemoryError, or as whatever the library that
+            # asked makes of it (OpenBLAS's threads, an ImportError)
+            conn.send(("failed", f"failed: memory limit ({memory_mb} MiB of address space; "
+                       f"{type(exc).__name__}: {exc})"))  # fmt: skip
+        else:
+            conn.send(("failed", f"{type(exc).__name__}: {exc}"))
+    finally:
+        conn.send(("pid", os.getpid()))
+        conn.close()
+
+
+def _near_limit(limit_bytes: int) -> bool:
+    """Whether this process's peak address space came within 10 % of ``limit_bytes`` (Linux's
+    /proc/self/status VmPeak; False where it cannot be read)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmPeak:"):
+                return int(line.split()[1]) * 1024 > 0.9 * limit_bytes
+    except (OSError, ValueError, IndexError):
+        pass
+    return False
+
+
+def run_job(
+    kind: str,
+    mission: Any,
+    folder: Path,
+    on_progress: Callable[[dict[str, float]], None],
+    should_stop: Callable[[], bool],
+    limits: JobLimits = JobLimits(),
+) -> JobOutcome:
+    """Run one job in a child process and wait for it (module doc); never raises for what the
+    job does."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    parent, child = ctx.Pipe()
+    proc = ctx.Process(
+        target=_job_main, args=(kind, mission, folder, child, limits.memory_mb), daemon=True
+    )
+    proc.start()
+    child.close()
+    grace = STOP_GRACE_S if kind == "deorbit" else 0.0  # an optimization has no progress
+    try:
+        outcome, pid = _relay(proc, parent, on_progress, should_stop, grace, limits.timeout_s)
+    finally:
+        proc.join(10.0)
+        if proc.is_alive():
+            proc.kill()
+            proc.join()
+        parent.close()
+    if outcome is None:
+        code = proc.exitcode
+        # numba's LLVM aborts (SIGABRT) when an allocation fails; the kernel's OOM killer kills
+        why = f" (over its {limits.memory_mb} MiB memory limit?)" if code in (-6, -9) else ""
+        return JobOutcome("failed", error=f"failed: the job's process ended with exit code "
+                          f"{code}{why}", pid=pid)  # fmt: skip
+    status, value = outcome
+    if status == "failed":
+        return JobOutcome("failed", error=str(value), pid=pid)
+    return JobOutcome(status, result=value if isinstance(value, dict) else None, pid=pid)
+
+
+def _relay(
+    proc: Any,
+    conn: Any,
+    on_progress: Callable[[dict[str, float]], None],
+    should_stop: Callable[[], bool],
+    grace_s: float,
+    timeout_s: float,
+) -> tuple[tuple[str, Any] | None, int | None]:
+    """Relay the child's messages until it has reported its end, died, been stopped or run out
+    of time (terminated then): (its outcome or None, its pid)."""
+    start = time.monotonic()
+    stop_sent: float | None = None
+    outcome: tuple[str, Any] | None = None
+    while True:
+        if conn.poll(POLL_S):
+            try:
+                message, value = conn.recv()
+            except (EOFError, OSError):
+                return outcome, proc.pid
+            if message == "progress":
+                on_progress(value)
+            elif message == "pid":
+                return outcome, value
+            else:
+                outcome = (message, value)
+            continue
+        if not proc.is_alive():
+            return outcome, proc.pid
+        now = time.monotonic()
+        if stop_sent is None and should_stop():
+            stop_sent = now
+            with contextlib.suppress(BrokenPipeError, OSError):
+                conn.send("stop")
+        if outcome is None and stop_sent is not None and now - stop_sent > grace_s:
+            proc.terminate()
+            return ("cancelled", None), proc.pid
+        if outcome is None and now - start > timeout_s:
+            proc.terminate()
+            return ("failed", f"failed: time limit ({timeout_s:g} s)"), proc.pid
