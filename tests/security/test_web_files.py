@@ -114,6 +114,11 @@ def test_symlinks_in_the_project_are_not_followed(setup, tmp_path: Path) -> None
     for path in ("/api/runs/run_0001", "/api/runs/run_0002/file/summary.json"):
         reply = client.get(path)
         assert reply.status_code == 404 and SECRET not in reply.text
+    # issue 31, item 4: the report route reads nothing through a link and writes nothing
+    before = sorted(p.name for p in real.iterdir())
+    reply = client.get("/api/runs/run_0002/file/report.html")
+    assert reply.status_code == 404 and SECRET not in reply.text
+    assert sorted(p.name for p in real.iterdir()) == before
 
 
 def test_request_limits(setup) -> None:

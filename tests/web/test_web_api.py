@@ -79,7 +79,7 @@ def test_validation_names_the_field(client: TestClient) -> None:
     assert "> 0" in result["problems"][0]["message"]
 
 
-def test_job_runs_and_reopens(client: TestClient) -> None:
+def test_job_runs_and_reopens(client: TestClient, tmp_path: Path) -> None:
     mission = client.get("/api/example").json()
     mission["numerics"].update(integrator="circular")
     job = client.post("/api/jobs", json={"kind": "deorbit", "mission": mission}).json()["job"]
@@ -94,6 +94,12 @@ def test_job_runs_and_reopens(client: TestClient) -> None:
     figure = client.get(f"/api/runs/{state['run']}/plot/electrical").json()
     assert figure["data"] and "layout" in figure
     assert client.get(f"/api/runs/{state['run']}/file/history.csv").status_code == 200
+    # the report of a folder without one is made in memory: a GET writes nothing (issue 31)
+    folder = tmp_path / "project" / state["run"]
+    before = sorted(p.name for p in folder.iterdir())
+    report = client.get(f"/api/runs/{state['run']}/file/report.html")
+    assert report.status_code == 200 and "deorbit_time_days" in report.text
+    assert sorted(p.name for p in folder.iterdir()) == before
     toml = client.post("/api/toml", json=mission)
     assert toml.status_code == 200 and "[tether]" in toml.text
 

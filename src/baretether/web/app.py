@@ -487,12 +487,17 @@ def create_app(  # noqa: C901 (its routes, each small)
     def download(name: str, file: str):
         folder = _folder(project, name)
         if file == "report.html" and not (folder / file).exists():
-            from baretether.io.report import write_report
+            # a GET writes nothing into the project: the page of what the folder holds (its
+            # own figures, no link followed), made in memory (`baretether report` writes one)
+            from baretether.io.report import html_report
 
+            figures = [p for p in sorted(folder.glob("*.png")) if _inside(project, p, True)]
             try:
-                write_report(folder)
+                page = html_report(folder, figures)
             except ResultFileError:
                 raise HTTPException(404, f"{name} has no result to report") from None
+            disposition = f'attachment; filename="{name}_report.html"'
+            return HTMLResponse(page, headers={"Content-Disposition": disposition})
         if file not in DOWNLOADS or not _inside(project, folder / file, regular_file=True):
             raise HTTPException(404, f"{file} is not in {name}")
         return FileResponse(folder / file, filename=f"{name}_{file}")
