@@ -127,6 +127,12 @@ def test_cli_optimize_then_deorbit(tmp_path) -> None:
     assert optimum["target_cut_probability"] == 0.02 and optimum["optimal_L_over_h23"] > 0
     for name in ("designs.csv", "design_pi.png", "design_mass_time.svg", "design_diagram.png"):
         assert (tmp_path / "p" / "opt_0001" / name).exists()
+    # issue 30, item 4: every row of `show` has its unit; Π·t is in days, not a percentage
+    shown = runner.invoke(app, ["show", str(tmp_path / "p" / "opt_0001")], terminal_width=120)
+    rows = {line.split("│")[0].strip(): line.split("│")[-1].strip()
+            for line in shown.output.splitlines() if "│" in line}  # fmt: skip
+    assert rows["min Pi: mass ratio x time"] == "days" and rows["min Pi: width"] == "cm"
+    assert rows["min Pi: thickness"] == "µm" and rows["optimal L over h23"] == "m^(1/3)"
     run = json.loads((tmp_path / "p" / "run_0001" / "summary.json").read_text())
     chosen = mission_from_toml((tmp_path / "p" / "run_0001" / "mission.toml").read_text())
     assert chosen.tether.width_cm == pytest.approx(optimum["width_cm"])

@@ -61,6 +61,13 @@ def test_dromo_ends_on_the_final_perigee() -> None:
         result = run_deorbit(mission)
         assert result.status == "final-altitude"
         assert result.columns["perigee_altitude_km"][-1] == pytest.approx(725.0, abs=1.5e-3)
+    # issue 30, item 4: the input's target and what was reached, named apart in the summary
+    summary = deorbit_summary(mission, result)
+    assert summary["target_perigee_altitude_km"] == 725.0
+    assert summary["final_perigee_altitude_km"] == pytest.approx(725.0, abs=1.5e-3)
+    assert summary["final_mean_altitude_km"] == pytest.approx(
+        result.columns["semi_major_axis_km"][-1] - EARTH_RADIUS_M / 1e3, abs=1e-9
+    )
 
 
 def _low(apogee_km: float, final_km: float, *numerics: str) -> float:

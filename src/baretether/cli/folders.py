@@ -129,6 +129,10 @@ UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
 )  # fmt: skip
 """Key suffixes and the units they name (the summaries' naming rule: unit in the name)."""
 UNIT_SUFFIXES = tuple(sorted(UNIT_SUFFIXES, key=lambda pair: -len(pair[0])))  # "_1_s" before "_s"
+UNIT_SUFFIXES += (("_cm", "cm"), ("_um", "µm"))
+KEY_UNITS = {"L_over_h23": "m^(1/3)", "s_cube_root": "m^(1/3)", "mass_ratio_x_time": "days"}
+"""Keys whose whole name implies their unit (the optimization's: L/h^(2/3), (L³/h²)^(1/3), and
+Π·t = m_c/M_s × t_d in days, not a fraction)."""
 FRACTION_WORDS = ("probability", "ratio", "fraction")
 """Keys holding a fraction, shown as a percentage."""
 
@@ -147,7 +151,8 @@ def _value_and_unit(key: str, value: object) -> tuple[str, str]:
         return str(value), ""
     if isinstance(value, int):
         return str(value), ""
-    unit = next((u for suffix, u in UNIT_SUFFIXES if key.endswith(suffix)), "")
+    named = next((u for name, u in KEY_UNITS.items() if key.endswith(name)), "")
+    unit = named or next((u for suf, u in UNIT_SUFFIXES if key.endswith(suf)), "")
     if not unit and any(word in key for word in FRACTION_WORDS) and isinstance(value, float):
         return f"{100 * value:.4g}", "%"
     return (f"{value:.6g}" if isinstance(value, float) else str(value)), unit
@@ -160,8 +165,9 @@ def plot(
         str | None,
         typer.Option(
             "--type",
-            help="elements, orbit, environment, electrical, power, mass or stability (default: "
-            "all); a scan or Monte Carlo folder gets its own figures.",
+            help="elements, orbit, environment, electrical, power, mass, stability or "
+            "libration (a rigid tether's; default: all the run has); a scan or Monte Carlo "
+            "folder gets its own figures.",
         ),
     ] = None,
     out: Annotated[Path | None, typer.Option("--out", help="Folder for the figures.")] = None,

@@ -61,6 +61,13 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "raan_change_deg": angle_change("raan_deg"),
         "arg_perigee_change_deg": angle_change("arg_perigee_deg"),
         "final_altitude_km": float(c["altitude_km"][last]),
+        # the input's stop and what was reached, named apart (the history's last row); a
+        # reboost's target is a mean altitude (orbit.target_altitude_km)
+        "target_perigee_altitude_km": mission.orbit.final_altitude_km
+        if mission.orbit.target_altitude_km is None
+        else None,
+        "final_perigee_altitude_km": float(c["perigee_altitude_km"][last]),
+        "final_mean_altitude_km": float(c["semi_major_axis_km"][last] - EARTH_RADIUS_M / 1e3),
         "points": int(len(c["time_s"])),
         "notes": list(result.notes),
         "warnings": list(result.warnings),
