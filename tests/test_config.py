@@ -7,6 +7,7 @@ issue's list of cross-field rules.
 from __future__ import annotations
 
 import math
+import tomllib
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -193,6 +194,20 @@ def test_round_trip(name: str) -> None:
     again = mission_from_toml(mission_to_toml(m))
     assert again == m
     assert mission_to_toml(again) == mission_to_toml(m)
+
+
+def test_resolved_toml_names_every_key(manual_toml: str) -> None:
+    """Issue 30, item 4: `validate --toml` writes every key: a value, or (TOML has no null; some
+    defaults follow the integrator) a comment saying why it is not written and what it means."""
+    from baretether.config import Mission
+
+    text = mission_to_toml(mission_from_toml(manual_toml))
+    written = tomllib.loads(text)
+    for section, info in Mission.model_fields.items():
+        for name in info.annotation.model_fields:
+            assert name in written.get(section, {}) or f"# {section}.{name} (" in text, name
+    assert "# satellite.frontal_area_m2 (unset): " in text
+    assert "# numerics.step (0.4: the integrator's default)" in text
 
 
 def test_round_trip_with_numeric_solar_and_custom_fields(manual_toml: str) -> None:

@@ -149,7 +149,8 @@ def test_jobs_queue_cancel_and_stop_with_the_server(tmp_path: Path) -> None:
         first, second = (client.post("/api/jobs", json=body).json()["job"] for _ in "12")
         assert client.get(f"/api/jobs/{second}").json()["status"] == "queued"
         assert client.post(f"/api/jobs/{second}/cancel").json()["status"] == "cancelled"
-        _wait(client, first, lambda s: s["status"] == "running" and s["days"] > 0.0)
+        running = _wait(client, first, lambda s: s["status"] == "running" and s["days"] > 0.0)
+        assert running["stage"] and running["started"] > 0  # the page names what it does
         assert client.post(f"/api/jobs/{first}/cancel").json()["status"] == "cancelling"
         state = _wait(client, first, lambda s: s["status"] not in ("running", "cancelling"))
         assert state["status"] == "cancelled" and state["result"]["status"] == "interrupted"

@@ -56,7 +56,7 @@ class Numerics(Section):
     )
     save_every: int = field(
         DEFAULT_SAVE_EVERY["dromo"],
-        doc="Save one point every N steps (default 5 for dromo, 1 otherwise)",
+        doc="Save one point every N steps (default 1: every step)",
         ge=1,
         le=1_000_000,
     )

@@ -169,9 +169,39 @@ def mission_to_dict(mission: Mission) -> dict[str, Any]:
 
 
 def mission_to_toml(mission: Mission) -> str:
-    """The resolved mission as a TOML document that loads back to an equal mission."""
+    """The resolved mission as a TOML document that loads back to an equal mission; the keys it
+    cannot write (unset, their default a rule: TOML has no null; or following the integrator)
+    are listed at its end as comments, with what they mean."""
     header = "# baretether mission, resolved\n\n"
-    return header + tomli_w.dumps(mission_to_dict(mission))
+    return header + tomli_w.dumps(mission_to_dict(mission)) + _unwritten_keys(mission)
+
+
+def _unwritten_keys(mission: Mission) -> str:
+    """Comment lines for the keys :func:`mission_to_dict` leaves out, so that the document names
+    every key of the schema."""
+    lines = []
+    data = mission_to_dict(mission)
+    for section in type(mission).model_fields:
+        model = getattr(mission, section)
+        if not hasattr(type(model), "model_fields"):
+            continue
+        for name, field in type(model).model_fields.items():
+            if name in data.get(section, {}):
+                continue
+            value = getattr(model, name)
+            if section == "orbit" and mission.orbit.start_source is not None:
+                continue  # the elements come from the TLE, OMM or state vector
+            if value is None:
+                shown = "unset"
+            elif name in INTEGRATOR_DEFAULTS:
+                shown = f"{value!r}: the integrator's default"
+            else:
+                shown = f"{value!r}: not used by this mission"
+            doc = " ".join((field.description or "").split())
+            lines.append(f"# {section}.{name} ({shown}): {doc}")
+    if not lines:
+        return ""
+    return "\n# keys not written above (their defaults follow a rule):\n" + "\n".join(lines) + "\n"
 
 
 def _deep_copy(data: Mapping[str, Any]) -> dict[str, Any]:

@@ -374,7 +374,7 @@ class AveragedStops(NamedTuple):
     cut_threshold: float = math.inf
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # long: other threads run meanwhile
 def integrate(
     t: float,
     y: np.ndarray,

@@ -449,7 +449,7 @@ class StopRules(NamedTuple):
     inclination_tolerance_rad: float
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # long: other threads run meanwhile
 def propagate(
     sigma: float,
     y: np.ndarray,

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import shutil
 import threading
+import time
 import uuid
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import asynccontextmanager
@@ -226,7 +227,7 @@ class Jobs:
         with self.lock:
             if self.stop[job].is_set():
                 return  # cancelled while queued
-            self.state[job]["status"] = "running"
+            self.state[job].update(status="running", started=time.time())
         stop = self.stop[job]
         folder = results.new_run_folder(self.project, "run" if kind == "deorbit" else "opt")
         try:

@@ -49,7 +49,8 @@ class JobOutcome:
 
 
 def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) -> None:
-    """The child: limit the address space, run the workflow, report on ``conn``."""
+    """The child: limit the address space, run the workflow, report on ``conn`` (its progress
+and the one-off steps it takes: compiling, building a cache)."""
     import os
     import resource
 
@@ -69,8 +70,14 @@ def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) 
 
     try:
         from baretether import api
+        from baretether.cache import kernels_compiled, set_reporter
         from baretether.io import results
 
+        # the one-off steps, named on the page while they run (issue 30, item 1)
+        set_reporter(lambda message: conn.send(("stage", {"stage": message})))
+        if not kernels_compiled():
+            conn.send(("stage", {"stage": "compiling the kernels (once per version, ~1 min)"}))
+        conn.send(("stage", {"stage": f"starting the {kind}"}))
         if kind == "deorbit":
             run = api.deorbit(
                 mission, progress=progress, folder=folder, command="deorbit (web page)"
@@ -166,7 +173,7 @@ def _relay(
                 message, value = conn.recv()
             except (EOFError, OSError):
                 return outcome, proc.pid
-            if message == "progress":
+            if message in ("progress", "stage"):
                 on_progress(value)
             elif message == "pid":
                 return outcome, value
