@@ -127,6 +127,15 @@ def test_the_queue_is_bounded_and_finished_records_pruned(tmp_path: Path, monkey
     assert web.post("/api/jobs", json=body, headers=auth).status_code == 200
     full = web.post("/api/jobs", json=body, headers=auth)
     assert full.status_code == 429 and "at most 1" in full.json()["detail"]
+    # a disk budget for the project's runs: past it, no new job (the runs are not touched)
+    small = create_app(tmp_path / "small", token=TOKEN, budget_mb=0.001)
+    monkeypatch.setattr(small.state.jobs.pool, "submit", lambda *a, **k: None)
+    (tmp_path / "small" / "run_0001").mkdir()
+    (tmp_path / "small" / "run_0001" / "history.csv").write_bytes(b"0" * 2000)
+    client = TestClient(small, base_url="http://127.0.0.1")
+    over = client.post("/api/jobs", json=body, headers=auth)
+    assert over.status_code == 429 and "at most 0.001 MB" in over.json()["detail"]
+    assert (tmp_path / "small" / "run_0001" / "history.csv").exists()
 
 
 def test_a_busy_worker_does_not_slow_the_server(tmp_path: Path) -> None:

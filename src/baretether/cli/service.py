@@ -42,6 +42,10 @@ def serve(
     job_memory_mb: Annotated[
         int, typer.Option("--job-memory-mb", help="A job's address-space limit [MiB].", min=512)
     ] = 8192,
+    max_project_mb: Annotated[
+        float,
+        typer.Option("--max-project-mb", help="No new job past this project size [MB].", min=1),
+    ] = 4096.0,
 ) -> None:
     """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT; print
     its URL with the token (every request but /health needs it). Jobs compute in processes of
@@ -71,7 +75,7 @@ def serve(
         limits = JobLimits(timeout_s=job_timeout, memory_mb=job_memory_mb)
         app_ = create_app(
             project, host=host, token=secret, max_queued=max_queued, workers=workers,
-            limits=limits,
+            limits=limits, budget_mb=max_project_mb,
         )  # fmt: skip
         uvicorn.run(app_, host=host, port=port, log_level="warning")
     except KeyboardInterrupt:  # a second Ctrl-C during that wait

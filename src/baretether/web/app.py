@@ -134,11 +134,25 @@ MAX_QUEUED = 20
 """Jobs that may wait at once (``serve --max-queued``); one more gets a 429."""
 KEPT_FINISHED = 100
 """Finished jobs whose records the server keeps (their run folders stay in the project)."""
+PROJECT_BUDGET_MB = 4096
+"""A new job is refused (429) while the project folder holds more than this (``serve
+--max-project-mb``): a DROMO history is ~16 MB, so a client cannot fill the disk."""
+
+
+def folder_megabytes(folder: Path) -> float:
+    """The size of the regular files under ``folder`` [MB] (links not followed)."""
+    total = 0
+    for path in folder.rglob("*"):
+        if path.is_file() and not path.is_symlink():
+            total += path.stat().st_size
+    return total / 1e6
+
+
 FINISHED = ("done", "failed", "cancelled")
 
 
 class QueueFullError(RuntimeError):
-    """Too many jobs wait: the message says how many and the limit."""
+    """Too many jobs wait, or the project is full: the message says how many and the limit."""
 
 
 class Jobs:
@@ -161,8 +175,10 @@ class Jobs:
         max_queued: int = MAX_QUEUED,
         kept_finished: int = KEPT_FINISHED,
         limits: JobLimits | None = None,
+        budget_mb: float = PROJECT_BUDGET_MB,
     ):
         self.project = project
+        self.budget_mb = budget_mb
         # threads that only wait for their job's process
         self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="baretether-job")
         self.state: dict[str, dict[str, Any]] = {}
@@ -175,6 +191,12 @@ class Jobs:
         """Queue a job; QueueFullError when ``max_queued`` jobs already wait (the run folders of
         finished jobs are never touched: only their records here are pruned)."""
         job = uuid.uuid4().hex[:12]
+        used = folder_megabytes(self.project)
+        if used > self.budget_mb:
+            raise QueueFullError(
+                f"the project holds {used:.0f} MB of runs (at most {self.budget_mb:g} MB): "
+                "delete old runs or give serve a larger --max-project-mb"
+            )
         with self.lock:
             waiting = sum(1 for st in self.state.values() if st["status"] == "queued")
             if waiting >= self.max_queued:
@@ -332,6 +354,7 @@ def create_app(  # noqa: C901 (its routes, each small)
     max_queued: int = MAX_QUEUED,
     workers: int = 1,
     limits: JobLimits | None = None,
+    budget_mb: float = PROJECT_BUDGET_MB,
 ):
     """The FastAPI application serving the page and the JSON API for one project folder, bound
     to ``host`` (which sets the Host headers it answers); with ``token``, every request but
@@ -343,7 +366,7 @@ def create_app(  # noqa: C901 (its routes, each small)
 
     # no generated API docs: the page is the interface (and the schema would expose nothing more)
     project.mkdir(parents=True, exist_ok=True)
-    jobs = Jobs(project, workers=workers, max_queued=max_queued, limits=limits)
+    jobs = Jobs(project, workers=workers, max_queued=max_queued, limits=limits, budget_mb=budget_mb)
 
     @asynccontextmanager
     async def lifespan(_app):

@@ -50,7 +50,7 @@ class JobOutcome:
 
 def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) -> None:
     """The child: limit the address space, run the workflow, report on ``conn`` (its progress
-and the one-off steps it takes: compiling, building a cache)."""
+    and the one-off steps it takes: compiling, building a cache)."""
     import os
     import resource
 
