@@ -339,3 +339,17 @@ def test_cli_years_sets_the_time_limit(tmp_path: Path) -> None:
     assert summary["status"] == "time-limit"
     assert summary["deorbit_time_days"] == pytest.approx(3.6525, abs=0.01)
     assert "5-year rule" in result.output and "undecided" in result.output
+
+
+def test_growth_rate_is_the_same_quantity_in_both_integrators(circular_runs) -> None:
+    """Issue 27, item 4: Γ (manual eq. 64) from ε_i's mean over the orbits and the day, in DROMO
+    (a running mean over one day) as in the averaged model (its own average): the largest and the
+    mean Γ agree within 10 % (they differed 35× when DROMO cubed its instantaneous ε_i)."""
+    dromo, circular, mission = circular_runs
+    a = deorbit_summary(mission, dromo)["stability"]
+    b = deorbit_summary(mission, circular)["stability"]
+    for key in ("max_orbit_mean_growth_rate_1_s", "mean_orbit_mean_growth_rate_1_s"):
+        assert a[key] == pytest.approx(b[key], rel=0.1), key
+    assert a["max_abs_orbit_mean_epsilon_i"] == pytest.approx(
+        b["max_abs_orbit_mean_epsilon_i"], rel=0.05
+    )

@@ -315,11 +315,13 @@ def stability_columns(
     :func:`baretether.mission.deorbit.run_deorbit`). Reads the result, changes nothing.
 
     ε_i takes the current as the force's, |I_av| L (for a bare tape I* i_av L; it includes the
-    emitter's duty and the contactor). Γ ~ ε̄³ n cos i sin² i is a growth rate over orbits
+    emitter's duty and the contactor). Γ ~ ε̄³ n cos i sin² i is a growth rate over many orbits
     (Peláez et al. 2000: the libration is pumped by the orbit-periodic torque), so ε̄ is ε_i's
-    mean over one orbit: a DROMO history's running mean over the orbital period, the averaged
-    model's own column (already an orbit mean). Cubing DROMO's instantaneous ε_i instead, and
-    taking its largest value, gave a Γ 35× the averaged model's on the manual's example."""
+    mean over the orbits: the averaged model's own column (its average over the orbit and a day
+    of Earth rotation), and for a DROMO history the same average, a running mean over one day.
+    Cubing DROMO's instantaneous ε_i instead, and taking its largest value, gave a Γ 35× the
+    averaged model's on the manual's example; a one-orbit window still 4× (the tilted field's
+    daily cycle)."""
     c = result.columns
     budget = budget or budget_for(mission, result)
     dist = _mass_distribution(mission, budget)
@@ -334,7 +336,7 @@ def stability_columns(
         dipole_moment_T_m3(mission.start),
     )
     if result.integrator == "dromo":
-        eps_orbit = orbit_mean(c["time_s"], eps, 2.0 * np.pi * np.sqrt(a**3 / MU_EARTH_M3_S2))
+        eps_orbit = orbit_mean(c["time_s"], eps, np.full_like(a, SECONDS_PER_DAY))
     else:
         eps_orbit = eps
     inc = np.radians(c["inclination_deg"])
@@ -348,15 +350,18 @@ def stability_columns(
 
 
 def orbit_mean(t: np.ndarray, x: np.ndarray, period: np.ndarray) -> np.ndarray:
-    """The time mean of x over the orbital period centred on each row (trapezoid rule on the
-    rows; the window shortened at the history's ends)."""
+    """The time mean of x over the window ``period`` [s] centred on each row (trapezoid rule on
+    the rows); near the history's ends the window keeps its length and is shifted inside (a
+    shortened one would weigh the first and last orbits alone); a history shorter than the
+    window gets its whole mean."""
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
     if t.size < 2:
         return x.copy()
     area = np.concatenate([[0.0], np.cumsum(0.5 * (x[1:] + x[:-1]) * np.diff(t))])
-    lo = np.maximum(t - 0.5 * period, t[0])
-    hi = np.minimum(t + 0.5 * period, t[-1])
+    width = np.minimum(np.broadcast_to(period, t.shape), t[-1] - t[0])
+    lo = np.clip(t - 0.5 * width, t[0], t[-1] - width)
+    hi = lo + width
     span = hi - lo
     mean = (np.interp(hi, t, area) - np.interp(lo, t, area)) / np.where(span > 0, span, 1.0)
     return np.where(span > 0, mean, x)
