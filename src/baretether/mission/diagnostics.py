@@ -83,7 +83,12 @@ DIAGNOSTICS: tuple[Diagnostic, ...] = (
     Diagnostic("supply_power_W", "W", "power drawn from the power supply"),
     Diagnostic("harvested_power_W", "W", "power delivered to the satellite by the element"),
     Diagnostic("sunlit", "1", "1 in sunlight, 0 in the Earth's shadow (NaN: not computed)"),
-    Diagnostic("emitter_on", "1", "the emitter's allowed fraction of full current (schedule)"),
+    Diagnostic(
+        "emitter_on",
+        "1",
+        "the emitter's allowed fraction of full current (its schedule, times the attitude "
+        "control's contactor)",
+    ),
     Diagnostic(
         "current_on_fraction",
         "1",
