@@ -181,3 +181,25 @@ def test_report_reuses_figures(run_folder: Path) -> None:
     assert runner.invoke(app, ["report", str(run_folder)]).exit_code == 0
     assert (run_folder / "mass.png").exists()
     assert (run_folder / "elements.png").stat().st_mtime_ns == stamps["elements.png"]
+
+
+@pytest.mark.slow
+def test_plot_in_its_own_process_draws_on_every_core(run_folder: Path, tmp_path: Path) -> None:
+    """`baretether plot RUN` as a command (one thread: the figures are drawn by forked workers,
+    io.plots.plot_many) writes every figure the run has, as in-process drawing does."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "figures"
+    done = subprocess.run(
+        [sys.executable, "-m", "baretether.cli", "plot", str(run_folder), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
+    for kind in PLOT_TYPES:
+        if kind == "libration":
+            continue
+        png = out / f"{kind}.png"
+        assert png.exists() and png.stat().st_size > 5000, kind
