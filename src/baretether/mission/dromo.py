@@ -247,24 +247,28 @@ def _attitude_rates(
 ) -> None:
     """du/dσ and dω/dσ of the rod (module doc) into ``dy``: gravity gradient and the Lorentz
     torque of the current's first moment about G (``diag``, filled by the force kernel)."""
+    torque = np.empty(4)
+    _sample_torque(diag, torque)
     u = y[Y_U : Y_U + 3]
-    b = np.empty(3)
-    b[0] = diag[DIAG.B_x_nT] * 1e-9
-    b[1] = diag[DIAG.B_y_nT] * 1e-9
-    b[2] = diag[DIAG.B_z_nT] * 1e-9
-    moment = diag[DIAG.current_moment_A_m2]
-    if not math.isfinite(b[0]):  # no field computed (no Lorentz force): gravity gradient only
-        b[:] = 0.0
-        moment = 0.0
-    gx, gy, gz = angular_acceleration(r, u, b, moment, inertia)
-    wx, wy, wz = y[Y_W], y[Y_W + 1], y[Y_W + 2]
-    dy[Y_U] = dtau * (wy * u[2] - wz * u[1])
-    dy[Y_U + 1] = dtau * (wz * u[0] - wx * u[2])
-    dy[Y_U + 2] = dtau * (wx * u[1] - wy * u[0])
+    g = angular_acceleration(r, u, torque[:3], torque[3], inertia)
+    rates = _rod_rates(u, y[Y_W : Y_W + 3], g, dtau, omega_c)
+    for i in range(6):
+        dy[Y_U + i] = rates[i]
+
+
+@njit(cache=True)
+def _rod_rates(u: np.ndarray, w: np.ndarray, g: tuple, dtau: float, omega_c: float):
+    """(du/dσ, dω/dσ) as six scalars: du/dt = ω × u and dω/dt = g [rad/s²], ω in units of ω_c
+    (module doc)."""
     k = dtau / (omega_c * omega_c)
-    dy[Y_W] = k * gx
-    dy[Y_W + 1] = k * gy
-    dy[Y_W + 2] = k * gz
+    return (
+        dtau * (w[1] * u[2] - w[2] * u[1]),
+        dtau * (w[2] * u[0] - w[0] * u[2]),
+        dtau * (w[0] * u[1] - w[1] * u[0]),
+        k * g[0],
+        k * g[1],
+        k * g[2],
+    )
 
 
 ATTITUDE_SUBSTEPS = 8
@@ -371,14 +375,10 @@ def _attitude_substeps(
                 a = 0.5 * dh if st < 3 else dh
                 for i in range(6):
                     tmp[i] = att[i] + a * k[st - 1, i]
-            gx, gy, gz = angular_acceleration(r, tmp[:3], b, moment, inertia)
-            k[st, 0] = dtau * (tmp[4] * tmp[2] - tmp[5] * tmp[1])
-            k[st, 1] = dtau * (tmp[5] * tmp[0] - tmp[3] * tmp[2])
-            k[st, 2] = dtau * (tmp[3] * tmp[1] - tmp[4] * tmp[0])
-            scale = dtau / (omega_c * omega_c)
-            k[st, 3] = scale * gx
-            k[st, 4] = scale * gy
-            k[st, 5] = scale * gz
+            g = angular_acceleration(r, tmp[:3], b, moment, inertia)
+            rates = _rod_rates(tmp[:3], tmp[3:], g, dtau, omega_c)
+            for i in range(6):
+                k[st, i] = rates[i]
         for i in range(6):
             att[i] += dh / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
     out[Y_U : Y_U + 3] = att[:3]
