@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import baretether as bt
@@ -130,3 +131,29 @@ def test_scan_and_montecarlo_from_python(tmp_path: Path) -> None:
     sample = bt.montecarlo(text, 2, [*SHORT, "numerics.max_days=10.0"], project=tmp_path)
     assert sample.folder.name == "mc_0001" and len(sample.table) == 2
     assert sample.summary["probability_deorbit_within_5_years"] == 0.0  # time-limited cases
+
+
+def test_stages_name_the_one_off_steps(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 30, item 1: the API's ``stages`` callback hears every one-off step (the first
+    compilation, a cache table's build, the figures) and the reporter it replaced is back
+    afterwards."""
+    from baretether import cache
+
+    heard: list[str] = []
+    monkeypatch.setattr(cache, "kernels_compiled", lambda: False)  # as on a first run
+    bt.deorbit(
+        bt.example("betsma_manual"),
+        [*SHORT, "numerics.max_days=2.0"],
+        folder=tmp_path / "run",
+        figures=["mass"],
+        stages=heard.append,
+    )
+    assert heard[0] == bt.api.COMPILING
+    assert "drawing the run's figures: mass" in heard
+    # a cache table's build, relayed while the block runs, and nothing after it
+    monkeypatch.setenv("BARETETHER_CACHE", str(tmp_path / "cache"))
+    before = cache.set_reporter(None)
+    with bt.api.announced(heard.append):
+        cache.cached_arrays("stage-test", {"n": 1}, lambda: {"x": np.zeros(3)}, label="test")
+    assert heard[-1] == "building the test cache (once)"
+    assert cache.set_reporter(before) is None

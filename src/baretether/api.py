@@ -21,8 +21,9 @@ those of the column and key names (SI inside; ``_km``, ``_deg``, ``_days`` where
 from __future__ import annotations
 
 import shutil
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Executor
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -48,6 +49,7 @@ __all__ = [
     "BatchRun",
     "DeorbitRun",
     "DesignRun",
+    "Stages",
     "deorbit",
     "example",
     "load_mission",
@@ -55,6 +57,34 @@ __all__ = [
     "optimize",
     "scan",
 ]
+
+
+Stages = Callable[[str], None]
+"""Called with the name of each one-off step as it starts: the kernels' first compilation, a
+cache table's build ("building the ionosphere table ..."), the figures. Such a step runs from
+about a second (the figures) to a minute (the first compilation, a new environment table);
+the runs' own ``progress`` reports cover the rest (issue 30, item 1)."""
+
+COMPILING = "compiling the propagation kernels (once per version, ~1 min)"
+
+
+@contextmanager
+def announced(stages: Stages | None) -> Iterator[None]:
+    """Send the block's one-off steps to ``stages`` (the cache's reporter, ``baretether.cache``,
+    installed for the block; the first compilation named first). ``None``: whatever reporter
+    is installed stays."""
+    if stages is None:
+        yield
+        return
+    from baretether.cache import kernels_compiled, set_reporter
+
+    previous = set_reporter(stages)
+    try:
+        if not kernels_compiled():
+            stages(COMPILING)
+        yield
+    finally:
+        set_reporter(previous)
 
 
 def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) -> Mission:
@@ -188,6 +218,7 @@ def deorbit(
     natural: bool = False,
     alone: bool = False,
     command: str = "deorbit (Python API)",
+    stages: Stages | None = None,
 ) -> DeorbitRun:
     """Simulate the deorbit with the mission's integrator.
 
@@ -199,42 +230,44 @@ def deorbit(
     decay is the run; its summary says so in ``run``). Ctrl-C stops the run and returns what
     was computed
     (status "interrupted"); a Ctrl-C while the results are written waits until they are on disk.
+    ``stages`` receives the name of each one-off step (:data:`Stages`).
     """
     from baretether.io.runs import deorbit_record, start_run_folder, write_deorbit_results
     from baretether.mission.deorbit import run_deorbit, run_natural
     from baretether.mission.summary import DeorbitSummary, natural_summary
 
-    m = load_mission(source, overrides)
-    out = Path(folder) if folder is not None else None
-    if out is not None:
-        start_run_folder(out, m, command)
-    if natural and alone:
-        raise ValueError(
-            "natural (a comparison) and alone (the natural decay only) exclude each other"
-        )
-    if alone:
-        result = run_natural(m, progress=progress)
-        result.notes.insert(0, ALONE_NOTE)
-    else:
-        result = run_deorbit(m, progress=progress)
-    natural_result = None
-    if natural and result.status != "interrupted":
-        natural_result = run_natural(m, progress=progress and _relabelled(progress))
-    with deferred_interrupts() as late:
-        record = deorbit_record(m, result)
-        record["run"] = "natural decay" if alone else "deorbit"
-        if alone:  # no tether flies: nothing to cut, the satellite's own collision ledger
-            from baretether.mission.summary import collision_ledger
-
-            record["cut_probability"] = 0.0
-            record["collisions"] = collision_ledger(m, result, tethered=False)
-        if natural_result is not None:
-            record["natural_decay"] = natural_summary(m, natural_result)
+    with announced(stages):
+        m = load_mission(source, overrides)
+        out = Path(folder) if folder is not None else None
         if out is not None:
-            write_deorbit_results(out, m, result, figures, record)
-            _log_outcome(out, result.status, result.deorbit_time_days)
-    interrupted = result.status == "interrupted" or late.raised
-    return DeorbitRun(m, result, DeorbitSummary.from_record(record), out, interrupted)
+            start_run_folder(out, m, command)
+        if natural and alone:
+            raise ValueError(
+                "natural (a comparison) and alone (the natural decay only) exclude each other"
+            )
+        if alone:
+            result = run_natural(m, progress=progress)
+            result.notes.insert(0, ALONE_NOTE)
+        else:
+            result = run_deorbit(m, progress=progress)
+        natural_result = None
+        if natural and result.status != "interrupted":
+            natural_result = run_natural(m, progress=progress and _relabelled(progress))
+        with deferred_interrupts() as late:
+            record = deorbit_record(m, result)
+            record["run"] = "natural decay" if alone else "deorbit"
+            if alone:  # no tether flies: nothing to cut, the satellite's own collision ledger
+                from baretether.mission.summary import collision_ledger
+
+                record["cut_probability"] = 0.0
+                record["collisions"] = collision_ledger(m, result, tethered=False)
+            if natural_result is not None:
+                record["natural_decay"] = natural_summary(m, natural_result)
+            if out is not None:
+                write_deorbit_results(out, m, result, figures, record)
+                _log_outcome(out, result.status, result.deorbit_time_days)
+        interrupted = result.status == "interrupted" or late.raised
+        return DeorbitRun(m, result, DeorbitSummary.from_record(record), out, interrupted)
 
 
 def _relabelled(progress: Progress) -> Progress:
@@ -293,11 +326,12 @@ def optimize(
     *,
     folder: str | Path | None = None,
     command: str = "optimize (Python API)",
+    stages: Stages | None = None,
 ) -> DesignRun:
     """Find the tape minimizing Π = N_c · m_c/M_s on the mission's grid (``risk``: the target cut
     probability, default the mission's). ``folder``: write designs.csv, optimum.json and the
     design figures there. Raises ValueError when no design can be made (after writing what was
-    computed)."""
+    computed). ``stages`` receives the name of each one-off step (:data:`Stages`)."""
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
 
@@ -308,9 +342,10 @@ def optimize(
     out = Path(folder) if folder is not None else None
     if out is not None:
         start_run_folder(out, m, command)
-    result = run_optimize(m, risk=risk)
-    if out is not None:
-        write_design_results(out, result)
+    with announced(stages):
+        result = run_optimize(m, risk=risk)
+        if out is not None:
+            write_design_results(out, result)
     if result.optimum["status"] == "failed":
         raise ValueError(f"optimization failed: {result.optimum['error']}")
     return DesignRun(m, result, out)
@@ -391,7 +426,7 @@ def scan(
     the given folder), ``deadline_years``, ``histories`` (also each case's history as
     ``cases/case_NNNN.csv``), ``progress`` (called with (finished, total) cases), ``command``
     (the run.log line). Each case is written as it finishes; Ctrl-C returns the finished cases
-    (``interrupted``).
+    (``interrupted``). ``stages`` receives the name of each one-off step (:data:`Stages`).
     """
     from baretether.mission.batch import grid_cases, parse_range
 
@@ -469,39 +504,41 @@ def _batch(
     histories: bool = False,
     progress: Callable[[int, int], None] | None = None,
     command: str | None = None,
+    stages: Stages | None = None,
 ) -> BatchRun:
     """The one batch path: check the first ``checked`` cases, prepare (or check, to resume) the
     folder, build the caches, run the cases, write the tables and figures."""
     from baretether.io import runs
     from baretether.mission.batch import check_cases, prewarm, run_cases
 
-    check_cases(mission, cases[:checked])  # valid missions before any case is computed
-    folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
-    runs.prepare_batch_folder(
-        folder, mission, cases, resume, command or f"{kind} of {len(cases)} cases (Python API)"
-    )
-    prewarm(mission)
-    pool = None
-    if executor is None and workers > 1:
-        from concurrent.futures import ProcessPoolExecutor
-
-        executor = pool = ProcessPoolExecutor(max_workers=workers)
-    interrupted = False
-    try:
-        todo = runs.pending_cases(folder, cases, resume)
-        writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
-        run_cases(mission, todo, executor, writer, keep_histories=histories, runner=runner)
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
-    rows = runs.collect(folder)
-    with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
-        complete = len(rows) == len(cases) and not interrupted
-        summary = runs.write_batch_results(
-            folder, kind, keys, rows, len(cases), complete, deadline_years, notes=notes
+    with announced(stages):
+        check_cases(mission, cases[:checked])  # valid missions before any case is computed
+        folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
+        runs.prepare_batch_folder(
+            folder, mission, cases, resume, command or f"{kind} of {len(cases)} cases (Python API)"
         )
+        prewarm(mission)
+        pool = None
+        if executor is None and workers > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            executor = pool = ProcessPoolExecutor(max_workers=workers)
+        interrupted = False
+        try:
+            todo = runs.pending_cases(folder, cases, resume)
+            writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
+            run_cases(mission, todo, executor, writer, keep_histories=histories, runner=runner)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            if pool is not None:
+                pool.shutdown(cancel_futures=True)
+        rows = runs.collect(folder)
+        with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
+            complete = len(rows) == len(cases) and not interrupted
+            summary = runs.write_batch_results(
+                folder, kind, keys, rows, len(cases), complete, deadline_years, notes=notes
+            )
     return BatchRun(
         kind, mission, folder, keys, rows, summary, len(cases), interrupted or late.raised
     )

@@ -25,11 +25,11 @@ from baretether.cli.common import (
     SetOption,
     WorkersOption,
     app,
-    cache_messages,
     console,
     err,
     fail,
     read_mission,
+    stage_printer,
 )
 from baretether.errors import MissionError
 
@@ -115,7 +115,7 @@ def run_batch(
         TimeRemainingColumn(),
     )
     try:
-        with Progress(*columns, console=err, transient=True) as bar, cache_messages(bar.console):
+        with Progress(*columns, console=err, transient=True) as bar:
             task = bar.add_task(kind, total=None)
             options: dict[str, Any] = dict(
                 out=out,
@@ -126,6 +126,7 @@ def run_batch(
                 histories=histories,
                 progress=lambda done, total: bar.update(task, completed=done, total=total),
                 command=command.strip(),
+                stages=stage_printer(bar.console),
             )
             if kind == "scan":
                 run = api.scan(mission, params or [], **options)  # --set is in the mission

@@ -4,8 +4,7 @@ mission, user errors (one line, exit code 2) and the cache-building messages."""
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -117,17 +116,12 @@ def output_folder(out: Path | None, force: bool, project: Path, prefix: str) -> 
     raise AssertionError("unreachable")
 
 
-@contextmanager
-def cache_messages(printer: Any = None) -> Iterator[None]:
-    """Print the cache's messages ("building the ionosphere tables ...") while the block runs,
-    through ``printer`` (a progress bar's console, so the bar is not torn) or stderr."""
-    from baretether.cache import set_reporter
+def stage_printer(printer: Any = None) -> Callable[[str], None]:
+    """The API's ``stages`` callback (baretether.api.Stages) for the CLI: each one-off step's
+    name ("building the ionosphere tables ...") printed through ``printer`` (a progress bar's
+    console, so the bar is not torn) or stderr."""
 
     def report(message: str) -> None:
         (printer or err).print(escape(message), highlight=False)
 
-    previous = set_reporter(report)
-    try:
-        yield
-    finally:
-        set_reporter(previous)
+    return report

@@ -18,12 +18,12 @@ from baretether.cli.common import (
     ProjectOption,
     SetOption,
     app,
-    cache_messages,
     console,
     err,
     fail,
     output_folder,
     read_mission,
+    stage_printer,
 )
 from baretether.cli.tables import print_natural, print_summary
 
@@ -102,10 +102,11 @@ def deorbit(
         from baretether.io.plots import PLOT_TYPES
 
         figures = PLOT_TYPES
-    with deorbit_progress(mission) as progress:
+    with deorbit_progress(mission) as (progress, stages):
         run = api.deorbit(
             mission,
             progress=progress,
+            stages=stages,
             folder=folder,
             natural=compare_natural,
             alone=natural,
@@ -133,11 +134,13 @@ def deorbit(
 
 
 @contextmanager
-def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], None]]:
-    """A progress callback for the block: a bar per run (the deorbit, then the natural decay)
-    with the percentage done (altitude change or time limit, whichever is further), simulated
-    days, the watched altitude, elapsed time and ETA; the cache's build messages above it, and a
-    word when the kernels are compiled."""
+def deorbit_progress(
+    mission: Mission,
+) -> Iterator[tuple[Callable[[ProgressReport], None], Callable[[str], None]]]:
+    """The API's ``progress`` and ``stages`` callbacks for the block: a bar per run (the
+    deorbit, then the natural decay) with the percentage done (altitude change or time limit,
+    whichever is further), simulated days, the watched altitude, elapsed time and ETA; the
+    one-off steps (compilation, cache tables) named above it."""
     from rich.progress import (
         BarColumn,
         Progress,
@@ -146,8 +149,6 @@ def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], No
         TimeElapsedColumn,
         TimeRemainingColumn,
     )
-
-    from baretether.cache import kernels_compiled
 
     columns = (
         TextColumn("{task.description}"),
@@ -158,9 +159,7 @@ def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], No
         TextColumn("ETA"),
         TimeRemainingColumn(),
     )
-    with Progress(*columns, console=err, transient=True) as bar, cache_messages(bar.console):
-        if not kernels_compiled():
-            bar.console.print("compiling the propagation kernels (once per version, ~1 min)")
+    with Progress(*columns, console=err, transient=True) as bar:
         tasks: dict[str, TaskID] = {}
 
         def progress(report: ProgressReport) -> None:
@@ -176,7 +175,7 @@ def deorbit_progress(mission: Mission) -> Iterator[Callable[[ProgressReport], No
                 altitude=report.altitude_km,
             )
 
-        yield progress
+        yield progress, stage_printer(bar.console)
 
 
 @app.command(short_help="Find the tape minimizing Π = N_c·m_c/M_s.")
@@ -204,11 +203,12 @@ def optimize(
     if problem:
         fail(f"{mission_file}: {problem}")
     folder = output_folder(out, force, project, "opt")
-    with err.status("evaluating the design grid ..."), cache_messages():
+    with err.status("evaluating the design grid ..."):
         try:
             design = api.optimize(
                 mission,
                 risk=risk,
+                stages=stage_printer(),
                 folder=folder,
                 command=f"optimize {mission_file} {' '.join(set_ or [])}".rstrip(),
             )

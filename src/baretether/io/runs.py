@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from baretether.cache import report
 from baretether.io import results
 
 if TYPE_CHECKING:
@@ -61,8 +62,9 @@ def write_figures(
     from baretether.io.plots import plot_many, plot_types_of
 
     data = [(Path(folder).name, columns, results.jsonable(summary))]
-    drawable = plot_types_of(columns)
-    return plot_many(data, [(kind, Path(folder) / kind) for kind in kinds if kind in drawable])
+    drawable = [kind for kind in kinds if kind in plot_types_of(columns)]
+    report(f"drawing the run's figures: {', '.join(drawable)}")
+    return plot_many(data, [(kind, Path(folder) / kind) for kind in drawable])
 
 
 # ------------------------------------------------------------------------------------------------
@@ -219,6 +221,7 @@ def write_batch_results(
     if rows and figures:
         from baretether.io.plots import plot_batch
 
+        report("drawing the batch's figures")
         plot_batch(rows, list(keys) if kind == "scan" else [], folder, kind)
     return summary
 
@@ -250,6 +253,7 @@ def write_design_results(folder: Path, result: DesignResult) -> dict[str, Any]:
     )
     optimum = results.jsonable(optimum)
     results.write_text_atomic(folder / "optimum.json", json.dumps(optimum, indent=2) + "\n")
+    report("drawing the design figures (manual Figs. 12–14)")
     plot_design(result, folder)
     return optimum
 

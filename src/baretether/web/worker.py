@@ -70,22 +70,24 @@ def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) 
 
     try:
         from baretether import api
-        from baretether.cache import kernels_compiled, set_reporter
         from baretether.io import results
 
-        # the one-off steps, named on the page while they run (issue 30, item 1)
-        set_reporter(lambda message: conn.send(("stage", {"stage": message})))
-        if not kernels_compiled():
-            conn.send(("stage", {"stage": "compiling the kernels (once per version, ~1 min)"}))
-        conn.send(("stage", {"stage": f"starting the {kind}"}))
+        def stages(message: str) -> None:  # the one-off steps, named on the page
+            conn.send(("stage", {"stage": message}))
+
+        stages(f"starting the {kind}")
         if kind == "deorbit":
             run = api.deorbit(
-                mission, progress=progress, folder=folder, command="deorbit (web page)"
+                mission,
+                progress=progress,
+                folder=folder,
+                command="deorbit (web page)",
+                stages=stages,
             )
             status = "cancelled" if run.result.status == "interrupted" else "done"
             conn.send((status, results.jsonable(run.summary.record)))
         else:
-            api.optimize(mission, folder=folder, command="optimize (web page)")
+            api.optimize(mission, folder=folder, command="optimize (web page)", stages=stages)
             conn.send(("done", results.read_result(folder)[1]))
     except (Exception, KeyboardInterrupt) as exc:  # reported to the page
         if isinstance(exc, KeyboardInterrupt) and stopped:
