@@ -5,6 +5,7 @@
     python3 dev.py test     # set up, then lint (ruff), type-check (mypy) and run the suite (pytest)
     python3 dev.py test --cov   # ... with a coverage report
     python3 dev.py bench    # set up, then run the benchmark scripts (timings, no pass/fail)
+    python3 dev.py docs     # set up, then build the documentation site and API reference
 
 The environment lives in ``.venv`` (or ``$BARETETHER_VENV``) and is reinstalled when
 ``pyproject.toml`` changes.
@@ -32,21 +33,25 @@ def run(*args: str | Path) -> None:
         sys.exit(code)
 
 
-def setup(extras: str = "[test]") -> None:
-    """Create the virtual environment and install the package: with its test extras for
-    ``test`` and ``bench``, without them for ``demo`` (a smaller environment). Reinstalled when
-    pyproject.toml changes or when extras are needed that are not installed."""
+def setup(extras: tuple[str, ...] = ("test",)) -> None:
+    """Create the virtual environment and install the package: with the ``extras`` the task
+    needs (none for ``demo``: a smaller environment). Reinstalled when pyproject.toml changes
+    or when extras are needed that are not installed; the installed ones are kept."""
     stamp = VENV / ".baretether-installed"
     want = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
     have = stamp.read_text().split() if stamp.exists() else []
-    if have and have[0] == want and (not extras or extras in have[1:]):
+    # the names installed with this pyproject.toml (an older stamp wrote "[test]")
+    installed = {n.strip("[]") for n in have[1:]} - {""} if have and have[0] == want else set()
+    if have and have[0] == want and set(extras) <= installed:
         return
     if not (BIN / "python").exists():
         print(f"+ creating virtual environment {VENV}", flush=True)
         venv.EnvBuilder(with_pip=True).create(VENV)
+    names = sorted(installed | set(extras))
+    spec = f"{ROOT}[{','.join(names)}]" if names else str(ROOT)
     run(BIN / "python", "-m", "pip", "install", "--quiet", "--upgrade", "pip")
-    run(BIN / "python", "-m", "pip", "install", "--quiet", "-e", f"{ROOT}{extras}")
-    stamp.write_text(f"{want} {extras}".strip())
+    run(BIN / "python", "-m", "pip", "install", "--quiet", "-e", spec)
+    stamp.write_text(" ".join([want, *names]))
 
 
 def demo() -> None:
@@ -80,16 +85,23 @@ def test() -> None:
         sys.exit(code)
 
 
+def docs() -> None:
+    """The documentation site with its API reference (mkdocs.yml: the guides in docs/ and the
+    docstrings, read by mkdocstrings) into build/site; any warning fails the build."""
+    run(BIN / "mkdocs", "build", "--strict", "--config-file", ROOT / "mkdocs.yml")
+    print(f"+ the site: {ROOT / 'build' / 'site' / 'index.html'}", flush=True)
+
+
 def bench() -> None:
     for script in sorted((ROOT / "benchmarks").glob("bench_*.py")):
         run(BIN / "python", script)
 
 
-TASKS = {"demo": demo, "test": test, "bench": bench, "setup": lambda: None}
-EXTRAS = {"demo": ""}  # the others install the test extras
+TASKS = {"demo": demo, "test": test, "bench": bench, "docs": docs, "setup": lambda: None}
+EXTRAS: dict[str, tuple[str, ...]] = {"demo": (), "docs": ("docs",)}  # the others: test
 
 if __name__ == "__main__":
     if len(sys.argv) < 2 or sys.argv[1] not in TASKS:
         sys.exit(f"usage: python3 dev.py {{{'|'.join(TASKS)}}}")
-    setup(EXTRAS.get(sys.argv[1], "[test]"))
+    setup(EXTRAS.get(sys.argv[1], ("test",)))
     TASKS[sys.argv[1]]()

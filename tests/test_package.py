@@ -204,3 +204,29 @@ def test_no_upward_imports() -> None:
     assert {"baretether.environment.solar", "baretether.cli.deorbit", "baretether.api"} <= set(
         modules
     )  # the walk sees the layers it checks
+
+
+def test_the_api_reference_covers_every_module() -> None:
+    """Issue 30, item 6: the reference pages (docs/reference/*.md, built by `dev.py docs`) name
+    every module of the package but the CLI and web shells and the private ones, so a new
+    module is not left out of the reference."""
+    root = Path(__file__).resolve().parents[1]
+    package = root / "src" / "baretether"
+    named = {
+        line.removeprefix("::: ").strip()
+        for page in (root / "docs" / "reference").glob("*.md")
+        for line in page.read_text().splitlines()
+        if line.startswith("::: ")
+    }
+    modules = set()
+    for path in package.rglob("*.py"):
+        parts = path.relative_to(package.parent).with_suffix("").parts
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if parts[1:2] in (("cli",), ("web",)) or any(p.startswith("_") for p in parts[1:]):
+            continue
+        modules.add(".".join(parts))
+    modules -= {"baretether", "baretether.design", "baretether.mission", "baretether.io"}
+    modules -= {"baretether.environment", "baretether.physics", "baretether.numerics"}
+    assert sorted(modules - named) == []
+    assert sorted(named - modules) == []

@@ -113,7 +113,7 @@ def field_time(t_s: float, epochs: np.ndarray) -> float:
 
 
 def beyond_coefficients(t_start: float, t_end: float, epochs: np.ndarray) -> tuple[float, float]:
-    """How many years of [t_start, t_end] [s since J2000] lie past the last epoch: (years on
+    """How many years of ``[t_start, t_end]`` [s since J2000] lie past the last epoch: (years on
     the continued secular variation, years on the held field) of :func:`field_time`."""
     year = 365.25 * 86400.0
     last, hold = float(epochs[-1]), float(epochs[-1]) + EXTRAPOLATION_S

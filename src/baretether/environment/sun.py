@@ -49,7 +49,7 @@ def in_sunlight(r: np.ndarray, t: float) -> bool:
 
 @njit(cache=True)
 def sunlit_many(rs: np.ndarray, ts: np.ndarray) -> np.ndarray:
-    """1.0 where the GEI positions rs[k] [m] are in sunlight at ts[k], else 0.0."""
+    """1.0 where the GEI positions ``rs[k]`` [m] are in sunlight at ``ts[k]``, else 0.0."""
     out = np.empty(ts.size)
     for k in range(ts.size):
         out[k] = 1.0 if in_sunlight(rs[k], ts[k]) else 0.0
