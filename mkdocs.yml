@@ -19,6 +19,7 @@ nav:
   - Architecture: architecture.md
   - Validation: validation.md
   - Reliability: reliability.md
+  - Physics notes: physics-notes.md
   - API reference:
       - Python API: reference/api.md
       - Mission file: reference/config.md
