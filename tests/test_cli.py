@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import subprocess
 import sys
@@ -372,3 +373,54 @@ def test_misuse_gets_a_clear_refusal(tmp_path: Path) -> None:
             bt.load_mission(bad)  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="overrides"):
         bt.load_mission(bt.example(), "tether.length_km=3")  # type: ignore[arg-type]
+
+
+def test_a_scan_table_fits_80_columns_with_units() -> None:
+    """Issue 30, item 4: the scan table fits an 80-column terminal, every header with its unit
+    (the scanned keys' from their names) and nothing cut ("…")."""
+    from types import SimpleNamespace
+
+    from rich.console import Console
+
+    from baretether.cli import batch, common
+
+    rows = [
+        {"case": k, "orbit.inclination_deg": 60.0 + 40 * (k // 3),
+         "tether.length_km": 2.0 + k % 3, "deorbit_time_days": 131.4, "cut_probability": 0.013,
+         "conductive_mass_ratio": 0.0054, "tether_system_mass_ratio": 0.0228,
+         "max_current_A": 1.95, "max_voltage_V": 174.0, "status": "final-altitude"}
+        for k in range(6)
+    ]  # fmt: skip
+    run = SimpleNamespace(kind="scan", rows=rows, total_cases=6, folder=Path("scan_0001"),
+                          keys=["orbit.inclination_deg", "tether.length_km"])  # fmt: skip
+    narrow = Console(width=80, record=True, file=io.StringIO())
+    saved, common.console = common.console, narrow
+    batch.console = narrow
+    try:
+        batch.print_batch(run)
+    finally:
+        common.console = batch.console = saved
+    text = narrow.export_text()
+    assert max(len(line) for line in text.splitlines()) <= 80
+    assert "…" not in text
+    for unit in ("[deg]", "[km]", "[days]", "[%]", "[A]", "[V]"):
+        assert unit in text
+    assert text.count("reached") == 6
+
+
+def test_show_gives_percentiles_their_quantitys_unit(tmp_path: Path) -> None:
+    """Issue 30, item 4: `show mc_NNNN` prints the deorbit-time percentiles in days and the
+    cut-probability percentiles in % (they were bare fractions beside rows in %)."""
+    folder = tmp_path / "mc_0001"
+    folder.mkdir()
+    (folder / "mission.toml").write_text(example_text("betsma_manual"))
+    summary = {"kind": "mc", "complete": True, "total_cases": 3, "finished_cases": 3,
+               "deorbit_time_days_percentiles": {"p5": 162.91, "p50": 250.27},
+               "cut_probability_percentiles": {"p5": 0.024159, "p50": 0.0296097}}  # fmt: skip
+    (folder / "summary.json").write_text(json.dumps(summary))
+    result = runner.invoke(app, ["show", str(folder)], env={"COLUMNS": "100"})
+    assert result.exit_code == 0, result.output
+    lines = {" ".join(line.split()) for line in result.output.splitlines()}
+    assert any("percentiles: p5" in x and "162.9" in x and x.endswith("days") for x in lines)
+    assert any("cut probability percentiles: p50" in x and "2.961" in x and x.endswith("%")
+               for x in lines)  # fmt: skip

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import time
 from pathlib import Path
 
@@ -225,3 +226,65 @@ def test_web_and_cli_write_the_same_run_folder(tmp_path: Path) -> None:
     web_log, cli_log = log(web_folder), log(cli_folder)
     assert web_log[0] == "deorbit (web page)" and cli_log[0].startswith("deorbit ")
     assert web_log[1:] == cli_log[1:]
+
+
+def test_form_labels_and_advanced_fields(client: TestClient) -> None:
+    """Issue 30, item 7: every field has a label for people (from its doc, with the unit), the
+    advanced ones are marked (folded on the page), and the deorbit form has the rigid tether's
+    [attitude] section."""
+    schema = client.get("/api/schema").json()
+    fields = {f"{s}.{f['name']}": f for s, fs in schema["sections"].items() for f in fs}
+    assert fields["tether.hc_potential_drop_V"]["label"] == (
+        "Hollow-cathode potential drop |ΔV_HC| [V]"
+    )
+    assert fields["tether.length_km"]["label"] == "Conductive length L [km]"
+    assert fields["masses.hc_flow_sccm"]["label"] == "Hollow-cathode flow [sccm]"
+    # no label is a raw key ("hc_potential_drop_V"): words, and the unit in brackets
+    assert not [k for k, f in fields.items() if re.fullmatch(r"[a-z0-9_]+", f["label"])]
+    advanced = {k for k, f in fields.items() if f["advanced"]}
+    assert {"tether.inert_length_ratio", "tether.density_kg_m3", "numerics.integrator",
+            "tether.insulation_thickness_um", "masses.shell_mass_kg"} <= advanced  # fmt: skip
+    assert not {"tether.length_km", "tether.width_cm", "orbit.altitude_km"} & advanced
+    assert "attitude" in schema["deorbit"]
+
+
+def test_axis_ranges_fit_their_data() -> None:
+    """Issue 30, item 7: Plotly's autorange draws a constant series on its value ± 1 (an
+    eccentricity of 0.005 on −1…1); the figures give each panel a range around its data."""
+    from baretether.web.figures import fitted_range
+
+    lo, hi = fitted_range([0.005] * 10)
+    assert 0.004 < lo < 0.005 < hi < 0.006
+    lo, hi = fitted_range([700.0, 800.0, float("nan")])
+    assert lo == pytest.approx(695.0) and hi == pytest.approx(805.0)
+    assert fitted_range([0.0, 0.0]) == [-1.0, 1.0]
+    assert fitted_range([float("nan")]) is None
+
+
+def test_a_batch_folders_cases(client: TestClient, tmp_path: Path) -> None:
+    """GET /api/runs/NAME/cases: a batch folder's cases as columns and rows (inputs, numbers);
+    a run folder is not a batch (404)."""
+    import json
+
+    from baretether.config import mission_from_toml
+    from baretether.examples import example_text
+    from baretether.io import results, runs
+
+    project = tmp_path / "project"
+    folder = results.new_run_folder(project, "scan")
+    results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
+    rows = [{"case": k, "tether.length_km": 2.0 + k, "status": "final-altitude",
+             "deorbit_time_days": 100.0 / (k + 1), "cut_probability": 0.01, "notes": ["x"]}
+            for k in range(3)]  # fmt: skip
+    (folder / "cases").mkdir()
+    for row in rows:
+        (folder / "cases" / f"case_{row['case']:04d}.json").write_text(json.dumps(row))
+    runs.write_batch_results(folder, "scan", ["tether.length_km"], rows, 4, False)
+    table = client.get(f"/api/runs/{folder.name}/cases").json()
+    assert table["columns"] == ["case", "tether.length_km", "status", "deorbit_time_days",
+                                "cut_probability"]  # fmt: skip
+    assert table["rows"][1] == [1, 3.0, "final-altitude", 50.0, 0.01]
+    assert (table["finished"], table["total"], table["kind"]) == (3, 4, "scan")
+    run = results.new_run_folder(project, "run")
+    results.write_mission(run, mission_from_toml(example_text("betsma_manual")))
+    assert client.get(f"/api/runs/{run.name}/cases").status_code == 404

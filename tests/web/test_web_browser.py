@@ -1,12 +1,14 @@
 """End-to-end tests of the web interface in a real headless browser (Debian's chromium driven by
-Playwright): the form for the example mission, an optimization and a circular-model deorbit with
-their plots and numbers, a field error shown beside its field, two tabs computing at once, and a
-saved run reopened, a compliance folder's view; the server has a token, the page is opened by its
-``/?token=`` link as `serve` prints it. Skipped when chromium or playwright is missing
-(.ci/run installs both)."""
+Playwright): the form for the example mission (labelled from the schema, advanced fields folded),
+an optimization and a circular-model deorbit with their plots and numbers, a field error shown
+beside its field, two tabs computing at once, a saved run reopened, a compliance folder's view
+and a scan's table of cases; the server has a token, the page is opened by its ``/?token=``
+link as `serve` prints it. Skipped when chromium or playwright is missing (.ci/run installs
+both)."""
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import socket
@@ -66,6 +68,13 @@ def _field(page, tab: str, name: str):
     return page.locator(f'#form-{tab} [name="{name}"]')
 
 
+def _unfold(page, tab: str, section: str) -> None:
+    """Open a section's folded advanced fields (the numerics are folded unless set)."""
+    details = page.locator(f'#form-{tab} details[data-section="{section}"]')
+    if details.get_attribute("open") is None:
+        details.locator("summary").click()
+
+
 def test_optimize_deorbit_errors_and_reopen(server, browser, tmp_path: Path) -> None:
     url, project = server
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
@@ -92,6 +101,16 @@ def test_optimize_deorbit_errors_and_reopen(server, browser, tmp_path: Path) -> 
     page.screenshot(path=str(tmp_path / "optimization.png"), full_page=True)
     # the deorbit, circular model, in the other tab
     page.click("#tab-deorbit")
+    # fields are labelled from the schema's docs, the key in the tooltip; the advanced ones
+    # (material constants, the inert segment, insulation, numerics) folded until opened
+    label = page.locator('#form-deorbit label[data-key="tether.hc_potential_drop_V"]')
+    assert label.text_content().startswith("Hollow-cathode potential drop")
+    assert label.text_content().endswith("[V]") or "[V]" in label.text_content()
+    assert label.get_attribute("title").startswith("tether.hc_potential_drop_V: ")
+    assert _field(page, "deorbit", "tether.length_km").is_visible()
+    assert not _field(page, "deorbit", "tether.inert_length_ratio").is_visible()
+    assert not _field(page, "deorbit", "numerics.integrator").is_visible()
+    _unfold(page, "deorbit", "numerics")
     _field(page, "deorbit", "numerics.integrator").select_option('"circular"')
     _field(page, "deorbit", "numerics.step").fill("3600")
     _field(page, "deorbit", "numerics.step").dispatch_event("change")
@@ -124,6 +143,7 @@ def test_two_tabs_at_once(server, browser) -> None:
         page.goto(url)
         page.wait_for_selector('#form-optimize [name="tether.width_cm"]')
         page.click("#tab-deorbit")
+        _unfold(page, "deorbit", "numerics")
         _field(page, "deorbit", "numerics.integrator").select_option('"circular"')
         _field(page, "deorbit", "numerics.step").fill("3600")
         _field(page, "deorbit", "tether.length_km").fill(str(2.5 + 0.5 * k))
@@ -160,6 +180,9 @@ def test_compliance_view(server, browser) -> None:
         for k in range(10)
     ]  # fmt: skip
     runs.write_batch_results(folder, "cmp", [], rows, 10, True)
+    (folder / "cases").mkdir()
+    for row in rows:  # the rows as the case writer leaves them
+        (folder / "cases" / f"case_{row['case']:04d}.json").write_text(json.dumps(row))
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
     page.goto(url)
     page.wait_for_selector("a.compliance")
@@ -171,6 +194,44 @@ def test_compliance_view(server, browser) -> None:
     page.wait_for_function(
         "document.querySelector('#compliance-view img') && "
         "document.querySelector('#compliance-view img').naturalWidth > 0"
+    )
+    page.wait_for_selector(f"#cases-{folder.name}")  # and its table of cases
+    assert page.locator(f"#cases-{folder.name} tr").count() == 11  # the header and 10 cases
+    page.close()
+
+
+def test_batch_view(server, browser) -> None:
+    """A scan folder (the one batch writer, five cases over the tether length) is listed and
+    opens its figures and its table of cases: the inputs and numbers of every case."""
+    from baretether.config import mission_from_toml
+    from baretether.examples import example_text
+    from baretether.io import results, runs
+
+    url, project = server
+    folder = results.new_run_folder(project, "scan")
+    results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
+    (folder / "cases").mkdir()
+    rows = [
+        {"case": k, "tether.length_km": 2.0 + 0.5 * k, "status": "final-altitude",
+         "deorbit_time_days": 200.0 - 20 * k, "cut_probability": 0.02 + 0.002 * k}
+        for k in range(5)
+    ]  # fmt: skip
+    runs.write_batch_results(folder, "scan", ["tether.length_km"], rows, 5, True)
+    for row in rows:  # the rows as the case writer leaves them
+        (folder / "cases" / f"case_{row['case']:04d}.json").write_text(json.dumps(row))
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto(url)
+    page.wait_for_selector("a.batch")
+    page.locator("a.batch", has_text=folder.name).click()
+    page.wait_for_selector(f"#cases-{folder.name}")
+    assert page.inner_text("#batch-title") == f"Scan: {folder.name}"
+    table = page.locator(f"#cases-{folder.name}")
+    assert table.locator("tr").count() == 6
+    assert "tether.length_km" in table.locator("tr").first.inner_text()
+    assert "\t160\t" in table.locator("tr").nth(3).inner_text()  # case 2: 200 − 40 days
+    page.wait_for_function(
+        "[...document.querySelectorAll('#compliance-view img')].length >= 2 && "
+        "[...document.querySelectorAll('#compliance-view img')].every(i => i.naturalWidth > 0)"
     )
     page.close()
 

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from baretether.cli.common import (
@@ -148,6 +149,16 @@ def run_batch(
         raise typer.Exit(code=130)
 
 
+STATUS_WORDS = {"final-altitude": "reached", "time-limit": "t limit"}
+"""A case's status in the scan table (80 columns): reached the final altitude, or the time
+limit; the others as written (cases.csv keeps the status itself)."""
+KEY_UNIT_WORDS = {
+    "deg": "deg", "km": "km", "kg": "kg", "cm": "cm", "um": "µm", "days": "days", "V": "V",
+    "W": "W", "A": "A", "m2": "m²", "ohm": "Ω", "s": "s", "eV": "eV",
+}  # fmt: skip
+"""Unit suffixes of scanned keys, shown as the header's unit ("inclination [deg]")."""
+
+
 def print_batch(run: Any) -> None:
     """A scan's table of cases (inputs and numbers, with units), or a Monte Carlo's
     statistics."""
@@ -155,19 +166,25 @@ def print_batch(run: Any) -> None:
     table = Table(title=title, title_justify="left", show_edge=False)
     if run.kind == "scan":
         columns = [
-            ("deorbit [days]", lambda r: f"{r['deorbit_time_days']:.1f}"),
+            ("t_d [days]", lambda r: f"{r['deorbit_time_days']:.1f}"),
             ("N_c [%]", lambda r: f"{100 * r['cut_probability']:.2f}"),
-            ("m_c/M_s [%]", lambda r: f"{100 * r['conductive_mass_ratio']:.3f}"),
-            ("m_T/M_s [%]", lambda r: f"{100 * r['tether_system_mass_ratio']:.2f}"),
+            ("m_c/M [%]", lambda r: f"{100 * r['conductive_mass_ratio']:.3f}"),
+            ("m_T/M [%]", lambda r: f"{100 * r['tether_system_mass_ratio']:.2f}"),
             ("I_max [A]", lambda r: f"{r['max_current_A']:.2f}"),
             ("V_max [V]", lambda r: f"{r['max_voltage_V']:.0f}"),
-            ("status", lambda r: str(r["status"])),
+            ("status", lambda r: STATUS_WORDS.get(r["status"], str(r["status"]))),
         ]
+        # fits 80 columns: headers on two lines (a key's name, then its section), padding
+        # collapsed; a narrower terminal wraps the cells (fold) rather than cutting them
+        table.padding, table.collapse_padding = (0, 1), True
         table.add_column("case", justify="right")
         for key in run.keys:
-            table.add_column(key, style="cyan", justify="right")
+            name = key.rpartition(".")[2]
+            stem, _, unit = name.rpartition("_")
+            header = f"{stem}\n[{KEY_UNIT_WORDS[unit]}]" if unit in KEY_UNIT_WORDS else name
+            table.add_column(escape(header), style="cyan", justify="right", overflow="fold")
         for name, _ in columns:
-            table.add_column(name, justify="right")
+            table.add_column(escape(name.replace(" [", "\n[")), justify="right", overflow="fold")
         for row in run.rows[:MAX_TABLE_ROWS]:
             inputs = [f"{row[k]:g}" if isinstance(row[k], float) else str(row[k]) for k in run.keys]
             table.add_row(str(row["case"]), *inputs, *(f(row) for _, f in columns))

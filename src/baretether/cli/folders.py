@@ -109,9 +109,12 @@ def show(run: RunArg) -> None:
         if key in ("versions", "cases", "f_tau", "altitudes_km"):
             continue
         if isinstance(value, dict):
+            # a percentile's unit is its quantity's (deorbit_time_days_percentiles: p5 in days)
+            quantity = key.removesuffix("_percentiles")
             for sub, v in value.items():
                 if not isinstance(v, list | dict):
-                    table.add_row(f"{_words(key)}: {_words(sub)}", *_value_and_unit(sub, v))
+                    unit_key = quantity if quantity != key else sub
+                    table.add_row(f"{_words(key)}: {_words(sub)}", *_value_and_unit(unit_key, v))
         elif not isinstance(value, list):
             table.add_row(_words(key), *_value_and_unit(key, value))
     console.print(table)

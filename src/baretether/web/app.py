@@ -24,29 +24,9 @@ from typing import Any
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
 from baretether.errors import MissionError, Problem
 from baretether.io.results import ResultFileError, read_result
+from baretether.web.form import form_schema
 from baretether.web.worker import JobLimits, JobOutcome, run_job
 
-SECTIONS_OPTIMIZE = (
-    "satellite",
-    "tether",
-    "orbit",
-    "epoch",
-    "models",
-    "circuit",
-    "optimization",
-)
-SECTIONS_DEORBIT = (
-    "satellite",
-    "tether",
-    "orbit",
-    "epoch",
-    "models",
-    "circuit",
-    "coating",
-    "numerics",
-    "other_systems",
-    "masses",
-)
 DOWNLOADS = (
     "mission.toml",
     "history.csv",
@@ -56,78 +36,18 @@ DOWNLOADS = (
     "report.html",
     "cases.csv",
     "reentry_cdf.png",
+    "histograms.png",
+    "scan_curve.png",
+    "scan_map.png",
 )
 
 
-def form_schema() -> dict[str, Any]:
-    """Sections and fields of the mission form: type, unit, default, allowed values, doc."""
-    from pydantic import BaseModel
-
-    from baretether.config import section_model_of
-
-    sections = {}
-    for section, info in Mission.model_fields.items():
-        if section == "uncertainty":
-            continue
-        model = section_model_of(info.annotation)
-        assert model is not None
-        fields = []
-        for name, f in model.model_fields.items():
-            extra = f.json_schema_extra if isinstance(f.json_schema_extra, dict) else {}
-            annotation = f.annotation
-            kind, choices = _kind(annotation)
-            sub = section_model_of(annotation)
-            default = None if f.is_required() else f.get_default(call_default_factory=True)
-            if isinstance(default, BaseModel):
-                default = default.model_dump()
-            fields.append(
-                {
-                    "name": name,
-                    "kind": "range" if sub else kind,
-                    "choices": choices,
-                    "unit": extra.get("unit", ""),
-                    "doc": f.description or "",
-                    "required": f.is_required(),
-                    "default": default,
-                    "allowed": _allowed(f),
-                }
-            )
-        sections[section] = fields
-    return {"sections": sections, "optimize": SECTIONS_OPTIMIZE, "deorbit": SECTIONS_DEORBIT}
+MAX_CASE_ROWS = 500
+"""Cases a batch's table on the page shows (the whole table is cases.csv)."""
 
 
-def _allowed(field) -> str:
-    """The field's range as text (e.g. '> 0, ≤ 100'), from its pydantic constraints."""
-    words = []
-    for item in field.metadata:
-        for attr, sign in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤")):
-            value = getattr(item, attr, None)
-            if value is not None:
-                words.append(f"{sign} {value:g}")
-    return ", ".join(words)
-
-
-def _kind(annotation) -> tuple[str, list]:
-    import typing
-
-    origin = typing.get_origin(annotation)
-    args = typing.get_args(annotation)
-    if origin is typing.Literal:
-        return "choice", list(args)
-    if origin is list:
-        literal = bool(args) and typing.get_origin(args[0]) is typing.Literal
-        inner = typing.get_args(args[0]) if literal else ()
-        # a list of given choices (checkboxes), or a free list (TLE lines, a vector) as JSON
-        return ("multi", list(inner)) if inner else ("list", [])
-    if args:  # Optional[...] / unions
-        for arg in args:
-            if arg is not type(None):
-                return _kind(arg)
-    if annotation is bool:
-        return "bool", []
-    if annotation in (int, float):
-        return "number", []
-    return "text", []
+def _scalar(value: Any) -> bool:
+    return value is None or isinstance(value, str | int | float | bool)
 
 
 MAX_QUEUED = 20
@@ -475,6 +395,28 @@ def create_app(  # noqa: C901 (its routes, each small)
         data["mission"] = _mission_json(mission_from_toml((folder / "mission.toml").read_text()))
         data["files"] = [f for f in DOWNLOADS if (folder / f).exists()]
         return data
+
+    @app.get("/api/runs/{name}/cases")
+    def cases(name: str) -> dict:
+        """A batch folder's finished cases (scan, Monte Carlo, compliance) as a table: the
+        columns (inputs first, then the key numbers) and the first MAX_CASE_ROWS rows."""
+        from baretether.io.runs import batch_view
+
+        folder = _folder(project, name)
+        try:
+            read_result(folder)  # a summary of its own (no link followed), then the batch
+            view = batch_view(folder)
+        except (OSError, ValueError, KeyError):  # ResultFileError and JSON errors: ValueErrors
+            raise HTTPException(404, f"{name} is not a batch folder") from None
+        rows = view.rows[:MAX_CASE_ROWS]
+        columns = [k for k, v in (rows[0] if rows else {}).items() if _scalar(v)]
+        return {
+            "kind": view.kind,
+            "columns": columns,
+            "rows": [[r.get(c) for c in columns] for r in rows],
+            "finished": len(view.rows),
+            "total": view.total_cases,
+        }
 
     @app.get("/api/runs/{name}/plot/{kind}")
     def plot(name: str, kind: str) -> dict:

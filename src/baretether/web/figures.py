@@ -47,6 +47,20 @@ def _series(h: dict, name: str, scale: float) -> list[dict]:
     return [{"x": days.tolist(), "y": y.tolist(), "name": name, "mode": "lines"}]
 
 
+def fitted_range(values: list[float]) -> list[float] | None:
+    """A y-axis range that fits the data: its span and 5 % either side; a (nearly) constant
+    series gets ±0.1 % of its value (Plotly's own choice for one is the value ± 1: an
+    eccentricity of 0.005 drawn on −1…1), a series of zeros ±1. None (Plotly's autorange)
+    without finite data."""
+    y = np.asarray(values, dtype=float)
+    y = y[np.isfinite(y)]
+    if y.size == 0:
+        return None
+    lo, hi = float(y.min()), float(y.max())
+    pad = max(0.05 * (hi - lo), 1e-3 * max(abs(lo), abs(hi)))
+    return [lo - pad, hi + pad] if pad > 0 else [lo - 1.0, hi + 1.0]  # zero throughout
+
+
 def figure(folder: Path, kind: str) -> dict:
     """{"data": [...], "layout": {...}} for one plot type of a run folder."""
     if kind in DESIGN_TYPES:
@@ -94,7 +108,8 @@ def figure(folder: Path, kind: str) -> dict:
     panels = [p for p in PANELS[kind] if p[0] in h]
     data, layout = [], {"title": {"text": kind}, "showlegend": False, "height": 260 * len(panels)}
     for k, (name, label, scale) in enumerate(panels, start=1):
-        for trace in _series(h, name, scale):
+        traces = _series(h, name, scale)
+        for trace in traces:
             trace.update(xaxis=f"x{k}", yaxis=f"y{k}")
             data.append(trace)
         step = 1.0 / len(panels)
@@ -102,6 +117,7 @@ def figure(folder: Path, kind: str) -> dict:
             "title": {"text": label},
             "domain": [1 - k * step + 0.04, 1 - (k - 1) * step],
             "anchor": f"x{k}",
+            "range": fitted_range([y for t in traces for y in t["y"]]),
         }
         layout[f"xaxis{k}"] = {
             "title": {"text": "days" if k == len(panels) else ""},
