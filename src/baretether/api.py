@@ -309,13 +309,25 @@ class DesignRun:
 
         return pd.DataFrame(self.result.table)
 
+    @property
+    def pareto(self) -> pd.DataFrame:
+        """The non-dominated designs in (deorbit time, cut probability, m_T/M_s), one row
+        each (pareto.csv)."""
+        table = self.table
+        return table[table["pareto"].astype(bool)].drop(columns="pareto").reset_index(drop=True)
+
     def chosen_tape(self) -> list[str]:
-        """The optimum as ``--set`` overrides (length, width, thickness), for :func:`deorbit`."""
+        """The optimum as ``--set`` overrides (length, width, thickness, and the design grids'
+        fields at the optimum), for :func:`deorbit`."""
+        from baretether.design.optimize import INTEGER_FIELDS
+
         o = self.result.optimum
+        fields = o.get("design_fields", {})
         return [
             f"tether.length_km={o['length_km']!r}",
             f"tether.width_cm={o['width_cm']!r}",
             f"tether.thickness_um={o['thickness_um']!r}",
+            *(f"{k}={int(v) if k in INTEGER_FIELDS else v!r}" for k, v in fields.items()),
         ]
 
 
@@ -324,14 +336,19 @@ def optimize(
     overrides: Sequence[str] = (),
     risk: float | None = None,
     *,
+    grids: Sequence[str] = (),
     folder: str | Path | None = None,
     command: str = "optimize (Python API)",
     stages: Stages | None = None,
 ) -> DesignRun:
     """Find the tape minimizing Π = N_c · m_c/M_s on the mission's grid (``risk``: the target cut
-    probability, default the mission's). ``folder``: write designs.csv, optimum.json and the
-    design figures there. Raises ValueError when no design can be made (after writing what was
-    computed). ``stages`` receives the name of each one-off step (:data:`Stages`)."""
+    probability, default the mission's), for every combination of the ``grids`` over circuit
+    and tether fields (``"circuit.resistance_ohm=50:450:100"``, the scans' form;
+    :data:`baretether.design.optimize.DESIGN_FIELDS`). ``folder``: write designs.csv,
+    pareto.csv, optimum.json and the design figures there. Raises ValueError for a refused
+    grid and when no design can be made (after writing what was computed). ``stages`` receives
+    the name of each one-off step (:data:`Stages`)."""
+    from baretether.design.optimize import design_grid
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
 
@@ -339,11 +356,12 @@ def optimize(
     problem = m.optimization_grid_problem()
     if problem:
         raise ValueError(problem)
+    parsed = [design_grid(g, m) for g in grids]  # refused before a folder is made
     out = Path(folder) if folder is not None else None
     if out is not None:
         start_run_folder(out, m, command)
     with announced(stages):
-        result = run_optimize(m, risk=risk)
+        result = run_optimize(m, risk=risk, grids=parsed)
         if out is not None:
             write_design_results(out, result)
     if result.optimum["status"] == "failed":

@@ -155,7 +155,8 @@ def test_every_grid_point_is_its_own_tape(circuit: list[str]) -> None:
     """Issue 28's defect: with a circuit element the grid's points used the mission's width in
     the normalized current. Each point of a 2 × 2 × 2 grid must equal the optimization of a
     mission whose tape has that point's geometry (to 1e-9 relative), whatever the mission's
-    own width (1 cm here: the grid's widths are 2 and 3 cm)."""
+    own width (1 cm here: the grid's widths are 2 and 3 cm): the times and probabilities, and
+    the peak current and voltage, the energies and the system mass of issue 28's item 2."""
     text = example_text("betsma_manual")
     grid = [
         'optimization.parameters=["length", "width"]',
@@ -170,5 +171,7 @@ def test_every_grid_point_is_its_own_tape(circuit: list[str]) -> None:
             "optimization.parameters=[]",
         ]
         alone = optimize(mission_from_toml(text, overrides=[*circuit, *point])).table
-        for name in ("deorbit_time_days", "cut_probability", "Pi"):
+        for name in ("deorbit_time_days", "cut_probability", "Pi", "max_current_A",
+                     "max_voltage_V", "energy_drawn_kWh", "energy_harvested_kWh",
+                     "system_mass_ratio"):  # fmt: skip
             assert table[name][k] == pytest.approx(alone[name][0], rel=1e-9), (name, k)

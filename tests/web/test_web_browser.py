@@ -98,6 +98,7 @@ def test_optimize_deorbit_errors_and_reopen(server, browser, tmp_path: Path) -> 
     cell.wait_for(timeout=180_000)
     assert float(cell.text_content()) > 1e5
     page.wait_for_selector("#plots-optimize #plot-design-pi .main-svg", timeout=60_000)
+    page.wait_for_selector("#plots-optimize #plot-design-pareto .main-svg", timeout=60_000)
     page.screenshot(path=str(tmp_path / "optimization.png"), full_page=True)
     # the deorbit, circular model, in the other tab
     page.click("#tab-deorbit")

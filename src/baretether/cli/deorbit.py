@@ -193,21 +193,39 @@ def optimize(
     then_deorbit: Annotated[
         bool, typer.Option("--then-deorbit", help="Deorbit with the chosen geometry.")
     ] = False,
+    grid: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--grid",
+            help="A design variable beyond the tape, FIELD=START:STOP:STEP (repeatable), e.g. "
+            "circuit.resistance_ohm=50:450:100; with the tape's grid, every combination.",
+        ),
+    ] = None,
     force: ForceOption = False,
 ) -> None:
-    """Find the tape geometry minimizing Π = N_c · m_c/M_s (BETsMA's optimization module)."""
+    """Find the tape geometry minimizing Π = N_c · m_c/M_s (BETsMA's optimization module), over
+    circuit and tether design variables too (--grid); the Pareto front in deorbit time, cut
+    probability and system mass."""
     from baretether import api
 
     mission = read_mission(mission_file, set_)
     problem = mission.optimization_grid_problem()
     if problem:
         fail(f"{mission_file}: {problem}")
+    from baretether.design.optimize import design_grid
+
+    for spec in grid or []:  # refused before a folder is made
+        try:
+            design_grid(spec, mission)
+        except ValueError as exc:
+            fail(f"--grid {exc}")
     folder = output_folder(out, force, project, "opt")
     with err.status("evaluating the design grid ..."):
         try:
             design = api.optimize(
                 mission,
                 risk=risk,
+                grids=grid or [],
                 stages=stage_printer(),
                 folder=folder,
                 command=f"optimize {mission_file} {' '.join(set_ or [])}".rstrip(),
@@ -230,6 +248,15 @@ def optimize(
     table.add_row("deorbit time (module's estimate)", f"{o['deorbit_time_days']:.1f} days")
     table.add_row("cut probability", f"{100 * o['cut_probability']:.2f} %")
     table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
+    table.add_row("tether system m_T/M_s", f"{100 * o['system_mass_ratio']:.2f} %")
+    if o.get("energy_harvested_kWh"):
+        table.add_row("energy harvested", f"{o['energy_harvested_kWh']:.3g} kWh")
+    if o.get("energy_drawn_kWh"):
+        table.add_row("energy drawn", f"{o['energy_drawn_kWh']:.3g} kWh")
+    for key, value in o.get("design_fields", {}).items():
+        table.add_row(key, f"{value:g}")
+    pareto = int(design.result.table["pareto"].sum())
+    table.add_row("Pareto front", f"{pareto} of {design.result.table['pareto'].size} designs")
     console.print(table)
     err.print(f"run folder: {folder}")
     if then_deorbit:

@@ -31,8 +31,11 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -55,6 +58,7 @@ from baretether.physics.current import (
     tether_current_kernel,
     with_tape,
 )
+from baretether.physics.masses import MassLaws, mass_budget
 from baretether.physics.survival import tape_fatal_rate
 
 ALTITUDE_STEP_M = 10e3
@@ -91,9 +95,11 @@ class DailyProfiles:
         return np.nanmean(l3, axis=1)
 
 
-def daily_profiles(ctx: MissionContext) -> DailyProfiles:
-    """Sample E_m and n_e over the orbit and the first day, at every altitude node."""
+def daily_profiles(ctx: MissionContext, hollow_cathodes: int | None = None) -> DailyProfiles:
+    """Sample E_m and n_e over the orbit and the first day, at every altitude node; the
+    current flows where the cathodes let it (``hollow_cathodes``, default the mission's)."""
     m = ctx.mission
+    cathodes = m.tether.hollow_cathodes if hollow_cathodes is None else hollow_cathodes
     h0 = m.orbit.initial_altitude_km * 1e3
     hf = m.orbit.final_altitude_m
     altitudes = np.arange(hf, h0 + 0.5 * ALTITUDE_STEP_M, ALTITUDE_STEP_M)
@@ -105,7 +111,7 @@ def daily_profiles(ctx: MissionContext) -> DailyProfiles:
         diag = np.empty((ts.size, N_DIAG))
         pt.evaluate_batch(ts, rs, vs, params, ctx.env, acc, diag)
         E = diag[:, DIAG.E_m_V_m]
-        flows = (E > 0.0) | (m.tether.hollow_cathodes == 2)
+        flows = (E > 0.0) | (cathodes == 2)
         e_rows.append(np.abs(E))
         n_rows.append(np.maximum(diag[:, DIAG.n_e_m3], 1.0))
         f_rows.append(flows & (E != 0.0))
@@ -118,7 +124,86 @@ def daily_profiles(ctx: MissionContext) -> DailyProfiles:
     )
 
 
+class DesignAverages(NamedTuple):
+    """The orbit- and day-averaged electrics of each (length, width, thickness) triple at each
+    altitude node, (n_triples, n_alt) arrays filled by :func:`mean_power_factor`."""
+
+    power_factor: np.ndarray
+    """⟨E_m I_av⟩/(σA) [V²/m²]: the Lorentz drag's power per σA (paper eq. 9's ⟨E_m² i_av⟩)."""
+    supply_power_W: np.ndarray
+    """⟨P_ps⟩: the mean power drawn from a power supply [W]."""
+    harvested_power_W: np.ndarray
+    """⟨P_h⟩: the mean power a resistor or current limiter delivers [W]."""
+    max_current_A: np.ndarray
+    """The largest current anywhere on the tether over the samples [A]."""
+    max_voltage_V: np.ndarray
+    """The largest bias over the samples [V]."""
+
+    @classmethod
+    def empty(cls, n_triples: int, n_alt: int) -> DesignAverages:
+        return cls(*(np.zeros((n_triples, n_alt)) for _ in range(5)))
+
+
 @njit(cache=True)
+def _triple_averages(
+    p: int,
+    E: np.ndarray,
+    n_e: np.ndarray,
+    flows: np.ndarray,
+    L: float,
+    w: float,
+    h: float,
+    perimeter: float,
+    circuit: TetherCircuit,
+    tables: CurrentTables,
+    emitter_on: float,
+    power_factor: np.ndarray,
+    supply_power_W: np.ndarray,
+    harvested_power_W: np.ndarray,
+    max_current_A: np.ndarray,
+    max_voltage_V: np.ndarray,
+) -> None:
+    """Row ``p`` of :func:`mean_power_factor`'s outputs: one tape at every altitude."""
+    n_alt, n_s = E.shape
+    base = circuit.tape
+    bare = L - base.insulated_length_m
+    if bare <= 0.0:
+        return
+    area = w * h
+    tape = with_tape(
+        circuit,
+        MODEL_OML,
+        TapeInputs(
+            bare_length_m=bare,
+            insulated_length_m=base.insulated_length_m,
+            width_m=w,
+            h_eff_m=h,
+            area_m2=area,
+            perimeter_m=perimeter,
+            conductivity_S_m=base.conductivity_S_m,
+        ),
+    )
+    sigma_A = base.conductivity_S_m * area
+    for a in range(n_alt):
+        acc = supply = harvested = peak_i = peak_v = 0.0
+        for j in range(n_s):
+            if not flows[a, j]:
+                continue
+            e = E[a, j]
+            state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, 0.0)
+            acc += e * state.current_A / sigma_A
+            supply += state.supply_power_W
+            harvested += state.harvested_power_W
+            peak_i = max(peak_i, state.max_current_A)
+            peak_v = max(peak_v, state.max_bias_V)
+        power_factor[p, a] = acc / n_s
+        supply_power_W[p, a] = supply / n_s
+        harvested_power_W[p, a] = harvested / n_s
+        max_current_A[p, a] = peak_i
+        max_voltage_V[p, a] = peak_v
+
+
+@njit(cache=True, nogil=True)
 def mean_power_factor(
     E: np.ndarray,
     n_e: np.ndarray,
@@ -130,49 +215,58 @@ def mean_power_factor(
     circuit: TetherCircuit,
     tables: CurrentTables,
     emitter_on: float,
-) -> np.ndarray:
-    """⟨E_m I_av⟩/(σA) [V²/m²] for each (length, width, thickness) triple and altitude:
-    (n_triples, n_alt).
+    power_factor: np.ndarray,
+    supply_power_W: np.ndarray,
+    harvested_power_W: np.ndarray,
+    max_current_A: np.ndarray,
+    max_voltage_V: np.ndarray,
+) -> None:
+    """Fill :class:`DesignAverages` (its fields, in order) for each (length, width, thickness)
+    triple and altitude.
 
-    For the bare tape with no circuit element this is ⟨E_m² i_av⟩ of the paper's eq. 9 (the
-    width drops out: i_av depends on L/L*, L* on h); with a circuit element it does not (the
-    element's resistance or power set against the tape's, R_t = L/(σwh)), so each triple has
-    its own tape. The current comes from the one current kernel, with the mission's circuit
-    (OML model, h = the thickness as in the paper, the conductive length split as the
-    mission's).
+    For the bare tape with no circuit element ⟨E_m I_av⟩/(σA) is ⟨E_m² i_av⟩ of the paper's
+    eq. 9 (the width drops out: i_av depends on L/L*, L* on h); with a circuit element it does
+    not (the element's resistance or power set against the tape's, R_t = L/(σwh)), so each
+    triple has its own tape. The current comes from the one current kernel, with the mission's
+    circuit (OML model, h = the thickness as in the paper, the conductive length split as the
+    mission's); the means are over all samples (zero where no current flows). Without the
+    interpreter lock: :func:`design_averages` runs slices of the triples on every core.
     """
-    n_alt, n_s = E.shape
-    out = np.zeros((lengths.size, n_alt))
     for p in range(lengths.size):
-        L, w, h, perimeter = lengths[p], widths[p], thicknesses[p], perimeters[p]
-        base = circuit.tape
-        bare = L - base.insulated_length_m
-        if bare <= 0.0:
-            continue
-        area = w * h
-        tape = with_tape(
-            circuit,
-            MODEL_OML,
-            TapeInputs(
-                bare_length_m=bare,
-                insulated_length_m=base.insulated_length_m,
-                width_m=w,
-                h_eff_m=h,
-                area_m2=area,
-                perimeter_m=perimeter,
-                conductivity_S_m=base.conductivity_S_m,
-            ),
-        )
-        sigma_A = base.conductivity_S_m * area
-        for a in range(n_alt):
-            acc = 0.0
-            for j in range(n_s):
-                if not flows[a, j]:
-                    continue
-                e = E[a, j]
-                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, 0.0)
-                acc += e * state.current_A / sigma_A
-            out[p, a] = acc / n_s
+        _triple_averages(
+            p, E, n_e, flows, lengths[p], widths[p], thicknesses[p], perimeters[p], circuit,
+            tables, emitter_on, power_factor, supply_power_W, harvested_power_W, max_current_A,
+            max_voltage_V,
+        )  # fmt: skip
+
+
+def design_averages(
+    prof: DailyProfiles,
+    lengths_m: np.ndarray,
+    widths_m: np.ndarray,
+    thicknesses_m: np.ndarray,
+    perimeters_m: np.ndarray,
+    circuit: TetherCircuit,
+    emitter_on: float,
+) -> DesignAverages:
+    """:func:`mean_power_factor` of the triples, its outputs allocated and named here."""
+    out = DesignAverages.empty(lengths_m.size, prof.altitudes_m.size)
+    tables = current_tables()
+
+    def rows(part: slice) -> None:  # a slice of the triples, its rows of the outputs
+        mean_power_factor(
+            prof.E_m, prof.n_e, prof.flows, lengths_m[part], widths_m[part], thicknesses_m[part],
+            perimeters_m[part], circuit, tables, emitter_on, *(a[part] for a in out),
+        )  # fmt: skip
+
+    workers = max(1, min(os.cpu_count() or 1, lengths_m.size // 8))
+    bounds = np.linspace(0, lengths_m.size, workers + 1).astype(int)
+    parts = [slice(a, b) for a, b in itertools.pairwise(bounds)]
+    if workers == 1:
+        rows(parts[0])
+    else:  # the kernel holds no interpreter lock: threads run on every core
+        with ThreadPoolExecutor(workers) as pool:
+            list(pool.map(rows, parts))
     return out
 
 
@@ -188,6 +282,13 @@ class DesignResult:
     thicknesses_um: np.ndarray
     notes: list[str] = field(default_factory=list)
 
+    def chosen_rows(self) -> np.ndarray:
+        """The table's rows at the optimum's design-grid point (every row without grids)."""
+        mask = np.ones(self.table["Pi"].size, dtype=bool)
+        for name, value in self.optimum.get("design_fields", {}).items():
+            mask &= self.table[name] == value
+        return mask
+
 
 def grid_values(mission: Mission) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The lengths [km], widths [cm] and thicknesses [µm] of the analysis (manual §0.6.2.1)."""
@@ -200,24 +301,152 @@ def grid_values(mission: Mission) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return values["length"], values["width"], values["thickness"]
 
 
-def optimize(
-    mission: Mission, context: MissionContext | None = None, risk: float | None = None
-) -> DesignResult:
-    """Evaluate Π, N_c, m_c/M_s and t_d on the mission's grid; find the optimum.
+DESIGN_FIELDS: dict[str, str | None] = {
+    "circuit.resistance_ohm": "resistor",
+    "circuit.supply_power_W": "power-supply",
+    "circuit.supply_voltage_V": "power-supply",
+    "circuit.max_current_A": None,
+    "circuit.emitter_duty_cycle": None,
+    "tether.insulated_length_km": None,
+    "tether.hollow_cathodes": None,
+}
+"""The design variables beyond the tape (``optimize --grid FIELD=START:STOP:STEP``) and the
+circuit element each belongs to (None: any)."""
 
-    Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`).
+SUPPLY_FIELDS = ("circuit.supply_power_W", "circuit.supply_voltage_V")
+INTEGER_FIELDS = ("tether.hollow_cathodes",)
+
+
+@dataclass(frozen=True)
+class DesignGrid:
+    """One design variable beyond the tape and its values."""
+
+    field: str
+    values: tuple[float, ...]
+
+    def override(self, value: float) -> str:
+        """The ``--set`` override of one value (an integer field as an integer)."""
+        return f"{self.field}={int(value) if self.field in INTEGER_FIELDS else value!r}"
+
+
+def design_grid(spec: str, mission: Mission) -> DesignGrid:
+    """``FIELD=START:STOP:STEP`` (the scans' form) as a :class:`DesignGrid`, checked against
+    the mission: a design variable (:data:`DESIGN_FIELDS`) of the mission's circuit element.
+    Raises ValueError in one line naming the grid, the value and what is allowed."""
+    from baretether.mission.batch import parse_range
+
+    name, values = parse_range(spec)
+    if name in {f"tether.{key}" for key in OPTIMIZATION_KEYS.values()}:
+        raise ValueError(f"{spec!r}: the tape's grids are [optimization]'s length_km, width_cm "
+                         "and thickness_um (with optimization.parameters)")  # fmt: skip
+    if name == "coating.work_function_eV":
+        raise ValueError(f"{spec!r}: the optimization's current is OML (a bare tape and its "
+                         "cathodes or circuit element); a coating's designs come from the "
+                         "deorbit module: baretether scan MISSION --param "
+                         "coating.work_function_eV=START:STOP:STEP")  # fmt: skip
+    if name not in DESIGN_FIELDS:
+        raise ValueError(f"{spec!r}: {name} is not a design variable; one of "
+                         f"{', '.join(DESIGN_FIELDS)}")  # fmt: skip
+    element = DESIGN_FIELDS[name]
+    if element is not None and mission.circuit.element != element:
+        raise ValueError(f"{spec!r}: {name} belongs to circuit.element = {element!r}; the "
+                         f"mission's is {mission.circuit.element!r}")  # fmt: skip
+    if name in SUPPLY_FIELDS:
+        other = next(f for f in SUPPLY_FIELDS if f != name)
+        if getattr(mission.circuit, other.split(".")[1]) is not None:
+            raise ValueError(f"{spec!r}: the mission's supply is set by {other}; grid that, "
+                             f"or give {name} in the mission instead")  # fmt: skip
+    if name in INTEGER_FIELDS and any(v != int(v) for v in values):
+        raise ValueError(f"{spec!r}: {name} takes whole numbers")
+    grid = DesignGrid(name, tuple(values))
+    from baretether.config import with_overrides
+    from baretether.errors import MissionError
+
+    for value in values:  # each value as the schema allows it (before anything is computed)
+        try:
+            with_overrides(mission, [grid.override(value)], source="--grid")
+        except MissionError as exc:
+            raise ValueError(f"{spec!r}: {exc}") from None
+    return grid
+
+
+def optimize(
+    mission: Mission,
+    context: MissionContext | None = None,
+    risk: float | None = None,
+    grids: Sequence[str | DesignGrid] = (),
+) -> DesignResult:
+    """Evaluate Π, N_c, m_c/M_s, t_d, the system mass and the energies on the mission's tape
+    grid, for every combination of the ``grids`` over circuit and tether fields
+    (:func:`design_grid`); find the optimum (the combination whose Fig. 14 design has the
+    smallest Π) and the Pareto front in (t_d, N_c, m_T/M_s).
+
+    Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`)
+    or a design grid is refused.
     """
+    from baretether.config import with_overrides
+    from baretether.errors import MissionError
+
     m = mission
     problem = m.optimization_grid_problem()
     if problem:
         raise ValueError(problem)
+    parsed = [g if isinstance(g, DesignGrid) else design_grid(g, m) for g in grids]
     ctx = context or MissionContext.build(m, window_days=2.0)
     notes = []
     if m.models.current != "oml":
         notes.append(
             f"the optimization uses the OML current (the mission's model is {m.models.current!r})"
         )
-    prof = daily_profiles(ctx)
+    target = risk if risk is not None else m.optimization.target_cut_probability
+    lengths_km, widths_cm, thick_um = grid_values(m)
+    profiles: dict[int, DailyProfiles] = {}
+    parts = []
+    for combo in itertools.product(*(g.values for g in parsed)):
+        overrides = [g.override(v) for g, v in zip(parsed, combo, strict=True)]
+        try:
+            point = with_overrides(m, overrides, source="--grid")
+        except MissionError as exc:
+            raise ValueError(f"design grid {', '.join(overrides)}: {exc}") from None
+        hc = point.tether.hollow_cathodes
+        if hc not in profiles:
+            profiles[hc] = daily_profiles(ctx, hc)
+        table = design_table(point, ctx, profiles[hc])
+        for g, v in zip(parsed, combo, strict=True):
+            table[g.field] = np.full(table["Pi"].size, v)
+        part = DesignResult(table, {}, profiles[hc], widths_cm, lengths_km, thick_um)
+        part.optimum = _optimum(part, target, point)
+        part.optimum["design_fields"] = dict(zip((g.field for g in parsed), combo, strict=True))
+        parts.append(part)
+    best = min(parts, key=_design_pi)
+    table_out = {k: np.concatenate([p.table[k] for p in parts]) for k in parts[0].table}
+    table_out["pareto"] = pareto_front(table_out)
+    result = DesignResult(
+        table_out, best.optimum, best.profiles, widths_cm, lengths_km, thick_um, notes
+    )
+    if parsed:
+        result.optimum["combinations"] = [
+            dict(p.optimum["design_fields"], Pi=_design_pi(p), **{
+                k: p.optimum.get(k) for k in ("length_km", "width_cm", "thickness_um",
+                                              "deorbit_time_days", "cut_probability")})
+            for p in parts
+        ]  # fmt: skip
+    return result
+
+
+def _design_pi(part: DesignResult) -> float:
+    """Π of a combination's Fig. 14 design (inf when it has none)."""
+    o = part.optimum
+    if o.get("status") != "found":
+        return math.inf
+    return float(o["cut_probability"] * o["conductive_mass_ratio"])
+
+
+def design_table(m: Mission, ctx: MissionContext, prof: DailyProfiles) -> dict[str, np.ndarray]:
+    """One mission's rows: every tape of its grid with Π, N_c, m_c/M_s, t_d, Π·t, the
+    energies drawn and harvested, the power system's and the whole tether system's mass
+    (:func:`baretether.physics.masses.mass_budget` with the design's peak current and voltage
+    and its time with current)."""
     lengths_km, widths_cm, thick_um = grid_values(m)
     L = lengths_km * 1e3
     w = widths_cm * 1e-2
@@ -232,39 +461,31 @@ def optimize(
     triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
     evaluated = [(i, 0, k) for i, _, k in triples] if width_free else triples
     unique = sorted(set(evaluated))
-    power_unique = mean_power_factor(
-        prof.E_m,
-        prof.n_e,
-        prof.flows,
+    averages = design_averages(
+        prof,
         np.array([L[i] for i, _, _ in unique]),
         np.array([tape.width_m if width_free else w[j] for _, j, _ in unique]),
         np.array([h[k] for _, _, k in unique]),
         np.array([tape.perimeter_m if width_free else 2.0 * (w[j] + h[k]) for _, j, k in unique]),
         circuit,
-        current_tables(),
         float(m.circuit.emitter_duty_cycle),
     )  # (unique triples, alt)
-    power = power_unique[[unique.index(x) for x in evaluated]]  # (triples, alt)
+    order = [unique.index(x) for x in evaluated]
+    power = averages.power_factor[order]
+    # with the width free the current scales with it (A = w h at fixed h): I ∝ w/w_mission
+    scale = np.array([w[j] / tape.width_m if width_free else 1.0 for _, j, _ in triples])
+    supply = averages.supply_power_W[order] * scale[:, None]
+    harvested = averages.harvested_power_W[order] * scale[:, None]
+    i_peak = averages.max_current_A[order].max(axis=1) * scale
+    v_peak = averages.max_voltage_V[order].max(axis=1)
     H = prof.altitudes_m
     r = EARTH_RADIUS_M + H
     year = decimal_year(ctx.t0)
     coarse = np.unique(np.append(np.arange(H[0], H[-1], CUT_RATE_STEP_M), H[-1]))
-    rows: dict[str, list[float]] = {
-        k: []
-        for k in (
-            "length_km",
-            "width_cm",
-            "thickness_um",
-            "L_over_h23",
-            "s_cube_root",
-            "Pi",
-            "cut_probability",
-            "conductive_mass_ratio",
-            "deorbit_time_days",
-            "mass_ratio_x_time",
-        )
-    }
+    rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
     incl = m.orbit.inclination_rad
+    laws = MassLaws(**m.masses.model_dump())
+    t = m.tether
     for k_w, k_h in itertools.product(range(w.size), range(h.size)):
         rates = np.array(
             [tape_fatal_rate(ctx.flux, hh, incl, year, w[k_w], h[k_h]) for hh in coarse]
@@ -281,27 +502,84 @@ def optimize(
                 )  # seconds per metre of altitude
             t_d = float(np.trapezoid(dt_dh, H))
             n_c = float(np.trapezoid(L[k_l] * n_dot_s * dt_dh, H))
-            ratio = rho * L[k_l] * w[k_w] * h[k_h] / m.satellite.mass_kg
-            rows["length_km"].append(lengths_km[k_l])
-            rows["width_cm"].append(widths_cm[k_w])
-            rows["thickness_um"].append(thick_um[k_h])
-            rows["L_over_h23"].append(L[k_l] / h[k_h] ** (2.0 / 3.0))
-            rows["s_cube_root"].append((L[k_l] ** 3 / h[k_h] ** 2) ** (1.0 / 3.0))
-            rows["Pi"].append(n_c * ratio)
-            rows["cut_probability"].append(n_c)
-            rows["conductive_mass_ratio"].append(ratio)
-            rows["deorbit_time_days"].append(t_d / SECONDS_PER_DAY)
-            rows["mass_ratio_x_time"].append(ratio * t_d / SECONDS_PER_DAY)
-    table_out = {k: np.array(v) for k, v in rows.items()}
-    target = risk if risk is not None else m.optimization.target_cut_probability
-    result = DesignResult(table_out, {}, prof, widths_cm, lengths_km, thick_um, notes)
-    result.optimum = _optimum(result, target, rho, m.satellite.mass_kg)
-    return result
+            conductive_kg = rho * L[k_l] * w[k_w] * h[k_h]
+            ratio = conductive_kg / m.satellite.mass_kg
+            with np.errstate(invalid="ignore"):
+                on_time = float(np.trapezoid(prof.f_tau * dt_dh, H))
+                drawn = float(np.trapezoid(supply[p] * dt_dh, H)) / 3.6e6
+                gained = float(np.trapezoid(harvested[p] * dt_dh, H)) / 3.6e6
+            budget = mass_budget(
+                satellite_kg=m.satellite.mass_kg,
+                conductive_kg=conductive_kg,
+                inert_kg=t.inert_density_kg_m3 * t.inert_length_ratio * L[k_l]
+                * (t.inert_width_m if t.inert_width_cm is not None else w[k_w])
+                * (t.inert_thickness_m if t.inert_thickness_um is not None else h[k_h]),
+                insulation_kg=t.insulation_density_kg_m3 * 2.0 * t.insulation_thickness_um
+                * 1e-6 * w[k_w] * t.insulated_length_m,
+                hollow_cathodes=t.hollow_cathodes,
+                current_on_time_s=on_time if t.hollow_cathodes > 0 and math.isfinite(on_time)
+                else 0.0,
+                max_current_A=float(i_peak[p]),
+                max_voltage_V=float(v_peak[p]),
+                bus_voltage_V=m.other_systems.bus_voltage_V,
+                battery_charge_rate=m.other_systems.battery_charge_rate,
+                laws=laws,
+            )  # fmt: skip
+            row = {
+                "length_km": lengths_km[k_l],
+                "width_cm": widths_cm[k_w],
+                "thickness_um": thick_um[k_h],
+                "L_over_h23": L[k_l] / h[k_h] ** (2.0 / 3.0),
+                "s_cube_root": (L[k_l] ** 3 / h[k_h] ** 2) ** (1.0 / 3.0),
+                "Pi": n_c * ratio,
+                "cut_probability": n_c,
+                "conductive_mass_ratio": ratio,
+                "deorbit_time_days": t_d / SECONDS_PER_DAY,
+                "mass_ratio_x_time": ratio * t_d / SECONDS_PER_DAY,
+                "max_current_A": float(i_peak[p]),
+                "max_voltage_V": float(v_peak[p]),
+                "energy_drawn_kWh": drawn,
+                "energy_harvested_kWh": gained,
+                "power_system_mass_kg": budget.power_system,
+                "tether_system_mass_kg": budget.total,
+                "system_mass_ratio": budget.fraction,
+            }
+            for key, value in row.items():
+                rows[key].append(value)
+    return {k: np.array(v) for k, v in rows.items()}
 
 
-def _optimum(res: DesignResult, target: float, rho: float, mass_kg: float) -> dict[str, Any]:
+TABLE_COLUMNS = (
+    "length_km", "width_cm", "thickness_um", "L_over_h23", "s_cube_root", "Pi",
+    "cut_probability", "conductive_mass_ratio", "deorbit_time_days", "mass_ratio_x_time",
+    "max_current_A", "max_voltage_V", "energy_drawn_kWh", "energy_harvested_kWh",
+    "power_system_mass_kg", "tether_system_mass_kg", "system_mass_ratio",
+)  # fmt: skip
+"""designs.csv's columns for each tape (then the design grids' fields, then ``pareto``)."""
+
+PARETO_OBJECTIVES = ("deorbit_time_days", "cut_probability", "system_mass_ratio")
+"""What a better design has less of: the deorbit time, the cut probability, the tether
+system's mass over the satellite's."""
+
+
+def pareto_front(table: dict[str, np.ndarray], objectives: Sequence[str] = PARETO_OBJECTIVES
+                 ) -> np.ndarray:  # fmt: skip
+    """True for the rows no other row dominates (another at most as large in every objective
+    and smaller in one); rows with a non-finite objective are never on the front."""
+    values = np.column_stack([table[k] for k in objectives])
+    finite = np.all(np.isfinite(values), axis=1)
+    front = finite.copy()
+    for i in np.flatnonzero(finite):
+        others = values[finite]
+        dominated = np.all(others <= values[i], axis=1) & np.any(others < values[i], axis=1)
+        front[i] = not dominated.any()
+    return front
+
+
+def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
     """Optimal L/h^{2/3} (min of Π, log-averaged over widths) and the design meeting the risk;
     ``status`` says whether one was found (``"found"``) or not (``"failed"``, with ``error``)."""
+    rho, mass_kg = m.tether.conductor.density_kg_m3, m.satellite.mass_kg
     t = res.table
     out: dict[str, Any] = {"status": "found", "target_cut_probability": target}
     finite = np.isfinite(t["Pi"]) & (t["Pi"] > 0)
@@ -353,6 +631,8 @@ def _optimum(res: DesignResult, target: float, rho: float, mass_kg: float) -> di
         w_grid = float(widths[np.argmin(np.abs(widths - w_cm))])
         design["deorbit_time_days"] *= w_grid / w_cm
     design["conductive_mass_ratio"] = rho * length_m * w_cm * 1e-2 * h / mass_kg
+    for key in ("system_mass_ratio", "energy_drawn_kWh", "energy_harvested_kWh"):
+        design[key] = float(np.interp(np.log(x_opt), np.log(xs), t[key][sel]))
     out["design"] = design
     out.update(
         {
@@ -364,6 +644,9 @@ def _optimum(res: DesignResult, target: float, rho: float, mass_kg: float) -> di
                 "deorbit_time_days",
                 "cut_probability",
                 "conductive_mass_ratio",
+                "system_mass_ratio",
+                "energy_drawn_kWh",
+                "energy_harvested_kWh",
             )
         }
     )

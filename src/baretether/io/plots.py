@@ -67,7 +67,7 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
     t = result.table
     opt = result.optimum
     h_um = opt.get("thickness_um", float(result.thicknesses_um[0]))
-    sel = t["thickness_um"] == h_um
+    sel = (t["thickness_um"] == h_um) & result.chosen_rows()  # the optimum's design grid point
     x_opt = opt.get("optimal_L_over_h23")
     paths: list[Path] = []
     for key, label, name in (
@@ -130,7 +130,43 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
         ax.set_ylabel("width w [cm]")
         ax.set_title("Design diagram: deorbit time (solid), m_c/M_s (dotted), N_c (dashed)")
         paths += _save(fig, stem_dir / "design_diagram")
+    if "pareto" in t:
+        paths += plot_pareto(result, stem_dir / "design_pareto")
     return paths
+
+
+PARETO_PANELS = (
+    ("deorbit_time_days", 1.0, "deorbit time t_d [days]"),
+    ("cut_probability", 100.0, "cut probability N_c [%]"),
+    ("system_mass_ratio", 100.0, "tether system mass m_T/M_s [%]"),
+)
+"""The Pareto figure's objectives: column, scale, axis label."""
+
+
+def plot_pareto(result, stem: Path) -> list[Path]:
+    """The designs in (t_d, N_c, m_T/M_s), the three 2-D projections: every design, the
+    non-dominated ones marked (the front in all three objectives, so a projection shows some
+    above its own 2-D front) and the Π optimum's design."""
+    import numpy as np
+
+    t, opt = result.table, result.optimum
+    front = np.asarray(t["pareto"], dtype=bool)
+    fig, axes = _subplots(1, 3, figsize=(13, 4.2))
+    design = opt.get("design", {})
+    for ax, (a, b) in zip(axes, ((0, 1), (0, 2), (1, 2)), strict=True):
+        (kx, sx, lx), (ky, sy, ly) = PARETO_PANELS[a], PARETO_PANELS[b]
+        ax.scatter(sx * t[kx], sy * t[ky], s=6, color="0.7", label="designs")
+        ax.scatter(sx * t[kx][front], sy * t[ky][front], s=14, color="C3", label="Pareto front")
+        if kx in design and ky in design:
+            ax.plot([sx * design[kx]], [sy * design[ky]], "k*", ms=12, label="Π optimum")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(lx)
+        ax.set_ylabel(ly)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=8, loc="best")
+    fig.suptitle(f"{int(front.sum())} non-dominated of {front.size} designs")
+    return _save(fig, stem)
 
 
 PLOT_TYPES = (

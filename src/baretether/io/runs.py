@@ -238,12 +238,15 @@ def start_run_folder(folder: Path, mission: Mission, command: str) -> None:
 
 
 def write_design_results(folder: Path, result: DesignResult) -> dict[str, Any]:
-    """An optimization's results: designs.csv (every evaluated tape), optimum.json (the optimum,
-    the notes, the model versions, the profile's f_τ and altitudes) and the design figures
-    (manual Figs. 12–14). Returns the optimum as written."""
+    """An optimization's results: designs.csv (every evaluated design), pareto.csv (the
+    non-dominated ones in t_d, N_c, m_T/M_s), optimum.json (the optimum, the notes, the model
+    versions, the profile's f_τ and altitudes) and the design figures (manual Figs. 12–14 and
+    the Pareto projections). Returns the optimum as written."""
     from baretether.io.plots import plot_design
 
     results.write_text_atomic(folder / "designs.csv", results.history_csv(result.table))
+    front = {k: v[result.table["pareto"]] for k, v in result.table.items() if k != "pareto"}
+    results.write_text_atomic(folder / "pareto.csv", results.history_csv(front))
     optimum = dict(
         result.optimum,
         notes=result.notes,

@@ -22,7 +22,7 @@ from baretether.io.plots import (
 from baretether.io.results import read_history
 from baretether.physics.masses import MASS_BARS
 
-DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram")
+DESIGN_TYPES = ("design-pi", "design-mass-time", "design-diagram", "design-pareto")
 
 
 def _series(h: dict, name: str, scale: float) -> list[dict]:
@@ -131,6 +131,16 @@ def _design(folder: Path, kind: str) -> dict:
         raise ValueError(f"{folder.name} is not an optimization run")
     t = read_history(folder, "designs.csv")
     optimum = json.loads((folder / "optimum.json").read_text())
+    if kind == "design-pareto":
+        return _pareto(t, optimum)
+    # the optimum's point of the design grids (circuit fields), when there are any
+    chosen = np.ones(t["Pi"].size, dtype=bool)
+    for name, value in optimum.get("design_fields", {}).items():
+        chosen &= t[name] == value
+    h_um = optimum.get("thickness_um")
+    if h_um is not None and np.any(t["thickness_um"] == h_um):
+        chosen &= t["thickness_um"] == h_um
+    t = {k: v[chosen] for k, v in t.items()}
     if kind in ("design-pi", "design-mass-time"):
         key = "Pi" if kind == "design-pi" else "mass_ratio_x_time"
         data = []
@@ -214,3 +224,57 @@ def _design(folder: Path, kind: str) -> dict:
             "yaxis": {"title": {"text": "width [cm]"}},
         },
     }
+
+
+def _pareto(t: dict, optimum: dict) -> dict:
+    """The designs in (t_d, N_c, m_T/M_s): the three projections, the non-dominated designs
+    marked, the Π optimum's design (io.plots.plot_pareto's figure)."""
+    from baretether.io.plots import PARETO_PANELS
+
+    front = t["pareto"] > 0.5 if "pareto" in t else np.zeros(t["Pi"].size, dtype=bool)
+    design = optimum.get("design", {})
+    data: list[dict] = []
+    layout: dict = {"title": {"text": f"{int(front.sum())} non-dominated of {front.size} designs"},
+                    "height": 420, "legend": {"orientation": "h"}}  # fmt: skip
+    for k, (a, b) in enumerate(((0, 1), (0, 2), (1, 2)), start=1):
+        (kx, sx, lx), (ky, sy, ly) = PARETO_PANELS[a], PARETO_PANELS[b]
+        axes = {"xaxis": f"x{k}", "yaxis": f"y{k}", "showlegend": k == 1}
+        data.append(
+            {
+                "x": (sx * t[kx]).tolist(),
+                "y": (sy * t[ky]).tolist(),
+                "mode": "markers",
+                "name": "designs",
+                "marker": {"color": "#bbb", "size": 4},
+                **axes,
+            }
+        )
+        data.append(
+            {
+                "x": (sx * t[kx][front]).tolist(),
+                "y": (sy * t[ky][front]).tolist(),
+                "mode": "markers",
+                "name": "Pareto front",
+                "marker": {"color": "#d62728", "size": 6},
+                **axes,
+            }
+        )
+        if kx in design and ky in design:
+            data.append(
+                {
+                    "x": [sx * design[kx]],
+                    "y": [sy * design[ky]],
+                    "mode": "markers",
+                    "name": "Π optimum",
+                    "marker": {"color": "black", "size": 12, "symbol": "star"},
+                    **axes,
+                }
+            )
+        layout[f"xaxis{k}"] = {
+            "title": {"text": lx},
+            "type": "log",
+            "domain": [(k - 1) / 3 + 0.03, k / 3 - 0.03],
+            "anchor": f"y{k}",
+        }
+        layout[f"yaxis{k}"] = {"title": {"text": ly}, "type": "log", "anchor": f"x{k}"}
+    return {"data": data, "layout": layout}  # fmt: skip

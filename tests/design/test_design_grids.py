@@ -1,0 +1,176 @@
+"""The optimization over circuit and tether fields (issue 28, items 2 and 3).
+
+Sources: the definition of a grid (each point is the mission with that value, to the last
+bits); Pareto dominance (a design is on the front when no other is at most as large in every
+objective and smaller in one: Deb, *Multi-Objective Optimization Using Evolutionary
+Algorithms*, 2001, §2.4), checked against a brute-force comparison of every pair; energy
+conservation (the resistor's energy comes from the orbit through the Lorentz force's work, so
+it is below the orbital energy lost between the initial and final altitudes,
+μ M_s/2 (1/r_f − 1/r_0)); the power law of a small load (P = I²R with I nearly the
+short-circuit current: the harvested energy per unit resistance tends to a constant as R → 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from baretether.cli import app
+from baretether.config import mission_from_toml
+from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2
+from baretether.design.optimize import design_grid, optimize, pareto_front
+from baretether.examples import example_text
+
+SMALL = [
+    'optimization.parameters=["length", "width"]',
+    "optimization.length_km={min = 2.0, max = 4.0, step = 1.0}",
+    "optimization.width_cm={min = 1.0, max = 2.0, step = 1.0}",
+]
+RESISTOR = ['circuit.element="resistor"', "circuit.resistance_ohm=150.0"]
+SETS = [arg for o in [*SMALL, *RESISTOR] for arg in ("--set", o)]
+
+
+def mission(*overrides: str):
+    return mission_from_toml(example_text("betsma_manual"), overrides=[*SMALL, *overrides])
+
+
+@pytest.fixture(scope="module")
+def resistor_grid():
+    m = mission(*RESISTOR)
+    return m, optimize(m, grids=["circuit.resistance_ohm=50:250:100"])
+
+
+def test_each_grid_point_is_the_mission_with_that_value(resistor_grid) -> None:
+    """Every row of the resistance grid equals the optimization of a mission whose resistance
+    is that point's (1e-12 relative), and the table says which point each row is."""
+    _, result = resistor_grid
+    t = result.table
+    assert sorted(set(t["circuit.resistance_ohm"])) == [50.0, 150.0, 250.0]
+    for r in (50.0, 150.0, 250.0):
+        alone = optimize(mission('circuit.element="resistor"', f"circuit.resistance_ohm={r!r}"))
+        rows = t["circuit.resistance_ohm"] == r
+        for name in ("deorbit_time_days", "cut_probability", "Pi", "energy_harvested_kWh",
+                     "system_mass_ratio", "max_current_A"):  # fmt: skip
+            np.testing.assert_allclose(t[name][rows], alone.table[name], rtol=1e-12)
+
+
+def test_the_optimum_is_the_best_combination(resistor_grid) -> None:
+    """The optimum names its grid point, is the combination of least Π at its design, and the
+    chosen tape's overrides carry that point."""
+    _, result = resistor_grid
+    o = result.optimum
+    combos = o["combinations"]
+    assert len(combos) == 3
+    best = min(combos, key=lambda c: c["Pi"])
+    assert o["design_fields"] == {"circuit.resistance_ohm": best["circuit.resistance_ohm"]}
+    assert o["cut_probability"] * o["conductive_mass_ratio"] == pytest.approx(best["Pi"])
+    rows = result.chosen_rows()
+    assert rows.sum() == result.table["Pi"].size // 3
+
+
+def test_harvested_energy_is_bounded_by_the_orbit_energy(resistor_grid) -> None:
+    """Energy conservation: 0 < E_harvested < μ M_s/2 (1/r_f − 1/r_0) for every design; and a
+    larger load harvests more per ampere (P = I²R), so the energy per ohm falls with R."""
+    m, result = resistor_grid
+    t = result.table
+    r0 = EARTH_RADIUS_M + m.orbit.initial_altitude_km * 1e3
+    rf = EARTH_RADIUS_M + m.orbit.final_altitude_m
+    lost_kWh = MU_EARTH_M3_S2 * m.satellite.mass_kg / 2 * (1 / rf - 1 / r0) / 3.6e6
+    e = t["energy_harvested_kWh"]
+    assert np.all(e > 0) and np.all(e < lost_kWh)
+    assert np.all(t["energy_drawn_kWh"] == 0.0)
+    pick = (t["length_km"] == 3.0) & (t["width_cm"] == 1.0)
+    per_ohm = e[pick] / t["circuit.resistance_ohm"][pick]
+    assert np.all(np.diff(per_ohm) < 0)
+
+
+def test_a_supply_draws_energy() -> None:
+    """A power-set supply (200 W) draws energy over the deorbit: at most its power times the
+    deorbit time, more than nothing."""
+    m = mission('circuit.element="power-supply"', "circuit.supply_power_W=200.0")
+    t = optimize(m, grids=["circuit.supply_power_W=100:200:100"]).table
+    hours = t["deorbit_time_days"] * 24
+    assert np.all(t["energy_drawn_kWh"] > 0)
+    assert np.all(t["energy_drawn_kWh"] <= t["circuit.supply_power_W"] * hours / 1e3 * (1 + 1e-9))
+
+
+def test_pareto_front_is_the_non_dominated_set() -> None:
+    """The front of 300 random designs (with ties and a NaN) is exactly the brute-force set of
+    the designs no other dominates."""
+    rng = np.random.default_rng(7)
+    values = np.round(rng.lognormal(size=(300, 3)), 1)  # rounding makes ties
+    values[5, 1] = np.nan
+    table = dict(zip(("deorbit_time_days", "cut_probability", "system_mass_ratio"), values.T,
+                     strict=True))  # fmt: skip
+    front = pareto_front(table)
+    for i in range(300):
+        if not np.all(np.isfinite(values[i])):
+            assert not front[i]
+            continue
+        dominated = any(
+            np.all(values[j] <= values[i]) and np.any(values[j] < values[i])
+            for j in range(300)
+            if j != i and np.all(np.isfinite(values[j]))
+        )
+        assert front[i] == (not dominated), i
+    assert 0 < front.sum() < 300
+
+
+@pytest.mark.parametrize(
+    ("spec", "words"),
+    [
+        ("circuit.resistance_ohm=450:50:100", "STOP ≥ START"),
+        ("circuit.resistance_ohm=50:nan:100", "finite"),
+        ("circuit.resistance_ohm=50:450", "START:STOP:STEP"),
+        ("orbit.altitude_km=700:800:50", "not a design variable"),
+        ("circuit.supply_power_W=100:200:100", "belongs to circuit.element = 'power-supply'"),
+        ("tether.length_km=2:4:1", "[optimization]"),
+        ("coating.work_function_eV=0.6:2.6:1", "deorbit module"),
+        ("tether.hollow_cathodes=1:2:0.5", "whole numbers"),
+        ("circuit.resistance_ohm=0:100:50", "circuit.resistance_ohm"),
+    ],
+)
+def test_bad_grids_are_refused_in_one_line(spec: str, words: str, tmp_path) -> None:
+    """Bad grids (empty, non-finite, malformed, not a design variable, of another element,
+    the tape's own, a coating, a fractional count, a value the schema refuses): a ValueError
+    naming the grid, and `optimize --grid` exits 2 with one line and no folder."""
+    m = mission(*RESISTOR)
+    with pytest.raises(ValueError) as caught:
+        design_grid(spec, m)
+    assert words in str(caught.value) and spec in str(caught.value)
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    project = tmp_path / "p"
+    result = CliRunner().invoke(
+        app, ["optimize", str(path), *SETS, "--grid", spec, "--project", str(project)]
+    )
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+    assert len([x for x in result.output.splitlines() if x.strip()]) <= 3  # rich may wrap it
+    assert not project.exists() or not any(project.iterdir())
+
+
+@pytest.mark.slow
+def test_cli_writes_the_designs_the_front_and_its_figure(tmp_path) -> None:
+    """`optimize --grid` writes designs.csv (every design, the grid's column), pareto.csv (the
+    front), optimum.json (the optimum's grid point) and the Pareto figure."""
+    import csv
+    import json
+
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    out = tmp_path / "opt"
+    result = CliRunner().invoke(app, ["optimize", str(path), *SETS, "--out", str(out),
+                                      "--grid", "circuit.resistance_ohm=50:450:200"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    designs = list(csv.DictReader((out / "designs.csv").open()))
+    front = list(csv.DictReader((out / "pareto.csv").open()))
+    assert len(designs) == 3 * 3 * 2 and "circuit.resistance_ohm" in designs[0]
+    assert 0 < len(front) == sum(float(d["pareto"]) for d in designs)
+    optimum = json.loads((out / "optimum.json").read_text())
+    assert optimum["design_fields"]["circuit.resistance_ohm"] in (50.0, 250.0, 450.0)
+    assert (out / "design_pareto.png").stat().st_size > 10_000
+    assert math.isfinite(optimum["system_mass_ratio"])
