@@ -5,7 +5,7 @@ DROMO deorbit, and the optimization module's design figures. Anyone can run it:
 
 It writes docs/figures/example_<type>.png, docs/figures/example_design_*.png and
 docs/figures/libration.png (the example with a rigid tether, 20 days, without and with the switch
-control).
+control) and docs/figures/resistor_pareto.png (the example with a resistor, a resistance grid).
 """
 
 from __future__ import annotations
@@ -34,6 +34,9 @@ def main() -> None:
             ["deorbit", str(mission), "--project", project, *rigid],
             ["deorbit", str(mission), "--project", project, *rigid,
              "--set", 'attitude.control="switch"'],
+            ["optimize", str(mission), "--project", project, "--set",
+             'circuit.element="resistor"', "--set", "circuit.resistance_ohm=150.0",
+             "--grid", "circuit.resistance_ohm=50:450:100"],
         ):  # fmt: skip
             result = runner.invoke(app, args)
             if result.exit_code:
@@ -52,6 +55,7 @@ def main() -> None:
         if result.exit_code:
             raise SystemExit(result.output)
         shutil.copy(Path(project) / "run_0002" / "libration_compare.png", OUT / "libration.png")
+        shutil.copy(Path(project) / "opt_0002" / "design_pareto.png", OUT / "resistor_pareto.png")
     print(f"wrote the figures to {OUT}")
 
 
