@@ -337,6 +337,9 @@ def optimize(
     risk: float | None = None,
     *,
     grids: Sequence[str] = (),
+    time_model: str = "first-day",
+    workers: int = 1,
+    executor: Executor | None = None,
     folder: str | Path | None = None,
     command: str = "optimize (Python API)",
     stages: Stages | None = None,
@@ -347,7 +350,15 @@ def optimize(
     :data:`baretether.design.optimize.DESIGN_FIELDS`). ``folder``: write designs.csv,
     pareto.csv, optimum.json and the design figures there. Raises ValueError for a refused
     grid and when no design can be made (after writing what was computed). ``stages`` receives
-    the name of each one-off step (:data:`Stages`)."""
+    the name of each one-off step (:data:`Stages`).
+
+    ``time_model``: ``"first-day"`` (the module's estimate, BETsMA's: the first day's profiles
+    of the circular orbit), ``"averaged"`` (also the averaged model's deorbit of the Π
+    optimum's design and of every design on the Pareto front: the solar cycle, J2, the
+    eccentricity and the inclination's change seen; columns ``averaged_deorbit_time_days`` and
+    ``averaged_cut_probability``, NaN where not run) or ``"averaged-all"`` (of every design).
+    Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``), into the
+    folder's ``averaged/``."""
     from baretether.design.optimize import design_grid
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
@@ -360,13 +371,70 @@ def optimize(
     out = Path(folder) if folder is not None else None
     if out is not None:
         start_run_folder(out, m, command)
+    if time_model not in TIME_MODELS:
+        raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
     with announced(stages):
         result = run_optimize(m, risk=risk, grids=parsed)
+        if time_model != "first-day" and result.optimum["status"] == "found":
+            _averaged_times(m, result, time_model == "averaged-all", out, workers, executor)
         if out is not None:
             write_design_results(out, result)
     if result.optimum["status"] == "failed":
         raise ValueError(f"optimization failed: {result.optimum['error']}")
     return DesignRun(m, result, out)
+
+
+TIME_MODELS = ("first-day", "averaged", "averaged-all")
+"""The optimization's deorbit-time models (:func:`optimize`)."""
+
+
+def _averaged_times(
+    mission: Mission,
+    result: DesignResult,
+    every: bool,
+    folder: Path | None,
+    workers: int,
+    executor: Executor | None,
+) -> None:
+    """The averaged model's deorbit of the Π optimum's design (case 0) and of the Pareto front's
+    designs (or ``every`` design), through the one batch path; their times and cut
+    probabilities added to the table (NaN elsewhere) and the optimum."""
+    import tempfile
+
+    import numpy as np
+
+    from baretether.design.optimize import INTEGER_FIELDS
+    from baretether.mission.batch import Case
+
+    t, o = result.table, result.optimum
+    fields = ["tether.length_km", "tether.width_cm", "tether.thickness_um", *o.get(
+        "design_fields", {})]  # fmt: skip
+    columns = {"tether.length_km": "length_km", "tether.width_cm": "width_cm",
+               "tether.thickness_um": "thickness_um"}  # fmt: skip
+    picked = np.flatnonzero(np.ones(t["Pi"].size, bool) if every else t["pareto"])
+    designs = [{f: o[columns[f]] if f in columns else o["design_fields"][f] for f in fields}]
+    designs += [{f: float(t[columns.get(f, f)][k]) for f in fields} for k in picked]
+    cases = [
+        Case(i, tuple(f"{f}={int(v) if f in INTEGER_FIELDS else v!r}" for f, v in d.items()), d)
+        for i, d in enumerate(designs)
+    ]
+    averaged = with_overrides(mission, ['numerics.integrator="averaged"'])
+    with tempfile.TemporaryDirectory() as scratch:
+        out = folder / "averaged" if folder is not None else Path(scratch) / "averaged"
+        run = _batch(
+            "scan", averaged, cases, fields, len(cases), out=out, workers=workers,
+            executor=executor, command="optimize: the averaged model's deorbits",
+        )  # fmt: skip
+    if run.interrupted:
+        raise KeyboardInterrupt
+    rows = {r["case"]: r for r in run.rows}
+    for key in ("deorbit_time_days", "cut_probability"):
+        column = np.full(t["Pi"].size, np.nan)
+        for i, k in enumerate(picked, start=1):
+            column[k] = rows[i][key] if i in rows else np.nan
+        t[f"averaged_{key}"] = column
+        o[f"averaged_{key}"] = rows[0][key] if 0 in rows else float("nan")
+    o["time_model"] = "averaged-all" if every else "averaged"
 
 
 # ------------------------------------------------------------------------------------------------

@@ -174,3 +174,28 @@ def test_cli_writes_the_designs_the_front_and_its_figure(tmp_path) -> None:
     assert optimum["design_fields"]["circuit.resistance_ohm"] in (50.0, 250.0, 450.0)
     assert (out / "design_pareto.png").stat().st_size > 10_000
     assert math.isfinite(optimum["system_mass_ratio"])
+
+
+@pytest.mark.slow
+def test_the_averaged_time_model_deorbits_the_front_and_the_optimum(tmp_path) -> None:
+    """Issue 28, item 4: `time_model="averaged"` gives every design of the Pareto front (and
+    no other) the averaged model's deorbit time and cut probability, and the optimum the
+    averaged deorbit of its own design: the same numbers as a deorbit of the mission with that
+    design and the averaged model (the one batch path, to the last bits)."""
+    import baretether as bt
+
+    m = mission(*RESISTOR)
+    run = bt.optimize(m, grids=["circuit.resistance_ohm=50:250:200"], time_model="averaged",
+                      folder=tmp_path / "opt")  # fmt: skip
+    t = run.result.table
+    front = t["pareto"]
+    assert np.all(np.isfinite(t["averaged_deorbit_time_days"][front]))
+    assert np.all(np.isnan(t["averaged_deorbit_time_days"][~front]))
+    assert "averaged_deorbit_time_days" in run.pareto.columns
+    o = run.optimum
+    alone = bt.deorbit(m, [*run.chosen_tape(), 'numerics.integrator="averaged"'])
+    assert o["averaged_deorbit_time_days"] == alone.summary.deorbit_time_days
+    assert o["averaged_cut_probability"] == alone.summary.cut_probability
+    assert (tmp_path / "opt" / "averaged" / "cases.csv").exists()
+    with pytest.raises(ValueError, match="time_model"):
+        bt.optimize(m, time_model="exact")

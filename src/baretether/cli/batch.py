@@ -39,7 +39,7 @@ MAX_TABLE_ROWS = 40
 """Cases printed in a scan's table (all are in cases.csv)."""
 
 
-def _executor(
+def batch_executor(
     workers: int, scheduler: str | None, dask_local: int | None
 ) -> tuple[Any, Callable[[], None]]:
     """(executor, closer): a process pool, a Dask cluster's executor, or None (one process)."""
@@ -104,7 +104,7 @@ def run_batch(
 
     mission = read_mission(mission_file, set_)
     command = f"{kind} {mission_file} " + " ".join([*(set_ or []), *(params or [])])
-    executor, close = _executor(workers, scheduler, dask_local)
+    executor, close = batch_executor(workers, scheduler, dask_local)
     label = BATCH_WORDS.get(kind, kind)
     columns = (
         TextColumn(label),

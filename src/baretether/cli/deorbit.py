@@ -12,11 +12,14 @@ from rich.table import Table
 
 from baretether.cli.common import (
     DEFAULT_PROJECT,
+    DaskLocalOption,
     ForceOption,
     MissionArg,
     OutOption,
     ProjectOption,
+    SchedulerOption,
     SetOption,
+    WorkersOption,
     app,
     console,
     err,
@@ -201,6 +204,17 @@ def optimize(
             "circuit.resistance_ohm=50:450:100; with the tape's grid, every combination.",
         ),
     ] = None,
+    time_model: Annotated[
+        str,
+        typer.Option(
+            "--time-model",
+            help="first-day (the module's estimate), averaged (also the averaged model's "
+            "deorbit of the optimum and of the Pareto front) or averaged-all (of every design).",
+        ),
+    ] = "first-day",
+    workers: WorkersOption = 1,
+    scheduler: SchedulerOption = None,
+    dask_local: DaskLocalOption = None,
     force: ForceOption = False,
 ) -> None:
     """Find the tape geometry minimizing Π = N_c · m_c/M_s (BETsMA's optimization module), over
@@ -212,26 +226,39 @@ def optimize(
     problem = mission.optimization_grid_problem()
     if problem:
         fail(f"{mission_file}: {problem}")
+    from baretether.api import TIME_MODELS
+    from baretether.cli.batch import batch_executor
     from baretether.design.optimize import design_grid
 
+    if time_model not in TIME_MODELS:
+        fail(f"--time-model {time_model}: one of {', '.join(TIME_MODELS)}")
     for spec in grid or []:  # refused before a folder is made
         try:
             design_grid(spec, mission)
         except ValueError as exc:
             fail(f"--grid {exc}")
     folder = output_folder(out, force, project, "opt")
-    with err.status("evaluating the design grid ..."):
+    executor, close = (None, lambda: None)
+    if time_model != "first-day":
+        executor, close = batch_executor(workers, scheduler, dask_local)
+    words = "" if time_model == "first-day" else " (then the averaged model's deorbits)"
+    with err.status(f"evaluating the design grid{words} ..."):
         try:
             design = api.optimize(
                 mission,
                 risk=risk,
                 grids=grid or [],
+                time_model=time_model,
+                workers=workers,
+                executor=executor,
                 stages=stage_printer(),
                 folder=folder,
                 command=f"optimize {mission_file} {' '.join(set_ or [])}".rstrip(),
             )
         except ValueError as exc:
             fail(str(exc))
+        finally:
+            close()
     o = design.optimum
     table = Table(title="optimum", title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
@@ -246,6 +273,12 @@ def optimize(
     )
     table.add_row("thickness", f"{o['thickness_um']:.1f} µm")
     table.add_row("deorbit time (module's estimate)", f"{o['deorbit_time_days']:.1f} days")
+    if "averaged_deorbit_time_days" in o:
+        table.add_row(
+            "deorbit time (averaged model)", f"{o['averaged_deorbit_time_days']:.1f} days"
+        )
+        table.add_row("cut probability (averaged model)",
+                      f"{100 * o['averaged_cut_probability']:.2f} %")  # fmt: skip
     table.add_row("cut probability", f"{100 * o['cut_probability']:.2f} %")
     table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
     table.add_row("tether system m_T/M_s", f"{100 * o['system_mass_ratio']:.2f} %")
