@@ -144,65 +144,6 @@ class DesignAverages(NamedTuple):
         return cls(*(np.zeros((n_triples, n_alt)) for _ in range(5)))
 
 
-@njit(cache=True)
-def _triple_averages(
-    p: int,
-    E: np.ndarray,
-    n_e: np.ndarray,
-    flows: np.ndarray,
-    L: float,
-    w: float,
-    h: float,
-    perimeter: float,
-    circuit: TetherCircuit,
-    tables: CurrentTables,
-    emitter_on: float,
-    power_factor: np.ndarray,
-    supply_power_W: np.ndarray,
-    harvested_power_W: np.ndarray,
-    max_current_A: np.ndarray,
-    max_voltage_V: np.ndarray,
-) -> None:
-    """Row ``p`` of :func:`mean_power_factor`'s outputs: one tape at every altitude."""
-    n_alt, n_s = E.shape
-    base = circuit.tape
-    bare = L - base.insulated_length_m
-    if bare <= 0.0:
-        return
-    area = w * h
-    tape = with_tape(
-        circuit,
-        MODEL_OML,
-        TapeInputs(
-            bare_length_m=bare,
-            insulated_length_m=base.insulated_length_m,
-            width_m=w,
-            h_eff_m=h,
-            area_m2=area,
-            perimeter_m=perimeter,
-            conductivity_S_m=base.conductivity_S_m,
-        ),
-    )
-    sigma_A = base.conductivity_S_m * area
-    for a in range(n_alt):
-        acc = supply = harvested = peak_i = peak_v = 0.0
-        for j in range(n_s):
-            if not flows[a, j]:
-                continue
-            e = E[a, j]
-            state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, 0.0)
-            acc += e * state.current_A / sigma_A
-            supply += state.supply_power_W
-            harvested += state.harvested_power_W
-            peak_i = max(peak_i, state.max_current_A)
-            peak_v = max(peak_v, state.max_bias_V)
-        power_factor[p, a] = acc / n_s
-        supply_power_W[p, a] = supply / n_s
-        harvested_power_W[p, a] = harvested / n_s
-        max_current_A[p, a] = peak_i
-        max_voltage_V[p, a] = peak_v
-
-
 @njit(cache=True, nogil=True)
 def mean_power_factor(
     E: np.ndarray,
@@ -232,12 +173,45 @@ def mean_power_factor(
     mission's); the means are over all samples (zero where no current flows). Without the
     interpreter lock: :func:`design_averages` runs slices of the triples on every core.
     """
+    n_alt, n_s = E.shape
     for p in range(lengths.size):
-        _triple_averages(
-            p, E, n_e, flows, lengths[p], widths[p], thicknesses[p], perimeters[p], circuit,
-            tables, emitter_on, power_factor, supply_power_W, harvested_power_W, max_current_A,
-            max_voltage_V,
-        )  # fmt: skip
+        L, w, h, perimeter = lengths[p], widths[p], thicknesses[p], perimeters[p]
+        base = circuit.tape
+        bare = L - base.insulated_length_m
+        if bare <= 0.0:  # no bare tape collects: its rows stay zero
+            continue
+        area = w * h
+        tape = with_tape(
+            circuit,
+            MODEL_OML,
+            TapeInputs(
+                bare_length_m=bare,
+                insulated_length_m=base.insulated_length_m,
+                width_m=w,
+                h_eff_m=h,
+                area_m2=area,
+                perimeter_m=perimeter,
+                conductivity_S_m=base.conductivity_S_m,
+            ),
+        )
+        sigma_A = base.conductivity_S_m * area
+        for a in range(n_alt):
+            acc = supply = harvested = peak_i = peak_v = 0.0
+            for j in range(n_s):
+                if not flows[a, j]:
+                    continue
+                e = E[a, j]
+                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, 0.0)
+                acc += e * state.current_A / sigma_A
+                supply += state.supply_power_W
+                harvested += state.harvested_power_W
+                peak_i = max(peak_i, state.max_current_A)
+                peak_v = max(peak_v, state.max_bias_V)
+            power_factor[p, a] = acc / n_s
+            supply_power_W[p, a] = supply / n_s
+            harvested_power_W[p, a] = harvested / n_s
+            max_current_A[p, a] = peak_i
+            max_voltage_V[p, a] = peak_v
 
 
 def design_averages(

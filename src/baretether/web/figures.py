@@ -1,6 +1,7 @@
 """Plotly figure specifications (plain JSON, drawn by the page's local plotly.min.js) of a run.
 
-The six diagnostic types of the manual, and the optimization's design figures. Propagated
+The manual's six diagnostic types and the rigid tether's libration, and the optimization's design
+figures (Figs. 12–14 and the Pareto front). Propagated
 histories (many points per orbit) are reduced to daily means (and maxima for the peak current
 and voltage), which is what a reader can see at this scale.
 """

@@ -9,28 +9,11 @@ from typing import Any
 
 from baretether.config import Mission
 
-SECTIONS_OPTIMIZE = (
-    "satellite",
-    "tether",
-    "orbit",
-    "epoch",
-    "models",
-    "circuit",
-    "optimization",
-)
-SECTIONS_DEORBIT = (
-    "satellite",
-    "tether",
-    "orbit",
-    "epoch",
-    "models",
-    "circuit",
-    "coating",
-    "numerics",
-    "attitude",
-    "other_systems",
-    "masses",
-)
+SECTIONS_BOTH = ("satellite", "tether", "orbit", "epoch", "models", "circuit")
+SECTIONS_OPTIMIZE = (*SECTIONS_BOTH, "optimization")
+"""The Optimization tab's sections."""
+SECTIONS_DEORBIT = (*SECTIONS_BOTH, "coating", "numerics", "attitude", "other_systems", "masses")
+"""The Deorbiting tab's sections."""
 LABELS = {
     # where the doc's first phrase is not a name for the field (the key stays its tooltip)
     "satellite.drag_history_file": "Drag history file (element sets)",
