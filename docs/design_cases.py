@@ -11,8 +11,8 @@ numbers. Anyone can run it (a few minutes warm):
    (the kit's mass, flown alone), 600 km circular at 97.8°, an aluminium tape 500 m × 2.5 cm ×
    40 µm with one hollow cathode, the record's activity from 2026-01-01.
 3. A low-work-function tape (no cathode, `models.current = "lwt"`) on the manual's example at
-   the measured C12A7:e⁻ work function (2.6 eV) and the ideal 0.6 eV: the deorbit module (the
-   averaged model), since the optimization's current is OML.
+   the measured C12A7:e⁻ work function (2.6 eV) and the ideal 0.6 eV: the optimization's
+   work-function grid (its estimate) and the deorbit module (the averaged model).
 """
 
 from __future__ import annotations
@@ -70,7 +70,13 @@ def etpack_like() -> None:
 
 
 def lwt() -> None:
-    print("3. manual's example as a low-work-function tape (no cathode), averaged model")
+    print("3. manual's example as a low-work-function tape (no cathode)")
+    lwt_tape = ['models.current="lwt"', "tether.hollow_cathodes=0", *SMALL_TAPE]
+    grid = bt.optimize(bt.example("betsma_manual"), lwt_tape,
+                       grids=["coating.work_function_eV=0.6:2.6:1.0"]).table  # fmt: skip
+    for _, r in grid.iterrows():
+        w, days, cut = r["coating.work_function_eV"], r["deorbit_time_days"], r["cut_probability"]
+        print(f"   module, W = {w} eV: {days:.1f} days, N_c = {100 * cut:.2f} %")
     for w in (2.6, 0.6):
         run = bt.deorbit(
             bt.example("betsma_manual"),

@@ -128,7 +128,7 @@ def test_pareto_front_is_the_non_dominated_set() -> None:
         ("orbit.altitude_km=700:800:50", "not a design variable"),
         ("circuit.supply_power_W=100:200:100", "belongs to circuit.element = 'power-supply'"),
         ("tether.length_km=2:4:1", "[optimization]"),
-        ("coating.work_function_eV=0.6:2.6:1", "deorbit module"),
+        ("coating.work_function_eV=0.6:2.6:1", "needs models.current = 'lwt'"),
         ("tether.hollow_cathodes=1:2:0.5", "whole numbers"),
         ("circuit.resistance_ohm=0:100:50", "circuit.resistance_ohm"),
     ],
@@ -199,3 +199,20 @@ def test_the_averaged_time_model_deorbits_the_front_and_the_optimum(tmp_path) ->
     assert (tmp_path / "opt" / "averaged" / "cases.csv").exists()
     with pytest.raises(ValueError, match="time_model"):
         bt.optimize(m, time_model="exact")
+
+
+def test_a_coatings_work_function_as_a_design_variable() -> None:
+    """A floating low-work-function tape (models.current = "lwt", no cathode): each point of
+    a work-function grid is the mission with that work function (1e-12), and the lower work
+    function emits more (Richardson–Dushman, exp(−W/kT)) so it deorbits faster with fewer
+    expected cuts."""
+    lwt = ['models.current="lwt"', "tether.hollow_cathodes=0", "optimization.parameters=[]"]
+    m = mission_from_toml(example_text("betsma_manual"), overrides=lwt)
+    t = optimize(m, grids=["coating.work_function_eV=0.6:2.6:2.0"]).table
+    point = [*lwt, "coating.work_function_eV=0.6"]
+    alone = optimize(mission_from_toml(example_text("betsma_manual"), overrides=point)).table
+    rows = t["coating.work_function_eV"] == 0.6
+    np.testing.assert_allclose(t["deorbit_time_days"][rows], alone["deorbit_time_days"], rtol=1e-12)
+    low, high = (t["deorbit_time_days"][t["coating.work_function_eV"] == w][0] for w in (0.6, 2.6))
+    assert low < high / 3
+    assert t["cut_probability"][rows][0] < t["cut_probability"][~rows][0]

@@ -41,6 +41,7 @@ import numpy as np
 
 from baretether.config import OPTIMIZATION_KEYS, Mission
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY, SECONDS_PER_YEAR
+from baretether.environment.sun import in_sunlight
 from baretether.environment.time import decimal_year
 from baretether.jit import njit
 from baretether.mission import perturbations as pt
@@ -49,6 +50,7 @@ from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.mission.sampling import orbit_day_samples
 from baretether.physics.current import (
     ELEMENT_NONE,
+    MODEL_LWT,
     MODEL_OML,
     CurrentTables,
     TapeInputs,
@@ -58,6 +60,7 @@ from baretether.physics.current import (
     tether_current_kernel,
     with_tape,
 )
+from baretether.physics.emission import emission_per_length
 from baretether.physics.masses import MassLaws, mass_budget
 from baretether.physics.survival import tape_fatal_rate
 
@@ -74,6 +77,9 @@ class DailyProfiles:
     n_e: np.ndarray  # (n_alt, n_samples) [m⁻³]
     flows: np.ndarray  # (n_alt, n_samples) bool
     conductivity_S_m: float
+    temperature_K: np.ndarray  # (n_alt, n_samples) an LWT coating's temperature (else 0)
+    lit_fraction: np.ndarray  # (n_alt, n_samples) (2/π) sin ψ of the Sun on the tape (else 0)
+    sun_au: np.ndarray  # (n_alt, n_samples) the Sun's distance [AU] (else 1)
 
     @property
     def f_tau(self) -> np.ndarray:
@@ -100,28 +106,47 @@ def daily_profiles(ctx: MissionContext, hollow_cathodes: int | None = None) -> D
     current flows where the cathodes let it (``hollow_cathodes``, default the mission's)."""
     m = ctx.mission
     cathodes = m.tether.hollow_cathodes if hollow_cathodes is None else hollow_cathodes
+    lwt = m.models.current == "lwt"
     h0 = m.orbit.initial_altitude_km * 1e3
     hf = m.orbit.final_altitude_m
     altitudes = np.arange(hf, h0 + 0.5 * ALTITUDE_STEP_M, ALTITUDE_STEP_M)
     params = ctx.params._replace(j2=False)
-    e_rows, n_rows, f_rows = [], [], []
+    e_rows, n_rows, f_rows, light = [], [], [], []
     for h in altitudes:
         ts, rs, vs = orbit_day_samples(ctx, ctx.t0, float(h))
         acc = np.empty((ts.size, 3))
         diag = np.empty((ts.size, N_DIAG))
         pt.evaluate_batch(ts, rs, vs, params, ctx.env, acc, diag)
         E = diag[:, DIAG.E_m_V_m]
-        flows = (E > 0.0) | (cathodes == 2)
+        # a floating LWT tape (no cathode) carries current with either sign of E_m
+        flows = (E > 0.0) | (cathodes == 2) | (lwt and cathodes == 0)
         e_rows.append(np.abs(E))
         n_rows.append(np.maximum(diag[:, DIAG.n_e_m3], 1.0))
         f_rows.append(flows & (E != 0.0))
+        light.append(_illumination(ctx.env.circuit, ts, rs) if lwt else np.zeros((3, ts.size)))
+    glow = np.array(light)  # (n_alt, 3, n_samples)
     return DailyProfiles(
         altitudes,
         np.array(e_rows),
         np.array(n_rows),
         np.array(f_rows),
         m.tether.conductor.conductivity_S_m,
+        glow[:, 0],
+        glow[:, 1],
+        np.where(glow[:, 2] > 0, glow[:, 2], 1.0),
     )
+
+
+@njit(cache=True)
+def _illumination(circuit: TetherCircuit, ts: np.ndarray, rs: np.ndarray) -> np.ndarray:
+    """(temperature [K], lit fraction, Sun distance [AU]) of the coating at each sample, as the
+    force kernel sees them (:func:`baretether.mission.perturbations.coating_illumination`)."""
+    out = np.empty((3, ts.size))
+    for k in range(ts.size):
+        out[0, k], out[1, k], out[2, k] = pt.coating_illumination(
+            circuit, rs[k], ts[k], in_sunlight(rs[k], ts[k])
+        )
+    return out
 
 
 class DesignAverages(NamedTuple):
@@ -156,6 +181,10 @@ def mean_power_factor(
     circuit: TetherCircuit,
     tables: CurrentTables,
     emitter_on: float,
+    model: int,
+    temperature_K: np.ndarray,
+    lit_fraction: np.ndarray,
+    sun_au: np.ndarray,
     power_factor: np.ndarray,
     supply_power_W: np.ndarray,
     harvested_power_W: np.ndarray,
@@ -163,7 +192,9 @@ def mean_power_factor(
     max_voltage_V: np.ndarray,
 ) -> None:
     """Fill :class:`DesignAverages` (its fields, in order) for each (length, width, thickness)
-    triple and altitude.
+    triple and altitude; ``model`` is the current model (OML, or LWT: then the coating's
+    emission per length at each sample from its temperature and lit fraction, for the
+    triple's width, physics.emission).
 
     For the bare tape with no circuit element ⟨E_m I_av⟩/(σA) is ⟨E_m² i_av⟩ of the paper's
     eq. 9 (the width drops out: i_av depends on L/L*, L* on h); with a circuit element it does
@@ -183,7 +214,7 @@ def mean_power_factor(
         area = w * h
         tape = with_tape(
             circuit,
-            MODEL_OML,
+            model,
             TapeInputs(
                 bare_length_m=bare,
                 insulated_length_m=base.insulated_length_m,
@@ -201,7 +232,13 @@ def mean_power_factor(
                 if not flows[a, j]:
                     continue
                 e = E[a, j]
-                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, 0.0)
+                emission = 0.0
+                if model == MODEL_LWT:
+                    emission = emission_per_length(
+                        tape.coating, w, perimeter, temperature_K[a, j], lit_fraction[a, j],
+                        sun_au[a, j],
+                    )  # fmt: skip
+                state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, emission)
                 acc += e * state.current_A / sigma_A
                 supply += state.supply_power_W
                 harvested += state.harvested_power_W
@@ -222,6 +259,7 @@ def design_averages(
     perimeters_m: np.ndarray,
     circuit: TetherCircuit,
     emitter_on: float,
+    model: int = MODEL_OML,
 ) -> DesignAverages:
     """:func:`mean_power_factor` of the triples, its outputs allocated and named here."""
     out = DesignAverages.empty(lengths_m.size, prof.altitudes_m.size)
@@ -230,7 +268,8 @@ def design_averages(
     def rows(part: slice) -> None:  # a slice of the triples, its rows of the outputs
         mean_power_factor(
             prof.E_m, prof.n_e, prof.flows, lengths_m[part], widths_m[part], thicknesses_m[part],
-            perimeters_m[part], circuit, tables, emitter_on, *(a[part] for a in out),
+            perimeters_m[part], circuit, tables, emitter_on, model, prof.temperature_K,
+            prof.lit_fraction, prof.sun_au, *(a[part] for a in out),
         )  # fmt: skip
 
     workers = max(1, min(os.cpu_count() or 1, lengths_m.size // 8))
@@ -283,9 +322,11 @@ DESIGN_FIELDS: dict[str, str | None] = {
     "circuit.emitter_duty_cycle": None,
     "tether.insulated_length_km": None,
     "tether.hollow_cathodes": None,
+    "coating.work_function_eV": None,
+    "coating.richardson_factor": None,
 }
 """The design variables beyond the tape (``optimize --grid FIELD=START:STOP:STEP``) and the
-circuit element each belongs to (None: any)."""
+circuit element each belongs to (None: any; the coating's need ``models.current = "lwt"``)."""
 
 SUPPLY_FIELDS = ("circuit.supply_power_W", "circuit.supply_voltage_V")
 INTEGER_FIELDS = ("tether.hollow_cathodes",)
@@ -313,11 +354,9 @@ def design_grid(spec: str, mission: Mission) -> DesignGrid:
     if name in {f"tether.{key}" for key in OPTIMIZATION_KEYS.values()}:
         raise ValueError(f"{spec!r}: the tape's grids are [optimization]'s length_km, width_cm "
                          "and thickness_um (with optimization.parameters)")  # fmt: skip
-    if name == "coating.work_function_eV":
-        raise ValueError(f"{spec!r}: the optimization's current is OML (a bare tape and its "
-                         "cathodes or circuit element); a coating's designs come from the "
-                         "deorbit module: baretether scan MISSION --param "
-                         "coating.work_function_eV=START:STOP:STEP")  # fmt: skip
+    if name.startswith("coating.") and mission.models.current != "lwt":
+        raise ValueError(f"{spec!r}: a coating's field needs models.current = 'lwt' (the "
+                         f"mission's is {mission.models.current!r})")  # fmt: skip
     if name not in DESIGN_FIELDS:
         raise ValueError(f"{spec!r}: {name} is not a design variable; one of "
                          f"{', '.join(DESIGN_FIELDS)}")  # fmt: skip
@@ -368,7 +407,7 @@ def optimize(
     parsed = [g if isinstance(g, DesignGrid) else design_grid(g, m) for g in grids]
     ctx = context or MissionContext.build(m, window_days=2.0)
     notes = []
-    if m.models.current != "oml":
+    if m.models.current not in ("oml", "lwt"):
         notes.append(
             f"the optimization uses the OML current (the mission's model is {m.models.current!r})"
         )
@@ -428,9 +467,15 @@ def design_table(m: Mission, ctx: MissionContext, prof: DailyProfiles) -> dict[s
     sigma = m.tether.conductor.conductivity_S_m
     rho = m.tether.conductor.density_kg_m3
     circuit = tether_circuit_of(m)
+    model = MODEL_LWT if m.models.current == "lwt" else MODEL_OML
     # the width drops out of the normalized current unless a circuit element sets a resistance,
-    # a power or a cap against the tape's own (mean_power_factor): then each width has its own
-    width_free = circuit.element.kind == ELEMENT_NONE and math.isinf(circuit.element.max_current_A)
+    # a power or a cap against the tape's own, or a coating emits by its lit width
+    # (mean_power_factor): then each width has its own
+    width_free = (
+        circuit.element.kind == ELEMENT_NONE
+        and math.isinf(circuit.element.max_current_A)
+        and model == MODEL_OML
+    )
     tape = circuit.tape
     triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
     evaluated = [(i, 0, k) for i, _, k in triples] if width_free else triples
@@ -443,6 +488,7 @@ def design_table(m: Mission, ctx: MissionContext, prof: DailyProfiles) -> dict[s
         np.array([tape.perimeter_m if width_free else 2.0 * (w[j] + h[k]) for _, j, k in unique]),
         circuit,
         float(m.circuit.emitter_duty_cycle),
+        model,
     )  # (unique triples, alt)
     order = [unique.index(x) for x in evaluated]
     power = averages.power_factor[order]

@@ -122,16 +122,25 @@ def emitter_fraction(schedule: EmitterSchedule, t: float, t0: float, sunlit: boo
 
 
 @njit(cache=True)
-def _coating_emission(
+def coating_illumination(
     circuit: TetherCircuit, r: np.ndarray, t: float, sunlit: bool
-) -> tuple[float, float]:
-    """(tape temperature [K], emitted current per length [A/m]) of the LWT coating at r, t: the
-    Sun at angle ψ from the (vertical) tether, lit width (2/π) w sin ψ (physics.emission)."""
+) -> tuple[float, float, float]:
+    """(tape temperature [K], lit fraction (2/π) sin ψ, Sun distance [AU]) of the LWT coating
+    of a vertical tether at r, t: the Sun at angle ψ from the tether (physics.emission)."""
     sx, sy, sz, au = sun_direction(t)
     rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
     cos_psi = (r[0] * sx + r[1] * sy + r[2] * sz) / rn  # also the Sun's zenith angle below
     lit = 2.0 / math.pi * math.sqrt(max(1.0 - cos_psi * cos_psi, 0.0)) if sunlit else 0.0
-    temperature = tape_temperature(circuit.coating, lit, cos_psi, rn, au)
+    return tape_temperature(circuit.coating, lit, cos_psi, rn, au), lit, au
+
+
+@njit(cache=True)
+def _coating_emission(
+    circuit: TetherCircuit, r: np.ndarray, t: float, sunlit: bool
+) -> tuple[float, float]:
+    """(tape temperature [K], emitted current per length [A/m]) of the LWT coating at r, t: the
+    lit width (2/π) w sin ψ emits (:func:`coating_illumination`, physics.emission)."""
+    temperature, lit, au = coating_illumination(circuit, r, t, sunlit)
     emission = emission_per_length(
         circuit.coating, circuit.tape.width_m, circuit.tape.perimeter_m, temperature, lit, au
     )
