@@ -1,6 +1,7 @@
 """The manual's 2-parameter optimization grid (21 lengths × 15 widths), cold and warm; the
 same grid with a 150 Ω resistor and a 10-value resistance grid (21 × 15 × 10 designs, warm),
-and its Pareto front.
+and its Pareto front; the averaged model's deorbits of a small grid's front (time_model =
+"averaged", 2 workers).
 
 Run: python benchmarks/bench_optimize.py. Prints; asserts nothing.
 """
@@ -11,6 +12,7 @@ import os
 import tempfile
 import time
 
+from baretether import api
 from baretether.config import mission_from_toml, with_overrides
 from baretether.design.optimize import optimize
 from baretether.examples import example_text
@@ -53,6 +55,23 @@ def main() -> None:
             f"m_T/M_s = {100 * o['system_mass_ratio']:.2f} %; "
             f"{int(result.table['pareto'].sum())} designs on the Pareto front"
         )
+        small = with_overrides(resistor, [
+            "optimization.length_km={min = 2.0, max = 4.0, step = 0.5}",
+            "optimization.width_cm={min = 0.5, max = 2.0, step = 0.5}",
+        ])  # fmt: skip
+        grids = ["circuit.resistance_ohm=50:450:200"]
+        t0 = time.perf_counter()
+        first = api.optimize(small, grids=grids)
+        t1 = time.perf_counter()
+        flown = api.optimize(small, grids=grids, time_model="averaged", workers=2)
+        t2 = time.perf_counter()
+        front = int(first.result.table["pareto"].sum())
+        print(f"5 × 4 × 3 designs: first-day {t1 - t0:5.2f} s; with the averaged model's "
+              f"deorbits of the optimum and the {front} on the front, 2 workers: "
+              f"{t2 - t1:5.2f} s (the deorbits {t2 - t1 - (t1 - t0):5.2f} s)")  # fmt: skip
+        o = flown.optimum
+        print(f"  optimum: module {o['deorbit_time_days']:.1f} days, averaged model "
+              f"{o['averaged_deorbit_time_days']:.1f} days")  # fmt: skip
 
 
 if __name__ == "__main__":
