@@ -340,6 +340,7 @@ def optimize(
     time_model: str = "first-day",
     workers: int = 1,
     executor: Executor | None = None,
+    progress: Callable[[int, int], None] | None = None,
     folder: str | Path | None = None,
     command: str = "optimize (Python API)",
     stages: Stages | None = None,
@@ -357,8 +358,8 @@ def optimize(
     optimum's design and of every design on the Pareto front: the solar cycle, J2, the
     eccentricity and the inclination's change seen; columns ``averaged_deorbit_time_days`` and
     ``averaged_cut_probability``, NaN where not run) or ``"averaged-all"`` (of every design).
-    Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``), into the
-    folder's ``averaged/``."""
+    Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``; ``progress``
+    is called with (finished, total) of them), into the folder's ``averaged/``."""
     from baretether.design.optimize import design_grid
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
@@ -376,7 +377,8 @@ def optimize(
     with announced(stages):
         result = run_optimize(m, risk=risk, grids=parsed)
         if time_model != "first-day" and result.optimum["status"] == "found":
-            _averaged_times(m, result, time_model == "averaged-all", out, workers, executor)
+            every = time_model == "averaged-all"
+            _averaged_times(m, result, every, out, workers, executor, progress)
         if out is not None:
             write_design_results(out, result)
     if result.optimum["status"] == "failed":
@@ -395,6 +397,7 @@ def _averaged_times(
     folder: Path | None,
     workers: int,
     executor: Executor | None,
+    progress: Callable[[int, int], None] | None,
 ) -> None:
     """The averaged model's deorbit of the Π optimum's design (case 0) and of the Pareto front's
     designs (or ``every`` design), through the one batch path; their times and cut
@@ -423,7 +426,8 @@ def _averaged_times(
         out = folder / "averaged" if folder is not None else Path(scratch) / "averaged"
         run = _batch(
             "scan", averaged, cases, fields, len(cases), out=out, workers=workers,
-            executor=executor, command="optimize: the averaged model's deorbits",
+            executor=executor, progress=progress,
+            command="optimize: the averaged model's deorbits",
         )  # fmt: skip
     if run.interrupted:
         raise KeyboardInterrupt

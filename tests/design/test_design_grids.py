@@ -155,8 +155,9 @@ def test_bad_grids_are_refused_in_one_line(spec: str, words: str, tmp_path) -> N
 
 @pytest.mark.slow
 def test_cli_writes_the_designs_the_front_and_its_figure(tmp_path) -> None:
-    """`optimize --grid` writes designs.csv (every design, the grid's column), pareto.csv (the
-    front), optimum.json (the optimum's grid point) and the Pareto figure."""
+    """`optimize --grid --time-model averaged` writes designs.csv (every design, the grid's
+    column), pareto.csv (the front), optimum.json (the optimum's grid point), the Pareto figure
+    and the averaged model's deorbits; a bad time model exits 2 before any folder."""
     import csv
     import json
 
@@ -164,8 +165,15 @@ def test_cli_writes_the_designs_the_front_and_its_figure(tmp_path) -> None:
     path.write_text(example_text("betsma_manual"))
     out = tmp_path / "opt"
     result = CliRunner().invoke(app, ["optimize", str(path), *SETS, "--out", str(out),
-                                      "--grid", "circuit.resistance_ohm=50:450:200"])  # fmt: skip
+                                      "--grid", "circuit.resistance_ohm=50:450:200",
+                                      "--time-model", "averaged"])  # fmt: skip
     assert result.exit_code == 0, result.output
+    assert "deorbit time (averaged model)" in result.output
+    assert (out / "averaged" / "cases.csv").exists()
+    bad = CliRunner().invoke(app, ["optimize", str(path), "--time-model", "exact",
+                                   "--project", str(tmp_path / "q")])  # fmt: skip
+    assert bad.exit_code == 2 and "one of first-day, averaged, averaged-all" in bad.output
+    assert not (tmp_path / "q").exists()
     designs = list(csv.DictReader((out / "designs.csv").open()))
     front = list(csv.DictReader((out / "pareto.csv").open()))
     assert len(designs) == 3 * 3 * 2 and "circuit.resistance_ohm" in designs[0]

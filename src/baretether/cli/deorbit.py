@@ -181,6 +181,40 @@ def deorbit_progress(
         yield progress, stage_printer(bar.console)
 
 
+@contextmanager
+def design_progress() -> Iterator[tuple[Callable[[int, int], None], Callable[[str], None]]]:
+    """The optimization's ``progress`` and ``stages`` callbacks: a live elapsed time while the
+    design grid is evaluated, then a bar with the percentage, count and ETA of the averaged
+    model's deorbits (``--time-model averaged``); the one-off steps named above it."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TaskProgressColumn,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TaskProgressColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=err, transient=True) as bar:
+        task = bar.add_task("evaluating the design grid", total=None)
+
+        def progress(done: int, total: int) -> None:
+            bar.update(task, description="the averaged model's deorbits", completed=done,
+                       total=total)  # fmt: skip
+
+        yield progress, stage_printer(bar.console)
+
+
 @app.command(short_help="Find the tape minimizing Π = N_c·m_c/M_s.")
 def optimize(
     mission_file: MissionArg,
@@ -241,8 +275,7 @@ def optimize(
     executor, close = (None, lambda: None)
     if time_model != "first-day":
         executor, close = batch_executor(workers, scheduler, dask_local)
-    words = "" if time_model == "first-day" else " (then the averaged model's deorbits)"
-    with err.status(f"evaluating the design grid{words} ..."):
+    with design_progress() as (progress, stages):
         try:
             design = api.optimize(
                 mission,
@@ -251,7 +284,8 @@ def optimize(
                 time_model=time_model,
                 workers=workers,
                 executor=executor,
-                stages=stage_printer(),
+                progress=progress,
+                stages=stages,
                 folder=folder,
                 command=f"optimize {mission_file} {' '.join(set_ or [])}".rstrip(),
             )

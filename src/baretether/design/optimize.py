@@ -39,10 +39,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from baretether.config import OPTIMIZATION_KEYS, Mission
+from baretether.config import OPTIMIZATION_KEYS, Mission, with_overrides
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY, SECONDS_PER_YEAR
 from baretether.environment.sun import in_sunlight
 from baretether.environment.time import decimal_year
+from baretether.errors import MissionError
 from baretether.jit import njit
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext, tether_circuit_of
@@ -372,8 +373,6 @@ def design_grid(spec: str, mission: Mission) -> DesignGrid:
     if name in INTEGER_FIELDS and any(v != int(v) for v in values):
         raise ValueError(f"{spec!r}: {name} takes whole numbers")
     grid = DesignGrid(name, tuple(values))
-    from baretether.config import with_overrides
-    from baretether.errors import MissionError
 
     for value in values:  # each value as the schema allows it (before anything is computed)
         try:
@@ -397,8 +396,6 @@ def optimize(
     Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`)
     or a design grid is refused.
     """
-    from baretether.config import with_overrides
-    from baretether.errors import MissionError
 
     m = mission
     problem = m.optimization_grid_problem()
