@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 
 def test_numba_cache_keyed_by_sources(tmp_path: Path) -> None:
     """The jit policy (baretether/jit.py): the first kernel points numba at
@@ -49,6 +51,41 @@ def test_import_has_no_side_effects(tmp_path: Path) -> None:
     ).stdout.split()
     assert out == ["False", "False"]
     assert sorted(p.name for p in (tmp_path / "numba").iterdir()) == [old.name]
+
+
+def test_uncounted_kernels_read_arrays_and_refuse_to_allocate() -> None:
+    """jit policy, ``refcount=False`` (numba's _nrt=False): such a kernel reads the arrays it is
+    given (here from a named tuple, as the current's tables are passed), and one that would
+    allocate an array does not compile, so the policy's promise is checked by numba."""
+    from typing import NamedTuple
+
+    import numba
+    import numpy as np
+
+    from baretether.jit import JIT_ENABLED, njit
+
+    if not JIT_ENABLED:
+        pytest.skip("BARETETHER_JIT=0: kernels are plain Python")
+
+    class Pair(NamedTuple):
+        a: np.ndarray
+        b: np.ndarray
+
+    @njit(cache=False, refcount=False)
+    def dot(p: Pair) -> float:
+        s = 0.0
+        for k in range(p.a.size):
+            s += p.a[k] * p.b[k]
+        return s
+
+    @njit(cache=False, refcount=False)
+    def allocates(n: int) -> float:
+        return np.zeros(n).sum()
+
+    x = np.arange(5.0)
+    assert dot(Pair(x, x + 1.0)) == float(np.dot(x, x + 1.0))
+    with pytest.raises(numba.core.errors.TypingError):
+        allocates(3)
 
 
 def test_pure_python_switch_gives_the_compiled_result() -> None:

@@ -12,6 +12,13 @@
   (reassociation, contraction, reciprocals, signless zeros: last-bit changes only) and never for
   the no-NaN/no-infinity flags, so a NaN still propagates and ``math.isfinite`` still works.
 - **inline.** Small look-up helpers called from one hot loop use ``inline="always"``.
+- **Reference counts.** ``refcount=False`` compiles a kernel without numba's reference counting
+  (its ``_nrt`` flag): for scalar kernels that only read arrays they are given and allocate none
+  (the current's look-ups). Their array arguments are borrowed from the caller, who holds them
+  for the call. Counted, every call that passes the current's tables (a named tuple of four
+  arrays) increments and decrements each array's counter atomically: ~30 % of a circuit solve,
+  and the threads of the design kernel contend for the same counters. A kernel that would
+  allocate fails to compile with this flag, so the promise is checked.
 - **Pure Python.** ``BARETETHER_JIT=0`` returns every kernel as the plain Python function: for
   coverage (the kernels' lines are then counted) and for a debugger. Slow: a test-sized mission
   only.
@@ -96,9 +103,12 @@ def use_kernel_cache_folder() -> str | None:
 
 
 def njit(*args: Any, **options: Any) -> Any:
-    """numba's ``njit`` with the package's policy: ``cache=True`` unless told otherwise; with
-    ``BARETETHER_JIT=0`` the function itself. Use as ``@njit`` or ``@njit(fastmath=...)``."""
+    """numba's ``njit`` with the package's policy: ``cache=True`` unless told otherwise,
+    ``refcount=False`` for numba's ``_nrt=False`` (module doc); with ``BARETETHER_JIT=0`` the
+    function itself. Use as ``@njit`` or ``@njit(fastmath=...)``."""
     options.setdefault("cache", True)
+    if not options.pop("refcount", True):
+        options["_nrt"] = False
     if len(args) == 1 and callable(args[0]):
         return _compile(args[0], options)
 

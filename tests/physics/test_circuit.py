@@ -309,3 +309,38 @@ def test_active_power_set_supply() -> None:
     v_ps = 500.0 / got.emitter_current_A
     ref = _shoot_thrust(E_M, N_E, v_ps - DROP)
     assert got.emitter_current_A == pytest.approx(ref["emitter_current"], rel=1e-6)
+
+
+def test_passive_circuit_root_is_the_bracketed_solution() -> None:
+    """A passive end (resistor and insulated segment, no power-set supply, φ_C0 ≥ 0) is solved
+    as the short-circuit problem at (ξ_L + ρ, φ_C0 + ρ) from the root table (physics-notes §8:
+    φ(ξ_L) = −φ_C0 − ρ i_C, and ξ_B(c) does not depend on ξ_L). Checked against the bracketed
+    Newton iteration on the circuit's own residual g(c) = φ_C0 + ρ(1 − c) − c(ξ_L − ξ_B(c))
+    on [1 − i0, 1] (:func:`_solve_circuit_c`, which knows nothing of that identity), and the
+    residual itself vanishes at the root."""
+    from baretether.physics.oml_table import (
+        _length_and_slope,
+        _solve_circuit_c,
+        lookup_oml,
+    )
+
+    t = oml_table()
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(2000):
+        xi = 10 ** rng.uniform(-2, 2.5)
+        phi_c0 = rng.uniform(0.0, 1.0) * xi
+        rho = 10 ** rng.uniform(-4, 3)
+        _, i_c, *_ = lookup_circuit(t.anodic, t.root, t.x0, t.dx, t.z0, t.dz, xi, phi_c0, rho,
+                                    0.0, math.inf)  # fmt: skip
+        if i_c < 1e-4:  # c = 1 − i_C then carries too few digits of i_C to compare at 1e-9
+            continue
+        i0 = lookup_oml(t.anodic, t.root, t.x0, t.dx, t.z0, t.dz, xi, 0.0)[1]
+        v = _solve_circuit_c(t.anodic, 1.0 - i0, xi, phi_c0, rho, 0.0)
+        c = v**3
+        assert i_c == pytest.approx(1.0 - c, rel=1e-9), (xi, phi_c0, rho)
+        xi_b = _length_and_slope(t.anodic, (1.0 - i_c) ** (1.0 / 3.0))[0]
+        residual = phi_c0 + rho * i_c - (1.0 - i_c) * (xi - xi_b)
+        assert abs(residual) <= 1e-9 * (phi_c0 + rho + xi), (xi, phi_c0, rho)
+        checked += 1
+    assert checked > 1000

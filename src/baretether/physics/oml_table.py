@@ -148,7 +148,7 @@ def oml_table() -> OMLTable:
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, refcount=False, inline="always")
 def _stencil(t: float, n: int) -> tuple[int, float, float, float, float]:
     """First node and cubic Lagrange weights for fractional grid position t (clamped)."""
     i = min(max(int(math.floor(t)) - 1, 0), n - 4)
@@ -160,7 +160,7 @@ def _stencil(t: float, n: int) -> tuple[int, float, float, float, float]:
     return i, w0, w1, w2, w3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, refcount=False, inline="always")
 def _stencil_derivative(t: float, n: int) -> tuple[float, float, float, float]:
     """d/dt of the cubic Lagrange weights of :func:`_stencil`."""
     i = min(max(int(math.floor(t)) - 1, 0), n - 4)
@@ -172,14 +172,14 @@ def _stencil_derivative(t: float, n: int) -> tuple[float, float, float, float]:
     return d0, d1, d2, d3
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False, inline="always")
 def _anodic_at(anodic: np.ndarray, k: int, v: float) -> float:
     n = anodic.shape[1]
     i, w0, w1, w2, w3 = _stencil(v * (n - 1), n)
     return w0 * anodic[k, i] + w1 * anodic[k, i + 1] + w2 * anodic[k, i + 2] + w3 * anodic[k, i + 3]
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False, inline="always")
 def _length_and_slope(anodic: np.ndarray, v: float) -> tuple[float, float]:
     """ξ_B(v) = φ_A(v) G(v) and dξ_B/dv, v = c^{1/3}."""
     n = anodic.shape[1]
@@ -198,7 +198,7 @@ def _length_and_slope(anodic: np.ndarray, v: float) -> tuple[float, float]:
     return phi_A * g, -4.0 * v3 * v * v / cbrt_q * g + phi_A * dg
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _solve_root(anodic: np.ndarray, v: float, xi_L: float, phi_C: float) -> float:
     """The root v of the bare-tether equation, by bracketed Newton iterations from ``v``.
 
@@ -247,7 +247,7 @@ def _solve_root(anodic: np.ndarray, v: float, xi_L: float, phi_C: float) -> floa
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False, inline="always")
 def _root_guess(
     root: np.ndarray, x0: float, dx: float, z0: float, dz: float, x: float, z: float
 ) -> float:
@@ -266,7 +266,7 @@ def _root_guess(
     return min(max(acc, 0.0), 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def lookup_oml(
     anodic: np.ndarray,
     root: np.ndarray,
@@ -294,16 +294,31 @@ def lookup_oml(
         scale = xi_L / math.exp(x_min)
         phi_C = phi_C / scale
         xi_L = xi_L / scale
-    if phi_C == 0.0 and xi_L >= SATURATION_LENGTH:
-        v = 0.0
-    else:
-        y = (phi_C / xi_L) ** (1.0 / 3.0)
-        v = _root_guess(root, x0, dx, z0, dz, math.log(xi_L), y)
-        v = _solve_root(anodic, v, xi_L, phi_C)
+    v = _classic_root(anodic, root, x0, dx, z0, dz, xi_L, phi_C)
     return _closed_form(anodic, v, xi_L, scale)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
+def _classic_root(
+    anodic: np.ndarray,
+    root: np.ndarray,
+    x0: float,
+    dx: float,
+    z0: float,
+    dz: float,
+    xi_L: float,
+    phi_C: float,
+) -> float:
+    """The root v = c^{1/3} of h(v) = φ_A G + φ_C/v³ − ξ_L for 0 ≤ φ_C < ξ_L, ln ξ_L ≥ x0:
+    started from the 2-D root table, polished by :func:`_solve_root`."""
+    if phi_C == 0.0 and xi_L >= SATURATION_LENGTH:
+        return 0.0
+    y = (phi_C / xi_L) ** (1.0 / 3.0)
+    v = _root_guess(root, x0, dx, z0, dz, math.log(xi_L), y)
+    return _solve_root(anodic, v, xi_L, phi_C)
+
+
+@njit(cache=True, refcount=False)
 def _closed_form(
     anodic: np.ndarray, v: float, xi_L: float, scale: float
 ) -> tuple[float, float, float, float, float]:
@@ -341,7 +356,7 @@ def _closed_form(
 # of end bias.
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _circuit_drop(phi_C0: float, rho: float, power: float, i_C: float) -> float:
     """φ_C(i_C) = φ_C0 + ρ i_C − p/i_C (−inf at i_C = 0 with a power-limited supply)."""
     if power > 0.0:
@@ -349,7 +364,7 @@ def _circuit_drop(phi_C0: float, rho: float, power: float, i_C: float) -> float:
     return phi_C0 + rho * i_C
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _solve_circuit_c(
     anodic: np.ndarray, c_lo: float, xi_L: float, phi_C0: float, rho: float, power: float
 ) -> float:
@@ -379,13 +394,13 @@ def _solve_circuit_c(
     return x ** (1.0 / 3.0)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _all_anodic_residual(i_C: float, xi_L: float, phi_C0: float, rho: float, power: float) -> float:
     """Length of the all-anodic profile ending at i_C with the circuit's end bias, minus ξ_L."""
     return all_anodic_profile(i_C, -_circuit_drop(phi_C0, rho, power, i_C))[0] - xi_L
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _equilibrium_edge(phi_C0: float, rho: float, power: float) -> float:
     """The largest end current i_b > 1 that an all-anodic profile can reach with the circuit's
     end bias φ_L(i) = −φ_C(i): where (i − 1)² = φ_L^{3/2} (beyond, it would have to pass φ = 0
@@ -407,7 +422,7 @@ def _equilibrium_edge(phi_C0: float, rho: float, power: float) -> float:
     return lo  # the reachable side
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power: float) -> float:
     """The end current i_C > i_lo of the all-anodic solution: Illinois on [i_lo, i_hi], with
     i_hi the lesser of the end bias's zero and the equilibrium edge (where the length is finite
@@ -438,7 +453,7 @@ def _solve_all_anodic(i_lo: float, xi_L: float, phi_C0: float, rho: float, power
     return lo if f_lo == 0.0 or not math.isfinite(f_hi) else (hi if abs(f_hi) < abs(f_lo) else lo)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _all_anodic_closed_form(
     i_C: float, phi_L: float, xi_L: float
 ) -> tuple[float, float, float, float, float]:
@@ -450,7 +465,7 @@ def _all_anodic_closed_form(
     return charge / xi_L, i_C, phi_A, xi_L, f_e
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def lookup_circuit(
     anodic: np.ndarray,
     root: np.ndarray,
@@ -474,9 +489,20 @@ def lookup_circuit(
     """
     if not xi_L > 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0
-    i0 = lookup_oml(anodic, root, x0, dx, z0, dz, xi_L, 0.0)[1]  # the φ_end = 0 solution
-    drop0 = _circuit_drop(phi_C0, rho, power, i0)
-    if drop0 >= 0.0:
+    # a passive end (no power-set supply, φ_C ≥ 0): g(c) = φ_C0 + ρ(1 − c) − c (ξ_L − ξ_B(c)) is
+    # the short-circuit residual φ_C − c (ξ_L' − ξ_B(c)) at ξ_L' = ξ_L + ρ, φ_C = φ_C0 + ρ (ξ_B(c)
+    # does not depend on ξ_L): that problem's table-started root is this one's, and the φ_end = 0
+    # solution i0 (the bracket's end otherwise) is not needed
+    passive = power == 0.0 and phi_C0 >= 0.0 and xi_L + rho >= math.exp(x0)
+    i0 = -1.0 if passive else lookup_oml(anodic, root, x0, dx, z0, dz, xi_L, 0.0)[1]
+    if passive:
+        if phi_C0 >= xi_L:
+            return 0.0, 0.0, 0.0, 0.0, 0.5, -phi_C0, 0.0  # the EMF cannot beat the drop
+        v = _classic_root(anodic, root, x0, dx, z0, dz, xi_L + rho, phi_C0 + rho)
+        sol = _closed_form(anodic, v, xi_L, 1.0)
+        i_C = sol[1]
+        end = -_circuit_drop(phi_C0, rho, power, i_C)
+    elif _circuit_drop(phi_C0, rho, power, i0) >= 0.0:
         if power == 0.0 and phi_C0 >= xi_L:
             return 0.0, 0.0, 0.0, 0.0, 0.5, -phi_C0, 0.0  # the EMF cannot beat the drop
         v = _solve_circuit_c(anodic, 1.0 - i0, xi_L, phi_C0, rho, power)
@@ -491,6 +517,8 @@ def lookup_circuit(
         return sol[0], sol[1], sol[2], sol[3], sol[4], end, 0.0
     # the variable resistor holds i_C = i_max: the end bias is whatever that current needs
     wanted = -_circuit_drop(phi_C0, rho, power, i_max)
+    if i0 < 0.0:
+        i0 = lookup_oml(anodic, root, x0, dx, z0, dz, xi_L, 0.0)[1]
     if i_max <= i0:
         c = 1.0 - i_max
         sol = _closed_form(anodic, c ** (1.0 / 3.0), xi_L, 1.0)
@@ -516,7 +544,7 @@ def lookup_circuit(
 # c = 0 is too short the profile rests on the equilibrium φ = 0, i = 1 over a stretch.
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _depth_for(q: float, e2: float, d43: float) -> float:
     """u ≥ 0 with e2 u + d43 u^{3/2} = q (the floating end: i falls from i_B to 0): closed form
     with one term, else Newton on the cubic d43 s³ + e2 s² = q in s = √u (convex and rising for
@@ -537,7 +565,7 @@ def _depth_for(q: float, e2: float, d43: float) -> float:
     return s * s
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _cathode_end(
     i_B: float, e2: float, d43: float, cathode: bool, phi_C0: float, rho: float
 ) -> tuple[float, float]:
@@ -570,7 +598,7 @@ def _cathode_end(
     return 0.0, _depth_for(q, e2, d43)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _emitting_length(
     anodic: np.ndarray,
     i_B: float,
@@ -591,7 +619,7 @@ def _emitting_length(
     return phi_A * _anodic_at(anodic, 0, c ** (1.0 / 3.0)) + xi_c
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def lookup_emitting(
     anodic: np.ndarray,
     xi_L: float,

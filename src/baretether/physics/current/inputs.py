@@ -115,7 +115,7 @@ class CurrentState(NamedTuple):
     centroid_m: float  # ∫ s I ds / ∫ I ds over the conductive tape, s from its satellite end
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def no_current(L_star_m: float, G: float) -> CurrentState:
     """The state of a tether that carries no current (L* and G still reported; f_e at the
     midpoint; the centroid 0, its first moment is 0 anyway)."""
@@ -136,7 +136,7 @@ def no_current(L_star_m: float, G: float) -> CurrentState:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def current_centroid(f_e: float, anode_far: bool, start_m: float, span_m: float) -> float:
     """The current's centroid [m from the satellite end of the conductive tape] of a profile
     spanning [start, start + span] whose torque factor f_e is measured from the anodic end A:
@@ -147,7 +147,7 @@ def current_centroid(f_e: float, anode_far: bool, start_m: float, span_m: float)
     return start_m + f_e * span_m
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def with_tape(circuit: TetherCircuit, model: int, tape: TapeInputs) -> TetherCircuit:
     """``circuit`` with another model and tape: the optimization's grid inside numba, where
     NamedTuple._replace is not available."""

@@ -38,7 +38,7 @@ from baretether.physics.laframboise import CURRENT_AT_ETA_25, oml_reduction_fact
 from baretether.physics.oml_table import oml_table
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def tether_current_kernel(
     E_m: float,
     n_e: float,

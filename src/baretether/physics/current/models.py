@@ -13,8 +13,6 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numpy as np
-
 from baretether.constants import (
     BOLTZMANN_J_K,
     ELECTRON_MASS_KG,
@@ -41,7 +39,7 @@ L_STAR_FACTOR = 9.0 * math.pi**2 / 128.0 * ELECTRON_MASS_KG / ELEMENTARY_CHARGE_
 """(9π²/128) m_e/e³, the constant of L* (manual eq. 44)."""
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def characteristic_length(
     E_m: float, n_e: float, h_eff_m: float, conductivity_S_m: float, G: float = 1.0
 ) -> float:
@@ -54,7 +52,7 @@ def characteristic_length(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def parker_murphy_current(
     bias_V: float, n_e: float, B_T: float, T_e_K: float, radius_m: float
 ) -> float:
@@ -66,7 +64,7 @@ def parker_murphy_current(
     return half_thermal * (1.0 + math.sqrt(bias_V / phi_0))
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def parker_murphy_bias(
     current_A: float, n_e: float, B_T: float, T_e_K: float, radius_m: float
 ) -> float:
@@ -78,7 +76,7 @@ def parker_murphy_bias(
     return BOLTZMANN_J_K * T_e_K / ELEMENTARY_CHARGE_C * math.log(ratio)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _half_thermal(n_e: float, T_e_K: float, radius_m: float) -> float:
     """Half the random thermal current to a sphere, 2πR² e n_e √(kT_e/2πm_e) [A]."""
     j_th = (
@@ -89,7 +87,7 @@ def _half_thermal(n_e: float, T_e_K: float, radius_m: float) -> float:
     return 2.0 * math.pi * radius_m**2 * j_th
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def parker_murphy_circuit(
     emf_V: float,
     resistance_ohm: float,
@@ -122,7 +120,7 @@ def parker_murphy_circuit(
     return current, parker_murphy_bias(current, n_e, B_T, T_e_K, radius_m)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def oml_efficiency(circuit: TetherCircuit, tables: CurrentTables, n_e: float) -> float:
     """G = I/I_OML: 1 except for ``beyond-oml`` (Laframboise at radius w/4 over λ_De)."""
     if circuit.model != MODEL_BEYOND or n_e <= 0.0:
@@ -133,7 +131,16 @@ def oml_efficiency(circuit: TetherCircuit, tables: CurrentTables, n_e: float) ->
         * circuit.plasma.electron_temperature_K
         / (n_e * ELEMENTARY_CHARGE_C**2)
     )
-    return np.interp(circuit.tape.width_m / 4.0 / debye, tables.g_radius, tables.g_values)
+    # linear in the uniform radius table (np.interp would allocate: refcount=False)
+    radius, values = tables.g_radius, tables.g_values
+    n = radius.size
+    t = (circuit.tape.width_m / 4.0 / debye - radius[0]) / (radius[n - 1] - radius[0]) * (n - 1)
+    if not t > 0.0:
+        return values[0]
+    if t >= n - 1:
+        return values[n - 1]
+    k = int(t)
+    return values[k] + (t - k) * (values[k + 1] - values[k])
 
 
 class PassiveLoad(NamedTuple):
@@ -153,7 +160,7 @@ class PassiveLoad(NamedTuple):
     I_star: float  # σ |E_m| A [A]
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def passive_load(circuit: TetherCircuit, E_m: float) -> PassiveLoad:
     """The :class:`PassiveLoad` of ``circuit`` at motional field E_m."""
     forward = E_m > 0.0
@@ -181,7 +188,7 @@ def passive_load(circuit: TetherCircuit, E_m: float) -> PassiveLoad:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def short_circuit_current(load: PassiveLoad, L_star: float, sign: float, on: float) -> CurrentState:
     """``short-circuit``: the upper bound I = I* (capped), ideal collection and contactor."""
     current = min(load.I_star, load.max_current_A)
@@ -202,7 +209,7 @@ def short_circuit_current(load: PassiveLoad, L_star: float, sign: float, on: flo
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def insulated_current(
     load: PassiveLoad,
     circuit: TetherCircuit,
@@ -249,7 +256,7 @@ def insulated_current(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False, inline="always")
 def bare_tape_current(
     load: PassiveLoad,
     circuit: TetherCircuit,
@@ -323,7 +330,7 @@ def bare_tape_current(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def emitting_current(
     E_m: float,
     L_star: float,
@@ -399,7 +406,7 @@ def emitting_current(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def thrust_current(
     E_m: float,
     L_star: float,
@@ -471,7 +478,7 @@ def thrust_current(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def emitted_share(emitter_A: float, max_A: float) -> float:
     """Share of the collected current that leaves through the coating and the ions."""
     return 1.0 - emitter_A / max_A if max_A > 0.0 else 0.0
