@@ -175,3 +175,50 @@ def test_every_grid_point_is_its_own_tape(circuit: list[str]) -> None:
                      "max_voltage_V", "energy_drawn_kWh", "energy_harvested_kWh",
                      "system_mass_ratio"):  # fmt: skip
             assert table[name][k] == pytest.approx(alone[name][0], rel=1e-9), (name, k)
+
+
+def test_altitude_nodes_and_simpson_rule() -> None:
+    """The nodes run from H_f to H₀ in an even number of equal steps no longer than the step,
+    and the rule is Simpson's: exact for a cubic (its error term is ∝ y⁗), fourth order for a
+    smooth integrand (halving the step divides the error of ∫ e^{H/100 km} dH by ~16)."""
+    from baretether.design.optimize import altitude_integral, altitude_nodes
+
+    H = altitude_nodes(350e3, 800e3, 25e3)
+    assert H[0] == 350e3 and H[-1] == 800e3 and (H.size - 1) % 2 == 0
+    assert np.all(np.diff(H) <= 25e3 * (1 + 1e-12))
+    assert altitude_nodes(350e3, 360e3, 25e3).size == 3  # one pair of steps at least
+    cubic = lambda x: 2.0 + x - 3e-6 * x**2 + 4e-12 * x**3  # noqa: E731
+    exact = lambda x: 2.0 * x + x**2 / 2 - 1e-6 * x**3 + 1e-12 * x**4  # noqa: E731
+    assert altitude_integral(cubic(H), H) == pytest.approx(exact(800e3) - exact(350e3), rel=1e-13)
+    errors = []
+    for step in (50e3, 25e3):
+        nodes = altitude_nodes(350e3, 750e3, step)  # 8 and 16 steps
+        truth = 1e5 * (np.exp(7.5) - np.exp(3.5))
+        errors.append(abs(altitude_integral(np.exp(nodes / 1e5), nodes) - truth))
+    assert 15.0 < errors[0] / errors[1] < 16.5
+
+
+def test_the_altitude_quadrature_is_converged(monkeypatch) -> None:
+    """The design integrals at the default nodes (≤ 25 km) equal those on 2.5 km nodes to 2e-5
+    (t_d, N_c: measured 2e-6 on the manual's example), with a resistor (every width its own
+    tape) and without; the 10-km trapezoid rule it replaced was off by 3e-4 and 5e-4."""
+    import baretether.design.optimize as design
+    from baretether.config import with_overrides
+    from baretether.mission.context import MissionContext
+
+    m = mission_from_toml(
+        example_text("betsma_manual"),
+        overrides=[
+            "optimization.length_km={min = 2.0, max = 4.0, step = 1.0}",
+            "optimization.width_cm={min = 1.0, max = 2.0, step = 1.0}",
+        ],
+    )
+    ctx = MissionContext.build(m, window_days=2.0)
+    resistor = with_overrides(m, ['circuit.element="resistor"', "circuit.resistance_ohm=150.0"])
+    missions = (m, resistor)
+    default = [optimize(x, ctx).table for x in missions]
+    monkeypatch.setattr(design, "ALTITUDE_STEP_M", 2.5e3)
+    fine = [optimize(x, ctx).table for x in missions]
+    for a, b in zip(default, fine, strict=True):
+        for key in ("deorbit_time_days", "cut_probability", "energy_harvested_kWh"):
+            np.testing.assert_allclose(a[key], b[key], rtol=2e-5, err_msg=key)

@@ -1,7 +1,8 @@
 """Optimization module: the tape geometry minimizing Π = N_c · m_c/M_s (manual §0.5, §0.6.2.1;
 Sanmartín & Khan's design paper, eqs. 9–12).
 
-Daily-averaged profiles. For each altitude H (every 10 km from H_f to H₀) the environment is
+Daily-averaged profiles. For each altitude node H (:func:`altitude_nodes`: H_f to H₀ in an even
+number of equal steps of at most 25 km) the environment is
 sampled as in the averaged model at e = 0 (:func:`baretether.mission.sampling.orbit_day_samples`: 24
 points around the circular orbit × 12 times across the mission's first day), giving E_m,j and
 n_e,j. The paper's profiles follow: f_τ(H) = fraction of samples in which the current can flow
@@ -20,8 +21,11 @@ in the paper's eq. 12:
     t_d = ∫ dH/|dH/dt|,   N_c = ∫ L ṅ_c(H; w, h) dH/|dH/dt|,   m_c/M_s = ρ L w h/M_s,
     Π = N_c m_c/M_s = ∫ ρ L ṅ_c μ / (2 r² σ ⟨E_m² i_av⟩) dH      (independent of M_s)
 
-with ṅ_c the general tape fatal-impact rate of the mission's flux model (computed every 50 km,
-interpolated log-linearly). BETsMA's analysis types: 0, 1 or 2 varied parameters among length,
+with ṅ_c the general tape fatal-impact rate of the mission's flux model at each node; the
+integrals are composite Simpson's rule on the nodes (:func:`altitude_integral`; measured on the
+manual's example against the same integrals on 2.5 km nodes: 2e-6 in t_d, 1e-5 in N_c, where
+the trapezoid rule every 10 km that preceded it was off by 3e-4 and 5e-4 with 2.4 times the
+current solutions). BETsMA's analysis types: 0, 1 or 2 varied parameters among length,
 width and thickness. The optimum is the L/h^{2/3} minimizing Π (averaged in log over the widths),
 and for a target cut probability the manual's Fig. 14 construction: at that L/h^{2/3}, the width
 whose N_c equals the target.
@@ -65,8 +69,29 @@ from baretether.physics.emission import emission_per_length
 from baretether.physics.masses import MassLaws, mass_budget
 from baretether.physics.survival import tape_fatal_rate
 
-ALTITUDE_STEP_M = 10e3
-CUT_RATE_STEP_M = 50e3
+ALTITUDE_STEP_M = 25e3
+"""The largest spacing of the altitude nodes [m] (:func:`altitude_nodes`)."""
+
+
+def altitude_nodes(final_m: float, initial_m: float, step_m: float | None = None) -> np.ndarray:
+    """H_f to H₀ [m] in the fewest even number of equal steps no longer than ``step_m``
+    (default :data:`ALTITUDE_STEP_M`): both ends are nodes, and Simpson's rule needs pairs of
+    steps."""
+    step = ALTITUDE_STEP_M if step_m is None else step_m
+    pairs = max(1, math.ceil((initial_m - final_m) / (2.0 * step) - 1e-9))
+    return np.linspace(final_m, initial_m, 2 * pairs + 1)
+
+
+def altitude_integral(y: np.ndarray, H: np.ndarray) -> np.ndarray:
+    """∫ y dH over the uniform nodes of :func:`altitude_nodes` along the last axis: composite
+    Simpson's rule, (ΔH/3)(y₀ + 4y₁ + 2y₂ + … + 4y_{n−2} + y_{n−1}), exact for cubics (its
+    error is −(H₀ − H_f) ΔH⁴ y⁗/180). All weights are positive: an infinite integrand (no
+    current at a node) gives an infinite integral, as it should."""
+    n = H.size
+    weights = np.full(n, 2.0)
+    weights[1::2] = 4.0
+    weights[0] = weights[-1] = 1.0
+    return np.sum(np.asarray(y) * weights, axis=-1) * (H[-1] - H[0]) / (3.0 * (n - 1))
 
 
 @dataclass(frozen=True)
@@ -108,9 +133,7 @@ def daily_profiles(ctx: MissionContext, hollow_cathodes: int | None = None) -> D
     m = ctx.mission
     cathodes = m.tether.hollow_cathodes if hollow_cathodes is None else hollow_cathodes
     lwt = m.models.current == "lwt"
-    h0 = m.orbit.initial_altitude_km * 1e3
-    hf = m.orbit.final_altitude_m
-    altitudes = np.arange(hf, h0 + 0.5 * ALTITUDE_STEP_M, ALTITUDE_STEP_M)
+    altitudes = altitude_nodes(m.orbit.final_altitude_m, m.orbit.initial_altitude_km * 1e3)
     params = ctx.params._replace(j2=False)
     e_rows, n_rows, f_rows, light = [], [], [], []
     for h in altitudes:
@@ -170,7 +193,7 @@ class DesignAverages(NamedTuple):
         return cls(*(np.zeros((n_triples, n_alt)) for _ in range(5)))
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, refcount=False)
 def mean_power_factor(
     E: np.ndarray,
     n_e: np.ndarray,
@@ -274,7 +297,8 @@ def design_averages(
         )  # fmt: skip
 
     workers = max(1, min(os.cpu_count() or 1, lengths_m.size // 8))
-    bounds = np.linspace(0, lengths_m.size, workers + 1).astype(int)
+    # a few slices per worker: the costs differ along the grid, so the pool balances them
+    bounds = np.linspace(0, lengths_m.size, 4 * workers + 1 if workers > 1 else 2).astype(int)
     parts = [slice(a, b) for a, b in itertools.pairwise(bounds)]
     if workers == 1:
         rows(parts[0])
@@ -411,6 +435,7 @@ def optimize(
     target = risk if risk is not None else m.optimization.target_cut_probability
     lengths_km, widths_cm, thick_um = grid_values(m)
     profiles: dict[int, DailyProfiles] = {}
+    cut_rates: dict[tuple[float, float], np.ndarray] = {}
     parts = []
     for combo in itertools.product(*(g.values for g in parsed)):
         overrides = [g.override(v) for g, v in zip(parsed, combo, strict=True)]
@@ -421,7 +446,7 @@ def optimize(
         hc = point.tether.hollow_cathodes
         if hc not in profiles:
             profiles[hc] = daily_profiles(ctx, hc)
-        table = design_table(point, ctx, profiles[hc])
+        table = design_table(point, ctx, profiles[hc], cut_rates)
         for g, v in zip(parsed, combo, strict=True):
             table[g.field] = np.full(table["Pi"].size, v)
         part = DesignResult(table, {}, profiles[hc], widths_cm, lengths_km, thick_um)
@@ -452,11 +477,19 @@ def _design_pi(part: DesignResult) -> float:
     return float(o["cut_probability"] * o["conductive_mass_ratio"])
 
 
-def design_table(m: Mission, ctx: MissionContext, prof: DailyProfiles) -> dict[str, np.ndarray]:
+def design_table(
+    m: Mission,
+    ctx: MissionContext,
+    prof: DailyProfiles,
+    cut_rates: dict[tuple[float, float], np.ndarray] | None = None,
+) -> dict[str, np.ndarray]:
     """One mission's rows: every tape of its grid with Π, N_c, m_c/M_s, t_d, Π·t, the
     energies drawn and harvested, the power system's and the whole tether system's mass
     (:func:`baretether.physics.masses.mass_budget` with the design's peak current and voltage
-    and its time with current)."""
+    and its time with current). ``cut_rates`` keeps the fatal-impact rate per metre and second
+    at the altitude nodes for each (width, thickness) [m] across the calls of one grid (the
+    design fields do not change the orbit or the flux)."""
+    cut_rates = {} if cut_rates is None else cut_rates
     lengths_km, widths_cm, thick_um = grid_values(m)
     L = lengths_km * 1e3
     w = widths_cm * 1e-2
@@ -498,17 +531,16 @@ def design_table(m: Mission, ctx: MissionContext, prof: DailyProfiles) -> dict[s
     H = prof.altitudes_m
     r = EARTH_RADIUS_M + H
     year = decimal_year(ctx.t0)
-    coarse = np.unique(np.append(np.arange(H[0], H[-1], CUT_RATE_STEP_M), H[-1]))
     rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
     incl = m.orbit.inclination_rad
     laws = MassLaws(**m.masses.model_dump())
     t = m.tether
     for k_w, k_h in itertools.product(range(w.size), range(h.size)):
-        rates = np.array(
-            [tape_fatal_rate(ctx.flux, hh, incl, year, w[k_w], h[k_h]) for hh in coarse]
-        )
-        n_dot = np.exp(np.interp(H, coarse, np.log(np.maximum(rates, 1e-300))))
-        n_dot_s = n_dot / SECONDS_PER_YEAR  # per metre per second
+        tape_key = (float(w[k_w]), float(h[k_h]))
+        if tape_key not in cut_rates:
+            rates = np.array([tape_fatal_rate(ctx.flux, hh, incl, year, *tape_key) for hh in H])
+            cut_rates[tape_key] = rates / SECONDS_PER_YEAR  # per metre per second
+        n_dot_s = cut_rates[tape_key]
         for k_l in range(L.size):
             p = triples.index((k_l, k_w, k_h))
             with np.errstate(divide="ignore"):
@@ -517,14 +549,14 @@ def design_table(m: Mission, ctx: MissionContext, prof: DailyProfiles) -> dict[s
                     * m.satellite.mass_kg
                     / (2.0 * r**2 * L[k_l] * sigma * w[k_w] * h[k_h] * power[p])
                 )  # seconds per metre of altitude
-            t_d = float(np.trapezoid(dt_dh, H))
-            n_c = float(np.trapezoid(L[k_l] * n_dot_s * dt_dh, H))
+            t_d = float(altitude_integral(dt_dh, H))
+            n_c = float(altitude_integral(L[k_l] * n_dot_s * dt_dh, H))
             conductive_kg = rho * L[k_l] * w[k_w] * h[k_h]
             ratio = conductive_kg / m.satellite.mass_kg
             with np.errstate(invalid="ignore"):
-                on_time = float(np.trapezoid(prof.f_tau * dt_dh, H))
-                drawn = float(np.trapezoid(supply[p] * dt_dh, H)) / 3.6e6
-                gained = float(np.trapezoid(harvested[p] * dt_dh, H)) / 3.6e6
+                on_time = float(altitude_integral(prof.f_tau * dt_dh, H))
+                drawn = float(altitude_integral(supply[p] * dt_dh, H)) / 3.6e6
+                gained = float(altitude_integral(harvested[p] * dt_dh, H)) / 3.6e6
             budget = mass_budget(
                 satellite_kg=m.satellite.mass_kg,
                 conductive_kg=conductive_kg,
@@ -584,12 +616,21 @@ def pareto_front(table: dict[str, np.ndarray], objectives: Sequence[str] = PARET
     """True for the rows no other row dominates (another at most as large in every objective
     and smaller in one); rows with a non-finite objective are never on the front."""
     values = np.column_stack([table[k] for k in objectives])
-    finite = np.all(np.isfinite(values), axis=1)
-    front = finite.copy()
-    for i in np.flatnonzero(finite):
-        others = values[finite]
-        dominated = np.all(others <= values[i], axis=1) & np.any(others < values[i], axis=1)
-        front[i] = not dominated.any()
+    finite = np.flatnonzero(np.all(np.isfinite(values), axis=1))
+    # in lexicographic order a row's dominators all come before it, and a row dominated by a
+    # dominated row is dominated by a member of the front (transitivity): so each row is
+    # checked against the front found so far only
+    order = finite[np.lexsort(values[finite].T[::-1])]
+    members = np.empty((order.size, values.shape[1]))
+    n = 0
+    front = np.zeros(values.shape[0], dtype=bool)
+    for i in order:
+        row = values[i]
+        kept = members[:n]
+        if not np.any(np.all(kept <= row, axis=1) & np.any(kept < row, axis=1)):
+            members[n] = row
+            n += 1
+            front[i] = True
     return front
 
 
