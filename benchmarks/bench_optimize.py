@@ -1,7 +1,7 @@
 """The manual's 2-parameter optimization grid (21 lengths × 15 widths), cold and warm; the
-same grid with a 150 Ω resistor and a 10-value resistance grid (21 × 15 × 10 designs, warm),
-and its Pareto front; the averaged model's deorbits of a small grid's front (time_model =
-"averaged", 2 workers).
+same grid with a 150 Ω resistor and a 10-value resistance grid (21 × 15 × 10 designs, warm,
+three runs), and its Pareto front; the averaged model's deorbits of a small grid's front
+(time_model = "averaged", 2 workers, after one run has compiled the workers' kernels).
 
 Run: python benchmarks/bench_optimize.py. Prints; asserts nothing.
 """
@@ -42,11 +42,14 @@ def main() -> None:
         )
         grids = ["circuit.resistance_ohm=50:500:50"]
         optimize(resistor, ctx, grids=["circuit.resistance_ohm=50:50:1"])  # compiles
-        t0 = time.perf_counter()
-        result = optimize(resistor, ctx, grids=grids)
+        times = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            result = optimize(resistor, ctx, grids=grids)
+            times.append(time.perf_counter() - t0)
         n = result.table["Pi"].size
-        print(f"warm, 21 × 15 × 10 with a resistance grid ({n} designs): "
-              f"{time.perf_counter() - t0:6.2f} s")  # fmt: skip
+        print(f"warm, 21 × 15 × 10 with a resistance grid ({n} designs), three runs: "
+              + ", ".join(f"{t:5.2f}" for t in times) + " s")  # fmt: skip
         o = result.optimum
         print(
             f"  optimum at R = {o['design_fields']['circuit.resistance_ohm']:g} Ω: "
@@ -60,6 +63,9 @@ def main() -> None:
             "optimization.width_cm={min = 0.5, max = 2.0, step = 0.5}",
         ])  # fmt: skip
         grids = ["circuit.resistance_ohm=50:450:200"]
+        # the workers' kernels compiled once (as any first run does), then timed warm
+        api.optimize(small, grids=["circuit.resistance_ohm=50:50:1"], time_model="averaged",
+                     workers=2)  # fmt: skip
         t0 = time.perf_counter()
         first = api.optimize(small, grids=grids)
         t1 = time.perf_counter()
