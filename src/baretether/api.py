@@ -20,6 +20,7 @@ those of the column and key names (SI inside; ``_km``, ``_deg``, ``_days`` where
 
 from __future__ import annotations
 
+import math
 import shutil
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Executor
@@ -66,6 +67,10 @@ about a second (the figures) to a minute (the first compilation, a new environme
 the runs' own ``progress`` reports cover the rest (issue 30, item 1)."""
 
 COMPILING = "compiling the propagation kernels (once per version, ~1 min)"
+
+DESIGN_PHASES = ("evaluating the design grid", "the averaged model's deorbits")
+"""The phases of :func:`optimize` whose ``progress`` is reported; ``stages`` receives each one's
+name (with its count, "evaluating the design grid: 10 combinations") as it begins."""
 
 
 @contextmanager
@@ -358,8 +363,10 @@ def optimize(
     optimum's design and of every design on the Pareto front: the solar cycle, J2, the
     eccentricity and the inclination's change seen; columns ``averaged_deorbit_time_days`` and
     ``averaged_cut_probability``, NaN where not run) or ``"averaged-all"`` (of every design).
-    Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``; ``progress``
-    is called with (finished, total) of them), into the folder's ``averaged/``."""
+    Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``), into the
+    folder's ``averaged/``. ``progress`` is called with (finished, total) combinations of the
+    design grids, then (finished, total) of those deorbits; ``stages`` names each of the two
+    phases as it begins (:data:`DESIGN_PHASES`)."""
     from baretether.design.optimize import design_grid
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
@@ -375,10 +382,13 @@ def optimize(
     if time_model not in TIME_MODELS:
         raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
     with announced(stages):
-        result = run_optimize(m, risk=risk, grids=parsed)
+        combinations = math.prod(len(g.values) for g in parsed)
+        if stages is not None and combinations > 1:
+            stages(f"{DESIGN_PHASES[0]}: {combinations} combinations")
+        result = run_optimize(m, risk=risk, grids=parsed, progress=progress)
         if time_model != "first-day" and result.optimum["status"] == "found":
             every = time_model == "averaged-all"
-            _averaged_times(m, result, every, out, workers, executor, progress)
+            _averaged_times(m, result, every, out, workers, executor, progress, stages)
         if out is not None:
             write_design_results(out, result)
     if result.optimum["status"] == "failed":
@@ -398,6 +408,7 @@ def _averaged_times(
     workers: int,
     executor: Executor | None,
     progress: Callable[[int, int], None] | None,
+    stages: Stages | None,
 ) -> None:
     """The averaged model's deorbit of the Π optimum's design (case 0) and of the Pareto front's
     designs (or ``every`` design), through the one batch path; their times and cut
@@ -422,6 +433,8 @@ def _averaged_times(
         for i, d in enumerate(designs)
     ]
     averaged = with_overrides(mission, ['numerics.integrator="averaged"'])
+    if stages is not None:
+        stages(f"{DESIGN_PHASES[1]}: {len(cases)} designs")
     with tempfile.TemporaryDirectory() as scratch:
         out = folder / "averaged" if folder is not None else Path(scratch) / "averaged"
         run = _batch(

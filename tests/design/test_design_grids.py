@@ -193,10 +193,19 @@ def test_the_averaged_time_model_deorbits_the_front_and_the_optimum(tmp_path) ->
     import baretether as bt
 
     m = mission(*RESISTOR)
+    calls: list[tuple[int, int]] = []
+    named: list[str] = []
     run = bt.optimize(m, grids=["circuit.resistance_ohm=50:250:200"], time_model="averaged",
-                      folder=tmp_path / "opt")  # fmt: skip
+                      folder=tmp_path / "opt", progress=lambda d, n: calls.append((d, n)),
+                      stages=named.append)  # fmt: skip
     t = run.result.table
     front = t["pareto"]
+    # progress: the grid's 2 combinations, then the optimum's and the front's deorbits, each
+    # phase named as it begins
+    deorbits = 1 + int(front.sum())
+    assert calls[:2] == [(1, 2), (2, 2)] and calls[-1] == (deorbits, deorbits)
+    assert "evaluating the design grid: 2 combinations" in named
+    assert f"the averaged model's deorbits: {deorbits} designs" in named
     assert np.all(np.isfinite(t["averaged_deorbit_time_days"][front]))
     assert np.all(np.isnan(t["averaged_deorbit_time_days"][~front]))
     assert "averaged_deorbit_time_days" in run.pareto.columns

@@ -183,9 +183,10 @@ def deorbit_progress(
 
 @contextmanager
 def design_progress() -> Iterator[tuple[Callable[[int, int], None], Callable[[str], None]]]:
-    """The optimization's ``progress`` and ``stages`` callbacks: a live elapsed time while the
-    design grid is evaluated, then a bar with the percentage, count and ETA of the averaged
-    model's deorbits (``--time-model averaged``); the one-off steps named above it."""
+    """The optimization's ``progress`` and ``stages`` callbacks: a bar with the percentage,
+    count and ETA of each phase that reports progress (the design grid's combinations, the
+    averaged model's deorbits of ``--time-model averaged``: api.DESIGN_PHASES), named by the
+    phase; the one-off steps named above it."""
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -195,6 +196,8 @@ def design_progress() -> Iterator[tuple[Callable[[int, int], None], Callable[[st
         TimeElapsedColumn,
         TimeRemainingColumn,
     )
+
+    from baretether import api
 
     columns = (
         TextColumn("{task.description}"),
@@ -209,10 +212,17 @@ def design_progress() -> Iterator[tuple[Callable[[int, int], None], Callable[[st
         task = bar.add_task("evaluating the design grid", total=None)
 
         def progress(done: int, total: int) -> None:
-            bar.update(task, description="the averaged model's deorbits", completed=done,
-                       total=total)  # fmt: skip
+            bar.update(task, completed=done, total=total)
 
-        yield progress, stage_printer(bar.console)
+        printed = stage_printer(bar.console)
+
+        def stages(message: str) -> None:
+            printed(message)
+            for phase in api.DESIGN_PHASES:
+                if message.startswith(phase):  # a new phase: its own bar from zero
+                    bar.reset(task, description=phase, total=None)
+
+        yield progress, stages
 
 
 @app.command(short_help="Find the tape minimizing Π = N_c·m_c/M_s.")

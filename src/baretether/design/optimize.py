@@ -36,7 +36,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
@@ -411,11 +411,13 @@ def optimize(
     context: MissionContext | None = None,
     risk: float | None = None,
     grids: Sequence[str | DesignGrid] = (),
+    progress: Callable[[int, int], None] | None = None,
 ) -> DesignResult:
     """Evaluate Π, N_c, m_c/M_s, t_d, the system mass and the energies on the mission's tape
     grid, for every combination of the ``grids`` over circuit and tether fields
     (:func:`design_grid`); find the optimum (the combination whose Fig. 14 design has the
-    smallest Π) and the Pareto front in (t_d, N_c, m_T/M_s).
+    smallest Π) and the Pareto front in (t_d, N_c, m_T/M_s). ``progress`` is called with
+    (finished, total) combinations after each.
 
     Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`)
     or a design grid is refused.
@@ -437,7 +439,8 @@ def optimize(
     profiles: dict[int, DailyProfiles] = {}
     cut_rates: dict[tuple[float, float], np.ndarray] = {}
     parts = []
-    for combo in itertools.product(*(g.values for g in parsed)):
+    combos = list(itertools.product(*(g.values for g in parsed)))
+    for done, combo in enumerate(combos, start=1):
         overrides = [g.override(v) for g, v in zip(parsed, combo, strict=True)]
         try:
             point = with_overrides(m, overrides, source="--grid")
@@ -453,6 +456,8 @@ def optimize(
         part.optimum = _optimum(part, target, point)
         part.optimum["design_fields"] = dict(zip((g.field for g in parsed), combo, strict=True))
         parts.append(part)
+        if progress is not None:
+            progress(done, len(combos))
     best = min(parts, key=_design_pi)
     table_out = {k: np.concatenate([p.table[k] for p in parts]) for k in parts[0].table}
     table_out["pareto"] = pareto_front(table_out)
