@@ -2,11 +2,11 @@
 Sanmartín & Khan's design paper, eqs. 9–12).
 
 Daily-averaged profiles. For each altitude node H (:func:`altitude_nodes`: H_f to H₀ in an even
-number of equal steps of at most 25 km) the environment is
-sampled as in the averaged model at e = 0 (:func:`baretether.mission.sampling.orbit_day_samples`: 24
-points around the circular orbit × 12 times across the mission's first day), giving E_m,j and
-n_e,j. The paper's profiles follow: f_τ(H) = fraction of samples in which the current can flow
-(E_m pointing away from the hollow cathode, or always with two), ⟨E_m²⟩, and
+number of equal steps of at most 25 km) the environment is sampled as in the averaged model at
+e = 0 (:func:`baretether.mission.sampling.orbit_day_samples`: 24 points around the circular
+orbit × 12 times across the mission's first day), giving E_m,j and n_e,j. The paper's profiles
+follow: f_τ(H) = fraction of samples in which the current can flow (E_m pointing away from the
+hollow cathode, or always with two), ⟨E_m²⟩, and
 l^{1/3} = (9π² m_e σ² E_m / (128 e³ n_e²))^{1/3} (its eq. 5).
 
 Rates. Instead of multiplying averaged factors, each geometry gets the exact average of the
@@ -23,7 +23,7 @@ in the paper's eq. 12:
 
 with ṅ_c the general tape fatal-impact rate of the mission's flux model at each node; the
 integrals are composite Simpson's rule on the nodes (:func:`altitude_integral`; measured on the
-manual's example against the same integrals on 2.5 km nodes: 2e-6 in t_d, 1e-5 in N_c, where
+manual's example against the same integrals on 2.5 km nodes: 2e-6 in t_d and in N_c, where
 the trapezoid rule every 10 km that preceded it was off by 3e-4 and 5e-4 with 2.4 times the
 current solutions). BETsMA's analysis types: 0, 1 or 2 varied parameters among length,
 width and thickness. The optimum is the L/h^{2/3} minimizing Π (averaged in log over the widths),
