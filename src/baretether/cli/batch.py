@@ -27,6 +27,7 @@ from baretether.cli.common import (
     WorkersOption,
     app,
     console,
+    count_bar_columns,
     err,
     fail,
     read_mission,
@@ -90,15 +91,7 @@ def run_batch(
 ) -> None:
     """Run a scan (``params``) or a Monte Carlo (``samples``) with a bar of cases, print its
     table, exit 130 if interrupted."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TaskProgressColumn,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+    from rich.progress import Progress
 
     from baretether import api
 
@@ -106,17 +99,8 @@ def run_batch(
     command = f"{kind} {mission_file} " + " ".join([*(set_ or []), *(params or [])])
     executor, close = batch_executor(workers, scheduler, dask_local)
     label = BATCH_WORDS.get(kind, kind)
-    columns = (
-        TextColumn(label),
-        BarColumn(),
-        TaskProgressColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("ETA"),
-        TimeRemainingColumn(),
-    )
     try:
-        with Progress(*columns, console=err, transient=True) as bar:
+        with Progress(*count_bar_columns(label), console=err, transient=True) as bar:
             task = bar.add_task(kind, total=None)
             options: dict[str, Any] = dict(
                 out=out,

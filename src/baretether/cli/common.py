@@ -125,3 +125,26 @@ def stage_printer(printer: Any = None) -> Callable[[str], None]:
         (printer or err).print(escape(message), highlight=False)
 
     return report
+
+
+def count_bar_columns(description: str = "{task.description}") -> tuple[Any, ...]:
+    """rich columns of a bar over counted items (cases, combinations, deorbits): the
+    ``description``, the bar, the percentage, done/total, elapsed time and ETA."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        TaskProgressColumn,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    return (
+        TextColumn(description),
+        BarColumn(),
+        TaskProgressColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+    )

@@ -22,6 +22,7 @@ from baretether.cli.common import (
     WorkersOption,
     app,
     console,
+    count_bar_columns,
     err,
     fail,
     output_folder,
@@ -187,28 +188,11 @@ def design_progress() -> Iterator[tuple[Callable[[int, int], None], Callable[[st
     count and ETA of each phase that reports progress (the design grid's combinations, the
     averaged model's deorbits of ``--time-model averaged``: api.DESIGN_PHASES), named by the
     phase; the one-off steps named above it."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TaskProgressColumn,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+    from rich.progress import Progress
 
     from baretether import api
 
-    columns = (
-        TextColumn("{task.description}"),
-        BarColumn(),
-        TaskProgressColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("ETA"),
-        TimeRemainingColumn(),
-    )
-    with Progress(*columns, console=err, transient=True) as bar:
+    with Progress(*count_bar_columns(), console=err, transient=True) as bar:
         task = bar.add_task("evaluating the design grid", total=None)
 
         def progress(done: int, total: int) -> None:
