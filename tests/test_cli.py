@@ -354,14 +354,15 @@ def test_help_summaries_are_not_cut() -> None:
 
 
 def test_misuse_gets_a_clear_refusal(tmp_path: Path) -> None:
-    """Issue 31, item 4 (part): `validate /dev/zero` stops at 10 MiB; `plot` on a run stopped
+    """Issue 31, item 4 (part): `validate /dev/zero` is refused unread (issue 43: not a regular
+    file; it used to stop at 10 MiB); `plot` on a run stopped
     between history.csv and summary.json says "incomplete run" (exit 2); the API names a
     source or overrides of the wrong type (one string is not split into characters)."""
     import baretether as bt
 
     if Path("/dev/zero").exists():
         zero = runner.invoke(app, ["validate", "/dev/zero"])
-        assert zero.exit_code == 2 and "larger than 10 MiB" in zero.output
+        assert zero.exit_code == 2 and "not a regular file" in zero.output
     run = tmp_path / "run_0001"
     run.mkdir()
     (run / "history.csv").write_text("time_s,time_days\n0,0\n")

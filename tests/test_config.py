@@ -103,7 +103,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
         ('optimization.parameters=["thickness"]', "optimization", "no range"),
         ("bogus.key=1", "bogus", "unknown key"),
         ("models.topside=chapman", "models.topside", "one of"),
-        ('models.space_weather_file="x.csv"', "models.space_weather_file", "not a readable"),
+        ('models.space_weather_file="x.csv"', "models.space_weather_file", "file not found"),
         ("models.electron_temperature_K=50", "models.electron_temperature_K", "≥ 100"),
         ("tether.anode_radius_m=0", "tether.anode_radius_m", "> 0"),
     ],
@@ -181,7 +181,11 @@ def test_custom_material(manual_toml: str) -> None:
 
 
 def test_debris_table_path_resolved_against_mission_file(tmp_path: Path, manual_toml: str) -> None:
-    (tmp_path / "flux.csv").write_text("# placeholder\n")
+    # a two-altitude, two-diameter table (read at validation since issue 43)
+    (tmp_path / "flux.csv").write_text(
+        "altitude_km,diameter_m,flux_m2_yr\n"
+        "500,0.001,1e-3\n500,0.01,1e-5\n900,0.001,2e-3\n900,0.01,2e-5\n"
+    )
     path = tmp_path / "m.toml"
     path.write_text(manual_toml)
     m = load_mission(path, ["models.debris=table", "models.debris_table=flux.csv"])
@@ -229,7 +233,7 @@ def test_grid_values() -> None:
 
 def test_space_weather_file_must_exist(manual_toml: str) -> None:
     text = manual_toml.replace('solar_activity = "record"', 'space_weather_file = "nofile.csv"')
-    assert "not a readable file" in str(_error(text))
+    assert "space-weather file not found" in str(_error(text))
 
 
 def test_epoch_outside_the_record(manual_toml: str) -> None:

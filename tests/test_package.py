@@ -194,7 +194,19 @@ def test_no_import_cycles() -> None:
 
 
 LAYERS = (
-    ("constants", "names", "errors", "materials", "_fs", "jit", "numerics", "interrupts"),
+    (
+        "constants",
+        "names",
+        "errors",
+        "materials",
+        "_fs",
+        "user_files",
+        "jit",
+        "numerics",
+        "interrupts",
+        "pools",
+        "dask_watch",
+    ),
     ("cache",),
     ("environment",),
     ("physics",),
@@ -207,7 +219,8 @@ LAYERS = (
     ("cli",),
 )
 """The layers, lowest first (docs/architecture.md): a module imports only its own layer and
-those below it. The core (constants, file writes, the numba policy) needs nothing of the
+those below it. The core (constants, file writes and the guarded reads, the numba policy, the
+worker pools) needs nothing of the
 package; the mission file's schema sits above the models it names and below the drivers; the
 CLI and the web page are shells over the API, and the web page never imports the CLI."""
 

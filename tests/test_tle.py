@@ -177,7 +177,8 @@ def test_a_missing_catalogue_file_is_named() -> None:
     start = base.index("tle = [")
     end = base.index("]", start) + 1
     text = base[:start] + 'tle_file = "/nonexistent/catalogue.txt"' + base[end:]
-    with pytest.raises(MissionError, match=r"orbit\.tle_file: cannot read /nonexistent"):
+    missing = r"orbit\.tle_file: /nonexistent/catalogue\.txt: element-set file not found"
+    with pytest.raises(MissionError, match=missing):
         mission_from_toml(text)
 
 

@@ -105,7 +105,7 @@ def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) ->
         raise TypeError(f"source = {source!r}: a Mission, a mission file's path or TOML text")
     if isinstance(source, Mission):
         m = with_overrides(source, overrides)
-    elif isinstance(source, Path) or (isinstance(source, str) and "\n" not in source):
+    elif isinstance(source, Path) or (isinstance(source, str) and not _looks_like_toml(source)):
         m = _load_file(Path(source), list(overrides))
     else:
         m = mission_from_toml(source, overrides=list(overrides))
@@ -121,6 +121,48 @@ def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) ->
             "satellite", [Problem("satellite.drag_history_file", str(exc), s.drag_history_file)]
         ) from None
     return with_overrides(m, [f"satellite.frontal_area_m2={fit.area_m2!r}"], source="drag fit")
+
+
+def _looks_like_toml(text: str) -> bool:
+    """Whether a string source is TOML text rather than a path: it has a line break, or it
+    names no file and reads like TOML (a table header, a key = value)."""
+    if "\n" in text:
+        return True
+    try:
+        if Path(text).exists():
+            return False
+    except (OSError, ValueError):  # no possible path (too long, a NUL byte)
+        return True
+    return text.lstrip().startswith("[") or "=" in text
+
+
+def _checked_figures(figures: Sequence[str]) -> list[str]:
+    """The figure kinds asked for, each one of ``io.plots.PLOT_TYPES`` (ValueError else)."""
+    if isinstance(figures, str):
+        figures = [figures]
+    figures = list(figures)
+    if not figures:
+        return figures
+    from baretether.io.plots import PLOT_TYPES
+
+    unknown = [f for f in figures if f not in PLOT_TYPES]
+    if unknown:
+        raise ValueError(f"figures = {unknown!r}: each one of {', '.join(PLOT_TYPES)}")
+    return figures
+
+
+RISK_RANGE = (1e-6, 0.999)
+"""The target cut probability an optimization accepts (``optimize --risk``'s bounds)."""
+
+
+def _checked_risk(risk: float | None) -> float | None:
+    """``risk`` when None or a probability in :data:`RISK_RANGE`; ValueError else."""
+    if risk is None:
+        return None
+    low, high = RISK_RANGE
+    if isinstance(risk, bool) or not isinstance(risk, int | float) or not low <= risk <= high:
+        raise ValueError(f"risk = {risk!r}: a target cut probability from {low:g} to {high:g}")
+    return float(risk)
 
 
 def fit_drag(
@@ -200,6 +242,7 @@ class DeorbitRun:
         from baretether.io import results
         from baretether.io.runs import start_run_folder, write_deorbit_results
 
+        figures = _checked_figures(figures)
         folder = results.new_run_folder(Path(project), "run")
         start_run_folder(folder, self.mission, "deorbit (Python API)")
         write_deorbit_results(folder, self.mission, self.result, figures, self.summary.record)
@@ -241,6 +284,7 @@ def deorbit(
     from baretether.mission.deorbit import run_deorbit, run_natural
     from baretether.mission.summary import DeorbitSummary, natural_summary
 
+    figures = _checked_figures(figures)
     with announced(stages):
         m = load_mission(source, overrides)
         out = Path(folder) if folder is not None else None
@@ -371,16 +415,19 @@ def optimize(
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
 
+    risk = _checked_risk(risk)
+    if isinstance(grids, str):
+        grids = [grids]
     m = load_mission(source, overrides)
     problem = m.optimization_grid_problem()
     if problem:
         raise ValueError(problem)
     parsed = [design_grid(g, m) for g in grids]  # refused before a folder is made
+    if time_model not in TIME_MODELS:  # refused before a folder is made, too
+        raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
     out = Path(folder) if folder is not None else None
     if out is not None:
         start_run_folder(out, m, command)
-    if time_model not in TIME_MODELS:
-        raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
     with announced(stages):
         combinations = math.prod(len(g.values) for g in parsed)
         if stages is not None and combinations > 1:
@@ -533,6 +580,8 @@ def scan(
     """
     from baretether.mission.batch import grid_cases, parse_range
 
+    if isinstance(params, str):  # one key given as a string, not its characters
+        params = [params]
     items = list(params.items()) if isinstance(params, Mapping) else list(params)
     parsed = [parse_range(p) if isinstance(p, str) else (p[0], list(p[1])) for p in items]
     if not 1 <= len(parsed) <= 2:
@@ -622,13 +671,17 @@ def _batch(
         )
         prewarm(mission)
         pool = None
+        todo = runs.pending_cases(folder, cases, resume)
         if executor is None and workers > 1:
-            from concurrent.futures import ProcessPoolExecutor
+            from baretether.pools import capped_workers, process_pool
 
-            executor = pool = ProcessPoolExecutor(max_workers=workers)
+            workers, note = capped_workers(workers, len(todo))
+            if note and stages is not None:
+                stages(note)
+            if workers > 1:  # its workers end with this process, however it ends
+                executor = pool = process_pool(workers)
         interrupted = False
         try:
-            todo = runs.pending_cases(folder, cases, resume)
             writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
             run_cases(mission, todo, executor, writer, keep_histories=histories, runner=runner)
         except KeyboardInterrupt:

@@ -3,7 +3,11 @@ and what is allowed. The CLI turns it into exit code 2 with no traceback."""
 
 from __future__ import annotations
 
+import reprlib
 from dataclasses import dataclass
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 3, 80, 80
 
 
 @dataclass(frozen=True)
@@ -43,5 +47,7 @@ class MissionError(ValueError):
 
 
 def _short_repr(value: object, limit: int = 60) -> str:
-    text = repr(value)
+    """``repr`` cut to ``limit`` characters; nested containers shown a few levels deep only
+    (reprlib: a 3000-deep list is no RecursionError)."""
+    text = _REPR.repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -21,6 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from baretether.user_files import read_text
+
 LINE_LENGTH = 69
 SGP4_ERRORS = {
     1: "the mean eccentricity left [0, 1)",
@@ -93,19 +95,35 @@ def parse_tle(lines: list[str] | tuple[str, ...] | str) -> TwoLineElements:
             f"the lines are of different satellites: {rows[0][2:7].strip()!r} and "
             f"{rows[1][2:7].strip()!r}"
         )
+    _check_epoch_field(rows[0])
     tle = TwoLineElements(rows[0], rows[1], name)
     _satrec(tle)  # sgp4's own reading of the fields
     return tle
+
+
+def _check_epoch_field(line1: str) -> None:
+    """Columns 19–32 of line 1: a two-digit year and a day of that year in [1, days + 1)
+    (sgp4 takes day 400 as a date in the next year without a word)."""
+    try:
+        year, day = int(line1[18:20]), float(line1[20:32])
+    except ValueError:
+        raise ValueError(
+            f"line 1: columns 19–32 must be the epoch (YYDDD.DDDDDDDD), got {line1[18:32]!r}"
+        ) from None
+    year += 1900 if year >= 57 else 2000
+    days = 366 if year % 4 == 0 and (year % 100 != 0 or year % 400 == 0) else 365
+    if not 1.0 <= day < days + 1.0:
+        raise ValueError(
+            f"line 1: the epoch's day of year is {day:g}; {year} has days 1 to {days} "
+            f"(columns 21–32 must be in [1, {days + 1}))"
+        )
 
 
 def read_tle_file(path: str | Path, catalogue_number: str | None = None) -> TwoLineElements:
     """The TLE of ``catalogue_number`` in a NORAD catalogue file (two- or three-line sets), or
     the file's only TLE. Raises ValueError (unreadable file, number absent, several TLEs and no
     number given)."""
-    try:
-        text = Path(path).read_text()
-    except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
+    text = read_text(path, "element-set file")  # guarded: a regular file, size-capped
     rows = [line.rstrip() for line in text.splitlines() if line.strip()]
     sets = []
     for k, line in enumerate(rows):
@@ -198,10 +216,7 @@ def _sets_of_one_object(
     """(catalogue number, sgp4 satellite) of every element set of one object in a file: OMM
     (CSV, JSON, XML) or, unless ``omm_only``, TLEs; ``catalogue_number`` chooses the object.
     ValueError: unreadable, empty, no set of that object, several objects and no number."""
-    try:
-        text = Path(path).read_text()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    text = read_text(path, "element-set file")  # guarded: a regular file, size-capped
     try:
         sats = [(str(sat.satnum), sat) for sat in _omm_satrecs(path, text)]
         if not sats and not omm_only:
@@ -263,16 +278,23 @@ def _omm_satrecs(path: str | Path, text: str) -> list:
     text is none of these."""
     import io
     import json
+    from xml.etree.ElementTree import ParseError
 
     from sgp4 import omm
     from sgp4.api import Satrec
 
     stripped = text.lstrip()
+    if not stripped:
+        return []
     try:
         if stripped.startswith(("[", "{")):
             data = json.loads(text)
             records = data if isinstance(data, list) else [data]
+            if not all(isinstance(r, dict) for r in records):
+                raise ValueError("its JSON must be an OMM object or a list of OMM objects")
         elif stripped.startswith("<"):
+            if "<!DOCTYPE" in text or "<!ENTITY" in text:  # an OMM has no DTD: no entity bombs
+                raise ValueError("its XML declares a DTD or entities, which an OMM never does")
             records = list(omm.parse_xml(io.StringIO(text)))
         elif "NORAD_CAT_ID" in stripped.splitlines()[0]:
             records = list(omm.parse_csv(io.StringIO(text)))
@@ -284,8 +306,20 @@ def _omm_satrecs(path: str | Path, text: str) -> list:
             omm.initialize(sat, {k: str(v) for k, v in fields.items()})
             sats.append(sat)
         return sats
-    except (ValueError, KeyError, TypeError) as exc:
-        raise ValueError(f"not a readable OMM file ({exc})") from None
+    except RecursionError:
+        raise ValueError("not a readable OMM file (nested too deeply)") from None
+    except ParseError as exc:
+        raise ValueError(f"not a readable OMM file (XML: {exc})") from None
+    except KeyError as exc:
+        raise ValueError(f"not a readable OMM file (no field {exc})") from None
+    except (ValueError, TypeError, AttributeError) as exc:
+        raise ValueError(f"not a readable OMM file ({_short(exc)})") from None
+
+
+def _short(exc: BaseException) -> str:
+    """An exception's message cut to one short line (never a file's content at length)."""
+    text = " ".join(str(exc).split())
+    return text if len(text) <= 100 else text[:97] + "..."
 
 
 def _jd_datetime(jd: float, fraction: float) -> datetime:

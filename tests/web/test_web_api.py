@@ -217,7 +217,7 @@ def test_web_and_cli_write_the_same_run_folder(tmp_path: Path) -> None:
     names = sorted(p.name for p in web_folder.iterdir())
     assert names == sorted(p.name for p in cli_folder.iterdir())
     for name in names:
-        if name != "run.log":
+        if name not in ("run.log", ".claim"):  # the log's times, the claimant's pid
             assert (web_folder / name).read_bytes() == (cli_folder / name).read_bytes(), name
 
     def log(folder: Path) -> list[str]:

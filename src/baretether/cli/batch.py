@@ -43,7 +43,10 @@ MAX_TABLE_ROWS = 40
 def batch_executor(
     workers: int, scheduler: str | None, dask_local: int | None
 ) -> tuple[Any, Callable[[], None]]:
-    """(executor, closer): a process pool, a Dask cluster's executor, or None (one process)."""
+    """(executor, closer): a Dask cluster's executor (its LocalCluster's workers end with this
+    process: :mod:`baretether.dask_watch`), or None: the API starts the local process pool of
+    ``workers`` itself, capped to the cases (:func:`baretether.pools.capped_workers`), and
+    its workers end with this process too."""
     if scheduler or dask_local:
         try:
             from distributed import Client, LocalCluster
@@ -60,18 +63,16 @@ def batch_executor(
             dashboard_address=None,
         )
         client = Client(cluster)
+        from baretether.dask_watch import register_parent_watch
+
+        register_parent_watch(client)
 
         def close() -> None:
             client.close()
             cluster.close()
 
         return client.get_executor(), close
-    if workers <= 1:
-        return None, lambda: None
-    from concurrent.futures import ProcessPoolExecutor
-
-    pool = ProcessPoolExecutor(max_workers=workers)
-    return pool, lambda: pool.shutdown(cancel_futures=True)
+    return None, lambda: None
 
 
 def run_batch(
@@ -105,6 +106,7 @@ def run_batch(
             options: dict[str, Any] = dict(
                 out=out,
                 project=project,
+                workers=workers,
                 executor=executor,
                 resume=resume,
                 deadline_years=deadline_years,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -12,9 +14,35 @@ from baretether.cli.common import DEFAULT_PROJECT, RunArg, app, console, err, fa
 
 
 def _run_folder(path: Path) -> Path:
-    if not (path / "mission.toml").exists():
+    try:
+        is_run = (path / "mission.toml").is_file()
+    except OSError:  # a name the file system refuses (too long)
+        is_run = False
+    if not is_run:
         fail(f"{path} is not a baretether run folder (no mission.toml)")
     return path
+
+
+DAMAGED = (ValueError, KeyError, TypeError, IndexError, ZeroDivisionError, RecursionError)
+"""What reading a damaged or hand-edited run folder raises (ResultFileError, RunFolderError and
+JSON errors are ValueErrors; a summary without a key, a list where a number was): one line."""
+
+
+@contextmanager
+def damaged_folder_guard(folder: Path | str, doing: str) -> Iterator[None]:
+    """A damaged run folder ends the command with one line naming the folder (exit 2)."""
+    from baretether.io.results import ResultFileError, RunFolderError
+
+    try:
+        yield
+    except (ResultFileError, RunFolderError) as exc:
+        fail(f"{doing} {folder}: {exc}")
+    except DAMAGED as exc:
+        what = f"{type(exc).__name__}: {str(exc)[:100]}" if str(exc) else type(exc).__name__
+        fail(
+            f"{doing} {folder}: its files are damaged or incomplete ({what}); run it again "
+            "into a new folder"
+        )
 
 
 @app.command(short_help="List the runs of a project, one line each.")
@@ -40,7 +68,12 @@ def runs(
                 warn(str(exc))
             table.add_row(folder.name, "incomplete" if missing else "unreadable", *[""] * 5)
             continue
-        table.add_row(folder.name, *_run_row(name, s))
+        try:
+            row = _run_row(name, s)
+        except DAMAGED:  # a summary.json edited or damaged: the other runs are still listed
+            warn(f"{folder}/{name}: not the summary it should be (damaged?)")
+            row = ["unreadable", *[""] * 5]
+        table.add_row(folder.name, *row)
     console.print(table)
 
 
@@ -95,6 +128,11 @@ def show(run: RunArg) -> None:
         _, data = read_result(folder)
     except ResultFileError as exc:
         fail(str(exc))
+    with damaged_folder_guard(folder, "show"):
+        _show(folder, data)
+
+
+def _show(folder: Path, data: dict) -> None:
     if data.get("kind") == "cmp":  # the verdicts' own table (tethered beside natural)
         from baretether.cli.batch import print_batch
         from baretether.io.runs import batch_view
@@ -181,7 +219,9 @@ def plot(
     folders = [_run_folder(p) for p in run]
     if type_ is not None and type_ not in PLOT_TYPES:
         fail(f"--type {type_!r}: must be one of {', '.join(PLOT_TYPES)}")
-    for path in _draw_figures(folders, type_, out or folders[0]):
+    with damaged_folder_guard(", ".join(map(str, folders)), "plot"):
+        written = _draw_figures(folders, type_, out or folders[0])
+    for path in written:
         err.print(f"wrote {path}")
 
 
@@ -196,6 +236,8 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
     first = read_summary(folders[0]) if (folders[0] / "summary.json").exists() else {}
     if first.get("kind") in ("scan", "mc", "cmp"):
         batch = batch_view(folders[0])
+        if not batch.rows:
+            fail(f"{folders[0]} has no finished cases to draw (cases/ is empty or missing)")
         keys = batch.keys if batch.kind == "scan" else []
         return plot_batch(batch.rows, keys, target, batch.kind)
     written: list[Path] = []
@@ -225,7 +267,8 @@ def report(run: RunArg) -> None:
 
     folder = _run_folder(run)
     try:
-        path = write_report(folder)
+        with damaged_folder_guard(folder, "report"):
+            path = write_report(folder)
     except ResultFileError as exc:
         fail(str(exc))
     err.print(f"wrote {path}")
@@ -242,6 +285,9 @@ def export(
             "trajectory as a CCSDS OEM (KVN), for a DROMO run.",
         ),
     ] = "betsma",
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an export the folder already holds.")
+    ] = False,
 ) -> None:
     """Write a deorbit run for other tools: BETsMA's text layout, or a CCSDS OEM."""
     from baretether._fs import write_text_atomic
@@ -251,16 +297,20 @@ def export(
         fail(f"--format {format_!r}: must be betsma or oem")
     if not (folder / "history.csv").exists():
         fail(f"{folder} has no deorbit history to export")
-    if format_ == "oem":
-        from baretether.io.oem import NotATrajectoryError, oem_text
+    target = folder / (f"{folder.name}.oem" if format_ == "oem" else "F_Orbit_0000.dat")
+    if (target.exists() or target.is_symlink()) and not force:
+        fail(f"{target} exists (an earlier export); give --force to replace it")
+    with damaged_folder_guard(folder, "export"):
+        if format_ == "oem":
+            from baretether.io.oem import NotATrajectoryError, oem_text
 
-        try:
-            text = oem_text(folder)
-        except NotATrajectoryError as exc:
-            fail(str(exc))
-        path = write_text_atomic(folder / f"{folder.name}.oem", text)
-    else:
-        from baretether.io.export import betsma_export
+            try:
+                text = oem_text(folder)
+            except NotATrajectoryError as exc:
+                fail(str(exc))
+        else:
+            from baretether.io.export import betsma_export
 
-        path = write_text_atomic(folder / "F_Orbit_0000.dat", betsma_export(folder))
+            text = betsma_export(folder)
+    path = write_text_atomic(target, text)
     err.print(f"wrote {path}")

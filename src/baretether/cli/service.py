@@ -44,7 +44,11 @@ def serve(
     ] = 8192,
     max_project_mb: Annotated[
         float,
-        typer.Option("--max-project-mb", help="No new job past this project size [MB].", min=1),
+        typer.Option(
+            "--max-project-mb",
+            help="No new job past this project size [MB]; a running job that passes it stops.",
+            min=1,
+        ),
     ] = 4096.0,
 ) -> None:
     """Start the web interface (Optimization and Deorbiting tabs) on http://HOST:PORT; print
@@ -58,6 +62,8 @@ def serve(
         from baretether.web.worker import JobLimits
     except ImportError:
         fail("the web interface needs its extra: pip install 'baretether[web]'")
+    if no_token and token is not None:
+        fail("--no-token and --token (or BARETETHER_TOKEN) exclude each other: give one of them")
     if no_token and host not in LOOPBACK_HOSTS:
         fail(f"--no-token is refused with --host {host}: anyone who reaches it could run jobs")
     if token is not None and len(token) < 16:

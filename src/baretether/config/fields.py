@@ -8,9 +8,31 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 
-def field(default: Any = ..., *, unit: str = "", doc: str = "", **constraints: Any) -> Any:
-    """A schema field with its unit (shown by ``baretether validate``) and its documentation."""
-    return Field(default, description=doc, json_schema_extra={"unit": unit}, **constraints)
+def field(
+    default: Any = ..., *, unit: str = "", doc: str = "", file: str = "", **constraints: Any
+) -> Any:
+    """A schema field with its unit (shown by ``baretether validate``) and its documentation;
+    ``file``: the field names a file of that kind (a key of
+    :data:`baretether.user_files.SIZE_LIMITS`), read only by the guarded reader and confined
+    to the project on a server (:func:`file_fields`)."""
+    extra: dict[str, Any] = {"unit": unit}
+    if file:
+        extra["file"] = file
+    return Field(default, description=doc, json_schema_extra=extra, **constraints)
+
+
+def file_fields(model: type[BaseModel]) -> list[tuple[str, str]]:
+    """(dotted name, file kind) of every field of ``model`` (a Mission) that names a file: the
+    one list the server confines and the hostile-input tests go through."""
+    out = []
+    for name, info in model.model_fields.items():
+        extra = info.json_schema_extra if isinstance(info.json_schema_extra, dict) else {}
+        if extra.get("file"):
+            out.append((name, str(extra["file"])))
+        section = section_model_of(info.annotation)
+        if section is not None and section is not model:
+            out += [(f"{name}.{key}", kind) for key, kind in file_fields(section)]
+    return out
 
 
 class Section(BaseModel):

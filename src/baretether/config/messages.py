@@ -38,7 +38,7 @@ def problem_of(err: Mapping[str, Any]) -> Problem:
         allowed = allowed_keys(loc[:-1])
         close = difflib.get_close_matches(loc[-1], allowed, n=1) if loc else []
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        message = f"unknown key{hint} Allowed here: {', '.join(allowed)}"
+        message = f"unknown key{hint}. Allowed here: {', '.join(allowed)}"
     elif kind == "literal_error":
         message = "must be one of " + str(ctx.get("expected", ""))
     elif kind in ("float_type", "float_parsing", "finite_number"):

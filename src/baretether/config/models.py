@@ -47,6 +47,7 @@ class Models(Section):
     )
     debris_table: str | None = field(
         None,
+        file="debris table",
         doc="Flux table for debris = 'table' (CSV, or a manifest of MASTER-8 files), or the "
         "(n0, n1, δ*, F*) table for 'power-law' (without one: fitted to NASA-91)",
     )
@@ -94,6 +95,7 @@ class Models(Section):
     )
     space_weather_file: str | None = field(
         None,
+        file="space-weather file",
         doc="A newer CelesTrak space-weather file (SW-All.txt or SW-All.csv) for the record "
         "(default: the copy shipped with the package)",
     )

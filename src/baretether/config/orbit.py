@@ -73,10 +73,13 @@ class Orbit(Section):
         "state at the epoch (which defaults to the TLE's)",
     )
     tle_file: str | None = field(
-        None, doc="A NORAD catalogue file holding the satellite's TLE (with norad_id if several)"
+        None,
+        file="element-set file",
+        doc="A NORAD catalogue file holding the satellite's TLE (with norad_id if several)",
     )
     omm_file: str | None = field(
         None,
+        file="element-set file",
         doc="CelesTrak OMM (CSV, JSON or XML) holding the satellite's element sets (with "
         "norad_id if several objects; the latest set of the object is used)",
     )
@@ -93,7 +96,7 @@ class Orbit(Section):
         "frame turned to Earth-fixed by GMST, see baretether.tle), or 'ecef' (Earth-fixed)",
     )
 
-    @field_validator("omm_file")
+    @field_validator("tle_file", "omm_file")
     @classmethod
     def _resolve_omm(cls, value: str | None, info: ValidationInfo) -> str | None:
         return file_path(value, info)

@@ -17,13 +17,14 @@ Errors come out as :class:`~baretether.errors.MissionError` naming the field.
 from __future__ import annotations
 
 from datetime import datetime
-from pathlib import Path
 from typing import Any
 
+from baretether.config.fields import file_fields
 from baretether.config.mission import Mission
 from baretether.config.orbit import Orbit
 from baretether.environment.solar_levels import SpaceWeatherError, record_span
 from baretether.errors import MissionError, Problem
+from baretether.user_files import UserFileError, check_file
 
 
 def resolve(mission: Mission, source: str = "<mission>") -> Mission:
@@ -38,7 +39,8 @@ def resolve(mission: Mission, source: str = "<mission>") -> Mission:
         raise MissionError(source, [Problem("orbit", str(exc))]) from None
     problems = _file_problems(mission)
     if not problems:
-        problems = _solar_span_problems(mission)
+        problems = _drag_history_problems(mission) + _debris_table_problems(mission)
+        problems += _solar_span_problems(mission)
     if problems:
         raise MissionError(source, problems)
     return mission
@@ -143,13 +145,51 @@ def earth_fixed_to_gei(r: list[float], v: list[float], when: datetime) -> tuple[
 
 
 def _file_problems(mission: Mission) -> list[Problem]:
-    models = mission.models
+    """Every file the mission still names (tables, histories) checked by the guarded reader
+    without opening it: a regular file within its size cap (and, on a server, inside the
+    project); the message never says more about a path the reader refuses."""
     problems = []
-    for name in ("debris_table", "space_weather_file"):
-        path = getattr(models, name)
-        if path is not None and not Path(path).is_file():
-            problems.append(Problem(f"models.{name}", "is not a readable file", path, True))
+    for dotted, kind in file_fields(Mission):
+        section, key = dotted.split(".")
+        path = getattr(getattr(mission, section), key)
+        if path is None:
+            continue
+        try:
+            check_file(path, kind)
+        except UserFileError as exc:
+            problems.append(Problem(dotted, str(exc)))
     return problems
+
+
+def _drag_history_problems(mission: Mission) -> list[Problem]:
+    """A drag history is read now (its element sets checked, SGP4 at each epoch: milliseconds),
+    so a mission that validates has a history the drag fit can use."""
+    s = mission.satellite
+    if s.drag_history_file is None:
+        return []
+    from baretether.tle import read_element_history
+
+    norad = str(s.drag_history_norad_id) if s.drag_history_norad_id is not None else None
+    try:
+        read_element_history(s.drag_history_file, norad)
+    except ValueError as exc:
+        return [Problem("satellite.drag_history_file", str(exc))]
+    return []
+
+
+def _debris_table_problems(mission: Mission) -> list[Problem]:
+    """A debris table is read now (a few kB), so a mission that validates can be flown: a table
+    that is not one is refused here, naming the line, not at the first cut-rate evaluation."""
+    models = mission.models
+    if models.debris_table is None:
+        return []
+    from baretether.environment.debris import build_flux_model
+
+    try:
+        build_flux_model(models.debris, models.debris_table)
+    except ValueError as exc:  # FluxTableError, and the guarded reader's refusals
+        return [Problem("models.debris_table", str(exc))]
+    return []
 
 
 def _solar_span_problems(mission: Mission) -> list[Problem]:

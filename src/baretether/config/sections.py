@@ -32,6 +32,7 @@ class Satellite(Section):
     )
     drag_history_file: str | None = field(
         None,
+        file="element-set file",
         doc="Element sets (TLEs, or OMM as CSV/JSON/XML) of the satellite itself: when "
         "frontal_area_m2 is not given, it is fitted to their decay (baretether fit-drag)",
     )

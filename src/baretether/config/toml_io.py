@@ -18,29 +18,36 @@ from baretether.config.numerics import INTEGRATOR_DEFAULTS
 from baretether.config.orbit import ORBIT_ELEMENT_FIELDS
 from baretether.config.resolve import resolve
 from baretether.errors import MissionError, Problem
-
-MAX_MISSION_BYTES = 10 * 2**20
-"""A mission file larger than 10 MiB is refused unread (a mission is a few kB)."""
+from baretether.user_files import MAX_NESTING, UserFileError, nesting_depth, read_text
 
 
 def load_mission(path: str | Path, overrides: Iterable[str] = ()) -> Mission:
-    """Read, override and validate a mission file; any user error is a :class:`MissionError`."""
+    """Read, override and validate a mission file; any user error is a :class:`MissionError`.
+    The file is read by the guarded reader (:mod:`baretether.user_files`: a regular file of at
+    most 10 MiB, never a device or FIFO)."""
     path = Path(path)
-    source = str(path)
     try:
-        with path.open("rb") as f:  # bounded: /dev/zero or a huge file is not read to the end
-            raw = f.read(MAX_MISSION_BYTES + 1)
-        if len(raw) > MAX_MISSION_BYTES:
-            raise MissionError(
-                source,
-                [Problem("", f"is larger than {MAX_MISSION_BYTES // 2**20} MiB: not a mission")],
-            )
-        text = raw.decode("utf-8-sig")  # a byte-order mark is not an error
-    except FileNotFoundError:
-        raise MissionError(source, [Problem("", "file not found")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MissionError(source, [Problem("", f"cannot be read ({exc})")]) from None
-    return mission_from_toml(text, source=source, overrides=overrides, base_dir=path.parent)
+        text = read_text(path, "mission file")
+    except UserFileError as exc:
+        raise MissionError(str(path), [Problem("", str(exc).removeprefix(f"{path}: "))]) from None
+    return mission_from_toml(text, source=str(path), overrides=overrides, base_dir=path.parent)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """The tables of TOML ``text``, or a :class:`MissionError` naming ``source``: invalid TOML,
+    or nested deeper than :data:`~baretether.user_files.MAX_NESTING` (tomllib recurses: a
+    10 000-deep array would exhaust the stack)."""
+    try:
+        data = tomllib.loads(text.removeprefix("\ufeff"))
+    except tomllib.TOMLDecodeError as exc:
+        raise MissionError(source, [Problem("", f"is not valid TOML: {exc}")]) from None
+    except RecursionError:
+        data = None
+    if data is None or nesting_depth(data) > MAX_NESTING:
+        raise MissionError(
+            source, [Problem("", f"is nested deeper than {MAX_NESTING} levels: not a mission")]
+        )
+    return data
 
 
 def mission_from_toml(
@@ -51,11 +58,7 @@ def mission_from_toml(
     base_dir: str | Path | None = None,
 ) -> Mission:
     """Validate a mission given as TOML text (see :func:`load_mission`)."""
-    try:
-        data = tomllib.loads(text.removeprefix("\ufeff"))
-    except tomllib.TOMLDecodeError as exc:
-        raise MissionError(source, [Problem("", f"is not valid TOML: {exc}")]) from None
-    data = apply_overrides(data, overrides)
+    data = apply_overrides(parse_toml(text, source), overrides)
     return mission_from_dict(data, source=source, base_dir=base_dir)
 
 
@@ -65,6 +68,10 @@ def mission_from_dict(
     """Validate a mission given as nested dictionaries (the parsed TOML), then resolve it
     (:func:`baretether.config.resolve`: TLEs, state vectors and files)."""
     context = {"base_dir": str(base_dir) if base_dir is not None else None}
+    if nesting_depth(data) > MAX_NESTING:  # a JSON request or a Python dict: before any walk
+        raise MissionError(
+            source, [Problem("", f"is nested deeper than {MAX_NESTING} levels: not a mission")]
+        )
     unknown = _unknown_keys(data)
     if len(unknown) > MAX_UNKNOWN_KEYS:  # refused before validating: cost bounded by the count
         problems = [Problem(key, "is not a mission key") for key in unknown[:MAX_UNKNOWN_KEYS]]
@@ -114,6 +121,10 @@ def parse_override(item: str) -> tuple[list[str], Any]:
     (``models.debris=nasa91``).
     """
     key, sep, raw = item.partition("=")
+    if "\n" in item or "\r" in item:  # TOML would read the rest as more tables, silently
+        raise MissionError(
+            "--set", [Problem(key.strip()[:60], "holds a line break: give one value per --set")]
+        )
     path = [part.strip() for part in key.split(".")]
     if not sep or len(path) < 2 or not all(path):
         raise MissionError(
@@ -132,6 +143,12 @@ def parse_override(item: str) -> tuple[list[str], Any]:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw
+    except RecursionError:
+        value = None
+    if value is None or nesting_depth(value) > MAX_NESTING:
+        raise MissionError(
+            "--set", [Problem(".".join(path), f"is nested deeper than {MAX_NESTING} levels")]
+        )
     return path, value
 
 

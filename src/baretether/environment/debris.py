@@ -27,6 +27,7 @@ from typing import Protocol
 import numpy as np
 
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_YEAR
+from baretether.user_files import UserFileError, read_bytes, read_text
 
 
 class FluxModel(Protocol):
@@ -374,10 +375,7 @@ def read_master_file(path: str | Path) -> np.ndarray:
     """(diameter [m], total flux [m⁻² yr⁻¹]) rows of a MASTER-8 cumulative diameter file."""
     path = Path(path)
     rows = []
-    try:
-        lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
-    except OSError as exc:
-        raise FluxTableError(f"{path}: cannot be read ({exc})") from None
+    lines = _table_text(path, lenient=True).splitlines()
     for number, text in enumerate(lines, start=1):
         text = text.strip()
         if not text or text.startswith("#"):
@@ -400,7 +398,7 @@ def read_master_file(path: str | Path) -> np.ndarray:
 def _from_manifest(path: Path, header: Sequence[str]) -> TabulatedFlux:
     with_incl = "inclination_deg" in header
     curves: dict[tuple[float, float], np.ndarray] = {}
-    lines = path.read_text(encoding="utf-8").splitlines()
+    lines = _table_text(path).splitlines()
     reader = csv.DictReader(line for line in lines if not line.lstrip().startswith("#"))
     numbers = [n for n, line in enumerate(lines, start=1) if not line.lstrip().startswith("#")]
     for row, number in zip(reader, numbers[1:], strict=False):
@@ -451,11 +449,20 @@ def _assemble(path: Path, curves: dict[tuple[float, float], np.ndarray]) -> Tabu
     return TabulatedFlux(np.array(alts) * 1e3, incl_rad, log_d, log_f)
 
 
-def _header(path: Path) -> tuple[list[str], int]:
+def _table_text(path: Path, lenient: bool = False) -> str:
+    """A table file's text by the guarded reader (a regular file ≤ 8 MiB, never a device or a
+    FIFO: :mod:`baretether.user_files`); ``lenient``: undecodable bytes replaced (MASTER's
+    files carry Latin-1 degree signs in their comments)."""
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FluxTableError(f"{path}: cannot be read ({exc})") from None
+        if lenient:
+            return read_bytes(path, "debris table").decode("utf-8", errors="replace")
+        return read_text(path, "debris table")
+    except UserFileError as exc:
+        raise FluxTableError(str(exc)) from None
+
+
+def _header(path: Path) -> tuple[list[str], int]:
+    lines = _table_text(path).splitlines()
     for number, line in enumerate(lines, start=1):
         if line.strip() and not line.lstrip().startswith("#"):
             return [h.strip() for h in line.split(",")], number
@@ -468,13 +475,14 @@ def _read_csv_rows(path: str | Path, columns: Sequence[str]) -> list[tuple[int, 
     header, header_line = _header(path)
     missing = [c for c in columns if c not in header]
     if missing:
+        names = [h for h in header if h.isidentifier()][:12]  # column names, never other text
         raise FluxTableError(
             f"{path}, line {header_line}: header lacks {', '.join(missing)} "
-            f"(found {', '.join(header)})"
+            f"(found {', '.join(names) if names else 'no column names'})"
         )
     index = {c: header.index(c) for c in columns}
     rows = []
-    lines = path.read_text(encoding="utf-8").splitlines()
+    lines = _table_text(path).splitlines()
     for number, line in enumerate(lines, start=1):
         if number <= header_line or not line.strip() or line.lstrip().startswith("#"):
             continue

@@ -72,6 +72,7 @@ from baretether.environment.solar_levels import (
     SolarActivity,
     SpaceWeatherError,
 )
+from baretether.user_files import UserFileError, read_text
 
 OBSERVED, DAILY_PREDICTED, MONTHLY_PREDICTED, SYNTHETIC = 0, 1, 2, 3
 KIND_NAMES = ("observed", "daily predicted", "monthly predicted", "synthetic")
@@ -421,10 +422,10 @@ def read_space_weather(
 def _parsed_file(path: str | Path) -> tuple[_Knots, str]:
     """The file's knots and its update line (the parsing of :func:`read_space_weather`)."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpaceWeatherError(f"{path}: cannot be read ({exc})") from None
+    try:  # the guarded reader: a regular file ≤ 32 MiB, never a device or a FIFO
+        text = read_text(path, "space-weather file")
+    except UserFileError as exc:
+        raise SpaceWeatherError(str(exc)) from None
     if not text.strip():
         raise SpaceWeatherError(f"{path}: empty")
     if text.lstrip().startswith("DATE"):

@@ -33,9 +33,20 @@ class RunFolderError(ValueError):
     """A run folder that cannot be used (the message says why and what to do)."""
 
 
+CLAIM_FILE = ".claim"
+"""The file whose exclusive creation claims a run folder (it holds the claimant's pid); the
+process writing into the folder also holds an advisory lock on it (released when it ends, however
+it ends), so a second run into the same folder is refused while the first one lives."""
+
+_held_claims: dict[Path, int] = {}  # folder → descriptor of its locked claim file (this process)
+
+
 def chosen_run_folder(folder: Path, force: bool = False) -> Path:
-    """The run folder a user named (``--out``): created if missing; an existing non-empty folder
-    is refused unless ``force`` (a run is never overwritten by accident), and so is a file."""
+    """The run folder a user named (``--out``): created if missing and claimed at once
+    (:data:`CLAIM_FILE`, exclusive create: of two runs started together into one folder, one
+    gets it and the other is refused); an existing non-empty folder is refused unless ``force``
+    (a run is never overwritten by accident), and so is a file. With ``force``, a folder that
+    a living run is writing into is still refused."""
     if folder.is_file():
         raise RunFolderError(f"--out {folder}: is a file, not a folder")
     if folder.is_dir() and any(folder.iterdir()) and not force:
@@ -47,11 +58,73 @@ def chosen_run_folder(folder: Path, force: bool = False) -> Path:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise RunFolderError(f"--out {folder}: cannot be created ({exc.strerror})") from None
+    claim_run_folder(folder, take_over=force)
     return folder
 
 
+def claim_run_folder(folder: Path, take_over: bool = False) -> None:
+    """Claim ``folder`` for this process (module doc of :data:`CLAIM_FILE`): create its claim
+    file exclusively, or with ``take_over`` use one a finished run left; then lock it. Raises
+    :class:`RunFolderError` when another run has claimed it (or, ``take_over``, holds it now).
+    A folder this process already holds is simply kept."""
+    key = Path(folder).resolve()
+    if key in _held_claims:
+        return
+    path = key / CLAIM_FILE
+    try:
+        key.mkdir(parents=True, exist_ok=True)
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+    except FileExistsError:
+        if not take_over:
+            raise RunFolderError(
+                f"--out {folder}: another run has claimed this folder; choose a new folder, or "
+                "give --force once that run has ended"
+            ) from None
+        fd = os.open(path, os.O_WRONLY)
+    except OSError as exc:
+        raise RunFolderError(f"--out {folder}: cannot be claimed ({exc.strerror})") from None
+    if not _lock(fd):
+        os.close(fd)
+        raise RunFolderError(
+            f"--out {folder}: another run is writing into this folder now; wait for it to end "
+            "or choose a new folder"
+        )
+    os.ftruncate(fd, 0)
+    os.write(fd, f"{os.getpid()}\n".encode())
+    _held_claims[key] = fd
+
+
+def hold_run_folder(folder: Path) -> None:
+    """Lock the claim of a folder this process is about to write a run into (made by
+    :func:`new_run_folder` or :func:`chosen_run_folder`, here or in the process that asked
+    for the run: a web job's); a folder without a claim is claimed now. Raises
+    :class:`RunFolderError` when another living run holds it."""
+    claim_run_folder(folder, take_over=True)
+
+
+def release_run_folder(folder: Path) -> None:
+    """Give up this process's lock on ``folder`` (a long-lived process after a run)."""
+    fd = _held_claims.pop(Path(folder).resolve(), None)
+    if fd is not None:
+        os.close(fd)
+
+
+def _lock(fd: int) -> bool:
+    """An exclusive, non-blocking advisory lock on ``fd`` (True where locks do not exist)."""
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: the exclusive create alone
+        return True
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return False
+    return True
+
+
 def new_run_folder(project: Path, prefix: str = "run") -> Path:
-    """Create and return the next free ``<prefix>_NNNN`` folder in ``project``."""
+    """Create and return the next free ``<prefix>_NNNN`` folder in ``project``, with its claim
+    file (not locked: the process that writes the run locks it, :func:`hold_run_folder`)."""
     project.mkdir(parents=True, exist_ok=True)
     numbers = [
         int(p.name.split("_")[-1])
@@ -63,9 +136,11 @@ def new_run_folder(project: Path, prefix: str = "run") -> Path:
         folder = project / f"{prefix}_{n:04d}"
         try:
             folder.mkdir()  # atomic: two processes never get the same folder
-            return folder
         except FileExistsError:
             n += 1
+            continue
+        (folder / CLAIM_FILE).write_text(f"{os.getpid()}\n")
+        return folder
 
 
 def model_versions() -> dict[str, str]:
@@ -134,12 +209,35 @@ def append_log(folder: Path, line: str) -> None:
         handle.write(f"{stamp} {line}\n")
 
 
-def read_summary(folder: Path) -> dict[str, Any]:
-    return json.loads((folder / "summary.json").read_text(encoding="utf-8"))
-
-
 class ResultFileError(ValueError):
-    """A run folder's summary.json / optimum.json is missing or not a JSON object."""
+    """A run folder's summary.json / optimum.json / history is missing, damaged or not what it
+    should be (the message names the file)."""
+
+
+def read_summary(folder: Path) -> dict[str, Any]:
+    """A run's summary.json (:func:`read_json_object`)."""
+    return read_json_object(Path(folder) / "summary.json")
+
+
+def read_json_object(path: Path) -> dict[str, Any]:
+    """A JSON object the project wrote (a summary, an optimum), read by the guarded reader (a
+    regular file of at most 16 MiB, no link followed). Raises :class:`ResultFileError` naming
+    the file when it is missing, a link, damaged, nested without bound or not an object."""
+    from baretether.user_files import MAX_NESTING, UserFileError, nesting_depth, read_text
+
+    if path.is_symlink():  # it could point anywhere: a run's results are its own files
+        raise ResultFileError(f"{path} is a symbolic link: not read")
+    try:
+        data = json.loads(read_text(path, "run summary"))
+    except UserFileError as exc:
+        raise ResultFileError(str(exc)) from None
+    except (json.JSONDecodeError, RecursionError) as exc:
+        raise ResultFileError(f"{path} is not readable JSON ({exc.__class__.__name__})") from None
+    if not isinstance(data, dict):
+        raise ResultFileError(f"{path} is not a JSON object")
+    if nesting_depth(data) > MAX_NESTING:
+        raise ResultFileError(f"{path} is nested deeper than {MAX_NESTING} levels: not a summary")
+    return data
 
 
 def read_result(folder: Path) -> tuple[str, dict[str, Any]]:
@@ -149,27 +247,43 @@ def read_result(folder: Path) -> tuple[str, dict[str, Any]]:
         path = Path(folder) / name
         if not path.exists() and not path.is_symlink():
             continue
-        if path.is_symlink():  # it could point anywhere: a run's results are its own files
-            raise ResultFileError(f"{path} is a symbolic link: not read")
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise ResultFileError(
-                f"{path} is not readable JSON ({exc.__class__.__name__})"
-            ) from None
-        if not isinstance(data, dict):
-            raise ResultFileError(f"{path} is not a JSON object")
-        return name, data
+        return name, read_json_object(path)
     raise ResultFileError(f"{folder} has no summary (the run did not finish writing)")
 
 
 def read_history(folder: Path, name: str = "history.csv") -> dict[str, np.ndarray]:
     """The history columns of a run, by name (as written by :func:`write_history`)."""
+    from baretether.user_files import UserFileError, read_text
+
     path = Path(folder) / name
-    with open(path, encoding="utf-8") as handle:
-        header = handle.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if path.is_symlink():
+        raise ResultFileError(f"{path} is a symbolic link: not read")
+    try:
+        text = read_text(path, "run history")
+    except UserFileError as exc:
+        raise ResultFileError(str(exc)) from None
+    first, _, body = text.partition("\n")
+    header = first.strip().split(",")
+    if not first.strip() or not all(header):
+        raise ResultFileError(f"{path}: has no header of column names (damaged?)")
+    if not body.strip():
+        raise ResultFileError(f"{path}: has a header and no rows")
+    try:
+        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2)
+    except ValueError as exc:
+        raise ResultFileError(f"{path}: is not a table of numbers ({_first_line(exc)})") from None
+    if data.size == 0:
+        raise ResultFileError(f"{path}: has a header and no rows")
+    if data.shape[1] != len(header):
+        raise ResultFileError(
+            f"{path}: its rows have {data.shape[1]} values, its header {len(header)} names"
+        )
     return with_current_names({key: data[:, k] for k, key in enumerate(header)})
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).splitlines()[0] if str(exc) else exc.__class__.__name__
+    return text if len(text) <= 100 else text[:97] + "..."
 
 
 def with_current_names(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

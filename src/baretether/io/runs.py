@@ -121,10 +121,54 @@ class CaseWriter:
             self.progress(self.finished, self.total)
 
 
+CASE_ROW_KEYS = ("case", "deorbit_time_days", "cut_probability", "status")
+"""What every batch's case row holds (a scan's, a Monte Carlo's, a compliance sample's)."""
+
+
 def collect(folder: Path) -> list[dict[str, Any]]:
-    """Every finished case's row, in case order."""
+    """Every finished case's row, in case order. A case file that is not such a row (damaged,
+    empty, binary, another case's) raises :class:`~baretether.io.results.RunFolderError`
+    naming it and what to do."""
     paths = sorted((Path(folder) / "cases").glob("case_[0-9]*.json"))
-    return sorted((json.loads(p.read_text()) for p in paths), key=lambda r: r["case"])
+    return sorted((read_case_row(p) for p in paths), key=lambda r: r["case"])
+
+
+def read_case_row(path: Path) -> dict[str, Any]:
+    """One finished case's row (``cases/case_NNNN.json``), checked: a JSON object of case
+    NNNN with :data:`CASE_ROW_KEYS`."""
+    hint = "delete it and give --resume to run that case again"
+    row = _saved_json(path, "case file")
+    number = path.stem.partition("_")[2]
+    if not isinstance(row.get("case"), int) or str(row["case"]) != str(int(number)):
+        raise results.RunFolderError(f"{path}: is not the row of case {int(number)}; {hint}")
+    missing = [k for k in CASE_ROW_KEYS if k not in row]
+    if missing:
+        raise results.RunFolderError(f"{path}: has no {', '.join(missing)}; {hint}")
+    return row
+
+
+def _saved_text(path: Path, kind: str) -> str:
+    """A batch folder's own file as text (the guarded reader); RunFolderError naming it."""
+    from baretether.user_files import UserFileError, read_text
+
+    try:
+        return read_text(path, kind)
+    except UserFileError as exc:
+        raise results.RunFolderError(str(exc)) from None
+
+
+def _saved_json(path: Path, kind: str = "run summary") -> dict[str, Any]:
+    """A batch folder's own JSON object (plan.json, a case row); RunFolderError naming the file
+    when it is not one."""
+    from baretether.user_files import MAX_NESTING, nesting_depth
+
+    try:
+        data = json.loads(_saved_text(path, kind))
+    except (json.JSONDecodeError, RecursionError):
+        raise results.RunFolderError(f"{path}: is not readable JSON (damaged?)") from None
+    if not isinstance(data, dict) or nesting_depth(data) > MAX_NESTING:
+        raise results.RunFolderError(f"{path}: is not the JSON object it should be (damaged?)")
+    return data
 
 
 def batch_folder(project: Path, kind: str, out: Path | None = None, resume: bool = False) -> Path:
@@ -157,14 +201,15 @@ def prepare_batch_folder(
     from baretether.config import mission_to_toml
     from baretether.mission.batch import plan_difference, plan_of
 
+    results.hold_run_folder(Path(folder))  # two batches never write into one folder
     plan_file = folder / "plan.json"
     saved = folder / "mission.toml"
-    if resume and saved.exists() and saved.read_text() != mission_to_toml(mission):
+    if resume and saved.exists() and _saved_text(saved, "mission file") != mission_to_toml(mission):
         raise results.RunFolderError(
             f"resume: {folder} holds a different mission; resume with the same file"
         )
     if resume and plan_file.exists():
-        why = plan_difference(json.loads(plan_file.read_text()), cases)
+        why = plan_difference(_saved_json(plan_file), cases)
         if why:
             raise results.RunFolderError(
                 f"resume: {folder} was started with another set of cases: {why}; resume "
@@ -232,7 +277,9 @@ def write_batch_results(
 
 def start_run_folder(folder: Path, mission: Mission, command: str) -> None:
     """A run's inputs, written before it computes (an interrupted run keeps them): the resolved
-    mission.toml and the first run.log line."""
+    mission.toml and the first run.log line. The folder is locked for this process first
+    (:func:`baretether.io.results.hold_run_folder`): two runs never write into one folder."""
+    results.hold_run_folder(Path(folder))
     results.write_mission(folder, mission)
     results.append_log(folder, command)
 

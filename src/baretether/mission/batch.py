@@ -163,9 +163,13 @@ def plan_difference(saved: dict[str, Any], cases: list[Case]) -> str | None:
     plan = plan_of(cases)
     if saved.get("cases") != plan["cases"]:
         return f"the folder holds {saved.get('cases')} cases, this run asks for {plan['cases']}"
-    for k, (old, new) in enumerate(zip(saved.get("overrides", []), plan["overrides"], strict=True)):
+    overrides = saved.get("overrides", [])
+    if not isinstance(overrides, list) or len(overrides) != len(plan["overrides"]):
+        return "its plan.json does not list one set of overrides per case (damaged?)"
+    for k, (old, new) in enumerate(zip(overrides, plan["overrides"], strict=True)):
         if old != new:
-            return f"case {k} differs ({' '.join(old)} vs {' '.join(new)})"
+            shown = " ".join(map(str, old)) if isinstance(old, list) else repr(old)[:80]
+            return f"case {k} differs ({shown} vs {' '.join(new)})"
     if saved.get("cuts") != plan.get("cuts"):
         return "the cases' drawn cuts differ"
     return None

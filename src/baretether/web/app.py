@@ -4,9 +4,10 @@ Why FastAPI with a small hand-written page: the computations are ordinary Python
 JSON API over them (FastAPI validates nothing itself: the mission schema does, exactly as the CLI
 validates) plus one static page is all a browser needs; it adds no front-end build step, and
 every asset is served from the installed packages (our page and Plotly's own bundled
-``plotly.min.js``), never from the internet. Jobs run in a thread pool (two at a time by default),
-so the server keeps answering while they compute; each job writes an ordinary run folder in the
-project, the same as the CLI's.
+``plotly.min.js``), never from the internet. Each job computes in a process of its own
+(:mod:`baretether.web.worker`; a thread of the server only waits for it), so the server keeps
+answering while they compute; each job writes an ordinary run folder in the project, the same as
+the CLI's.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from typing import Any
 from baretether.config import Mission, mission_from_dict, mission_from_toml, mission_to_toml
 from baretether.errors import MissionError, Problem
 from baretether.io.results import ResultFileError, read_result
+from baretether.user_files import UserFileError, confined_to, read_text
 from baretether.web.form import form_schema
 from baretether.web.worker import JobLimits, JobOutcome, run_job
 
@@ -63,8 +65,11 @@ def folder_megabytes(folder: Path) -> float:
     """The size of the regular files under ``folder`` [MB] (links not followed)."""
     total = 0
     for path in folder.rglob("*"):
-        if path.is_file() and not path.is_symlink():
-            total += path.stat().st_size
+        try:
+            if path.is_file() and not path.is_symlink():
+                total += path.stat().st_size
+        except OSError:  # removed while counted (a job's temporary file)
+            continue
     return total / 1e6
 
 
@@ -107,16 +112,25 @@ class Jobs:
         self.max_queued, self.kept_finished = max_queued, kept_finished
         self.limits = limits or JobLimits()
 
-    def submit(self, kind: str, mission: Mission) -> str:
-        """Queue a job; QueueFullError when ``max_queued`` jobs already wait (the run folders of
-        finished jobs are never touched: only their records here are pruned)."""
-        job = uuid.uuid4().hex[:12]
+    def budget_problem(self) -> str | None:
+        """What is wrong when the project holds more than its budget (None: within it)."""
         used = folder_megabytes(self.project)
-        if used > self.budget_mb:
-            raise QueueFullError(
-                f"the project holds {used:.0f} MB of runs (at most {self.budget_mb:g} MB): "
-                "delete old runs or give serve a larger --max-project-mb"
-            )
+        if used <= self.budget_mb:
+            return None
+        return (
+            f"the project holds {used:.0f} MB of runs (at most {self.budget_mb:g} MB): "
+            "delete old runs or give serve a larger --max-project-mb"
+        )
+
+    def submit(self, kind: str, mission: Mission) -> str:
+        """Queue a job; QueueFullError when ``max_queued`` jobs already wait or the project is
+        over its disk budget (the run folders of finished jobs are never touched: only their
+        records here are pruned). A running job that takes the project past the budget is
+        stopped (:func:`baretether.web.worker.run_job`'s ``over_budget``)."""
+        job = uuid.uuid4().hex[:12]
+        problem = self.budget_problem()
+        if problem is not None:
+            raise QueueFullError(problem)
         with self.lock:
             waiting = sum(1 for st in self.state.values() if st["status"] == "queued")
             if waiting >= self.max_queued:
@@ -180,6 +194,8 @@ class Jobs:
                 on_progress=lambda report: self._update(job, **report),
                 should_stop=stop.is_set,
                 limits=self.limits,
+                roots=allowed_file_roots(self.project),
+                over_budget=self.budget_problem,
             )
         except Exception as exc:  # the process could not start: reported, the server runs on
             outcome = JobOutcome("failed", error=f"{type(exc).__name__}: {exc}")
@@ -378,7 +394,7 @@ def create_app(  # noqa: C901 (its routes, each small)
         for folder in list_runs(project):
             entry: dict[str, Any] = {"name": folder.name}
             try:
-                entry["result"] = read_result(folder)[1]
+                entry["result"] = without_server_paths(read_result(folder)[1], project)
             except ResultFileError as exc:  # one broken run does not hide the others
                 entry["problem"] = str(exc).replace(str(project), "<project>")
             out.append(entry)
@@ -389,10 +405,16 @@ def create_app(  # noqa: C901 (its routes, each small)
         folder = _folder(project, name)
         data: dict[str, Any] = {"name": name}
         try:
-            data["result"] = read_result(folder)[1]
+            data["result"] = without_server_paths(read_result(folder)[1], project)
         except ResultFileError as exc:
             data["problem"] = str(exc).replace(str(project), "<project>")
-        data["mission"] = _mission_json(mission_from_toml((folder / "mission.toml").read_text()))
+        try:
+            with confined_to(allowed_file_roots(project)):  # the files it names: the project's
+                text = read_text(folder / "mission.toml", "mission file")
+                mission = mission_from_toml(text, source=f"{name}/mission.toml")
+            data["mission"] = _mission_json(mission)
+        except (UserFileError, MissionError) as exc:
+            data["problem"] = str(exc).replace(str(project), "<project>")
         data["files"] = [f for f in DOWNLOADS if (folder / f).exists()]
         return data
 
@@ -478,14 +500,10 @@ def create_app(  # noqa: C901 (its routes, each small)
 
     @app.post("/api/upload")
     def upload(payload: dict) -> JSONResponse:
-        import tomllib
+        from baretether.config.toml_io import parse_toml
 
         try:
-            try:
-                data = tomllib.loads(str(payload.get("text", "")).removeprefix("\ufeff"))
-            except tomllib.TOMLDecodeError as exc:
-                raise MissionError("upload", [Problem("", f"is not valid TOML: {exc}")]) from None
-            mission = web_mission(data, project)
+            mission = web_mission(parse_toml(str(payload.get("text", "")), "upload"), project)
         except MissionError as exc:
             return JSONResponse({"ok": False, "problems": _problems(exc)})
         return JSONResponse({"ok": True, "mission": _mission_json(mission)})
@@ -493,28 +511,56 @@ def create_app(  # noqa: C901 (its routes, each small)
     return app
 
 
+MAX_RUN_NAME = 64
+"""Longest run name the routes look up (run folders are ``kind_NNNN`` or a user's ``--out``)."""
+
+
 def _folder(project: Path, name: str) -> Path:
     from fastapi import HTTPException
 
     folder = project / name
     if (
-        "/" in name
+        len(name) > MAX_RUN_NAME
+        or "/" in name
+        or "\x00" in name
         or ".." in name
         or not _inside(project, folder)
         or not _inside(project, folder / "mission.toml", regular_file=True)
     ):
-        raise HTTPException(404, f"no run {name!r}")
+        raise HTTPException(404, f"no run {name[:MAX_RUN_NAME]!r}")
     return folder
 
 
 def _inside(project: Path, path: Path, regular_file: bool = False) -> bool:
     """Whether ``path`` exists, is no symlink and resolves inside the project (a regular file
-    when asked): the server shows nothing a link in the project points to."""
-    if path.is_symlink() or not path.exists():
+    when asked): the server shows nothing a link in the project points to. A name the file
+    system refuses (too long, a NUL byte) is not inside."""
+    try:
+        if path.is_symlink() or not path.exists():
+            return False
+        if not path.resolve().is_relative_to(project.resolve()):
+            return False
+        return path.is_file() if regular_file else True
+    except (OSError, ValueError):
         return False
-    if not path.resolve().is_relative_to(project.resolve()):
-        return False
-    return path.is_file() if regular_file else True
+
+
+def without_server_paths(value: Any, project: Path, depth: int = 0) -> Any:
+    """A run's result as the page may show it: a path on the server is shown as
+    ``<project>/…`` inside the project, else by its file name alone (the server's folders are
+    nobody's business)."""
+    if depth > 32:
+        return None
+    if isinstance(value, dict):
+        return {k: without_server_paths(v, project, depth + 1) for k, v in value.items()}
+    if isinstance(value, list):
+        return [without_server_paths(v, project, depth + 1) for v in value]
+    if isinstance(value, str) and value.startswith("/") and "/" in value[1:]:
+        root = str(project.resolve())
+        if value.startswith(root + "/"):
+            return "<project>" + value[len(root) :]
+        return Path(value).name
+    return value
 
 
 def _mission_json(mission: Mission) -> dict:
@@ -527,48 +573,54 @@ def _mission_json(mission: Mission) -> dict:
     return jsonable(data)
 
 
-FILE_FIELDS = (("models", "debris_table"), ("models", "space_weather_file"))
-"""Mission fields that name a file on the server."""
+def allowed_file_roots(project: Path) -> tuple[Path, Path]:
+    """The folders a web request's mission may name files in: the project and the package's own
+    data (the shipped space-weather record)."""
+    import baretether
+
+    return project.resolve(), (Path(baretether.__file__).parent / "data").resolve()
 
 
 def web_mission(data: Any, project: Path) -> Mission:
-    """The mission of a web request, validated as the CLI validates it, except that a file field
-    must name a file inside the project folder (resolved, so no symlink or ``..`` leads out):
-    the server reads nothing else and says nothing about what exists elsewhere."""
+    """The mission of a web request, validated as the CLI validates it, except that every file
+    field (:func:`baretether.config.fields.file_fields`) must name a regular file inside the
+    project folder (resolved: no link or ``..`` leads out), and every read is confined there
+    (:func:`baretether.user_files.confined_to`): the server reads nothing else, and its answer
+    is the same whether a path outside exists or not."""
+    from baretether.config.fields import file_fields
+    from baretether.user_files import confined_path
+
     if not isinstance(data, dict):
         raise MissionError("request", [Problem("", "the mission must be a JSON object")])
     cleaned = _clean(data)
-    root = project.resolve()
+    roots = allowed_file_roots(project)
     problems = []
-    for section, key in FILE_FIELDS:
+    for dotted, _kind in file_fields(Mission):
+        section, key = dotted.split(".")
         values = cleaned.get(section)
         if not isinstance(values, dict) or values.get(key) is None:
             continue
         given = str(values[key])
-        if _project_file(root, given) is not None:
-            values[key] = str(_project_file(root, given))
+        inside = confined_path(_joined(roots[0], given), roots) if given else None
+        if inside is not None:
+            values[key] = str(inside)
         else:
             problems.append(
                 Problem(
-                    f"{section}.{key}",
+                    dotted,
                     "must name a file inside the project folder (put the file there); "
-                    f"{given!r} is not one",
+                    f"{given[:80]!r} is not one",
                 )
             )
     if problems:
         raise MissionError("request", problems)
-    return mission_from_dict(cleaned, base_dir=root)
+    with confined_to(roots):
+        return mission_from_dict(cleaned, base_dir=roots[0])
 
 
-def _project_file(root: Path, given: str) -> Path | None:
-    """The regular file ``given`` names inside the project ``root`` (resolved: an absolute path
-    stays itself, then is checked), or None: outside, missing, or no possible file name (too
-    long, a NUL byte)."""
-    try:
-        candidate = (root / given).resolve()
-        return candidate if candidate.is_relative_to(root) and candidate.is_file() else None
-    except (OSError, ValueError):
-        return None
+def _joined(root: Path, given: str) -> str:
+    """``given`` relative to ``root`` (an absolute path stays itself)."""
+    return str(root / given)
 
 
 def _clean(payload: dict) -> dict:

@@ -48,11 +48,16 @@ class JobOutcome:
     pid: int | None = None
 
 
-def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) -> None:
-    """The child: limit the address space, run the workflow, report on ``conn`` (its progress
-    and the one-off steps it takes: compiling, building a cache)."""
+def _job_main(
+    kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int, roots: tuple[Path, ...]
+) -> None:
+    """The child: limit the address space, confine its reads to ``roots`` (the project and the
+    package's data: a file the mission names, a drag history, is read nowhere else), run the
+    workflow, report on ``conn`` (its progress and the one-off steps it takes)."""
     import os
     import resource
+
+    from baretether.user_files import confined_to
 
     try:
         limit = int(memory_mb) * 2**20
@@ -76,19 +81,9 @@ def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) 
             conn.send(("stage", {"stage": message}))
 
         stages(f"starting the {kind}")
-        if kind == "deorbit":
-            run = api.deorbit(
-                mission,
-                progress=progress,
-                folder=folder,
-                command="deorbit (web page)",
-                stages=stages,
-            )
-            status = "cancelled" if run.result.status == "interrupted" else "done"
-            conn.send((status, results.jsonable(run.summary.record)))
-        else:
-            api.optimize(mission, folder=folder, command="optimize (web page)", stages=stages)
-            conn.send(("done", results.read_result(folder)[1]))
+        confinement = confined_to(roots) if roots else contextlib.nullcontext()
+        with confinement:
+            _run_workflow(api, results, kind, mission, folder, conn, progress, stages)
     except (Exception, KeyboardInterrupt) as exc:  # reported to the page
         if isinstance(exc, KeyboardInterrupt) and stopped:
             conn.send(("cancelled", None))
@@ -102,6 +97,22 @@ def _job_main(kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int) 
     finally:
         conn.send(("pid", os.getpid()))
         conn.close()
+
+
+def _run_workflow(
+    api: Any, results: Any, kind: str, mission: Any, folder: Path, conn: Any,
+    progress: Callable[[Any], None], stages: Callable[[str], None],
+) -> None:  # fmt: skip
+    """The job's API call, its result sent on ``conn``."""
+    if kind == "deorbit":
+        run = api.deorbit(
+            mission, progress=progress, folder=folder, command="deorbit (web page)", stages=stages
+        )
+        status = "cancelled" if run.result.status == "interrupted" else "done"
+        conn.send((status, results.jsonable(run.summary.record)))
+    else:
+        api.optimize(mission, folder=folder, command="optimize (web page)", stages=stages)
+        conn.send(("done", results.read_result(folder)[1]))
 
 
 def _near_limit(limit_bytes: int) -> bool:
@@ -123,21 +134,28 @@ def run_job(
     on_progress: Callable[[dict[str, float]], None],
     should_stop: Callable[[], bool],
     limits: JobLimits = JobLimits(),
+    roots: tuple[Path, ...] = (),
+    over_budget: Callable[[], str | None] | None = None,
 ) -> JobOutcome:
     """Run one job in a child process and wait for it (module doc); never raises for what the
-    job does."""
+    job does. ``roots``: the folders the job may read files from (all, when empty);
+    ``over_budget``: asked every :data:`BUDGET_POLL_S` while the job runs, a message when the
+    project has passed its disk budget (the job is then terminated and fails with it)."""
     import multiprocessing
 
     ctx = multiprocessing.get_context("spawn")
     parent, child = ctx.Pipe()
     proc = ctx.Process(
-        target=_job_main, args=(kind, mission, folder, child, limits.memory_mb), daemon=True
+        target=_job_main,
+        args=(kind, mission, folder, child, limits.memory_mb, tuple(roots)),
+        daemon=True,
     )
     proc.start()
     child.close()
     grace = STOP_GRACE_S if kind == "deorbit" else 0.0  # an optimization has no progress
+    watch = _Watch(should_stop, over_budget)
     try:
-        outcome, pid = _relay(proc, parent, on_progress, should_stop, grace, limits.timeout_s)
+        outcome, pid = _relay(proc, parent, on_progress, watch, grace, limits.timeout_s)
     finally:
         proc.join(10.0)
         if proc.is_alive():
@@ -156,11 +174,31 @@ def run_job(
     return JobOutcome(status, result=value if isinstance(value, dict) else None, pid=pid)
 
 
+BUDGET_POLL_S = 2.0
+"""How often a running job's project is measured against its disk budget [s]."""
+
+
+@dataclass
+class _Watch:
+    """What ends a job from outside: a stop request, or the project over its disk budget
+    (measured at most every :data:`BUDGET_POLL_S`)."""
+
+    should_stop: Callable[[], bool]
+    over_budget: Callable[[], str | None] | None
+    last_check: float = 0.0
+
+    def budget_problem(self, now: float) -> str | None:
+        if self.over_budget is None or now - self.last_check < BUDGET_POLL_S:
+            return None
+        self.last_check = now
+        return self.over_budget()
+
+
 def _relay(
     proc: Any,
     conn: Any,
     on_progress: Callable[[dict[str, float]], None],
-    should_stop: Callable[[], bool],
+    watch: _Watch,
     grace_s: float,
     timeout_s: float,
 ) -> tuple[tuple[str, Any] | None, int | None]:
@@ -185,7 +223,10 @@ def _relay(
         if not proc.is_alive():
             return outcome, proc.pid
         now = time.monotonic()
-        if stop_sent is None and should_stop():
+        if outcome is None and (problem := watch.budget_problem(now)) is not None:
+            proc.terminate()
+            return ("failed", f"failed: {problem}"), proc.pid
+        if stop_sent is None and watch.should_stop():
             stop_sent = now
             with contextlib.suppress(BrokenPipeError, OSError):
                 conn.send("stop")
