@@ -116,15 +116,15 @@ def check_file(path: str | Path, kind: str) -> os.stat_result:
 def _check_kind(path: str | Path, kind: str, info: os.stat_result, limit: int) -> None:
     mode = info.st_mode
     if stat.S_ISDIR(mode):
-        raise UserFileError(f"{_shown(path)}: is a folder, not a {kind}")
+        raise UserFileError(f"{_shown(path)}: is a folder, not {_a(kind)}")
     if not stat.S_ISREG(mode):
         raise UserFileError(
-            f"{_shown(path)}: is not a regular file (a device, FIFO or socket): not read as a "
-            f"{kind}"
+            f"{_shown(path)}: is not a regular file (a device, FIFO or socket): not read as "
+            f"{_a(kind)}"
         )
     if info.st_size > limit:
         raise UserFileError(
-            f"{_shown(path)}: is {info.st_size / MiB:.1f} MiB, larger than a {kind} may be "
+            f"{_shown(path)}: is {info.st_size / MiB:.1f} MiB, larger than {_a(kind)} may be "
             f"({limit // MiB} MiB): not read"
         )
 
@@ -154,7 +154,7 @@ def read_bytes(path: str | Path, kind: str) -> bytes:
         os.close(fd)
     if total > limit:
         raise UserFileError(
-            f"{_shown(path)}: grew past {limit // MiB} MiB while being read: not a {kind}"
+            f"{_shown(path)}: grew past {limit // MiB} MiB while being read: not {_a(kind)}"
         )
     return b"".join(chunks)
 
@@ -164,13 +164,18 @@ def read_text(path: str | Path, kind: str) -> str:
     A file that is not text is refused with its kind, without quoting it."""
     data = read_bytes(path, kind)
     if b"\x00" in data:
-        raise UserFileError(f"{_shown(path)}: is binary (NUL bytes), not a {kind}")
+        raise UserFileError(f"{_shown(path)}: is binary (NUL bytes), not {_a(kind)}")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise UserFileError(
-            f"{_shown(path)}: is not UTF-8 text (byte {exc.start}): not a {kind}"
+            f"{_shown(path)}: is not UTF-8 text (byte {exc.start}): not {_a(kind)}"
         ) from None
+
+
+def _a(kind: str) -> str:
+    """The kind with its article: "a mission file", "an element-set file"."""
+    return f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}"
 
 
 def _reason(exc: BaseException) -> str:
