@@ -280,3 +280,26 @@ def test_the_api_reference_covers_every_module() -> None:
     modules -= {"baretether.environment", "baretether.physics", "baretether.numerics"}
     assert sorted(modules - named) == []
     assert sorted(named - modules) == []
+
+
+def test_the_year_is_written_once() -> None:
+    """Issue 41, item 1: the Julian year (365.25 days) is a number of constants.py alone; every
+    other module names JULIAN_YEAR_DAYS (read as tokens: a formula quoted in a docstring is
+    not code)."""
+    import io
+    import tokenize
+
+    import baretether
+
+    root = Path(baretether.__file__).parent
+    written = []
+    for path in sorted(root.rglob("*.py")):
+        if path.name == "constants.py":
+            continue
+        tokens = tokenize.generate_tokens(io.StringIO(path.read_text()).readline)
+        written += [
+            f"{path.relative_to(root)}:{t.start[0]}"
+            for t in tokens
+            if t.type == tokenize.NUMBER and t.string.replace("_", "") == "365.25"
+        ]
+    assert written == []

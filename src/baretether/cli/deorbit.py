@@ -30,6 +30,7 @@ from baretether.cli.common import (
     stage_printer,
 )
 from baretether.cli.tables import print_natural, print_summary
+from baretether.constants import JULIAN_YEAR_DAYS
 
 if TYPE_CHECKING:
     from rich.progress import TaskID
@@ -90,7 +91,7 @@ def deorbit(
     from baretether import api
 
     if years is not None:
-        set_ = [*(set_ or []), f"numerics.max_days={years * 365.25!r}"]
+        set_ = [*(set_ or []), f"numerics.max_days={years * JULIAN_YEAR_DAYS!r}"]
     if scan:
         from baretether.cli.batch import run_batch
 

@@ -93,7 +93,7 @@ def print_summary(label: str | None, summary: dict) -> None:
         )
     lifetime = summary.get("lifetime")
     if lifetime:
-        from baretether.mission.summary import LIFETIME_RULES_YEARS
+        from baretether.mission.lifetime import LIFETIME_RULES_YEARS
 
         for rule in LIFETIME_RULES_YEARS:
             met = lifetime[f"meets_{rule}_year_rule"]
@@ -131,18 +131,18 @@ def print_natural(summary: dict) -> None:
     table.add_column("with tether", justify="right")
     table.add_column("natural decay", justify="right")
 
+    from baretether.mission.lifetime import LIFETIME_RULES_YEARS, reached_end, years_of
+
     def time_words(s: dict) -> str:
         days = s["deorbit_time_days"]
-        reached = s["status"] == "final-altitude"
-        span = f"{days / 365.25:.1f} years" if days > 730 else f"{days:.1f} days"
+        reached = reached_end(s["status"])
+        span = f"{years_of(days):.1f} years" if days > 730 else f"{days:.1f} days"
         if reached:
             return span
         reached_km = s["lifetime"].get("mean_altitude_reached_km")
         return f"not within {span} (at {reached_km:.0f} km)" if reached_km else f"> {span}"
 
     table.add_row("time to the final altitude", time_words(summary), time_words(natural))
-    from baretether.mission.summary import LIFETIME_RULES_YEARS
-
     for rule in LIFETIME_RULES_YEARS:
         words = [
             {True: "met", False: "not met"}.get(

@@ -40,6 +40,7 @@ from typing import NamedTuple
 import numpy as np
 
 from baretether.cache import shared_arrays
+from baretether.constants import JULIAN_YEAR_DAYS
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 from baretether.jit import njit
@@ -423,7 +424,9 @@ def air_density(atm: AtmosphereKernel, t: float, lat: float, lon: float, alt_m: 
     ap = atm.indices[day, 2]
     seconds = t + 43200.0  # J2000 is 12:00 UT
     ut_h = (seconds - math.floor(seconds / 86400.0) * 86400.0) / 3600.0
-    doy = ((t / 86400.0 + 0.5) % 365.25) + 1.0  # from 2000-01-01 (drifts < 1 day in 4 years)
+    doy = (
+        (t / 86400.0 + 0.5) % JULIAN_YEAR_DAYS
+    ) + 1.0  # from 2000-01-01 (drifts < 1 day in 4 years)
     lon_deg = math.degrees(lon) % 360.0
     lst = (ut_h + lon_deg / 15.0) % 24.0
     n_doy, n_lst, n_lon, n_lat, n_alt, _ = atm.base.shape
@@ -438,7 +441,7 @@ def air_density(atm: AtmosphereKernel, t: float, lat: float, lon: float, alt_m: 
         a0, wa = _clamped(fh, n_alt)
     k0, wk = _levels(fa, atm.fa_levels)
     n_season = atm.f_up.shape[0]
-    s0, s1, ws = _periodic((doy - 80.0) / (365.25 / n_season), n_season)
+    s0, s1, ws = _periodic((doy - 80.0) / (JULIAN_YEAR_DAYS / n_season), n_season)
     ln_rho = _lookup6(atm.base, d0, d1, wd, l0, l1, wl, o0, o1, wo, la, wla, a0, wa, k0, wk)
     slopes = atm.f_up if f_prev >= fa else atm.f_down
     ln_rho += (f_prev - fa) * _lookup6(

@@ -54,6 +54,7 @@ from typing import NamedTuple
 import numpy as np
 
 from baretether.cache import shared_arrays
+from baretether.constants import JULIAN_YEAR_DAYS
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
 from baretether.jit import SAFE_FASTMATH, njit
@@ -271,7 +272,7 @@ def day_table(drivers: SolarDrivers) -> np.ndarray:
     )
     w_month = (days - before).astype(float) / (after - before).astype(float)
     start_of_year = days.astype("datetime64[Y]").astype("datetime64[D]")
-    decimal = year + (days - start_of_year).astype(float) / 365.25
+    decimal = year + (days - start_of_year).astype(float) / JULIAN_YEAR_DAYS
     pos = np.clip((decimal - EPOCHS[0]) / (EPOCHS[1] - EPOCHS[0]), 0.0, EPOCHS.size - 1.0)
     params = layer_parameters()
     ig12 = np.interp(drivers.iri_f107, F107_GRID, params["ig12"])

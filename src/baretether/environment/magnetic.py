@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from baretether.constants import IGRF_REFERENCE_RADIUS_M
+from baretether.constants import IGRF_REFERENCE_RADIUS_M, JULIAN_YEAR_DAYS
 from baretether.environment.time import corotation_velocity, seconds_since_j2000
 from baretether.jit import SAFE_FASTMATH, njit
 
@@ -42,7 +42,7 @@ NMAX = 13
 EXTRAPOLATION_YEARS = 5.0
 """How far past the file's last epoch (2030) its last secular variation is continued; the field
 is held at that time after (module doc)."""
-EXTRAPOLATION_S = EXTRAPOLATION_YEARS * 365.25 * 86400.0
+EXTRAPOLATION_S = EXTRAPOLATION_YEARS * JULIAN_YEAR_DAYS * 86400.0
 
 
 def _recursion_coefficients(nmax: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -115,7 +115,7 @@ def field_time(t_s: float, epochs: np.ndarray) -> float:
 def beyond_coefficients(t_start: float, t_end: float, epochs: np.ndarray) -> tuple[float, float]:
     """How many years of ``[t_start, t_end]`` [s since J2000] lie past the last epoch: (years on
     the continued secular variation, years on the held field) of :func:`field_time`."""
-    year = 365.25 * 86400.0
+    year = JULIAN_YEAR_DAYS * 86400.0
     last, hold = float(epochs[-1]), float(epochs[-1]) + EXTRAPOLATION_S
     extrapolated = max(0.0, min(t_end, hold) - max(t_start, last)) / year
     held = max(0.0, t_end - max(t_start, hold)) / year

@@ -60,6 +60,7 @@ from pathlib import Path
 
 import numpy as np
 
+from baretether.constants import JULIAN_YEAR_DAYS
 from baretether.environment.solar_cycles import (
     CycleStatistics,
     FutureCycles,
@@ -86,7 +87,7 @@ CYCLE_MINIMA = (
 )
 """Minima of the 13-month smoothed sunspot number (SILSO, WDC-SILSO Royal Observatory of
 Belgium), cycles 20 to 25; cycles 20–24 are complete in the record."""
-BLEND_DAYS = 365.25
+BLEND_DAYS = JULIAN_YEAR_DAYS
 BURST_SFU = 400.0
 
 
@@ -310,7 +311,7 @@ def mean_cycle(
 
 def _distance_factor(days: np.ndarray) -> np.ndarray:
     """(1 AU / r)², r = 1 − 0.01672 cos(2π(d − 4)/365.25), d the day of year."""
-    return (1.0 - 0.01672 * np.cos(2.0 * np.pi * (days - 4.0) / 365.25)) ** -2
+    return (1.0 - 0.01672 * np.cos(2.0 * np.pi * (days - 4.0) / JULIAN_YEAR_DAYS)) ** -2
 
 
 def _daily_record(
@@ -343,7 +344,9 @@ def _daily_record(
         future_adj = f_cycle[bins]
     else:  # adj holds the observed days alone here
         if forecast != "cycles":
-            cycles = _observed_statistics(first, adj).percentile_cycles(forecast, period / 365.25)
+            cycles = _observed_statistics(first, adj).percentile_cycles(
+                forecast, period / JULIAN_YEAR_DAYS
+            )
         assert cycles is not None, "solar_forecast 'cycles' comes with its cycles"
         future_adj, bins = cycle_series(f_cycle, from_minimum, cycles)
     days = np.datetime64(first.isoformat(), "D") + np.arange(n_days)
@@ -562,7 +565,7 @@ class SolarDrivers:
 
     def nasa91_f107_at_year(self, year: float) -> float:
         """NASA-91's S for a decimal year."""
-        day = date(int(year), 1, 1) + timedelta(days=(year - int(year)) * 365.25)
+        day = date(int(year), 1, 1) + timedelta(days=(year - int(year)) * JULIAN_YEAR_DAYS)
         return float(self.nasa91_f107[self.index(day)])
 
     def covers(self, day: date) -> bool:

@@ -45,6 +45,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from baretether.constants import JULIAN_YEAR_DAYS
+
 FORECAST_Z = {"p05": -1.6448536269514722, "p50": 0.0, "p95": 1.6448536269514722}
 """The standard normal quantiles of the forecast percentiles (scipy.stats.norm.ppf)."""
 AMPLITUDE_MIN_SFU, AMPLITUDE_MAX_SFU = 90.0, 300.0
@@ -127,7 +129,7 @@ def cycle_statistics(
             continue  # the series still rises (or fell from before) at an edge: no peak seen
         cycles.append(first_cycle + k)
         amplitudes.append(float(smoothed_adj[peak]))
-    lengths = [(b - a).days / 365.25 for a, b in pairwise(minima)]
+    lengths = [(b - a).days / JULIAN_YEAR_DAYS for a, b in pairwise(minima)]
     return CycleStatistics(
         tuple(cycles),
         tuple(amplitudes),
@@ -155,7 +157,7 @@ def cycle_series(
     """(F10.7 of the given cycles, phase bin of ``shape``) on days counted from the minimum
     that began the first listed cycle (days before it get the first cycle, in phase from the
     minimum backwards: only their Ap phase matters, the record holds them)."""
-    lengths = np.array(cycles.lengths_years) * 365.25
+    lengths = np.array(cycles.lengths_years) * JULIAN_YEAR_DAYS
     amplitudes = np.array(cycles.amplitudes_sfu)
     starts = np.concatenate([[0.0], np.cumsum(lengths)])
     # beyond the listed cycles the last repeats

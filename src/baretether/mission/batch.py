@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission, with_overrides
+from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years, reached_end
 
 ROW_KEYS = (
     "deorbit_time_days",
@@ -261,7 +262,7 @@ def prewarm(mission: Mission) -> None:
 def statistics(rows: list[dict[str, Any]], deadline_years: float | None) -> dict[str, Any]:
     """Percentiles of deorbit time and cut probability; the probability of meeting deadlines."""
     t = np.array([r["deorbit_time_days"] for r in rows])
-    reached = np.array([r["status"] == "final-altitude" for r in rows])
+    reached = np.array([reached_end(r["status"]) for r in rows])
     nc = np.array([r["cut_probability"] for r in rows])
     pct = (5, 25, 50, 75, 95)
     out: dict[str, Any] = {
@@ -271,7 +272,8 @@ def statistics(rows: list[dict[str, Any]], deadline_years: float | None) -> dict
         "mean_survival_probability": float(np.mean(np.exp(-nc))),
         "fraction_reaching_final_altitude": float(np.mean(reached)),
     }
-    for years in sorted({5.0, 25.0} | ({deadline_years} if deadline_years else set())):
-        ok = reached & (t <= years * 365.25)
-        out[f"probability_deorbit_within_{years:g}_years"] = float(np.mean(ok))
+    within = end_years(rows)
+    rules = {float(rule) for rule in LIFETIME_RULES_YEARS}
+    for years in sorted(rules | ({deadline_years} if deadline_years else set())):
+        out[f"probability_deorbit_within_{years:g}_years"] = float(np.mean(within <= years))
     return out

@@ -38,9 +38,8 @@ from baretether.config import Mission, with_overrides
 from baretether.constants import JULIAN_YEAR_DAYS, SECONDS_PER_DAY
 from baretether.mission.averaged import TetherCut
 from baretether.mission.batch import Case, CaseOutcome, case_mission, montecarlo_cases, stream
+from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
 
-RULE_YEARS = (5.0, 25.0)
-"""The re-entry rules judged: 5 years (Zero Debris, FCC), 25 years (ISO 24113, IADC)."""
 REQUIRED_PROBABILITY = 0.9
 """A rule is met with probability ≥ 0.9 (STELA's criterion, CNES)."""
 CONFIDENCE = 0.90
@@ -195,16 +194,14 @@ def verdict(interval: tuple[float, float], required: float = REQUIRED_PROBABILIT
 def reentry_years(rows: list[dict[str, Any]], prefix: str = "") -> np.ndarray:
     """Each sample's re-entry time [years], tethered (``prefix`` "") or natural ("natural_");
     ∞ where it did not re-enter within the run."""
-    days = np.array([r[f"{prefix}deorbit_time_days"] for r in rows], float)
-    reached = np.array([r[f"{prefix}status"] == "final-altitude" for r in rows])
-    return np.where(reached, days / JULIAN_YEAR_DAYS, math.inf)
+    return end_years(rows, prefix)
 
 
 def _side(years: np.ndarray) -> dict[str, Any]:
     """The rule probabilities, intervals, verdicts and re-entry percentiles of one side."""
     n = years.size
     out: dict[str, Any] = {}
-    for rule in RULE_YEARS:
+    for rule in LIFETIME_RULES_YEARS:
         k = int(np.sum(years <= rule))
         interval = binomial_interval(k, n)
         name = f"{rule:g}_years"

@@ -15,6 +15,7 @@ from baretether.constants import (
     MU_EARTH_M3_S2,
     SECONDS_PER_DAY,
 )
+from baretether.mission.lifetime import LIFETIME_RULES_YEARS, reached_end, rule_met, years_of
 from baretether.mission.result import DeorbitResult
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.masses import MassBudget, MassLaws, mass_budget
@@ -112,12 +113,6 @@ def time_mean(columns: dict[str, np.ndarray], name: str) -> float:
     return float(np.trapezoid(x, t) / (t[-1] - t[0]))
 
 
-LIFETIME_RULES_YEARS = (5, 25)
-"""The post-mission disposal rules a deorbit is judged by: 25 years (IADC Space Debris
-Mitigation Guidelines §5.3.2, ISO 24113) and 5 years (US FCC, 47 CFR §25.114(d)(14)(vii), 2022;
-ESA's Zero Debris approach)."""
-
-
 def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
     """Whether the run meets each rule of :data:`LIFETIME_RULES_YEARS`, i.e. reached the final
     altitude within that span: True or False, or None when the run ended (time limit or
@@ -127,14 +122,11 @@ def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
     speeds up as the orbit falls)."""
     c = result.columns
     days = c["time_days"]
-    years = float(days[-1]) / JULIAN_YEAR_DAYS
-    reached = result.status == "final-altitude"
+    years = years_of(float(days[-1]))
+    reached = reached_end(result.status)
     verdict: dict[str, Any] = {"years": years}
     for rule in LIFETIME_RULES_YEARS:
-        if reached:
-            verdict[f"meets_{rule}_year_rule"] = years <= rule
-        else:
-            verdict[f"meets_{rule}_year_rule"] = False if years >= rule else None
+        verdict[f"meets_{rule}_year_rule"] = rule_met(years, reached, rule)
     if not reached:
         mean_altitude = c["semi_major_axis_km"] - EARTH_RADIUS_M / 1e3
         window = max(0.1 * float(days[-1]), min(1.0, float(days[-1])))
