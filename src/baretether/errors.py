@@ -20,10 +20,11 @@ class Problem:
     has_value: bool = False
 
     def __str__(self) -> str:
-        where = self.field or "(top level)"
+        if not self.field:  # the file or text as a whole: its name already leads the line
+            return self.message
         if self.has_value:
-            return f"{where} = {_short_repr(self.value)}: {self.message}"
-        return f"{where}: {self.message}"
+            return f"{self.field} = {_short_repr(self.value)}: {self.message}"
+        return f"{self.field}: {self.message}"
 
 
 class MissionError(ValueError):
