@@ -16,7 +16,10 @@ Errors come out as :class:`~baretether.errors.MissionError` naming the field.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable
 from datetime import datetime
+from functools import lru_cache
 from typing import Any
 
 from baretether.config.fields import file_fields
@@ -171,7 +174,7 @@ def _drag_history_problems(mission: Mission) -> list[Problem]:
 
     norad = str(s.drag_history_norad_id) if s.drag_history_norad_id is not None else None
     try:
-        read_element_history(s.drag_history_file, norad)
+        _read_once(s.drag_history_file, read_element_history, s.drag_history_file, norad)
     except ValueError as exc:
         return [Problem("satellite.drag_history_file", str(exc))]
     return []
@@ -186,10 +189,24 @@ def _debris_table_problems(mission: Mission) -> list[Problem]:
     from baretether.environment.debris import build_flux_model
 
     try:
-        build_flux_model(models.debris, models.debris_table)
+        _read_once(models.debris_table, build_flux_model, models.debris, models.debris_table)
     except ValueError as exc:  # FluxTableError, and the guarded reader's refusals
         return [Problem("models.debris_table", str(exc))]
     return []
+
+
+def _read_once(path: str, reader: Callable[..., Any], *args: str | None) -> None:
+    """``reader(*args)`` for its check, once per version of the file ``path``: every case of a
+    batch resolves its mission again (``with_overrides``) and must not parse the same file
+    again. :func:`_file_problems` has checked the file (kind, size, confinement) before, on
+    every resolve: only the parse is skipped."""
+    info = os.stat(path)
+    _parsed_ok(reader, args, (info.st_mtime_ns, info.st_size))
+
+
+@lru_cache(maxsize=32)
+def _parsed_ok(reader: Callable[..., Any], args: tuple[str | None, ...], stamp: tuple) -> None:
+    reader(*args)  # raises for a bad file (not cached: the mission is refused anyway)
 
 
 def _solar_span_problems(mission: Mission) -> list[Problem]:
