@@ -219,16 +219,17 @@ def read_summary(folder: Path) -> dict[str, Any]:
     return read_json_object(Path(folder) / "summary.json")
 
 
-def read_json_object(path: Path) -> dict[str, Any]:
-    """A JSON object the project wrote (a summary, an optimum), read by the guarded reader (a
-    regular file of at most 16 MiB, no link followed). Raises :class:`ResultFileError` naming
-    the file when it is missing, a link, damaged, nested without bound or not an object."""
+def read_json_object(path: Path, kind: str = "run summary") -> dict[str, Any]:
+    """A JSON object the project wrote (a summary, an optimum, a plan, a case row), read by the
+    guarded reader as a ``kind`` (a summary: a regular file of at most 16 MiB), no link
+    followed. Raises :class:`ResultFileError` naming the file when it is missing, a link,
+    damaged, nested without bound or not an object."""
     from baretether.user_files import MAX_NESTING, UserFileError, nesting_depth, read_text
 
     if path.is_symlink():  # it could point anywhere: a run's results are its own files
         raise ResultFileError(f"{path} is a symbolic link: not read")
     try:
-        data = json.loads(read_text(path, "run summary"))
+        data = json.loads(read_text(path, kind))
     except UserFileError as exc:
         raise ResultFileError(str(exc)) from None
     except (json.JSONDecodeError, RecursionError) as exc:
@@ -236,7 +237,7 @@ def read_json_object(path: Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ResultFileError(f"{path} is not a JSON object")
     if nesting_depth(data) > MAX_NESTING:
-        raise ResultFileError(f"{path} is nested deeper than {MAX_NESTING} levels: not a summary")
+        raise ResultFileError(f"{path} is nested deeper than {MAX_NESTING} levels: not a {kind}")
     return data
 
 

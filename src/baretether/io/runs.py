@@ -158,17 +158,12 @@ def _saved_text(path: Path, kind: str) -> str:
 
 
 def _saved_json(path: Path, kind: str = "run summary") -> dict[str, Any]:
-    """A batch folder's own JSON object (plan.json, a case row); RunFolderError naming the file
-    when it is not one."""
-    from baretether.user_files import MAX_NESTING, nesting_depth
-
+    """A batch folder's own JSON object (plan.json, a case row):
+    :func:`~baretether.io.results.read_json_object`, its refusal a RunFolderError."""
     try:
-        data = json.loads(_saved_text(path, kind))
-    except (json.JSONDecodeError, RecursionError):
-        raise results.RunFolderError(f"{path}: is not readable JSON (damaged?)") from None
-    if not isinstance(data, dict) or nesting_depth(data) > MAX_NESTING:
-        raise results.RunFolderError(f"{path}: is not the JSON object it should be (damaged?)")
-    return data
+        return results.read_json_object(path, kind)
+    except results.ResultFileError as exc:
+        raise results.RunFolderError(str(exc)) from None
 
 
 def batch_folder(project: Path, kind: str, out: Path | None = None, resume: bool = False) -> Path:
