@@ -263,14 +263,10 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
 def report(run: RunArg) -> None:
     """Write report.html: inputs, key numbers and all figures, in one self-contained page."""
     from baretether.io.report import write_report
-    from baretether.io.results import ResultFileError
 
     folder = _run_folder(run)
-    try:
-        with damaged_folder_guard(folder, "report"):
-            path = write_report(folder)
-    except ResultFileError as exc:
-        fail(str(exc))
+    with damaged_folder_guard(folder, "report"):  # no summary, or a damaged one: one line
+        path = write_report(folder)
     err.print(f"wrote {path}")
 
 

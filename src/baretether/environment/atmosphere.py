@@ -424,9 +424,8 @@ def air_density(atm: AtmosphereKernel, t: float, lat: float, lon: float, alt_m: 
     ap = atm.indices[day, 2]
     seconds = t + 43200.0  # J2000 is 12:00 UT
     ut_h = (seconds - math.floor(seconds / 86400.0) * 86400.0) / 3600.0
-    doy = (
-        (t / 86400.0 + 0.5) % JULIAN_YEAR_DAYS
-    ) + 1.0  # from 2000-01-01 (drifts < 1 day in 4 years)
+    # the day of year from 2000-01-01 (drifts < 1 day in 4 years)
+    doy = ((t / 86400.0 + 0.5) % JULIAN_YEAR_DAYS) + 1.0
     lon_deg = math.degrees(lon) % 360.0
     lst = (ut_h + lon_deg / 15.0) % 24.0
     n_doy, n_lst, n_lon, n_lat, n_alt, _ = atm.base.shape
