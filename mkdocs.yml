@@ -23,7 +23,8 @@ nav:
   - API reference:
       - Python API: reference/api.md
       - Mission file: reference/config.md
-      - Deorbit and batches: reference/mission.md
+      - Deorbit: reference/mission.md
+      - Studies: reference/studies.md
       - Optimization: reference/design.md
       - Tether physics: reference/physics.md
       - Environment: reference/environment.md

@@ -15,18 +15,18 @@ import tempfile
 import time
 
 import baretether as bt
-from baretether.mission.averaged import TetherCut
-from baretether.mission.batch import case_mission
-from baretether.mission.comparison import LONG_MISSION
-from baretether.mission.compliance import compliance_cases, study_mission
+from baretether.mission.cuts import TetherCut
 from baretether.mission.deorbit import run_deorbit, run_natural
+from baretether.studies.comparison import LONG_MISSION
+from baretether.studies.compliance import compliance_cases, study_mission
+from baretether.studies.engine import case_mission
 
 
 def main(n: int) -> None:
     mission, _ = study_mission(bt.load_mission(bt.example(), list(LONG_MISSION)))
     case = compliance_cases(mission, 1)[0]
     m = case_mission(mission, case)
-    cuts = [TetherCut(*c) for c in case.cuts]
+    cuts = [TetherCut(*c) for c in case.draws.get("cuts", ())]
     run_deorbit(m, cuts=cuts), run_natural(m)  # compile and load
     t0 = time.perf_counter()
     tethered = run_deorbit(m, cuts=cuts)

@@ -16,9 +16,10 @@ import time
 
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
-from baretether.mission import batch as sc
-from baretether.mission.comparison import LONG_MISSION
 from baretether.mission.deorbit import run_deorbit
+from baretether.studies import engine as sc
+from baretether.studies import montecarlo as mc
+from baretether.studies.comparison import LONG_MISSION
 
 LONG = list(LONG_MISSION)
 MC_TEXT = (
@@ -63,7 +64,7 @@ def bench_montecarlo(n: int) -> None:
     t0 = time.perf_counter()
     single = run_deorbit(mission)
     one = time.perf_counter() - t0
-    cases = sc.montecarlo_cases(mission, n)
+    cases = mc.montecarlo_cases(mission, n)
     t0 = time.perf_counter()
     rows = [sc.run_case(mission, case).row for case in cases]
     per_case = (time.perf_counter() - t0) / n

@@ -14,7 +14,8 @@ from pathlib import Path
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
 from baretether.io import runs
-from baretether.mission import batch as sc
+from baretether.studies import engine as sc
+from baretether.studies import montecarlo as mc
 
 TEXT = (
     example_text("betsma_manual")
@@ -39,7 +40,7 @@ def _run(mission, cases, out: Path, executor) -> list[dict]:
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 100
     mission = mission_from_toml(TEXT, overrides=BASE)
-    cases = sc.montecarlo_cases(mission, n)
+    cases = mc.montecarlo_cases(mission, n)
     timings = {}
     for label in ("1 worker", "2 workers", "Dask LocalCluster (2)"):
         with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as out:
@@ -62,7 +63,7 @@ def main() -> None:
                 ):
                     rows = _run(mission, cases, Path(out), client.get_executor())
             timings[label] = time.perf_counter() - t0
-            stats = sc.statistics(rows, None)
+            stats = mc.statistics(rows, None)
         print(
             f"{label:22s}: {timings[label]:7.1f} s for {n} cases  (median deorbit "
             f"{stats['deorbit_time_days_percentiles']['p50']:.1f} days)"

@@ -28,12 +28,12 @@ import time
 from pathlib import Path
 
 from baretether.environment.magnetic import synthesis_workspace
-from baretether.mission.comparison import CASES as COMPARISON_CASES
-from baretether.mission.comparison import TEMPEST as TEMPEST_CASE
+from baretether.studies.comparison import CASES as COMPARISON_CASES
+from baretether.studies.comparison import TEMPEST as TEMPEST_CASE
 
 ROOT = Path(__file__).resolve().parent.parent
 MANUAL = ROOT / "examples" / "betsma_manual.toml"
-TEMPEST = list(TEMPEST_CASE)  # issue 19's case (baretether.mission.comparison)
+TEMPEST = list(TEMPEST_CASE)  # issue 19's case (baretether.studies.comparison)
 CASES = {"TEMPEST case": TEMPEST, "manual example": []}
 REPEATS = 5
 TEMPEST_S_PER_DAY = 0.316  # issue 19: TEMPEST -O2 on this machine kind, wall time per day
@@ -237,9 +237,9 @@ def averaged_timings() -> None:
     timed)."""
     from baretether.config import mission_from_toml
     from baretether.examples import example_text
-    from baretether.mission.comparison import CASES as COMPARISON
-    from baretether.mission.comparison import LONG_MISSION, case_mission
     from baretether.mission.deorbit import run_deorbit, run_natural
+    from baretether.studies.comparison import CASES as COMPARISON
+    from baretether.studies.comparison import LONG_MISSION, case_mission
 
     def timed(call) -> tuple[float, object]:
         call()

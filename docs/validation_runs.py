@@ -244,8 +244,8 @@ def lwt_map() -> None:
 
 
 def averaged() -> None:
-    """The averaged model against DROMO on the cases of baretether.mission.comparison."""
-    from baretether.mission.comparison import CASES, compare
+    """The averaged model against DROMO on the cases of baretether.studies.comparison."""
+    from baretether.studies.comparison import CASES, compare
 
     print("| case | DROMO | averaged | difference | N_c DROMO / averaged | Δi DROMO / averaged |")
     print("|---|---|---|---|---|---|")

@@ -392,8 +392,11 @@ def test_a_scan_table_fits_80_columns_with_units() -> None:
          "max_current_A": 1.95, "max_voltage_V": 174.0, "status": "final-altitude"}
         for k in range(6)
     ]  # fmt: skip
+    from baretether.studies.registry import STUDIES
+
     run = SimpleNamespace(kind="scan", rows=rows, total_cases=6, folder=Path("scan_0001"),
-                          keys=["orbit.inclination_deg", "tether.length_km"])  # fmt: skip
+                          keys=["orbit.inclination_deg", "tether.length_km"],
+                          study=STUDIES["scan"], summary={"total_cases": 6})  # fmt: skip
     narrow = Console(width=80, record=True, file=io.StringIO())
     saved, common.console = common.console, narrow
     batch.console = narrow

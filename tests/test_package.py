@@ -212,6 +212,7 @@ LAYERS = (
     ("physics",),
     ("tle", "config", "examples"),
     ("mission",),
+    ("studies",),
     ("design",),
     ("io",),
     ("api",),

@@ -41,10 +41,11 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from baretether.design.optimize import DesignResult
-    from baretether.mission.batch import Case, CaseRunner
-    from baretether.mission.drag_fit import DragFit
     from baretether.mission.result import DeorbitResult, Progress, ProgressReport
     from baretether.mission.summary import DeorbitSummary
+    from baretether.studies.drag_fit import DragFit
+    from baretether.studies.scan import ParamSpec
+    from baretether.studies.study import Prepared, Study
 
 __all__ = [
     "BatchRun",
@@ -56,6 +57,7 @@ __all__ = [
     "load_mission",
     "montecarlo",
     "optimize",
+    "run_study",
     "scan",
 ]
 
@@ -192,7 +194,7 @@ def fit_drag(
 
 @lru_cache(maxsize=32)
 def _fit_once(path: str, mtime: float, norad_id: str | None, base_toml: str) -> DragFit:
-    from baretether.mission.drag_fit import fit_drag as fit
+    from baretether.studies.drag_fit import fit_drag as fit
     from baretether.tle import read_element_history
 
     return fit(mission_from_toml(base_toml), read_element_history(path, norad_id))
@@ -465,7 +467,9 @@ def _averaged_times(
     import numpy as np
 
     from baretether.design.optimize import INTEGER_FIELDS
-    from baretether.mission.batch import Case
+    from baretether.studies.engine import Case
+    from baretether.studies.scan import SCAN
+    from baretether.studies.study import Prepared
 
     t, o = result.table, result.optimum
     fields = ["tether.length_km", "tether.width_cm", "tether.thickness_um", *o.get(
@@ -485,7 +489,7 @@ def _averaged_times(
     with tempfile.TemporaryDirectory() as scratch:
         out = folder / "averaged" if folder is not None else Path(scratch) / "averaged"
         run = _batch(
-            "scan", averaged, cases, fields, len(cases), out=out, workers=workers,
+            SCAN, Prepared(averaged, cases, fields, len(cases), []), out=out, workers=workers,
             executor=executor, progress=progress,
             command="optimize: the averaged model's deorbits",
         )  # fmt: skip
@@ -507,11 +511,11 @@ def _averaged_times(
 
 @dataclass
 class BatchRun:
-    """A scan, Monte Carlo or compliance batch and its folder (``scan_NNNN`` / ``mc_NNNN`` /
-    ``cmp_NNNN``)."""
+    """A study's batch and its folder (``scan_NNNN`` / ``mc_NNNN`` / ``cmp_NNNN``: the prefixes
+    of :data:`baretether.studies.registry.STUDIES`)."""
 
     kind: str
-    """"scan", "mc" or "cmp" (a compliance study)."""
+    """The study's prefix: "scan", "mc" or "cmp" (a compliance study)."""
     mission: Mission
     folder: Path
     keys: list[str]
@@ -519,9 +523,16 @@ class BatchRun:
     rows: list[dict[str, Any]] = field(repr=False)
     """One row per finished case: its number, inputs and key numbers."""
     summary: dict[str, Any] = field(repr=False)
-    """As summary.json: the table of cases (a scan) or the sample's statistics (Monte Carlo)."""
+    """As summary.json: the study's statistics (a scan: its table of cases)."""
     total_cases: int = 0
     interrupted: bool = False
+
+    @property
+    def study(self) -> Study:
+        """The study this batch is (:class:`baretether.studies.study.Study`)."""
+        from baretether.studies.registry import study_of
+
+        return study_of(self.kind)
 
     @property
     def complete(self) -> bool:
@@ -529,23 +540,21 @@ class BatchRun:
 
     @property
     def table(self) -> pd.DataFrame:
-        """The finished cases, one row each (inputs, then the numbers of ``mission.scan``'s
-        ``ROW_KEYS``)."""
+        """The finished cases, one row each (inputs, then the study's ``row_keys``)."""
         import pandas as pd
 
         return pd.DataFrame(self.rows)
 
     def plot(self, kind: str | None = None) -> Figure:
-        """A figure of the batch (``io.plots.BATCH_FIGURES``; default: the scan's curve or map,
-        the Monte Carlo's histograms)."""
-        from baretether.io.plots import BATCH_FIGURES, batch_figures
+        """A figure of the batch (one of its study's ``figures``; default: the study's
+        preferred one it can draw)."""
+        from baretether.io.plots import batch_figures
 
-        figures = batch_figures(self.rows, self.keys if self.kind == "scan" else [], self.kind)
-        preferred = ("reentry_cdf", "scan_curve", "scan_map", "histograms")
-        name = kind or next(n for n in preferred if n in figures)
+        figures = batch_figures(self.rows, self.keys, self.study)
+        name = kind or next(iter(figures))
         if name not in figures:
             raise ValueError(
-                f"figure {name!r}: this batch has {', '.join(figures)} (of {BATCH_FIGURES})"
+                f"figure {name!r}: this batch has {', '.join(figures)} (of {self.study.figures})"
             )
         return figures[name]
 
@@ -558,8 +567,20 @@ class BatchRun:
         return target
 
 
-ParamSpec = str | tuple[str, Sequence[float]]
-"""A scanned key: ``"section.key=START:STOP:STEP"`` or ``(key, values)``."""
+def run_study(
+    kind: str,
+    source: Mission | str | Path,
+    request: Any,
+    overrides: Sequence[str] = (),
+    **options: Any,
+) -> BatchRun:
+    """Run the study ``kind`` (a prefix of :data:`baretether.studies.registry.STUDIES`) on the
+    mission with its ``request`` (a scan's ranges, a sample count). Options as :func:`scan`'s."""
+    from baretether.studies.registry import study_of
+
+    study = study_of(kind)
+    prepared = study.prepare(load_mission(source, overrides), request)
+    return _batch(study, prepared, **options)
 
 
 def scan(
@@ -578,17 +599,7 @@ def scan(
     (the run.log line). Each case is written as it finishes; Ctrl-C returns the finished cases
     (``interrupted``). ``stages`` receives the name of each one-off step (:data:`Stages`).
     """
-    from baretether.mission.batch import grid_cases, parse_range
-
-    if isinstance(params, str):  # one key given as a string, not its characters
-        params = [params]
-    items = list(params.items()) if isinstance(params, Mapping) else list(params)
-    parsed = [parse_range(p) if isinstance(p, str) else (p[0], list(p[1])) for p in items]
-    if not 1 <= len(parsed) <= 2:
-        raise ValueError(f"scan over {len(parsed)} keys: one or two")
-    m = load_mission(source, overrides)
-    cases = grid_cases(parsed)
-    return _batch("scan", m, cases, [k for k, _ in parsed], len(cases), **options)
+    return run_study("scan", source, params, overrides, **options)
 
 
 def montecarlo(
@@ -598,55 +609,26 @@ def montecarlo(
     sample; case k's draw does not depend on ``samples``). Options as :func:`scan`'s; the
     summary holds percentiles and the probability of meeting the 5- and 25-year rules (and
     ``deadline_years``)."""
-    from baretether.mission.batch import montecarlo_cases
-
-    if not 1 <= samples <= 100_000:
-        raise ValueError(f"samples = {samples}: must be 1 to 100000")
-    m = load_mission(source, overrides)
-    if not m.uncertainty.vary:
-        raise ValueError(
-            "[uncertainty.vary] is empty; declare distributions, e.g. "
-            '"satellite.mass_kg" = {distribution = "normal", mean = 500, std = 20}'
-        )
-    cases = montecarlo_cases(m, samples)
-    return _batch("mc", m, cases, _drawn_keys(m, cases), 200, **options)
+    return run_study("mc", source, samples, overrides, **options)
 
 
 def compliance(
     source: Mission | str | Path, samples: int, overrides: Sequence[str] = (), **options: Any
 ) -> BatchRun:
-    """The compliance study (:mod:`baretether.mission.compliance`): ``samples`` deorbits, each
+    """The compliance study (:mod:`baretether.studies.compliance`): ``samples`` deorbits, each
     with its own draws of the mission's ``[uncertainty]``, future solar cycles and tape cuts,
     beside the satellite's natural decay in the same drawn environment. Runs on any mission (no
     ``[uncertainty]`` block: the cycles and cuts vary alone). Options as :func:`scan`'s; the
     summary holds ``p_within_5_years``/``p_within_25_years``, their 90 % intervals and
     verdicts, the re-entry percentiles, the fraction cut, the collision ledger and the same
     under ``natural``."""
-    from baretether.mission.compliance import compliance_cases, run_compliance_case, study_mission
-
-    if not 1 <= samples <= 100_000:
-        raise ValueError(f"samples = {samples}: must be 1 to 100000")
-    m, notes = study_mission(load_mission(source, overrides))
-    cases = compliance_cases(m, samples)
-    keys = _drawn_keys(m, cases)
-    return _batch("cmp", m, cases, keys, 200, runner=run_compliance_case, notes=notes, **options)
-
-
-def _drawn_keys(mission: Mission, cases: list[Case]) -> list[str]:
-    """The table's input columns of a sample: what each case drew (the ``[uncertainty.vary]``
-    keys, and the cycle amplitudes when cycles are drawn)."""
-    return list(cases[0].inputs) if cases else list(mission.uncertainty.vary)
+    return run_study("cmp", source, samples, overrides, **options)
 
 
 def _batch(
-    kind: str,
-    mission: Mission,
-    cases: list[Case],
-    keys: list[str],
-    checked: int,
+    study: Study,
+    prepared: Prepared,
     *,
-    runner: CaseRunner | None = None,
-    notes: Sequence[str] = (),
     out: str | Path | None = None,
     project: str | Path = DEFAULT_PROJECT,
     workers: int = 1,
@@ -661,8 +643,10 @@ def _batch(
     """The one batch path: check the first ``checked`` cases, prepare (or check, to resume) the
     folder, build the caches, run the cases, write the tables and figures."""
     from baretether.io import runs
-    from baretether.mission.batch import check_cases, prewarm, run_cases
+    from baretether.studies.engine import check_cases, prewarm, run_cases
 
+    mission, cases, keys, checked, notes = prepared
+    kind = study.prefix
     with announced(stages):
         check_cases(mission, cases[:checked])  # valid missions before any case is computed
         folder = runs.batch_folder(Path(project), kind, Path(out) if out else None, resume)
@@ -683,7 +667,9 @@ def _batch(
         interrupted = False
         try:
             writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
-            run_cases(mission, todo, executor, writer, keep_histories=histories, runner=runner)
+            run_cases(
+                mission, todo, executor, writer, keep_histories=histories, runner=study.runner
+            )
         except KeyboardInterrupt:
             interrupted = True
         finally:
@@ -693,7 +679,7 @@ def _batch(
         with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
             complete = len(rows) == len(cases) and not interrupted
             summary = runs.write_batch_results(
-                folder, kind, keys, rows, len(cases), complete, deadline_years, notes=notes
+                folder, study, keys, rows, len(cases), complete, deadline_years, notes=notes
             )
     return BatchRun(
         kind, mission, folder, keys, rows, summary, len(cases), interrupted or late.raised

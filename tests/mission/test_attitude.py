@@ -183,8 +183,8 @@ def test_rigid_needs_dromo_and_attitude_inputs_need_rigid(manual) -> None:
     with pytest.raises(MissionError, match=r"act only with models.attitude = 'rigid'"):
         with_overrides(manual, ["attitude.initial_inplane_deg=5.0"])
     # the averaged runs made from a rigid mission (natural decay, compliance) drop the rod
-    from baretether.mission.compliance import study_mission
     from baretether.mission.deorbit import natural_mission
+    from baretether.studies.compliance import study_mission
 
     rigid = with_overrides(
         manual, ['models.attitude="rigid"', 'attitude.control="switch"', "attitude.tip_mass_kg=5.0"]

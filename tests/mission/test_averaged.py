@@ -24,10 +24,10 @@ from baretether.mission import averaged as av
 from baretether.mission import averaged_kernels as avk
 from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
-from baretether.mission.comparison import CASES, compare
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit
 from baretether.physics.forces import j2_acceleration
+from baretether.studies.comparison import CASES, compare
 
 NEAR_CIRCULAR = 0.01
 
@@ -40,7 +40,7 @@ def test_averaged_matches_dromo(name: str) -> None:
     measured differences are in docs/validation.md ('Averaged model against DROMO'). DROMO runs
     at Δσ = 0.2 here (half the cost of the manual's 0.1; its deorbit time moves by 5e-7, issue
     19's error per cost in docs/validation.md)."""
-    from baretether.mission.comparison import case_mission
+    from baretether.studies.comparison import case_mission
 
     e = case_mission(name, "dromo").orbit.e
     c = compare(name, dromo_step=0.2)

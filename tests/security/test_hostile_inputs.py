@@ -166,7 +166,7 @@ def test_a_damaged_plan_is_refused_on_resume(tmp_path: Path) -> None:
     from baretether.config import mission_from_toml
     from baretether.io.results import RunFolderError
     from baretether.io.runs import prepare_batch_folder
-    from baretether.mission.batch import grid_cases
+    from baretether.studies.scan import grid_cases
 
     mission = mission_from_toml(example_text("betsma_manual"))
     cases = grid_cases([("tether.length_km", [2.0, 3.0])])

@@ -104,7 +104,7 @@ def test_the_queue_is_bounded_and_finished_records_pruned(tmp_path: Path, monkey
     run folders are not touched). The pool is stubbed: no job computes here."""
     import threading
 
-    from baretether.web.app import Jobs
+    from baretether.web.jobs import Jobs
 
     jobs = Jobs(tmp_path / "p", workers=1, max_queued=2, kept_finished=2)
     monkeypatch.setattr(jobs.pool, "submit", lambda *a, **k: None)

@@ -11,6 +11,7 @@ import pytest
 pytest.importorskip("fastapi")
 from fastapi.testclient import TestClient
 
+from baretether.studies.registry import STUDIES
 from baretether.web.app import create_app
 
 
@@ -279,7 +280,7 @@ def test_a_batch_folders_cases(client: TestClient, tmp_path: Path) -> None:
     (folder / "cases").mkdir()
     for row in rows:
         (folder / "cases" / f"case_{row['case']:04d}.json").write_text(json.dumps(row))
-    runs.write_batch_results(folder, "scan", ["tether.length_km"], rows, 4, False)
+    runs.write_batch_results(folder, STUDIES["scan"], ["tether.length_km"], rows, 4, False)
     table = client.get(f"/api/runs/{folder.name}/cases").json()
     assert table["columns"] == ["case", "tether.length_km", "status", "deorbit_time_days",
                                 "cut_probability"]  # fmt: skip
@@ -288,3 +289,30 @@ def test_a_batch_folders_cases(client: TestClient, tmp_path: Path) -> None:
     run = results.new_run_folder(project, "run")
     results.write_mission(run, mission_from_toml(example_text("betsma_manual")))
     assert client.get(f"/api/runs/{run.name}/cases").status_code == 404
+
+
+def test_the_page_lists_come_from_their_registries(client: TestClient) -> None:
+    """Issue 41, items 2 and 5: /api/catalogue serves the figure kinds (io.plots.PLOT_TYPES,
+    web.figures.DESIGN_TYPES), every study of the registry with its figures (each one a
+    function of io.plots.BATCH_FIGURES, each one downloadable) and the page holds no copy of
+    those lists (a new figure or study reaches the page with no edit of it)."""
+    from importlib import resources
+
+    from baretether.io.plots import BATCH_FIGURES, PLOT_TYPES
+    from baretether.web.figures import DESIGN_TYPES
+
+    lists = client.get("/api/catalogue").json()
+    plots = lists["plots"]
+    assert sorted(plots["deorbit"] + plots["rigid"]) == sorted(PLOT_TYPES)
+    assert "power" in plots["deorbit"] and plots["rigid"] == ["libration"]
+    assert plots["optimize"] == list(DESIGN_TYPES)
+    assert [s["prefix"] for s in lists["studies"]] == list(STUDIES)
+    for study in lists["studies"]:
+        assert study["label"] == STUDIES[study["prefix"]].label
+        for name in study["figures"]:
+            assert name in BATCH_FIGURES and f"{name}.png" in lists["downloads"]
+    page = resources.files("baretether.web").joinpath("index.html").read_text("utf-8")
+    for name in [*PLOT_TYPES, *DESIGN_TYPES, *BATCH_FIGURES]:
+        assert f'"{name}"' not in page and f"{name}.png" not in page, name
+    for prefix in STUDIES:
+        assert f'"{prefix}_"' not in page, prefix

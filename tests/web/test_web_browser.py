@@ -167,6 +167,7 @@ def test_compliance_view(server, browser) -> None:
     from baretether.config import mission_from_toml
     from baretether.examples import example_text
     from baretether.io import results, runs
+    from baretether.studies.registry import STUDIES
 
     url, project = server
     folder = results.new_run_folder(project, "cmp")
@@ -180,21 +181,22 @@ def test_compliance_view(server, browser) -> None:
          "natural_expected_collisions_10cm": 1e-3}
         for k in range(10)
     ]  # fmt: skip
-    runs.write_batch_results(folder, "cmp", [], rows, 10, True)
+    runs.write_batch_results(folder, STUDIES["cmp"], [], rows, 10, True)
     (folder / "cases").mkdir()
     for row in rows:  # the rows as the case writer leaves them
         (folder / "cases" / f"case_{row['case']:04d}.json").write_text(json.dumps(row))
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
     page.goto(url)
-    page.wait_for_selector("a.compliance")
-    page.click("a.compliance")
-    page.wait_for_selector("#compliance-title")
-    view = page.inner_text("#compliance-view")
-    assert f"Compliance: {folder.name} (10 samples)" in view
+    page.wait_for_selector("a.study")
+    page.click("a.study")
+    page.wait_for_selector("#study-title")
+    view = page.inner_text("#study-view")
+    assert f"compliance study: {folder.name} (10 of 10 samples)" in view
     assert "undecided: more samples" in view and "not compliant" in view
+    assert "natural decay" in page.locator("#study-table tr").first.inner_text()
     page.wait_for_function(
-        "document.querySelector('#compliance-view img') && "
-        "document.querySelector('#compliance-view img').naturalWidth > 0"
+        "document.querySelector('#study-view img') && "
+        "document.querySelector('#study-view img').naturalWidth > 0"
     )
     page.wait_for_selector(f"#cases-{folder.name}")  # and its table of cases
     assert page.locator(f"#cases-{folder.name} tr").count() == 11  # the header and 10 cases
@@ -207,6 +209,7 @@ def test_batch_view(server, browser) -> None:
     from baretether.config import mission_from_toml
     from baretether.examples import example_text
     from baretether.io import results, runs
+    from baretether.studies.registry import STUDIES
 
     url, project = server
     folder = results.new_run_folder(project, "scan")
@@ -217,22 +220,22 @@ def test_batch_view(server, browser) -> None:
          "deorbit_time_days": 200.0 - 20 * k, "cut_probability": 0.02 + 0.002 * k}
         for k in range(5)
     ]  # fmt: skip
-    runs.write_batch_results(folder, "scan", ["tether.length_km"], rows, 5, True)
+    runs.write_batch_results(folder, STUDIES["scan"], ["tether.length_km"], rows, 5, True)
     for row in rows:  # the rows as the case writer leaves them
         (folder / "cases" / f"case_{row['case']:04d}.json").write_text(json.dumps(row))
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
     page.goto(url)
-    page.wait_for_selector("a.batch")
-    page.locator("a.batch", has_text=folder.name).click()
+    page.wait_for_selector("a.study")
+    page.locator("a.study", has_text=folder.name).click()
     page.wait_for_selector(f"#cases-{folder.name}")
-    assert page.inner_text("#batch-title") == f"Scan: {folder.name}"
+    assert page.inner_text("#study-title") == f"scan: {folder.name} (5 of 5 cases)"
     table = page.locator(f"#cases-{folder.name}")
     assert table.locator("tr").count() == 6
     assert "tether.length_km" in table.locator("tr").first.inner_text()
     assert "\t160\t" in table.locator("tr").nth(3).inner_text()  # case 2: 200 − 40 days
     page.wait_for_function(
-        "[...document.querySelectorAll('#compliance-view img')].length >= 2 && "
-        "[...document.querySelectorAll('#compliance-view img')].every(i => i.naturalWidth > 0)"
+        "[...document.querySelectorAll('#study-view img')].length >= 2 && "
+        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)"
     )
     page.close()
 

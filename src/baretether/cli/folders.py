@@ -88,26 +88,13 @@ def _run_row(name: str, s: dict) -> list[str]:
             f"{100 * s.get('conductive_mass_ratio', float('nan')):.3f}",
             "",
         ]
-    if s.get("kind") == "cmp":
-        done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} samples"
-        status = f"compliance, {done}" + ("" if s.get("complete") else " (incomplete)")
-        verdicts = (
-            f"5 y: {s['verdict_5_years']}, 25 y: {s['verdict_25_years']}"
-            if s.get("samples")
-            else ""
-        )
-        return [status, "", verdicts, "", "", ""]
-    if s.get("kind") in ("scan", "mc"):
-        word = "scan" if s["kind"] == "scan" else "Monte Carlo"
-        done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} cases"
-        status = f"{word}, {done}" + ("" if s.get("complete") else " (incomplete)")
-        times = s.get("deorbit_time_days_percentiles")
-        if times is None and s.get("cases"):
-            values = [c["deorbit_time_days"] for c in s["cases"]]
-            span = f"{min(values):.1f}–{max(values):.1f}"
-        else:
-            span = f"median {times['p50']:.1f}" if times else ""
-        return [status, "", span, "", "", ""]
+    from baretether.studies.registry import STUDIES
+
+    if s.get("kind") in STUDIES:
+        study = STUDIES[s["kind"]]
+        done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} {study.unit}"
+        status = f"{study.short_label}, {done}" + ("" if s.get("complete") else " (incomplete)")
+        return [status, "", study.listing(s), "", "", ""]
     return [
         s["status"],
         s["integrator"],
@@ -133,12 +120,20 @@ def show(run: RunArg) -> None:
 
 
 def _show(folder: Path, data: dict) -> None:
-    if data.get("kind") == "cmp":  # the verdicts' own table (tethered beside natural)
+    from baretether.studies.registry import STUDIES
+
+    study = STUDIES.get(data.get("kind", ""))
+    if study is None or study.summary_in_show:
+        _show_summary(folder, data)
+    if study is not None:  # then the study's own table (a scan's cases, the verdicts …)
         from baretether.cli.batch import print_batch
         from baretether.io.runs import batch_view
 
         print_batch(batch_view(folder))
-        return
+
+
+def _show_summary(folder: Path, data: dict) -> None:
+    """The summary's numbers, one row each, units in their own column."""
     table = Table(title=folder.name, title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
@@ -156,11 +151,6 @@ def _show(folder: Path, data: dict) -> None:
         elif not isinstance(value, list):
             table.add_row(_words(key), *_value_and_unit(key, value))
     console.print(table)
-    if data.get("kind") == "scan":
-        from baretether.cli.batch import print_batch
-        from baretether.io.runs import batch_view
-
-        print_batch(batch_view(folder))
 
 
 UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
@@ -233,13 +223,14 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
     from baretether.io.runs import batch_view
 
     target.mkdir(parents=True, exist_ok=True)
+    from baretether.studies.registry import STUDIES
+
     first = read_summary(folders[0]) if (folders[0] / "summary.json").exists() else {}
-    if first.get("kind") in ("scan", "mc", "cmp"):
+    if first.get("kind") in STUDIES:
         batch = batch_view(folders[0])
         if not batch.rows:
             fail(f"{folders[0]} has no finished cases to draw (cases/ is empty or missing)")
-        keys = batch.keys if batch.kind == "scan" else []
-        return plot_batch(batch.rows, keys, target, batch.kind)
+        return plot_batch(batch.rows, batch.keys, target, batch.study)
     written: list[Path] = []
     data = []
     for folder in folders:

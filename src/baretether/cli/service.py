@@ -57,8 +57,9 @@ def serve(
     try:
         import uvicorn
 
-        from baretether.web.app import LOOPBACK_HOSTS, create_app
+        from baretether.web.app import create_app
         from baretether.web.auth import new_token
+        from baretether.web.middleware import LOOPBACK_HOSTS
         from baretether.web.worker import JobLimits
     except ImportError:
         fail("the web interface needs its extra: pip install 'baretether[web]'")

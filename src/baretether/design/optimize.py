@@ -373,7 +373,7 @@ def design_grid(spec: str, mission: Mission) -> DesignGrid:
     """``FIELD=START:STOP:STEP`` (the scans' form) as a :class:`DesignGrid`, checked against
     the mission: a design variable (:data:`DESIGN_FIELDS`) of the mission's circuit element.
     Raises ValueError in one line naming the grid, the value and what is allowed."""
-    from baretether.mission.batch import parse_range
+    from baretether.studies.scan import parse_range
 
     name, values = parse_range(spec)
     if name in {f"tether.{key}" for key in OPTIMIZATION_KEYS.values()}:

@@ -6,13 +6,17 @@ pyplot's figure registry (no figure to close, no memory growing over a batch of 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from matplotlib.figure import Figure
 
 from baretether._fs import write_bytes_atomic
 from baretether.physics.masses import MASS_BARS, MassBudget
+
+if TYPE_CHECKING:
+    from baretether.studies.study import Study
 
 
 def _save(fig, stem: Path) -> list[Path]:
@@ -506,18 +510,13 @@ def _masses_figure(runs):
     return fig
 
 
-BATCH_FIGURES = ("histograms", "scan_curve", "scan_map", "reentry_cdf")
-"""A batch's figures: histograms of every batch; the curve of a one-parameter scan; the map of
-a two-parameter scan; the re-entry time's distribution of a compliance study."""
-
-
 def reentry_cdf_figure(rows: list[dict]) -> Figure:
     """The compliance study's figure: the fraction of samples re-entered by each time, tethered
     and natural (samples that did not re-enter within the run never reach the curve), with the
     5- and 25-year rules and the 0.9 probability line."""
     import numpy as np
 
-    from baretether.mission.compliance import reentry_years
+    from baretether.mission.lifetime import end_years
 
     fig, ax = _subplots(figsize=(7.5, 4.4))
     n = len(rows)
@@ -525,7 +524,7 @@ def reentry_cdf_figure(rows: list[dict]) -> Figure:
         ("", "with the tether", "C0"),
         ("natural_", "natural decay", "C3"),
     ):
-        years = np.sort(reentry_years(rows, prefix))
+        years = np.sort(end_years(rows, prefix))
         years = years[np.isfinite(years)]
         share = np.arange(1, years.size + 1) / n
         ax.step(
@@ -549,16 +548,10 @@ def reentry_cdf_figure(rows: list[dict]) -> Figure:
     return fig
 
 
-def batch_figures(rows: list[dict], keys: list[str], kind: str = "") -> dict[str, Any]:
-    """A batch's figures (matplotlib Figures by :data:`BATCH_FIGURES` name) from its rows:
-    histograms of deorbit time and cut probability; for a scan over one key, both against it;
-    over two, a map of the deorbit time; for a compliance study (``kind`` "cmp"), the re-entry
-    time's distribution."""
+def histograms_figure(rows: list[dict], keys: list[str]) -> Figure:
+    """Every batch's: histograms of deorbit time and cut probability."""
     import numpy as np
 
-    figures: dict[str, Any] = {}
-    if kind == "cmp":
-        figures["reentry_cdf"] = reentry_cdf_figure(rows)
     t = np.array([r["deorbit_time_days"] for r in rows])
     nc = np.array([100 * r["cut_probability"] for r in rows])
     fig, (a1, a2) = _subplots(1, 2, figsize=(10, 3.8))
@@ -572,42 +565,74 @@ def batch_figures(rows: list[dict], keys: list[str], kind: str = "") -> dict[str
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right")
     fig.suptitle(f"{len(rows)} cases")
-    figures["histograms"] = fig
-    if len(keys) == 1:
-        x = np.array([r[keys[0]] for r in rows], dtype=float)
-        order = np.argsort(x)
-        fig, ax1 = _subplots(figsize=(6.5, 4.0))
-        (time_line,) = ax1.plot(x[order], t[order], "o-", color="C0", label="deorbit time")
-        ax1.set_xlabel(keys[0])
-        ax1.set_ylabel("deorbit time [days]", color="C0")
-        ax2 = ax1.twinx()
-        (cut_line,) = ax2.plot(x[order], nc[order], "s--", color="C3", label="cut probability")
-        ax2.set_ylabel("cut probability [%]", color="C3")
-        ax1.grid(True, alpha=0.3)
-        ax1.legend(handles=[time_line, cut_line], loc="best")
-        ax1.set_title(f"Scan over {keys[0]}")
-        figures["scan_curve"] = fig
-    elif len(keys) == 2:
-        xs = np.unique([r[keys[0]] for r in rows])
-        ys = np.unique([r[keys[1]] for r in rows])
-        grid = np.full((ys.size, xs.size), np.nan)
-        for r in rows:
-            grid[np.searchsorted(ys, r[keys[1]]), np.searchsorted(xs, r[keys[0]])] = r[
-                "deorbit_time_days"
-            ]
-        fig, ax = _subplots(figsize=(6.5, 4.8))
-        mesh = ax.pcolormesh(xs, ys, grid, shading="nearest", cmap="viridis")
-        fig.colorbar(mesh, ax=ax, label="deorbit time [days]")
-        ax.set_xlabel(keys[0])
-        ax.set_ylabel(keys[1])
-        ax.set_title(f"Deorbit time over {keys[0]} × {keys[1]}")
-        figures["scan_map"] = fig
-    return figures
+    return fig
 
 
-def plot_batch(rows: list[dict], keys: list[str], folder: Path, kind: str = "") -> list[Path]:
+def scan_curve_figure(rows: list[dict], keys: list[str]) -> Figure | None:
+    """A scan over one key: the deorbit time and the cut probability against it."""
+    import numpy as np
+
+    if len(keys) != 1:
+        return None
+    t = np.array([r["deorbit_time_days"] for r in rows])
+    nc = np.array([100 * r["cut_probability"] for r in rows])
+    x = np.array([r[keys[0]] for r in rows], dtype=float)
+    order = np.argsort(x)
+    fig, ax1 = _subplots(figsize=(6.5, 4.0))
+    (time_line,) = ax1.plot(x[order], t[order], "o-", color="C0", label="deorbit time")
+    ax1.set_xlabel(keys[0])
+    ax1.set_ylabel("deorbit time [days]", color="C0")
+    ax2 = ax1.twinx()
+    (cut_line,) = ax2.plot(x[order], nc[order], "s--", color="C3", label="cut probability")
+    ax2.set_ylabel("cut probability [%]", color="C3")
+    ax1.grid(True, alpha=0.3)
+    ax1.legend(handles=[time_line, cut_line], loc="best")
+    ax1.set_title(f"Scan over {keys[0]}")
+    return fig
+
+
+def scan_map_figure(rows: list[dict], keys: list[str]) -> Figure | None:
+    """A scan over two keys: a map of the deorbit time."""
+    import numpy as np
+
+    if len(keys) != 2:
+        return None
+    xs = np.unique([r[keys[0]] for r in rows])
+    ys = np.unique([r[keys[1]] for r in rows])
+    grid = np.full((ys.size, xs.size), np.nan)
+    for r in rows:
+        grid[np.searchsorted(ys, r[keys[1]]), np.searchsorted(xs, r[keys[0]])] = r[
+            "deorbit_time_days"
+        ]
+    fig, ax = _subplots(figsize=(6.5, 4.8))
+    mesh = ax.pcolormesh(xs, ys, grid, shading="nearest", cmap="viridis")
+    fig.colorbar(mesh, ax=ax, label="deorbit time [days]")
+    ax.set_xlabel(keys[0])
+    ax.set_ylabel(keys[1])
+    ax.set_title(f"Deorbit time over {keys[0]} × {keys[1]}")
+    return fig
+
+
+BATCH_FIGURES: dict[str, Callable[[list[dict], list[str]], Figure | None]] = {
+    "histograms": histograms_figure,
+    "scan_curve": scan_curve_figure,
+    "scan_map": scan_map_figure,
+    "reentry_cdf": lambda rows, keys: reentry_cdf_figure(rows),
+}
+"""A study's figures by name (a study lists the ones it draws, :attr:`Study.figures`): each
+from the batch's rows and its table's input keys (None: not for these keys)."""
+
+
+def batch_figures(rows: list[dict], keys: list[str], study: Study) -> dict[str, Figure]:
+    """The ``study``'s figures of a batch (matplotlib Figures, in its order of preference) that
+    its rows and keys make: :data:`BATCH_FIGURES`."""
+    figures = {name: BATCH_FIGURES[name](rows, keys) for name in study.figures}
+    return {name: fig for name, fig in figures.items() if fig is not None}
+
+
+def plot_batch(rows: list[dict], keys: list[str], folder: Path, study: Study) -> list[Path]:
     """:func:`batch_figures`, written into ``folder`` as PNG and SVG."""
     paths: list[Path] = []
-    for name, fig in batch_figures(rows, keys, kind).items():
+    for name, fig in batch_figures(rows, keys, study).items():
         paths += _save(fig, folder / name)
     return paths

@@ -21,12 +21,19 @@ import numpy as np
 
 from baretether._fs import write_text_atomic
 from baretether.config import Mission, mission_to_toml
+from baretether.studies.registry import STUDIES
 
 __all__ = ["write_text_atomic"]  # re-exported for callers writing extra run files
 
 
-RUN_KINDS = ("run", "opt", "scan", "mc", "cmp")
-"""Folder prefixes: a deorbit, an optimization, a scan, a Monte Carlo sample."""
+RUN_KINDS = ("run", "opt")
+"""Folder prefixes besides the studies': a deorbit, an optimization."""
+
+
+def run_kinds() -> tuple[str, ...]:
+    """Every folder prefix: :data:`RUN_KINDS` and each study's (a scan, a Monte Carlo sample, a
+    compliance study: :data:`baretether.studies.registry.STUDIES`)."""
+    return (*RUN_KINDS, *STUDIES)
 
 
 class RunFolderError(ValueError):
@@ -316,5 +323,5 @@ def list_runs(project: Path) -> list[Path]:
     return sorted(
         p
         for p in project.iterdir()
-        if p.is_dir() and not p.is_symlink() and p.name.split("_")[0] in RUN_KINDS
+        if p.is_dir() and not p.is_symlink() and p.name.split("_")[0] in run_kinds()
     )

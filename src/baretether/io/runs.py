@@ -4,8 +4,8 @@ A deorbit (``run_NNNN``): ``summary.json`` (with the model versions), ``history.
 Parquet when pyarrow is installed) and the figures asked for. The folder itself comes from
 :func:`baretether.io.results.new_run_folder`, its ``mission.toml`` from
 :func:`~baretether.io.results.write_mission`, written before the run so an interrupted run
-keeps its inputs. A batch of cases (``scan_NNNN``, ``mc_NNNN``): the layout below
-:data:`BATCH_KINDS`."""
+keeps its inputs. A study's batch of cases (``scan_NNNN``, ``mc_NNNN``, ``cmp_NNNN``: every
+:data:`baretether.studies.registry.STUDIES` prefix): the layout below."""
 
 from __future__ import annotations
 
@@ -21,8 +21,9 @@ from baretether.io import results
 if TYPE_CHECKING:
     from baretether.config import Mission
     from baretether.design.optimize import DesignResult
-    from baretether.mission.batch import Case, CaseOutcome
     from baretether.mission.result import DeorbitResult
+    from baretether.studies.engine import Case, CaseOutcome
+    from baretether.studies.study import Study
 
 
 def deorbit_record(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
@@ -68,18 +69,15 @@ def write_figures(
 
 
 # ------------------------------------------------------------------------------------------------
-# Batch folders (scan_NNNN, mc_NNNN): one layout for `scan`, `deorbit --scan`, `montecarlo` and
-# the Python API.
+# Batch folders (scan_NNNN, mc_NNNN, cmp_NNNN): one layout for every study, from the CLI, the web
+# page and the Python API.
 #
 #   mission.toml   the base mission, resolved
 #   plan.json      the cases (number and overrides; a resume must find the same plan)
 #   cases/case_NNNN.json   one row per finished case (inputs and key numbers), written at once
 #   cases/case_NNNN.csv    the case's history, when asked (``histories``)
 #   cases.csv      the table of cases;  summary.json  kind, parameters, completeness, and the
-#                  cases (a scan) or their statistics (Monte Carlo);  figures (PNG and SVG)
-
-BATCH_KINDS = ("scan", "mc", "cmp")
-"""Folder prefixes of batches: a grid scan, a Monte Carlo sample, a compliance study."""
+#                  study's statistics (a scan: its cases);  figures (PNG and SVG)
 
 
 def pending_cases(folder: Path, cases: list[Case], resume: bool) -> list[Case]:
@@ -170,8 +168,9 @@ def batch_folder(project: Path, kind: str, out: Path | None = None, resume: bool
     """The folder of a batch: ``out`` if given, else the project's latest ``<kind>_NNNN`` to
     resume, else a new one. Raises RunFolderError when there is nothing to resume, and for an
     ``out`` that holds something but is not resumed (its old cases would mix with the new)."""
-    if kind not in BATCH_KINDS:
-        raise ValueError(f"batch kind {kind!r}: must be one of {', '.join(BATCH_KINDS)}")
+    from baretether.studies.registry import study_of
+
+    study_of(kind)  # a study's prefix, or ValueError
     if out is not None:
         out = Path(out)
         if out.is_dir() and any(out.iterdir()) and not resume:
@@ -194,7 +193,7 @@ def prepare_batch_folder(
     """Write the batch's mission.toml and plan.json (and a run.log line); with ``resume``, first
     check that the folder holds the same mission and the same cases (RunFolderError: why)."""
     from baretether.config import mission_to_toml
-    from baretether.mission.batch import plan_difference, plan_of
+    from baretether.studies.engine import plan_difference, plan_of
 
     results.hold_run_folder(Path(folder))  # two batches never write into one folder
     plan_file = folder / "plan.json"
@@ -221,7 +220,7 @@ def prepare_batch_folder(
 
 def write_batch_results(
     folder: Path,
-    kind: str,
+    study: Study,
     keys: Sequence[str],
     rows: list[dict[str, Any]],
     total_cases: int,
@@ -230,31 +229,24 @@ def write_batch_results(
     figures: bool = True,
     notes: Sequence[str] = (),
 ) -> dict[str, Any]:
-    """cases.csv, summary.json and the figures of a batch's finished rows; returns the summary.
-    A scan's summary holds its table of cases (each case's inputs and numbers); a Monte Carlo's,
-    the statistics of the sample (:func:`baretether.mission.batch.statistics`); a compliance
-    study's, its verdicts (:func:`baretether.mission.compliance.compliance_statistics`) and
-    ``notes``."""
-    from baretether.mission.batch import ROW_KEYS, statistics
-    from baretether.mission.compliance import COMPLIANCE_ROW_KEYS, compliance_statistics
+    """cases.csv, summary.json and the figures of a study's finished rows; returns the summary:
+    kind, parameters, completeness and the study's statistics
+    (:attr:`~baretether.studies.study.Study.statistics`, given the keys, ``deadline_years`` and
+    ``notes``)."""
+    from baretether.studies.study import StudyFacts
 
-    names = ["case", *keys, *(COMPLIANCE_ROW_KEYS if kind == "cmp" else ROW_KEYS)]
+    names = ["case", *keys, *study.row_keys]
     lines = [",".join(names)] + [",".join(str(r.get(n, "")) for n in names) for r in rows]
     results.write_text_atomic(folder / "cases.csv", "\n".join(lines) + "\n")
     summary: dict[str, Any] = {
-        "kind": kind,
+        "kind": study.prefix,
         "parameters": list(keys),
         "complete": complete,
         "total_cases": total_cases,
         "finished_cases": len(rows),
     }
-    if kind == "scan":
-        summary["cases"] = [{n: r.get(n) for n in names} for r in rows]
-    elif kind == "cmp":
-        summary.update(compliance_statistics(rows) if rows else {"samples": 0})
-        summary["notes"] = list(notes)
-    else:
-        summary.update(statistics(rows, deadline_years) if rows else {"cases": 0})
+    facts = StudyFacts(list(keys), deadline_years, list(notes))
+    summary.update(study.statistics(rows, facts))
     summary["versions"] = results.model_versions()
     results.write_summary(folder, summary)
     results.append_log(folder, f"{len(rows)} of {total_cases} cases finished")
@@ -262,7 +254,7 @@ def write_batch_results(
         from baretether.io.plots import plot_batch
 
         report("drawing the batch's figures")
-        plot_batch(rows, list(keys) if kind == "scan" else [], folder, kind)
+        plot_batch(rows, list(keys), folder, study)
     return summary
 
 
@@ -315,6 +307,13 @@ class BatchFolder:
     summary: dict[str, Any]
     total_cases: int
     interrupted: bool
+
+    @property
+    def study(self) -> Study:
+        """The study this batch is."""
+        from baretether.studies.registry import study_of
+
+        return study_of(self.kind)
 
 
 def batch_view(folder: Path) -> BatchFolder:

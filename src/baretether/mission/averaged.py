@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import NamedTuple
 
 import numpy as np
 
@@ -42,6 +41,7 @@ from baretether.mission.averaged_kernels import (
     stop_gap,
 )
 from baretether.mission.context import MissionContext
+from baretether.mission.cuts import TetherCut
 from baretether.mission.diagnostics import AVERAGED_COLUMNS, N_DIAG
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
 
@@ -106,16 +106,6 @@ def mean_vectors_j2(r0: np.ndarray, v0: np.ndarray, samples: int = 256) -> np.nd
     h = np.cross(states[:, :3], states[:, 3:])
     e = _laplace(states[:, :3], states[:, 3:])
     return np.concatenate([h.mean(axis=0), e.mean(axis=0)])
-
-
-class TetherCut(NamedTuple):
-    """One drawn cut of the tape (a compliance sample, :mod:`baretether.mission.compliance`):
-    it happens when the cut number accumulated since the previous cut (or the start) reaches
-    ``hazard`` (an Exp(1) draw: the cut time of a Poisson process of rate ṅ_c), at ``position``
-    (0–1) of the conductive length then flying, counted from the satellite."""
-
-    hazard: float
-    position: float
 
 
 def run_averaged(

@@ -26,7 +26,7 @@ from baretether.names import AVERAGED_INTEGRATORS
 from baretether.physics.attitude import initial_attitude, libration_many
 
 if TYPE_CHECKING:
-    from baretether.mission.averaged import TetherCut
+    from baretether.mission.cuts import TetherCut
 
 __all__ = ["DeorbitResult", "Progress", "run_deorbit", "run_dromo", "run_natural"]
 

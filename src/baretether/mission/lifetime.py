@@ -2,8 +2,8 @@
 and how long a run (or each case of a batch) took to get there, in years.
 
 Every judge of a lifetime uses these: a deorbit's summary (:func:`baretether.mission.summary.
-lifetime_verdict`), a scan's or Monte Carlo's statistics (:func:`baretether.mission.batch.
-statistics`) and a compliance study (:mod:`baretether.mission.compliance`). A year is the
+lifetime_verdict`), a Monte Carlo's statistics (:func:`baretether.studies.montecarlo.
+statistics`) and a compliance study (:mod:`baretether.studies.compliance`). A year is the
 Julian year (:data:`baretether.constants.JULIAN_YEAR_DAYS`, 365.25 days), as in the rules.
 """
 

@@ -1,4 +1,4 @@
-"""The compliance study (mission.compliance, issue 26 items 3 and 5): drawn tape cuts, the exact
+"""The compliance study (studies.compliance, issue 26 items 3 and 5): drawn tape cuts, the exact
 binomial intervals and verdicts, and the study's folder (resume identity).
 
 Sources: Clopper & Pearson (Biometrika 26, 1934) for the interval's definition, checked against
@@ -17,15 +17,15 @@ from scipy.stats import binom
 
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
-from baretether.mission.averaged import TetherCut
-from baretether.mission.compliance import (
+from baretether.mission.cuts import TetherCut
+from baretether.mission.deorbit import run_deorbit, run_natural
+from baretether.studies.compliance import (
     binomial_interval,
     compliance_cases,
     compliance_statistics,
     study_mission,
     verdict,
 )
-from baretether.mission.deorbit import run_deorbit, run_natural
 
 LOW_ORBIT = [
     "models.drag=true",
@@ -121,16 +121,16 @@ def test_cases_draw_cycles_and_cuts_per_sample() -> None:
     assert m.numerics.max_days >= 25 * 365.25 and notes
     five, three = compliance_cases(m, 5), compliance_cases(m, 3)
     assert [c.overrides for c in five[:3]] == [c.overrides for c in three]
-    assert [c.cuts for c in five[:3]] == [c.cuts for c in three]
+    assert [c.draws for c in five[:3]] == [c.draws for c in three]
     assert len({c.inputs["cycle_26_amplitude_sfu"] for c in five}) == 5
-    assert all(len(c.cuts) == 3 and 0.0 <= c.cuts[0][1] <= 1.0 for c in five)
-    from baretether.mission.batch import case_mission
+    assert all(len(c.draws["cuts"]) == 3 and 0.0 <= c.draws["cuts"][0][1] <= 1.0 for c in five)
+    from baretether.studies.engine import case_mission
 
     drawn = case_mission(m, five[0])
     assert drawn.models.solar_forecast == "cycles"
     assert sum(drawn.models.solar_cycle_lengths_years) > 100.0
     off = study_mission(low_orbit("uncertainty.solar_cycles=false", "uncertainty.cuts=false"))[0]
-    assert compliance_cases(off, 2)[1].overrides == () and compliance_cases(off, 2)[1].cuts == ()
+    assert compliance_cases(off, 2)[1].overrides == () and compliance_cases(off, 2)[1].draws == {}
 
 
 def test_statistics_of_rows() -> None:

@@ -1,5 +1,5 @@
-"""Scans and Monte Carlo (baretether.mission.batch): executors agree, resume loses nothing,
-the seed fixes the sample."""
+"""Scans and Monte Carlo (baretether.studies: the engine, scan, montecarlo): executors agree,
+resume loses nothing, the seed fixes the sample."""
 
 from __future__ import annotations
 
@@ -12,7 +12,9 @@ import pytest
 from baretether.config import mission_from_toml
 from baretether.examples import example_text
 from baretether.io import runs
-from baretether.mission import batch as sc
+from baretether.studies import engine as sc
+from baretether.studies import montecarlo as mc
+from baretether.studies import scan as grid
 
 BASE = ['numerics.integrator="circular"', "orbit.final_altitude_km=600.0"]
 TEXT = (
@@ -33,7 +35,7 @@ max = "2013-03-01T00:00:00Z"
 
 
 def _cases():
-    return sc.grid_cases([("tether.length_km", [2.5, 3.0]), ("tether.width_cm", [1.0, 1.5])])
+    return grid.grid_cases([("tether.length_km", [2.5, 3.0]), ("tether.width_cm", [1.0, 1.5])])
 
 
 BASE_MISSION = mission_from_toml(TEXT, overrides=BASE)
@@ -102,17 +104,17 @@ def test_interrupted_scan_resumes(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
 
 def test_montecarlo_seed(tmp_path: Path) -> None:
     mission = BASE_MISSION
-    a = sc.montecarlo_cases(mission, 5)
-    b = sc.montecarlo_cases(mission, 5)
+    a = mc.montecarlo_cases(mission, 5)
+    b = mc.montecarlo_cases(mission, 5)
     assert [c.overrides for c in a] == [c.overrides for c in b]
     other = mission_from_toml(TEXT.replace("seed = 7", "seed = 8"))
-    assert [c.overrides for c in sc.montecarlo_cases(other, 5)] != [c.overrides for c in a]
+    assert [c.overrides for c in mc.montecarlo_cases(other, 5)] != [c.overrides for c in a]
     for case in a:  # every sample is a valid mission
         m = sc.case_mission(mission, case)
         assert 15.0 <= m.tether.hc_potential_drop_V <= 30.0
         assert 0.5 <= m.models.debris_flux_scale <= 2.0
     rows = _run(a[:2], tmp_path)
-    stats = sc.statistics(rows, 1.0)
+    stats = mc.statistics(rows, 1.0)
     assert stats["cases"] == 2 and "probability_deorbit_within_1_years" in stats
     assert json.loads((tmp_path / "cases" / "case_0000.json").read_text())["case"] == 0
 
@@ -167,8 +169,8 @@ def test_each_case_draw_is_independent_of_the_sample_size() -> None:
     """Issue 18, defect 2: per-case streams, so the first cases of a 12-sample draw are those of
     a 4-sample draw (the old shared stream shifted them), and adding a key shifts nothing."""
     mission = mission_from_toml(TEXT)
-    small = sc.montecarlo_cases(mission, 4)
-    large = sc.montecarlo_cases(mission, 12)
+    small = mc.montecarlo_cases(mission, 4)
+    large = mc.montecarlo_cases(mission, 12)
     assert [c.inputs for c in small] == [c.inputs for c in large[:4]]
     assert len({tuple(c.inputs.values()) for c in large}) == 12  # distinct draws
 

@@ -5,7 +5,7 @@ that?
 A Monte Carlo over what is not known (physics-notes §10):
 
 - the mission's ``[uncertainty.vary]`` draws (the drag area, the mass, the start …), as
-  :func:`baretether.mission.batch.montecarlo_cases` draws them;
+  :func:`baretether.studies.montecarlo.montecarlo_cases` draws them;
 - the future solar cycles (``[uncertainty] solar_cycles``, default true here): each sample's
   cycles from the cycle in progress on, amplitude and length drawn from the record's spread
   (:func:`baretether.environment.solar_cycles.draw_cycles`), given to the run as
@@ -36,9 +36,16 @@ import numpy as np
 
 from baretether.config import Mission, with_overrides
 from baretether.constants import JULIAN_YEAR_DAYS, SECONDS_PER_DAY
-from baretether.mission.averaged import TetherCut
-from baretether.mission.batch import Case, CaseOutcome, case_mission, montecarlo_cases, stream
+from baretether.mission.cuts import TetherCut
 from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
+from baretether.studies.engine import Case, CaseOutcome, case_mission, stream
+from baretether.studies.montecarlo import (
+    CHECKED_SAMPLES,
+    check_samples,
+    drawn_keys,
+    montecarlo_cases,
+)
+from baretether.studies.study import Prepared, Study, StudyFacts, StudyTable, percent
 
 REQUIRED_PROBABILITY = 0.9
 """A rule is met with probability ≥ 0.9 (STELA's criterion, CNES)."""
@@ -119,7 +126,7 @@ def draws_cuts(mission: Mission) -> bool:
 
 def compliance_cases(mission: Mission, samples: int) -> list[Case]:
     """``samples`` cases: the ``[uncertainty.vary]`` draws and each sample's solar cycles of
-    :func:`~baretether.mission.batch.montecarlo_cases`, plus each sample's cuts, from its own
+    :func:`~baretether.studies.montecarlo.montecarlo_cases`, plus each sample's cuts, from its own
     stream of (seed, case, "cuts")."""
     cases = montecarlo_cases(mission, samples, cycles=draws_cycles(mission))
     if draws_cuts(mission):
@@ -130,7 +137,7 @@ def compliance_cases(mission: Mission, samples: int) -> list[Case]:
                 (round(float(rng.exponential()), 9), round(float(rng.uniform()), 9))
                 for _ in range(CUTS_DRAWN)
             )
-            cases[k] = replace(case, cuts=cuts)
+            cases[k] = replace(case, draws={"cuts": cuts})
     return cases
 
 
@@ -141,7 +148,7 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
     from baretether.mission.summary import collision_ledger
 
     m = case_mission(mission, case)
-    cuts = [TetherCut(hazard, position) for hazard, position in case.cuts]
+    cuts = [TetherCut(hazard, position) for hazard, position in case.draws.get("cuts", ())]
     tethered = run_deorbit(m, cuts=cuts)
     natural = run_natural(m)
     ledger = collision_ledger(m, tethered)
@@ -236,3 +243,94 @@ def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
     out["collision_limit"] = COLLISION_LIMIT
     out["natural"] = natural
     return out
+
+
+def prepare_compliance(mission: Mission, samples: int) -> Prepared:
+    """The study's base mission (:func:`study_mission`) and its ``samples`` cases."""
+    check_samples(samples)
+    m, notes = study_mission(mission)
+    cases = compliance_cases(m, samples)
+    return Prepared(m, cases, drawn_keys(m, cases), CHECKED_SAMPLES, notes)
+
+
+def summary_statistics(rows: list[dict[str, Any]], facts: StudyFacts) -> dict[str, Any]:
+    """:func:`compliance_statistics` and the study's notes."""
+    statistics = compliance_statistics(rows) if rows else {"samples": 0}
+    return {**statistics, "notes": list(facts.notes)}
+
+
+def _rule(side: dict[str, Any], years: str) -> str:
+    lo, hi = side[f"p_within_{years}_years_interval"]
+    p = side[f"p_within_{years}_years"]
+    return (
+        f"{percent(p, 1)} % ({percent(lo, 1)}–{percent(hi, 1)} %): {side[f'verdict_{years}_years']}"
+    )
+
+
+def _percentiles(side: dict[str, Any]) -> str:
+    q = side["reentry_years_percentiles"]
+    if q["p5"] is None:
+        return "none re-entered within the run"
+
+    def word(v: float | None) -> str:
+        return "later" if v is None else f"{v:.2f}"
+
+    return f"{word(q['p50'])} ({word(q['p5'])}–{word(q['p95'])}) years"
+
+
+def compliance_table(
+    summary: dict[str, Any], rows: list[dict[str, Any]], keys: list[str]
+) -> StudyTable:
+    """Each rule's probability, interval and verdict, tethered and natural; the re-entry
+    percentiles; the cuts; the collision ledger."""
+    s = summary
+    title = f"compliance study: {len(rows)} of {s.get('total_cases', len(rows))} cases"
+    columns = [("quantity", "left"), ("value", "right"), ("natural decay", "right")]
+    if not s.get("samples"):
+        return StudyTable(title, columns[:2], [], notes=list(s.get("notes", [])))
+    natural = s["natural"]
+    limit = s["collision_limit"]
+
+    def collisions(side: dict[str, Any], size: str) -> str:
+        word = "below" if side[f"expected_collisions_{size}_below_limit"] else "above"
+        return f"{side[f'expected_collisions_{size}']:.2e} ({word} {limit:g})"
+
+    cells = [
+        [f"re-entry within {y} years (90 % interval)", _rule(s, y), _rule(natural, y)]
+        for y in ("5", "25")
+    ]
+    cells += [
+        ["re-entry time, median (5–95 %)", _percentiles(s), _percentiles(natural)],
+        ["samples re-entered", f"{percent(s['fraction_reentered'], 1)} %",
+         f"{percent(natural['fraction_reentered'], 1)} %"],
+        ["samples whose tape was cut", f"{percent(s['fraction_cut'], 1)} %", ""],
+    ]  # fmt: skip
+    for size, label in (("1cm", "≥ 1 cm"), ("10cm", "≥ 10 cm")):
+        cells.append(
+            [f"expected collisions {label}", collisions(s, size), collisions(natural, size)]
+        )
+    cells.append(["samples", str(s["samples"]), ""])
+    return StudyTable(title, columns, cells, notes=list(s.get("notes", [])))
+
+
+def compliance_listing(summary: dict[str, Any]) -> str:
+    """The two verdicts."""
+    if not summary.get("samples"):
+        return ""
+    return f"5 y: {summary['verdict_5_years']}, 25 y: {summary['verdict_25_years']}"
+
+
+COMPLIANCE = Study(
+    prefix="cmp",
+    label="compliance study",
+    short_label="compliance",
+    unit="samples",
+    prepare=prepare_compliance,
+    row_keys=COMPLIANCE_ROW_KEYS,
+    statistics=summary_statistics,
+    table=compliance_table,
+    listing=compliance_listing,
+    figures=("reentry_cdf", "histograms"),
+    summary_in_show=False,
+    runner=run_compliance_case,
+)

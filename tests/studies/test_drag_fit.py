@@ -1,4 +1,4 @@
-"""The drag fit from an element-set history (mission.drag_fit, tle.read_element_history; issue 26
+"""The drag fit from an element-set history (studies.drag_fit, tle.read_element_history; issue 26
 item 4).
 
 Sources: the project's own DROMO propagation (osculating, drag and J2: a different integrator and
@@ -93,7 +93,7 @@ def test_fit_recovers_a_known_area_from_a_dromo_history() -> None:
     from baretether.environment.time import elements_to_state
     from baretether.mission.context import MissionContext
     from baretether.mission.deorbit import run_dromo
-    from baretether.mission.drag_fit import fit_drag
+    from baretether.studies.drag_fit import fit_drag
 
     m = mission_from_toml(example_text("betsma_manual"), overrides=[
         "models.drag=true", "models.j2=true", "orbit.apogee_altitude_km=380.0",

@@ -1,0 +1,90 @@
+"""The one Study type: everything the folders, the CLI, the plots and the web page need to know
+about a kind of batch, so none of them branches on the kind's name.
+
+A study prepares its cases from a mission and a request (a scan's ranges, a sample count), runs
+each with its runner through the one batch engine (:func:`baretether.studies.engine.run_cases`),
+and turns the finished rows into its summary (statistics), its table (for any shell to render)
+and its figures (named in :data:`baretether.io.plots.BATCH_FIGURES`). The registry is
+:mod:`baretether.studies.registry`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+from baretether.config import Mission
+from baretether.studies.engine import Case, CaseRunner, run_case
+
+
+class Prepared(NamedTuple):
+    """A study's cases, ready to run."""
+
+    mission: Mission
+    """The base mission (a study may change it: the compliance study's averaged model)."""
+    cases: list[Case]
+    keys: list[str]
+    """The table's input columns (the scanned or drawn keys)."""
+    checked: int
+    """How many of the first cases are validated before any runs."""
+    notes: list[str]
+    """What the study changed or left out, for its summary."""
+
+
+class StudyFacts(NamedTuple):
+    """What a study's statistics may use besides the rows."""
+
+    keys: Sequence[str]
+    deadline_years: float | None
+    notes: Sequence[str]
+
+
+@dataclass(frozen=True)
+class StudyTable:
+    """A study's table as plain text cells (the CLI renders it with rich, the web as HTML)."""
+
+    title: str
+    columns: list[tuple[str, str]]
+    """(header, justification: "left" or "right"); a header's unit on its second line."""
+    rows: list[list[str]]
+    caption: str | None = None
+    notes: list[str] = field(default_factory=list)
+    wide: bool = False
+    """A table of cases (many narrow columns), not one of quantities."""
+
+
+@dataclass(frozen=True)
+class Study:
+    """One kind of batch (module doc)."""
+
+    prefix: str
+    """Its folders' prefix (``scan_NNNN``) and its name in summaries (``kind``)."""
+    label: str
+    """What it is called in titles ("compliance study")."""
+    short_label: str
+    """Its name in the list of runs ("compliance")."""
+    unit: str
+    """What its cases are called ("cases", "samples")."""
+    prepare: Callable[[Mission, Any], Prepared]
+    """(base mission, request) → its cases; raises ValueError for a refused request."""
+    row_keys: tuple[str, ...]
+    """A finished case's numbers, after its inputs (cases.csv's columns)."""
+    statistics: Callable[[list[dict[str, Any]], StudyFacts], dict[str, Any]]
+    """The summary's own part, from the finished rows (none yet, too)."""
+    table: Callable[[dict[str, Any], list[dict[str, Any]], list[str]], StudyTable]
+    """(summary, rows, keys) → its table."""
+    listing: Callable[[dict[str, Any]], str]
+    """(summary) → its one-line result in the list of runs."""
+    figures: tuple[str, ...]
+    """Its figures (io.plots.BATCH_FIGURES names), the preferred one first."""
+    summary_in_show: bool = True
+    """``show`` prints the summary's numbers (with units) before the study's table (not for a
+    summary of nested sides: the compliance study's table is the whole of it)."""
+    runner: CaseRunner = run_case
+    """Runs one case (a top-level function: it travels to process pools and Dask workers)."""
+
+
+def percent(value: float, digits: int = 2) -> str:
+    """A fraction as a percentage's digits (0.0249 → "2.49")."""
+    return f"{100 * value:.{digits}f}"
