@@ -122,23 +122,24 @@ def force_evaluations() -> None:
     from baretether.environment.magnetic import igrf_point
     from baretether.mission import diagnostics as dg
     from baretether.mission import dromo as dr
+    from baretether.mission import dromo_state as ds
     from baretether.mission import perturbations as pt
     from baretether.mission.context import MissionContext
     from baretether.physics.current import tether_current_kernel
 
     mission = mission_from_toml(MANUAL.read_text(), overrides=TEMPEST)
     ctx = MissionContext.build(mission, window_days=40.0)
-    sigma, y, L_c, V_c = dr.state_to_dromo(*ctx.initial_state())
-    hist = np.zeros((20002, dr.N_HIST))
+    sigma, y, L_c, V_c = ds.state_to_dromo(*ctx.initial_state())
+    hist = np.zeros((20002, ds.N_HIST))
     stop = dr.StopRules(False, ctx.stop_radius_m, ctx.stop_rising, 1e30, ctx.window_end, 1.0, 1.0)
     control = dr.StepControl(0.0, 20000, 1, True)
     units = dr.DromoUnits(L_c, V_c, ctx.t0)
     n = dr.propagate(
-        sigma, y, 0.1, 0, control, units, ctx.params, ctx.env, stop, hist, dr.new_watch()
+        sigma, y, 0.1, 0, control, units, ctx.params, ctx.env, stop, hist, ds.new_watch()
     )[4]
-    ts = np.ascontiguousarray(hist[:n, dr.HIST_T])
-    rs = np.ascontiguousarray(hist[:n, dr.HIST_R : dr.HIST_R + 3])
-    vs = np.ascontiguousarray(hist[:n, dr.HIST_V : dr.HIST_V + 3])
+    ts = np.ascontiguousarray(hist[:n, ds.HIST_T])
+    rs = np.ascontiguousarray(hist[:n, ds.HIST_R : ds.HIST_R + 3])
+    vs = np.ascontiguousarray(hist[:n, ds.HIST_V : ds.HIST_V + 3])
     acc, diag = np.empty((n, 3)), np.empty((n, dg.N_DIAG))
     pt.evaluate_batch(ts, rs, vs, ctx.params, ctx.env, acc, diag)
     em, ne = diag[:, dg.DIAG.E_m_V_m].copy(), diag[:, dg.DIAG.n_e_m3].copy()

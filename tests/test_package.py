@@ -304,3 +304,23 @@ def test_the_year_is_written_once() -> None:
             if t.type == tokenize.NUMBER and t.string.replace("_", "") == "365.25"
         ]
     assert written == []
+
+
+def test_the_structure_keeps_its_sizes() -> None:
+    """Issue 41's done-when: no function of the web shell over 80 lines (its routes are grouped,
+    its jobs and guards have modules of their own), and DROMO's module at most 500 lines (its
+    variables and the rod's kernels in their own modules)."""
+    import ast
+
+    import baretether
+
+    root = Path(baretether.__file__).parent
+    long = []
+    for path in sorted((root / "web").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                size = node.end_lineno - node.lineno + 1
+                if size > 80:
+                    long.append((path.name, node.name, size))
+    assert long == []
+    assert len((root / "mission" / "dromo.py").read_text().splitlines()) <= 500

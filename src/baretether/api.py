@@ -370,7 +370,7 @@ class DesignRun:
     def chosen_tape(self) -> list[str]:
         """The optimum as ``--set`` overrides (length, width, thickness, and the design grids'
         fields at the optimum), for :func:`deorbit`."""
-        from baretether.design.optimize import INTEGER_FIELDS
+        from baretether.design.grids import INTEGER_FIELDS
 
         o = self.result.optimum
         fields = o.get("design_fields", {})
@@ -392,15 +392,16 @@ def optimize(
     workers: int = 1,
     executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
-    folder: str | Path | None = None,
+    folder: str | Path | Callable[[], Path] | None = None,
     command: str = "optimize (Python API)",
     stages: Stages | None = None,
 ) -> DesignRun:
     """Find the tape minimizing Π = N_c · m_c/M_s on the mission's grid (``risk``: the target cut
     probability, default the mission's), for every combination of the ``grids`` over circuit
     and tether fields (``"circuit.resistance_ohm=50:450:100"``, the scans' form;
-    :data:`baretether.design.optimize.DESIGN_FIELDS`). ``folder``: write designs.csv,
-    pareto.csv, optimum.json and the design figures there. Raises ValueError for a refused
+    :data:`baretether.design.grids.DESIGN_FIELDS`). ``folder``: write designs.csv,
+    pareto.csv, optimum.json and the design figures there (a function: called for the folder once
+    the inputs are checked, so a refused input leaves none). Raises ValueError for a refused
     grid and when no design can be made (after writing what was computed). ``stages`` receives
     the name of each one-off step (:data:`Stages`).
 
@@ -413,7 +414,7 @@ def optimize(
     folder's ``averaged/``. ``progress`` is called with (finished, total) combinations of the
     design grids, then (finished, total) of those deorbits; ``stages`` names each of the two
     phases as it begins (:data:`DESIGN_PHASES`)."""
-    from baretether.design.optimize import design_grid
+    from baretether.design.grids import design_grid
     from baretether.design.optimize import optimize as run_optimize
     from baretether.io.runs import start_run_folder, write_design_results
 
@@ -427,7 +428,7 @@ def optimize(
     parsed = [design_grid(g, m) for g in grids]  # refused before a folder is made
     if time_model not in TIME_MODELS:  # refused before a folder is made, too
         raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
-    out = Path(folder) if folder is not None else None
+    out = None if folder is None else folder() if callable(folder) else Path(folder)
     if out is not None:
         start_run_folder(out, m, command)
     with announced(stages):
@@ -459,50 +460,25 @@ def _averaged_times(
     progress: Callable[[int, int], None] | None,
     stages: Stages | None,
 ) -> None:
-    """The averaged model's deorbit of the Π optimum's design (case 0) and of the Pareto front's
-    designs (or ``every`` design), through the one batch path; their times and cut
-    probabilities added to the table (NaN elsewhere) and the optimum."""
+    """The averaged model's deorbit of the Π optimum's design and of the Pareto front's designs
+    (or ``every`` design: :mod:`baretether.design.flown`), through the one batch path."""
     import tempfile
 
-    import numpy as np
-
-    from baretether.design.optimize import INTEGER_FIELDS
-    from baretether.studies.engine import Case
+    from baretether.design.flown import flown_designs, record_flown
     from baretether.studies.scan import SCAN
-    from baretether.studies.study import Prepared
 
-    t, o = result.table, result.optimum
-    fields = ["tether.length_km", "tether.width_cm", "tether.thickness_um", *o.get(
-        "design_fields", {})]  # fmt: skip
-    columns = {"tether.length_km": "length_km", "tether.width_cm": "width_cm",
-               "tether.thickness_um": "thickness_um"}  # fmt: skip
-    picked = np.flatnonzero(np.ones(t["Pi"].size, bool) if every else t["pareto"])
-    designs = [{f: o[columns[f]] if f in columns else o["design_fields"][f] for f in fields}]
-    designs += [{f: float(t[columns.get(f, f)][k]) for f in fields} for k in picked]
-    cases = [
-        Case(i, tuple(f"{f}={int(v) if f in INTEGER_FIELDS else v!r}" for f, v in d.items()), d)
-        for i, d in enumerate(designs)
-    ]
-    averaged = with_overrides(mission, ['numerics.integrator="averaged"'])
+    prepared, picked = flown_designs(mission, result, every)
     if stages is not None:
-        stages(f"{DESIGN_PHASES[1]}: {len(cases)} designs")
+        stages(f"{DESIGN_PHASES[1]}: {len(prepared.cases)} designs")
     with tempfile.TemporaryDirectory() as scratch:
         out = folder / "averaged" if folder is not None else Path(scratch) / "averaged"
         run = _batch(
-            SCAN, Prepared(averaged, cases, fields, len(cases), []), out=out, workers=workers,
-            executor=executor, progress=progress,
+            SCAN, prepared, out=out, workers=workers, executor=executor, progress=progress,
             command="optimize: the averaged model's deorbits",
         )  # fmt: skip
     if run.interrupted:
         raise KeyboardInterrupt
-    rows = {r["case"]: r for r in run.rows}
-    for key in ("deorbit_time_days", "cut_probability"):
-        column = np.full(t["Pi"].size, np.nan)
-        for i, k in enumerate(picked, start=1):
-            column[k] = rows[i][key] if i in rows else np.nan
-        t[f"averaged_{key}"] = column
-        o[f"averaged_{key}"] = rows[0][key] if 0 in rows else float("nan")
-    o["time_model"] = "averaged-all" if every else "averaged"
+    record_flown(result, run.rows, picked, every)
 
 
 # ------------------------------------------------------------------------------------------------

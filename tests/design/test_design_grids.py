@@ -21,7 +21,9 @@ from typer.testing import CliRunner
 from baretether.cli import app
 from baretether.config import mission_from_toml
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2
-from baretether.design.optimize import design_grid, optimize, pareto_front
+from baretether.design.grids import design_grid
+from baretether.design.optimize import optimize
+from baretether.design.pareto import pareto_front
 from baretether.examples import example_text
 
 SMALL = [

@@ -181,7 +181,7 @@ def test_altitude_nodes_and_simpson_rule() -> None:
     """The nodes run from H_f to H₀ in an even number of equal steps no longer than the step,
     and the rule is Simpson's: exact for a cubic (its error term is ∝ y⁗), fourth order for a
     smooth integrand (halving the step divides the error of ∫ e^{H/100 km} dH by ~16)."""
-    from baretether.design.optimize import altitude_integral, altitude_nodes
+    from baretether.design.profiles import altitude_integral, altitude_nodes
 
     H = altitude_nodes(350e3, 800e3, 25e3)
     assert H[0] == 350e3 and H[-1] == 800e3 and (H.size - 1) % 2 == 0
@@ -202,7 +202,7 @@ def test_the_altitude_quadrature_is_converged(monkeypatch) -> None:
     """The design integrals at the default nodes (≤ 25 km) equal those on 2.5 km nodes to 2e-5
     (t_d, N_c: measured 2e-6 on the manual's example), with a resistor (every width its own
     tape) and without; the 10-km trapezoid rule it replaced was off by 3e-4 and 5e-4."""
-    import baretether.design.optimize as design
+    import baretether.design.profiles as design
     from baretether.config import with_overrides
     from baretether.mission.context import MissionContext
 

@@ -20,6 +20,7 @@ from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.time import elements_of_states, elements_to_state
 from baretether.mission import diagnostics as dg
 from baretether.mission import dromo as dr
+from baretether.mission import dromo_state as ds
 from baretether.mission import perturbations as pt
 from baretether.mission.context import MissionContext
 
@@ -56,10 +57,10 @@ def ctx() -> MissionContext:
 def _run(ctx, r0, v0, sigma_span, *, step=0.1, lorentz=False, j2=False, save_every=1):
     """Fixed-step RK4 over exactly ``sigma_span`` of σ; rows saved every ``save_every`` steps."""
     p = ctx.params._replace(lorentz=lorentz, j2=j2)
-    sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
+    sigma, y, L_c, V_c = ds.state_to_dromo(r0, v0)
     n_steps = math.ceil(sigma_span / step - 1e-9)
     step = sigma_span / n_steps  # land exactly on the end of the span
-    hist = np.zeros((n_steps // save_every + 2, dr.N_HIST))
+    hist = np.zeros((n_steps // save_every + 2, ds.N_HIST))
     sigma, _, _, _, n = dr.propagate(
         sigma,
         y,
@@ -71,15 +72,15 @@ def _run(ctx, r0, v0, sigma_span, *, step=0.1, lorentz=False, j2=False, save_eve
         ctx.env,
         NO_STOP,
         hist,
-        dr.new_watch(),
+        ds.new_watch(),
     )
     return hist[:n], sigma, y, L_c, V_c
 
 
 def _run_adaptive(ctx, r0, v0, duration_s, tol):
     p = ctx.params._replace(lorentz=False, j2=False)
-    sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
-    hist = np.zeros((200_000, dr.N_HIST))
+    sigma, y, L_c, V_c = ds.state_to_dromo(r0, v0)
+    hist = np.zeros((200_000, ds.N_HIST))
     sigma, _, status, _, n = dr.propagate(
         sigma,
         y,
@@ -91,9 +92,9 @@ def _run_adaptive(ctx, r0, v0, duration_s, tol):
         ctx.env,
         NO_STOP._replace(t_stop=ctx.t0 + duration_s),
         hist,
-        dr.new_watch(),
+        ds.new_watch(),
     )
-    assert status == dr.STATUS_TIME
+    assert status == ds.STATUS_TIME
     return hist[:n], sigma, y, L_c, V_c
 
 
@@ -133,7 +134,7 @@ def test_kepler_adaptive(ctx: MissionContext) -> None:
     for _ in range(50):
         E = E - (E - e * math.sin(E) - M) / (1 - e * math.cos(E))
     nu = 2 * math.atan2(math.sqrt(1 + e) * math.sin(E / 2), math.sqrt(1 - e) * math.cos(E / 2))
-    r_end, v_end = dr.dromo_to_state(sigma, y, L_c, V_c)
+    r_end, v_end = ds.dromo_to_state(sigma, y, L_c, V_c)
     nu_end = state_to_elements(r_end, v_end)[5]
     assert math.remainder(nu_end - nu, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
 
@@ -155,8 +156,8 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
         return np.concatenate([v, -MU_EARTH_M3_S2 * r / np.linalg.norm(r) ** 3 + a])
 
     day = 86400.0
-    sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
-    hist = np.zeros((4, dr.N_HIST))
+    sigma, y, L_c, V_c = ds.state_to_dromo(r0, v0)
+    hist = np.zeros((4, ds.N_HIST))
     h = 0.05
     # integrate until just before one day, then finish with steps sized to land on it
     for _ in range(10):
@@ -171,12 +172,12 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
             ctx.env,
             NO_STOP._replace(t_stop=ctx.t0 + day),
             hist,
-            dr.new_watch(),
+            ds.new_watch(),
         )
-        if status == dr.STATUS_TIME:
+        if status == ds.STATUS_TIME:
             break
     t_end = y[0] * L_c / V_c
-    r_dromo, _ = dr.dromo_to_state(sigma, y, L_c, V_c)
+    r_dromo, _ = ds.dromo_to_state(sigma, y, L_c, V_c)
     ref = solve_ivp(
         cowell, (0.0, t_end), np.concatenate([r0, v0]), method="DOP853", rtol=1e-13, atol=1e-9
     )
@@ -213,8 +214,8 @@ def test_energy_decay_with_lorentz_only(ctx: MissionContext) -> None:
     hist, *_ = _run(ctx, r0, v0, 6 * math.pi, step=0.01, lorentz=True)
     r, v = hist[:, 2:5], hist[:, 5:8]
     eps = 0.5 * np.sum(v * v, axis=1) - MU_EARTH_M3_S2 / np.linalg.norm(r, axis=1)
-    b = hist[:, dr.HIST_DIAG + dg.DIAG.B_x_nT : dr.HIST_DIAG + dg.DIAG.B_z_nT + 1] * 1e-9
-    current = hist[:, dr.HIST_DIAG + dg.DIAG.I_av_A]
+    b = hist[:, ds.HIST_DIAG + dg.DIAG.B_x_nT : ds.HIST_DIAG + dg.DIAG.B_z_nT + 1] * 1e-9
+    current = hist[:, ds.HIST_DIAG + dg.DIAG.I_av_A]
     m = ctx.mission
     u_t = r / np.linalg.norm(r, axis=1)[:, None]
     power = (
@@ -227,7 +228,7 @@ def test_energy_decay_with_lorentz_only(ctx: MissionContext) -> None:
     integrated = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t))])
     assert eps - eps[0] == pytest.approx(integrated, rel=1e-4, abs=1e-6 * abs(eps[0]) * 1e-3)
     assert eps[-1] < eps[0]
-    E_m = hist[:, dr.HIST_DIAG + dg.DIAG.E_m_V_m]
+    E_m = hist[:, ds.HIST_DIAG + dg.DIAG.E_m_V_m]
     manual = -np.abs(current) * E_m * np.sign(current) * m.tether.length_m / m.satellite.mass_kg
     ratio = np.trapezoid(manual, t) / np.trapezoid(power, t)
     assert 0.85 < ratio < 1.15

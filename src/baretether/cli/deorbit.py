@@ -250,23 +250,9 @@ def optimize(
     circuit and tether design variables too (--grid); the Pareto front in deorbit time, cut
     probability and system mass."""
     from baretether import api
+    from baretether.cli.batch import batch_executor
 
     mission = read_mission(mission_file, set_)
-    problem = mission.optimization_grid_problem()
-    if problem:
-        fail(f"{mission_file}: {problem}")
-    from baretether.api import TIME_MODELS
-    from baretether.cli.batch import batch_executor
-    from baretether.design.optimize import design_grid
-
-    if time_model not in TIME_MODELS:
-        fail(f"--time-model {time_model}: one of {', '.join(TIME_MODELS)}")
-    for spec in grid or []:  # refused before a folder is made
-        try:
-            design_grid(spec, mission)
-        except ValueError as exc:
-            fail(f"--grid {exc}")
-    folder = output_folder(out, force, project, "opt")
     executor, close = (None, lambda: None)
     if time_model != "first-day":
         executor, close = batch_executor(workers, scheduler, dask_local)
@@ -281,7 +267,8 @@ def optimize(
                 executor=executor,
                 progress=progress,
                 stages=stages,
-                folder=folder,
+                # made once the API has checked the inputs: a refused grid leaves no folder
+                folder=lambda: output_folder(out, force, project, "opt"),
                 command=f"optimize {mission_file} {' '.join(set_ or [])}".rstrip(),
             )
         except ValueError as exc:
@@ -320,7 +307,7 @@ def optimize(
     pareto = int(design.result.table["pareto"].sum())
     table.add_row("Pareto front", f"{pareto} of {design.result.table['pareto'].size} designs")
     console.print(table)
-    err.print(f"run folder: {folder}")
+    err.print(f"run folder: {design.folder}")
     if then_deorbit:
         err.print(
             "note: the optimization's deorbit time is its module's estimate (BETsMA's: daily-mean "

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 from matplotlib.figure import Figure
 
 from baretether._fs import write_bytes_atomic
-from baretether.physics.masses import MASS_BARS, MassBudget
+from baretether.physics.masses import MASS_BARS
 
 if TYPE_CHECKING:
     from baretether.studies.study import Study
@@ -37,30 +37,6 @@ def _subplots(*grid: int, figsize: tuple[float, float], **options: Any):
     Figure (module doc)."""
     fig = Figure(figsize=figsize, layout="constrained")
     return fig, fig.subplots(*grid, **options)
-
-
-def plot_mass_budget(budget: MassBudget, stem: Path) -> list[Path]:
-    """Bar chart of the subsystem masses, kg on top of each bar (manual Figs. 4 and 17)."""
-    masses = budget.as_dict()
-    items = [(label.replace(" ", "\n"), masses[key]) for key, label in MASS_BARS]
-    fig, ax = _subplots(figsize=(7.5, 4.2))
-    labels, values = zip(*items, strict=True)
-    bars = ax.bar(labels, values, color=["C0", "C1", "C2", "C3", "C4", "0.4"])
-    for bar, value in zip(bars, values, strict=True):
-        ax.annotate(
-            f"{value:.2f}",
-            (bar.get_x() + bar.get_width() / 2, bar.get_height()),
-            ha="center",
-            va="bottom",
-            fontsize=9,
-        )
-    ax.set_ylabel("mass [kg]")
-    ax.set_title(
-        f"Tether system mass: {budget.total:.2f} kg = {100 * budget.fraction:.2f} % "
-        f"of the {budget.satellite:g} kg satellite"
-    )
-    ax.grid(True, axis="y", alpha=0.3)
-    return _save(fig, stem)
 
 
 def plot_design(result, stem_dir: Path) -> list[Path]:

@@ -19,6 +19,7 @@ from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import sunlit_many
 from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
+from baretether.mission import dromo_state as ds
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.diagnostics import N_DIAG, NAMES
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
@@ -89,7 +90,7 @@ def run_dromo(
     m = mission
     ctx = context or MissionContext.build(m, window_days=_first_window_days(m))
     r0, v0 = ctx.initial_state()
-    sigma, y, L_c, V_c = dr.state_to_dromo(r0, v0)
+    sigma, y, L_c, V_c = ds.state_to_dromo(r0, v0)
     rigid = ctx.params.attitude.rigid
     if rigid:
         a = m.attitude
@@ -98,9 +99,9 @@ def run_dromo(
             math.radians(a.initial_inplane_deg), math.radians(a.initial_outofplane_deg),
             a.initial_inplane_rate, a.initial_outofplane_rate,
         )  # fmt: skip
-        y[dr.Y_U : dr.Y_U + 3] = u0
-        y[dr.Y_W : dr.Y_W + 3] = w0 * (L_c / V_c)  # in units of ω_c
-    watch = dr.new_watch()
+        y[ds.Y_U : ds.Y_U + 3] = u0
+        y[ds.Y_W : ds.Y_W + 3] = w0 * (L_c / V_c)  # in units of ω_c
+    watch = ds.new_watch()
     units = dr.DromoUnits(L_c, V_c, ctx.t0)
     tolerance = m.numerics.tolerance or 0.0
     h = m.numerics.step if tolerance == 0.0 else 0.05
@@ -108,7 +109,7 @@ def run_dromo(
     stop_on_perigee = m.orbit.e > 0.0
     rows: list[np.ndarray] = [_initial_row(ctx, sigma, y, L_c, V_c)]
     meter = ProgressMeter(ctx, progress, dr.watched_radius(sigma, y, L_c, stop_on_perigee))
-    steps, status = 0, dr.STATUS_CHUNK
+    steps, status = 0, ds.STATUS_CHUNK
     incl_ref = ctx.cut_inclination_rad
     notes: list[str] = []
     save_every = m.numerics.save_every
@@ -120,7 +121,7 @@ def run_dromo(
                 kept = sum(len(r) for r in rows)
                 save_every *= 2
                 notes.append(f"history thinned to one row every {save_every} steps")
-            hist = np.zeros((CHUNK_STEPS // save_every + 2, dr.N_HIST))
+            hist = np.zeros((CHUNK_STEPS // save_every + 2, ds.N_HIST))
             stop = dr.StopRules(
                 on_perigee=stop_on_perigee,
                 radius_m=ctx.stop_radius_m,
@@ -138,20 +139,20 @@ def run_dromo(
             kept += n
             t_now = ctx.t0 + y[0] * L_c / V_c
             meter(t_now, dr.watched_radius(sigma, y, L_c, stop_on_perigee))
-            if status in (dr.STATUS_FINAL_ALTITUDE, dr.STATUS_TIME, dr.STATUS_TARGET_ALTITUDE):
+            if status in (ds.STATUS_FINAL_ALTITUDE, ds.STATUS_TIME, ds.STATUS_TARGET_ALTITUDE):
                 break
-            if status == dr.STATUS_WINDOW:
+            if status == ds.STATUS_WINDOW:
                 ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
-            elif status == dr.STATUS_INCLINATION:
-                incl_ref = math.acos(min(1.0, max(-1.0, dr.frame(y[4:8])[2, 2])))
+            elif status == ds.STATUS_INCLINATION:
+                incl_ref = math.acos(min(1.0, max(-1.0, ds.frame(y[4:8])[2, 2])))
                 ctx.update_inclination(incl_ref, t_now)
                 notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
     except KeyboardInterrupt:
         status = -1
     label = {
-        dr.STATUS_FINAL_ALTITUDE: "final-altitude",
-        dr.STATUS_TIME: "time-limit",
-        dr.STATUS_TARGET_ALTITUDE: "target-altitude",
+        ds.STATUS_FINAL_ALTITUDE: "final-altitude",
+        ds.STATUS_TIME: "time-limit",
+        ds.STATUS_TARGET_ALTITUDE: "target-altitude",
     }.get(status, "interrupted")
     columns = _dromo_columns(np.vstack(rows), ctx)
     result = finished_result(ctx, columns, label, "dromo", notes)
@@ -172,14 +173,14 @@ def _attitude_watch(
     watch: np.ndarray, ctx: MissionContext, columns: dict[str, np.ndarray]
 ) -> dict[str, object]:
     """The rigid tether's record of every step (the kernel's watch), for the summary."""
-    tumble = float(watch[dr.WATCH_TUMBLE_T])
+    tumble = float(watch[ds.WATCH_TUMBLE_T])
     span = float(columns["time_s"][-1])
     return {
-        "max_inplane_deg": math.degrees(float(watch[dr.WATCH_MAX_INPLANE])),
-        "max_outofplane_deg": math.degrees(float(watch[dr.WATCH_MAX_OUTOFPLANE])),
+        "max_inplane_deg": math.degrees(float(watch[ds.WATCH_MAX_INPLANE])),
+        "max_outofplane_deg": math.degrees(float(watch[ds.WATCH_MAX_OUTOFPLANE])),
         "tumbled": not math.isnan(tumble),
         "tumble_time_days": None if math.isnan(tumble) else (tumble - ctx.t0) / SECONDS_PER_DAY,
-        "contactor_closed_fraction": float(watch[dr.WATCH_CLOSED_S]) / span if span > 0 else 1.0,
+        "contactor_closed_fraction": float(watch[ds.WATCH_CLOSED_S]) / span if span > 0 else 1.0,
     }
 
 
@@ -188,7 +189,7 @@ def _libration_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.nd
     libration energy (physics.attitude) and the contactor's state."""
     state = [
         np.ascontiguousarray(hist[:, k : k + 3])
-        for k in (dr.HIST_R, dr.HIST_V, dr.HIST_U, dr.HIST_W)
+        for k in (ds.HIST_R, ds.HIST_V, ds.HIST_U, ds.HIST_W)
     ]
     sign = 1.0 if ctx.params.upward else -1.0
     theta, phi, energy = libration_many(*state, ctx.params.attitude.inertia_kg_m2, sign)
@@ -196,7 +197,7 @@ def _libration_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.nd
         "inplane_angle_deg": np.degrees(theta),
         "outofplane_angle_deg": np.degrees(phi),
         "libration_energy_J": energy,
-        "contactor_closed": hist[:, dr.HIST_CONTACTOR],
+        "contactor_closed": hist[:, ds.HIST_CONTACTOR],
     }
 
 
@@ -219,26 +220,26 @@ def _initial_row(
     ctx: MissionContext, sigma: float, y: np.ndarray, L_c: float, V_c: float
 ) -> np.ndarray:
     """The history row at t₀ (the kernel saves only after steps)."""
-    row = np.zeros((1, dr.N_HIST))
-    r, v = dr.dromo_to_state(sigma, y, L_c, V_c)
+    row = np.zeros((1, ds.N_HIST))
+    r, v = ds.dromo_to_state(sigma, y, L_c, V_c)
     diag = np.zeros(N_DIAG)
     dr.rhs(sigma, y, L_c, V_c, ctx.t0, ctx.params, synthesis_workspace(), ctx.env, diag, True)
-    row[0, dr.HIST_T] = ctx.t0
-    row[0, dr.HIST_SIGMA] = sigma
-    row[0, dr.HIST_R : dr.HIST_R + 3] = r
-    row[0, dr.HIST_V : dr.HIST_V + 3] = v
-    row[0, dr.HIST_U : dr.HIST_U + 3] = y[dr.Y_U : dr.Y_U + 3]
-    row[0, dr.HIST_W : dr.HIST_W + 3] = y[dr.Y_W : dr.Y_W + 3] * (V_c / L_c)
-    row[0, dr.HIST_CONTACTOR] = y[dr.Y_CONTACTOR]
-    row[0, dr.HIST_DIAG :] = diag
+    row[0, ds.HIST_T] = ctx.t0
+    row[0, ds.HIST_SIGMA] = sigma
+    row[0, ds.HIST_R : ds.HIST_R + 3] = r
+    row[0, ds.HIST_V : ds.HIST_V + 3] = v
+    row[0, ds.HIST_U : ds.HIST_U + 3] = y[ds.Y_U : ds.Y_U + 3]
+    row[0, ds.HIST_W : ds.HIST_W + 3] = y[ds.Y_W : ds.Y_W + 3] * (V_c / L_c)
+    row[0, ds.HIST_CONTACTOR] = y[ds.Y_CONTACTOR]
+    row[0, ds.HIST_DIAG :] = diag
     return row
 
 
 def _dromo_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
     """Named history columns from the kernel's rows (elements computed here, in Python)."""
-    t = hist[:, dr.HIST_T]
-    r = hist[:, dr.HIST_R : dr.HIST_R + 3]
-    v = hist[:, dr.HIST_V : dr.HIST_V + 3]
+    t = hist[:, ds.HIST_T]
+    r = hist[:, ds.HIST_R : ds.HIST_R + 3]
+    v = hist[:, ds.HIST_V : ds.HIST_V + 3]
     elements = elements_of_states(np.ascontiguousarray(r), np.ascontiguousarray(v))
     radius = np.linalg.norm(r, axis=1)
     radial_speed = np.einsum("ij,ij->i", r, v) / radius
@@ -252,12 +253,12 @@ def _dromo_columns(hist: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarra
         "arg_perigee_deg": np.degrees(elements[:, 4]),
         "true_anomaly_deg": np.degrees(elements[:, 5]),
         "perigee_altitude_km": (elements[:, 0] * (1 - elements[:, 1]) - EARTH_RADIUS_M) / 1e3,
-        "cut_probability": hist[:, dr.HIST_NC],
-        "time_step_s": hist[:, dr.HIST_STEP],
+        "cut_probability": hist[:, ds.HIST_NC],
+        "time_step_s": hist[:, ds.HIST_STEP],
         "radial_speed_m_s": radial_speed,
     }
     for k, name in enumerate(NAMES):
-        cols[name] = hist[:, dr.HIST_DIAG + k]
+        cols[name] = hist[:, ds.HIST_DIAG + k]
     cols["altitude_km"] = (radius - EARTH_RADIUS_M) / 1e3
     if ctx.params.attitude.rigid:
         cols.update(_libration_columns(hist, ctx))

@@ -41,134 +41,43 @@ from baretether.constants import MU_EARTH_M3_S2, SECONDS_PER_YEAR
 from baretether.environment.magnetic import synthesis_workspace
 from baretether.jit import njit
 from baretether.mission.diagnostics import DIAG, N_DIAG
+from baretether.mission.dromo_state import (
+    HIST_CONTACTOR,
+    HIST_DIAG,
+    HIST_NC,
+    HIST_R,
+    HIST_SIGMA,
+    HIST_STEP,
+    HIST_T,
+    HIST_U,
+    HIST_V,
+    HIST_W,
+    N_STATE,
+    STATUS_CHUNK,
+    STATUS_FINAL_ALTITUDE,
+    STATUS_INCLINATION,
+    STATUS_TARGET_ALTITUDE,
+    STATUS_TIME,
+    STATUS_WINDOW,
+    Y_CONTACTOR,
+    Y_NC,
+    Y_U,
+    Y_W,
+    dromo_to_state,
+    frame_columns,
+)
 from baretether.mission.perturbations import (
     ForceParameters,
     KernelEnvironment,
     evaluate_along,
 )
-from baretether.numerics import rk, roots
-from baretether.physics.attitude import (
-    angular_acceleration,
-    libration_angles,
-    libration_energy,
-    orbit_frame,
+from baretether.mission.rod_kernels import (
+    attitude_rates,
+    attitude_substeps,
+    sample_torque,
+    watch_attitude,
 )
-
-N_STATE = 16
-Y_NC, Y_U, Y_W, Y_CONTACTOR = 8, 9, 12, 15
-"""Positions in y: the cut probability, the rod's axis u and angular velocity ω, the contactor."""
-HIST_T, HIST_SIGMA, HIST_R, HIST_V, HIST_NC, HIST_STEP = 0, 1, 2, 5, 8, 9
-HIST_U, HIST_W, HIST_CONTACTOR, HIST_DIAG = 10, 13, 16, 17
-N_HIST = HIST_DIAG + N_DIAG
-WATCH_MAX_INPLANE, WATCH_MAX_OUTOFPLANE, WATCH_TUMBLE_T, WATCH_CLOSED_S = range(4)
-WATCH_LEVER, WATCH_HIGH = 4, 5
-"""The attitude watch of :func:`propagate` (largest |θ|, |φ| [rad], the first time [s since
-J2000] the tether passed the horizontal (NaN: never), the time with the contactor closed [s];
-for the switch control the last lever M_I/I_av [m] and whether the energy is high (1/0))."""
-N_WATCH = 6
-
-
-def new_watch() -> np.ndarray:
-    """An attitude watch before the first step (nothing seen, never tumbled)."""
-    watch = np.zeros(N_WATCH)
-    watch[WATCH_TUMBLE_T] = math.nan
-    return watch
-
-
-(
-    STATUS_CHUNK,
-    STATUS_FINAL_ALTITUDE,
-    STATUS_TIME,
-    STATUS_INCLINATION,
-    STATUS_WINDOW,
-    STATUS_TARGET_ALTITUDE,
-) = range(6)
-
-
-@njit(cache=True)
-def frame_columns(e1: float, e2: float, e3: float, e4: float):
-    """u₁, u₂, k of the ideal frame from the quaternion η = (e1, e2, e3, e4) (scalar e4), as nine
-    scalars (x, y, z of each column in turn): the allocation-free form of :func:`frame`."""
-    return (
-        1.0 - 2.0 * (e2 * e2 + e3 * e3),
-        2.0 * (e1 * e2 + e3 * e4),
-        2.0 * (e1 * e3 - e2 * e4),
-        2.0 * (e1 * e2 - e3 * e4),
-        1.0 - 2.0 * (e1 * e1 + e3 * e3),
-        2.0 * (e2 * e3 + e1 * e4),
-        2.0 * (e1 * e3 + e2 * e4),
-        2.0 * (e2 * e3 - e1 * e4),
-        1.0 - 2.0 * (e1 * e1 + e2 * e2),
-    )
-
-
-@njit(cache=True)
-def frame(eta: np.ndarray) -> np.ndarray:
-    """Columns u₁, u₂, k of the ideal frame from the quaternion η (scalar η₄)."""
-    c = frame_columns(eta[0], eta[1], eta[2], eta[3])
-    R = np.empty((3, 3))
-    for j in range(3):
-        for i in range(3):
-            R[i, j] = c[3 * j + i]
-    return R
-
-
-def quaternion_of(R: np.ndarray) -> np.ndarray:
-    """Unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
-    tr = np.trace(R)
-    if tr > 0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        q = [0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s]
-    elif R[1, 1] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
-        q = [(R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s]
-    else:
-        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
-        q = [(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s]
-    quaternion = np.array(q)
-    return quaternion / np.linalg.norm(quaternion)
-
-
-def state_to_dromo(r: np.ndarray, v: np.ndarray) -> tuple[float, np.ndarray, float, float]:
-    """(σ₀, y₀, L_c, V_c) from a GEI state [m, m/s] (physics-notes §4); τ₀ = 0, N_c = 0."""
-    L_c = float(np.linalg.norm(r))
-    V_c = math.sqrt(MU_EARTH_M3_S2 / L_c)
-    rr, vv = np.asarray(r) / L_c, np.asarray(v) / V_c
-    h = np.cross(rr, vv)
-    k = h / np.linalg.norm(h)
-    r_hat = rr / np.linalg.norm(rr)
-    e = np.cross(vv, h) - r_hat
-    ecc = float(np.linalg.norm(e))
-    u1 = e / ecc if ecc > 1e-12 else r_hat
-    if ecc <= 1e-12:
-        ecc = 0.0
-    u2 = np.cross(k, u1)
-    sigma0 = math.atan2(float(np.dot(r_hat, u2)), float(np.dot(r_hat, u1)))
-    y = np.zeros(N_STATE)
-    y[1], y[2], y[3] = ecc, 0.0, 1.0 / float(np.linalg.norm(h))
-    y[4:8] = quaternion_of(np.column_stack([u1, u2, k]))
-    y[Y_U : Y_U + 3] = r_hat  # the rod on the vertical, at rest (run_dromo sets the attitude)
-    y[Y_CONTACTOR] = 1.0
-    return sigma0, y, L_c, V_c
-
-
-@njit(cache=True)
-def dromo_to_state(
-    sigma: float, y: np.ndarray, L_c: float, V_c: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """GEI (r [m], v [m/s]) from DROMO variables."""
-    R = frame(y[4:8])
-    c, s_ = math.cos(sigma), math.sin(sigma)
-    s = 1.0 + y[1] * c + y[2] * s_
-    r_hat = c * R[:, 0] + s_ * R[:, 1]
-    j_hat = -s_ * R[:, 0] + c * R[:, 1]
-    rn = 1.0 / (y[3] * y[3] * s)
-    radial = y[3] * (y[1] * s_ - y[2] * c)
-    transverse = y[3] * s
-    return rn * L_c * r_hat, V_c * (radial * r_hat + transverse * j_hat)
+from baretether.numerics import rk, roots
 
 
 @njit(cache=True)
@@ -231,54 +140,8 @@ def rhs(
     dy[7] = -0.5 * az * (e1 * c + e2 * s_)
     dy[Y_NC] = p.length_m * diag[DIAG.cut_rate_per_m_yr] / SECONDS_PER_YEAR * dtau / omega_c
     if att.rigid:
-        _attitude_rates(y, r, diag, att.inertia_kg_m2, dtau, omega_c, dy)
+        attitude_rates(y, r, diag, att.inertia_kg_m2, dtau, omega_c, dy)
     return dy
-
-
-@njit(cache=True)
-def _attitude_rates(
-    y: np.ndarray,
-    r: np.ndarray,
-    diag: np.ndarray,
-    inertia: float,
-    dtau: float,
-    omega_c: float,
-    dy: np.ndarray,
-) -> None:
-    """du/dσ and dω/dσ of the rod (module doc) into ``dy``: gravity gradient and the Lorentz
-    torque of the current's first moment about G (``diag``, filled by the force kernel)."""
-    torque = np.empty(4)
-    _sample_torque(diag, torque)
-    u = y[Y_U : Y_U + 3]
-    g = angular_acceleration(r, u, torque[:3], torque[3], inertia)
-    rates = _rod_rates(u, y[Y_W : Y_W + 3], g, dtau, omega_c)
-    for i in range(6):
-        dy[Y_U + i] = rates[i]
-
-
-@njit(cache=True)
-def _rod_rates(u: np.ndarray, w: np.ndarray, g: tuple, dtau: float, omega_c: float):
-    """(du/dσ, dω/dσ) as six scalars: du/dt = ω × u and dω/dt = g [rad/s²], ω in units of ω_c
-    (module doc)."""
-    k = dtau / (omega_c * omega_c)
-    return (
-        dtau * (w[1] * u[2] - w[2] * u[1]),
-        dtau * (w[2] * u[0] - w[0] * u[2]),
-        dtau * (w[0] * u[1] - w[1] * u[0]),
-        k * g[0],
-        k * g[1],
-        k * g[2],
-    )
-
-
-ATTITUDE_SUBSTEPS = 8
-"""RK4 substeps of the rigid rod's attitude inside each fixed RK4 step of the orbit. The
-libration (√3 n in-plane, 2 n out-of-plane) needs a step ~8× shorter than the orbit's Δσ = 0.4:
-RK4 at Δσ = 0.4 damps a free libration's energy by 99 % in ten days, at 0.05 by 0.02 %. The
-force model (field, plasma, current: the cost of a step) is evaluated at the orbit's four
-stages only; the substeps use the exact Kepler position of the step's elements for the gravity
-gradient and the field and current moment of the four stages, interpolated (multirate
-integration; the orbit's stages see the attitude the coarse step predicts)."""
 
 
 @njit(cache=True)
@@ -291,98 +154,22 @@ def _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
     samples = np.empty((4 if rigid else 0, 4))
     k1 = rhs(sigma, y, L_c, V_c, t0, p, work, env, diag, perturbed)
     if rigid:
-        _sample_torque(diag, samples[0])
+        sample_torque(diag, samples[0])
     k2 = rhs(sigma + 0.5 * h, rk.stage_state(y, 0.5 * h, k1, stage), L_c, V_c, t0, p, work, env,
              diag, perturbed)  # fmt: skip
     if rigid:
-        _sample_torque(diag, samples[1])
+        sample_torque(diag, samples[1])
     k3 = rhs(sigma + 0.5 * h, rk.stage_state(y, 0.5 * h, k2, stage), L_c, V_c, t0, p, work, env,
              diag, perturbed)  # fmt: skip
     if rigid:
-        _sample_torque(diag, samples[2])
+        sample_torque(diag, samples[2])
     k4 = rhs(sigma + h, rk.stage_state(y, h, k3, stage), L_c, V_c, t0, p, work, env, diag,
              perturbed)  # fmt: skip
     out = rk.rk4_solution(y, h, k1, k2, k3, k4, stage)
     if rigid:
-        _sample_torque(diag, samples[3])
-        _attitude_substeps(sigma, y, h, L_c, V_c, p.attitude.inertia_kg_m2, samples, out)
+        sample_torque(diag, samples[3])
+        attitude_substeps(sigma, y, h, L_c, V_c, p.attitude.inertia_kg_m2, samples, out)
     return out
-
-
-@njit(cache=True)
-def _sample_torque(diag: np.ndarray, out: np.ndarray) -> None:
-    """B [T] (GEI) and the current's first moment from the force kernel's diagnostics (zero
-    when no field was computed: no Lorentz force)."""
-    out[0] = diag[DIAG.B_x_nT] * 1e-9
-    out[1] = diag[DIAG.B_y_nT] * 1e-9
-    out[2] = diag[DIAG.B_z_nT] * 1e-9
-    out[3] = diag[DIAG.current_moment_A_m2]
-    if not math.isfinite(out[0]):
-        out[:] = 0.0
-
-
-@njit(cache=True)
-def _attitude_substeps(
-    sigma: float,
-    y: np.ndarray,
-    h: float,
-    L_c: float,
-    V_c: float,
-    inertia: float,
-    samples: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """The rod's u, ω over [σ, σ + h] by RK4 substeps (:data:`ATTITUDE_SUBSTEPS`) into ``out``:
-    the position on the Kepler orbit of the step's initial elements, the field and the current
-    moment by the quadratic through the stages' values at 0, h/2 (mean of stages 2 and 3), h."""
-    omega_c = V_c / L_c
-    z1, z2, z3 = y[1], y[2], y[3]
-    u1x, u1y, u1z, u2x, u2y, u2z, _, _, _ = frame_columns(y[4], y[5], y[6], y[7])
-    mid = np.empty(4)
-    for i in range(4):
-        mid[i] = 0.5 * (samples[1, i] + samples[2, i])
-    att = np.empty(6)
-    att[:3] = y[Y_U : Y_U + 3]
-    att[3:] = y[Y_W : Y_W + 3]
-    n = ATTITUDE_SUBSTEPS
-    dh = h / n
-    k = np.empty((4, 6))
-    tmp = np.empty(6)
-    r = np.empty(3)
-    b = np.empty(3)
-    for j in range(n):
-        for st in range(4):
-            c_st = 0.0 if st == 0 else (0.5 if st < 3 else 1.0)
-            x = (j + c_st) / n  # fraction of the step
-            sg = sigma + x * h
-            # the quadratic through (0, s0), (1/2, s_mid), (1, s1): Lagrange weights
-            w0 = 2.0 * (x - 0.5) * (x - 1.0)
-            wm = -4.0 * x * (x - 1.0)
-            w1 = 2.0 * x * (x - 0.5)
-            for i in range(3):
-                b[i] = w0 * samples[0, i] + wm * mid[i] + w1 * samples[3, i]
-            moment = w0 * samples[0, 3] + wm * mid[3] + w1 * samples[3, 3]
-            c, s_ = math.cos(sg), math.sin(sg)
-            s = 1.0 + z1 * c + z2 * s_
-            rn = L_c / (z3 * z3 * s)
-            r[0] = rn * (c * u1x + s_ * u2x)
-            r[1] = rn * (c * u1y + s_ * u2y)
-            r[2] = rn * (c * u1z + s_ * u2z)
-            dtau = 1.0 / (z3 * z3 * z3 * s * s)
-            if st == 0:
-                tmp[:] = att
-            else:
-                a = 0.5 * dh if st < 3 else dh
-                for i in range(6):
-                    tmp[i] = att[i] + a * k[st - 1, i]
-            g = angular_acceleration(r, tmp[:3], b, moment, inertia)
-            rates = _rod_rates(tmp[:3], tmp[3:], g, dtau, omega_c)
-            for i in range(6):
-                k[st, i] = rates[i]
-        for i in range(6):
-            att[i] += dh / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
-    out[Y_U : Y_U + 3] = att[:3]
-    out[Y_W : Y_W + 3] = att[3:]
 
 
 @njit(cache=True)
@@ -508,7 +295,7 @@ def propagate(
         gap = new_gap
         steps_done += 1
         t = t_origin + y[0] / omega_c
-        _watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
+        watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
         incl = math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))))
         if reached:
             status = STATUS_TARGET_ALTITUDE if stop.rising else STATUS_FINAL_ALTITUDE
@@ -549,68 +336,6 @@ def _normalize(y: np.ndarray, rigid: bool) -> None:
         wu = y[Y_W] * y[Y_U] + y[Y_W + 1] * y[Y_U + 1] + y[Y_W + 2] * y[Y_U + 2]
         for i in range(3):
             y[Y_W + i] -= wu * y[Y_U + i]
-
-
-@njit(cache=True)
-def _watch_attitude(
-    sigma: float,
-    y: np.ndarray,
-    L_c: float,
-    V_c: float,
-    t_before: float,
-    t: float,
-    p: ForceParameters,
-    diag: np.ndarray,
-    watch: np.ndarray,
-) -> None:
-    """After a step of a rigid rod (nothing for the vertical tether): the largest angles, the
-    first passage of the horizontal (the tether tumbles), the time closed; then the switch
-    control's contactor for the next step (``diag``: the force kernel's last evaluation, at
-    the step's end).
-
-    The switch control (in the spirit of Corsi & Iess, Acta Astronautica 48, 2001): the
-    libration energy is *high* from above ``switch_off_J`` until it falls below
-    ``switch_on_J``; while high, the contactor closes only where the Lorentz torque takes
-    energy out of the libration, P = τ_L·(ω − Ω ĥ) < 0 (τ_L = M_I u × (u × B), M_I predicted
-    from the current's last lever and the sign of E_m). Opening the contactor alone cannot
-    lower the energy of an undamped rod (with no current its libration energy is conserved),
-    so a pure on/off-by-energy switch never closes again once open."""
-    att = p.attitude
-    if not att.rigid:
-        return
-    r, v = dromo_to_state(sigma, y, L_c, V_c)
-    u = y[Y_U : Y_U + 3]
-    theta, phi = libration_angles(r, v, u, 1.0 if p.upward else -1.0)
-    watch[WATCH_MAX_INPLANE] = max(watch[WATCH_MAX_INPLANE], abs(theta))
-    watch[WATCH_MAX_OUTOFPLANE] = max(watch[WATCH_MAX_OUTOFPLANE], abs(phi))
-    if abs(theta) >= 0.5 * math.pi and math.isnan(watch[WATCH_TUMBLE_T]):
-        watch[WATCH_TUMBLE_T] = t
-    watch[WATCH_CLOSED_S] += (t - t_before) * y[Y_CONTACTOR]
-    if not att.switch:
-        return
-    current = diag[DIAG.I_av_A]
-    if current != 0.0:
-        watch[WATCH_LEVER] = diag[DIAG.current_moment_A_m2] / current
-    w = y[Y_W : Y_W + 3] * (V_c / L_c)
-    energy = libration_energy(r, v, u, w, att.inertia_kg_m2)
-    if energy > att.switch_off_J:
-        watch[WATCH_HIGH] = 1.0
-    elif energy < att.switch_on_J:
-        watch[WATCH_HIGH] = 0.0
-    if watch[WATCH_HIGH] < 0.5:
-        y[Y_CONTACTOR] = 1.0
-        return
-    _, _, _, _, _, _, hx, hy, hz, omega = orbit_frame(r, v)
-    bx, by, bz = diag[DIAG.B_x_nT], diag[DIAG.B_y_nT], diag[DIAG.B_z_nT]
-    ub = u[0] * bx + u[1] * by + u[2] * bz
-    # τ_L/M_I ∝ u(u·B) − B; the relative angular velocity ω − Ω ĥ
-    power = (
-        (u[0] * ub - bx) * (w[0] - omega * hx)
-        + (u[1] * ub - by) * (w[1] - omega * hy)
-        + (u[2] * ub - bz) * (w[2] - omega * hz)
-    )
-    lever = watch[WATCH_LEVER] * (1.0 if diag[DIAG.E_m_V_m] > 0.0 else -1.0)
-    y[Y_CONTACTOR] = 1.0 if lever * power < 0.0 else 0.0
 
 
 @njit(cache=True)

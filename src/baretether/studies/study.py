@@ -82,7 +82,9 @@ class Study:
     """``show`` prints the summary's numbers (with units) before the study's table (not for a
     summary of nested sides: the compliance study's table is the whole of it)."""
     runner: CaseRunner = run_case
-    """Runs one case (a top-level function: it travels to process pools and Dask workers)."""
+    """Runs one case (a top-level function: it travels to process pools and Dask workers); it
+    is given the *base* mission and applies the case itself
+    (:func:`baretether.studies.engine.case_mission`)."""
 
 
 def percent(value: float, digits: int = 2) -> str:

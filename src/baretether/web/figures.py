@@ -143,38 +143,47 @@ def _design(folder: Path, kind: str) -> dict:
         chosen &= t["thickness_um"] == h_um
     t = {k: v[chosen] for k, v in t.items()}
     if kind in ("design-pi", "design-mass-time"):
-        key = "Pi" if kind == "design-pi" else "mass_ratio_x_time"
-        data = []
-        for w in np.unique(t["width_cm"]):
-            sel = t["width_cm"] == w
-            data.append(
-                {
-                    "x": t["L_over_h23"][sel].tolist(),
-                    "y": t[key][sel].tolist(),
-                    "name": f"w = {w:g} cm",
-                    "mode": "lines",
-                }
-            )
-        x_opt = optimum.get("optimal_L_over_h23")
-        layout = {
-            "title": {"text": "Π = N_c m_c/M_s" if key == "Pi" else "m_c/M_s × t_d [days]"},
-            "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
-            "yaxis": {"type": "log"},
-            "shapes": [
-                {
-                    "type": "line",
-                    "x0": x_opt,
-                    "x1": x_opt,
-                    "yref": "paper",
-                    "y0": 0,
-                    "y1": 1,
-                    "line": {"dash": "dash"},
-                }
-            ]
-            if x_opt
-            else [],
-        }
-        return {"data": data, "layout": layout}
+        return _pi_curves(t, optimum, "Pi" if kind == "design-pi" else "mass_ratio_x_time")
+    return _design_diagram(t, optimum)
+
+
+def _pi_curves(t: dict, optimum: dict, key: str) -> dict:
+    """Π (or m_c/M_s × t_d) against L/h^(2/3), one curve per width (manual Figs. 12–13)."""
+    data = []
+    for w in np.unique(t["width_cm"]):
+        sel = t["width_cm"] == w
+        data.append(
+            {
+                "x": t["L_over_h23"][sel].tolist(),
+                "y": t[key][sel].tolist(),
+                "name": f"w = {w:g} cm",
+                "mode": "lines",
+            }
+        )
+    x_opt = optimum.get("optimal_L_over_h23")
+    layout = {
+        "title": {"text": "Π = N_c m_c/M_s" if key == "Pi" else "m_c/M_s × t_d [days]"},
+        "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
+        "yaxis": {"type": "log"},
+        "shapes": [
+            {
+                "type": "line",
+                "x0": x_opt,
+                "x1": x_opt,
+                "yref": "paper",
+                "y0": 0,
+                "y1": 1,
+                "line": {"dash": "dash"},
+            }
+        ]
+        if x_opt
+        else [],
+    }
+    return {"data": data, "layout": layout}
+
+
+def _design_diagram(t: dict, optimum: dict) -> dict:
+    """log10 t_d and N_c over (L/h^(2/3), width), and the chosen design (manual Fig. 14)."""
     xs, ws = np.unique(t["L_over_h23"]), np.unique(t["width_cm"])
     z = {
         k: [[float(t[k][(t["width_cm"] == w) & (t["L_over_h23"] == x)][0]) for x in xs] for w in ws]

@@ -1,0 +1,157 @@
+"""The table of designs: every evaluated geometry's deorbit time, cut number, masses and energy."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from baretether.config import Mission
+from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY, SECONDS_PER_YEAR
+from baretether.design.grids import grid_values
+from baretether.design.kernel import design_averages
+from baretether.design.profiles import altitude_integral
+from baretether.environment.time import decimal_year
+from baretether.mission.context import MissionContext, tether_circuit_of
+from baretether.physics.current import (
+    ELEMENT_NONE,
+    MODEL_LWT,
+    MODEL_OML,
+)
+from baretether.physics.masses import MassLaws, mass_budget
+from baretether.physics.survival import tape_fatal_rate
+
+if TYPE_CHECKING:
+    from baretether.design.profiles import DailyProfiles
+
+
+def design_table(
+    m: Mission,
+    ctx: MissionContext,
+    prof: DailyProfiles,
+    cut_rates: dict[tuple[float, float], np.ndarray] | None = None,
+) -> dict[str, np.ndarray]:
+    """One mission's rows: every tape of its grid with Π, N_c, m_c/M_s, t_d, Π·t, the
+    energies drawn and harvested, the power system's and the whole tether system's mass
+    (:func:`baretether.physics.masses.mass_budget` with the design's peak current and voltage
+    and its time with current). ``cut_rates`` keeps the fatal-impact rate per metre and second
+    at the altitude nodes for each (width, thickness) [m] across the calls of one grid (the
+    design fields do not change the orbit or the flux)."""
+    cut_rates = {} if cut_rates is None else cut_rates
+    lengths_km, widths_cm, thick_um = grid_values(m)
+    L = lengths_km * 1e3
+    w = widths_cm * 1e-2
+    h = thick_um * 1e-6
+    sigma = m.tether.conductor.conductivity_S_m
+    rho = m.tether.conductor.density_kg_m3
+    circuit = tether_circuit_of(m)
+    model = MODEL_LWT if m.models.current == "lwt" else MODEL_OML
+    # the width drops out of the normalized current unless a circuit element sets a resistance,
+    # a power or a cap against the tape's own, or a coating emits by its lit width
+    # (mean_power_factor): then each width has its own
+    width_free = (
+        circuit.element.kind == ELEMENT_NONE
+        and math.isinf(circuit.element.max_current_A)
+        and model == MODEL_OML
+    )
+    tape = circuit.tape
+    triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
+    evaluated = [(i, 0, k) for i, _, k in triples] if width_free else triples
+    unique = sorted(set(evaluated))
+    averages = design_averages(
+        prof,
+        np.array([L[i] for i, _, _ in unique]),
+        np.array([tape.width_m if width_free else w[j] for _, j, _ in unique]),
+        np.array([h[k] for _, _, k in unique]),
+        np.array([tape.perimeter_m if width_free else 2.0 * (w[j] + h[k]) for _, j, k in unique]),
+        circuit,
+        float(m.circuit.emitter_duty_cycle),
+        model,
+    )  # (unique triples, alt)
+    order = [unique.index(x) for x in evaluated]
+    power = averages.power_factor[order]
+    # with the width free the current scales with it (A = w h at fixed h): I ∝ w/w_mission
+    scale = np.array([w[j] / tape.width_m if width_free else 1.0 for _, j, _ in triples])
+    supply = averages.supply_power_W[order] * scale[:, None]
+    harvested = averages.harvested_power_W[order] * scale[:, None]
+    i_peak = averages.max_current_A[order].max(axis=1) * scale
+    v_peak = averages.max_voltage_V[order].max(axis=1)
+    H = prof.altitudes_m
+    r = EARTH_RADIUS_M + H
+    year = decimal_year(ctx.t0)
+    rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
+    incl = m.orbit.inclination_rad
+    laws = MassLaws(**m.masses.model_dump())
+    t = m.tether
+    for k_w, k_h in itertools.product(range(w.size), range(h.size)):
+        tape_key = (float(w[k_w]), float(h[k_h]))
+        if tape_key not in cut_rates:
+            rates = np.array([tape_fatal_rate(ctx.flux, hh, incl, year, *tape_key) for hh in H])
+            cut_rates[tape_key] = rates / SECONDS_PER_YEAR  # per metre per second
+        n_dot_s = cut_rates[tape_key]
+        for k_l in range(L.size):
+            p = triples.index((k_l, k_w, k_h))
+            with np.errstate(divide="ignore"):
+                dt_dh = (
+                    MU_EARTH_M3_S2
+                    * m.satellite.mass_kg
+                    / (2.0 * r**2 * L[k_l] * sigma * w[k_w] * h[k_h] * power[p])
+                )  # seconds per metre of altitude
+            t_d = float(altitude_integral(dt_dh, H))
+            n_c = float(altitude_integral(L[k_l] * n_dot_s * dt_dh, H))
+            conductive_kg = rho * L[k_l] * w[k_w] * h[k_h]
+            ratio = conductive_kg / m.satellite.mass_kg
+            with np.errstate(invalid="ignore"):
+                on_time = float(altitude_integral(prof.f_tau * dt_dh, H))
+                drawn = float(altitude_integral(supply[p] * dt_dh, H)) / 3.6e6
+                gained = float(altitude_integral(harvested[p] * dt_dh, H)) / 3.6e6
+            budget = mass_budget(
+                satellite_kg=m.satellite.mass_kg,
+                conductive_kg=conductive_kg,
+                inert_kg=t.inert_density_kg_m3 * t.inert_length_ratio * L[k_l]
+                * (t.inert_width_m if t.inert_width_cm is not None else w[k_w])
+                * (t.inert_thickness_m if t.inert_thickness_um is not None else h[k_h]),
+                insulation_kg=t.insulation_density_kg_m3 * 2.0 * t.insulation_thickness_um
+                * 1e-6 * w[k_w] * t.insulated_length_m,
+                hollow_cathodes=t.hollow_cathodes,
+                current_on_time_s=on_time if t.hollow_cathodes > 0 and math.isfinite(on_time)
+                else 0.0,
+                max_current_A=float(i_peak[p]),
+                max_voltage_V=float(v_peak[p]),
+                bus_voltage_V=m.other_systems.bus_voltage_V,
+                battery_charge_rate=m.other_systems.battery_charge_rate,
+                laws=laws,
+            )  # fmt: skip
+            row = {
+                "length_km": lengths_km[k_l],
+                "width_cm": widths_cm[k_w],
+                "thickness_um": thick_um[k_h],
+                "L_over_h23": L[k_l] / h[k_h] ** (2.0 / 3.0),
+                "s_cube_root": (L[k_l] ** 3 / h[k_h] ** 2) ** (1.0 / 3.0),
+                "Pi": n_c * ratio,
+                "cut_probability": n_c,
+                "conductive_mass_ratio": ratio,
+                "deorbit_time_days": t_d / SECONDS_PER_DAY,
+                "mass_ratio_x_time": ratio * t_d / SECONDS_PER_DAY,
+                "max_current_A": float(i_peak[p]),
+                "max_voltage_V": float(v_peak[p]),
+                "energy_drawn_kWh": drawn,
+                "energy_harvested_kWh": gained,
+                "power_system_mass_kg": budget.power_system,
+                "tether_system_mass_kg": budget.total,
+                "system_mass_ratio": budget.fraction,
+            }
+            for key, value in row.items():
+                rows[key].append(value)
+    return {k: np.array(v) for k, v in rows.items()}
+
+
+TABLE_COLUMNS = (
+    "length_km", "width_cm", "thickness_um", "L_over_h23", "s_cube_root", "Pi",
+    "cut_probability", "conductive_mass_ratio", "deorbit_time_days", "mass_ratio_x_time",
+    "max_current_A", "max_voltage_V", "energy_drawn_kWh", "energy_harvested_kWh",
+    "power_system_mass_kg", "tether_system_mass_kg", "system_mass_ratio",
+)  # fmt: skip
+"""designs.csv's columns for each tape (then the design grids' fields, then ``pareto``)."""
