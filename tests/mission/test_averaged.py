@@ -24,6 +24,7 @@ from baretether.mission import averaged as av
 from baretether.mission import averaged_kernels as avk
 from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
+from baretether.mission import status as st
 from baretether.mission.context import MissionContext
 from baretether.mission.deorbit import run_deorbit
 from baretether.physics.forces import j2_acceleration
@@ -151,7 +152,7 @@ def test_no_perturbations_keep_the_elements_fixed() -> None:
     t, _, status, steps, _ = avk.integrate(
         ctx.t0, y, SECONDS_PER_DAY, 0, control, p, ctx.env, stop, rows
     )
-    assert status == avk.STATUS_CHUNK and t == pytest.approx(t_end) and steps >= 6
+    assert status == st.CHUNK and t == pytest.approx(t_end) and steps >= 6
     assert np.array_equal(y[:6], y0[:6])
 
 

@@ -22,6 +22,7 @@ from baretether.mission import diagnostics as dg
 from baretether.mission import dromo as dr
 from baretether.mission import dromo_state as ds
 from baretether.mission import perturbations as pt
+from baretether.mission import status as st
 from baretether.mission.context import MissionContext
 
 MISSION = """
@@ -94,7 +95,7 @@ def _run_adaptive(ctx, r0, v0, duration_s, tol):
         hist,
         ds.new_watch(),
     )
-    assert status == ds.STATUS_TIME
+    assert status == st.TIME
     return hist[:n], sigma, y, L_c, V_c
 
 
@@ -174,7 +175,7 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
             hist,
             ds.new_watch(),
         )
-        if status == ds.STATUS_TIME:
+        if status == st.TIME:
             break
     t_end = y[0] * L_c / V_c
     r_dromo, _ = ds.dromo_to_state(sigma, y, L_c, V_c)

@@ -171,6 +171,14 @@ def state_to_elements(
 
 
 @njit(cache=True)
+def inclination_of(normal_z: float) -> float:
+    """The inclination i = arccos(ĥ_z) [rad] from the orbit normal's z component (GEI; clipped
+    to [−1, 1] against rounding): the one formula every propagator, driver and element set
+    uses."""
+    return math.acos(min(1.0, max(-1.0, normal_z)))
+
+
+@njit(cache=True)
 def elements_of_states(r: np.ndarray, v: np.ndarray, mu: float = MU_EARTH_M3_S2) -> np.ndarray:
     """:func:`state_to_elements` for many states: rows (a, e, i, Ω, ω, ν)."""
     out = np.empty((r.shape[0], 6))
@@ -199,7 +207,7 @@ def _elements(
     e_vec = _cross(v, h) / mu - r / rn
     e = math.sqrt(e_vec[0] ** 2 + e_vec[1] ** 2 + e_vec[2] ** 2)
     a = -mu / (2.0 * (vn * vn / 2.0 - mu / rn))
-    i = math.acos(max(-1.0, min(1.0, h[2] / hn)))
+    i = inclination_of(h[2] / hn)
     node = np.array([-h[1], h[0], 0.0])
     nn = math.sqrt(node[0] ** 2 + node[1] ** 2)
     tiny = 1e-11

@@ -18,6 +18,7 @@ from baretether.constants import (
 )
 from baretether.environment.magnetic import synthesis_workspace
 from baretether.mission import perturbations as pt
+from baretether.mission import status as st
 from baretether.mission.averaged_kernels import (
     CHUNK_DAYS,
     MIN_STEP_S,
@@ -28,18 +29,14 @@ from baretether.mission.averaged_kernels import (
     ROW_STEP,
     ROW_T,
     ROW_Y,
-    STATUS_CHUNK,
-    STATUS_CUT,
-    STATUS_DIVERGED,
-    STATUS_FINAL_ALTITUDE,
-    STATUS_INCLINATION,
-    STATUS_WINDOW,
     AveragedControl,
     AveragedStops,
     averaged_rates,
     integrate,
+    mean_inclination,
     stop_gap,
 )
+from baretether.mission.chunks import ChunkEnd, run_chunks
 from baretether.mission.context import MissionContext
 from baretether.mission.cuts import TetherCut
 from baretether.mission.diagnostics import AVERAGED_COLUMNS, N_DIAG
@@ -131,62 +128,58 @@ def run_averaged(
     tolerance = float(m.numerics.tolerance or DEFAULT_TOLERANCE)
     r_stop = ctx.final_radius_m
     meter = ProgressMeter(ctx, progress, stop_gap(y, 0.0, False))
-    incl_ref = ctx.cut_inclination_rad
     save_every = int(m.numerics.save_every)
     control = AveragedControl(tolerance, max_step, save_every, j2)
-    steps, status = 0, STATUS_CHUNK
+    steps = 0
     saved: list[np.ndarray] = []
     notes: list[str] = []
-    label = "time-limit"
     pending = list(cuts)
     cut_threshold = pending[0].hazard if pending else math.inf
     cut_events: list[dict[str, float]] = []
-    try:
-        while t < t_stop - 1e-6:
-            env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
-            t_limit = min(t_stop, t + CHUNK_DAYS * SECONDS_PER_DAY)
-            if t_limit + max_step + SECONDS_PER_DAY > ctx.window_end:
-                ctx.extend_window(
-                    max(t_limit + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0)
-                )
-                continue
-            rows = np.empty((_row_capacity(save_every), N_ROW))  # rows[:n] are written
-            stop = AveragedStops(t_limit, ctx.window_end, r_stop, incl_ref, cut_threshold)
-            t, h, status, steps, n = integrate(t, y, h, steps, control, params, env, stop, rows)
-            saved.append(rows[:n].copy())
-            meter(t, stop_gap(y, 0.0, False))
-            if status == STATUS_FINAL_ALTITUDE:
-                label = "final-altitude"
-                break
-            if status == STATUS_DIVERGED:
-                label = "failed"
-                notes.append(
-                    f"failed on day {(t - ctx.t0) / SECONDS_PER_DAY:.2f}: the mean orbit became "
-                    "unbound or not finite (forces beyond the averaged model)"
-                )
-                break
-            if status == STATUS_CUT:
-                cut = pending.pop(0)
-                kept_m = cut.position * ctx.params.length_m
-                ctx.cut_tether(kept_m)
-                params = ctx.params._replace(j2=False)
-                cut_events.append(
-                    {"time_days": (t - ctx.t0) / SECONDS_PER_DAY, "kept_length_km": kept_m / 1e3}
-                )
-                notes.append(
-                    f"the tape was cut on day {(t - ctx.t0) / SECONDS_PER_DAY:.1f}: "
-                    f"{kept_m / 1e3:.3f} km stay attached"
-                    + ("" if ctx.collecting else " (no bare tape left: a natural decay from here)")
-                )
-                cut_threshold = y[N_Y - 1] + pending[0].hazard if pending else math.inf
-            if status == STATUS_INCLINATION:
-                incl_ref = math.acos(min(1.0, max(-1.0, y[2] / float(np.linalg.norm(y[:3])))))
-                ctx.update_inclination(incl_ref, t)
-                notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
-            elif status == STATUS_WINDOW:
-                ctx.extend_window(max(t + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
-    except KeyboardInterrupt:
-        label = "interrupted"
+
+    def advance() -> ChunkEnd:
+        """One chunk of BS3 steps into ``saved`` (the window covering it first); a drawn cut
+        of the tape is made here, and the run goes on."""
+        nonlocal t, h, steps, params, cut_threshold
+        if t >= t_stop - 1e-6:
+            return ChunkEnd(st.TIME, t, stop_gap(y, 0.0, False), mean_inclination(y))
+        t_limit = min(t_stop, t + CHUNK_DAYS * SECONDS_PER_DAY)
+        while t_limit + max_step + SECONDS_PER_DAY > ctx.window_end:
+            ctx.extend_window(max(t_limit + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
+        env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
+        rows = np.empty((_row_capacity(save_every), N_ROW))  # rows[:n] are written
+        stop = AveragedStops(
+            t_limit, ctx.window_end, r_stop, ctx.cut_inclination_rad, cut_threshold
+        )
+        t, h, status, steps, n = integrate(t, y, h, steps, control, params, env, stop, rows)
+        saved.append(rows[:n].copy())
+        if status == st.DIVERGED:
+            notes.append(
+                f"failed on day {(t - ctx.t0) / SECONDS_PER_DAY:.2f}: the mean orbit became "
+                "unbound or not finite (forces beyond the averaged model)"
+            )
+        elif status == st.CUT:
+            cut = pending.pop(0)
+            kept_m = cut.position * ctx.params.length_m
+            ctx.cut_tether(kept_m)
+            params = ctx.params._replace(j2=False)
+            cut_events.append(
+                {"time_days": (t - ctx.t0) / SECONDS_PER_DAY, "kept_length_km": kept_m / 1e3}
+            )
+            notes.append(
+                f"the tape was cut on day {(t - ctx.t0) / SECONDS_PER_DAY:.1f}: "
+                f"{kept_m / 1e3:.3f} km stay attached"
+                + ("" if ctx.collecting else " (no bare tape left: a natural decay from here)")
+            )
+            cut_threshold = y[N_Y - 1] + pending[0].hazard if pending else math.inf
+        elif status == st.CHUNK and t >= t_stop - 1e-6:
+            status = st.TIME
+        return ChunkEnd(status, t, stop_gap(y, 0.0, False), mean_inclination(y))
+
+    def extend_window(t_now: float) -> None:
+        ctx.extend_window(max(t_now + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
+
+    label = st.ENDINGS[run_chunks(ctx, meter, advance, extend_window, notes)]
     if label != "failed":  # a diverged state has no averaged fields to compute
         saved.append(final_row(ctx, t, y, h, params, j2))
     columns = _columns(np.vstack(saved), ctx)

@@ -56,9 +56,11 @@ from baretether.constants import (
 )
 from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import in_sunlight
+from baretether.environment.time import inclination_of
 from baretether.jit import njit
 from baretether.mission import diagnostics as dg
 from baretether.mission import perturbations as pt
+from baretether.mission import status as st
 from baretether.mission.context import INCLINATION_UPDATE_RAD
 from baretether.numerics import rk, roots
 
@@ -83,15 +85,6 @@ N_FIELDS = dg.N_AVERAGED_FIELDS
 """The averaged fields kept per row (:data:`baretether.mission.diagnostics.AVERAGED_COLUMNS`):
 one slot per diagnostic, averaged as the registry says, then da/dt."""
 N_ROW = ROW_DIAG + N_FIELDS
-
-(
-    STATUS_CHUNK,
-    STATUS_FINAL_ALTITUDE,
-    STATUS_INCLINATION,
-    STATUS_WINDOW,
-    STATUS_CUT,
-    STATUS_DIVERGED,
-) = range(6)
 
 
 class MeanOrbit(NamedTuple):
@@ -281,6 +274,12 @@ def finish_fields(fields: np.ndarray, counts: np.ndarray) -> None:
 
 
 @njit(cache=True)
+def mean_inclination(y: np.ndarray) -> float:
+    """The mean orbit's inclination [rad], from its h = y[0:3]."""
+    return inclination_of(y[2] / math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2))
+
+
+@njit(cache=True)
 def stop_gap(y: np.ndarray, r_stop: float, j2: bool) -> float:
     """How far the orbit is from the stop [m], ≤ 0 once reached: the perigee radius a(1 − e)
     above ``r_stop`` (with ``j2``, the lowest actual radius: plus the J2 short-period radius at
@@ -387,11 +386,11 @@ def integrate(
     rows: np.ndarray,
 ):
     """Adaptive BS3 steps from (t, y) (y updated in place) until ``stop.t_limit``
-    (STATUS_CHUNK), the stop (STATUS_FINAL_ALTITUDE, the last step ending on it), an inclination
-    change of 0.5° (STATUS_INCLINATION: the cut-rate table is renewed) or the environment
-    window's end (STATUS_WINDOW), or the cut (STATUS_CUT: N_c = ``stop.cut_threshold``, the
+    (st.CHUNK), the stop (st.FINAL_ALTITUDE, the last step ending on it), an inclination
+    change of 0.5° (st.INCLINATION: the cut-rate table is renewed) or the environment
+    window's end (st.WINDOW), or the cut (st.CUT: N_c = ``stop.cut_threshold``, the
     last step shortened to end on it, N_c being linear in time within a step to second order).
-    A mean orbit that becomes unbound or not finite ends it (STATUS_DIVERGED: forces beyond
+    A mean orbit that becomes unbound or not finite ends it (st.DIVERGED: forces beyond
     the model, never a loop of minimum steps). A row (t, y, step, fields) is saved at the start
     of every ``control.save_every``-th step. Returns (t, next step, status, steps, rows saved)."""
     tolerance, max_step, save_every, j2 = control
@@ -400,7 +399,7 @@ def integrate(
     diag = np.zeros(dg.N_DIAG)
     fields = np.zeros(N_FIELDS)
     n = 0
-    status = STATUS_CHUNK
+    status = st.CHUNK
     while t < t_limit - 1e-6:
         save = steps % save_every == 0 and n < rows.shape[0]
         while True:
@@ -420,28 +419,27 @@ def integrate(
         if gap1 <= 0.0:
             hh, y_new = _step_to_stop(t, y, hh, stop_gap(y, r_stop, j2), gap1, r_stop, p, j2,
                                       env, work, diag, fields)  # fmt: skip
-            status = STATUS_FINAL_ALTITUDE
+            status = st.FINAL_ALTITUDE
         h_next = hh * rk.step_factor(ratio, -1.0 / 3.0)
-        if status != STATUS_FINAL_ALTITUDE and y_new[N_Y - 1] >= cut_threshold:
+        if status != st.FINAL_ALTITUDE and y_new[N_Y - 1] >= cut_threshold:
             hh, y_new = _step_to_cut(t, y, hh, y_new, cut_threshold, p, j2, env, work, diag,
                                      fields)  # fmt: skip
-            status = STATUS_CUT
+            status = st.CUT
         t += hh
         y[:] = y_new
         steps += 1
-        h = h_next if status == STATUS_CUT else hh * rk.step_factor(ratio, -1.0 / 3.0)
-        if status in (STATUS_FINAL_ALTITUDE, STATUS_CUT):
+        h = h_next if status == st.CUT else hh * rk.step_factor(ratio, -1.0 / 3.0)
+        if status in (st.FINAL_ALTITUDE, st.CUT):
             break
         e2 = y[3] * y[3] + y[4] * y[4] + y[5] * y[5]
         if not (e2 < 1.0 and math.isfinite(y[0] + y[1] + y[2])):  # NaN fails both
-            status = STATUS_DIVERGED
+            status = st.DIVERGED
             break
-        hn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
-        if abs(math.acos(min(1.0, max(-1.0, y[2] / hn))) - incl_ref) > INCLINATION_UPDATE_RAD:
-            status = STATUS_INCLINATION
+        if abs(mean_inclination(y) - incl_ref) > INCLINATION_UPDATE_RAD:
+            status = st.INCLINATION
             break
         if t + min(h, max_step) + SECONDS_PER_DAY > t_window:
-            status = STATUS_WINDOW
+            status = st.WINDOW
             break
     return t, h, status, steps, n
 

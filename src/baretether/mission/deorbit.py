@@ -20,6 +20,8 @@ from baretether.environment.sun import sunlit_many
 from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
 from baretether.mission import dromo_state as ds
+from baretether.mission import status as st
+from baretether.mission.chunks import ChunkEnd, run_chunks
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
 from baretether.mission.diagnostics import N_DIAG, NAMES
 from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
@@ -107,53 +109,44 @@ def run_dromo(
     h = m.numerics.step if tolerance == 0.0 else 0.05
     t_stop = ctx.t0 + m.numerics.max_days * SECONDS_PER_DAY
     stop_on_perigee = m.orbit.e > 0.0
-    rows: list[np.ndarray] = [_initial_row(ctx, sigma, y, L_c, V_c)]
     meter = ProgressMeter(ctx, progress, dr.watched_radius(sigma, y, L_c, stop_on_perigee))
-    steps, status = 0, ds.STATUS_CHUNK
-    incl_ref = ctx.cut_inclination_rad
+    rows: list[np.ndarray] = [_initial_row(ctx, sigma, y, L_c, V_c)]
     notes: list[str] = []
-    save_every = m.numerics.save_every
-    kept = 1
-    try:
-        while True:
-            if kept > MAX_HISTORY_ROWS:
-                rows = [rows[0], *_thin(rows[1:])]
-                kept = sum(len(r) for r in rows)
-                save_every *= 2
-                notes.append(f"history thinned to one row every {save_every} steps")
-            hist = np.zeros((CHUNK_STEPS // save_every + 2, ds.N_HIST))
-            stop = dr.StopRules(
-                on_perigee=stop_on_perigee,
-                radius_m=ctx.stop_radius_m,
-                rising=ctx.stop_rising,
-                t_stop=t_stop,
-                t_window=ctx.window_end,
-                inclination_ref_rad=incl_ref,
-                inclination_tolerance_rad=INCLINATION_UPDATE_RAD,
-            )
-            control = dr.StepControl(tolerance, CHUNK_STEPS, save_every, True)
-            sigma, h, status, steps, n = dr.propagate(
-                sigma, y, h, steps, control, units, ctx.params, ctx.env, stop, hist, watch
-            )
-            rows.append(hist[:n].copy())
-            kept += n
-            t_now = ctx.t0 + y[0] * L_c / V_c
-            meter(t_now, dr.watched_radius(sigma, y, L_c, stop_on_perigee))
-            if status in (ds.STATUS_FINAL_ALTITUDE, ds.STATUS_TIME, ds.STATUS_TARGET_ALTITUDE):
-                break
-            if status == ds.STATUS_WINDOW:
-                ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
-            elif status == ds.STATUS_INCLINATION:
-                incl_ref = math.acos(min(1.0, max(-1.0, ds.frame(y[4:8])[2, 2])))
-                ctx.update_inclination(incl_ref, t_now)
-                notes.append(f"cut-rate table rebuilt at i = {math.degrees(incl_ref):.2f}°")
-    except KeyboardInterrupt:
-        status = -1
-    label = {
-        ds.STATUS_FINAL_ALTITUDE: "final-altitude",
-        ds.STATUS_TIME: "time-limit",
-        ds.STATUS_TARGET_ALTITUDE: "target-altitude",
-    }.get(status, "interrupted")
+    save_every, kept, steps = m.numerics.save_every, 1, 0
+
+    def advance() -> ChunkEnd:
+        """One chunk of DROMO steps into ``rows`` (the history thinned first when long)."""
+        nonlocal sigma, h, steps, save_every, kept
+        if kept > MAX_HISTORY_ROWS:
+            rows[1:] = _thin(rows[1:])
+            kept = sum(len(r) for r in rows)
+            save_every *= 2
+            notes.append(f"history thinned to one row every {save_every} steps")
+        hist = np.zeros((CHUNK_STEPS // save_every + 2, ds.N_HIST))
+        stop = dr.StopRules(
+            on_perigee=stop_on_perigee,
+            radius_m=ctx.stop_radius_m,
+            rising=ctx.stop_rising,
+            t_stop=t_stop,
+            t_window=ctx.window_end,
+            inclination_ref_rad=ctx.cut_inclination_rad,
+            inclination_tolerance_rad=INCLINATION_UPDATE_RAD,
+        )
+        control = dr.StepControl(tolerance, CHUNK_STEPS, save_every, True)
+        sigma, h, status, steps, n = dr.propagate(
+            sigma, y, h, steps, control, units, ctx.params, ctx.env, stop, hist, watch
+        )
+        rows.append(hist[:n].copy())
+        kept += n
+        t_now = ctx.t0 + y[0] * L_c / V_c
+        radius = dr.watched_radius(sigma, y, L_c, stop_on_perigee)
+        return ChunkEnd(status, t_now, radius, ds.orbit_inclination(y))
+
+    def extend_window(_t: float) -> None:
+        ctx.extend_window(ctx.t0 + 2.0 * (ctx.window_end - ctx.t0))
+
+    status = run_chunks(ctx, meter, advance, extend_window, notes)
+    label = st.ENDINGS[status]
     columns = _dromo_columns(np.vstack(rows), ctx)
     result = finished_result(ctx, columns, label, "dromo", notes)
     if rigid:

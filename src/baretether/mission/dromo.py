@@ -40,6 +40,7 @@ import numpy as np
 from baretether.constants import MU_EARTH_M3_S2, SECONDS_PER_YEAR
 from baretether.environment.magnetic import synthesis_workspace
 from baretether.jit import njit
+from baretether.mission import status as st
 from baretether.mission.diagnostics import DIAG, N_DIAG
 from baretether.mission.dromo_state import (
     HIST_CONTACTOR,
@@ -53,18 +54,13 @@ from baretether.mission.dromo_state import (
     HIST_V,
     HIST_W,
     N_STATE,
-    STATUS_CHUNK,
-    STATUS_FINAL_ALTITUDE,
-    STATUS_INCLINATION,
-    STATUS_TARGET_ALTITUDE,
-    STATUS_TIME,
-    STATUS_WINDOW,
     Y_CONTACTOR,
     Y_NC,
     Y_U,
     Y_W,
     dromo_to_state,
     frame_columns,
+    orbit_inclination,
 )
 from baretether.mission.perturbations import (
     ForceParameters,
@@ -264,7 +260,7 @@ def propagate(
     diag = np.zeros(N_DIAG)
     omega_c = V_c / L_c
     n_saved = 0
-    status = STATUS_CHUNK
+    status = st.CHUNK
     gap = _stop_gap(sigma, y, L_c, stop)
     for _ in range(max_steps):
         if tolerance > 0.0:
@@ -296,16 +292,16 @@ def propagate(
         steps_done += 1
         t = t_origin + y[0] / omega_c
         watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
-        incl = math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))))
+        incl = orbit_inclination(y)
         if reached:
-            status = STATUS_TARGET_ALTITUDE if stop.rising else STATUS_FINAL_ALTITUDE
+            status = st.TARGET_ALTITUDE if stop.rising else st.FINAL_ALTITUDE
         elif t >= t_stop:
-            status = STATUS_TIME
+            status = st.TIME
         elif t >= t_window:
-            status = STATUS_WINDOW
+            status = st.WINDOW
         elif abs(incl - incl_ref) > incl_tol:
-            status = STATUS_INCLINATION
-        if (steps_done % save_every == 0 or status != STATUS_CHUNK) and n_saved < hist.shape[0]:
+            status = st.INCLINATION
+        if (steps_done % save_every == 0 or status != st.CHUNK) and n_saved < hist.shape[0]:
             rhs(sigma, y, L_c, V_c, t_origin, p, work, env, diag, True)
             r, v = dromo_to_state(sigma, y, L_c, V_c)
             row = hist[n_saved]
@@ -320,7 +316,7 @@ def propagate(
             row[HIST_CONTACTOR] = y[Y_CONTACTOR]
             row[HIST_DIAG : HIST_DIAG + N_DIAG] = diag
             n_saved += 1
-        if status != STATUS_CHUNK:
+        if status != st.CHUNK:
             break
     return sigma, h, status, steps_done, n_saved
 

@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from baretether.constants import MU_EARTH_M3_S2
+from baretether.environment.time import inclination_of
 from baretether.jit import njit
 from baretether.mission.diagnostics import N_DIAG
 
@@ -33,16 +34,6 @@ def new_watch() -> np.ndarray:
     return watch
 
 
-(
-    STATUS_CHUNK,
-    STATUS_FINAL_ALTITUDE,
-    STATUS_TIME,
-    STATUS_INCLINATION,
-    STATUS_WINDOW,
-    STATUS_TARGET_ALTITUDE,
-) = range(6)
-
-
 @njit(cache=True)
 def frame_columns(e1: float, e2: float, e3: float, e4: float):
     """u₁, u₂, k of the ideal frame from the quaternion η = (e1, e2, e3, e4) (scalar e4), as nine
@@ -58,6 +49,13 @@ def frame_columns(e1: float, e2: float, e3: float, e4: float):
         2.0 * (e2 * e3 - e1 * e4),
         1.0 - 2.0 * (e1 * e1 + e2 * e2),
     )
+
+
+@njit(cache=True)
+def orbit_inclination(y: np.ndarray) -> float:
+    """The osculating inclination [rad] of a DROMO state: from k = ĥ of the ideal frame,
+    k_z = 1 − 2(η₁² + η₂²)."""
+    return inclination_of(1.0 - 2.0 * (y[4] ** 2 + y[5] ** 2))
 
 
 @njit(cache=True)
