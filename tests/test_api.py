@@ -47,7 +47,7 @@ def test_deorbit_result(run: bt.DeorbitRun, tmp_path: Path) -> None:
     assert type(history).__name__ == "DataFrame" and len(history) == len(
         run.result.columns["time_s"]
     )
-    assert {"time_days", "altitude_km", "I_av_A", "cut_probability"} <= set(history.columns)
+    assert {"time_days", "mean_altitude_km", "I_av_A", "cut_probability"} <= set(history.columns)
     figure = run.plot("electrical")
     assert len(figure.axes) >= 4 and all(ax.lines for ax in figure.axes if ax.get_visible())
     folder = run.save(tmp_path / "project", figures=("mass",))

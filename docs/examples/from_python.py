@@ -22,7 +22,7 @@ print(
     f"N_c = {100 * summary.cut_probability:.2f} %"
 )
 history = run.history  # a pandas DataFrame, units in the column names
-print(history[["time_days", "altitude_km", "I_av_A"]].describe().loc[["min", "max"]])
+print(history[["time_days", "mean_altitude_km", "I_av_A"]].describe().loc[["min", "max"]])
 figure = run.plot("electrical")
 out.mkdir(parents=True, exist_ok=True)
 figure.savefig(out / "electrical.png", dpi=80)

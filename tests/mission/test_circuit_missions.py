@@ -36,8 +36,8 @@ def test_duty_cycle_scales_the_averaged_decay() -> None:
     rate_full, rate_duty = full.columns["da_dt_m_s"][0], duty.columns["da_dt_m_s"][0]
     assert rate_duty / rate_full == pytest.approx(0.3, rel=1e-9)
     # later the 30 % run stays higher, where this orbit decays a little more slowly
-    drop_full = full.columns["altitude_km"][0] - full.columns["altitude_km"][-1]
-    drop_duty = duty.columns["altitude_km"][0] - duty.columns["altitude_km"][-1]
+    drop_full = full.columns["mean_altitude_km"][0] - full.columns["mean_altitude_km"][-1]
+    drop_duty = duty.columns["mean_altitude_km"][0] - duty.columns["mean_altitude_km"][-1]
     assert 0.27 < drop_duty / drop_full < 0.3
     on = duty.columns["emitter_on"]
     assert np.allclose(on[on > 0], 0.3)

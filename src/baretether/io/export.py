@@ -109,6 +109,8 @@ def betsma_export(folder: Path) -> str:
         "T_e_eV": np.full(n, mission.models.electron_temperature_K * to_ev),
         "anodic_fraction": h.get("anodic_length_m", zeros) / mission.tether.length_m,
         "growth_rate_1_s": h.get("orbit_mean_growth_rate_1_s", zeros),
+        # [12] the altitude: the satellite's, or for the averaged models the mean orbit's
+        "altitude_km": h["altitude_km"] if "altitude_km" in h else h["mean_altitude_km"],
     }
     # by name; the averaged models keep no field components (B_x, B_y, B_z): NaN, not |B|
     columns = [derived.get(name, h.get(name, missing)) for name in HISTORY_COLUMNS]

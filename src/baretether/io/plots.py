@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 from matplotlib.figure import Figure
 
 from baretether._fs import write_bytes_atomic
+from baretether.mission.columns import FIGURE_PANELS, LOG_COLUMNS, panels
 from baretether.physics.masses import MASS_BARS
 
 if TYPE_CHECKING:
@@ -154,7 +155,8 @@ PLOT_TYPES = (
 )  # fmt: skip
 """The manual's six diagnostic types (§0.6.2.2 item 7(d)), the circuit's electrical power and
 the rigid tether's libration (models.attitude = 'rigid')."""
-LIBRATION_COLUMNS = ("inplane_angle_deg", "outofplane_angle_deg", "libration_energy_J")
+LIBRATION_COLUMNS = tuple(n for n in FIGURE_PANELS["libration"] if n != "contactor_closed")
+"""The rigid tether's own columns (a history with them draws ``libration``)."""
 
 
 def plot_types_of(history: dict) -> tuple[str, ...]:
@@ -163,50 +165,9 @@ def plot_types_of(history: dict) -> tuple[str, ...]:
     return tuple(k for k in PLOT_TYPES if k != "libration" or rigid)
 
 
-PANELS = {
-    "elements": [
-        ("semi_major_axis_km", "a [km]", 1.0),
-        ("eccentricity", "e", 1.0),
-        ("inclination_deg", "i [deg]", 1.0),
-        ("raan_deg", "Ω [deg]", 1.0),
-        ("arg_perigee_deg", "ω [deg]", 1.0),
-        ("perigee_altitude_km", "perigee altitude [km]", 1.0),
-    ],
-    "environment": [
-        ("n_e_m3", "n_e [m⁻³]", 1.0),
-        ("B_nT", "|B| [nT]", 1.0),
-        ("E_m_V_m", "E_m [V/km]", 1e3),
-        ("air_density_kg_m3", "ρ_air [kg/m³]", 1.0),
-    ],
-    "electrical": [
-        ("i_av", "i_av", 1.0),
-        ("abs_I_av_A", "|I_av| [mA]", 1e3),
-        ("I_max_A", "I_max [mA]", 1e3),
-        ("V_max_V", "V_max [V]", 1.0),
-        ("L_star_m", "L* [km]", 1e-3),
-        ("anodic_length_m", "L_AB [km]", 1e-3),
-    ],
-    "power": [
-        ("emitter_current_A", "emitter current I_C [mA]", 1e3),
-        ("supply_power_W", "power drawn from the supply [W]", 1.0),
-        ("harvested_power_W", "power harvested [W]", 1.0),
-        ("sunlit", "sunlit fraction", 1.0),
-        ("tape_temperature_K", "tape temperature [K] (lwt)", 1.0),
-        ("emitted_fraction", "share returned by coating/ions", 1.0),
-    ],
-    "libration": [
-        ("inplane_angle_deg", "in-plane angle θ [deg]", 1.0),
-        ("outofplane_angle_deg", "out-of-plane angle φ [deg]", 1.0),
-        ("libration_energy_J", "libration energy [J]", 1.0),
-        ("contactor_closed", "contactor closed (switch control)", 1.0),
-    ],
-    "stability": [
-        ("f_e", "f_e", 1.0),
-        ("orbit_mean_epsilon_i", "ε_i, orbit mean", 1.0),
-        ("orbit_mean_growth_rate_1_s", "Γ [1/s], from the orbit-mean ε_i", 1.0),
-    ],
-}
-_LOG = {"n_e_m3", "air_density_kg_m3"}
+PANELS = {kind: panels(kind) for kind in FIGURE_PANELS}
+"""(column, label, scale) of each diagnostic figure's panels: the column schema's
+(:mod:`baretether.mission.columns`)."""
 
 
 ANGLE_COLUMNS = ("raan_deg", "arg_perigee_deg")
@@ -309,7 +270,7 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
                 ax.plot(days, y, lw=1.2, color=color, label=run_label)
         ax.set_xlabel("time [days]")
         ax.set_ylabel(label)
-        if name in _LOG and any(np.any(h.get(name, np.zeros(1)) > 0) for _, h, _ in runs):
+        if name in LOG_COLUMNS and any(np.any(h.get(name, np.zeros(1)) > 0) for _, h, _ in runs):
             ax.set_yscale("log")
         elif name == "air_density_kg_m3":
             ax.text(0.5, 0.5, "air drag off", transform=ax.transAxes, ha="center", color="0.5")
@@ -427,13 +388,14 @@ def _orbit_figure(runs):
             lat = h["latitude_deg"][first]
             lon[1:][np.abs(np.diff(lon)) > 180.0] = np.nan  # no lines across the date line
             ax1.plot(lon, lat, lw=0.8, color=color, label=label)
+        mean = "altitude_km" not in h  # the averaged model's: the mean orbit's a − R_E
         ax2.plot(
             h["time_days"],
-            h["altitude_km"],
+            h["mean_altitude_km" if mean else "altitude_km"],
             lw=0.3,
             alpha=0.35,
             color=color,
-            label=f"{label} altitude",
+            label=f"{label} {'mean altitude' if mean else 'altitude'}",
         )
         ax2.plot(
             h["time_days"], h["perigee_altitude_km"], lw=1.2, color=color, label=f"{label} perigee"

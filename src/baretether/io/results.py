@@ -295,23 +295,27 @@ def _first_line(exc: BaseException) -> str:
 
 
 def with_current_names(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """A history written before the diagnostics registry (2026-12-18) in today's names
-    (mission/diagnostics.py: one name, one quantity): ``current_flows`` and
+    """A history written by an older version in today's names (mission/columns.py: one name,
+    one quantity). Before the diagnostics registry (2026-12-18): ``current_flows`` and
     ``current_fraction`` are ``current_on_fraction``; ``dr_dt_m_s`` was DROMO's radial speed
     (``radial_speed_m_s``, a history with field components) or the averaged model's da/dt
     (``da_dt_m_s``); the averaged model's ``I_av_A`` was the mean of |I_av| (``abs_I_av_A``).
-    A history is old when it has ``current_flows`` or ``current_fraction`` (every deorbit
-    history before wrote one); any other is returned as it is."""
+    Before the column schema (2026-12-23): the averaged model's ``altitude_km`` (a − R_E) is
+    ``mean_altitude_km``. Any other history is returned as it is."""
+    propagated = "B_x_nT" in columns  # DROMO keeps the field's components; the averaged not
     old_names = [name for name in ("current_flows", "current_fraction") if name in columns]
-    if not old_names:
+    averaged_altitude = not propagated and "altitude_km" in columns
+    if not old_names and not averaged_altitude:
         return columns
     out = dict(columns)
-    propagated = "B_x_nT" in out  # DROMO keeps the field's components; the averaged models not
-    out["current_on_fraction"] = out.pop(old_names[0])
-    if "dr_dt_m_s" in out:
-        out["radial_speed_m_s" if propagated else "da_dt_m_s"] = out.pop("dr_dt_m_s")
-    if "I_av_A" in out:
-        out["abs_I_av_A"] = np.abs(out["I_av_A"])
+    if old_names:
+        out["current_on_fraction"] = out.pop(old_names[0])
+        if "dr_dt_m_s" in out:
+            out["radial_speed_m_s" if propagated else "da_dt_m_s"] = out.pop("dr_dt_m_s")
+        if "I_av_A" in out:
+            out["abs_I_av_A"] = np.abs(out["I_av_A"])
+    if averaged_altitude and "mean_altitude_km" not in out:
+        out["mean_altitude_km"] = out.pop("altitude_km")
     return out
 
 

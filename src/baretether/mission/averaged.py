@@ -248,7 +248,7 @@ def _columns(rows: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
         "arg_perigee_deg": np.degrees(argp),
         "true_anomaly_deg": np.degrees(nu) % 360.0,
         "perigee_altitude_km": (a * (1.0 - e) - EARTH_RADIUS_M) / 1e3,
-        "altitude_km": (a - EARTH_RADIUS_M) / 1e3,
+        "mean_altitude_km": (a - EARTH_RADIUS_M) / 1e3,
         "cut_probability": rows[:, ROW_Y + 6],
         "time_step_s": rows[:, ROW_STEP],
     }

@@ -33,6 +33,9 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     n_c = result.cut_probability
     first, last = 0, -1
 
+    # the satellite's altitude (DROMO), the mean orbit's for the averaged models
+    altitude = "altitude_km" if "altitude_km" in c else "mean_altitude_km"
+
     def change(name: str) -> float:
         return float(c[name][last] - c[name][first])
 
@@ -56,12 +59,12 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "max_current_A": float(np.max(c["I_max_A"])),
         "mean_current_A": time_mean(c, "abs_I_av_A"),
         "max_voltage_V": float(np.max(c["V_max_V"])),
-        "altitude_change_km": change("altitude_km"),
+        "altitude_change_km": change(altitude),
         "eccentricity_change": change("eccentricity"),
         "inclination_change_deg": change("inclination_deg"),
         "raan_change_deg": angle_change("raan_deg"),
         "arg_perigee_change_deg": angle_change("arg_perigee_deg"),
-        "final_altitude_km": float(c["altitude_km"][last]),
+        "final_altitude_km": float(c[altitude][last]),
         # the input's stop and what was reached, named apart (the history's last row); a
         # reboost's target is a mean altitude (orbit.target_altitude_km)
         "target_perigee_altitude_km": mission.orbit.final_altitude_km

@@ -66,8 +66,10 @@ def downloads() -> tuple[str, ...]:
 def catalogue() -> dict[str, Any]:
     """The page's lists from their registries: a deorbit's figures (``io.plots.PLOT_TYPES``;
     ``rigid``: the rigid tether's own), an optimization's (``web.figures.DESIGN_TYPES``), every
-    study (prefix, label, unit, figures) and the files a run may offer."""
+    study (prefix, label, unit, figures), the files a run may offer and every history column
+    (name, unit, meaning, label, which histories: ``mission.columns``)."""
     from baretether.io.plots import PLOT_TYPES, plot_types_of
+    from baretether.mission.columns import COLUMNS
     from baretether.studies.registry import STUDIES
     from baretether.web.figures import DESIGN_TYPES
 
@@ -83,7 +85,12 @@ def catalogue() -> dict[str, Any]:
             for s in STUDIES.values()
         ],
         "downloads": list(downloads()),
-    }
+        "columns": [
+            {"name": c.name, "unit": c.unit, "meaning": c.meaning, "label": c.label,
+             "histories": c.histories}
+            for c in COLUMNS.values()
+        ],
+    }  # fmt: skip
 
 
 def _scalar(value: Any) -> bool:
