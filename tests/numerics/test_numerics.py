@@ -110,3 +110,26 @@ def test_illinois_finds_the_dottie_number_superlinearly() -> None:
 def test_false_position_falls_back_to_the_midpoint() -> None:
     assert roots.false_position(0.0, 2.0, -1.0, math.inf) == 1.0
     assert roots.false_position(0.0, 2.0, 1.0, 1.0) == 1.0
+
+
+def test_the_stop_bracket_ends_within_its_tolerance_on_the_reached_side() -> None:
+    """The one stop criterion (roots.Bracket, used by DROMO's and the averaged model's
+    locators): on the gap cos x − x (> 0 before the stop at the Dottie number), the search ends
+    on the reached side (gap ≤ 0) within the tolerance; the given end counts only when trusted;
+    a bracket narrower than the width ends the search."""
+    dottie = 0.7390851332151607
+
+    def gap(x: float) -> float:
+        return math.cos(x) - x
+
+    b = roots.start_bracket(0.0, 1.5, gap(0.0), gap(1.5))
+    for _ in range(60):
+        if roots.on_the_stop(b, 1e-12, 0.0, False):
+            break
+        x = roots.next_trial(b)
+        b = roots.narrowed(b, x, gap(x))
+    assert b.found and -1e-12 < b.f_hi <= 0.0 and b.hi >= dottie and b.hi - dottie < 1e-11
+    near_end = roots.start_bracket(0.0, 1.0, 1.0, -1e-13)
+    assert roots.on_the_stop(near_end, 1e-12, 0.0, True)
+    assert not roots.on_the_stop(near_end, 1e-12, 0.0, False)
+    assert roots.on_the_stop(roots.start_bracket(0.0, 1e-4, 1.0, -1.0), 1e-12, 1e-3, False)

@@ -450,21 +450,20 @@ def _step_to_cut(t, y, h, y_end, threshold, p, j2, env, work, diag, fields):
     of the step's increment): regula falsi with the Illinois modification, as
     :func:`_step_to_stop` (N_c's rate changes with the decaying orbit: a linear guess is off by
     a few % of the increment on steps of days)."""
-    lo, hi = 0.0, h
-    g_lo, g_hi = y[N_Y - 1] - threshold, y_end[N_Y - 1] - threshold
+    # the gap to the cut, threshold − N_c: > 0 before it, ≤ 0 once reached
+    b = roots.start_bracket(0.0, h, threshold - y[N_Y - 1], threshold - y_end[N_Y - 1])
     y_hi = y_end
-    side = 0
-    tolerance = 1e-9 * (g_hi - g_lo)
+    tolerance = 1e-9 * (b.f_lo - b.f_hi)
     for _ in range(30):
-        if g_hi <= tolerance or hi - lo < 1e-3:
+        if roots.on_the_stop(b, tolerance, 1e-3, True):
             break
-        s = roots.false_position(lo, hi, g_lo, g_hi)
+        s = roots.next_trial(b)
         y_s, _ = _split_step(t, y, s, j2, p, env, work, diag, fields, False)
-        g_s = y_s[N_Y - 1] - threshold
-        lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, s, g_s, g_s < 0.0)
-        if g_s >= 0.0:
+        g_s = threshold - y_s[N_Y - 1]
+        b = roots.narrowed(b, s, g_s)
+        if g_s <= 0.0:
             y_hi = y_s
-    return hi, y_hi
+    return b.hi, y_hi
 
 
 @njit(cache=True)
@@ -473,20 +472,18 @@ def _step_to_stop(t, y, h, gap0, gap1, r_stop, p, j2, env, work, diag, fields):
     h whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0): regula falsi with the
     Illinois modification on the step length (the environment is held within the step, so the
     step's solution is smooth in its length)."""
-    lo, hi = 0.0, h
-    g_lo, g_hi = gap0, gap1
-    y_hi, _ = _split_step(t, y, hi, j2, p, env, work, diag, fields, False)
-    side = 0
+    b = roots.start_bracket(0.0, h, gap0, gap1)
+    y_hi, _ = _split_step(t, y, h, j2, p, env, work, diag, fields, False)
     for _ in range(60):
-        if -STOP_GAP_TOLERANCE_M < g_hi <= 0.0 or hi - lo < 1e-3:
+        if roots.on_the_stop(b, STOP_GAP_TOLERANCE_M, 1e-3, True):
             break
-        s = roots.false_position(lo, hi, g_lo, g_hi)
+        s = roots.next_trial(b)
         y_s, _ = _split_step(t, y, s, j2, p, env, work, diag, fields, False)
         g_s = stop_gap(y_s, r_stop, j2)
-        lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, s, g_s, g_s > 0.0)
+        b = roots.narrowed(b, s, g_s)
         if g_s <= 0.0:
             y_hi = y_s
-    return hi, y_hi
+    return b.hi, y_hi
 
 
 # -- the mission level ----------------------------------------------------------------------

@@ -368,34 +368,28 @@ def _step_to_stop(
     Illinois modification on the length of one step of the same integrator (RK4, or the
     Dormand–Prince 5th-order solution), started from σ each time. The state returned has
     reached the stop (gap ≤ 0, within :data:`STOP_GAP_TOLERANCE_M`)."""
-    lo, hi = 0.0, h
-    g_lo, g_hi = gap0, gap1
+    b = roots.start_bracket(0.0, h, gap0, gap1)
     best = np.empty(0)
-    best_h = h
-    side = 0
     for _ in range(30):
-        x = roots.false_position(lo, hi, g_lo, g_hi)
+        if roots.on_the_stop(b, STOP_GAP_TOLERANCE_M, 1e-12 * h, False):
+            break
+        x = roots.next_trial(b)
         if tolerance > 0.0:
             y_x, _ = _dopri(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
         else:
             y_x = _rk4(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
         _normalize(y_x, p.attitude.rigid)
         g_x = _stop_gap(sigma + x, y_x, L_c, stop)
-        lo, hi, g_lo, g_hi, side = roots.illinois_keep(lo, hi, g_lo, g_hi, side, x, g_x, g_x > 0.0)
+        b = roots.narrowed(b, x, g_x)
         if g_x <= 0.0:
-            best, best_h = y_x, x
-            if g_x > -STOP_GAP_TOLERANCE_M:
-                break
-        if hi - lo < 1e-12 * h:
-            break
+            best = y_x
     if best.size == 0:  # never inside the tolerance: the full step (it has reached the stop)
         if tolerance > 0.0:
             best, _ = _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed)
         else:
             best = _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed)
         _normalize(best, p.attitude.rigid)
-        best_h = h
-    return best_h, best
+    return b.hi, best
 
 
 @njit(cache=True)
