@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -316,3 +317,24 @@ def test_the_page_lists_come_from_their_registries(client: TestClient) -> None:
         assert f'"{name}"' not in page and f"{name}.png" not in page, name
     for prefix in STUDIES:
         assert f'"{prefix}_"' not in page, prefix
+
+
+def test_the_numbers_beside_a_run_are_in_its_summary() -> None:
+    """Issue 41, item 5: every number the page shows beside a run (web.app.RESULT_NUMBERS,
+    served in /api/catalogue) is a key of what a deorbit (a rigid tether's, for the attitude's
+    numbers) and an optimization write."""
+    import baretether as bt
+    from baretether.io.runs import deorbit_record
+    from baretether.mission.deorbit import run_deorbit
+    from baretether.web.app import RESULT_NUMBERS
+
+    m = bt.load_mission(bt.example(), ['models.attitude="rigid"', "numerics.max_days=0.2",
+                                       'numerics.stop="time"'])  # fmt: skip
+    deorbit = deorbit_record(m, run_deorbit(m))
+    optimum = bt.optimize(bt.example()).optimum
+    for kind, summary in (("deorbit", deorbit), ("optimize", optimum)):
+        for key, label, scale in RESULT_NUMBERS[kind]:
+            value: Any = summary
+            for part in key.split("."):
+                value = value[part]
+            assert isinstance(value, float | int) and label and scale > 0, (kind, key)

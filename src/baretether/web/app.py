@@ -53,6 +53,34 @@ MAX_PROBLEMS = 50
 """Problems reported for one request; the rest are counted."""
 MAX_COMPARED_RUNS = 12
 JOB_KINDS = ("deorbit", "optimize")
+RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
+    "deorbit": [
+        ("deorbit_time_days", "deorbit time [days]", 1.0),
+        ("cut_probability", "N_c [%]", 100.0),
+        ("conductive_mass_ratio", "m_c/M_s [%]", 100.0),
+        ("max_current_A", "I_max [A]", 1.0),
+        ("max_voltage_V", "V_max [V]", 1.0),
+        ("tether_system_mass_ratio", "m_T/M_s [%]", 100.0),
+        ("attitude.max_inplane_deg", "max in-plane libration [deg]", 1.0),
+        ("attitude.max_outofplane_deg", "max out-of-plane libration [deg]", 1.0),
+        ("attitude.contactor_closed_fraction", "contactor closed [%]", 100.0),
+    ],
+    "optimize": [
+        ("optimal_L_over_h23", "optimal L/h^(2/3) [m^(1/3)]", 1.0),
+        ("length_km", "length [km]", 1.0),
+        ("width_cm", "width [cm]", 1.0),
+        ("thickness_um", "thickness [µm]", 1.0),
+        ("deorbit_time_days", "deorbit time [days]", 1.0),
+        ("cut_probability", "N_c [%]", 100.0),
+        ("conductive_mass_ratio", "m_c/M_s [%]", 100.0),
+        ("system_mass_ratio", "m_T/M_s [%]", 100.0),
+        ("energy_harvested_kWh", "energy harvested [kWh]", 1.0),
+        ("energy_drawn_kWh", "energy drawn [kWh]", 1.0),
+    ],
+}
+"""The numbers the page shows beside a run, by its kind: (the summary's key, dotted into a
+nested one; label with unit; factor to that unit). A test checks each key against the
+summaries a deorbit and an optimization write."""
 
 
 def downloads() -> tuple[str, ...]:
@@ -66,8 +94,9 @@ def downloads() -> tuple[str, ...]:
 def catalogue() -> dict[str, Any]:
     """The page's lists from their registries: a deorbit's figures (``io.plots.PLOT_TYPES``;
     ``rigid``: the rigid tether's own), an optimization's (``web.figures.DESIGN_TYPES``), every
-    study (prefix, label, unit, figures), the files a run may offer and every history column
-    (name, unit, meaning, label, which histories: ``mission.columns``)."""
+    study (prefix, label, unit, figures), the files a run may offer, the numbers shown beside a
+    run (:data:`RESULT_NUMBERS`) and every history column (name, unit, meaning, label, which
+    histories: ``mission.columns``)."""
     from baretether.io.plots import PLOT_TYPES, plot_types_of
     from baretether.mission.columns import COLUMNS
     from baretether.studies.registry import STUDIES
@@ -85,6 +114,7 @@ def catalogue() -> dict[str, Any]:
             for s in STUDIES.values()
         ],
         "downloads": list(downloads()),
+        "numbers": RESULT_NUMBERS,
         "columns": [
             {"name": c.name, "unit": c.unit, "meaning": c.meaning, "label": c.label,
              "histories": c.histories}
