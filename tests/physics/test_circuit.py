@@ -344,3 +344,33 @@ def test_passive_circuit_root_is_the_bracketed_solution() -> None:
         assert abs(residual) <= 1e-9 * (phi_c0 + rho + xi), (xi, phi_c0, rho)
         checked += 1
     assert checked > 1000
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        [],
+        ["tether.hollow_cathodes=2"],
+        ['circuit.element="resistor"', "circuit.resistance_ohm=150.0"],
+        ['circuit.element="power-supply"', "circuit.supply_power_W=200.0"],
+        ['models.current="lwt"', "tether.hollow_cathodes=0"],
+        ['models.current="lwt"', "tether.hollow_cathodes=1"],
+    ],
+    ids=["one-cathode", "two-cathodes", "resistor", "supply", "lwt-floating", "lwt-cathode"],
+)
+def test_the_flow_rule_is_the_kernels(overrides: list[str]) -> None:
+    """physics.current.current_can_flow, the one flow rule (the optimizer's profiles read it):
+    for fields of either sign in a dense plasma, the current kernel itself carries a current
+    exactly where the rule says it can, for each kind of circuit (a consistency check of the
+    rule against the kernel, not against an outside source)."""
+    from baretether.config import mission_from_toml, with_overrides
+    from baretether.examples import example_text
+    from baretether.mission.context import tether_circuit_of
+    from baretether.physics.current import current_can_flow, current_tables
+    from baretether.physics.current import tether_current_kernel as kernel
+
+    m = with_overrides(mission_from_toml(example_text("betsma_manual")), overrides)
+    circuit, tables = tether_circuit_of(m), current_tables()
+    for E_m in (-0.2, -0.05, 0.05, 0.2):
+        state = kernel(E_m, 1e11, 3e-5, circuit, tables, 1.0, 1e-3)
+        assert (abs(state.current_A) > 0.0) == current_can_flow(E_m, circuit), (E_m, state)

@@ -191,8 +191,25 @@ class Tether(Section):
     @property
     def insulation_mass_kg(self) -> float:
         """The insulating film on both faces of the insulated part (edges neglected)."""
-        film = 2.0 * self.insulation_thickness_um * 1e-6 * self.width_m
-        return self.insulation_density_kg_m3 * film * self.insulated_length_m
+        return self.tape_masses_kg(self.length_m, self.width_m, self.thickness_m)[2]
+
+    def tape_masses_kg(
+        self, length_m: float, width_m: float, thickness_m: float
+    ) -> tuple[float, float, float]:
+        """(conductive, inert, insulation) masses [kg] of this tether made with a conductive tape
+        L × w × h (the optimizer's grid; the mission's own tape by the properties): m_c = ρ L w h,
+        the inert tape m_i = ρ_i L_i w_i h_i with L_i = ratio × L and w_i, h_i the conductive
+        tape's unless given (manual §0.3), and the insulating film on both faces of the
+        insulated part, edges neglected."""
+        conductive = self.conductor.density_kg_m3 * length_m * width_m * thickness_m
+        inert_w = self.inert_width_cm * 1e-2 if self.inert_width_cm is not None else width_m
+        inert_h = (
+            self.inert_thickness_um * 1e-6 if self.inert_thickness_um is not None else thickness_m
+        )
+        inert = self.inert_density_kg_m3 * (self.inert_length_ratio * length_m) * inert_w * inert_h
+        film = 2.0 * self.insulation_thickness_um * 1e-6 * width_m
+        insulation = self.insulation_density_kg_m3 * film * self.insulated_length_m
+        return conductive, inert, insulation
 
     @property
     def inert_length_m(self) -> float:
@@ -218,17 +235,12 @@ class Tether(Section):
     @property
     def conductive_mass_kg(self) -> float:
         """Mass of the conductive tape m_c = ρ L w h."""
-        return self.conductor.density_kg_m3 * self.length_m * self.width_m * self.thickness_m
+        return self.tape_masses_kg(self.length_m, self.width_m, self.thickness_m)[0]
 
     @property
     def inert_mass_kg(self) -> float:
         """Mass of the inert tape m_i = ρ_i L_i w_i h_i (manual §0.3)."""
-        return (
-            self.inert_density_kg_m3
-            * self.inert_length_m
-            * self.inert_width_m
-            * self.inert_thickness_m
-        )
+        return self.tape_masses_kg(self.length_m, self.width_m, self.thickness_m)[1]
 
 
 class Epoch(Section):

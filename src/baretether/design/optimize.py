@@ -5,8 +5,9 @@ Daily-averaged profiles. For each altitude node H (:func:`altitude_nodes`: H_f t
 number of equal steps of at most 25 km) the environment is sampled as in the averaged model at
 e = 0 (:func:`baretether.mission.sampling.orbit_day_samples`: 24 points around the circular
 orbit × 12 times across the mission's first day), giving E_m,j and n_e,j. The paper's profiles
-follow: f_τ(H) = fraction of samples in which the current can flow (E_m pointing away from the
-hollow cathode, or always with two), ⟨E_m²⟩, and
+follow: f_τ(H) = fraction of samples in which the current can flow (the kernel's rule,
+:func:`baretether.physics.current.current_can_flow`: E_m pointing away from one hollow cathode,
+either way with two, an emitting tape or an active element), ⟨E_m²⟩, and
 l^{1/3} = (9π² m_e σ² E_m / (128 e³ n_e²))^{1/3} (its eq. 5).
 
 Rates. Instead of multiplying averaged factors, each geometry gets the exact average of the

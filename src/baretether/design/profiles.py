@@ -18,6 +18,7 @@ from baretether.mission.sampling import orbit_day_samples
 from baretether.physics.current import (
     TetherCircuit,
     characteristic_length,
+    currents_can_flow,
 )
 
 ALTITUDE_STEP_M = 25e3
@@ -80,9 +81,12 @@ class DailyProfiles:
 
 def daily_profiles(ctx: MissionContext, hollow_cathodes: int | None = None) -> DailyProfiles:
     """Sample E_m and n_e over the orbit and the first day, at every altitude node; the
-    current flows where the cathodes let it (``hollow_cathodes``, default the mission's)."""
+    current flows where the circuit lets it (:func:`baretether.physics.current.current_can_flow`,
+    the kernel's rule; ``hollow_cathodes``, default the mission's)."""
     m = ctx.mission
     cathodes = m.tether.hollow_cathodes if hollow_cathodes is None else hollow_cathodes
+    contactor = ctx.env.circuit.contactor._replace(hollow_cathodes=cathodes)
+    circuit = ctx.env.circuit._replace(contactor=contactor)
     lwt = m.models.current == "lwt"
     altitudes = altitude_nodes(m.orbit.final_altitude_m, m.orbit.initial_altitude_km * 1e3)
     params = ctx.params._replace(j2=False)
@@ -93,11 +97,9 @@ def daily_profiles(ctx: MissionContext, hollow_cathodes: int | None = None) -> D
         diag = np.empty((ts.size, N_DIAG))
         pt.evaluate_batch(ts, rs, vs, params, ctx.env, acc, diag)
         E = diag[:, DIAG.E_m_V_m]
-        # a floating LWT tape (no cathode) carries current with either sign of E_m
-        flows = (E > 0.0) | (cathodes == 2) | (lwt and cathodes == 0)
         e_rows.append(np.abs(E))
         n_rows.append(np.maximum(diag[:, DIAG.n_e_m3], 1.0))
-        f_rows.append(flows & (E != 0.0))
+        f_rows.append(currents_can_flow(np.ascontiguousarray(E), circuit))
         light.append(_illumination(ctx.env.circuit, ts, rs) if lwt else np.zeros((3, ts.size)))
     glow = np.array(light)  # (n_alt, 3, n_samples)
     return DailyProfiles(

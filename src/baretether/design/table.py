@@ -14,13 +14,13 @@ from baretether.design.grids import grid_values
 from baretether.design.kernel import design_averages
 from baretether.design.profiles import altitude_integral
 from baretether.environment.time import decimal_year
+from baretether.mission.budget import kit_mass_budget
 from baretether.mission.context import MissionContext, tether_circuit_of
 from baretether.physics.current import (
     ELEMENT_NONE,
     MODEL_LWT,
     MODEL_OML,
 )
-from baretether.physics.masses import MassLaws, mass_budget
 from baretether.physics.survival import tape_fatal_rate
 
 if TYPE_CHECKING:
@@ -45,7 +45,6 @@ def design_table(
     w = widths_cm * 1e-2
     h = thick_um * 1e-6
     sigma = m.tether.conductor.conductivity_S_m
-    rho = m.tether.conductor.density_kg_m3
     circuit = tether_circuit_of(m)
     model = MODEL_LWT if m.models.current == "lwt" else MODEL_OML
     # the width drops out of the normalized current unless a circuit element sets a resistance,
@@ -83,7 +82,6 @@ def design_table(
     year = decimal_year(ctx.t0)
     rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
     incl = m.orbit.inclination_rad
-    laws = MassLaws(**m.masses.model_dump())
     t = m.tether
     for k_w, k_h in itertools.product(range(w.size), range(h.size)):
         tape_key = (float(w[k_w]), float(h[k_h]))
@@ -101,28 +99,17 @@ def design_table(
                 )  # seconds per metre of altitude
             t_d = float(altitude_integral(dt_dh, H))
             n_c = float(altitude_integral(L[k_l] * n_dot_s * dt_dh, H))
-            conductive_kg = rho * L[k_l] * w[k_w] * h[k_h]
+            tape_kg = t.tape_masses_kg(float(L[k_l]), float(w[k_w]), float(h[k_h]))
+            conductive_kg = tape_kg[0]
             ratio = conductive_kg / m.satellite.mass_kg
             with np.errstate(invalid="ignore"):
                 on_time = float(altitude_integral(prof.f_tau * dt_dh, H))
                 drawn = float(altitude_integral(supply[p] * dt_dh, H)) / 3.6e6
                 gained = float(altitude_integral(harvested[p] * dt_dh, H)) / 3.6e6
-            budget = mass_budget(
-                satellite_kg=m.satellite.mass_kg,
-                conductive_kg=conductive_kg,
-                inert_kg=t.inert_density_kg_m3 * t.inert_length_ratio * L[k_l]
-                * (t.inert_width_m if t.inert_width_cm is not None else w[k_w])
-                * (t.inert_thickness_m if t.inert_thickness_um is not None else h[k_h]),
-                insulation_kg=t.insulation_density_kg_m3 * 2.0 * t.insulation_thickness_um
-                * 1e-6 * w[k_w] * t.insulated_length_m,
-                hollow_cathodes=t.hollow_cathodes,
-                current_on_time_s=on_time if t.hollow_cathodes > 0 and math.isfinite(on_time)
-                else 0.0,
-                max_current_A=float(i_peak[p]),
+            on_hc = on_time if t.hollow_cathodes > 0 and math.isfinite(on_time) else 0.0
+            budget = kit_mass_budget(
+                m, tape_kg=tape_kg, current_on_time_s=on_hc, max_current_A=float(i_peak[p]),
                 max_voltage_V=float(v_peak[p]),
-                bus_voltage_V=m.other_systems.bus_voltage_V,
-                battery_charge_rate=m.other_systems.battery_charge_rate,
-                laws=laws,
             )  # fmt: skip
             row = {
                 "length_km": lengths_km[k_l],

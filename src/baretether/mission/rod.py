@@ -7,9 +7,9 @@ import math
 
 from baretether.config import Mission
 from baretether.constants import MU_EARTH_M3_S2
+from baretether.mission.budget import kit_mass_budget
 from baretether.mission.perturbations import AttitudeParameters
 from baretether.physics.attitude import RodInertia, rod_inertia
-from baretether.physics.masses import MassLaws, mass_budget
 
 
 def tether_rod(mission: Mission) -> RodInertia:
@@ -19,19 +19,7 @@ def tether_rod(mission: Mission) -> RodInertia:
     plus ``attitude.tip_mass_kg``."""
     t = mission.tether
     inert_kg = t.inert_mass_kg
-    budget = mass_budget(
-        satellite_kg=mission.satellite.mass_kg,
-        conductive_kg=t.conductive_mass_kg,
-        inert_kg=inert_kg,
-        insulation_kg=t.insulation_mass_kg,
-        hollow_cathodes=t.hollow_cathodes,
-        current_on_time_s=0.0,
-        max_current_A=0.0,
-        max_voltage_V=0.0,
-        bus_voltage_V=mission.other_systems.bus_voltage_V,
-        battery_charge_rate=mission.other_systems.battery_charge_rate,
-        laws=MassLaws(**mission.masses.model_dump()),
-    )
+    budget = kit_mass_budget(mission)
     far_end = t.length_m + t.inert_length_m
     segments = [(t.conductive_mass_kg + t.insulation_mass_kg, 0.0, t.length_m)]
     if t.inert_length_m > 0.0:

@@ -15,10 +15,11 @@ from baretether.constants import (
     MU_EARTH_M3_S2,
     SECONDS_PER_DAY,
 )
+from baretether.mission.budget import kit_mass_budget
 from baretether.mission.lifetime import LIFETIME_RULES_YEARS, reached_end, rule_met, years_of
 from baretether.mission.result import DeorbitResult
 from baretether.physics.forces import tether_frontal_area_m2
-from baretether.physics.masses import MassBudget, MassLaws, mass_budget
+from baretether.physics.masses import MassBudget
 from baretether.physics.stability import (
     MassDistribution,
     dipole_moment_T_m3,
@@ -272,22 +273,14 @@ def current_on_time_s(result: DeorbitResult) -> float:
 
 
 def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
-    t = mission.tether
-    inert = t.inert_mass_kg
-    laws = MassLaws(**mission.masses.model_dump())
-    return mass_budget(
-        satellite_kg=mission.satellite.mass_kg,
-        conductive_kg=t.conductive_mass_kg,
-        inert_kg=inert,
-        insulation_kg=t.insulation_mass_kg,
-        hollow_cathodes=t.hollow_cathodes,
-        # a floating LWT spends no xenon
-        current_on_time_s=current_on_time_s(result) if t.hollow_cathodes > 0 else 0.0,
+    """The mission's mass budget with what the run saw: the time with current (a floating LWT
+    spends no xenon), the peak current and voltage."""
+    on_time = current_on_time_s(result) if mission.tether.hollow_cathodes > 0 else 0.0
+    return kit_mass_budget(
+        mission,
+        current_on_time_s=on_time,
         max_current_A=float(np.max(result.columns["I_max_A"])),
         max_voltage_V=float(np.max(result.columns["V_max_V"])),
-        bus_voltage_V=mission.other_systems.bus_voltage_V,
-        battery_charge_rate=mission.other_systems.battery_charge_rate,
-        laws=laws,
     )
 
 

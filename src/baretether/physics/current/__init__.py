@@ -83,7 +83,12 @@ from baretether.physics.current.inputs import (
     no_current,
     with_tape,
 )
-from baretether.physics.current.kernel import current_tables, tether_current_kernel
+from baretether.physics.current.kernel import (
+    current_can_flow,
+    current_tables,
+    currents_can_flow,
+    tether_current_kernel,
+)
 from baretether.physics.current.models import (
     L_STAR_FACTOR,
     characteristic_length,
@@ -126,8 +131,10 @@ __all__ = [
     "TapeInputs",
     "TetherCircuit",
     "characteristic_length",
+    "current_can_flow",
     "current_centroid",
     "current_tables",
+    "currents_can_flow",
     "no_current",
     "oml_efficiency",
     "parker_murphy_bias",

@@ -39,6 +39,27 @@ from baretether.physics.oml_table import oml_table
 
 
 @njit(cache=True, refcount=False)
+def current_can_flow(E_m: float, circuit: TetherCircuit) -> bool:
+    """Whether the circuit lets a current flow with the motional field E_m [V/m] along u_t (its
+    sign; whether the plasma then gives one is the kernel's): either way for an active element,
+    an emitting (LWT) tape or a tape collecting ions; through hollow cathodes one way (E_m > 0)
+    with one, either way with two. THE flow rule: the kernel's, and the optimizer's profiles'
+    (their f_τ and the samples they evaluate)."""
+    if circuit.element.active or circuit.model == MODEL_LWT or circuit.plasma.ion_collection:
+        return abs(E_m) > 0.0
+    return E_m > 0.0 or (abs(E_m) > 0.0 and circuit.contactor.hollow_cathodes > 1)
+
+
+@njit(cache=True)
+def currents_can_flow(E_m: np.ndarray, circuit: TetherCircuit) -> np.ndarray:
+    """:func:`current_can_flow` of each field of an array."""
+    out = np.empty(E_m.size, dtype=np.bool_)
+    for k in range(E_m.size):
+        out[k] = current_can_flow(E_m[k], circuit)
+    return out
+
+
+@njit(cache=True, refcount=False)
 def tether_current_kernel(
     E_m: float,
     n_e: float,
@@ -68,8 +89,7 @@ def tether_current_kernel(
             return emitting_current(E_m, L_star, G, circuit, tables, emitter_on, emission_A_m)
         return no_current(L_star, G)
     # a hollow-cathode contactor: current one way, or either way with two cathodes
-    one_way = E_m > 0.0 or circuit.contactor.hollow_cathodes > 1
-    if not (E > 0.0 and n_e > 0.0 and emitter_on > 0.0 and one_way):
+    if not (n_e > 0.0 and emitter_on > 0.0 and current_can_flow(E_m, circuit)):
         return no_current(L_star, G)
     load = passive_load(circuit, E_m)
     sign = 1.0 if E_m > 0.0 else -1.0
