@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from baretether.mission.diagnostics import AVERAGED_ONLY, DIAGNOSTICS
+from baretether.mission.diagnostics import AVERAGED_ONLY, AVG_NONE, DIAGNOSTICS
 
 
 class Column(NamedTuple):
@@ -77,8 +77,6 @@ DRIVER_COLUMNS: tuple[Column, ...] = (
 
 LOG_COLUMNS = ("n_e_m3", "air_density_kg_m3")
 """Columns spanning decades: drawn on a logarithmic axis."""
-DROMO_ONLY = {"B_x_nT", "B_y_nT", "B_z_nT", "latitude_deg", "longitude_deg"}
-"""The kernel's quantities without an orbit average (a position, a vector's components)."""
 
 
 def _diagnostic_columns() -> tuple[Column, ...]:
@@ -86,7 +84,8 @@ def _diagnostic_columns() -> tuple[Column, ...]:
     for d in DIAGNOSTICS:
         if d.name == "altitude_km":  # the kernel's r − R_E: DROMO's column above
             continue
-        histories = "dromo" if d.name in DROMO_ONLY else "both"
+        # a quantity without an orbit average (a position, a vector's components): DROMO's only
+        histories = "dromo" if d.averaging == AVG_NONE else "both"
         out.append(Column(d.name, d.unit, d.meaning, d.label, d.scale, histories,
                           d.name in LOG_COLUMNS))  # fmt: skip
     for d in AVERAGED_ONLY:
