@@ -47,7 +47,7 @@ def test_deorbit_result(run: bt.DeorbitRun, tmp_path: Path) -> None:
     assert type(history).__name__ == "DataFrame" and len(history) == len(
         run.result.columns["time_s"]
     )
-    assert {"time_days", "mean_altitude_km", "I_av_A", "cut_probability"} <= set(history.columns)
+    assert {"time_days", "mean_altitude_km", "I_av_A", "expected_cuts"} <= set(history.columns)
     figure = run.plot("electrical")
     assert len(figure.axes) >= 4 and all(ax.lines for ax in figure.axes if ax.get_visible())
     folder = run.save(tmp_path / "project", figures=("mass",))
@@ -74,7 +74,7 @@ def test_the_documented_example_runs(tmp_path: Path) -> None:
     out = subprocess.run(
         [sys.executable, str(script), str(tmp_path)], capture_output=True, text=True, check=True
     ).stdout
-    assert "final-altitude" in out and "run folder:" in out
+    assert "reentered" in out and "run folder:" in out
     assert (tmp_path / "electrical.png").exists() and list(tmp_path.glob("run_*/summary.json"))
 
 
@@ -83,7 +83,8 @@ def test_the_readme_one_liner_and_a_typed_summary(run: bt.DeorbitRun) -> None:
     typed summary is the record's numbers (summary.json), with units in the names."""
     s = run.summary
     assert s.deorbit_time_days == s["deorbit_time_days"] == run.result.deorbit_time_days
-    assert s.survival_probability == pytest.approx(math.exp(-s.cut_probability))
+    assert s.survival_probability == pytest.approx(math.exp(-s.expected_cuts))
+    assert s.cut_probability == pytest.approx(1.0 - math.exp(-s.expected_cuts))
     assert s.status == "time-limit" and s.integrator == "circular"
     assert run.history.shape[0] == len(run.result.columns["time_s"])
 
@@ -130,7 +131,7 @@ def test_scan_and_montecarlo_from_python(tmp_path: Path) -> None:
     )
     sample = bt.montecarlo(text, 2, [*SHORT, "numerics.max_days=10.0"], project=tmp_path)
     assert sample.folder.name == "mc_0001" and len(sample.table) == 2
-    assert sample.summary["probability_deorbit_within_5_years"] == 0.0  # time-limited cases
+    assert sample.summary["probability_reentry_within_5_years"] == 0.0  # time-limited cases
 
 
 def test_stages_name_the_one_off_steps(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

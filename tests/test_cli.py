@@ -335,7 +335,8 @@ def test_words_of_a_time_limited_run_and_its_angle_changes(tmp_path: Path) -> No
     path.write_text(example_text("betsma_manual"))
     sets = ["--set", "numerics.max_days=20", "--set", 'numerics.integrator="averaged"']
     result = runner.invoke(app, ["deorbit", str(path), "--project", str(tmp_path), *sets])
-    assert result.exit_code == 0 and "time limit reached" in result.output
+    assert result.exit_code == 0 and "not reached: the run ended at" in result.output
+    assert "not within the run's" in result.output  # nor re-entry
     tle = api.deorbit(
         example_text("tle"), ["epoch.start=2007-06-01T00:00:00Z", "numerics.max_days=5"]
     )
@@ -388,8 +389,9 @@ def test_a_scan_table_fits_80_columns_with_units() -> None:
     rows = [
         {"case": k, "orbit.inclination_deg": 60.0 + 40 * (k // 3),
          "tether.length_km": 2.0 + k % 3, "deorbit_time_days": 131.4, "cut_probability": 0.013,
+         "reentry_time_days": 140.2,
          "conductive_mass_ratio": 0.0054, "tether_system_mass_ratio": 0.0228,
-         "max_current_A": 1.95, "max_voltage_V": 174.0, "status": "final-altitude"}
+         "max_current_A": 1.95, "max_voltage_V": 174.0, "status": "reentered"}
         for k in range(6)
     ]  # fmt: skip
     from baretether.studies.registry import STUDIES
@@ -409,7 +411,7 @@ def test_a_scan_table_fits_80_columns_with_units() -> None:
     assert "…" not in text
     for unit in ("[deg]", "[km]", "[days]", "[%]", "[A]", "[V]"):
         assert unit in text
-    assert text.count("reached") == 6
+    assert text.count("reentered") == 6  # issue 38: the status is the re-entry
 
 
 def test_show_gives_percentiles_their_quantitys_unit(tmp_path: Path) -> None:

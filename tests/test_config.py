@@ -80,7 +80,7 @@ def test_defaults_are_filled(manual_toml: str) -> None:
     ("override", "field", "words"),
     [
         ("tether.width_cm=-1", "tether.width_cm", "must be > 0"),
-        ("tether.thickness_um=0", "tether.thickness_um", "must be > 0"),
+        ("tether.thickness_um=0", "tether.thickness_um", "must be ≥ 1.0"),
         ("orbit.inclination_deg=181", "orbit.inclination_deg", "≤ 180"),
         ("orbit.eccentricity=1.0", "orbit.eccentricity", "< 1"),
         ('satellite.mass_kg="heavy"', "satellite.mass_kg", "number"),

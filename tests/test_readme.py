@@ -142,19 +142,22 @@ def test_every_snippet_runs(readme_runs: dict[str, str]) -> None:
 
 @pytest.mark.slow
 def test_the_quick_starts_numbers(readme_runs: dict[str, str]) -> None:
-    """The README: "It ends with the key numbers: 161 days to 350 km, a 2.5 % cut probability,
-    1.4 A and 227 V" (the manual's example, as `baretether example` writes it, run by
-    `baretether deorbit mission.toml`)."""
+    """The README: "It ends with the key numbers: 161 days to 350 km (...) and 175 days to
+    re-entry at 120 km (...), a 2.5 % cut probability, 1.6 A and 364 V" (the manual's example,
+    as `baretether example` writes it, run by `baretether deorbit mission.toml`)."""
     quoted = re.search(
-        r"key numbers: (\d+) days to (\d+) km, a ([\d.]+) % cut probability, ([\d.]+) A and\s+"
-        r"(\d+) V at most",
+        r"key numbers: (\d+) days to (\d+) km \(.*?\) and (\d+) days to\s+re-entry at (\d+) km"
+        r" \(.*?\), a\s+([\d.]+) % cut probability, ([\d.]+) A and (\d+) V at most",
         README,
+        re.S,
     )
     assert quoted
-    days, km, cut, amps, volts = quoted.groups()
+    days, km, reentry_days, reentry_km, cut, amps, volts = quoted.groups()
     s = summary_of(readme_runs, "baretether deorbit mission.toml")
     assert printed(s["deorbit_time_days"], days) == days
     assert printed(s["target_perigee_altitude_km"], km) == km
+    assert printed(s["reentry_time_days"], reentry_days) == reentry_days
+    assert printed(s["reentry_altitude_km"], reentry_km) == reentry_km
     assert printed(100 * s["cut_probability"], cut) == cut
     assert printed(s["max_current_A"], amps) == amps
     assert printed(s["max_voltage_V"], volts) == volts
@@ -177,7 +180,7 @@ def test_the_tle_examples_numbers(readme_runs: dict[str, str]) -> None:
 
 @pytest.mark.slow
 def test_the_rigid_tethers_numbers(readme_runs: dict[str, str]) -> None:
-    """The README: "The first tumbles at day 10 ...; the second ... stays within 40°"."""
+    """The README: "The first tumbles at day 10 ...; the second ... stays within 45°"."""
     quoted = re.search(r"The first tumbles at day (\d+).*?stays within (\d+)°", README, re.S)
     assert quoted
     day, bound = quoted.groups()

@@ -19,7 +19,8 @@ run = bt.deorbit(
 summary = run.summary  # typed: units in the names, fractions 0–1
 print(
     f"{summary.status}: {summary.deorbit_time_days:.1f} days, "
-    f"N_c = {100 * summary.cut_probability:.2f} %"
+    f"cut probability {100 * summary.cut_probability:.2f} %, re-entry "
+    f"{summary.reentry_time_days} days"
 )
 history = run.history  # a pandas DataFrame, units in the column names
 print(history[["time_days", "mean_altitude_km", "I_av_A"]].describe().loc[["min", "max"]])

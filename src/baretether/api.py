@@ -310,7 +310,8 @@ def deorbit(
             if alone:  # no tether flies: nothing to cut, the satellite's own collision ledger
                 from baretether.mission.summary import collision_ledger
 
-                record["cut_probability"] = 0.0
+                record.update(expected_cuts=0.0, cut_probability=0.0, survival_probability=1.0)
+                record.update(expected_cuts_to_reentry=0.0, cut_probability_to_reentry=0.0)
                 record["collisions"] = collision_ledger(m, result, tethered=False)
             if natural_result is not None:
                 record["natural_decay"] = natural_summary(m, natural_result)

@@ -68,7 +68,7 @@ def test_the_optimum_is_the_best_combination(resistor_grid) -> None:
     assert len(combos) == 3
     best = min(combos, key=lambda c: c["Pi"])
     assert o["design_fields"] == {"circuit.resistance_ohm": best["circuit.resistance_ohm"]}
-    assert o["cut_probability"] * o["conductive_mass_ratio"] == pytest.approx(best["Pi"])
+    assert o["expected_cuts"] * o["conductive_mass_ratio"] == pytest.approx(best["Pi"])
     rows = result.chosen_rows()
     assert rows.sum() == result.table["Pi"].size // 3
 

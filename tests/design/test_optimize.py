@@ -136,7 +136,7 @@ def test_cli_optimize_then_deorbit(tmp_path) -> None:
     run = json.loads((tmp_path / "p" / "run_0001" / "summary.json").read_text())
     chosen = mission_from_toml((tmp_path / "p" / "run_0001" / "mission.toml").read_text())
     assert chosen.tether.width_cm == pytest.approx(optimum["width_cm"])
-    assert run["status"] == "final-altitude"
+    assert run["status"] == "reentered"
     bad = runner.invoke(app, ["optimize", str(path), "--risk", "2"])
     assert bad.exit_code == 2
 

@@ -47,6 +47,20 @@ def test_nasa91_growth_with_year() -> None:
     assert (_f(m, d, t=2016.0) / _f(m, d, t=2015.0))[0] == pytest.approx(1.04, rel=1e-3)
 
 
+def test_nasa91_never_negative_from_1900_to_2100() -> None:
+    """Issue 38 item 3: NASA-91's g₂ = 1 + 0.05 (t − 1988) is negative before 1968 (Kessler's
+    growth laws start from the 1988 population); the model holds 1988's flux for earlier years,
+    so every size's flux is positive over the whole mission range, 1900–2100, and constant
+    before 1988."""
+    m = NASA91(140.0)
+    d = np.array([1e-4, 1e-3, 1e-2, 0.1, 1.0])  # 0.1 mm … 1 m: F₂ dominates the large sizes
+    for year in np.arange(1900.0, 2100.5, 5.0):
+        assert np.all(_f(m, d, t=year) > 0.0), year
+    assert np.array_equal(_f(m, d, t=1900.0), _f(m, d, t=1988.0))
+    assert np.array_equal(_f(m, d, t=1960.0), _f(m, d, t=1988.0))
+    assert np.all(_f(m, d, t=1989.0) > _f(m, d, t=1988.0))
+
+
 def test_nasa91_solar_cycle() -> None:
     """More solar flux heats the atmosphere and cleans low orbits: Φ(h, S) falls with S, and
     the effect fades with altitude (Φ → 1)."""

@@ -141,7 +141,7 @@ def test_self_balanced_tether_deorbits_as_the_vertical(manual) -> None:
     assert tether_rod(balanced).centre_of_mass_m == pytest.approx(middle, rel=1e-12)
     vertical = run_deorbit(base)
     rigid = run_deorbit(balanced)
-    assert rigid.status == vertical.status == "final-altitude"
+    assert rigid.status == vertical.status == "reentered"
     assert rigid.deorbit_time_days == pytest.approx(vertical.deorbit_time_days, rel=1e-2)
     assert rigid.attitude["max_inplane_deg"] < 1.0 and rigid.attitude["max_outofplane_deg"] < 1.0
 

@@ -48,6 +48,12 @@ def test_averaged_matches_dromo(name: str) -> None:
     assert abs(c.time_difference) <= (0.03 if e < NEAR_CIRCULAR else 0.05), c
     assert c.averaged_delta_i_deg == pytest.approx(c.dromo_delta_i_deg, abs=0.2), c
     assert c.averaged_cut == pytest.approx(c.dromo_cut, rel=0.05), c
+    # issue 38: to re-entry (120 km), the averaged run handing over to DROMO at 200 km, within
+    # 1 % of DROMO's all-the-way time or one orbit at re-entry (88 minutes); measured: ≤ 0.49 %
+    assert c.dromo_reentry_days is not None and c.averaged_reentry_days is not None, c
+    orbit_days = 2 * math.pi * math.sqrt((EARTH_RADIUS_M + 120e3) ** 3 / MU_EARTH_M3_S2) / 86400
+    allowed = max(0.01 * c.dromo_reentry_days, orbit_days)
+    assert abs(c.reentry_difference_days) <= allowed, c
 
 
 def _j2_orbit(a: float, incl_deg: float, orbits: float = 3.0, samples: int = 3000):

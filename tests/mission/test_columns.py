@@ -55,6 +55,6 @@ def test_the_consumers_read_the_schema() -> None:
         assert [n for n, _, _ in PANELS[kind]] == list(names)
         assert all(label == COLUMNS[n].label for n, label, _ in PANELS[kind])
     derived = {"numerical_error", "xenon_mass_kg", "dr_dt_m_s", "T_i_eV", "T_e_eV",
-               "anodic_fraction", "growth_rate_1_s"}  # fmt: skip
+               "anodic_fraction", "growth_rate_1_s", "cut_probability"}  # fmt: skip
     assert set(HISTORY_COLUMNS) - derived <= set(COLUMNS)
     assert [c["name"] for c in catalogue()["columns"]] == list(COLUMNS)

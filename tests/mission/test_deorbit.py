@@ -21,7 +21,7 @@ from baretether.config import mission_from_toml
 from baretether.constants import EARTH_RADIUS_M
 from baretether.examples import example_text
 from baretether.mission.deorbit import run_deorbit
-from baretether.mission.summary import deorbit_summary
+from baretether.mission.summary import deorbit_summary, final_altitude_row
 
 CIRCULAR = ["orbit.apogee_altitude_km=800.0", "orbit.eccentricity=0.0"]
 
@@ -36,9 +36,15 @@ def circular_runs():
 
 def test_circular_model_agrees_with_dromo(circular_runs) -> None:
     dromo, circular, _ = circular_runs
-    assert dromo.status == circular.status == "final-altitude"
+    assert dromo.status == circular.status == "reentered"
     assert circular.deorbit_time_days == pytest.approx(dromo.deorbit_time_days, rel=0.03)
     assert circular.cut_probability == pytest.approx(dromo.cut_probability, rel=0.03)
+    assert circular.reentry_time_days == pytest.approx(dromo.reentry_time_days, rel=0.01)
+
+
+def _at_final(result, name: str) -> float:
+    """A history column where the run passed the final altitude (on its way to re-entry)."""
+    return float(result.columns[name][final_altitude_row(result)])
 
 
 def test_dromo_ends_on_the_final_altitude(circular_runs) -> None:
@@ -47,8 +53,11 @@ def test_dromo_ends_on_the_final_altitude(circular_runs) -> None:
     first state past it (a whole step of the default Δσ = 0.4 decays ~0.4 km here). Source: the
     stop's own definition, radius = R_E + final altitude."""
     dromo, _, _ = circular_runs
-    assert dromo.columns["altitude_km"][-1] == pytest.approx(350.0, abs=1.5e-3)
-    assert dromo.columns["altitude_km"][-1] <= 350.0
+    assert _at_final(dromo, "altitude_km") == pytest.approx(350.0, abs=1.5e-3)
+    assert _at_final(dromo, "altitude_km") <= 350.0
+    assert dromo.deorbit_time_days == pytest.approx(_at_final(dromo, "time_days"), abs=1e-9)
+    # and it goes on to re-entry, ending on the re-entry altitude the same way
+    assert dromo.columns["altitude_km"][-1] == pytest.approx(120.0, abs=1.5e-3)
 
 
 def test_dromo_ends_on_the_final_perigee() -> None:
@@ -59,14 +68,14 @@ def test_dromo_ends_on_the_final_perigee() -> None:
     for numerics in (["numerics.step=0.1"], ["numerics.tolerance=1e-9"]):
         mission = mission_from_toml(text, overrides=["orbit.final_altitude_km=725.0", *numerics])
         result = run_deorbit(mission)
-        assert result.status == "final-altitude"
-        assert result.columns["perigee_altitude_km"][-1] == pytest.approx(725.0, abs=1.5e-3)
+        assert result.status == "reentered"
+        assert _at_final(result, "perigee_altitude_km") == pytest.approx(725.0, abs=1.5e-3)
     # issue 30, item 4: the input's target and what was reached, named apart in the summary
     summary = deorbit_summary(mission, result)
     assert summary["target_perigee_altitude_km"] == 725.0
     assert summary["final_perigee_altitude_km"] == pytest.approx(725.0, abs=1.5e-3)
     assert summary["final_mean_altitude_km"] == pytest.approx(
-        result.columns["semi_major_axis_km"][-1] - EARTH_RADIUS_M / 1e3, abs=1e-9
+        _at_final(result, "semi_major_axis_km") - EARTH_RADIUS_M / 1e3, abs=1e-9
     )
 
 
@@ -76,11 +85,12 @@ def _low(apogee_km: float, final_km: float, *numerics: str) -> float:
         f"orbit.apogee_altitude_km={apogee_km}",
         "orbit.eccentricity=0",
         f"orbit.final_altitude_km={final_km}",
+        f"orbit.reentry_altitude_km={min(final_km, 120.0)}",
         "models.drag=true",
         *numerics,
     ]
     result = run_deorbit(mission_from_toml(text, overrides=overrides))
-    assert result.status == "final-altitude"
+    assert result.status == "reentered"
     return result.deorbit_time_days * 86400.0
 
 
@@ -105,9 +115,9 @@ def test_history_and_summary(circular_runs) -> None:
     for result in (dromo, circular):
         cols = result.columns
         assert np.all(np.diff(cols["time_s"]) > 0)
-        # DROMO's radius, the averaged model's mean perigee a(1 − e), end on the final altitude
-        assert cols["perigee_altitude_km"][-1] == pytest.approx(350.0, abs=5.0)
-        assert np.all(np.diff(cols["cut_probability"]) >= -1e-15)
+        # DROMO's radius, the averaged model's mean perigee a(1 − e), pass the final altitude
+        assert _at_final(result, "perigee_altitude_km") == pytest.approx(350.0, abs=5.0)
+        assert np.all(np.diff(cols["expected_cuts"]) >= -1e-15)
         for name in (
             "n_e_m3",
             "E_m_V_m",
@@ -125,6 +135,8 @@ def test_history_and_summary(circular_runs) -> None:
     summary = deorbit_summary(mission, circular)
     for key in (
         "deorbit_time_days",
+        "reentry_time_days",
+        "expected_cuts",
         "cut_probability",
         "conductive_mass_ratio",
         "max_current_A",
@@ -169,7 +181,7 @@ def test_cli_deorbit_and_scan(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     folder = tmp_path / "runs" / "run_0001"
     summary = json.loads((folder / "summary.json").read_text())
-    assert summary["status"] == "final-altitude" and summary["versions"]["PyIRI"]
+    assert summary["status"] == "reentered" and summary["versions"]["PyIRI"]
     header = (folder / "history.csv").read_text().splitlines()[0].split(",")
     assert "time_days" in header and "I_av_A" in header
     mission_from_toml((folder / "mission.toml").read_text())  # the resolved mission reloads
@@ -226,7 +238,7 @@ def test_long_mission_sees_the_solar_cycle() -> None:
 def test_dromo_history_memory_is_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
     """Past MAX_HISTORY_ROWS the kept history is thinned and saved half as often, so memory is
     bounded whatever the mission's length (here shrunk: 200 rows, chunks of 500 steps)."""
-    from baretether.mission import deorbit as deorbit_module
+    from baretether.mission import dromo_driver as deorbit_module
 
     monkeypatch.setattr(deorbit_module, "MAX_HISTORY_ROWS", 200)
     monkeypatch.setattr(deorbit_module, "CHUNK_STEPS", 500)
@@ -286,7 +298,7 @@ def test_missions_after_igrf_run_warn_and_say_which_field(start: str, extrapolat
     result = run_deorbit(mission)
     summary = deorbit_summary(mission, result)
     field = summary["magnetic_field"]
-    span = result.deorbit_time_days / 365.25
+    span = float(result.columns["time_days"][-1]) / 365.25  # the whole run (to re-entry)
     assert field["model"] == "igrf" and "IGRF-14" in field["coefficients"]
     assert field["years_extrapolated"] == pytest.approx(min(extrapolated, span), abs=0.01)
     assert field["years_held"] == pytest.approx(span - field["years_extrapolated"], abs=0.01)

@@ -25,11 +25,14 @@ def test_a_run_against_a_rule() -> None:
 
 
 def test_the_cases_times_in_years() -> None:
+    """Issue 38: the years to re-entry, not to the final altitude (a row's deorbit time)."""
     rows = [
-        {"deorbit_time_days": JULIAN_YEAR_DAYS, "status": "final-altitude",
-         "natural_deorbit_time_days": 10.0, "natural_status": "time-limit"},
-        {"deorbit_time_days": 2 * JULIAN_YEAR_DAYS, "status": "time-limit",
-         "natural_deorbit_time_days": 730.5, "natural_status": "final-altitude"},
+        {"deorbit_time_days": 300.0, "reentry_time_days": JULIAN_YEAR_DAYS,
+         "status": "reentered", "natural_deorbit_time_days": 10.0,
+         "natural_reentry_time_days": None, "natural_status": "time-limit"},
+        {"deorbit_time_days": 2 * JULIAN_YEAR_DAYS, "reentry_time_days": None,
+         "status": "time-limit", "natural_deorbit_time_days": 700.0,
+         "natural_reentry_time_days": 730.5, "natural_status": "reentered"},
     ]  # fmt: skip
     assert np.array_equal(end_years(rows), [1.0, math.inf])
     assert np.array_equal(end_years(rows, "natural_"), [math.inf, 2.0])

@@ -85,7 +85,7 @@ def test_compare_natural_meets_and_misses_the_rules(tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
-    assert summary["status"] == "final-altitude" and summary["deorbit_time_days"] < 365.0
+    assert summary["status"] == "reentered" and summary["deorbit_time_days"] < 365.0
     assert summary["lifetime"]["meets_25_year_rule"] is True
     natural = summary["natural_decay"]
     assert natural["status"] == "time-limit" and natural["deorbit_time_days"] == pytest.approx(

@@ -19,7 +19,8 @@ from scipy.integrate import dblquad, quad
 from baretether.environment.debris import NASA91, PowerLawFlux, PowerLawParameters
 from baretether.physics.survival import (
     build_cut_rate_table,
-    cut_probability,
+    cut_probability_of,
+    expected_cuts,
     survival_probability,
     tape_fatal_rate,
     tape_fatal_rate_power_law,
@@ -169,7 +170,7 @@ def test_rate_table_and_probability() -> None:
     assert table.rate(100e3, 2000.0) == pytest.approx(table.rate(300e3, 2013.0))
     # constant rate: N_c = L ṅ t
     t = np.linspace(0.0, 2 * 3.15576e7, 11)
-    n_c = cut_probability(t, np.full(t.size, 1e-5), 3000.0)
+    n_c = expected_cuts(t, np.full(t.size, 1e-5), 3000.0)
     assert n_c[-1] == pytest.approx(3000.0 * 1e-5 * 2.0)
     assert survival_probability(n_c[-1]) == pytest.approx(math.exp(-0.06))
 
@@ -177,3 +178,14 @@ def test_rate_table_and_probability() -> None:
 def test_bad_geometry() -> None:
     with pytest.raises(ValueError, match="width"):
         tape_fatal_rate(NASA, H, INCL, T, 0.0, 50e-6)
+
+
+def test_cut_probability_is_a_probability() -> None:
+    """Poisson impacts (physics-notes §11): P(≥ 1 cut) = 1 − e^(−N_c) ≤ 1 for any expected
+    count, ≈ N_c for N_c ≪ 1, and survival + cut probability = 1."""
+    for n_c in (0.0, 1e-9, 0.03, 1.0, 12.8, 2107.0):
+        p = cut_probability_of(n_c)
+        assert 0.0 <= p <= 1.0
+        assert p + float(survival_probability(n_c)) == pytest.approx(1.0, abs=1e-15)
+    assert cut_probability_of(1e-6) == pytest.approx(1e-6, rel=1e-6)
+    assert cut_probability_of(12.8) == pytest.approx(1.0 - math.exp(-12.8))

@@ -73,7 +73,7 @@ def test_a_cut_that_never_comes_is_the_plain_deorbit() -> None:
     plain = run_deorbit(m)
     uncut = run_deorbit(m, cuts=[TetherCut(1e9, 0.5)])
     assert uncut.cuts == []
-    for name in ("time_s", "semi_major_axis_km", "cut_probability", "I_av_A"):
+    for name in ("time_s", "semi_major_axis_km", "expected_cuts", "I_av_A"):
         assert np.array_equal(uncut.columns[name], plain.columns[name])
 
 
@@ -85,8 +85,9 @@ def test_a_cut_at_the_satellite_is_the_natural_decay() -> None:
     natural = run_natural(m)
     cut = run_deorbit(m, cuts=[TetherCut(1e-12, 0.0)])
     assert cut.cuts[0]["kept_length_km"] == 0.0 and "natural decay" in cut.notes[0]
-    assert natural.status == cut.status == "final-altitude"
+    assert natural.status == cut.status == "reentered"
     assert cut.deorbit_time_days == pytest.approx(natural.deorbit_time_days, rel=1e-3)
+    assert cut.reentry_time_days == pytest.approx(natural.reentry_time_days, rel=1e-3)
 
 
 def test_a_cut_happens_at_its_hazard_and_shortens_the_tape() -> None:
@@ -96,13 +97,13 @@ def test_a_cut_happens_at_its_hazard_and_shortens_the_tape() -> None:
     the satellite end) leaves no bare tape: natural decay."""
     m = low_orbit()
     plain = run_deorbit(m)
-    hazard = plain.cut_probability / 2
+    hazard = plain.expected_cuts / 2
     half = run_deorbit(m, cuts=[TetherCut(hazard, 0.5)])
     (event,) = half.cuts
     assert event["kept_length_km"] == pytest.approx(m.tether.length_km / 2)
     k = int(np.argmin(np.abs(half.columns["time_days"] - event["time_days"])))
     assert half.columns["time_days"][k] == pytest.approx(event["time_days"], abs=1e-9)
-    assert half.columns["cut_probability"][k] == pytest.approx(hazard, rel=1e-3)
+    assert half.columns["expected_cuts"][k] == pytest.approx(hazard, rel=1e-3)
     assert plain.deorbit_time_days < half.deorbit_time_days < 300.0
     # after the cut N_c grows at half the rate (the kept piece is half as long)
     twice = run_deorbit(m, cuts=[TetherCut(hazard, 0.5), TetherCut(hazard / 4, 0.5)])
@@ -141,13 +142,16 @@ def test_statistics_of_rows() -> None:
         years = 3.0 if k < 8 else 12.0
         rows.append(
             {
-                "deorbit_time_days": years * 365.25,
-                "status": "final-altitude",
-                "cut_probability": 0.02,
+                "deorbit_time_days": years * 365.25 - 30.0,
+                "reentry_time_days": years * 365.25,
+                "status": "reentered",
+                "expected_cuts_to_reentry": 0.02,
+                "cut_probability_to_reentry": 0.0198,
                 "cuts": int(k == 0),
                 "expected_collisions_1cm": 1e-3,
                 "expected_collisions_10cm": 1e-4,
                 "natural_deorbit_time_days": 9132.25,
+                "natural_reentry_time_days": None,
                 "natural_status": "time-limit",
                 "natural_expected_collisions_1cm": 1e-2,
                 "natural_expected_collisions_10cm": 1e-3,

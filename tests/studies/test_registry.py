@@ -23,6 +23,7 @@ from baretether.studies.study import Prepared, Study, StudyFacts, StudyTable
 
 PACKAGE = Path(baretether.__file__).parent
 
+
 def test_every_study_is_complete() -> None:
     """Each registered study: a unique prefix, row keys holding what every case row must hold
     (io.runs.CASE_ROW_KEYS), figures the plots can draw, and a runner that travels to process
@@ -80,7 +81,8 @@ def _toy_runner(mission: Mission, case: Case, keep_history: bool = False) -> Cas
     """No deorbit: the case's number of days is its mass (enough for the plumbing)."""
     mass = case_mission(mission, case).satellite.mass_kg
     row = {"case": case.index, **case.inputs, "deorbit_time_days": mass,
-           "cut_probability": 0.0, "status": "final-altitude"}  # fmt: skip
+           "reentry_time_days": mass + 10.0, "cut_probability": 0.0,
+           "status": "reentered"}  # fmt: skip
     return CaseOutcome(case, row, None)
 
 
@@ -107,7 +109,7 @@ TOY = Study(
     short_label="toy",
     unit="cases",
     prepare=_toy_prepare,
-    row_keys=("deorbit_time_days", "cut_probability", "status"),
+    row_keys=("deorbit_time_days", "reentry_time_days", "cut_probability", "status"),
     statistics=_toy_statistics,
     table=_toy_table,
     listing=lambda s: f"heaviest {s.get('heaviest_kg')} kg",
@@ -141,7 +143,9 @@ def test_a_new_study_needs_only_its_module_and_a_registry_line(
     summary = json.loads((run.folder / "summary.json").read_text())
     assert (summary["kind"], summary["heaviest_kg"]) == ("toy", 600.0)
     header = (run.folder / "cases.csv").read_text().splitlines()[0]
-    assert header == "case,satellite.mass_kg,deorbit_time_days,cut_probability,status"
+    assert header == (
+        "case,satellite.mass_kg,deorbit_time_days,reentry_time_days,cut_probability,status"
+    )
     assert (run.folder / "histograms.png").exists()
     cli = CliRunner()
     listed = cli.invoke(app, ["runs", "--project", str(project)])

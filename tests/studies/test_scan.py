@@ -115,7 +115,7 @@ def test_montecarlo_seed(tmp_path: Path) -> None:
         assert 0.5 <= m.models.debris_flux_scale <= 2.0
     rows = _run(a[:2], tmp_path)
     stats = mc.statistics(rows, 1.0)
-    assert stats["cases"] == 2 and "probability_deorbit_within_1_years" in stats
+    assert stats["cases"] == 2 and "probability_reentry_within_1_years" in stats
     assert json.loads((tmp_path / "cases" / "case_0000.json").read_text())["case"] == 0
 
 
@@ -151,7 +151,7 @@ def test_cli_scan_and_montecarlo(tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "p" / "mc_0001" / "summary.json").read_text())
-    assert summary["complete"] and "probability_deorbit_within_0.5_years" in summary
+    assert summary["complete"] and "probability_reentry_within_0.5_years" in summary
     again = runner.invoke(app, ["montecarlo", str(path), "--samples", "3", "--resume", *common])
     assert again.exit_code == 0  # everything already done: nothing recomputed
     # issue 18, defect 2: a resume with another --samples would mix two samples: refused

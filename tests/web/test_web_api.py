@@ -275,8 +275,9 @@ def test_a_batch_folders_cases(client: TestClient, tmp_path: Path) -> None:
     project = tmp_path / "project"
     folder = results.new_run_folder(project, "scan")
     results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
-    rows = [{"case": k, "tether.length_km": 2.0 + k, "status": "final-altitude",
-             "deorbit_time_days": 100.0 / (k + 1), "cut_probability": 0.01, "notes": ["x"]}
+    rows = [{"case": k, "tether.length_km": 2.0 + k, "status": "reentered",
+             "deorbit_time_days": 100.0 / (k + 1), "reentry_time_days": 110.0 / (k + 1),
+             "cut_probability": 0.01, "notes": ["x"]}
             for k in range(3)]  # fmt: skip
     (folder / "cases").mkdir()
     for row in rows:
@@ -284,8 +285,8 @@ def test_a_batch_folders_cases(client: TestClient, tmp_path: Path) -> None:
     runs.write_batch_results(folder, STUDIES["scan"], ["tether.length_km"], rows, 4, False)
     table = client.get(f"/api/runs/{folder.name}/cases").json()
     assert table["columns"] == ["case", "tether.length_km", "status", "deorbit_time_days",
-                                "cut_probability"]  # fmt: skip
-    assert table["rows"][1] == [1, 3.0, "final-altitude", 50.0, 0.01]
+                                "reentry_time_days", "cut_probability"]  # fmt: skip
+    assert table["rows"][1] == [1, 3.0, "reentered", 50.0, 55.0, 0.01]
     assert (table["finished"], table["total"], table["kind"]) == (3, 4, "scan")
     run = results.new_run_folder(project, "run")
     results.write_mission(run, mission_from_toml(example_text("betsma_manual")))
@@ -322,7 +323,8 @@ def test_the_page_lists_come_from_their_registries(client: TestClient) -> None:
 def test_the_numbers_beside_a_run_are_in_its_summary() -> None:
     """Issue 41, item 5: every number the page shows beside a run (web.app.RESULT_NUMBERS,
     served in /api/catalogue) is a key of what a deorbit (a rigid tether's, for the attitude's
-    numbers) and an optimization write."""
+    numbers) and an optimization write: a number, or (issue 38) the status and the rules'
+    verdicts (a word, True/False, None: undecided) and a time to re-entry (None: not within)."""
     import baretether as bt
     from baretether.io.runs import deorbit_record
     from baretether.mission.deorbit import run_deorbit
@@ -337,4 +339,6 @@ def test_the_numbers_beside_a_run_are_in_its_summary() -> None:
             value: Any = summary
             for part in key.split("."):
                 value = value[part]
-            assert isinstance(value, float | int) and label and scale > 0, (kind, key)
+            words = key == "status" or key.startswith("lifetime.") or key == "reentry_time_days"
+            allowed = (float, int, str, bool, type(None)) if words else (float, int)
+            assert isinstance(value, allowed) and label and scale > 0, (kind, key)

@@ -173,12 +173,13 @@ def test_compliance_view(server, browser) -> None:
     folder = results.new_run_folder(project, "cmp")
     results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
     rows = [
-        {"case": k, "deorbit_time_days": 200.0 + k, "status": "final-altitude",
-         "cut_probability": 0.02, "cuts": int(k == 0), "first_cut_days": None,
+        {"case": k, "deorbit_time_days": 200.0 + k, "reentry_time_days": 230.0 + k,
+         "status": "reentered", "expected_cuts_to_reentry": 0.02,
+         "cut_probability_to_reentry": 0.0198, "cuts": int(k == 0), "first_cut_days": None,
          "kept_length_km": None, "expected_collisions_1cm": 1e-3,
          "expected_collisions_10cm": 1e-4, "natural_deorbit_time_days": 9132.25,
-         "natural_status": "time-limit", "natural_expected_collisions_1cm": 1e-2,
-         "natural_expected_collisions_10cm": 1e-3}
+         "natural_reentry_time_days": None, "natural_status": "time-limit",
+         "natural_expected_collisions_1cm": 1e-2, "natural_expected_collisions_10cm": 1e-3}
         for k in range(10)
     ]  # fmt: skip
     runs.write_batch_results(folder, STUDIES["cmp"], [], rows, 10, True)
@@ -216,8 +217,9 @@ def test_batch_view(server, browser) -> None:
     results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
     (folder / "cases").mkdir()
     rows = [
-        {"case": k, "tether.length_km": 2.0 + 0.5 * k, "status": "final-altitude",
-         "deorbit_time_days": 200.0 - 20 * k, "cut_probability": 0.02 + 0.002 * k}
+        {"case": k, "tether.length_km": 2.0 + 0.5 * k, "status": "reentered",
+         "deorbit_time_days": 200.0 - 20 * k, "reentry_time_days": 210.0 - 20 * k,
+         "cut_probability": 0.02 + 0.002 * k}
         for k in range(5)
     ]  # fmt: skip
     runs.write_batch_results(folder, STUDIES["scan"], ["tether.length_km"], rows, 5, True)

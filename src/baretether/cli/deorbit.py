@@ -280,7 +280,7 @@ def optimize(
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
     table.add_row("optimal L/h^(2/3)", f"{o['optimal_L_over_h23']:.4g} m^(1/3)")
-    table.add_row("target N_c", f"{100 * o['target_cut_probability']:.2f} %")
+    table.add_row("target cut probability", f"{100 * o['target_cut_probability']:.2f} %")
     table.add_row("length", f"{o['length_km']:.3f} km")
     table.add_row(
         "width",
@@ -295,7 +295,10 @@ def optimize(
         )
         table.add_row("cut probability (averaged model)",
                       f"{100 * o['averaged_cut_probability']:.2f} %")  # fmt: skip
-    table.add_row("cut probability", f"{100 * o['cut_probability']:.2f} %")
+    table.add_row(
+        "cut probability 1 − e^(−N_c)",
+        f"{100 * o['cut_probability']:.2f} % (N_c {o.get('expected_cuts', float('nan')):.4g})",
+    )
     table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
     table.add_row("tether system m_T/M_s", f"{100 * o['system_mass_ratio']:.2f} %")
     if o.get("energy_harvested_kWh"):

@@ -33,6 +33,26 @@ def solar_words(solar: dict) -> str:
     return text
 
 
+def time_rows(summary: dict) -> list[tuple[str, str]]:
+    """The two times of a run: to the final altitude (BETsMA's deorbit) and to re-entry, each
+    with its altitude, or where the run ended before."""
+    run_days = summary.get("run_time_days", summary["deorbit_time_days"])
+    target = summary.get("target_perigee_altitude_km")
+    final = f"time to the final altitude ({target:g} km)" if target else "time to the target"
+    if summary.get("reached_final_altitude", True):
+        rows = [(final, f"{summary['deorbit_time_days']:.1f} days")]
+    else:
+        rows = [(final, f"not reached: the run ended at {run_days:.1f} days")]
+    if "reentry_time_days" in summary and target:
+        reentry = f"time to re-entry ({summary['reentry_altitude_km']:g} km)"
+        days = summary["reentry_time_days"]
+        if days is not None:
+            rows.append((reentry, f"{days:.1f} days ({days / 365.25:.2f} years)"))
+        else:
+            rows.append((reentry, f"not within the run's {run_days:.1f} days"))
+    return rows
+
+
 def print_summary(label: str | None, summary: dict) -> None:
     """A deorbit's key numbers, with units (and its warnings on stderr)."""
     alone = summary.get("run") == "natural decay"
@@ -42,12 +62,12 @@ def print_summary(label: str | None, summary: dict) -> None:
     table.add_column("value", justify="right")
     rows = [
         ("status", summary["status"]),
+        *time_rows(summary),
         (
-            ("deorbit time", f"{summary['deorbit_time_days']:.1f} days")
-            if summary["status"] != "time-limit"
-            else ("time limit reached", f"at {summary['deorbit_time_days']:.1f} days (no re-entry)")
+            "cut probability 1 − e^(−N_c)",
+            f"{100 * summary['cut_probability']:.2f} % (expected cuts N_c "
+            f"{summary.get('expected_cuts', float('nan')):.4g}, to the final altitude)",
         ),
-        ("cut probability N_c", f"{100 * summary['cut_probability']:.2f} %"),
         ("conductive tape m_c/M_s", f"{100 * summary['conductive_mass_ratio']:.3f} %"),
         ("max current", f"{summary['max_current_A']:.3f} A"),
         ("max anode voltage", f"{summary['max_voltage_V']:.1f} V"),
@@ -100,7 +120,7 @@ def print_summary(label: str | None, summary: dict) -> None:
             words = {True: "met", False: "not met"}.get(
                 met, f"undecided (the run ended at {lifetime['years']:.2f} years)"
             )
-            rows.append((f"{rule}-year rule", words))
+            rows.append((f"{rule}-year rule (re-entry)", words))
         if "mean_altitude_reached_km" in lifetime:
             rows.append(
                 (
@@ -133,16 +153,25 @@ def print_natural(summary: dict) -> None:
 
     from baretether.mission.lifetime import LIFETIME_RULES_YEARS, reached_end, years_of
 
-    def time_words(s: dict) -> str:
-        days = s["deorbit_time_days"]
-        reached = reached_end(s["status"])
-        span = f"{years_of(days):.1f} years" if days > 730 else f"{days:.1f} days"
-        if reached:
-            return span
-        reached_km = s["lifetime"].get("mean_altitude_reached_km")
-        return f"not within {span} (at {reached_km:.0f} km)" if reached_km else f"> {span}"
+    def span(days: float) -> str:
+        return f"{years_of(days):.1f} years" if days > 730 else f"{days:.1f} days"
 
-    table.add_row("time to the final altitude", time_words(summary), time_words(natural))
+    def time_words(s: dict) -> str:
+        if reached_end(s["status"]):
+            return span(s["reentry_time_days"])
+        run_days = s.get("run_time_days", s["deorbit_time_days"])
+        reached_km = s["lifetime"].get("mean_altitude_reached_km")
+        return (
+            f"not within {span(run_days)} (at {reached_km:.0f} km)"
+            if reached_km
+            else f"> {span(run_days)}"
+        )
+
+    def target_words(s: dict) -> str:
+        return span(s["deorbit_time_days"]) if s.get("reached_final_altitude", True) else "—"
+
+    table.add_row("time to the final altitude", target_words(summary), target_words(natural))
+    table.add_row("time to re-entry", time_words(summary), time_words(natural))
     for rule in LIFETIME_RULES_YEARS:
         words = [
             {True: "met", False: "not met"}.get(
@@ -150,7 +179,7 @@ def print_natural(summary: dict) -> None:
             )
             for s in (summary, natural)
         ]
-        table.add_row(f"{rule}-year rule", *words)
+        table.add_row(f"{rule}-year rule (re-entry)", *words)
     table.add_row(
         "area-time product",
         *(f"{s['collisions']['area_time_m2_yr']:.3g} m² yr" for s in (summary, natural)),

@@ -14,3 +14,9 @@ EPOCH_MAX = datetime(2100, 1, 1, tzinfo=UTC)
 ALTITUDE_MIN_KM = 100.0
 ALTITUDE_MAX_KM = 2000.0
 """Altitude range: NASA-91 and the IRI topside are defined up to 2000 km."""
+
+MIN_THICKNESS_UM = 1.0
+"""The thinnest tape the current model holds for: its ohmic law takes the bulk conductivity,
+right for a film much thicker than the conductor's electron mean free path (about 15–40 nm in
+aluminium at room temperature); below it a thin film conducts less (Fuchs–Sondheimer size effect)
+and the OML current along the tape is not the model's."""

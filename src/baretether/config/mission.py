@@ -10,6 +10,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from baretether.config.attitude import Attitude
 from baretether.config.circuit import Circuit, Coating
 from baretether.config.fields import section_model_of
+from baretether.config.limits import MIN_THICKNESS_UM
 from baretether.config.models import Models
 from baretether.config.numerics import Numerics
 from baretether.config.orbit import Orbit
@@ -139,6 +140,12 @@ class Mission(BaseModel):
             if "thickness" in opt.parameters and opt.thickness_um
             else [self.tether.thickness_um]
         )
+        if min(thicknesses) < MIN_THICKNESS_UM:
+            return (
+                f"optimization: the grid has a thickness {min(thicknesses)} µm below "
+                f"{MIN_THICKNESS_UM:g} µm, the thinnest tape the current model holds for (its "
+                "ohmic law takes the bulk conductivity)"
+            )
         if max(thicknesses) * 1e-6 > min(widths) * 1e-2:
             return (
                 f"optimization: the grid has a thickness {max(thicknesses)} µm larger than a "

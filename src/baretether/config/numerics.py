@@ -27,6 +27,12 @@ DEFAULT_SAVE_EVERY = {"dromo": 1, "averaged": 1, "circular": 1}
 """Rows saved: every DROMO step (16 an orbit at Δσ = 0.4), every averaged step."""
 
 
+DEFAULT_HANDOVER_ALTITUDE_KM = 200.0
+"""Below about 200 km a revolution-averaged model is too coarse: the decay per orbit is no longer
+small against the density scale height (physics-notes §11). The averaged runs' re-entry times
+against DROMO's all the way: docs/validation.md (issue 38)."""
+
+
 class Numerics(Section):
     """Integrator settings (manual §0.6.2.2, 'Numerical Parameters')."""
 
@@ -53,6 +59,15 @@ class Numerics(Section):
     )
     max_days: float = field(
         9131.25, unit="days", doc="Longest simulated time (default 25 years)", gt=0.0, le=36525.0
+    )
+    handover_altitude_km: float = field(
+        DEFAULT_HANDOVER_ALTITUDE_KM,
+        unit="km",
+        doc="The averaged and circular models hand over to DROMO when the perigee falls to this "
+        "altitude, to resolve the last revolutions to re-entry (the decay per orbit is no longer "
+        "small: physics-notes §11)",
+        ge=100.0,
+        le=2000.0,
     )
     save_every: int = field(
         DEFAULT_SAVE_EVERY["dromo"],

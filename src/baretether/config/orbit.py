@@ -13,6 +13,8 @@ from baretether.config.limits import ALTITUDE_MAX_KM, ALTITUDE_MIN_KM
 from baretether.constants import EARTH_RADIUS_M
 
 _ANGLE: dict[str, Any] = {"unit": "deg", "ge": 0.0, "lt": 360.0}
+DEFAULT_REENTRY_ALTITUDE_KM = 120.0
+"""Where a lifetime ends (physics-notes §11): below about 120 km an object is gone within hours."""
 
 
 ORBIT_ELEMENT_FIELDS = (
@@ -51,8 +53,19 @@ class Orbit(Section):
     final_altitude_km: float = field(
         350.0,
         unit="km",
-        doc="Final (perigee) altitude ending the deorbit (manual §0.6.2.2)",
+        doc="The tape's target: the (perigee) altitude ending BETsMA's deorbit, its "
+        "deorbit_time_days (manual §0.6.2.2); every run then goes on to reentry_altitude_km",
         ge=ALTITUDE_MIN_KM,
+        le=ALTITUDE_MAX_KM,
+    )
+    reentry_altitude_km: float | None = field(
+        None,
+        unit="km",
+        doc="Re-entry: the (perigee) altitude ending every run, the end point of the lifetime "
+        "rules (reentry_time_days); default 120 km (or the final altitude when lower): below "
+        "it an object is gone within hours, and lifetime tools end a lifetime there "
+        "(physics-notes §11)",
+        ge=80.0,
         le=ALTITUDE_MAX_KM,
     )
     target_altitude_km: float | None = field(
@@ -178,6 +191,14 @@ class Orbit(Section):
                 f"final_altitude_km = {self.final_altitude_km} km must be below the initial "
                 f"altitude {self.initial_altitude_km} km"
             )
+        if (
+            self.reentry_altitude_km is not None
+            and self.reentry_altitude_km > self.final_altitude_km
+        ):
+            raise ValueError(
+                f"reentry_altitude_km = {self.reentry_altitude_km} km must not be above "
+                f"final_altitude_km = {self.final_altitude_km} km (the tape's target comes first)"
+            )
         if self.perigee_altitude_km <= self.final_altitude_km:
             raise ValueError(
                 f"the initial perigee altitude {self.perigee_altitude_km:.1f} km (from "
@@ -185,6 +206,14 @@ class Orbit(Section):
                 f"{self.final_altitude_km} km"
             )
         return self
+
+    @property
+    def reentry_km(self) -> float:
+        """The re-entry altitude [km]: the given one, else 120 km or the final altitude when
+        that is lower (:data:`DEFAULT_REENTRY_ALTITUDE_KM`)."""
+        if self.reentry_altitude_km is not None:
+            return self.reentry_altitude_km
+        return min(DEFAULT_REENTRY_ALTITUDE_KM, self.final_altitude_km)
 
     @property
     def e(self) -> float:

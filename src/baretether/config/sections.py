@@ -8,7 +8,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, field_validator, model_validator
 
 from baretether.config.fields import Section, field, file_path
-from baretether.config.limits import EPOCH_MAX, EPOCH_MIN
+from baretether.config.limits import EPOCH_MAX, EPOCH_MIN, MIN_THICKNESS_UM
 from baretether.constants import SATELLITE_AREA_TO_MASS_M2_KG
 from baretether.materials import (
     CONDUCTIVE_MATERIALS,
@@ -58,7 +58,14 @@ class Tether(Section):
 
     length_km: float = field(unit="km", doc="Conductive length L", gt=0, le=100)
     width_cm: float = field(unit="cm", doc="Tape width w", gt=0, le=100)
-    thickness_um: float = field(unit="µm", doc="Tape thickness h", gt=0, le=1e4)
+    thickness_um: float = field(
+        unit="µm",
+        doc="Tape thickness h; at least 1 µm: the tape's ohmic current model takes the bulk "
+        "conductivity, which holds for films much thicker than a conductor's electron mean free "
+        "path (tens of nm for aluminium; thinner films conduct less, Fuchs–Sondheimer)",
+        ge=MIN_THICKNESS_UM,
+        le=1e4,
+    )
     material: str = field(
         "aluminium",
         doc="Conductor: a built-in name ('aluminium') or 'custom' with density and conductivity",
@@ -118,6 +125,12 @@ class Tether(Section):
         "auto",
         doc="Direction of the tether from the satellite: 'auto' = up for prograde, down for "
         "retrograde orbits (manual Fig. 1); the other way round for a thrusting tether",
+    )
+    below_final_altitude: Literal["collecting", "passive"] = field(
+        "collecting",
+        doc="The tape below orbit.final_altitude_km, on the way to re-entry: 'collecting' (it "
+        "goes on carrying current, as a kit does: nothing in it switches off at an altitude) or "
+        "'passive' (no current: only its drag)",
     )
     anode_radius_m: float = field(
         DEFAULT_ANODE_RADIUS_M,

@@ -93,7 +93,11 @@ class Optimization(Section):
     width_cm: ParameterRange | None = field(None, unit="cm", doc="Width grid")
     thickness_um: ParameterRange | None = field(None, unit="µm", doc="Thickness grid")
     target_cut_probability: float = field(
-        0.03, doc="Target cut probability N_c (the manual's 'risk', §0.8)", gt=0.0, lt=1.0
+        0.03,
+        doc="Target cut probability 1 − e^(−N_c) of the chosen design (the manual's 'risk', "
+        "§0.8, given as N_c: the two differ by 1.5 % at 3 %)",
+        gt=0.0,
+        lt=1.0,
     )
 
     @model_validator(mode="after")

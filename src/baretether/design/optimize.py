@@ -22,14 +22,16 @@ in the paper's eq. 12:
     t_d = ∫ dH/|dH/dt|,   N_c = ∫ L ṅ_c(H; w, h) dH/|dH/dt|,   m_c/M_s = ρ L w h/M_s,
     Π = N_c m_c/M_s = ∫ ρ L ṅ_c μ / (2 r² σ ⟨E_m² i_av⟩) dH      (independent of M_s)
 
-with ṅ_c the general tape fatal-impact rate of the mission's flux model at each node; the
+with ṅ_c the general tape fatal-impact rate of the mission's flux model at each node (N_c is the
+expected number of cuts, Π the paper's figure of merit on it; the cut probability, what the
+tables show and the target is, is 1 − e^(−N_c), physics-notes §11); the
 integrals are composite Simpson's rule on the nodes (:func:`altitude_integral`; measured on the
 manual's example against the same integrals on 2.5 km nodes: 2e-6 in t_d and in N_c, where
 the trapezoid rule every 10 km that preceded it was off by 3e-4 and 5e-4 with 2.4 times the
 current solutions). BETsMA's analysis types: 0, 1 or 2 varied parameters among length,
 width and thickness. The optimum is the L/h^{2/3} minimizing Π (averaged in log over the widths),
 and for a target cut probability the manual's Fig. 14 construction: at that L/h^{2/3}, the width
-whose N_c equals the target.
+whose cut probability equals the target.
 """
 
 from __future__ import annotations
@@ -144,7 +146,7 @@ def _design_pi(part: DesignResult) -> float:
     o = part.optimum
     if o.get("status") != "found":
         return math.inf
-    return float(o["cut_probability"] * o["conductive_mass_ratio"])
+    return float(o["expected_cuts"] * o["conductive_mass_ratio"])
 
 
 def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
@@ -170,7 +172,8 @@ def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
     out["optimum_at_grid_edge"] = k in (0, x.size - 1)
     best = int(np.nanargmin(np.where(finite, t["Pi"], np.nan)))
     out["min_Pi"] = {name: float(v[best]) for name, v in t.items()}
-    # the manual's Fig. 14 construction: at x_opt, the width with N_c = target
+    # the manual's Fig. 14 construction: at x_opt, the width whose cut probability is the
+    # target (the manual's "risk" N_c; at 3 %, 1 − e^(−N_c) differs from N_c by 1.5 %)
     h_um = float(res.thicknesses_um[len(res.thicknesses_um) // 2])
     h = h_um * 1e-6
     length_m = x_opt * h ** (2.0 / 3.0)
@@ -194,10 +197,11 @@ def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
         design["meets_target"] = bool(np.isclose(nc_at.min(), target, rtol=0.05))
     sel = rows & np.isclose(t["width_cm"], widths[np.argmin(np.abs(widths - w_cm))])
     xs = t["L_over_h23"][sel]
-    for key in ("deorbit_time_days", "cut_probability"):
+    for key in ("deorbit_time_days", "cut_probability", "expected_cuts"):
         design[key] = float(np.exp(np.interp(np.log(x_opt), np.log(xs), np.log(t[key][sel]))))
     if design.get("meets_target"):
         design["cut_probability"] = target
+        design["expected_cuts"] = -math.log1p(-target)
         # deorbit time at the interpolated width: t_d ∝ 1/w at fixed L and h (eq. 9)
         w_grid = float(widths[np.argmin(np.abs(widths - w_cm))])
         design["deorbit_time_days"] *= w_grid / w_cm
@@ -214,6 +218,7 @@ def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
                 "thickness_um",
                 "deorbit_time_days",
                 "cut_probability",
+                "expected_cuts",
                 "conductive_mass_ratio",
                 "system_mass_ratio",
                 "energy_drawn_kWh",

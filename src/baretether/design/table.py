@@ -33,7 +33,8 @@ def design_table(
     prof: DailyProfiles,
     cut_rates: dict[tuple[float, float], np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
-    """One mission's rows: every tape of its grid with Π, N_c, m_c/M_s, t_d, Π·t, the
+    """One mission's rows: every tape of its grid with Π = N_c m_c/M_s (the paper's, on the
+    expected number of cuts N_c), N_c and the cut probability 1 − e^(−N_c), m_c/M_s, t_d, Π·t, the
     energies drawn and harvested, the power system's and the whole tether system's mass
     (:func:`baretether.physics.masses.mass_budget` with the design's peak current and voltage
     and its time with current). ``cut_rates`` keeps the fatal-impact rate per metre and second
@@ -117,8 +118,9 @@ def design_table(
                 "thickness_um": thick_um[k_h],
                 "L_over_h23": L[k_l] / h[k_h] ** (2.0 / 3.0),
                 "s_cube_root": (L[k_l] ** 3 / h[k_h] ** 2) ** (1.0 / 3.0),
-                "Pi": n_c * ratio,
-                "cut_probability": n_c,
+                "Pi": n_c * ratio,  # the paper's Π = N_c m_c/M_s, on the expected count
+                "expected_cuts": n_c,
+                "cut_probability": -math.expm1(-n_c),
                 "conductive_mass_ratio": ratio,
                 "deorbit_time_days": t_d / SECONDS_PER_DAY,
                 "mass_ratio_x_time": ratio * t_d / SECONDS_PER_DAY,
@@ -137,8 +139,8 @@ def design_table(
 
 TABLE_COLUMNS = (
     "length_km", "width_cm", "thickness_um", "L_over_h23", "s_cube_root", "Pi",
-    "cut_probability", "conductive_mass_ratio", "deorbit_time_days", "mass_ratio_x_time",
-    "max_current_A", "max_voltage_V", "energy_drawn_kWh", "energy_harvested_kWh",
-    "power_system_mass_kg", "tether_system_mass_kg", "system_mass_ratio",
+    "expected_cuts", "cut_probability", "conductive_mass_ratio", "deorbit_time_days",
+    "mass_ratio_x_time", "max_current_A", "max_voltage_V", "energy_drawn_kWh",
+    "energy_harvested_kWh", "power_system_mass_kg", "tether_system_mass_kg", "system_mass_ratio",
 )  # fmt: skip
 """designs.csv's columns for each tape (then the design grids' fields, then ``pareto``)."""

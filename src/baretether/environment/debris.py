@@ -59,6 +59,10 @@ def nasa91_size_factor(d_cm: np.ndarray) -> np.ndarray:
     return np.sqrt(10.0 ** np.exp(-(((np.log10(d_cm) - 0.78) / 0.637) ** 2)))
 
 
+NASA91_YEARS = (1988.0, 2100.0)
+"""The years NASA-91's growth laws are used for (:class:`NASA91`); held at the ends."""
+
+
 @dataclass(frozen=True)
 class NASA91:
     """NASA-91 orbital debris engineering model (Kessler, NASA TM-100471 (1991); SSP 30425;
@@ -75,7 +79,11 @@ class NASA91:
     g₂ = 1 + p (t − 1988), p = 0.05. H(d) multiplies the F₁ term only (it shapes the 1–10 cm
     population; physics-notes flag this as unchecked: it changes F by < 5 % below 3 cm).
     Ψ(i) is interpolated linearly in the table above and held constant outside 28.5°–120°.
-    Valid for 0.001 cm ≤ d, 200 km ≤ h ≤ 2000 km.
+    Valid for 0.001 cm ≤ d, 200 km ≤ h ≤ 2000 km, and in time from 1988 on (:data:`NASA91_YEARS`):
+    the growth laws start from the 1988 population the model was fitted to; before it they are
+    not a history (g₂ falls to zero in 1968 and below, a negative flux), so an earlier year gets
+    1988's flux (an upper bound: the population grew). After 2011, the model's own second growth
+    rate, to the mission range's end (2100).
     """
 
     solar_flux_sfu: float | Callable[[float], float] = 140.0
@@ -95,8 +103,9 @@ class NASA91:
         phi = phi_1 / (phi_1 + 1.0)
         psi = float(np.interp(math.degrees(inclination_rad), NASA91_INCLINATION_DEG, NASA91_PSI))
         HF1, F2 = _nasa91_size_terms(d.tobytes(), d.shape)
-        g1 = 1.02 ** (year - 1988.0) if year < 2011.0 else 1.02**23 * 1.04 ** (year - 2011.0)
-        g2 = 1.0 + 0.05 * (year - 1988.0)
+        t = min(max(year, NASA91_YEARS[0]), NASA91_YEARS[1])  # held at the ends (class doc)
+        g1 = 1.02 ** (t - 1988.0) if t < 2011.0 else 1.02**23 * 1.04 ** (t - 2011.0)
+        g2 = 1.0 + 0.05 * (t - 1988.0)
         return self.k * phi * psi * (HF1 * g1 + F2 * g2)
 
 

@@ -101,6 +101,8 @@ def betsma_export(folder: Path) -> str:
     to_ev = BOLTZMANN_J_K / ELEMENTARY_CHARGE_C
     derived = {
         "numerical_error": zeros,
+        # BETsMA's [8] "cut probability" is the accumulated N_c (the manual's eq. 56)
+        "cut_probability": h["expected_cuts"],
         "xenon_mass_kg": xenon,
         # BETsMA's [12] is dr/dt: the radial speed, or for the averaged models (r = a on
         # average) the mean da/dt
@@ -123,7 +125,6 @@ def betsma_export(folder: Path) -> str:
             for k in (
                 "deorbit_time_s",
                 "max_current_A",
-                "cut_probability",
                 "max_voltage_V",
                 "altitude_change_km",
                 "eccentricity_change",
@@ -133,6 +134,8 @@ def betsma_export(folder: Path) -> str:
             )
             if k in s
         },
+        # BETsMA's summary [11] "cut probability" is N_c as well
+        "cut_probability": s.get("expected_cuts", 0.0),
     }
     lines = [str(n)]
     data = np.column_stack(columns)

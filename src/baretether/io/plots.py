@@ -99,7 +99,7 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
         ax.clabel(c2, fmt="%.2f %%", fontsize=7)
         nc = 100 * grid["cut_probability"]
         c3 = ax.contour(xs, ws, nc, levels=levels(nc), colors="C3", linestyles="dashed")
-        ax.clabel(c3, fmt="N_c %.2g %%", fontsize=7)
+        ax.clabel(c3, fmt="P_cut %.2g %%", fontsize=7)
         target = opt.get("target_cut_probability")
         if target:
             ax.contour(xs, ws, grid["cut_probability"], levels=[target], colors="k", linewidths=2)
@@ -109,7 +109,9 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
             ax.plot([x_opt], [opt["width_cm"]], "ko")
         ax.set_xlabel(r"$L/h^{2/3}$ [m$^{1/3}$]")
         ax.set_ylabel("width w [cm]")
-        ax.set_title("Design diagram: deorbit time (solid), m_c/M_s (dotted), N_c (dashed)")
+        ax.set_title(
+            "Design diagram: deorbit time (solid), m_c/M_s (dotted), cut probability (dashed)"
+        )
         paths += _save(fig, stem_dir / "design_diagram")
     if "pareto" in t:
         paths += plot_pareto(result, stem_dir / "design_pareto")
@@ -118,7 +120,7 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
 
 PARETO_PANELS = (
     ("deorbit_time_days", 1.0, "deorbit time t_d [days]"),
-    ("cut_probability", 100.0, "cut probability N_c [%]"),
+    ("cut_probability", 100.0, "cut probability 1 − e^(−N_c) [%]"),
     ("system_mass_ratio", 100.0, "tether system mass m_T/M_s [%]"),
 )
 """The Pareto figure's objectives: column, scale, axis label."""
@@ -487,17 +489,21 @@ def reentry_cdf_figure(rows: list[dict]) -> Figure:
 
 
 def histograms_figure(rows: list[dict], keys: list[str]) -> Figure:
-    """Every batch's: histograms of deorbit time and cut probability."""
+    """Every batch's: histograms of the time to the final altitude and the cut probability (to
+    the final altitude; a compliance sample's to re-entry)."""
     import numpy as np
 
     t = np.array([r["deorbit_time_days"] for r in rows])
-    nc = np.array([100 * r["cut_probability"] for r in rows])
+    key = "cut_probability" if "cut_probability" in rows[0] else "cut_probability_to_reentry"
+    nc = np.array([100 * r[key] for r in rows])
     fig, (a1, a2) = _subplots(1, 2, figsize=(10, 3.8))
     bins = min(30, max(5, len(rows) // 3))
-    a1.hist(t, bins=bins, color="C0", label="deorbit time")
-    a1.set_xlabel("deorbit time [days]")
+    a1.hist(t, bins=bins, color="C0", label="to the final altitude")
+    a1.set_xlabel("deorbit time to the final altitude [days]")
     a2.hist(nc, bins=bins, color="C3", label="cut probability")
-    a2.set_xlabel("cut probability [%]")
+    a2.set_xlabel(
+        "cut probability to re-entry [%]" if key.endswith("reentry") else "cut probability [%]"
+    )
     for ax in (a1, a2):
         ax.set_ylabel("cases")
         ax.grid(True, alpha=0.3)
@@ -517,9 +523,11 @@ def scan_curve_figure(rows: list[dict], keys: list[str]) -> Figure | None:
     x = np.array([r[keys[0]] for r in rows], dtype=float)
     order = np.argsort(x)
     fig, ax1 = _subplots(figsize=(6.5, 4.0))
-    (time_line,) = ax1.plot(x[order], t[order], "o-", color="C0", label="deorbit time")
+    (time_line,) = ax1.plot(
+        x[order], t[order], "o-", color="C0", label="deorbit time (to the final altitude)"
+    )
     ax1.set_xlabel(keys[0])
-    ax1.set_ylabel("deorbit time [days]", color="C0")
+    ax1.set_ylabel("time to the final altitude [days]", color="C0")
     ax2 = ax1.twinx()
     (cut_line,) = ax2.plot(x[order], nc[order], "s--", color="C3", label="cut probability")
     ax2.set_ylabel("cut probability [%]", color="C3")

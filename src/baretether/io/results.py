@@ -255,8 +255,23 @@ def read_result(folder: Path) -> tuple[str, dict[str, Any]]:
         path = Path(folder) / name
         if not path.exists() and not path.is_symlink():
             continue
-        return name, read_json_object(path)
+        return name, summary_in_current_names(read_json_object(path))
     raise ResultFileError(f"{folder} has no summary (the run did not finish writing)")
+
+
+def summary_in_current_names(summary: dict[str, Any]) -> dict[str, Any]:
+    """A deorbit's or an optimum's summary written before issue 38 (2026-12-24) in today's
+    names: its ``cut_probability`` was the expected number of cuts N_c (``expected_cuts``),
+    the probability being 1 − e^(−N_c); its ``final-altitude`` status was the end of the run
+    at the final altitude (such a run never went on to re-entry)."""
+    if "cut_probability" not in summary or "expected_cuts" in summary or "kind" in summary:
+        return summary
+    out = dict(summary)
+    n_c = out["cut_probability"]
+    if isinstance(n_c, int | float) and not isinstance(n_c, bool):
+        out["expected_cuts"] = float(n_c)
+        out["cut_probability"] = -math.expm1(-float(n_c))
+    return out
 
 
 def read_history(folder: Path, name: str = "history.csv") -> dict[str, np.ndarray]:
@@ -301,13 +316,17 @@ def with_current_names(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     (``radial_speed_m_s``, a history with field components) or the averaged model's da/dt
     (``da_dt_m_s``); the averaged model's ``I_av_A`` was the mean of |I_av| (``abs_I_av_A``).
     Before the column schema (2026-12-23): the averaged model's ``altitude_km`` (a − R_E) is
-    ``mean_altitude_km``. Any other history is returned as it is."""
+    ``mean_altitude_km``. Before issue 38 (2026-12-24): ``cut_probability`` was the accumulated
+    expected number of cuts N_c (``expected_cuts``). Any other history is returned as it is."""
     propagated = "B_x_nT" in columns  # DROMO keeps the field's components; the averaged not
     old_names = [name for name in ("current_flows", "current_fraction") if name in columns]
     averaged_altitude = not propagated and "altitude_km" in columns
-    if not old_names and not averaged_altitude:
+    old_cuts = "cut_probability" in columns and "expected_cuts" not in columns
+    if not old_names and not averaged_altitude and not old_cuts:
         return columns
     out = dict(columns)
+    if old_cuts:
+        out["expected_cuts"] = out.pop("cut_probability")
     if old_names:
         out["current_on_fraction"] = out.pop(old_names[0])
         if "dr_dt_m_s" in out:

@@ -119,7 +119,7 @@ class CaseWriter:
             self.progress(self.finished, self.total)
 
 
-CASE_ROW_KEYS = ("case", "deorbit_time_days", "cut_probability", "status")
+CASE_ROW_KEYS = ("case", "deorbit_time_days", "reentry_time_days", "status")
 """What every batch's case row holds (a scan's, a Monte Carlo's, a compliance sample's)."""
 
 

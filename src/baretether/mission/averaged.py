@@ -36,11 +36,18 @@ from baretether.mission.averaged_kernels import (
     mean_inclination,
     stop_gap,
 )
-from baretether.mission.chunks import ChunkEnd, run_chunks
+from baretether.mission.chunks import ChunkEnd, run_to_stops
 from baretether.mission.context import MissionContext
 from baretether.mission.cuts import TetherCut
 from baretether.mission.diagnostics import AVERAGED_COLUMNS, N_DIAG
-from baretether.mission.result import DeorbitResult, Progress, ProgressMeter, finished_result
+from baretether.mission.dromo_driver import descend_with_dromo
+from baretether.mission.result import (
+    DeorbitResult,
+    Passage,
+    Progress,
+    ProgressMeter,
+    finished_result,
+)
 
 
 def initial_state(ctx: MissionContext, circular: bool) -> np.ndarray:
@@ -112,10 +119,12 @@ def run_averaged(
     circular: bool = False,
     cuts: Sequence[TetherCut] = (),
 ) -> DeorbitResult:
-    """Integrate the averaged equations from the initial orbit to the final perigee altitude or
-    the time limit (module doc); ``circular``: BETsMA's circular model (e = 0 at the start).
-    ``cuts``: the tape is cut as each says, in turn (:meth:`MissionContext.cut_tether`), and the
-    run goes on with the piece still attached; the result's ``cuts`` lists them."""
+    """Integrate the averaged equations from the initial orbit to the final perigee altitude,
+    then on to the hand-over altitude, from where DROMO flies the last revolutions to re-entry
+    (:func:`descend_with_dromo`), or to the time limit (module doc); ``circular``: BETsMA's
+    circular model (e = 0 at the start). ``cuts``: the tape is cut as each says, in turn
+    (:meth:`MissionContext.cut_tether`), and the run goes on with the piece still attached; the
+    result's ``cuts`` lists them."""
     m = mission
     ctx = context or MissionContext.build(m, window_days=min(m.numerics.max_days, 60.0) + 1.0)
     params = ctx.params._replace(j2=False)
@@ -126,7 +135,8 @@ def run_averaged(
     max_step = float(m.numerics.step)
     h = min(max_step, SECONDS_PER_DAY)
     tolerance = float(m.numerics.tolerance or DEFAULT_TOLERANCE)
-    r_stop = ctx.final_radius_m
+    stops = descent_stops(ctx)
+    r_stop = stops[0]
     meter = ProgressMeter(ctx, progress, stop_gap(y, 0.0, False))
     save_every = int(m.numerics.save_every)
     control = AveragedControl(tolerance, max_step, save_every, j2)
@@ -152,40 +162,160 @@ def run_averaged(
             t_limit, ctx.window_end, r_stop, ctx.cut_inclination_rad, cut_threshold
         )
         t, h, status, steps, n = integrate(t, y, h, steps, control, params, env, stop, rows)
-        saved.append(rows[:n].copy())
+        # the state at a stop passed is saved by ``passed``: not again as the next step's start
+        first = 1 if n and rows[0, ROW_T] <= last_saved_t(saved) else 0
+        saved.append(rows[first:n].copy())
         if status == st.DIVERGED:
             notes.append(
                 f"failed on day {(t - ctx.t0) / SECONDS_PER_DAY:.2f}: the mean orbit became "
                 "unbound or not finite (forces beyond the averaged model)"
             )
         elif status == st.CUT:
-            cut = pending.pop(0)
-            kept_m = cut.position * ctx.params.length_m
-            ctx.cut_tether(kept_m)
+            cut_events.append(_cut_the_tape(ctx, pending.pop(0), t, notes))
             params = ctx.params._replace(j2=False)
-            cut_events.append(
-                {"time_days": (t - ctx.t0) / SECONDS_PER_DAY, "kept_length_km": kept_m / 1e3}
-            )
-            notes.append(
-                f"the tape was cut on day {(t - ctx.t0) / SECONDS_PER_DAY:.1f}: "
-                f"{kept_m / 1e3:.3f} km stay attached"
-                + ("" if ctx.collecting else " (no bare tape left: a natural decay from here)")
-            )
             cut_threshold = y[N_Y - 1] + pending[0].hazard if pending else math.inf
-        elif status == st.CHUNK and t >= t_stop - 1e-6:
-            status = st.TIME
-        return ChunkEnd(status, t, stop_gap(y, 0.0, False), mean_inclination(y))
+        time_up = status == st.CHUNK and t >= t_stop - 1e-6
+        return ChunkEnd(st.TIME if time_up else status, t, stop_gap(y, 0.0, False),
+                        mean_inclination(y))  # fmt: skip
 
     def extend_window(t_now: float) -> None:
         ctx.extend_window(max(t_now + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
 
-    label = st.ENDINGS[run_chunks(ctx, meter, advance, extend_window, notes)]
-    if label != "failed":  # a diverged state has no averaged fields to compute
+    passages: list[Passage] = []
+
+    def passed(k: int) -> None:
+        """Stop k reached: its row saved; past the final altitude (k = 0), the descent."""
+        nonlocal params, r_stop
+        saved.append(final_row(ctx, t, y, h, params, j2))
+        if k == 0:
+            passages.append(Passage(t - ctx.t0, float(y[N_Y - 1])))
+            notes.extend(ctx.begin_descent())
+            params = ctx.params._replace(j2=False)
+        r_stop = stops[min(k + 1, len(stops) - 1)]
+
+    code = run_to_stops(ctx, meter, advance, extend_window, notes, len(stops), passed)
+    if code == st.FINAL_ALTITUDE:
+        passed(len(stops) - 1)
+    elif code != st.DIVERGED:  # a diverged state has no averaged fields to compute
         saved.append(final_row(ctx, t, y, h, params, j2))
     columns = _columns(np.vstack(saved), ctx)
+    handover: dict[str, float] = {}
+    if code == st.FINAL_ALTITUDE and r_stop > ctx.reentry_radius_m:
+        # DROMO flies the last revolutions
+        columns, code, handover = _hand_over(ctx, t, y, columns, meter, notes)
+    label = st.ENDINGS[code]
     result = finished_result(ctx, columns, label, "circular" if circular else "averaged", notes)
     result.cuts = cut_events
+    result.final_altitude = passages[0] if passages else None
+    result.handover = handover
     return result
+
+
+def last_saved_t(saved: list[np.ndarray]) -> float:
+    """The time of the last row saved so far [s since J2000] (−∞ before any)."""
+    for chunk in reversed(saved):
+        if len(chunk):
+            return float(chunk[-1, ROW_T])
+    return -math.inf
+
+
+def _cut_the_tape(
+    ctx: MissionContext, cut: TetherCut, t: float, notes: list[str]
+) -> dict[str, float]:
+    """Make a drawn cut at time t (:meth:`MissionContext.cut_tether`): where and what is kept."""
+    kept_m = cut.position * ctx.params.length_m
+    ctx.cut_tether(kept_m)
+    day = (t - ctx.t0) / SECONDS_PER_DAY
+    notes.append(
+        f"the tape was cut on day {day:.1f}: {kept_m / 1e3:.3f} km stay attached"
+        + ("" if ctx.collecting else " (no bare tape left: a natural decay from here)")
+    )
+    return {"time_days": day, "kept_length_km": kept_m / 1e3}
+
+
+def _hand_over(
+    ctx: MissionContext,
+    t: float,
+    y: np.ndarray,
+    columns: dict[str, np.ndarray],
+    meter: ProgressMeter,
+    notes: list[str],
+) -> tuple[dict[str, np.ndarray], int, dict[str, float]]:
+    """DROMO from the mean orbit y at t (its osculating state) to re-entry: the history joined,
+    the code that ended the run, and where the hand-over was."""
+    handover = {
+        "time_days": (t - ctx.t0) / SECONDS_PER_DAY,
+        "perigee_altitude_km": float(columns["perigee_altitude_km"][-1]),
+    }
+    notes.append(
+        f"handed over to DROMO on day {handover['time_days']:.2f} at perigee "
+        f"{handover['perigee_altitude_km']:.0f} km, to re-entry"
+    )
+    r, v = osculating_state(ctx, y, math.radians(float(columns["true_anomaly_deg"][-1])))
+    tail, code = descend_with_dromo(ctx, t, r, v, float(y[N_Y - 1]), meter, notes)
+    return _joined(columns, tail), code, handover
+
+
+def descent_stops(ctx: MissionContext) -> list[float]:
+    """The averaged model's stop radii in turn: the final altitude, then the hand-over to DROMO
+    (``numerics.handover_altitude_km``) when it is below; a reboost: its target alone."""
+    if ctx.stop_rising:
+        return [ctx.stop_radius_m]
+    handover = EARTH_RADIUS_M + ctx.mission.numerics.handover_altitude_km * 1e3
+    handover = max(handover, ctx.reentry_radius_m)
+    if handover < ctx.final_radius_m:
+        return [ctx.final_radius_m, handover]
+    return [ctx.final_radius_m]
+
+
+def osculating_state(
+    ctx: MissionContext, y: np.ndarray, true_anomaly_rad: float, iterations: int = 4
+) -> tuple[np.ndarray, np.ndarray]:
+    """The GEI state (r, v) at the true anomaly ν of the mean orbit y = (h, e): with J2, the
+    osculating state whose one-orbit mean (:func:`mean_vectors_j2`) is y's, by fixed-point
+    iteration on (h, e) (the mean differs from the osculating by J2's short-period terms, up to
+    ~10 km in a: at 200 km, a quarter of a density scale height); without J2 the mean orbit
+    itself."""
+    target = np.array(y[:6], dtype=float)
+    guess = target.copy()
+    r, v = _state_of(guess, true_anomaly_rad)
+    if not ctx.mission.models.j2:
+        return r, v
+    for _ in range(iterations):
+        guess += target - mean_vectors_j2(r, v)
+        r, v = _state_of(guess, true_anomaly_rad)
+    return r, v
+
+
+def _state_of(he: np.ndarray, true_anomaly_rad: float) -> tuple[np.ndarray, np.ndarray]:
+    """(r, v) at true anomaly ν on the orbit of angular momentum h and Laplace vector e."""
+    from baretether.environment.time import elements_to_state
+
+    hv, ev = he[:3], he[3:6]
+    hn = float(np.linalg.norm(hv))
+    e = float(np.linalg.norm(ev))
+    a = hn**2 / (MU_EARTH_M3_S2 * (1.0 - e**2))
+    w = hv / hn
+    incl = math.acos(max(-1.0, min(1.0, w[2])))
+    raan = math.atan2(w[0], -w[1]) % (2.0 * math.pi)
+    node = np.array([math.cos(raan), math.sin(raan), 0.0])
+    if e > 1e-12:
+        p_hat = ev / e
+        argp = math.atan2(float(np.cross(node, p_hat) @ w), float(node @ p_hat))
+    else:
+        argp = 0.0
+    return elements_to_state(a, e, incl, raan, argp % (2.0 * math.pi), true_anomaly_rad)
+
+
+def _joined(columns: dict[str, np.ndarray], tail: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The averaged history followed by DROMO's descent (its first row, the hand-over state,
+    dropped): the averaged columns only, NaN where the descent has no such quantity (the mean
+    altitude, the averaged fields)."""
+    n = len(tail["time_s"]) - 1
+    return {
+        name: np.concatenate([values, tail[name][1:] if name in tail else np.full(n, np.nan)])
+        for name, values in columns.items()
+    }
 
 
 DEFAULT_TOLERANCE = 1e-6
@@ -249,7 +379,7 @@ def _columns(rows: np.ndarray, ctx: MissionContext) -> dict[str, np.ndarray]:
         "true_anomaly_deg": np.degrees(nu) % 360.0,
         "perigee_altitude_km": (a * (1.0 - e) - EARTH_RADIUS_M) / 1e3,
         "mean_altitude_km": (a - EARTH_RADIUS_M) / 1e3,
-        "cut_probability": rows[:, ROW_Y + 6],
+        "expected_cuts": rows[:, ROW_Y + 6],
         "time_step_s": rows[:, ROW_STEP],
     }
     cols.update(fields)

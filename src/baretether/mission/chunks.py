@@ -1,6 +1,7 @@
 """The one loop both deorbit drivers run (DROMO's, the averaged model's): chunk after chunk,
 the progress after each, the environment window extended, the cut-rate table rebuilt when the
-orbit has turned, and Ctrl-C keeping what was computed.
+orbit has turned, and Ctrl-C keeping what was computed; and the stops in turn (the final
+altitude, then the re-entry: :func:`run_to_stops`).
 
 A driver hands over ``advance`` (prepare and run one chunk of its propagator, returning a
 :class:`ChunkEnd`) and ``extend_window`` (its rule for the window's new end); what differs
@@ -56,3 +57,24 @@ def run_chunks(
                 notes.append(f"cut-rate table rebuilt at i = {degrees:.2f}°")
     except KeyboardInterrupt:
         return st.INTERRUPTED
+
+
+def run_to_stops(
+    ctx: MissionContext,
+    meter: ProgressMeter,
+    advance: Callable[[], ChunkEnd],
+    extend_window: Callable[[float], None],
+    notes: list[str],
+    stops: int,
+    passed: Callable[[int], None],
+) -> int:
+    """:func:`run_chunks` to each of ``stops`` stop radii in turn (the final altitude, then the
+    re-entry or the hand-over): when a chunk reaches stop k before the last, ``passed(k)`` is
+    called (the driver records where and lowers its stop) and the run goes on. Returns the code
+    that ended the run (``FINAL_ALTITUDE``: the last stop was reached)."""
+    for k in range(stops):
+        code = run_chunks(ctx, meter, advance, extend_window, notes)
+        if code != st.FINAL_ALTITUDE or k == stops - 1:
+            return code
+        passed(k)
+    return st.FINAL_ALTITUDE

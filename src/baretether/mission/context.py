@@ -136,6 +136,9 @@ class MissionContext:
     _cut: CutRateTable | None = None  # the cut-rate table of the window (extend_window)
     natural: bool = False
     """The satellite without its tether: no current, no tether area (natural decay)."""
+    current_off: bool = False
+    """The tape flies on without current (``tether.below_final_altitude = 'passive'``, below
+    the final altitude: :meth:`begin_descent`)."""
 
     @classmethod
     def build(
@@ -187,7 +190,7 @@ class MissionContext:
 
     def _altitude_range_km(self) -> tuple[float, float]:
         o = self.mission.orbit
-        lo = max(100.0, 20.0 * math.floor((o.final_altitude_km - 60.0) / 20.0))
+        lo = max(100.0, 20.0 * math.floor((o.reentry_km - 60.0) / 20.0))
         hi = min(2100.0, 20.0 * math.ceil((o.initial_altitude_km + 80.0) / 20.0))
         return lo, hi
 
@@ -263,9 +266,9 @@ class MissionContext:
             atm=self.atmosphere.kernel,
             circuit=tether_circuit_of(m),
             current_tables=current_tables(),
-            # natural decay: the emitter never on, so no current flows
+            # natural decay or a passive tape: the emitter never on, so no current flows
             schedule=emitter_schedule(m)._replace(duty_cycle=0.0)
-            if self.natural
+            if self.natural or self.current_off
             else emitter_schedule(m),
             cut_alts=cut.altitudes_m,
             cut_years=cut.years,
@@ -300,9 +303,30 @@ class MissionContext:
         self.params = self.params._replace(
             length_m=kept_length_m,
             drag_area_over_mass=(m.satellite.area_m2 + area) / m.satellite.mass_kg,
-            lorentz=not self.natural,
+            lorentz=not (self.natural or self.current_off),
         )
         self._assemble()
+
+    def begin_descent(self) -> list[str]:
+        """The run passed the final altitude and goes on to re-entry: the tape's current goes
+        off if the mission says so (``tether.below_final_altitude = 'passive'``), and drag is
+        on whatever ``models.drag`` says (below the tape's target, drag is what brings the
+        satellite down: without it a run would never re-enter). Returns the notes to show."""
+        notes = []
+        m = self.mission
+        if m.tether.below_final_altitude == "passive" and not self.natural:
+            self.current_off = True
+            self.params = self.params._replace(lorentz=False)
+            notes.append("below the final altitude the tape carries no current (passive)")
+        if not self.params.drag:
+            self.atmosphere = AtmosphereModel.build(self.drivers)
+            self.params = self.params._replace(drag=True)
+            notes.append(
+                "air drag is on below the final altitude (models.drag = false held only down "
+                "to it): the descent to re-entry is drag's"
+            )
+        self._assemble()
+        return notes
 
     # -- conveniences ----------------------------------------------------------------------------
 
@@ -323,6 +347,11 @@ class MissionContext:
     @property
     def final_radius_m(self) -> float:
         return EARTH_RADIUS_M + self.mission.orbit.final_altitude_m
+
+    @property
+    def reentry_radius_m(self) -> float:
+        """Every falling run's end: the re-entry (perigee) radius."""
+        return EARTH_RADIUS_M + self.mission.orbit.reentry_km * 1e3
 
     @property
     def stop_rising(self) -> bool:

@@ -1,5 +1,5 @@
-"""The post-mission disposal rules, in one place: which rules, what counts as the end of a run,
-and how long a run (or each case of a batch) took to get there, in years.
+"""The post-mission disposal rules, in one place: which rules, what counts as the end of a run
+(re-entry), and how long a run (or each case of a batch) took to get there, in years.
 
 Every judge of a lifetime uses these: a deorbit's summary (:func:`baretether.mission.summary.
 lifetime_verdict`), a Monte Carlo's statistics (:func:`baretether.studies.montecarlo.
@@ -16,18 +16,19 @@ from typing import Any
 import numpy as np
 
 from baretether.constants import JULIAN_YEAR_DAYS
+from baretether.mission.status import REENTERED
 
 LIFETIME_RULES_YEARS = (5, 25)
 """The post-mission disposal rules a deorbit is judged by: 25 years (IADC Space Debris
 Mitigation Guidelines §5.3.2, ISO 24113) and 5 years (US FCC, 47 CFR §25.114(d)(14)(vii), 2022;
 ESA's Zero Debris approach)."""
-END_STATUS = "final-altitude"
-"""The status of a run that reached its end point (``orbit.final_altitude_km``, BETsMA's
-meaning): the time the rules are judged on."""
+END_STATUS = REENTERED
+"""The status of a run that reached its end point, re-entry (``orbit.reentry_altitude_km``):
+the rules count the years to it (physics-notes §11), not to the tape's target altitude."""
 
 
 def reached_end(status: str) -> bool:
-    """Whether a run of this status reached its end point."""
+    """Whether a run of this status re-entered."""
     return status == END_STATUS
 
 
@@ -37,17 +38,22 @@ def years_of(days: float) -> float:
 
 
 def end_years(rows: Sequence[dict[str, Any]], prefix: str = "") -> np.ndarray:
-    """Each case's time to its end point [years], tethered (``prefix`` "") or its natural decay
-    ("natural_", a compliance sample's row); ∞ where it did not get there within its run."""
-    days = np.array([r[f"{prefix}deorbit_time_days"] for r in rows], float)
-    reached = np.array([reached_end(r[f"{prefix}status"]) for r in rows])
-    return np.where(reached, days / JULIAN_YEAR_DAYS, math.inf)
+    """Each case's time to re-entry [years], tethered (``prefix`` "") or its natural decay
+    ("natural_", a compliance sample's row); ∞ where it did not re-enter within its run."""
+    days = np.array(
+        [
+            r[f"{prefix}reentry_time_days"] if reached_end(r[f"{prefix}status"]) else math.inf
+            for r in rows
+        ],
+        float,
+    )
+    return days / JULIAN_YEAR_DAYS
 
 
 def rule_met(years: float, reached: bool, rule: float) -> bool | None:
-    """One run against a rule of ``rule`` years: True (it reached its end point within it),
-    False (it did not, and the span is over), None (the run ended before the span was over
-    without getting there: undecided)."""
+    """One run against a rule of ``rule`` years: True (it re-entered within it), False (it did
+    not, and the span is over), None (the run ended before the span was over without
+    re-entering: undecided)."""
     if reached:
         return years <= rule
     return False if years >= rule else None

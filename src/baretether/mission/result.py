@@ -13,6 +13,8 @@ import numpy as np
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.environment.magnetic import beyond_coefficients
 from baretether.mission.context import MissionContext
+from baretether.mission.status import REENTERED
+from baretether.physics.survival import cut_probability_of
 
 
 class ProgressReport(NamedTuple):
@@ -23,9 +25,9 @@ class ProgressReport(NamedTuple):
     altitude_km: float
     """The altitude the stop watches: the perigee's (a falling orbit), else the radius's [km]."""
     fraction: float
-    """How far the run is, 0–1: the larger of the fraction of the altitude change to the final
-    (or target) altitude and the fraction of the time limit (an ETA's basis; the altitude part
-    speeds up as the orbit decays, so an early ETA is an upper bound)."""
+    """How far the run is, 0–1: the larger of the fraction of the altitude change to the
+    re-entry (or reboost target) altitude and the fraction of the time limit (an ETA's basis;
+    the altitude part speeds up as the orbit decays, so an early ETA is an upper bound)."""
     run: str = "deorbit"
     """Which run: "deorbit", or "natural decay" (:func:`baretether.api.deorbit`'s
     comparison)."""
@@ -45,7 +47,7 @@ class ProgressMeter:
         self.max_s = m.numerics.max_days * SECONDS_PER_DAY
         self.start_m = radius_m - EARTH_RADIUS_M
         target = m.orbit.target_altitude_km
-        stop_km = target if target is not None else m.orbit.final_altitude_km
+        stop_km = target if target is not None else m.orbit.reentry_km
         self.stop_m = stop_km * 1e3
 
     def __call__(self, t: float, radius_m: float) -> None:
@@ -60,12 +62,21 @@ class ProgressMeter:
         self.progress(ProgressReport((t - self.t0) / SECONDS_PER_DAY, altitude / 1e3, fraction))
 
 
+class Passage(NamedTuple):
+    """Where a run passed a stop on its way (the final altitude, on the way to re-entry)."""
+
+    time_s: float
+    """Since the start [s]."""
+    expected_cuts: float
+    """N_c accumulated to it."""
+
+
 @dataclass
 class DeorbitResult:
     """A deorbit history (columns by name, SI-with-unit-in-name) and how it ended."""
 
     columns: dict[str, np.ndarray]
-    status: str  # "final-altitude", "target-altitude" (reboost), "time-limit", "interrupted"
+    status: str  # "reentered", "target-altitude" (reboost), "time-limit", "failed", "interrupted"
     integrator: str
     notes: list[str] = field(default_factory=list)
     solar: dict[str, object] = field(default_factory=dict)
@@ -81,13 +92,45 @@ class DeorbitResult:
     largest libration angles [deg], whether and when it tumbled, the time with the contactor
     closed."""
 
+    final_altitude: Passage | None = None
+    """When the run passed ``orbit.final_altitude_km`` (the tape's target) and N_c to it; None:
+    it did not (a reboost, or a run that ended above it)."""
+    handover: dict[str, float] = field(default_factory=dict)
+    """An averaged run's hand-over to DROMO: its day and perigee altitude [km]."""
+
     @property
     def deorbit_time_days(self) -> float:
+        """BETsMA's deorbit time: to the final altitude (the tape's target), or the run's length
+        when it did not get there."""
+        if self.final_altitude is not None:
+            return self.final_altitude.time_s / SECONDS_PER_DAY
         return float(self.columns["time_days"][-1])
 
     @property
+    def reentry_time_days(self) -> float | None:
+        """Time to re-entry (``orbit.reentry_altitude_km``) [days]; None if the run ended before."""
+        if self.status != REENTERED:
+            return None
+        return float(self.columns["time_days"][-1])
+
+    @property
+    def expected_cuts(self) -> float:
+        """N_c = ∫ṅ_c dt to the final altitude (BETsMA's, manual eq. 56; to the run's end when
+        it did not get there): the expected number of fatal impacts."""
+        if self.final_altitude is not None:
+            return self.final_altitude.expected_cuts
+        return self.expected_cuts_to_reentry
+
+    @property
+    def expected_cuts_to_reentry(self) -> float:
+        """N_c over the whole run: to re-entry (or the run's end)."""
+        return float(self.columns["expected_cuts"][-1])
+
+    @property
     def cut_probability(self) -> float:
-        return float(self.columns["cut_probability"][-1])
+        """The probability of at least one cut, 1 − e^(−N_c) (Poisson impacts, physics-notes
+        §11; ≈ N_c only while N_c ≪ 1)."""
+        return cut_probability_of(self.expected_cuts)
 
 
 TLE_AGE_WARNING_DAYS = 30.0

@@ -21,11 +21,16 @@ from __future__ import annotations
     INTERRUPTED,
 ) = range(9)
 
+REENTERED = "reentered"
+"""The status of a run that reached ``orbit.reentry_altitude_km``: its last stop (a falling
+run passes the final altitude on the way, :attr:`DeorbitResult.final_altitude`)."""
+
 ENDINGS = {
-    FINAL_ALTITUDE: "final-altitude",
+    FINAL_ALTITUDE: REENTERED,
     TIME: "time-limit",
     TARGET_ALTITUDE: "target-altitude",
     DIVERGED: "failed",
     INTERRUPTED: "interrupted",
 }
-"""The codes that end a run, and the result's status for each (:class:`DeorbitResult`)."""
+"""The codes that end a run, and the result's status for each (:class:`DeorbitResult`):
+``FINAL_ALTITUDE`` is the kernels' "the stop radius is reached", the last of which is re-entry."""

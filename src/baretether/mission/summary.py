@@ -25,14 +25,17 @@ from baretether.physics.stability import (
     dipole_moment_T_m3,
     stability_indicators,
 )
+from baretether.physics.survival import cut_probability_of
 
 
 def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
-    """Key numbers of a run: times, cut probability, currents, voltages, orbit changes, masses,
-    stability, lifetime and collisions. Reads the result, changes nothing."""
+    """Key numbers of a run: times (to the final altitude, BETsMA's deorbit; to re-entry), cuts
+    (expected and their probability), currents, voltages, orbit changes, masses, stability,
+    lifetime and collisions. The orbit's changes and altitudes are BETsMA's, over the deorbit
+    to the final altitude; currents, voltages and energies over the whole run (the kit sees
+    them all). Reads the result, changes nothing."""
     c = result.columns
-    n_c = result.cut_probability
-    first, last = 0, -1
+    first, last = 0, final_altitude_row(result)
 
     # the satellite's altitude (DROMO), the mean orbit's for the averaged models
     altitude = "altitude_km" if "altitude_km" in c else "mean_altitude_km"
@@ -43,30 +46,37 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     def angle_change(name: str) -> float:
         """The accumulated change of an angle [deg], unwrapped along the history (a −1.3°
         drift of ω is −1.3°, not 358.7°; a node precessing by 400° is 400°)."""
-        unwrapped = np.unwrap(np.asarray(c[name], dtype=float), period=360.0)
-        return float(unwrapped[last] - unwrapped[first])
+        unwrapped = np.unwrap(np.asarray(c[name][: last + 1], dtype=float), period=360.0)
+        return float(unwrapped[-1] - unwrapped[first])
 
     summary: dict[str, Any] = {
         "status": result.status,
         "integrator": result.integrator,
         "deorbit_time_days": result.deorbit_time_days,
-        "deorbit_time_s": float(c["time_s"][last]),
-        "reached_final_altitude": result.status in ("final-altitude", "target-altitude"),
-        "cut_probability": n_c,
-        "survival_probability": math.exp(-n_c),
+        "deorbit_time_s": result.deorbit_time_days * SECONDS_PER_DAY,
+        "reached_final_altitude": result.final_altitude is not None
+        or result.status == "target-altitude",
+        "reentry_time_days": result.reentry_time_days,
+        "reentry_altitude_km": mission.orbit.reentry_km,
+        "run_time_days": float(c["time_days"][-1]),
+        "expected_cuts": result.expected_cuts,
+        "cut_probability": result.cut_probability,
+        "survival_probability": math.exp(-result.expected_cuts),
+        "expected_cuts_to_reentry": result.expected_cuts_to_reentry,
+        "cut_probability_to_reentry": cut_probability_of(result.expected_cuts_to_reentry),
         "satellite_mass_kg": mission.satellite.mass_kg,
         "conductive_mass_kg": mission.tether.conductive_mass_kg,
         "conductive_mass_ratio": mission.tether.conductive_mass_kg / mission.satellite.mass_kg,
-        "max_current_A": float(np.max(c["I_max_A"])),
+        "max_current_A": float(np.nanmax(c["I_max_A"])),
         "mean_current_A": time_mean(c, "abs_I_av_A"),
-        "max_voltage_V": float(np.max(c["V_max_V"])),
+        "max_voltage_V": float(np.nanmax(c["V_max_V"])),
         "altitude_change_km": change(altitude),
         "eccentricity_change": change("eccentricity"),
         "inclination_change_deg": change("inclination_deg"),
         "raan_change_deg": angle_change("raan_deg"),
         "arg_perigee_change_deg": angle_change("arg_perigee_deg"),
         "final_altitude_km": float(c[altitude][last]),
-        # the input's stop and what was reached, named apart (the history's last row); a
+        # the input's stop and what was reached, named apart (the history's row there); a
         # reboost's target is a mean altitude (orbit.target_altitude_km)
         "target_perigee_altitude_km": mission.orbit.final_altitude_km
         if mission.orbit.target_altitude_km is None
@@ -79,6 +89,8 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "solar_activity": dict(result.solar),
         "magnetic_field": dict(result.magnetic_field),
     }
+    if result.handover:
+        summary["handover"] = dict(result.handover)
     summary.update(circuit_totals(result))
     if mission.orbit.target_altitude_km is None:  # a reboost has no lifetime to judge
         summary["lifetime"] = lifetime_verdict(result)
@@ -87,7 +99,7 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
     summary["tether_system_mass_ratio"] = budget.fraction
-    summary["stability"] = stability_summary(mission, result, budget)
+    summary["stability"] = stability_summary(mission, result, budget, last)
     if result.attitude:
         summary["attitude"] = attitude_summary(mission, result)
     return summary
@@ -108,6 +120,15 @@ def attitude_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     }
 
 
+def final_altitude_row(result: DeorbitResult) -> int:
+    """The history's row where the run passed the final altitude (its last row when it did
+    not): the end of BETsMA's deorbit."""
+    t = result.columns["time_s"]
+    if result.final_altitude is None:
+        return len(t) - 1
+    return int(min(np.searchsorted(t, result.final_altitude.time_s - 1e-6), len(t) - 1))
+
+
 def time_mean(columns: dict[str, np.ndarray], name: str) -> float:
     """The time-weighted mean of a history column (trapezoid rule): the averaged model's rows
     are not evenly spaced in time."""
@@ -118,17 +139,18 @@ def time_mean(columns: dict[str, np.ndarray], name: str) -> float:
 
 
 def lifetime_verdict(result: DeorbitResult) -> dict[str, Any]:
-    """Whether the run meets each rule of :data:`LIFETIME_RULES_YEARS`, i.e. reached the final
-    altitude within that span: True or False, or None when the run ended (time limit or
-    interruption) before the span was over, undecided. A run that did not reach the final
-    altitude also reports where it ended: the mean altitude a − R_E and its mean decay rate over
+    """Whether the run meets each rule of :data:`LIFETIME_RULES_YEARS`, i.e. re-entered
+    (``orbit.reentry_altitude_km``) within that span: True or False, or None when the run ended
+    (time limit or interruption) before the span was over, undecided; ``years`` is the time to
+    re-entry (the run's length when it did not re-enter). A run that did not re-enter also
+    reports where it ended: the mean altitude a − R_E and its mean decay rate over
     the last tenth of the run (at least its last day), in km/day (no extrapolation: the decay
     speeds up as the orbit falls)."""
     c = result.columns
     days = c["time_days"]
     years = years_of(float(days[-1]))
     reached = reached_end(result.status)
-    verdict: dict[str, Any] = {"years": years}
+    verdict: dict[str, Any] = {"years": years, "end_point": "re-entry"}
     for rule in LIFETIME_RULES_YEARS:
         verdict[f"meets_{rule}_year_rule"] = rule_met(years, reached, rule)
     if not reached:
@@ -237,6 +259,9 @@ def natural_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "status": result.status,
         "integrator": result.integrator,
         "deorbit_time_days": result.deorbit_time_days,
+        "reached_final_altitude": result.final_altitude is not None,
+        "reentry_time_days": result.reentry_time_days,
+        "run_time_days": float(result.columns["time_days"][-1]),
         "lifetime": lifetime_verdict(result),
         "collisions": collision_ledger(mission, result, tethered=False),
         "notes": notes,
@@ -323,10 +348,16 @@ def stability_columns(
         np.radians(c["inclination_deg"]),
         dipole_moment_T_m3(mission.start),
     )
-    if result.integrator == "dromo":
-        eps_orbit = orbit_mean(c["time_s"], eps, np.full_like(a, SECONDS_PER_DAY))
-    else:
-        eps_orbit = eps
+    # DROMO's rows (a DROMO run's, an averaged run's after its hand-over) are instantaneous
+    first_dromo = 0 if result.integrator == "dromo" else len(a)
+    if result.handover:
+        first_dromo = int(np.searchsorted(c["time_days"], result.handover["time_days"], "right"))
+    eps_orbit = eps.copy()
+    if first_dromo < len(a):
+        tail = slice(first_dromo, None)
+        eps_orbit[tail] = orbit_mean(
+            c["time_s"][tail], eps[tail], np.full_like(a[tail], SECONDS_PER_DAY)
+        )
     inc = np.radians(c["inclination_deg"])
     gamma = eps_orbit**3 * np.sqrt(MU_EARTH_M3_S2 / a**3) * np.cos(inc) * np.sin(inc) ** 2
     return {
@@ -355,14 +386,20 @@ def orbit_mean(t: np.ndarray, x: np.ndarray, period: np.ndarray) -> np.ndarray:
     return np.where(span > 0, mean, x)
 
 
-def stability_summary(mission: Mission, result: DeorbitResult, budget: MassBudget) -> dict:
+def stability_summary(
+    mission: Mission, result: DeorbitResult, budget: MassBudget, last: int | None = None
+) -> dict:
     """The stability numbers of a run: the mass distribution's cos²φ and moment of inertia, the
     mean f_e and f̂, self-balance and the end mass that would balance it, and the largest and
     the time-mean |Γ| and the largest |ε̄_i| of the orbit means (:func:`stability_columns`,
-    computed here only for a result that lacks them)."""
+    computed here only for a result that lacks them), over the deorbit to the final altitude
+    (history row ``last``; BETsMA's phase: below it an averaged run's rows are DROMO's, whose
+    instantaneous ε_i is not an orbit mean)."""
     c = result.columns
     if "orbit_mean_growth_rate_1_s" not in c:
         c = {**c, **stability_columns(mission, result, budget)}
+    if last is not None:
+        c = {name: values[: last + 1] for name, values in c.items()}
     dist = _mass_distribution(mission, budget)
     flowing = c["i_av"] > 0
     f_e_mean = float(np.mean(c["f_e"][flowing])) if np.any(flowing) else 0.5
@@ -389,14 +426,19 @@ class DeorbitSummary:
     """
 
     status: str
-    """How the run ended: "final-altitude", "target-altitude", "time-limit" or "interrupted"."""
+    """How the run ended: "reentered", "target-altitude" (a reboost), "time-limit", "failed"
+    or "interrupted"."""
     integrator: str
     deorbit_time_days: float
-    """Time to the final altitude (or to the end of the run) [days]."""
+    """Time to the final altitude, BETsMA's deorbit time (or to the end of the run) [days]."""
+    reentry_time_days: float | None
+    """Time to re-entry (``orbit.reentry_altitude_km``) [days]; None: not within the run."""
+    expected_cuts: float
+    """Expected number of fatal debris impacts on the tape to the final altitude, N_c."""
     cut_probability: float
-    """Expected number of fatal debris impacts on the tape, N_c (0–1 for small values)."""
+    """The probability of at least one cut, 1 − e^(−N_c)."""
     survival_probability: float
-    """exp(−N_c)."""
+    """e^(−N_c)."""
     conductive_mass_ratio: float
     """Conductive tape mass over satellite mass, m_c/M_s."""
     tether_system_mass_kg: float
@@ -416,7 +458,7 @@ class DeorbitSummary:
     def from_record(cls, record: dict[str, Any]) -> DeorbitSummary:
         """The typed view of a summary dictionary (:func:`deorbit_summary`'s)."""
         names = [f.name for f in fields(cls) if f.name not in ("warnings", "record")]
-        values = {name: record[name] for name in names}
+        values = {name: record.get(name) for name in names}
         return cls(**values, warnings=tuple(record.get("warnings", ())), record=record)
 
     def __getitem__(self, key: str) -> Any:

@@ -13,7 +13,8 @@ integral is split at θ* (where f_m W′ = δ*_min, the kink of δ_min) and both
 Gauss–Legendre, the inner one in ln δ. Round wire of diameter D (paper eq. 2): δ_m = D/3,
 D_eff = D + δ − δ_m, no angle average.
 
-Cut probability along a deorbit: N_c = ∫ L ṅ_c(H, i, t) dt (manual eq. 56), survival e^{−N_c}.
+Cuts along a deorbit: N_c = ∫ L ṅ_c(H, i, t) dt (manual eq. 56) is the expected number of fatal
+impacts; the cut probability is 1 − e^{−N_c}, the survival e^{−N_c}.
 """
 
 from __future__ import annotations
@@ -198,8 +199,9 @@ def cut_rate_kernel(
     return math.exp((1.0 - s) * low + s * high)
 
 
-def cut_probability(times_s: np.ndarray, rates_per_m_yr: np.ndarray, length_m: float) -> np.ndarray:
-    """Cumulative N_c(t) = ∫ L ṅ_c dt (manual eq. 56) by the trapezoid rule over a history."""
+def expected_cuts(times_s: np.ndarray, rates_per_m_yr: np.ndarray, length_m: float) -> np.ndarray:
+    """Cumulative N_c(t) = ∫ L ṅ_c dt (manual eq. 56), the expected number of fatal impacts, by
+    the trapezoid rule over a history."""
     times_s = np.asarray(times_s, dtype=float)
     rates = np.asarray(rates_per_m_yr, dtype=float) * length_m / SECONDS_PER_YEAR
     steps = 0.5 * (rates[1:] + rates[:-1]) * np.diff(times_s)
@@ -209,3 +211,9 @@ def cut_probability(times_s: np.ndarray, rates_per_m_yr: np.ndarray, length_m: f
 def survival_probability(n_c: float | np.ndarray) -> float | np.ndarray:
     """Probability of no cut, e^{−N_c} (Poisson impacts)."""
     return np.exp(-np.asarray(n_c))
+
+
+def cut_probability_of(n_c: float) -> float:
+    """The probability of at least one cut, 1 − e^(−N_c), for N_c expected fatal impacts
+    (Poisson impacts, physics-notes §11; ≈ N_c only while N_c ≪ 1)."""
+    return -math.expm1(-n_c)

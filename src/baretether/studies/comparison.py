@@ -2,7 +2,8 @@
 test tests/mission/test_averaged.py runs them).
 
 Each case is an example mission with overrides; both integrators run it from the same osculating
-start, and the table compares the deorbit time, the cut probability and the inclination change.
+start, and the table compares the deorbit time (to the final altitude), the expected cuts, the
+inclination change and the time to re-entry.
 """
 
 from __future__ import annotations
@@ -97,11 +98,21 @@ class Comparison:
     averaged_cut: float
     dromo_delta_i_deg: float
     averaged_delta_i_deg: float
+    dromo_reentry_days: float | None = None
+    averaged_reentry_days: float | None = None
+    """The times to re-entry (the averaged run's last revolutions DROMO's, from its hand-over)."""
 
     @property
     def time_difference(self) -> float:
-        """(averaged − DROMO) / DROMO deorbit time."""
+        """(averaged − DROMO) / DROMO deorbit time (to the final altitude)."""
         return self.averaged_days / self.dromo_days - 1.0
+
+    @property
+    def reentry_difference_days(self) -> float:
+        """Averaged − DROMO time to re-entry [days] (NaN when either did not re-enter)."""
+        if self.dromo_reentry_days is None or self.averaged_reentry_days is None:
+            return float("nan")
+        return self.averaged_reentry_days - self.dromo_reentry_days
 
 
 def compare(name: str, dromo_step: float | None = None) -> Comparison:
@@ -121,8 +132,10 @@ def compare(name: str, dromo_step: float | None = None) -> Comparison:
         name,
         d.deorbit_time_days,
         a.deorbit_time_days,
-        d.cut_probability,
-        a.cut_probability,
+        d.expected_cuts,
+        a.expected_cuts,
         delta_i(d),
         delta_i(a),
+        d.reentry_time_days,
+        a.reentry_time_days,
     )

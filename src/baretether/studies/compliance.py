@@ -38,6 +38,7 @@ from baretether.config import Mission, with_overrides
 from baretether.constants import JULIAN_YEAR_DAYS, SECONDS_PER_DAY
 from baretether.mission.cuts import TetherCut
 from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
+from baretether.physics.survival import cut_probability_of
 from baretether.studies.engine import Case, CaseOutcome, case_mission, stream
 from baretether.studies.montecarlo import (
     CHECKED_SAMPLES,
@@ -58,14 +59,17 @@ MIN_SPAN_DAYS = 25.0 * JULIAN_YEAR_DAYS + 1.0
 """A compliance run lasts at least 25 years and a day: the 25-year rule must be decided."""
 COMPLIANCE_ROW_KEYS = (
     "deorbit_time_days",
+    "reentry_time_days",
     "status",
-    "cut_probability",
+    "expected_cuts_to_reentry",
+    "cut_probability_to_reentry",
     "cuts",
     "first_cut_days",
     "kept_length_km",
     "expected_collisions_1cm",
     "expected_collisions_10cm",
     "natural_deorbit_time_days",
+    "natural_reentry_time_days",
     "natural_status",
     "natural_expected_collisions_1cm",
     "natural_expected_collisions_10cm",
@@ -158,14 +162,17 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
     row.update(
         {
             "deorbit_time_days": tethered.deorbit_time_days,
+            "reentry_time_days": tethered.reentry_time_days,
             "status": tethered.status,
-            "cut_probability": tethered.cut_probability,
+            "expected_cuts_to_reentry": tethered.expected_cuts_to_reentry,
+            "cut_probability_to_reentry": cut_probability_of(tethered.expected_cuts_to_reentry),
             "cuts": len(tethered.cuts),
             "first_cut_days": first_cut["time_days"] if first_cut else None,
             "kept_length_km": tethered.cuts[-1]["kept_length_km"] if first_cut else None,
             "expected_collisions_1cm": ledger["expected_collisions_1cm"],
             "expected_collisions_10cm": ledger["expected_collisions_10cm"],
             "natural_deorbit_time_days": natural.deorbit_time_days,
+            "natural_reentry_time_days": natural.reentry_time_days,
             "natural_status": natural.status,
             "natural_expected_collisions_1cm": natural_ledger["expected_collisions_1cm"],
             "natural_expected_collisions_10cm": natural_ledger["expected_collisions_10cm"],
@@ -234,7 +241,9 @@ def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
     natural = _side(reentry_years(rows, "natural_"))
     out: dict[str, Any] = {"samples": n, **tethered}
     out["fraction_cut"] = float(np.mean([r["cuts"] > 0 for r in rows]))
-    out["mean_cut_probability"] = float(np.mean([r["cut_probability"] for r in rows]))
+    out["mean_expected_cuts_to_reentry"] = float(
+        np.mean([r["expected_cuts_to_reentry"] for r in rows])
+    )
     for prefix, side in (("", out), ("natural_", natural)):
         for size in ("1cm", "10cm"):
             mean = float(np.mean([r[f"{prefix}expected_collisions_{size}"] for r in rows]))

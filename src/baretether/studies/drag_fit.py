@@ -130,10 +130,11 @@ def arc_mission(base: Mission, start: ElementSet, days: float, coefficient: floa
 def arc_decay_m(base: Mission, start: ElementSet, end: ElementSet, coefficient: float) -> float:
     """The modelled mean a at ``end``'s epoch minus the observed one [m] (> 0: too little decay)."""
     from baretether.mission.deorbit import run_natural
+    from baretether.mission.lifetime import reached_end
 
     days = (end.epoch - start.epoch).total_seconds() / SECONDS_PER_DAY
     result = run_natural(arc_mission(base, start, days, coefficient))
-    if result.status == "final-altitude":
+    if reached_end(result.status):
         return -math.inf  # re-entered before the later epoch: far too much decay
     return float(result.columns["semi_major_axis_km"][-1]) * 1e3 - mean_semi_major_axis_m(end)
 

@@ -24,6 +24,8 @@ from baretether.config import Mission, with_overrides
 
 ROW_KEYS = (
     "deorbit_time_days",
+    "reentry_time_days",
+    "expected_cuts",
     "cut_probability",
     "survival_probability",
     "conductive_mass_ratio",

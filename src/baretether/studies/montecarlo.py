@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission
-from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years, reached_end
+from baretether.constants import JULIAN_YEAR_DAYS
+from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
 from baretether.studies.engine import ROW_KEYS, Case, stream
 from baretether.studies.study import Prepared, Study, StudyFacts, StudyTable, percent
 
@@ -117,22 +118,29 @@ def prepare_montecarlo(mission: Mission, samples: int) -> Prepared:
 
 
 def statistics(rows: list[dict[str, Any]], deadline_years: float | None) -> dict[str, Any]:
-    """Percentiles of deorbit time and cut probability; the probability of meeting deadlines."""
+    """Percentiles of the time to the final altitude (BETsMA's deorbit), of the time to
+    re-entry (None: a percentile beyond the run, not re-entered) and of the cut probability;
+    the probability of re-entering within each rule's span and the deadline."""
     t = np.array([r["deorbit_time_days"] for r in rows])
-    reached = np.array([reached_end(r["status"]) for r in rows])
-    nc = np.array([r["cut_probability"] for r in rows])
+    within = end_years(rows)
+    p_cut = np.array([r["cut_probability"] for r in rows])
+    nc = np.array([r["expected_cuts"] for r in rows])
     pct = (5, 25, 50, 75, 95)
+    reentry = np.percentile(within * JULIAN_YEAR_DAYS, pct, method="inverted_cdf")
     out: dict[str, Any] = {
         "cases": len(rows),
         "deorbit_time_days_percentiles": {f"p{p}": float(np.percentile(t, p)) for p in pct},
-        "cut_probability_percentiles": {f"p{p}": float(np.percentile(nc, p)) for p in pct},
+        "reentry_time_days_percentiles": {
+            f"p{p}": float(v) if math.isfinite(v) else None
+            for p, v in zip(pct, reentry, strict=True)
+        },
+        "cut_probability_percentiles": {f"p{p}": float(np.percentile(p_cut, p)) for p in pct},
         "mean_survival_probability": float(np.mean(np.exp(-nc))),
-        "fraction_reaching_final_altitude": float(np.mean(reached)),
+        "fraction_reentered": float(np.mean(np.isfinite(within))),
     }
-    within = end_years(rows)
     rules = {float(rule) for rule in LIFETIME_RULES_YEARS}
     for years in sorted(rules | ({deadline_years} if deadline_years else set())):
-        out[f"probability_deorbit_within_{years:g}_years"] = float(np.mean(within <= years))
+        out[f"probability_reentry_within_{years:g}_years"] = float(np.mean(within <= years))
     return out
 
 
@@ -150,30 +158,35 @@ def montecarlo_table(
     cells: list[list[str]] = []
     if s.get("cases"):
         t = s["deorbit_time_days_percentiles"]
+        r = {k: "later" if v is None else f"{v:.1f}"
+             for k, v in s["reentry_time_days_percentiles"].items()}  # fmt: skip
         nc = {k: percent(v) for k, v in s["cut_probability_percentiles"].items()}
         cells += [
             [
-                "deorbit time, median (5–95 %)",
+                "time to the final altitude, median (5–95 %)",
                 f"{t['p50']:.1f} ({t['p5']:.1f}–{t['p95']:.1f}) days",
+            ],
+            [
+                "time to re-entry, median (5–95 %)",
+                f"{r['p50']} ({r['p5']}–{r['p95']}) days",
             ],
             ["cut probability, median (5–95 %)", f"{nc['p50']} ({nc['p5']}–{nc['p95']}) %"],
             ["mean survival probability", f"{percent(s['mean_survival_probability'])} %"],
-            [
-                "reaching the final altitude",
-                f"{percent(s['fraction_reaching_final_altitude'], 1)} %",
-            ],
+            ["re-entered within the run", f"{percent(s['fraction_reentered'], 1)} %"],
         ]
         for key, value in s.items():
-            if key.startswith("probability_deorbit_within_"):
-                years = key.removeprefix("probability_deorbit_within_").replace("_", " ")
-                cells.append([f"deorbit within {years}", f"{percent(value, 1)} %"])
+            if key.startswith("probability_reentry_within_"):
+                years = key.removeprefix("probability_reentry_within_").replace("_", " ")
+                cells.append([f"re-entry within {years}", f"{percent(value, 1)} %"])
     return StudyTable(title, [("quantity", "left"), ("value", "right")], cells)
 
 
 def montecarlo_listing(summary: dict[str, Any]) -> str:
-    """The median deorbit time."""
-    times = summary.get("deorbit_time_days_percentiles")
-    return f"median {times['p50']:.1f}" if times else ""
+    """The median time to re-entry."""
+    times = summary.get("reentry_time_days_percentiles")
+    if not times:
+        return ""
+    return f"re-entry median {'later' if times['p50'] is None else format(times['p50'], '.1f')}"
 
 
 MONTECARLO = Study(

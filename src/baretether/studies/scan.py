@@ -71,9 +71,9 @@ def scan_statistics(rows: list[dict[str, Any]], facts: StudyFacts) -> dict[str, 
     return {"cases": [{n: r.get(n) for n in names} for r in rows]}
 
 
-STATUS_WORDS = {"final-altitude": "reached", "time-limit": "t limit"}
-"""A case's status in the scan table (80 columns): reached the final altitude, or the time
-limit; the others as written (cases.csv keeps the status itself)."""
+STATUS_WORDS = {"time-limit": "t limit"}
+"""A case's status in the scan table (80 columns): the time limit shortened; the others as
+written, "reentered" (cases.csv keeps the status itself)."""
 KEY_UNIT_WORDS = {
     "deg": "deg", "km": "km", "kg": "kg", "cm": "cm", "um": "µm", "days": "days", "V": "V",
     "W": "W", "A": "A", "m2": "m²", "ohm": "Ω", "s": "s", "eV": "eV",
@@ -83,8 +83,11 @@ MAX_TABLE_ROWS = 40
 """Cases in a scan's table (all are in cases.csv)."""
 CASE_COLUMNS = (
     ("t_d\n[days]", lambda r: f"{r['deorbit_time_days']:.1f}"),
-    ("N_c\n[%]", lambda r: percent(r["cut_probability"])),
-    ("m_c/M\n[%]", lambda r: percent(r["conductive_mass_ratio"], 3)),
+    (
+        "t_re\n[days]",
+        lambda r: "—" if r["reentry_time_days"] is None else f"{r['reentry_time_days']:.1f}",
+    ),
+    ("P_cut\n[%]", lambda r: percent(r["cut_probability"])),
     ("m_T/M\n[%]", lambda r: percent(r["tether_system_mass_ratio"])),
     ("I_max\n[A]", lambda r: f"{r['max_current_A']:.2f}"),
     ("V_max\n[V]", lambda r: f"{r['max_voltage_V']:.0f}"),

@@ -55,8 +55,13 @@ MAX_COMPARED_RUNS = 12
 JOB_KINDS = ("deorbit", "optimize")
 RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
     "deorbit": [
-        ("deorbit_time_days", "deorbit time [days]", 1.0),
-        ("cut_probability", "N_c [%]", 100.0),
+        ("status", "status", 1.0),
+        ("deorbit_time_days", "time to the final altitude [days]", 1.0),
+        ("reentry_time_days", "time to re-entry [days]", 1.0),
+        ("lifetime.meets_5_year_rule", "5-year rule (re-entry)", 1.0),
+        ("lifetime.meets_25_year_rule", "25-year rule (re-entry)", 1.0),
+        ("cut_probability", "cut probability 1 − e^(−N_c) [%]", 100.0),
+        ("expected_cuts", "expected cuts N_c", 1.0),
         ("conductive_mass_ratio", "m_c/M_s [%]", 100.0),
         ("max_current_A", "I_max [A]", 1.0),
         ("max_voltage_V", "V_max [V]", 1.0),
@@ -70,8 +75,9 @@ RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
         ("length_km", "length [km]", 1.0),
         ("width_cm", "width [cm]", 1.0),
         ("thickness_um", "thickness [µm]", 1.0),
-        ("deorbit_time_days", "deorbit time [days]", 1.0),
-        ("cut_probability", "N_c [%]", 100.0),
+        ("deorbit_time_days", "time to the final altitude (estimate) [days]", 1.0),
+        ("cut_probability", "cut probability 1 − e^(−N_c) [%]", 100.0),
+        ("expected_cuts", "expected cuts N_c", 1.0),
         ("conductive_mass_ratio", "m_c/M_s [%]", 100.0),
         ("system_mass_ratio", "m_T/M_s [%]", 100.0),
         ("energy_harvested_kWh", "energy harvested [kWh]", 1.0),

@@ -204,7 +204,7 @@ def _design_diagram(t: dict, optimum: dict) -> dict:
             "x": xs.tolist(),
             "y": ws.tolist(),
             "z": (100 * np.array(z["cut_probability"])).tolist(),
-            "name": "N_c [%]",
+            "name": "cut probability [%]",
             "colorscale": "Reds",
             "contours": {
                 "coloring": "lines",
@@ -229,7 +229,7 @@ def _design_diagram(t: dict, optimum: dict) -> dict:
     return {
         "data": data,
         "layout": {
-            "title": {"text": "Design diagram: log10 t_d (blue), N_c % (red)"},
+            "title": {"text": "Design diagram: log10 t_d (blue), cut probability % (red)"},
             "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
             "yaxis": {"title": {"text": "width [cm]"}},
         },
