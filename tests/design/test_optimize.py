@@ -23,6 +23,21 @@ def manual():
     return optimize(mission_from_toml(example_text("betsma_manual")))
 
 
+def test_no_probability_above_one_over_the_grid(manual) -> None:
+    """Issue 38, item 2: the manual's grid holds tapes whose expected number of cuts N_c is
+    above 1 (0.5 km × 0.5 cm: 12.8, once shown as 1282 %); their cut probability is
+    1 − e^(−N_c) (Poisson impacts, physics-notes §11), ≤ 1 everywhere, and Π the paper's
+    N_c m_c/M_s."""
+    t = manual.table
+    assert np.max(t["expected_cuts"]) > 1.0
+    assert np.all((t["cut_probability"] >= 0.0) & (t["cut_probability"] <= 1.0))
+    assert np.allclose(t["cut_probability"], -np.expm1(-t["expected_cuts"]), rtol=1e-14)
+    assert np.allclose(t["Pi"], t["expected_cuts"] * t["conductive_mass_ratio"], rtol=1e-14)
+    o = manual.optimum
+    assert 0.0 < o["cut_probability"] <= 1.0
+    assert o["expected_cuts"] == pytest.approx(-np.log1p(-o["cut_probability"]), rel=1e-12)
+
+
 def test_manual_example(manual) -> None:
     o = manual.optimum
     # with the recorded indices of 2013 (PyIRI F10.7 ≈ 120): 2.30e6, 12 % above the manual's

@@ -365,3 +365,26 @@ def test_growth_rate_is_the_same_quantity_in_both_integrators(circular_runs) -> 
     assert a["max_abs_orbit_mean_epsilon_i"] == pytest.approx(
         b["max_abs_orbit_mean_epsilon_i"], rel=0.05
     )
+
+
+def test_below_the_final_altitude_the_tape_collects_or_is_passive() -> None:
+    """Issue 38, item 1: past the final altitude the run goes on to re-entry. By default the
+    tape keeps collecting (current flows below 350 km); 'passive' turns its current off there
+    (zero current after the passage: only drag lowers the orbit), so it re-enters later, with
+    the same time to the final altitude (the two runs are the same until then). Drag is on
+    below the final altitude though the manual's example has models.drag = false (a note)."""
+    text = example_text("betsma_manual")
+    base = ['numerics.integrator="averaged"']
+    on = run_deorbit(mission_from_toml(text, overrides=base))
+    off = run_deorbit(
+        mission_from_toml(text, overrides=[*base, 'tether.below_final_altitude="passive"'])
+    )
+    assert on.status == off.status == "reentered"
+    assert off.deorbit_time_days == on.deorbit_time_days
+    below_on = on.columns["time_days"] > on.deorbit_time_days + 1e-9
+    below_off = off.columns["time_days"] > off.deorbit_time_days + 1e-9
+    assert np.any(on.columns["abs_I_av_A"][below_on] > 0.1)
+    assert np.all(off.columns["abs_I_av_A"][below_off] == 0.0)
+    assert off.reentry_time_days > on.reentry_time_days > on.deorbit_time_days
+    assert any("air drag is on below the final altitude" in n for n in on.notes)
+    assert any("handed over to DROMO" in n for n in on.notes) and on.handover
