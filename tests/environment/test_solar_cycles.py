@@ -112,6 +112,30 @@ def test_drawn_cycles_follow_the_record_spread(stats) -> None:
     assert sum(draw_cycles(stats, rng, 111.0).lengths_years) >= 111.0
 
 
+def test_a_cycle_that_peaked_in_the_record_keeps_its_amplitude(stats) -> None:
+    """Issue 38, item 5: cycles are drawn only where the record does not know them. Cycle 25's
+    13-month smoothed maximum is in the shipped record (CelesTrak's SW-All, observed to
+    2025-07-20: 194.8 sfu on 2024-10-15, three months before the trusted end); every draw keeps
+    it, while its length and the later cycles are drawn exactly as before (same stream). A
+    synthetic series still rising at its end has no known peak; one that fell for 120 days has."""
+    from baretether.environment.solar import CYCLE_MINIMA, record_peak_in_progress
+    from baretether.environment.solar_cycles import draw_cycles, peak_in_progress
+
+    known = record_peak_in_progress()
+    assert known == pytest.approx(194.8, abs=0.1)
+    drawn = draw_cycles(stats, np.random.default_rng(3), 40.0, known_amplitude_sfu=known)
+    free = draw_cycles(stats, np.random.default_rng(3), 40.0)
+    assert drawn.amplitudes_sfu[0] == round(known, 2) != free.amplitudes_sfu[0]
+    assert drawn.amplitudes_sfu[1:] == free.amplitudes_sfu[1:]
+    assert drawn.lengths_years == free.lengths_years
+    first = CYCLE_MINIMA[-1]
+    days = np.arange(2000.0)
+    rising = 100.0 + 0.05 * days
+    assert peak_in_progress(first, rising, days.size + 183, first) is None
+    peaked = 100.0 + 80.0 * np.exp(-(((days - 1880.0) / 400.0) ** 2))  # its top 120 days early
+    assert peak_in_progress(first, peaked, days.size + 183, first) == pytest.approx(180.0)
+
+
 def test_given_cycles_have_their_amplitudes_and_lengths() -> None:
     """cycle_series: each listed cycle peaks at its amplitude, and its minimum (the shape's) is
     at its start, so the cycles follow each other at their lengths; beyond them the last

@@ -124,13 +124,20 @@ def test_cases_draw_cycles_and_cuts_per_sample() -> None:
     assert [c.overrides for c in five[:3]] == [c.overrides for c in three]
     assert [c.draws for c in five[:3]] == [c.draws for c in three]
     assert len({c.inputs["cycle_26_amplitude_sfu"] for c in five}) == 5
+    # issue 38, item 5: cycle 25 peaked in the record (2024-10): its amplitude is not drawn,
+    # its length is; the drawn lengths are columns too
+    assert all("cycle_25_amplitude_sfu" not in c.inputs for c in five)
+    assert len({c.inputs["cycle_25_length_years"] for c in five}) == 5
+    assert {"cycle_26_length_years", "cycle_27_amplitude_sfu"} <= set(five[0].inputs)
     assert all(len(c.draws["cuts"]) == 3 and 0.0 <= c.draws["cuts"][0][1] <= 1.0 for c in five)
     from baretether.studies.engine import case_mission
 
     drawn = case_mission(m, five[0])
     assert drawn.models.solar_forecast == "cycles"
     assert sum(drawn.models.solar_cycle_lengths_years) > 100.0
-    off = study_mission(low_orbit("uncertainty.solar_cycles=false", "uncertainty.cuts=false"))[0]
+    off = study_mission(low_orbit("uncertainty.solar_cycles=false", "uncertainty.cuts=false",
+                                  "uncertainty.plasma_density_sigma=0",
+                                  "uncertainty.air_density_sigma=0"))[0]  # fmt: skip
     assert compliance_cases(off, 2)[1].overrides == () and compliance_cases(off, 2)[1].draws == {}
 
 
@@ -223,3 +230,116 @@ def test_compliance_and_natural_on_the_command_line(tmp_path) -> None:
     assert summary["deorbit_time_days"] == pytest.approx(expected, rel=1e-12)
     both = runner.invoke(app, ["deorbit", str(path), "--natural", "--compare-natural"])
     assert both.exit_code == 2 and "give one" in both.output
+
+
+def test_a_deployment_failure_probability_is_drawn_at_its_rate() -> None:
+    """Issue 38, item 4: deployment_failure_probability = 0.3 over 1000 samples fails a
+    fraction inside the binomial 99.9 % two-sided range of 0.3 (scipy.stats.binom), each case
+    from its own stream (the first 200 of 1000 are the 200 of 200)."""
+    m, _ = study_mission(low_orbit("uncertainty.deployment_failure_probability=0.3"))
+    cases = compliance_cases(m, 1000)
+    failed = sum(c.draws["deployment_failed"] for c in cases)
+    lo, hi = binom.ppf(0.0005, 1000, 0.3), binom.ppf(0.9995, 1000, 0.3)
+    assert lo <= failed <= hi, failed
+    assert [c.draws for c in compliance_cases(m, 200)] == [c.draws for c in cases[:200]]
+    assert all(c.inputs["deployment_failed"] == int(c.draws["deployment_failed"]) for c in cases)
+
+
+def test_a_failed_deployment_is_the_natural_decay() -> None:
+    """A sample whose tape did not deploy is the satellite's natural decay (row and ledger)."""
+    from dataclasses import replace
+
+    from baretether.studies.compliance import run_compliance_case
+
+    m, _ = study_mission(low_orbit("uncertainty.cuts=false", "numerics.max_days=1000.0"))
+    case = compliance_cases(m, 1)[0]
+    failed = run_compliance_case(m, replace(case, draws={"deployment_failed": True})).row
+    assert failed["deployment_failed"] and failed["cuts"] == 0
+    assert failed["reentry_time_days"] == pytest.approx(failed["natural_reentry_time_days"])
+    assert failed["expected_collisions_1cm"] == failed["natural_expected_collisions_1cm"]
+    flown = run_compliance_case(m, case).row
+    assert (
+        not flown["deployment_failed"]
+        and flown["reentry_time_days"] < 0.5 * failed["reentry_time_days"]
+    )
+
+
+def test_a_cathode_failure_stops_the_current_at_its_time() -> None:
+    """Issue 38, item 4: the one hollow cathode fails on day 20: no current from then on (the
+    history's |I| is zero after it, not before), so the deorbit is slower; with two cathodes
+    the tape goes on with one; an LWT tape (no cathode) is not changed by a drawn failure."""
+    m = low_orbit()
+    plain = run_deorbit(m)
+    failed = run_deorbit(m, emitter_failures_days=[20.0])
+    t, current = failed.columns["time_days"], failed.columns["abs_I_av_A"]
+    assert np.all(current[(t > 20.0 + 1e-6) & (t <= failed.deorbit_time_days)] == 0.0)
+    assert np.any(current[t < 20.0] > 0.0)
+    assert np.any(np.isclose(t, 20.0, atol=1e-6))  # the chunk ends on the failure
+    assert failed.deorbit_time_days > plain.deorbit_time_days
+    assert any("failed on day 20.0: no current" in n for n in failed.notes)
+    two = low_orbit("tether.hollow_cathodes=2")
+    one_left = run_deorbit(two, emitter_failures_days=[20.0])
+    assert any("goes on with the other" in n for n in one_left.notes)
+    later = one_left.columns["time_days"] > 20.0 + 1e-6
+    assert np.any(one_left.columns["abs_I_av_A"][later] > 0.0)
+
+
+def test_model_error_factors_reach_the_run() -> None:
+    """Issue 38, item 4: the drawn factors are the sample's models.electron_density_scale and
+    models.air_density_scale; at the start (the same state) the history's n_e and ρ are the
+    unscaled ones times the factor, exactly; a compliance study draws them by default (σ 0.3
+    and 0.15, lognormal of median 1: the log of 2000 draws has mean ≈ 0, std ≈ σ)."""
+    m = low_orbit()
+    base = run_deorbit(m)
+    scaled = run_deorbit(
+        low_orbit("models.electron_density_scale=1.7", "models.air_density_scale=0.6")
+    )
+    assert scaled.columns["n_e_m3"][0] == pytest.approx(1.7 * base.columns["n_e_m3"][0], rel=1e-12)
+    assert scaled.columns["air_density_kg_m3"][0] == pytest.approx(
+        0.6 * base.columns["air_density_kg_m3"][0], rel=1e-12
+    )
+    study, _ = study_mission(m)
+    cases = compliance_cases(study, 2000)
+    for key, sigma in (("electron_density_scale", 0.3), ("air_density_scale", 0.15)):
+        logs = np.log([c.inputs[key] for c in cases])
+        assert abs(logs.mean()) < 4 * sigma / np.sqrt(logs.size)
+        assert logs.std(ddof=1) == pytest.approx(sigma, rel=0.1)
+    assert f"models.electron_density_scale={cases[0].inputs['electron_density_scale']!r}" in (
+        cases[0].overrides
+    )
+    off = study_mission(
+        low_orbit("uncertainty.plasma_density_sigma=0", "uncertainty.air_density_sigma=0")
+    )[0]
+    assert "air_density_scale" not in compliance_cases(off, 1)[0].inputs
+
+
+def test_late_samples_by_cause() -> None:
+    """The summary's late samples by cause: a failed deployment first, then a cathode failure,
+    then a cut, else a slow decay."""
+
+    def row(years: float, **kw) -> dict:
+        r = {"deorbit_time_days": 100.0, "reentry_time_days": years * 365.25,
+             "status": "reentered", "expected_cuts_to_reentry": 0.01, "cuts": 0,
+             "deployment_failed": False, "emitter_failures": 0,
+             "expected_collisions_1cm": 0.0, "expected_collisions_10cm": 0.0,
+             "natural_deorbit_time_days": 9000.0, "natural_reentry_time_days": None,
+             "natural_status": "time-limit", "natural_expected_collisions_1cm": 0.0,
+             "natural_expected_collisions_10cm": 0.0}  # fmt: skip
+        r.update(kw)
+        return r
+
+    rows = [row(1.0), row(7.0, deployment_failed=True, cuts=1), row(8.0, emitter_failures=1),
+            row(9.0, cuts=2), row(6.0), row(30.0)]  # fmt: skip
+    s = compliance_statistics(rows)
+    assert s["late_by_cause_5_years"] == {
+        "deployment": 1 / 6,
+        "emitter": 1 / 6,
+        "cut": 1 / 6,
+        "slow decay": 2 / 6,
+    }
+    assert s["late_by_cause_25_years"] == {
+        "deployment": 0.0,
+        "emitter": 0.0,
+        "cut": 0.0,
+        "slow decay": 1 / 6,
+    }

@@ -75,6 +75,20 @@ class Models(Section):
     solar_flux_scale: float = field(
         1.0, doc="Factor on every F10.7 (Monte Carlo uncertainty)", gt=0.0, le=5.0
     )
+    electron_density_scale: float = field(
+        1.0,
+        doc="Factor on the ionosphere model's electron density n_e (its model error: a "
+        "compliance study draws it, uncertainty.plasma_density_sigma)",
+        gt=0.0,
+        le=10.0,
+    )
+    air_density_scale: float = field(
+        1.0,
+        doc="Factor on the thermosphere model's air density ρ (its model error: a compliance "
+        "study draws it, uncertainty.air_density_sigma)",
+        gt=0.0,
+        le=10.0,
+    )
     solar_forecast: Literal[SOLAR_FORECASTS] = field(  # type: ignore[valid-type]
         "predicted",
         doc="With the record, what follows its last observed day: 'predicted' (CelesTrak's "

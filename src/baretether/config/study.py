@@ -78,6 +78,37 @@ class Uncertainty(Section):
         None,
         doc="Draw each sample's tape cuts along its trajectory (a compliance study; default yes)",
     )
+    deployment_failure_probability: float = field(
+        0.0,
+        doc="The probability the tape does not deploy (the sample is the satellite's natural "
+        "decay); no published rate for EDT kits: default 0, state yours (physics-notes §11)",
+        ge=0.0,
+        le=1.0,
+    )
+    emitter_failure_rate_per_year: float = field(
+        0.0,
+        unit="1/yr",
+        doc="Each hollow cathode's failure rate (an exponential time; with two the tape goes on "
+        "with one, with none no current); no published rate: default 0, state yours",
+        ge=0.0,
+        le=100.0,
+    )
+    plasma_density_sigma: float | None = field(
+        None,
+        doc="σ of ln n_e: a lognormal factor (median 1) per sample on the ionosphere model's "
+        "electron density, its model error; default in a compliance study 0.3 (IRI's topside: "
+        "20–50 %, physics-notes §11); 0: off",
+        ge=0.0,
+        le=2.0,
+    )
+    air_density_sigma: float | None = field(
+        None,
+        doc="σ of ln ρ: a lognormal factor (median 1) per sample on the thermosphere model's "
+        "air density, tethered and natural alike; default in a compliance study 0.15 "
+        "(NRLMSIS-class: 15–20 % 1σ, physics-notes §11); 0: off",
+        ge=0.0,
+        le=2.0,
+    )
 
 
 OPTIMIZATION_KEYS = {"length": "length_km", "width": "width_cm", "thickness": "thickness_um"}

@@ -66,6 +66,7 @@ from baretether.environment.solar_cycles import (
     FutureCycles,
     cycle_series,
     cycle_statistics,
+    peak_in_progress,
 )
 from baretether.environment.solar_levels import (
     FIRST_RECORD_DAY,
@@ -399,6 +400,16 @@ def record_cycle_statistics(path: str | Path | None = None) -> CycleStatistics:
     record = load_record(path)
     n_obs = int(np.sum(record.kind == OBSERVED))
     return _observed_statistics(record.first_day, record.f107_adj[:n_obs])
+
+
+@lru_cache(maxsize=8)
+def record_peak_in_progress(path: str | Path | None = None) -> float | None:
+    """The amplitude [sfu] of the cycle in progress if a record's observed days saw its maximum
+    (:func:`~.solar_cycles.peak_in_progress`), else None."""
+    record = load_record(path)
+    n_obs = int(np.sum(record.kind == OBSERVED))
+    smooth = smoothed_13_month(record.first_day, record.f107_adj[:n_obs])
+    return peak_in_progress(record.first_day, smooth, n_obs, CYCLE_MINIMA[-1])
 
 
 def _observed_statistics(first: date, observed_adj: np.ndarray) -> CycleStatistics:

@@ -28,9 +28,11 @@ and lengths, from the cycle in progress (begun at the last listed minimum, 2019-
 runs from the end of cycle k − 1 for its own length, in phase φ = (t − t_k)/T_k of the mean
 shape scaled to its amplitude (the formula above); the last listed cycle repeats. The
 percentile forecasts are the special case of one cycle of the percentile's amplitude and the
-mean period. **Drawn cycles** (``[uncertainty] solar_cycles``, :func:`draw_cycles`): each
-future cycle's amplitude from the normal fit above, its length from a normal fit of the
-recorded lengths (mean 11.03, standard deviation 0.92 years), independently, clipped to
+mean period. **Drawn cycles** (``[uncertainty] solar_cycles``, :func:`draw_cycles`): only what the
+record does not know. The cycle in progress keeps its observed amplitude once the record saw its
+maximum (:func:`peak_in_progress`: cycle 25's, 194.8 sfu, in the shipped file), and its length
+is drawn; each later cycle's amplitude from the normal fit above, its length from a normal fit of
+the recorded lengths (mean 11.03, standard deviation 0.92 years), independently, clipped to
 [AMPLITUDE_MIN_SFU, AMPLITUDE_MAX_SFU] and [LENGTH_MIN_YEARS, LENGTH_MAX_YEARS] (about ±4σ:
 the clip is a guard, not a model). The Waldmeier effect (strong cycles rise faster and are
 shorter) and the correlation of consecutive cycles are not modelled: with five cycles neither
@@ -55,6 +57,13 @@ LENGTH_MIN_YEARS, LENGTH_MAX_YEARS = 8.0, 15.0
 """The drawn lengths' clip [years] (the recorded cycles since 1755 lasted 9 to 14 years)."""
 EDGE_DAYS = 180
 """A peak within this many days of the edge of the smoothed, observed span is not a peak yet."""
+PEAKED_DAYS = 90
+"""The cycle in progress has peaked (its amplitude is known, not drawn: :func:`peak_in_progress`)
+when the trusted 13-month smoothed series has fallen from its maximum for at least 90 days (three
+monthly values) by the end of that series. The shipped record: cycle 25's maximum, 194.8 sfu on
+2024-10-15, 96 days before the trusted end (2025-01-19, 182.4 sfu). The statistics keep the
+stricter EDGE_DAYS: a maximum this close to the end counts as known, not yet as a sample of the
+spread."""
 
 
 class FutureCycles(NamedTuple):
@@ -138,14 +147,39 @@ def cycle_statistics(
     )
 
 
-def draw_cycles(stats: CycleStatistics, rng: np.random.Generator, years: float) -> FutureCycles:
+def peak_in_progress(
+    first_day: date, smoothed_adj: np.ndarray, observed_days: int, last_minimum: date
+) -> float | None:
+    """The amplitude [sfu] of the cycle in progress (begun at ``last_minimum``) when the
+    record saw its maximum (:data:`PEAKED_DAYS`), else None: it is still to be drawn."""
+    lo, hi = (last_minimum - first_day).days, observed_days - 183  # the trusted smoothed span
+    if hi - lo < 2 * EDGE_DAYS:
+        return None
+    span = smoothed_adj[lo:hi]
+    peak = int(np.argmax(span))
+    if peak < EDGE_DAYS or span.size - 1 - peak < PEAKED_DAYS:
+        return None  # still rising (or no maximum seen)
+    return float(span[peak])
+
+
+def draw_cycles(
+    stats: CycleStatistics,
+    rng: np.random.Generator,
+    years: float,
+    known_amplitude_sfu: float | None = None,
+) -> FutureCycles:
     """Future cycles drawn from the record's spread (module doc) until they span ``years``
-    from the start of the cycle in progress."""
+    from the start of the cycle in progress; ``known_amplitude_sfu``: the cycle in progress
+    has peaked in the record (:func:`peak_in_progress`) and keeps its observed amplitude (its
+    length, its end not yet seen, is drawn). The draws are made in the same order either way:
+    a known amplitude replaces its draw, the other cycles' draws are unchanged."""
     amplitudes: list[float] = []
     lengths: list[float] = []
     while sum(lengths) < years:
         a = rng.normal(stats.amplitude_mean_sfu, stats.amplitude_std_sfu)
         t = rng.normal(stats.length_mean_years, stats.length_std_years)
+        if not amplitudes and known_amplitude_sfu is not None:
+            a = known_amplitude_sfu
         amplitudes.append(round(float(np.clip(a, AMPLITUDE_MIN_SFU, AMPLITUDE_MAX_SFU)), 2))
         lengths.append(round(float(np.clip(t, LENGTH_MIN_YEARS, LENGTH_MAX_YEARS)), 3))
     return FutureCycles(tuple(amplitudes), tuple(lengths))

@@ -118,13 +118,17 @@ def run_averaged(
     context: MissionContext | None = None,
     circular: bool = False,
     cuts: Sequence[TetherCut] = (),
+    emitter_failures_days: Sequence[float] = (),
 ) -> DeorbitResult:
     """Integrate the averaged equations from the initial orbit to the final perigee altitude,
     then on to the hand-over altitude, from where DROMO flies the last revolutions to re-entry
     (:func:`descend_with_dromo`), or to the time limit (module doc); ``circular``: BETsMA's
     circular model (e = 0 at the start). ``cuts``: the tape is cut as each says, in turn
     (:meth:`MissionContext.cut_tether`), and the run goes on with the piece still attached; the
-    result's ``cuts`` lists them."""
+    result's ``cuts`` lists them. ``emitter_failures_days``: a hollow cathode fails on each of
+    these days (:meth:`MissionContext.lose_emitter`: with two the tape goes on with one, with
+    none left it carries no current); the descent after the hand-over to DROMO (days long)
+    keeps the cathodes it has."""
     m = mission
     ctx = context or MissionContext.build(m, window_days=min(m.numerics.max_days, 60.0) + 1.0)
     params = ctx.params._replace(j2=False)
@@ -146,6 +150,7 @@ def run_averaged(
     pending = list(cuts)
     cut_threshold = pending[0].hazard if pending else math.inf
     cut_events: list[dict[str, float]] = []
+    failures = sorted(ctx.t0 + d * SECONDS_PER_DAY for d in emitter_failures_days)
 
     def advance() -> ChunkEnd:
         """One chunk of BS3 steps into ``saved`` (the window covering it first); a drawn cut
@@ -153,7 +158,7 @@ def run_averaged(
         nonlocal t, h, steps, params, cut_threshold
         if t >= t_stop - 1e-6:
             return ChunkEnd(st.TIME, t, stop_gap(y, 0.0, False), mean_inclination(y))
-        t_limit = min(t_stop, t + CHUNK_DAYS * SECONDS_PER_DAY)
+        t_limit = min(t_stop, t + CHUNK_DAYS * SECONDS_PER_DAY, *failures[:1])
         while t_limit + max_step + SECONDS_PER_DAY > ctx.window_end:
             ctx.extend_window(max(t_limit + 60 * SECONDS_PER_DAY, 2.0 * ctx.window_end - ctx.t0))
         env = ctx.env._replace(schedule=ctx.env.schedule._replace(averaged=True))
@@ -165,15 +170,12 @@ def run_averaged(
         # the state at a stop passed is saved by ``passed``: not again as the next step's start
         first = 1 if n and rows[0, ROW_T] <= last_saved_t(saved) else 0
         saved.append(rows[first:n].copy())
-        if status == st.DIVERGED:
-            notes.append(
-                f"failed on day {(t - ctx.t0) / SECONDS_PER_DAY:.2f}: the mean orbit became "
-                "unbound or not finite (forces beyond the averaged model)"
-            )
-        elif status == st.CUT:
+        if status == st.CUT:
             cut_events.append(_cut_the_tape(ctx, pending.pop(0), t, notes))
-            params = ctx.params._replace(j2=False)
             cut_threshold = y[N_Y - 1] + pending[0].hazard if pending else math.inf
+        while failures and t >= failures[0] - 1e-6:  # a drawn emitter failure, now
+            notes.append(ctx.lose_emitter(failures.pop(0)))
+        params = ctx.params._replace(j2=False)
         time_up = status == st.CHUNK and t >= t_stop - 1e-6
         return ChunkEnd(st.TIME if time_up else status, t, stop_gap(y, 0.0, False),
                         mean_inclination(y))  # fmt: skip
@@ -196,7 +198,12 @@ def run_averaged(
     code = run_to_stops(ctx, meter, advance, extend_window, notes, len(stops), passed)
     if code == st.FINAL_ALTITUDE:
         passed(len(stops) - 1)
-    elif code != st.DIVERGED:  # a diverged state has no averaged fields to compute
+    elif code == st.DIVERGED:  # a diverged state has no averaged fields to compute
+        notes.append(
+            f"failed on day {(t - ctx.t0) / SECONDS_PER_DAY:.2f}: the mean orbit became "
+            "unbound or not finite (forces beyond the averaged model)"
+        )
+    else:
         saved.append(final_row(ctx, t, y, h, params, j2))
     columns = _columns(np.vstack(saved), ctx)
     handover: dict[str, float] = {}

@@ -165,6 +165,8 @@ class MissionContext:
             t0=float(t0),
             year0=float(decimal_year(t0)),
             attitude=attitude_parameters(m),
+            electron_density_scale=float(m.models.electron_density_scale),
+            air_density_scale=float(m.models.air_density_scale),
         )
         drivers = solar_drivers(m)
         flux = flux_model_of(m, drivers)
@@ -327,6 +329,26 @@ class MissionContext:
             )
         self._assemble()
         return notes
+
+    def lose_emitter(self, t: float) -> str:
+        """A hollow cathode fails at t [s since J2000] (a compliance sample's drawn failure):
+        with two, the tape goes on with one; with the last one gone (or a floating LWT tape,
+        whose coating is its emitter and does not fail this way: nothing happens) no current
+        flows from then on. Returns the note to show."""
+        day = (t - self.t0) / SECONDS_PER_DAY
+        cathodes = self.mission.tether.hollow_cathodes
+        if self.natural or self.current_off or cathodes == 0:
+            return f"an emitter failure drawn for day {day:.1f} changed nothing (none working)"
+        if cathodes == 2:
+            self.mission = with_overrides(
+                self.mission, ["tether.hollow_cathodes=1"], source="a failed cathode"
+            )
+            self._assemble()
+            return f"a hollow cathode failed on day {day:.1f}: the tape goes on with the other"
+        self.current_off = True
+        self.params = self.params._replace(lorentz=False)
+        self._assemble()
+        return f"the hollow cathode failed on day {day:.1f}: no current from then on"
 
     # -- conveniences ----------------------------------------------------------------------------
 

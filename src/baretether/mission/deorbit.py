@@ -24,10 +24,12 @@ def run_deorbit(
     progress: Progress | None = None,
     context: MissionContext | None = None,
     cuts: Sequence[TetherCut] = (),
+    emitter_failures_days: Sequence[float] = (),
 ) -> DeorbitResult:
     """Simulate the whole deorbit with the mission's integrator; the history gets the dynamic
     stability columns (f̂, ε_i, Γ: :func:`baretether.mission.summary.stability_columns`).
-    ``cuts``: the tape's drawn cuts (the averaged integrators only)."""
+    ``cuts``, ``emitter_failures_days``: a compliance sample's drawn cuts of the tape and
+    failures of its hollow cathodes (the averaged integrators only)."""
     from baretether.mission.averaged import run_averaged
     from baretether.mission.summary import stability_columns
 
@@ -39,10 +41,11 @@ def run_deorbit(
             context=context,
             circular=integrator == "circular",
             cuts=cuts,
+            emitter_failures_days=emitter_failures_days,
         )
     else:
-        if cuts:
-            raise ValueError("drawn tape cuts go with the averaged integrators, not DROMO")
+        if cuts or emitter_failures_days:
+            raise ValueError("drawn cuts and failures go with the averaged integrators, not DROMO")
         result = run_dromo(mission, progress=progress, context=context)
     result.columns.update(stability_columns(mission, result))
     return result

@@ -101,6 +101,8 @@ class ForceParameters(NamedTuple):
     t0: float  # mission start [s since J2000] (emitter schedule phase)
     year0: float  # decimal year at t0 (cut-rate table)
     attitude: AttitudeParameters  # the rod's model, mass geometry and current control
+    electron_density_scale: float = 1.0  # on the ionosphere model's n_e (models.*_scale)
+    air_density_scale: float = 1.0  # on the thermosphere model's ρ
 
 
 MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
@@ -208,7 +210,11 @@ def evaluate_along(
     lat = math.asin(ze / rn)
     lon = math.atan2(ye, xe)
     alt = rn - EARTH_RADIUS_M
-    n_e = electron_density(env.ion, t, lat, lon, alt) if p.lorentz else math.nan
+    n_e = (
+        electron_density(env.ion, t, lat, lon, alt) * p.electron_density_scale
+        if p.lorentz
+        else math.nan
+    )
     E_m = motional_field_along(r, v, b, ux, uy, uz) if p.lorentz else 0.0
     # the Sun only where it matters: it costs ~40 % of a force evaluation here (the history's
     # sunlit column is computed afterwards from the saved states, environment.sun.sunlit_many)
@@ -235,7 +241,7 @@ def evaluate_along(
         ax, ay, az = ax + fx, ay + fy, az + fz
     rho = 0.0
     if p.drag:
-        rho = air_density(env.atm, t, lat, lon, alt)
+        rho = air_density(env.atm, t, lat, lon, alt) * p.air_density_scale
         fx, fy, fz = drag_acceleration(r, v, rho, p.drag_area_over_mass)
         ax, ay, az = ax + fx, ay + fy, az + fz
     if p.j2:

@@ -16,6 +16,15 @@ A Monte Carlo over what is not known (physics-notes §10):
   conductive length (the fatal-impact rate per unit length is uniform, manual §0.4.4), and the
   piece between the cut and the satellite stays (:meth:`MissionContext.cut_tether`). CUTS_DRAWN
   cuts are drawn per sample (a fourth needs N_c ≥ 4 hazards: for N_c of a few % never seen).
+- the models' own errors: a lognormal factor of median 1 per sample on the ionosphere's n_e
+  (σ of ln n_e, ``plasma_density_sigma``, default 0.3) and on the thermosphere's ρ
+  (``air_density_sigma``, default 0.15), the same factor over the whole run and for the natural
+  decay of that sample (a per-sample factor is the simplest honest draw, physics-notes §11; the
+  errors' correlation time, months, is shorter than most runs, so this spread is an upper one);
+- the kit's failures, off unless stated (no published rates, physics-notes §11): the tape does
+  not deploy with ``deployment_failure_probability`` (the sample is the natural decay), and each
+  hollow cathode fails at an exponential time of ``emitter_failure_rate_per_year`` (with two the
+  tape goes on with one, with none left it carries no current).
 
 Each sample runs the tethered deorbit (the averaged model: DROMO missions are run averaged) and
 the satellite's natural decay in the same drawn environment, to re-entry or to at least 25 years
@@ -64,6 +73,8 @@ COMPLIANCE_ROW_KEYS = (
     "expected_cuts_to_reentry",
     "cut_probability_to_reentry",
     "cuts",
+    "deployment_failed",
+    "emitter_failures",
     "first_cut_days",
     "kept_length_km",
     "expected_collisions_1cm",
@@ -75,6 +86,15 @@ COMPLIANCE_ROW_KEYS = (
     "natural_expected_collisions_10cm",
 )
 """A compliance sample's numbers (its table row, after the drawn inputs)."""
+DEFAULT_PLASMA_DENSITY_SIGMA = 0.3
+"""σ of ln n_e drawn by default: IRI-family models reproduce the topside n_e to a few tens of
+percent, 20–50 % being the usual quoted range (physics-notes §11): 0.3, the middle."""
+DEFAULT_AIR_DENSITY_SIGMA = 0.15
+"""σ of ln ρ drawn by default: NRLMSIS-class models carry 15–20 % (1σ) against
+accelerometer-derived densities (physics-notes §11): 0.15, the low end (a per-sample factor is
+fully correlated over the run: a conservative spread for the run's mean density)."""
+LATE_CAUSES = ("deployment", "emitter", "cut", "slow decay")
+"""Why a sample re-entered late (in this order: the first that applies)."""
 STUDY_STEP_S = 10.0 * SECONDS_PER_DAY
 """The averaged model's longest step in a study (the default is 5 days): the seven comparison
 cases move by −0.70 … +0.48 % (docs/validation.md), far less than a drawn solar cycle moves a
@@ -128,20 +148,50 @@ def draws_cuts(mission: Mission) -> bool:
     return mission.uncertainty.cuts is None or mission.uncertainty.cuts
 
 
+def model_error_sigmas(mission: Mission) -> dict[str, float]:
+    """σ of ln n_e and of ln ρ the study draws (``[uncertainty]``, else the defaults)."""
+    u = mission.uncertainty
+    ne = DEFAULT_PLASMA_DENSITY_SIGMA if u.plasma_density_sigma is None else u.plasma_density_sigma
+    rho = DEFAULT_AIR_DENSITY_SIGMA if u.air_density_sigma is None else u.air_density_sigma
+    return {"models.electron_density_scale": ne, "models.air_density_scale": rho}
+
+
 def compliance_cases(mission: Mission, samples: int) -> list[Case]:
     """``samples`` cases: the ``[uncertainty.vary]`` draws and each sample's solar cycles of
-    :func:`~baretether.studies.montecarlo.montecarlo_cases`, plus each sample's cuts, from its own
-    stream of (seed, case, "cuts")."""
+    :func:`~baretether.studies.montecarlo.montecarlo_cases`, plus each sample's cuts, kit
+    failures and model errors (module doc), each from its own stream of (seed, case, what)."""
     cases = montecarlo_cases(mission, samples, cycles=draws_cycles(mission))
-    if draws_cuts(mission):
-        seed = mission.uncertainty.seed
-        for k, case in enumerate(cases):
+    u, seed = mission.uncertainty, mission.uncertainty.seed
+    sigmas = {key: s for key, s in model_error_sigmas(mission).items() if s > 0.0}
+    for k, case in enumerate(cases):
+        draws: dict[str, Any] = {}
+        inputs, overrides = dict(case.inputs), list(case.overrides)
+        if draws_cuts(mission):
             rng = stream(seed, case.index, "cuts")
-            cuts = tuple(
+            draws["cuts"] = tuple(
                 (round(float(rng.exponential()), 9), round(float(rng.uniform()), 9))
                 for _ in range(CUTS_DRAWN)
             )
-            cases[k] = replace(case, draws={"cuts": cuts})
+        if u.deployment_failure_probability > 0.0:
+            failed = (
+                stream(seed, case.index, "deployment").uniform() < u.deployment_failure_probability
+            )
+            draws["deployment_failed"] = bool(failed)
+            inputs["deployment_failed"] = int(failed)
+        if u.emitter_failure_rate_per_year > 0.0 and mission.tether.hollow_cathodes > 0:
+            rng = stream(seed, case.index, "emitters")
+            mean_days = JULIAN_YEAR_DAYS / u.emitter_failure_rate_per_year
+            days = sorted(
+                round(float(rng.exponential(mean_days)), 6)
+                for _ in range(mission.tether.hollow_cathodes)
+            )
+            draws["emitter_failures_days"] = tuple(d for d in days if d < mission.numerics.max_days)
+            inputs["first_emitter_failure_days"] = days[0]
+        for key, sigma in sigmas.items():  # a lognormal factor of median 1
+            factor = round(math.exp(sigma * float(stream(seed, case.index, key).normal())), 9)
+            overrides.append(f"{key}={factor!r}")
+            inputs[key.removeprefix("models.")] = factor
+        cases[k] = replace(case, overrides=tuple(overrides), inputs=inputs, draws=draws)
     return cases
 
 
@@ -153,9 +203,16 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
 
     m = case_mission(mission, case)
     cuts = [TetherCut(hazard, position) for hazard, position in case.draws.get("cuts", ())]
-    tethered = run_deorbit(m, cuts=cuts)
+    failures = case.draws.get("emitter_failures_days", ())
+    deployed = not case.draws.get("deployment_failed", False)
+    if deployed:
+        tethered = run_deorbit(m, cuts=cuts, emitter_failures_days=failures)
+    else:  # the tape stays stowed: the satellite's natural decay
+        tethered = run_natural(m)
+        tethered.notes.insert(0, "the tape did not deploy (drawn): the natural decay")
     natural = run_natural(m)
-    ledger = collision_ledger(m, tethered)
+    ledger = collision_ledger(m, tethered, tethered=deployed)
+    flown_days = tethered.handover.get("time_days", float(tethered.columns["time_days"][-1]))
     natural_ledger = collision_ledger(m, natural, tethered=False)
     first_cut = tethered.cuts[0] if tethered.cuts else None
     row: dict[str, Any] = {"case": case.index, **case.inputs}
@@ -167,6 +224,8 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
             "expected_cuts_to_reentry": tethered.expected_cuts_to_reentry,
             "cut_probability_to_reentry": cut_probability_of(tethered.expected_cuts_to_reentry),
             "cuts": len(tethered.cuts),
+            "deployment_failed": not deployed,
+            "emitter_failures": sum(1 for d in failures if d <= flown_days) if deployed else 0,
             "first_cut_days": first_cut["time_days"] if first_cut else None,
             "kept_length_km": tethered.cuts[-1]["kept_length_km"] if first_cut else None,
             "expected_collisions_1cm": ledger["expected_collisions_1cm"],
@@ -241,6 +300,10 @@ def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
     natural = _side(reentry_years(rows, "natural_"))
     out: dict[str, Any] = {"samples": n, **tethered}
     out["fraction_cut"] = float(np.mean([r["cuts"] > 0 for r in rows]))
+    years = reentry_years(rows, "")
+    for rule in LIFETIME_RULES_YEARS:
+        causes = [late_cause(r) for r, y in zip(rows, years, strict=True) if y > rule]
+        out[f"late_by_cause_{rule:g}_years"] = {c: causes.count(c) / n for c in LATE_CAUSES}
     out["mean_expected_cuts_to_reentry"] = float(
         np.mean([r["expected_cuts_to_reentry"] for r in rows])
     )
@@ -254,10 +317,40 @@ def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def drawn_words(mission: Mission) -> str:
+    """What the study draws per sample, in words (a note of its summary)."""
+    u = mission.uncertainty
+    parts = [f"{name} (σ of ln {sigma:g})"
+             for name, sigma in zip(("n_e", "ρ"), model_error_sigmas(mission).values(),
+                                    strict=True) if sigma > 0]  # fmt: skip
+    if draws_cycles(mission):
+        parts.insert(0, "the solar cycles not yet peaked")
+    if draws_cuts(mission):
+        parts.append("the tape's cuts")
+    parts.append(
+        f"a deployment failure (p = {u.deployment_failure_probability:g}) and cathode failures "
+        f"({u.emitter_failure_rate_per_year:g} per year each)"
+    )
+    return "drawn per sample: " + ", ".join(parts)
+
+
+def late_cause(row: dict[str, Any]) -> str:
+    """Why a sample that re-entered late did (:data:`LATE_CAUSES`): its tape did not deploy, a
+    hollow cathode failed, the tape was cut, or none of these: its decay was slow."""
+    if row.get("deployment_failed"):
+        return "deployment"
+    if row.get("emitter_failures"):
+        return "emitter"
+    if row.get("cuts"):
+        return "cut"
+    return "slow decay"
+
+
 def prepare_compliance(mission: Mission, samples: int) -> Prepared:
     """The study's base mission (:func:`study_mission`) and its ``samples`` cases."""
     check_samples(samples)
     m, notes = study_mission(mission)
+    notes.append(drawn_words(m))
     cases = compliance_cases(m, samples)
     return Prepared(m, cases, drawn_keys(m, cases), CHECKED_SAMPLES, notes)
 
@@ -314,6 +407,10 @@ def compliance_table(
          f"{percent(natural['fraction_reentered'], 1)} %"],
         ["samples whose tape was cut", f"{percent(s['fraction_cut'], 1)} %", ""],
     ]  # fmt: skip
+    for y in ("5", "25"):
+        late = s.get(f"late_by_cause_{y}_years", {})
+        words = ", ".join(f"{c} {percent(v, 1)} %" for c, v in late.items() if v > 0) or "none"
+        cells.append([f"late for {y} years, by cause", words, ""])
     for size, label in (("1cm", "≥ 1 cm"), ("10cm", "≥ 10 cm")):
         cells.append(
             [f"expected collisions {label}", collisions(s, size), collisions(natural, size)]

@@ -46,27 +46,56 @@ def montecarlo_cases(mission: Mission, samples: int, cycles: bool | None = None)
         overrides = tuple(_override(k, v) for k, v in inputs.items())
         plain = {k: _plain(v) for k, v in inputs.items()}
         if cycles:
-            drawn = _cycles(mission, stream(seed, index, "solar_cycles"))
+            drawn, known = _cycles(mission, stream(seed, index, "solar_cycles"))
             overrides += (
                 'models.solar_forecast="cycles"',
                 f"models.solar_cycle_amplitudes_sfu={list(drawn.amplitudes_sfu)!r}",
                 f"models.solar_cycle_lengths_years={list(drawn.lengths_years)!r}",
             )
-            plain["cycle_25_amplitude_sfu"] = drawn.amplitudes_sfu[0]
-            plain["cycle_26_amplitude_sfu"] = drawn.amplitudes_sfu[1]
+            plain.update(cycle_columns(mission, drawn, known))
         cases.append(Case(index, overrides, plain))
     return cases
 
 
+FIRST_DRAWN_CYCLE = 25
+"""The cycle in progress at the record's last listed minimum (2019-12): the first drawn."""
+
+
 def _cycles(mission: Mission, rng: np.random.Generator):
-    """One case's future cycles, from the cycle in progress to the record's last day."""
-    from baretether.constants import JULIAN_YEAR_DAYS
-    from baretether.environment.solar import CYCLE_MINIMA, record_cycle_statistics
+    """One case's future cycles, from the cycle in progress to the record's last day, and
+    whether the cycle in progress kept its observed amplitude (the record saw its maximum)."""
+    from baretether.environment.solar import (
+        CYCLE_MINIMA,
+        record_cycle_statistics,
+        record_peak_in_progress,
+    )
     from baretether.environment.solar_cycles import draw_cycles
     from baretether.environment.solar_levels import LAST_DAY
 
-    stats = record_cycle_statistics(mission.models.space_weather_file)
-    return draw_cycles(stats, rng, (LAST_DAY - CYCLE_MINIMA[-1]).days / JULIAN_YEAR_DAYS)
+    path = mission.models.space_weather_file
+    stats = record_cycle_statistics(path)
+    known = record_peak_in_progress(path)
+    years = (LAST_DAY - CYCLE_MINIMA[-1]).days / JULIAN_YEAR_DAYS
+    return draw_cycles(stats, rng, years, known_amplitude_sfu=known), known is not None
+
+
+def cycle_columns(mission: Mission, drawn: Any, known: bool) -> dict[str, float]:
+    """A case's drawn cycles as table columns: the amplitude [sfu] and length [years] of each
+    cycle that may overlap the run (from the cycle in progress to the one that starts by the run's
+    end even at the shortest drawn length), the amplitude left out where it is the record's."""
+    from baretether.environment.solar import CYCLE_MINIMA
+    from baretether.environment.solar_cycles import LENGTH_MIN_YEARS
+
+    end = mission.start.date() + timedelta(days=mission.numerics.max_days)
+    span_years = max((end - CYCLE_MINIMA[-1]).days, 0) / JULIAN_YEAR_DAYS
+    count = min(len(drawn.amplitudes_sfu), int(span_years // LENGTH_MIN_YEARS) + 1)
+    out: dict[str, float] = {}
+    for k in range(count):
+        n = FIRST_DRAWN_CYCLE + k
+        if not (k == 0 and known):
+            out[f"cycle_{n}_amplitude_sfu"] = drawn.amplitudes_sfu[k]
+        out[f"cycle_{n}_length_years"] = drawn.lengths_years[k]
+    return out
 
 
 def _draw(dist: Any, rng: np.random.Generator) -> Any:
