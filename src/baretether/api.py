@@ -513,7 +513,8 @@ class BatchRun:
 
     @property
     def complete(self) -> bool:
-        return len(self.rows) == self.total_cases and not self.interrupted
+        """Every case finished (a sequential study: its verdicts decided; summary.json's)."""
+        return bool(self.summary.get("complete")) and not self.interrupted
 
     @property
     def table(self) -> pd.DataFrame:
@@ -590,16 +591,42 @@ def montecarlo(
 
 
 def compliance(
-    source: Mission | str | Path, samples: int, overrides: Sequence[str] = (), **options: Any
+    source: Mission | str | Path,
+    samples: int | str,
+    overrides: Sequence[str] = (),
+    **options: Any,
 ) -> BatchRun:
     """The compliance study (:mod:`baretether.studies.compliance`): ``samples`` deorbits, each
     with its own draws of the mission's ``[uncertainty]``, future solar cycles and tape cuts,
     beside the satellite's natural decay in the same drawn environment. Runs on any mission (no
-    ``[uncertainty]`` block: the cycles and cuts vary alone). Options as :func:`scan`'s; the
+    ``[uncertainty]`` block: the cycles and cuts vary alone); ``samples="auto"``: batches of 20
+    until both rules are decided (:mod:`baretether.studies.sequential`). Options as
+    :func:`scan`'s; the
     summary holds ``p_within_5_years``/``p_within_25_years``, their 90 % intervals and
     verdicts, the re-entry percentiles, the fraction cut, the collision ledger and the same
     under ``natural``."""
     return run_study("cmp", source, samples, overrides, **options)
+
+
+def _stops(study: Study, rows: list[dict[str, Any]], batch: int) -> bool:
+    """A sequential study's look: only at a whole number of batches (each look spends its own
+    share of the error, :mod:`baretether.studies.sequential`)."""
+    n = len(rows)
+    return bool(n and n % batch == 0 and study.decided and study.decided(rows, batch))
+
+
+def _looks(todo: list, done: int, batch: int | None) -> list[list]:
+    """The cases to run, in parts: all at once, or (a sequential study) up to each multiple of
+    ``batch`` finished cases in turn (the looks at n = batch, 2·batch, …; ``done`` already
+    finished), plus an empty last part: the look after the last batch."""
+    if not batch:
+        return [todo]
+    parts, start = [], 0
+    while start < len(todo):
+        size = (done // batch + 1) * batch - done
+        parts.append(todo[start : start + size])
+        start, done = start + size, done + size
+    return [*parts, []]
 
 
 def _batch(
@@ -622,7 +649,7 @@ def _batch(
     from baretether.io import runs
     from baretether.studies.engine import check_cases, prewarm, run_cases
 
-    mission, cases, keys, checked, notes = prepared
+    mission, cases, keys, checked, notes, batch = prepared
     kind = study.prefix
     with announced(stages):
         check_cases(mission, cases[:checked])  # valid missions before any case is computed
@@ -641,12 +668,16 @@ def _batch(
                 stages(note)
             if workers > 1:  # its workers end with this process, however it ends
                 executor = pool = process_pool(workers)
-        interrupted = False
+        interrupted = decided = False
         try:
             writer = runs.CaseWriter(folder, len(cases), len(cases) - len(todo), progress)
-            run_cases(
-                mission, todo, executor, writer, keep_histories=histories, runner=study.runner
-            )
+            for part in _looks(todo, len(cases) - len(todo), batch):
+                if batch and _stops(study, runs.collect(folder), batch):
+                    decided = True
+                    break
+                run_cases(
+                    mission, part, executor, writer, keep_histories=histories, runner=study.runner
+                )
         except KeyboardInterrupt:
             interrupted = True
         finally:
@@ -654,10 +685,12 @@ def _batch(
                 pool.shutdown(cancel_futures=True)
         rows = runs.collect(folder)
         with deferred_interrupts() as late:  # the finished cases' tables survive another Ctrl-C
-            complete = len(rows) == len(cases) and not interrupted
+            decided = decided or bool(batch and not interrupted and _stops(study, rows, batch))
+            complete = (len(rows) == len(cases) or decided) and not interrupted
             summary = runs.write_batch_results(
-                folder, study, keys, rows, len(cases), complete, deadline_years, notes=notes
-            )
+                folder, study, keys, rows, len(cases), complete, deadline_years, notes=notes,
+                batch=batch,
+            )  # fmt: skip
     return BatchRun(
         kind, mission, folder, keys, rows, summary, len(cases), interrupted or late.raised
     )

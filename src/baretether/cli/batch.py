@@ -153,8 +153,13 @@ def print_batch(run: Any) -> None:
 def compliance_command(
     mission_file: MissionArg,
     samples: Annotated[
-        int, typer.Option("--samples", help="Number of samples.", min=1, max=100000)
-    ] = 200,
+        str,
+        typer.Option(
+            "--samples",
+            help="Number of samples, or 'auto': batches of 20 until both rules are decided "
+            "(at most 2000; the error spent over the looks).",
+        ),
+    ] = "200",
     set_: SetOption = None,
     out: Annotated[Path | None, typer.Option("--out", help="Compliance folder.")] = None,
     project: ProjectOption = DEFAULT_PROJECT,
@@ -167,8 +172,14 @@ def compliance_command(
     """Will the satellite re-enter within 5 and 25 years, and how sure is that? A Monte Carlo
     over the mission's [uncertainty], the future solar cycles and the tape's cuts, beside the
     satellite's natural decay (a cmp_NNNN folder)."""
+    request: int | str = samples.strip().lower()
+    if request != "auto":
+        try:
+            request = int(str(request))
+        except ValueError:
+            fail(f"--samples {samples!r}: a whole number from 1 to 100000, or 'auto'")
     run_batch(
-        "cmp", mission_file, set_, samples, out, project, workers, scheduler, dask_local,
+        "cmp", mission_file, set_, request, out, project, workers, scheduler, dask_local,
         resume, None, histories,
     )  # fmt: skip
 

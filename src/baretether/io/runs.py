@@ -228,6 +228,7 @@ def write_batch_results(
     deadline_years: float | None = None,
     figures: bool = True,
     notes: Sequence[str] = (),
+    batch: int | None = None,
 ) -> dict[str, Any]:
     """cases.csv, summary.json and the figures of a study's finished rows; returns the summary:
     kind, parameters, completeness and the study's statistics
@@ -245,7 +246,7 @@ def write_batch_results(
         "total_cases": total_cases,
         "finished_cases": len(rows),
     }
-    facts = StudyFacts(list(keys), deadline_years, list(notes))
+    facts = StudyFacts(list(keys), deadline_years, list(notes), batch)
     summary.update(study.statistics(rows, facts))
     summary["versions"] = results.model_versions()
     results.write_summary(folder, summary)

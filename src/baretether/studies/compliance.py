@@ -48,6 +48,7 @@ from baretether.constants import JULIAN_YEAR_DAYS, SECONDS_PER_DAY
 from baretether.mission.cuts import TetherCut
 from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
 from baretether.physics.survival import cut_probability_of
+from baretether.studies import sequential as sq
 from baretether.studies.engine import Case, CaseOutcome, case_mission, stream
 from baretether.studies.montecarlo import (
     CHECKED_SAMPLES,
@@ -270,13 +271,14 @@ def reentry_years(rows: list[dict[str, Any]], prefix: str = "") -> np.ndarray:
     return end_years(rows, prefix)
 
 
-def _side(years: np.ndarray) -> dict[str, Any]:
-    """The rule probabilities, intervals, verdicts and re-entry percentiles of one side."""
+def _side(years: np.ndarray, confidence: float = CONFIDENCE) -> dict[str, Any]:
+    """The rule probabilities, intervals (of ``confidence``), verdicts and re-entry percentiles
+    of one side."""
     n = years.size
-    out: dict[str, Any] = {}
+    out: dict[str, Any] = {"interval_confidence": confidence}
     for rule in LIFETIME_RULES_YEARS:
         k = int(np.sum(years <= rule))
-        interval = binomial_interval(k, n)
+        interval = binomial_interval(k, n, confidence)
         name = f"{rule:g}_years"
         out[f"p_within_{name}"] = k / n
         out[f"p_within_{name}_interval"] = list(interval)
@@ -291,14 +293,21 @@ def _side(years: np.ndarray) -> dict[str, Any]:
     return out
 
 
-def compliance_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
+def compliance_statistics(rows: list[dict[str, Any]], batch: int | None = None) -> dict[str, Any]:
     """The study's summary (module doc): samples, the rule probabilities with their intervals
     and verdicts, re-entry percentiles [years] (None: beyond the run's span), the fraction of
-    samples cut, the collision ledger, and the same for the natural decay under ``natural``."""
+    samples cut, the late samples by cause, the collision ledger, and the same for the natural
+    decay under ``natural``. ``batch``: a sequential study's, whose intervals are those of its
+    look (:mod:`baretether.studies.sequential`, described under ``sequential``)."""
     n = len(rows)
-    tethered = _side(reentry_years(rows, ""))
-    natural = _side(reentry_years(rows, "natural_"))
+    confidence = CONFIDENCE
+    if batch:
+        confidence = 1.0 - sq.look_alpha(sq.look_of(n, batch))
+    tethered = _side(reentry_years(rows, ""), confidence)
+    natural = _side(reentry_years(rows, "natural_"), confidence)
     out: dict[str, Any] = {"samples": n, **tethered}
+    if batch:
+        out["sequential"] = sq.method_record(n, batch)
     out["fraction_cut"] = float(np.mean([r["cuts"] > 0 for r in rows]))
     years = reentry_years(rows, "")
     for rule in LIFETIME_RULES_YEARS:
@@ -346,19 +355,45 @@ def late_cause(row: dict[str, Any]) -> str:
     return "slow decay"
 
 
-def prepare_compliance(mission: Mission, samples: int) -> Prepared:
-    """The study's base mission (:func:`study_mission`) and its ``samples`` cases."""
-    check_samples(samples)
+def prepare_compliance(mission: Mission, samples: int | str) -> Prepared:
+    """The study's base mission (:func:`study_mission`) and its ``samples`` cases; ``"auto"``:
+    up to :data:`~baretether.studies.sequential.MAX_SAMPLES`, run in batches until both rules
+    are decided (:mod:`baretether.studies.sequential`)."""
+    auto = samples == "auto"
+    if not auto:
+        if not isinstance(samples, int) or isinstance(samples, bool):
+            raise ValueError(f"samples = {samples!r}: a whole number, or 'auto'")
+        check_samples(samples)
     m, notes = study_mission(mission)
     notes.append(drawn_words(m))
-    cases = compliance_cases(m, samples)
-    return Prepared(m, cases, drawn_keys(m, cases), CHECKED_SAMPLES, notes)
+    if auto:
+        notes.append(
+            f"sequential: batches of {sq.BATCH} samples until both rules are decided (at most "
+            f"{sq.MAX_SAMPLES}), the error spent over the looks (a wrong verdict ≤ "
+            f"{sq.ALPHA / 2:g} per rule)"
+        )
+    cases = compliance_cases(m, sq.MAX_SAMPLES if auto else int(samples))
+    checked = min(CHECKED_SAMPLES, sq.BATCH) if auto else CHECKED_SAMPLES
+    return Prepared(m, cases, drawn_keys(m, cases), checked, notes, sq.BATCH if auto else None)
 
 
 def summary_statistics(rows: list[dict[str, Any]], facts: StudyFacts) -> dict[str, Any]:
-    """:func:`compliance_statistics` and the study's notes."""
-    statistics = compliance_statistics(rows) if rows else {"samples": 0}
+    """:func:`compliance_statistics` (at the sequential look's confidence for a sequential
+    study) and the study's notes."""
+    if not rows:
+        return {"samples": 0, "notes": list(facts.notes)}
+    statistics = compliance_statistics(rows, facts.batch)
     return {**statistics, "notes": list(facts.notes)}
+
+
+def rules_decided(rows: list[dict[str, Any]], batch: int) -> bool:
+    """Whether a sequential study can stop (:mod:`baretether.studies.sequential`): both rules
+    decided at this look, or the most samples drawn."""
+    if len(rows) >= sq.MAX_SAMPLES:
+        return True
+    s = compliance_statistics(rows, batch)
+    return all(not s[f"verdict_{rule:g}_years"].startswith("undecided")
+               for rule in LIFETIME_RULES_YEARS)  # fmt: skip
 
 
 def _rule(side: dict[str, Any], years: str) -> str:
@@ -387,6 +422,11 @@ def compliance_table(
     percentiles; the cuts; the collision ledger."""
     s = summary
     title = f"compliance study: {len(rows)} of {s.get('total_cases', len(rows))} cases"
+    if s.get("sequential"):
+        q = s["sequential"]
+        title = (f"compliance study: {len(rows)} samples (sequential: {q['looks']} looks of "
+                 f"{q['batch']}, at most {q['max_samples']}; intervals at "
+                 f"{100 * q['confidence_at_this_look']:.2f} %)")  # fmt: skip
     columns = [("quantity", "left"), ("value", "right"), ("natural decay", "right")]
     if not s.get("samples"):
         return StudyTable(title, columns[:2], [], notes=list(s.get("notes", [])))
@@ -438,5 +478,6 @@ COMPLIANCE = Study(
     listing=compliance_listing,
     figures=("reentry_cdf", "histograms"),
     summary_in_show=False,
+    decided=rules_decided,
     runner=run_compliance_case,
 )

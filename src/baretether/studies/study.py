@@ -30,6 +30,9 @@ class Prepared(NamedTuple):
     """How many of the first cases are validated before any runs."""
     notes: list[str]
     """What the study changed or left out, for its summary."""
+    batch: int | None = None
+    """A sequential study's batch (:mod:`baretether.studies.sequential`): the cases run in
+    batches of this many until :attr:`Study.decided` says so; None: all of them."""
 
 
 class StudyFacts(NamedTuple):
@@ -38,6 +41,8 @@ class StudyFacts(NamedTuple):
     keys: Sequence[str]
     deadline_years: float | None
     notes: Sequence[str]
+    batch: int | None = None
+    """The sequential batch (:attr:`Prepared.batch`), None for a fixed sample."""
 
 
 @dataclass(frozen=True)
@@ -81,6 +86,8 @@ class Study:
     summary_in_show: bool = True
     """``show`` prints the summary's numbers (with units) before the study's table (not for a
     summary of nested sides: the compliance study's table is the whole of it)."""
+    decided: Callable[[list[dict[str, Any]], int], bool] | None = None
+    """(rows, batch) → whether a sequential study can stop (:attr:`Prepared.batch`)."""
     runner: CaseRunner = run_case
     """Runs one case (a top-level function: it travels to process pools and Dask workers); it
     is given the *base* mission and applies the case itself
