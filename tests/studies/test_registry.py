@@ -157,7 +157,7 @@ def test_a_new_study_needs_only_its_module_and_a_registry_line(
     client = TestClient(create_app(project), base_url="http://127.0.0.1")
     lists = client.get("/api/catalogue").json()
     assert {"prefix": "toy", "label": "toy study", "unit": "cases",
-            "figures": ["histograms"]} in lists["studies"]  # fmt: skip
+            "figures": ["histograms"], "statement": False} in lists["studies"]  # fmt: skip
     assert [r["name"] for r in client.get("/api/runs").json()] == ["toy_0001"]
     cases = client.get("/api/runs/toy_0001/cases").json()
     assert cases["table"]["rows"] == [["heaviest", "600 kg"]]

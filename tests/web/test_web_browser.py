@@ -201,6 +201,69 @@ def test_compliance_view(server, browser) -> None:
     )
     page.wait_for_selector(f"#cases-{folder.name}")  # and its table of cases
     assert page.locator(f"#cases-{folder.name} tr").count() == 11  # the header and 10 cases
+    # issue 38, item 7: the view shows the compliance statement, the document report writes
+    statement = page.frame_locator("#study-statement")
+    assert "Compliance statement" in statement.locator("#statement-title").inner_text()
+    page.close()
+
+
+def test_the_compliance_statement_renders_and_every_number_is_the_summarys(
+    tmp_path, browser
+) -> None:
+    """Issue 38, item 7: `baretether report cmp_NNNN` writes the compliance statement
+    (report.html, self-contained); rendered in Chromium, every marked number (data-key: its
+    path in summary.json) holds summary.json's value, and a percentage shows it to 0.1 %."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+    from baretether.config import mission_from_toml
+    from baretether.examples import example_text
+    from baretether.io import results, runs
+    from baretether.studies.registry import STUDIES
+
+    folder = results.new_run_folder(tmp_path / "project", "cmp")
+    results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
+    rows = [
+        {"case": k, "deorbit_time_days": 200.0 + k, "reentry_time_days": 230.0 + 90 * k,
+         "status": "reentered", "expected_cuts_to_reentry": 0.02,
+         "cut_probability_to_reentry": 0.0198, "cuts": int(k == 3), "deployment_failed": k == 9,
+         "emitter_failures": 0, "first_cut_days": None, "kept_length_km": None,
+         "expected_collisions_1cm": 1e-3, "expected_collisions_10cm": 1e-4,
+         "natural_deorbit_time_days": 9132.25, "natural_reentry_time_days": None,
+         "natural_status": "time-limit", "natural_expected_collisions_1cm": 1e-2,
+         "natural_expected_collisions_10cm": 1e-3}
+        for k in range(10)
+    ]  # fmt: skip
+    runs.write_batch_results(folder, STUDIES["cmp"], [], rows, 10, True, notes=["a note"])
+    result = CliRunner().invoke(app, ["report", str(folder)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((folder / "summary.json").read_text())
+    page = browser.new_page()
+    page.goto((folder / "report.html").as_uri())
+    assert "Compliance statement" in page.inner_text("#statement-title")
+    for section in (
+        "Verdicts",
+        "Time to re-entry",
+        "Late samples by cause",
+        "Collision ledger",
+        "Method",
+        "Models and data",
+        "Assumptions and limits",
+        "How to reproduce",
+    ):
+        assert page.locator("h2", has_text=section).count() == 1, section  # fmt: skip
+    marked = page.eval_on_selector_all(
+        "span.n", "els => els.map(e => [e.dataset.key, e.dataset.value, e.textContent])"
+    )
+    assert len(marked) > 40
+    for key, value, text in marked:
+        expected = summary
+        for part in key.split("."):
+            expected = expected[int(part)] if isinstance(expected, list) else expected[part]
+        assert json.loads(value) == expected, key
+        if text.endswith(" %"):
+            assert text == f"{100 * expected:.1f} %", key
+    assert page.locator("img").evaluate("i => i.naturalWidth") > 0  # the CDF, embedded
     page.close()
 
 

@@ -55,6 +55,20 @@ figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }}
 """
 
 
+def report_page(folder: Path, figures: list[Path]) -> str:
+    """A folder's report: a compliance study's statement (:mod:`baretether.io.statement`, a
+    document to sign), else :func:`html_report`."""
+    _, summary = read_result(Path(folder))
+    from baretether.studies.registry import STUDIES
+
+    study = STUDIES.get(str(summary.get("kind")))
+    if study is not None and study.statement and summary.get("samples"):
+        from baretether.io.statement import compliance_statement
+
+        return compliance_statement(Path(folder))
+    return html_report(folder, figures)
+
+
 def _fmt(value) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
@@ -84,4 +98,4 @@ def write_report(folder: Path) -> Path:
         plot_many(data, [(kind, folder / kind) for kind in stale])
         figures = [folder / f"{kind}.png" for kind in kinds]
         figures += sorted(p for p in folder.glob("design*.png"))
-    return write_text_atomic(folder / "report.html", html_report(folder, figures))
+    return write_text_atomic(folder / "report.html", report_page(folder, figures))

@@ -478,6 +478,7 @@ COMPLIANCE = Study(
     listing=compliance_listing,
     figures=("reentry_cdf", "histograms"),
     summary_in_show=False,
+    statement=True,
     decided=rules_decided,
     runner=run_compliance_case,
 )

@@ -86,6 +86,9 @@ class Study:
     summary_in_show: bool = True
     """``show`` prints the summary's numbers (with units) before the study's table (not for a
     summary of nested sides: the compliance study's table is the whole of it)."""
+    statement: bool = False
+    """Its report is a document to sign (the compliance statement, :mod:`baretether.io.
+    statement`), which the page shows in the study's view."""
     decided: Callable[[list[dict[str, Any]], int], bool] | None = None
     """(rows, batch) → whether a sequential study can stop (:attr:`Prepared.batch`)."""
     runner: CaseRunner = run_case

@@ -116,7 +116,13 @@ def catalogue() -> dict[str, Any]:
             "optimize": list(DESIGN_TYPES),
         },
         "studies": [
-            {"prefix": s.prefix, "label": s.label, "unit": s.unit, "figures": list(s.figures)}
+            {
+                "prefix": s.prefix,
+                "label": s.label,
+                "unit": s.unit,
+                "figures": list(s.figures),
+                "statement": s.statement,
+            }
             for s in STUDIES.values()
         ],
         "downloads": list(downloads()),
@@ -378,25 +384,29 @@ def _file_routes(app: Any, project: Path) -> None:
     from fastapi import HTTPException
 
     @app.get("/api/runs/{name}/file/{file}")
-    def download(name: str, file: str):
+    def download(name: str, file: str, view: bool = False):
         from fastapi.responses import FileResponse, HTMLResponse
 
         folder = run_folder(project, name)
         if file == "report.html" and not (folder / file).exists():
             # a GET writes nothing into the project: the page of what the folder holds (its
             # own figures, no link followed), made in memory (`baretether report` writes one)
-            from baretether.io.report import html_report
+            from baretether.io.report import report_page
 
             figures = [p for p in sorted(folder.glob("*.png")) if inside(project, p, True)]
             try:
-                page = html_report(folder, figures)
+                page = report_page(folder, figures)
             except ResultFileError:
                 raise HTTPException(404, f"{name} has no result to report") from None
-            disposition = f'attachment; filename="{name}_report.html"'
+            kind = "inline" if view else "attachment"  # ?view=1: shown in the page's frame
+            disposition = f'{kind}; filename="{name}_report.html"'
             return HTMLResponse(page, headers={"Content-Disposition": disposition})
         if file not in downloads() or not inside(project, folder / file, regular_file=True):
             raise HTTPException(404, f"{file} is not in {name}")
-        return FileResponse(folder / file, filename=f"{name}_{file}")
+        shown = "inline" if view and file == "report.html" else "attachment"
+        return FileResponse(
+            folder / file, filename=f"{name}_{file}", content_disposition_type=shown
+        )
 
 
 def _figure_routes(app: Any, project: Path) -> None:
