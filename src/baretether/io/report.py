@@ -6,6 +6,7 @@ import base64
 import html
 from pathlib import Path
 
+from baretether.io.page_style import PAGE_STYLE
 from baretether.io.results import read_result
 
 
@@ -39,14 +40,7 @@ def html_report(folder: Path, figures: list[Path]) -> str:
     )
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>baretether run {html.escape(folder.name)}</title>
-<style>
-body {{ font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }}
-table {{ border-collapse: collapse; margin-bottom: 1em; }}
-th, td {{ border-bottom: 1px solid #ddd; padding: 3px 10px; text-align: left; }}
-th {{ font-weight: 600; color: #444; }}
-pre {{ background: #f6f6f6; padding: 1em; overflow-x: auto; font-size: 85%; }}
-figure {{ margin: 1.5em 0; }} img {{ max-width: 100%; }}
-</style></head><body>
+<style>{PAGE_STYLE}</style></head><body>
 <h1>baretether run {html.escape(folder.name)}</h1>
 <h2>Key numbers</h2><table>{rows}</table>{nested}
 <h2>Figures</h2>{images}

@@ -18,6 +18,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from baretether.io.page_style import PAGE_STYLE
 from baretether.io.results import read_result
 
 ASSUMPTIONS = (
@@ -195,14 +196,7 @@ def compliance_statement(folder: Path) -> str:
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>Compliance statement: {html.escape(folder.name)}</title>
-<style>
-body {{ font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1000px; color: #222; }}
-table {{ border-collapse: collapse; margin-bottom: 1em; }}
-th, td {{ border-bottom: 1px solid #ddd; padding: 3px 10px; text-align: left; }}
-th {{ font-weight: 600; color: #444; }}
-pre {{ background: #f6f6f6; padding: 1em; overflow-x: auto; font-size: 85%; }}
-img {{ max-width: 100%; }}
-</style></head><body>
+<style>{PAGE_STYLE}</style></head><body>
 <h1 id="statement-title">Compliance statement: {html.escape(folder.name)}</h1>
 <p>Post-mission disposal by an electrodynamic tether: will the satellite re-enter within 5 years
 (ESA Zero Debris, FCC) and within 25 years (ISO 24113, IADC), with probability ≥ 0.9? Written
