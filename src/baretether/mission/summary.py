@@ -126,7 +126,8 @@ def final_altitude_row(result: DeorbitResult) -> int:
     t = result.columns["time_s"]
     if result.final_altitude is None:
         return len(t) - 1
-    return int(min(np.searchsorted(t, result.final_altitude.time_s - 1e-6), len(t) - 1))
+    row = int(np.searchsorted(t, result.final_altitude.time_s - 1e-6))
+    return min(row, len(t) - 1)
 
 
 def time_mean(columns: dict[str, np.ndarray], name: str) -> float:
@@ -458,7 +459,7 @@ class DeorbitSummary:
     def from_record(cls, record: dict[str, Any]) -> DeorbitSummary:
         """The typed view of a summary dictionary (:func:`deorbit_summary`'s)."""
         names = [f.name for f in fields(cls) if f.name not in ("warnings", "record")]
-        values = {name: record.get(name) for name in names}
+        values: dict[str, Any] = {name: record.get(name) for name in names}
         return cls(**values, warnings=tuple(record.get("warnings", ())), record=record)
 
     def __getitem__(self, key: str) -> Any:
