@@ -370,14 +370,17 @@ class DesignRun:
 
     def chosen_tape(self) -> list[str]:
         """The optimum as ``--set`` overrides (length, width, thickness, and the design grids'
-        fields at the optimum), for :func:`deorbit`."""
+        fields at the optimum), for :func:`deorbit`: the width flown to the target cut
+        probability when the averaged model refined it (``optimum["flown_design"]``), else
+        the module's."""
         from baretether.design.grids import INTEGER_FIELDS
 
         o = self.result.optimum
         fields = o.get("design_fields", {})
+        width = o.get("flown_design", {}).get("width_cm", o["width_cm"])
         return [
             f"tether.length_km={o['length_km']!r}",
-            f"tether.width_cm={o['width_cm']!r}",
+            f"tether.width_cm={width!r}",
             f"tether.thickness_um={o['thickness_um']!r}",
             *(f"{k}={int(v) if k in INTEGER_FIELDS else v!r}" for k, v in fields.items()),
         ]
@@ -438,8 +441,13 @@ def optimize(
             stages(f"{DESIGN_PHASES[0]}: {combinations} combinations")
         result = run_optimize(m, risk=risk, grids=parsed, progress=progress)
         if time_model != "first-day" and result.optimum["status"] == "found":
+            from baretether.design.flown import refine_width
+
             every = time_model == "averaged-all"
             _averaged_times(m, result, every, out, workers, executor, progress, stages)
+            if stages is not None:
+                stages("the chosen width flown to the target (averaged model)")
+            result.optimum["flown_design"] = refine_width(m, result)
         if out is not None:
             write_design_results(out, result)
     if result.optimum["status"] == "failed":

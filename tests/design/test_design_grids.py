@@ -212,10 +212,23 @@ def test_the_averaged_time_model_deorbits_the_front_and_the_optimum(tmp_path) ->
     assert np.all(np.isnan(t["averaged_deorbit_time_days"][~front]))
     assert "averaged_deorbit_time_days" in run.pareto.columns
     o = run.optimum
-    alone = bt.deorbit(m, [*run.chosen_tape(), 'numerics.integrator="averaged"'])
+    tape = [c for c in run.chosen_tape() if not c.startswith("tether.width_cm=")]
+    estimated = [*tape, f"tether.width_cm={o['width_cm']!r}"]  # the module's width
+    alone = bt.deorbit(m, [*estimated, 'numerics.integrator="averaged"'])
     assert o["averaged_deorbit_time_days"] == alone.summary.deorbit_time_days
     assert o["averaged_cut_probability"] == alone.summary.cut_probability
     assert (tmp_path / "opt" / "averaged" / "cases.csv").exists()
+    # issue 39, item 2: the chosen width refined on the averaged model meets the target cut
+    # probability when flown (within 3 %; the secant stops at 1 %), checked here by an
+    # independent deorbit of the flown width
+    flown = o["flown_design"]
+    assert flown["meets_target"] and flown["iterations"] <= 9
+    assert flown["cut_probability"] == pytest.approx(o["target_cut_probability"], rel=0.03)
+    assert f"tether.width_cm={flown['width_cm']!r}" in run.chosen_tape()
+    again = bt.deorbit(m, [*tape, f"tether.width_cm={flown['width_cm']!r}",
+                           'numerics.integrator="averaged"'])  # fmt: skip
+    assert again.summary.cut_probability == pytest.approx(o["target_cut_probability"], rel=0.03)
+    assert "flown to the target" in " ".join(named)
     with pytest.raises(ValueError, match="time_model"):
         bt.optimize(m, time_model="exact")
 

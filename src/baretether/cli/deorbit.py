@@ -28,6 +28,7 @@ from baretether.cli.common import (
     output_folder,
     read_mission,
     stage_printer,
+    warn,
 )
 from baretether.cli.tables import print_natural, print_summary
 from baretether.constants import JULIAN_YEAR_DAYS
@@ -299,6 +300,14 @@ def optimize(
         "cut probability 1 − e^(−N_c)",
         f"{100 * o['cut_probability']:.2f} % (N_c {o.get('expected_cuts', float('nan')):.4g})",
     )
+    flown = o.get("flown_design")
+    if flown:
+        table.add_row(
+            "width flown to the target (averaged model)",
+            f"{flown['width_cm']:.3f} cm: {100 * flown['cut_probability']:.2f} %, "
+            f"{flown['deorbit_time_days']:.1f} days"
+            + ("" if flown["meets_target"] else " (target not met)"),
+        )
     table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
     table.add_row("tether system m_T/M_s", f"{100 * o['system_mass_ratio']:.2f} %")
     if o.get("energy_harvested_kWh"):
@@ -310,6 +319,8 @@ def optimize(
     pareto = int(design.result.table["pareto"].sum())
     table.add_row("Pareto front", f"{pareto} of {design.result.table['pareto'].size} designs")
     console.print(table)
+    for note in design.result.notes:
+        warn(note)
     err.print(f"run folder: {design.folder}")
     if then_deorbit:
         err.print(
