@@ -165,7 +165,10 @@ def run_job(
     if outcome is None:
         code = proc.exitcode
         # numba's LLVM aborts (SIGABRT) when an allocation fails; the kernel's OOM killer kills
-        why = f" (over its {limits.memory_mb} MiB memory limit?)" if code in (-6, -9) else ""
+        # (SIGKILL); OpenBLAS refused its threads' memory can crash (SIGSEGV: "pthread_create
+        # failed", seen on a cold first run under a 600 MiB limit)
+        memory_signals = (-6, -9, -11) if limits.memory_mb else ()
+        why = f" (over its {limits.memory_mb} MiB memory limit?)" if code in memory_signals else ""
         return JobOutcome("failed", error=f"failed: the job's process ended with exit code "
                           f"{code}{why}", pid=pid)  # fmt: skip
     status, value = outcome
