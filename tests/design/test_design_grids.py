@@ -225,6 +225,10 @@ def test_the_averaged_time_model_deorbits_the_front_and_the_optimum(tmp_path) ->
     assert flown["meets_target"] and flown["iterations"] <= 9
     assert flown["cut_probability"] == pytest.approx(o["target_cut_probability"], rel=0.03)
     assert f"tether.width_cm={flown['width_cm']!r}" in run.chosen_tape()
+    # its masses are the flown tape's: m_c/M_s ∝ w at fixed L and h (ρ L w h / M_s)
+    assert flown["conductive_mass_ratio"] == pytest.approx(
+        o["conductive_mass_ratio"] * flown["width_cm"] / o["width_cm"], rel=1e-9
+    )
     again = bt.deorbit(m, [*tape, f"tether.width_cm={flown['width_cm']!r}",
                            'numerics.integrator="averaged"'])  # fmt: skip
     assert again.summary.cut_probability == pytest.approx(o["target_cut_probability"], rel=0.03)

@@ -71,10 +71,11 @@ def refine_width(mission: Mission, result: DesignResult) -> dict[str, Any]:
     meets the target cut probability when flown: a secant on (ln w, ln P) of the flown cut
     probability P(w) = 1 − e^(−N_c) to the final altitude (length, thickness and design-grid
     fields kept; P falls with w: a wider tape is harder to cut and deorbits faster), from the
-    grid's width, to :data:`REFINE_TOLERANCE`. Returns the flown design (its width, cut
-    probability, deorbit and re-entry times, the iterations) beside the estimate at the
-    estimate's width, and adds a note to the result when the estimate is more than 10 % off."""
+    estimate's width, to :data:`REFINE_TOLERANCE`. Returns the flown design (its width, mass
+    ratios and kit mass, cut probability, deorbit and re-entry times, the iterations) beside
+    the estimate's flight, and adds a note to the result when the estimate is > 10 % off."""
     from baretether.mission.deorbit import run_deorbit
+    from baretether.mission.summary import budget_for
 
     o = result.optimum
     target = float(o["target_cut_probability"])
@@ -108,8 +109,13 @@ def refine_width(mission: Mission, result: DesignResult) -> dict[str, Any]:
         runs.append(fly(widths[-1]))
     flown = runs[-1]
     first = runs[0]
+    design = with_overrides(base, [f"tether.width_cm={widths[-1]!r}"])
+    budget = budget_for(design, flown)  # the kit the flown tape needs (its peak current, …)
     out = {
         "width_cm": widths[-1],
+        "conductive_mass_ratio": design.tether.conductive_mass_kg / design.satellite.mass_kg,
+        "tether_system_mass_kg": budget.total,
+        "system_mass_ratio": budget.fraction,
         "cut_probability": flown.cut_probability,
         "expected_cuts": flown.expected_cuts,
         "deorbit_time_days": flown.deorbit_time_days,
