@@ -34,7 +34,7 @@ def main() -> None:
                 result = run_deorbit(mission)
                 print(
                     f"{label:8s} {state}: {time.perf_counter() - t0:7.2f} s  "
-                    f"({result.deorbit_time_days:.1f} days, N_c {result.cut_probability:.4f}, "
+                    f"({result.deorbit_time_days:.1f} days, N_c {result.expected_cuts:.4f}, "
                     f"{len(result.columns['time_s'])} rows)"
                 )
         ctx = MissionContext.build(

@@ -76,7 +76,7 @@ def lwt() -> None:
                        grids=["coating.work_function_eV=0.6:2.6:1.0"]).table  # fmt: skip
     for _, r in grid.iterrows():
         w, days, cut = r["coating.work_function_eV"], r["deorbit_time_days"], r["cut_probability"]
-        print(f"   module, W = {w} eV: {days:.1f} days, N_c = {100 * cut:.2f} %")
+        print(f"   module, W = {w} eV: {days:.1f} days, cut probability {100 * cut:.2f} %")
     for w in (2.6, 0.6):
         run = bt.deorbit(
             bt.example("betsma_manual"),
@@ -86,7 +86,7 @@ def lwt() -> None:
         s = run.summary
         print(
             f"   W = {w} eV: {s.deorbit_time_days:.1f} days ({s['status']}), "
-            f"N_c = {100 * s.cut_probability:.2f} %, I_max = {s['max_current_A']:.2f} A"
+            f"cut probability {100 * s.cut_probability:.2f} %, I_max = {s['max_current_A']:.2f} A"
         )
 
 

@@ -41,11 +41,17 @@ ASSUMPTIONS = (
 )
 
 
-def _number(summary: dict[str, Any], path: str, text: str | None = None) -> str:
-    """A number of the summary at ``path`` ("a.b.c"; list items as a.0), marked for checking."""
+def _at(summary: dict[str, Any], path: str) -> Any:
+    """The summary's value at ``path`` ("a.b.c"; list items as a.0)."""
     value: Any = summary
     for part in path.split("."):
         value = value[int(part)] if isinstance(value, list) else value[part]
+    return value
+
+
+def _number(summary: dict[str, Any], path: str, text: str | None = None) -> str:
+    """A number of the summary at ``path`` (:func:`_at`), marked for checking."""
+    value = _at(summary, path)
     shown = text if text is not None else _format(value)
     return (
         f'<span class="n" data-key="{html.escape(path)}" '
@@ -64,10 +70,7 @@ def _format(value: Any) -> str:
 
 
 def _percent(summary: dict[str, Any], path: str) -> str:
-    value: Any = summary
-    for part in path.split("."):
-        value = value[int(part)] if isinstance(value, list) else value[part]
-    return _number(summary, path, f"{100 * value:.1f} %")
+    return _number(summary, path, f"{100 * _at(summary, path):.1f} %")
 
 
 def _side_rows(s: dict[str, Any], prefix: str) -> str:
@@ -89,7 +92,7 @@ def _percentile_rows(s: dict[str, Any]) -> str:
         cells = ""
         for side in ("", "natural."):
             key = f"{side}reentry_years_percentiles.{p}"
-            later = (s["natural"] if side else s)["reentry_years_percentiles"][p] is None
+            later = _at(s, key) is None
             shown = _number(s, key, "beyond the run") if later else _number(s, key) + " years"
             cells += f"<td>{shown}</td>"
         rows += f"<tr><th>{p[1:]} %</th>{cells}</tr>"
