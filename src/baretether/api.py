@@ -393,6 +393,7 @@ def optimize(
     *,
     grids: Sequence[str] = (),
     time_model: str = "first-day",
+    estimate: str = "window",
     workers: int = 1,
     executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
@@ -409,9 +410,14 @@ def optimize(
     grid and when no design can be made (after writing what was computed). ``stages`` receives
     the name of each one-off step (:data:`Stages`).
 
-    ``time_model``: ``"first-day"`` (the module's estimate, BETsMA's: the first day's profiles
-    of the circular orbit), ``"averaged"`` (also the averaged model's deorbit of the Π
-    optimum's design and of every design on the Pareto front: the solar cycle, J2, the
+    ``estimate``: the module's profiles, ``"window"`` (sampled across the deorbit's own window
+    on the mission's orbit, to self-consistency: :mod:`baretether.design.window`) or
+    ``"first-day"`` (BETsMA's: the first day's profiles of the circular orbit from the initial
+    altitude, the Lorentz drag alone).
+
+    ``time_model``: ``"first-day"`` (the module's estimate alone), ``"averaged"`` (also the
+    averaged model's deorbit of the Π optimum's design and of every design on the Pareto
+    front: the solar cycle, J2, the
     eccentricity and the inclination's change seen; columns ``averaged_deorbit_time_days`` and
     ``averaged_cut_probability``, NaN where not run) or ``"averaged-all"`` (of every design).
     Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``), into the
@@ -432,6 +438,8 @@ def optimize(
     parsed = [design_grid(g, m) for g in grids]  # refused before a folder is made
     if time_model not in TIME_MODELS:  # refused before a folder is made, too
         raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
+    if estimate not in ESTIMATES:
+        raise ValueError(f"estimate = {estimate!r}: one of {', '.join(ESTIMATES)}")
     out = None if folder is None else folder() if callable(folder) else Path(folder)
     if out is not None:
         start_run_folder(out, m, command)
@@ -439,7 +447,7 @@ def optimize(
         combinations = math.prod(len(g.values) for g in parsed)
         if stages is not None and combinations > 1:
             stages(f"{DESIGN_PHASES[0]}: {combinations} combinations")
-        result = run_optimize(m, risk=risk, grids=parsed, progress=progress)
+        result = run_optimize(m, risk=risk, grids=parsed, progress=progress, estimate=estimate)
         if time_model != "first-day" and result.optimum["status"] == "found":
             from baretether.design.flown import refine_width
 
@@ -455,6 +463,8 @@ def optimize(
     return DesignRun(m, result, out)
 
 
+ESTIMATES = ("window", "first-day")
+"""The optimization module's profiles (:data:`baretether.design.optimize.ESTIMATES`)."""
 TIME_MODELS = ("first-day", "averaged", "averaged-all")
 """The optimization's deorbit-time models (:func:`optimize`)."""
 

@@ -42,7 +42,9 @@ def mission(*overrides: str):
 @pytest.fixture(scope="module")
 def resistor_grid():
     m = mission(*RESISTOR)
-    return m, optimize(m, grids=["circuit.resistance_ohm=50:250:100"])
+    # BETsMA's first-day profiles: the same for every grid point and every mission with its
+    # value (the window estimate samples the chosen design's window, one for the whole grid)
+    return m, optimize(m, grids=["circuit.resistance_ohm=50:250:100"], estimate="first-day")
 
 
 def test_each_grid_point_is_the_mission_with_that_value(resistor_grid) -> None:
@@ -52,7 +54,10 @@ def test_each_grid_point_is_the_mission_with_that_value(resistor_grid) -> None:
     t = result.table
     assert sorted(set(t["circuit.resistance_ohm"])) == [50.0, 150.0, 250.0]
     for r in (50.0, 150.0, 250.0):
-        alone = optimize(mission('circuit.element="resistor"', f"circuit.resistance_ohm={r!r}"))
+        alone = optimize(
+            mission('circuit.element="resistor"', f"circuit.resistance_ohm={r!r}"),
+            estimate="first-day",
+        )
         rows = t["circuit.resistance_ohm"] == r
         for name in ("deorbit_time_days", "cut_probability", "Pi", "energy_harvested_kWh",
                      "system_mass_ratio", "max_current_A"):  # fmt: skip
@@ -244,9 +249,11 @@ def test_a_coatings_work_function_as_a_design_variable() -> None:
     expected cuts."""
     lwt = ['models.current="lwt"', "tether.hollow_cathodes=0", "optimization.parameters=[]"]
     m = mission_from_toml(example_text("betsma_manual"), overrides=lwt)
-    t = optimize(m, grids=["coating.work_function_eV=0.6:2.6:2.0"]).table
+    t = optimize(m, grids=["coating.work_function_eV=0.6:2.6:2.0"], estimate="first-day").table
     point = [*lwt, "coating.work_function_eV=0.6"]
-    alone = optimize(mission_from_toml(example_text("betsma_manual"), overrides=point)).table
+    alone = optimize(
+        mission_from_toml(example_text("betsma_manual"), overrides=point), estimate="first-day"
+    ).table
     rows = t["coating.work_function_eV"] == 0.6
     np.testing.assert_allclose(t["deorbit_time_days"][rows], alone["deorbit_time_days"], rtol=1e-12)
     low, high = (t["deorbit_time_days"][t["coating.work_function_eV"] == w][0] for w in (0.6, 2.6))

@@ -69,11 +69,17 @@ def test_pi_shape(manual) -> None:
 
 def test_pi_independent_of_satellite_mass() -> None:
     text = example_text("betsma_manual")
-    a = optimize(mission_from_toml(text, overrides=['optimization.parameters=["length"]']))
+    # the paper's property of its estimate (BETsMA's first-day profiles); the window estimate
+    # samples a heavier satellite's longer window, so its Π moves with the window
+    a = optimize(
+        mission_from_toml(text, overrides=['optimization.parameters=["length"]']),
+        estimate="first-day",
+    )
     b = optimize(
         mission_from_toml(
             text, overrides=['optimization.parameters=["length"]', "satellite.mass_kg=1000.0"]
-        )
+        ),
+        estimate="first-day",
     )
     assert np.allclose(a.table["Pi"], b.table["Pi"], rtol=1e-10)
     assert np.allclose(2 * a.table["deorbit_time_days"], b.table["deorbit_time_days"], rtol=1e-10)
@@ -178,14 +184,20 @@ def test_every_grid_point_is_its_own_tape(circuit: list[str]) -> None:
         "optimization.length_km={min = 2.0, max = 3.0, step = 1.0}",
         "optimization.width_cm={min = 2.0, max = 3.0, step = 1.0}",
     ]
-    table = optimize(mission_from_toml(text, overrides=[*circuit, *grid])).table
+    # on BETsMA's first-day profiles, which every mission shares (the window estimate's
+    # profiles are those of a reference design's window)
+    table = optimize(
+        mission_from_toml(text, overrides=[*circuit, *grid]), estimate="first-day"
+    ).table
     for k in range(table["length_km"].size):
         point = [
             f"tether.length_km={float(table['length_km'][k])!r}",
             f"tether.width_cm={float(table['width_cm'][k])!r}",
             "optimization.parameters=[]",
         ]
-        alone = optimize(mission_from_toml(text, overrides=[*circuit, *point])).table
+        alone = optimize(
+            mission_from_toml(text, overrides=[*circuit, *point]), estimate="first-day"
+        ).table
         for name in ("deorbit_time_days", "cut_probability", "Pi", "max_current_A",
                      "max_voltage_V", "energy_drawn_kWh", "energy_harvested_kWh",
                      "system_mass_ratio"):  # fmt: skip
@@ -231,9 +243,11 @@ def test_the_altitude_quadrature_is_converged(monkeypatch) -> None:
     ctx = MissionContext.build(m, window_days=2.0)
     resistor = with_overrides(m, ['circuit.element="resistor"', "circuit.resistance_ohm=150.0"])
     missions = (m, resistor)
-    default = [optimize(x, ctx).table for x in missions]
+    # on the first-day profiles: the window's sampled days move with its nodes (the window's
+    # own spread, a few per mille, is measured in test_window.py)
+    default = [optimize(x, ctx, estimate="first-day").table for x in missions]
     monkeypatch.setattr(design, "ALTITUDE_STEP_M", 2.5e3)
-    fine = [optimize(x, ctx).table for x in missions]
+    fine = [optimize(x, ctx, estimate="first-day").table for x in missions]
     for a, b in zip(default, fine, strict=True):
         for key in ("deorbit_time_days", "cut_probability", "energy_harvested_kWh"):
             np.testing.assert_allclose(a[key], b[key], rtol=2e-5, err_msg=key)

@@ -238,10 +238,19 @@ def optimize(
         str,
         typer.Option(
             "--time-model",
-            help="first-day (the module's estimate), averaged (also the averaged model's "
+            help="first-day (the module's estimate alone, --estimate's), averaged (also the "
+            "averaged model's "
             "deorbit of the optimum and of the Pareto front) or averaged-all (of every design).",
         ),
     ] = "first-day",
+    estimate: Annotated[
+        str,
+        typer.Option(
+            "--estimate",
+            help="The module's profiles: window (across the deorbit's own window on the "
+            "mission's orbit, to self-consistency) or first-day (BETsMA's).",
+        ),
+    ] = "window",
     workers: WorkersOption = 1,
     scheduler: SchedulerOption = None,
     dask_local: DaskLocalOption = None,
@@ -264,6 +273,7 @@ def optimize(
                 risk=risk,
                 grids=grid or [],
                 time_model=time_model,
+                estimate=estimate,
                 workers=workers,
                 executor=executor,
                 progress=progress,
@@ -289,7 +299,10 @@ def optimize(
         + ("" if o["design"]["meets_target"] else " (target not reachable)"),
     )
     table.add_row("thickness", f"{o['thickness_um']:.1f} µm")
-    table.add_row("deorbit time (module's estimate)", f"{o['deorbit_time_days']:.1f} days")
+    label = "first day, BETsMA's" if o["estimate"] == "first-day" else "deorbit window"
+    table.add_row(
+        f"deorbit time (module's estimate, {label})", f"{o['deorbit_time_days']:.1f} days"
+    )
     if "averaged_deorbit_time_days" in o:
         table.add_row(
             "deorbit time (averaged model)", f"{o['averaged_deorbit_time_days']:.1f} days"

@@ -50,6 +50,7 @@ class DesignAverages(NamedTuple):
 @njit(cache=True, nogil=True, refcount=False)
 def mean_power_factor(
     E: np.ndarray,
+    E_work: np.ndarray,
     n_e: np.ndarray,
     flows: np.ndarray,
     lengths: np.ndarray,
@@ -72,7 +73,8 @@ def mean_power_factor(
     """Fill :class:`DesignAverages` (its fields, in order) for each (length, width, thickness)
     triple and altitude; ``model`` is the current model (OML, or LWT: then the coating's
     emission per length at each sample from its temperature and lit fraction, for the
-    triple's width, physics.emission).
+    triple's width, physics.emission); the power is that of ``E_work`` (the inertial motional
+    field, :class:`baretether.design.profiles.DailyProfiles`) times the current.
 
     For the bare tape with no circuit element ⟨E_m I_av⟩/(σA) is ⟨E_m² i_av⟩ of the paper's
     eq. 9 (the width drops out: i_av depends on L/L*, L* on h); with a circuit element it does
@@ -117,7 +119,7 @@ def mean_power_factor(
                         sun_au[a, j],
                     )  # fmt: skip
                 state = tether_current_kernel(e, n_e[a, j], 0.0, tape, tables, emitter_on, emission)
-                acc += e * state.current_A / sigma_A
+                acc += E_work[a, j] * state.current_A / sigma_A
                 supply += state.supply_power_W
                 harvested += state.harvested_power_W
                 peak_i = max(peak_i, state.max_current_A)
@@ -145,9 +147,9 @@ def design_averages(
 
     def rows(part: slice) -> None:  # a slice of the triples, its rows of the outputs
         mean_power_factor(
-            prof.E_m, prof.n_e, prof.flows, lengths_m[part], widths_m[part], thicknesses_m[part],
-            perimeters_m[part], circuit, tables, emitter_on, model, prof.temperature_K,
-            prof.lit_fraction, prof.sun_au, *(a[part] for a in out),
+            prof.E_m, prof.E_work, prof.n_e, prof.flows, lengths_m[part], widths_m[part],
+            thicknesses_m[part], perimeters_m[part], circuit, tables, emitter_on, model,
+            prof.temperature_K, prof.lit_fraction, prof.sun_au, *(a[part] for a in out),
         )  # fmt: skip
 
     workers = max(1, min(os.cpu_count() or 1, lengths_m.size // 8))

@@ -49,6 +49,11 @@ from baretether.design.grids import DesignGrid, design_grid, grid_values
 from baretether.design.pareto import pareto_front
 from baretether.design.profiles import DailyProfiles, daily_profiles
 from baretether.design.table import design_table
+from baretether.design.window import (
+    CONSISTENCY,
+    TapeDesign,
+    consistent_profiles,
+)
 from baretether.errors import MissionError
 from baretether.mission.context import MissionContext
 
@@ -73,18 +78,29 @@ class DesignResult:
         return mask
 
 
+ESTIMATES = ("window", "first-day")
+"""The design profiles: ``"window"`` (sampled across the deorbit's own window, to
+self-consistency: :mod:`baretether.design.window`) or ``"first-day"`` (BETsMA's: the first day,
+the Lorentz drag alone)."""
+
+
 def optimize(
     mission: Mission,
     context: MissionContext | None = None,
     risk: float | None = None,
     grids: Sequence[str | DesignGrid] = (),
     progress: Callable[[int, int], None] | None = None,
+    estimate: str = "window",
 ) -> DesignResult:
     """Evaluate Π, N_c, m_c/M_s, t_d, the system mass and the energies on the mission's tape
     grid, for every combination of the ``grids`` over circuit and tether fields
     (:func:`design_grid`); find the optimum (the combination whose Fig. 14 design has the
     smallest Π) and the Pareto front in (t_d, N_c, m_T/M_s). ``progress`` is called with
-    (finished, total) combinations after each.
+    (finished, total) combinations after each. ``estimate``: one of :data:`ESTIMATES`; with
+    ``"window"`` the profiles are those of the mission's own tape's deorbit window, then of the
+    chosen design's, and the grid is evaluated again when the chosen design's deorbit time
+    moves by 1 % or more between the two (``optimum["window"]``: the chosen design's deorbit time
+    at each sampling, whether it settled, the grid's evaluations).
 
     Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`)
     or a design grid is refused.
@@ -95,6 +111,8 @@ def optimize(
     if problem:
         raise ValueError(problem)
     parsed = [g if isinstance(g, DesignGrid) else design_grid(g, m) for g in grids]
+    if estimate not in ESTIMATES:
+        raise ValueError(f"estimate = {estimate!r}: one of {', '.join(ESTIMATES)}")
     ctx = context or MissionContext.build(m, window_days=2.0)
     notes = []
     if m.models.current not in ("oml", "lwt"):
@@ -102,35 +120,44 @@ def optimize(
             f"the optimization uses the OML current (the mission's model is {m.models.current!r})"
         )
     target = risk if risk is not None else m.optimization.target_cut_probability
-    lengths_km, widths_cm, thick_um = grid_values(m)
-    profiles: dict[int, DailyProfiles] = {}
-    cut_rates: dict[tuple[float, float], np.ndarray] = {}
-    parts = []
-    combos = list(itertools.product(*(g.values for g in parsed)))
-    for done, combo in enumerate(combos, start=1):
+    points = []
+    for combo in itertools.product(*(g.values for g in parsed)):
         overrides = [g.override(v) for g, v in zip(parsed, combo, strict=True)]
         try:
-            point = with_overrides(m, overrides, source="--grid")
+            points.append((combo, with_overrides(m, overrides, source="--grid")))
         except MissionError as exc:
             raise ValueError(f"design grid {', '.join(overrides)}: {exc}") from None
-        hc = point.tether.hollow_cathodes
-        if hc not in profiles:
-            profiles[hc] = daily_profiles(ctx, hc)
-        table = design_table(point, ctx, profiles[hc], cut_rates)
-        for g, v in zip(parsed, combo, strict=True):
-            table[g.field] = np.full(table["Pi"].size, v)
-        part = DesignResult(table, {}, profiles[hc], widths_cm, lengths_km, thick_um)
-        part.optimum = _optimum(part, target, point)
-        part.optimum["design_fields"] = dict(zip((g.field for g in parsed), combo, strict=True))
-        parts.append(part)
-        if progress is not None:
-            progress(done, len(combos))
+    first_day = estimate == "first-day"
+
+    def profiles_of(hc: int) -> DailyProfiles:
+        if first_day:
+            return daily_profiles(ctx, hc)
+        t = m.tether  # the mission's own tape's window, to self-consistency
+        own = TapeDesign(m, t.length_m, t.width_m, t.thickness_m)
+        return consistent_profiles(ctx, hc, own).profiles
+
+    parts = _evaluate(m, ctx, parsed, points, target, profiles_of, progress)
     best = min(parts, key=_design_pi)
+    info: dict[str, Any] | None = None
+    if not first_day and best.optimum.get("status") == "found":
+        parts, info = _on_the_chosen_window(m, ctx, parsed, points, target, parts, progress)
+        best = min(parts, key=_design_pi)
+        if not info["converged"]:
+            times = info["chosen_deorbit_times_days"]
+            notes.append(
+                "the design profiles' window did not settle to 1 % in "
+                f"{len(times) - 1} samplings (deorbit times {', '.join(f'{x:.1f}' for x in times)}"
+                " days): the estimate is less certain than usual"
+            )
     table_out = {k: np.concatenate([p.table[k] for p in parts]) for k in parts[0].table}
     table_out["pareto"] = pareto_front(table_out)
     result = DesignResult(
-        table_out, best.optimum, best.profiles, widths_cm, lengths_km, thick_um, notes
-    )
+        table_out, best.optimum, best.profiles, best.widths_cm, best.lengths_km,
+        best.thicknesses_um, notes,
+    )  # fmt: skip
+    result.optimum["estimate"] = estimate
+    if info is not None:
+        result.optimum["window"] = info
     if parsed:
         result.optimum["combinations"] = [
             dict(p.optimum["design_fields"], Pi=_design_pi(p), **{
@@ -139,6 +166,75 @@ def optimize(
             for p in parts
         ]  # fmt: skip
     return result
+
+
+def _on_the_chosen_window(
+    m: Mission,
+    ctx: MissionContext,
+    parsed: list[DesignGrid],
+    points: list[tuple[tuple[Any, ...], Mission]],
+    target: float,
+    parts: list[DesignResult],
+    progress: Callable[[int, int], None] | None,
+) -> tuple[list[DesignResult], dict[str, Any]]:
+    """The chosen design's own window (from the first evaluation's profiles, to
+    self-consistency) and the grid evaluated on it when the chosen design's deorbit time moved
+    by :data:`CONSISTENCY` or more; returns the parts and what happened."""
+    best = min(parts, key=_design_pi)
+    o = best.optimum
+    point = best_point(points, best)
+    chosen = TapeDesign(point, o["length_km"] * 1e3, o["width_cm"] * 1e-2, o["thickness_um"] * 1e-6)
+    hc = point.tether.hollow_cathodes
+    again = consistent_profiles(ctx, hc, chosen, start=best.profiles)
+    times = again.deorbit_times_days
+    info: dict[str, Any] = {"chosen_deorbit_times_days": times, "converged": again.converged}
+    info["grid_evaluations"] = 1
+    if again.window is not None and abs(times[-1] / times[0] - 1.0) >= CONSISTENCY:
+        window = again.window
+
+        def on_window(count: int) -> DailyProfiles:
+            return again.profiles if count == hc else daily_profiles(ctx, count, window)
+
+        parts = _evaluate(m, ctx, parsed, points, target, on_window, progress)
+        info["grid_evaluations"] = 2
+    return parts, info
+
+
+def best_point(points: list[tuple[tuple[Any, ...], Mission]], part: DesignResult) -> Mission:
+    """The mission of a combination's result (its design fields)."""
+    values = tuple(part.optimum["design_fields"].values())
+    return next(p for combo, p in points if tuple(combo) == values)
+
+
+def _evaluate(
+    m: Mission,
+    ctx: MissionContext,
+    parsed: list[DesignGrid],
+    points: list[tuple[tuple[Any, ...], Mission]],
+    target: float,
+    profiles_of: Callable[[int], DailyProfiles],
+    progress: Callable[[int, int], None] | None,
+) -> list[DesignResult]:
+    """Every combination's table and Fig. 14 design on its profiles (one per hollow-cathode
+    count, from ``profiles_of(count)``)."""
+    lengths_km, widths_cm, thick_um = grid_values(m)
+    profiles: dict[int, DailyProfiles] = {}
+    cut_rates: dict[Any, np.ndarray] = {}
+    parts = []
+    for done, (combo, point) in enumerate(points, start=1):
+        hc = point.tether.hollow_cathodes
+        if hc not in profiles:
+            profiles[hc] = profiles_of(hc)
+        table = design_table(point, ctx, profiles[hc], cut_rates)
+        for g, v in zip(parsed, combo, strict=True):
+            table[g.field] = np.full(table["Pi"].size, v)
+        part = DesignResult(table, {}, profiles[hc], widths_cm, lengths_km, thick_um)
+        part.optimum = _optimum(part, target, point)
+        part.optimum["design_fields"] = dict(zip((g.field for g in parsed), combo, strict=True))
+        parts.append(part)
+        if progress is not None:
+            progress(done, len(points))
+    return parts
 
 
 def _design_pi(part: DesignResult) -> float:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from baretether.physics.current import (
     MODEL_LWT,
     MODEL_OML,
 )
+from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.survival import tape_fatal_rate
 
 if TYPE_CHECKING:
@@ -31,73 +32,39 @@ def design_table(
     m: Mission,
     ctx: MissionContext,
     prof: DailyProfiles,
-    cut_rates: dict[tuple[float, float], np.ndarray] | None = None,
+    cut_rates: dict[tuple[float, float, bytes], np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """One mission's rows: every tape of its grid with Π = N_c m_c/M_s (the paper's, on the
     expected number of cuts N_c), N_c and the cut probability 1 − e^(−N_c), m_c/M_s, t_d, Π·t, the
     energies drawn and harvested, the power system's and the whole tether system's mass
     (:func:`baretether.physics.masses.mass_budget` with the design's peak current and voltage
     and its time with current). ``cut_rates`` keeps the fatal-impact rate per metre and second
-    at the altitude nodes for each (width, thickness) [m] across the calls of one grid (the
+    at the altitude nodes for each (width, thickness [m], the nodes' years) across one grid (the
     design fields do not change the orbit or the flux)."""
     cut_rates = {} if cut_rates is None else cut_rates
     lengths_km, widths_cm, thick_um = grid_values(m)
     L = lengths_km * 1e3
     w = widths_cm * 1e-2
     h = thick_um * 1e-6
-    sigma = m.tether.conductor.conductivity_S_m
-    circuit = tether_circuit_of(m)
-    model = MODEL_LWT if m.models.current == "lwt" else MODEL_OML
-    # the width drops out of the normalized current unless a circuit element sets a resistance,
-    # a power or a cap against the tape's own, or a coating emits by its lit width
-    # (mean_power_factor): then each width has its own
-    width_free = (
-        circuit.element.kind == ELEMENT_NONE
-        and math.isinf(circuit.element.max_current_A)
-        and model == MODEL_OML
-    )
-    tape = circuit.tape
     triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
-    evaluated = [(i, 0, k) for i, _, k in triples] if width_free else triples
-    unique = sorted(set(evaluated))
-    averages = design_averages(
-        prof,
-        np.array([L[i] for i, _, _ in unique]),
-        np.array([tape.width_m if width_free else w[j] for _, j, _ in unique]),
-        np.array([h[k] for _, _, k in unique]),
-        np.array([tape.perimeter_m if width_free else 2.0 * (w[j] + h[k]) for _, j, k in unique]),
-        circuit,
-        float(m.circuit.emitter_duty_cycle),
-        model,
-    )  # (unique triples, alt)
-    order = [unique.index(x) for x in evaluated]
-    power = averages.power_factor[order]
-    # with the width free the current scales with it (A = w h at fixed h): I ∝ w/w_mission
-    scale = np.array([w[j] / tape.width_m if width_free else 1.0 for _, j, _ in triples])
-    supply = averages.supply_power_W[order] * scale[:, None]
-    harvested = averages.harvested_power_W[order] * scale[:, None]
-    i_peak = averages.max_current_A[order].max(axis=1) * scale
-    v_peak = averages.max_voltage_V[order].max(axis=1)
+    power, supply, harvested, i_peak, v_peak = tape_electrics(m, prof, L, w, h)
     H = prof.altitudes_m
-    r = EARTH_RADIUS_M + H
-    year = decimal_year(ctx.t0)
+    years = np.array([decimal_year(t) for t in prof.times_s])
     rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
     incl = m.orbit.inclination_rad
     t = m.tether
     for k_w, k_h in itertools.product(range(w.size), range(h.size)):
-        tape_key = (float(w[k_w]), float(h[k_h]))
+        tape_key = (float(w[k_w]), float(h[k_h]), years.tobytes())
         if tape_key not in cut_rates:
-            rates = np.array([tape_fatal_rate(ctx.flux, hh, incl, year, *tape_key) for hh in H])
+            rates = np.array([
+                tape_fatal_rate(ctx.flux, hh, incl, yy, float(w[k_w]), float(h[k_h]))
+                for hh, yy in zip(H, years, strict=True)
+            ])  # fmt: skip
             cut_rates[tape_key] = rates / SECONDS_PER_YEAR  # per metre per second
         n_dot_s = cut_rates[tape_key]
         for k_l in range(L.size):
             p = triples.index((k_l, k_w, k_h))
-            with np.errstate(divide="ignore"):
-                dt_dh = (
-                    MU_EARTH_M3_S2
-                    * m.satellite.mass_kg
-                    / (2.0 * r**2 * L[k_l] * sigma * w[k_w] * h[k_h] * power[p])
-                )  # seconds per metre of altitude
+            dt_dh = seconds_per_metre(m, prof, L[k_l], w[k_w], h[k_h], power[p])
             t_d = float(altitude_integral(dt_dh, H))
             n_c = float(altitude_integral(L[k_l] * n_dot_s * dt_dh, H))
             tape_kg = t.tape_masses_kg(float(L[k_l]), float(w[k_w]), float(h[k_h]))
@@ -135,6 +102,94 @@ def design_table(
             for key, value in row.items():
                 rows[key].append(value)
     return {k: np.array(v) for k, v in rows.items()}
+
+
+class TapeElectrics(NamedTuple):
+    """The orbit-averaged electrics of each tape of a (lengths × widths × thicknesses) grid, in
+    ``itertools.product`` order, at each altitude node (:func:`tape_electrics`)."""
+
+    power_factor: np.ndarray  # (n_tapes, n_alt) ⟨E_m I_av⟩/(σA) [V²/m²]
+    supply_power_W: np.ndarray  # (n_tapes, n_alt)
+    harvested_power_W: np.ndarray  # (n_tapes, n_alt)
+    max_current_A: np.ndarray  # (n_tapes,) over the nodes
+    max_voltage_V: np.ndarray  # (n_tapes,)
+
+
+def tape_electrics(
+    m: Mission, prof: DailyProfiles, L: np.ndarray, w: np.ndarray, h: np.ndarray
+) -> TapeElectrics:
+    """:func:`baretether.design.kernel.design_averages` of every (L, w, h) [m] of the grid with
+    the mission's circuit, solving each current once: the width drops out of the normalized
+    current unless a circuit element sets a resistance, a power or a cap against the tape's
+    own, or a coating emits by its lit width (mean_power_factor); then each width has its own."""
+    circuit = tether_circuit_of(m)
+    model = MODEL_LWT if m.models.current == "lwt" else MODEL_OML
+    width_free = (
+        circuit.element.kind == ELEMENT_NONE
+        and math.isinf(circuit.element.max_current_A)
+        and model == MODEL_OML
+    )
+    tape = circuit.tape
+    triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
+    evaluated = [(i, 0, k) for i, _, k in triples] if width_free else triples
+    unique = sorted(set(evaluated))
+    averages = design_averages(
+        prof,
+        np.array([L[i] for i, _, _ in unique]),
+        np.array([tape.width_m if width_free else w[j] for _, j, _ in unique]),
+        np.array([h[k] for _, _, k in unique]),
+        np.array([tape.perimeter_m if width_free else 2.0 * (w[j] + h[k]) for _, j, k in unique]),
+        circuit,
+        float(m.circuit.emitter_duty_cycle),
+        model,
+    )  # (unique triples, alt)
+    index = {x: n for n, x in enumerate(unique)}
+    order = [index[x] for x in evaluated]
+    # with the width free the current scales with it (A = w h at fixed h): I ∝ w/w_mission
+    scale = np.array([w[j] / tape.width_m if width_free else 1.0 for _, j, _ in triples])
+    return TapeElectrics(
+        averages.power_factor[order],
+        averages.supply_power_W[order] * scale[:, None],
+        averages.harvested_power_W[order] * scale[:, None],
+        averages.max_current_A[order].max(axis=1) * scale,
+        averages.max_voltage_V[order].max(axis=1),
+    )
+
+
+def tape_seconds_per_metre(
+    m: Mission, prof: DailyProfiles, length_m: float, width_m: float, thickness_m: float
+) -> np.ndarray:
+    """dt/dH [s/m] at the profiles' nodes of one tape (:func:`seconds_per_metre`)."""
+    one = [np.array([x]) for x in (length_m, width_m, thickness_m)]
+    power = tape_electrics(m, prof, *one).power_factor[0]
+    return seconds_per_metre(m, prof, length_m, width_m, thickness_m, power)
+
+
+def seconds_per_metre(
+    m: Mission,
+    prof: DailyProfiles,
+    length_m: float,
+    width_m: float,
+    thickness_m: float,
+    power_factor: np.ndarray,
+) -> np.ndarray:
+    """dt/dH [s/m] at the altitude nodes of a circular orbit losing energy to the Lorentz drag
+    (manual eq. 16, paper eq. 9) and to the air drag:
+
+        |dH/dt| = (2 r²/(μ M_s)) (L σ w h ⟨E_m I_av⟩/(σA) + q (A_s + 2wL/π)),
+
+    from ε = −μ/(2a): da/dt = (2a²/μ) dε/dt, dε/dt the specific power of the forces; q is
+    the profiles' ⟨½ρ C_D v_rel (v_rel·v)⟩ (zero for BETsMA's first-day estimate and without
+    drag), 2wL/π the tape's frontal area (manual eq. 12). Infinite where nothing acts."""
+    r = EARTH_RADIUS_M + prof.altitudes_m
+    lorentz = length_m * m.tether.conductor.conductivity_S_m * width_m * thickness_m * power_factor
+    area = m.satellite.area_m2 + tether_frontal_area_m2(width_m, length_m)
+    with np.errstate(divide="ignore"):
+        return (
+            MU_EARTH_M3_S2
+            * m.satellite.mass_kg
+            / (2.0 * r**2 * (lorentz + prof.drag_power_W_m2 * area))
+        )
 
 
 TABLE_COLUMNS = (
