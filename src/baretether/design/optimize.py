@@ -47,10 +47,9 @@ import numpy as np
 from baretether.config import Mission, with_overrides
 from baretether.design.grids import DesignGrid, design_grid, grid_values
 from baretether.design.pareto import pareto_front
-from baretether.design.profiles import DailyProfiles, daily_profiles
-from baretether.design.table import design_table
+from baretether.design.profiles import DailyProfiles, DeorbitWindow, daily_profiles
+from baretether.design.table import between_windows, design_table
 from baretether.design.window import (
-    CONSISTENCY,
     TapeDesign,
     consistent_profiles,
 )
@@ -129,12 +128,13 @@ def optimize(
             raise ValueError(f"design grid {', '.join(overrides)}: {exc}") from None
     first_day = estimate == "first-day"
 
-    def profiles_of(hc: int) -> DailyProfiles:
+    def profiles_of(hc: int) -> list[tuple[DailyProfiles, float]]:
         if first_day:
-            return daily_profiles(ctx, hc)
+            return [(daily_profiles(ctx, hc), math.nan)]
         t = m.tether  # the mission's own tape's window, to self-consistency
         own = TapeDesign(m, t.length_m, t.width_m, t.thickness_m)
-        return consistent_profiles(ctx, hc, own).profiles
+        found = consistent_profiles(ctx, hc, own)
+        return [(found.profiles, found.deorbit_times_days[-1])]
 
     parts = _evaluate(m, ctx, parsed, points, target, profiles_of, progress)
     best = min(parts, key=_design_pi)
@@ -168,6 +168,17 @@ def optimize(
     return result
 
 
+WINDOW_FACTORS = (1 / 8, 1 / 4, 1 / 2, 1.0, 2.0, 4.0, 8.0, 16.0)
+"""The deorbit windows of a grid: those of the chosen design and of references deorbiting
+these factors faster or slower (the chosen tape at width w/f), each design's row read between
+the two windows whose references bracket its deorbit time, so that a design taking ten
+times longer is estimated on its own seasons and solar cycle."""
+
+
+BAND_SAMPLINGS = 2
+"""Samplings of each of the grid's other windows (from the chosen design's)."""
+
+
 def _on_the_chosen_window(
     m: Mission,
     ctx: MissionContext,
@@ -178,8 +189,8 @@ def _on_the_chosen_window(
     progress: Callable[[int, int], None] | None,
 ) -> tuple[list[DesignResult], dict[str, Any]]:
     """The chosen design's own window (from the first evaluation's profiles, to
-    self-consistency) and the grid evaluated on it when the chosen design's deorbit time moved
-    by :data:`CONSISTENCY` or more; returns the parts and what happened."""
+    self-consistency) and the windows of :data:`WINDOW_FACTORS` that the grid's deorbit times
+    span, and the grid evaluated on them; returns the parts and what happened."""
     best = min(parts, key=_design_pi)
     o = best.optimum
     point = best_point(points, best)
@@ -187,16 +198,39 @@ def _on_the_chosen_window(
     hc = point.tether.hollow_cathodes
     again = consistent_profiles(ctx, hc, chosen, start=best.profiles)
     times = again.deorbit_times_days
-    info: dict[str, Any] = {"chosen_deorbit_times_days": times, "converged": again.converged}
-    info["grid_evaluations"] = 1
-    if again.window is not None and abs(times[-1] / times[0] - 1.0) >= CONSISTENCY:
-        window = again.window
+    t_chosen = times[-1]
+    spans = np.concatenate([p.table["deorbit_time_days"] for p in parts])
+    spans = spans[np.isfinite(spans) & (spans > 0)]
+    low, high = (float(np.min(spans)), float(np.max(spans))) if spans.size else (t_chosen,) * 2
+    factors = [
+        f for f in WINDOW_FACTORS
+        if f == 1.0 or (low / t_chosen / math.sqrt(2) < f < high / t_chosen * math.sqrt(2))
+    ]  # fmt: skip
+    windows: list[tuple[DailyProfiles, float, DeorbitWindow | None]] = []
+    for f in factors:
+        if f == 1.0:
+            windows.append((again.profiles, t_chosen, again.window))
+            continue
+        scaled = chosen._replace(width_m=chosen.width_m / f)
+        # two samplings from the chosen window: the band's windows set the far designs' rows,
+        # whose estimate is looser than the chosen design's anyway (docs/validation.md)
+        band = consistent_profiles(ctx, hc, scaled, start=again.profiles, samplings=BAND_SAMPLINGS)
+        windows.append((band.profiles, band.deorbit_times_days[-1], band.window))
+    info: dict[str, Any] = {
+        "chosen_deorbit_times_days": times,
+        "converged": again.converged,
+        "windows_deorbit_days": [t for _, t, _ in windows],
+        "grid_evaluations": 2,
+    }
 
-        def on_window(count: int) -> DailyProfiles:
-            return again.profiles if count == hc else daily_profiles(ctx, count, window)
+    def on_windows(count: int) -> list[tuple[DailyProfiles, float]]:
+        return [
+            (prof if count == hc or win is None else daily_profiles(ctx, count, win), t)
+            for prof, t, win in windows
+        ]
 
-        parts = _evaluate(m, ctx, parsed, points, target, on_window, progress)
-        info["grid_evaluations"] = 2
+    chosen_index = factors.index(1.0)
+    parts = _evaluate(m, ctx, parsed, points, target, on_windows, progress, chosen_index)
     return parts, info
 
 
@@ -212,23 +246,28 @@ def _evaluate(
     parsed: list[DesignGrid],
     points: list[tuple[tuple[Any, ...], Mission]],
     target: float,
-    profiles_of: Callable[[int], DailyProfiles],
+    profiles_of: Callable[[int], list[tuple[DailyProfiles, float]]],
     progress: Callable[[int, int], None] | None,
+    main: int = 0,
 ) -> list[DesignResult]:
-    """Every combination's table and Fig. 14 design on its profiles (one per hollow-cathode
-    count, from ``profiles_of(count)``)."""
+    """Every combination's table and Fig. 14 design on its profiles: ``profiles_of(count)``
+    gives, for each hollow-cathode count, the windows' profiles and their references' deorbit
+    times [days], ordered by them; each row is read between the windows that bracket it
+    (:func:`baretether.design.table.between_windows`); ``main``: the window of the result's
+    profiles."""
     lengths_km, widths_cm, thick_um = grid_values(m)
-    profiles: dict[int, DailyProfiles] = {}
+    profiles: dict[int, list[tuple[DailyProfiles, float]]] = {}
     cut_rates: dict[Any, np.ndarray] = {}
     parts = []
     for done, (combo, point) in enumerate(points, start=1):
         hc = point.tether.hollow_cathodes
         if hc not in profiles:
             profiles[hc] = profiles_of(hc)
-        table = design_table(point, ctx, profiles[hc], cut_rates)
+        tables = [design_table(point, ctx, prof, cut_rates) for prof, _ in profiles[hc]]
+        table = between_windows(tables, [t for _, t in profiles[hc]])
         for g, v in zip(parsed, combo, strict=True):
             table[g.field] = np.full(table["Pi"].size, v)
-        part = DesignResult(table, {}, profiles[hc], widths_cm, lengths_km, thick_um)
+        part = DesignResult(table, {}, profiles[hc][main][0], widths_cm, lengths_km, thick_um)
         part.optimum = _optimum(part, target, point)
         part.optimum["design_fields"] = dict(zip((g.field for g in parsed), combo, strict=True))
         parts.append(part)

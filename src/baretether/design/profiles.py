@@ -42,11 +42,16 @@ def altitude_integral(y: np.ndarray, H: np.ndarray) -> np.ndarray:
     Simpson's rule, (ΔH/3)(y₀ + 4y₁ + 2y₂ + … + 4y_{n−2} + y_{n−1}), exact for cubics (its
     error is −(H₀ − H_f) ΔH⁴ y⁗/180). All weights are positive: an infinite integrand (no
     current at a node) gives an infinite integral, as it should."""
+    return np.sum(np.asarray(y) * altitude_weights(H), axis=-1)
+
+
+def altitude_weights(H: np.ndarray) -> np.ndarray:
+    """The weights of :func:`altitude_integral`: ∫ y dH = y · weights."""
     n = H.size
     weights = np.full(n, 2.0)
     weights[1::2] = 4.0
     weights[0] = weights[-1] = 1.0
-    return np.sum(np.asarray(y) * weights, axis=-1) * (H[-1] - H[0]) / (3.0 * (n - 1))
+    return weights * (H[-1] - H[0]) / (3.0 * (n - 1))
 
 
 class DeorbitWindow(NamedTuple):

@@ -12,7 +12,7 @@ from baretether.config import Mission
 from baretether.constants import EARTH_RADIUS_M, MU_EARTH_M3_S2, SECONDS_PER_DAY, SECONDS_PER_YEAR
 from baretether.design.grids import grid_values
 from baretether.design.kernel import design_averages
-from baretether.design.profiles import altitude_integral
+from baretether.design.profiles import altitude_weights
 from baretether.environment.time import decimal_year
 from baretether.mission.budget import kit_mass_budget
 from baretether.mission.context import MissionContext, tether_circuit_of
@@ -46,13 +46,14 @@ def design_table(
     L = lengths_km * 1e3
     w = widths_cm * 1e-2
     h = thick_um * 1e-6
-    triples = list(itertools.product(range(L.size), range(w.size), range(h.size)))
     power, supply, harvested, i_peak, v_peak = tape_electrics(m, prof, L, w, h)
     H = prof.altitudes_m
     years = np.array([decimal_year(t) for t in prof.times_s])
     rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
     incl = m.orbit.inclination_rad
     t = m.tether
+    q = altitude_weights(H)  # Simpson's rule on the nodes: ∫ y dH = y · q
+    f_tau = prof.f_tau
     for k_w, k_h in itertools.product(range(w.size), range(h.size)):
         tape_key = (float(w[k_w]), float(h[k_h]), years.tobytes())
         if tape_key not in cut_rates:
@@ -63,17 +64,17 @@ def design_table(
             cut_rates[tape_key] = rates / SECONDS_PER_YEAR  # per metre per second
         n_dot_s = cut_rates[tape_key]
         for k_l in range(L.size):
-            p = triples.index((k_l, k_w, k_h))
+            p = (k_l * w.size + k_w) * h.size + k_h  # itertools.product order
             dt_dh = seconds_per_metre(m, prof, L[k_l], w[k_w], h[k_h], power[p])
-            t_d = float(altitude_integral(dt_dh, H))
-            n_c = float(altitude_integral(L[k_l] * n_dot_s * dt_dh, H))
+            t_d = float(dt_dh @ q)
+            n_c = float((L[k_l] * n_dot_s * dt_dh) @ q)
             tape_kg = t.tape_masses_kg(float(L[k_l]), float(w[k_w]), float(h[k_h]))
             conductive_kg = tape_kg[0]
             ratio = conductive_kg / m.satellite.mass_kg
             with np.errstate(invalid="ignore"):
-                on_time = float(altitude_integral(prof.f_tau * dt_dh, H))
-                drawn = float(altitude_integral(supply[p] * dt_dh, H)) / 3.6e6
-                gained = float(altitude_integral(harvested[p] * dt_dh, H)) / 3.6e6
+                on_time = float((f_tau * dt_dh) @ q)
+                drawn = float((supply[p] * dt_dh) @ q) / 3.6e6
+                gained = float((harvested[p] * dt_dh) @ q) / 3.6e6
             on_hc = on_time if t.hollow_cathodes > 0 and math.isfinite(on_time) else 0.0
             budget = kit_mass_budget(
                 m, tape_kg=tape_kg, current_on_time_s=on_hc, max_current_A=float(i_peak[p]),
@@ -190,6 +191,48 @@ def seconds_per_metre(
             * m.satellite.mass_kg
             / (2.0 * r**2 * (lorentz + prof.drag_power_W_m2 * area))
         )
+
+
+def between_windows(
+    tables: list[dict[str, np.ndarray]], references_days: list[float]
+) -> dict[str, np.ndarray]:
+    """Each row between the two windows that bracket it: on window k the row deorbits
+    s_k = ln(t_row,k/t_ref,k) from the reference, s falls with k (the references are ordered by
+    time); the row is (1 − α) row_k + α row_{k+1} with α = s_k/(s_k − s_{k+1}) where s changes
+    sign, the first or last window's row outside them (the cut probability, Π and Π·t
+    computed again from the blended N_c, m_c/M_s and t_d). Blended, not picked: the rows of a
+    length or width sweep stay continuous, and so does Π near its flat minimum."""
+    if len(tables) == 1:
+        return tables[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.array(
+            [
+                np.log(t["deorbit_time_days"] / ref)
+                for t, ref in zip(tables, references_days, strict=True)
+            ]
+        )  # fmt: skip (n_windows, n_rows)
+    n_w, n_rows = s.shape
+    rows = np.arange(n_rows)
+    k = np.sum(s >= 0.0, axis=0) - 1  # the last window the row is slower than (or −1)
+    k = np.clip(k, 0, n_w - 2)
+    s_lo, s_hi = s[k, rows], s[k + 1, rows]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        alpha = np.clip(s_lo / (s_lo - s_hi), 0.0, 1.0)
+    alpha = np.where(np.isfinite(alpha), alpha, 0.0)
+    out = {}
+    for key in tables[0]:
+        values = np.array([t[key] for t in tables])
+        if np.all(values == values[0]):  # the tape's own columns: kept to the bit
+            out[key] = tables[0][key]
+            continue
+        lo, hi = values[k, rows], values[k + 1, rows]
+        with np.errstate(invalid="ignore"):
+            out[key] = np.where(alpha > 0.0, (1.0 - alpha) * lo + alpha * hi, lo)
+    # the columns derived from others stay their functions of the blended ones
+    out["cut_probability"] = -np.expm1(-out["expected_cuts"])
+    out["Pi"] = out["expected_cuts"] * out["conductive_mass_ratio"]
+    out["mass_ratio_x_time"] = out["conductive_mass_ratio"] * out["deorbit_time_days"]
+    return out
 
 
 TABLE_COLUMNS = (

@@ -153,16 +153,16 @@ def passage_window(
 
 def consistent_profiles(
     ctx: MissionContext, hollow_cathodes: int, reference: TapeDesign,
-    start: DailyProfiles | None = None,
+    start: DailyProfiles | None = None, samplings: int = MAX_ITERATIONS,
 ) -> ConsistentProfiles:  # fmt: skip
     """The profiles of the reference design's own deorbit window (module doc), from ``start``
     (default: the first day at the mission's nodes), sampled again until its deorbit time moves
-    less than :data:`CONSISTENCY` (at most :data:`MAX_ITERATIONS` times)."""
+    less than :data:`CONSISTENCY` (at most ``samplings`` times)."""
     if start is None:
         start = daily_profiles(ctx, hollow_cathodes, start_window(ctx, mission_nodes(ctx)))
     prof, window = start, None
     times = [_deorbit_days(prof, reference)]
-    for _ in range(MAX_ITERATIONS):
+    for _ in range(samplings):
         new = passage_window(ctx, prof, _dt_dh(prof, reference))
         if new is None:  # the reference never descends on these profiles: they stay
             return ConsistentProfiles(prof, window, times, False)

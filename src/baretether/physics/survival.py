@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -55,6 +56,7 @@ def tape_fatal_rate(
     return float(weights @ flux.cumulative_flux(diameters, altitude_m, inclination_rad, year))
 
 
+@lru_cache(maxsize=512)
 def tape_rate_quadrature(width_m: float, thickness_m: float) -> tuple[np.ndarray, np.ndarray]:
     """Diameters δ_k [m] and weights W_k [m] with ṅ_c = Σ_k W_k F(δ_k) for any flux F.
 
@@ -92,7 +94,10 @@ def tape_rate_quadrature(width_m: float, thickness_m: float) -> tuple[np.ndarray
         weights += [q * w_proj, (q[:, None] * 0.5 * (hi - lo) * _DELTA_W[None, :] * nodes).ravel()]
         w_inf -= float(np.sum(q * (DELTA_INFINITY_M + w_proj - d_min)))
     scale = 2.0 / math.pi
-    return np.concatenate(diameters), scale * np.concatenate([[w_inf], *weights])
+    out = np.concatenate(diameters), scale * np.concatenate([[w_inf], *weights])
+    for array in out:
+        array.flags.writeable = False
+    return out
 
 
 def wire_fatal_rate(
