@@ -251,3 +251,45 @@ def test_the_altitude_quadrature_is_converged(monkeypatch) -> None:
     for a, b in zip(default, fine, strict=True):
         for key in ("deorbit_time_days", "cut_probability", "energy_harvested_kWh"):
             np.testing.assert_allclose(a[key], b[key], rtol=2e-5, err_msg=key)
+
+
+def test_anodic_length_of_each_design(manual) -> None:
+    """Issue 39, item 4: each design's anodic (collecting) length. Bare-tether OML theory
+    (Sanmartín, Martínez-Sánchez & Ahedo 1993; the manual's eq. 20 family): with the cathode at
+    one end the bias falls along the tape and only its anodic part collects; 0 < L_A < L; a
+    short tape spends a share ΔV_HC/(E_m L) of its length below the plasma to drive the
+    cathode (20 V here), so its anodic fraction rises with length at first; past the
+    optimum's lengths (L ≫ L*, the ohmic regime) it falls. Measured on the manual's grid at
+    1 cm: 0.31 at 0.5 km, 0.61 at 2.25 km, 0.55 at 5.5 km."""
+    t = manual.table
+    assert np.all((t["anodic_length_km"] > 0) & (t["anodic_length_km"] < t["length_km"]))
+    w = t["width_cm"] == 1.0
+    order = np.argsort(t["length_km"][w])
+    lengths = t["length_km"][w][order]
+    fraction = (t["anodic_length_km"][w] / t["length_km"][w])[order]
+    assert np.all(np.diff(fraction[lengths <= 1.5]) > 0), fraction
+    assert np.all(np.diff(fraction[lengths >= 3.0]) < 0), fraction
+    o = manual.optimum
+    assert 0 < o["anodic_length_km"] < o["length_km"]
+
+
+def test_one_design_optimize_says_so(tmp_path) -> None:
+    """Issue 39, item 4: optimizing a mission without a grid evaluates its own tape and says
+    how to add a grid (it once printed "Pareto front 1 of 1" and nothing else)."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    result = CliRunner().invoke(
+        app,
+        ["optimize", str(path), "--project", str(tmp_path / "p"), "--set",
+         "optimization.parameters=[]", "--estimate", "first-day"],
+        terminal_width=200,
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "one design evaluated" in text and "[optimization]" in text and "--grid" in text
+    bad = CliRunner().invoke(app, ["optimize", str(path), "--estimate", "weekly"])
+    assert bad.exit_code == 2 and "estimate" in bad.output

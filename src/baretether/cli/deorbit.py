@@ -321,6 +321,11 @@ def optimize(
             f"{flown['deorbit_time_days']:.1f} days"
             + ("" if flown["meets_target"] else " (target not met)"),
         )
+    table.add_row(
+        "anodic length (collecting)",
+        f"{o['anodic_length_km']:.2f} of {o['length_km']:.2f} km "
+        "(the cathodic rest collects nothing: insulation there costs no current)",
+    )
     table.add_row("m_c/M_s", f"{100 * o['conductive_mass_ratio']:.3f} %")
     table.add_row("tether system m_T/M_s", f"{100 * o['system_mass_ratio']:.2f} %")
     if o.get("energy_harvested_kWh"):
@@ -332,6 +337,14 @@ def optimize(
     pareto = int(design.result.table["pareto"].sum())
     table.add_row("Pareto front", f"{pareto} of {design.result.table['pareto'].size} designs")
     console.print(table)
+    if design.result.table["pareto"].size == 1:
+        warn(
+            "one design evaluated (the mission's own tape): it has no optimization grid. Add "
+            'one to [optimization]: parameters = ["length", "width"] with length_km = '
+            "{ min = 1.0, max = 5.0, step = 0.25 } and width_cm = { … } (or --set "
+            "optimization.FIELD=…), and design variables beyond the tape with --grid "
+            "FIELD=START:STOP:STEP"
+        )
     for note in design.result.notes:
         warn(note)
     err.print(f"run folder: {design.folder}")

@@ -41,10 +41,12 @@ class DesignAverages(NamedTuple):
     """The largest current anywhere on the tether over the samples [A]."""
     max_voltage_V: np.ndarray
     """The largest bias over the samples [V]."""
+    anodic_length_m: np.ndarray
+    """The mean anodic (electron-collecting) length over the samples with current [m]."""
 
     @classmethod
     def empty(cls, n_triples: int, n_alt: int) -> DesignAverages:
-        return cls(*(np.zeros((n_triples, n_alt)) for _ in range(5)))
+        return cls(*(np.zeros((n_triples, n_alt)) for _ in range(6)))
 
 
 @njit(cache=True, nogil=True, refcount=False)
@@ -69,6 +71,7 @@ def mean_power_factor(
     harvested_power_W: np.ndarray,
     max_current_A: np.ndarray,
     max_voltage_V: np.ndarray,
+    anodic_length_m: np.ndarray,
 ) -> None:
     """Fill :class:`DesignAverages` (its fields, in order) for each (length, width, thickness)
     triple and altitude; ``model`` is the current model (OML, or LWT: then the coating's
@@ -107,7 +110,8 @@ def mean_power_factor(
         )
         sigma_A = base.conductivity_S_m * area
         for a in range(n_alt):
-            acc = supply = harvested = peak_i = peak_v = 0.0
+            acc = supply = harvested = peak_i = peak_v = anodic = 0.0
+            flowing = 0
             for j in range(n_s):
                 if not flows[a, j]:
                     continue
@@ -124,11 +128,15 @@ def mean_power_factor(
                 harvested += state.harvested_power_W
                 peak_i = max(peak_i, state.max_current_A)
                 peak_v = max(peak_v, state.max_bias_V)
+                if state.current_A != 0.0:
+                    anodic += state.anodic_length_m
+                    flowing += 1
             power_factor[p, a] = acc / n_s
             supply_power_W[p, a] = supply / n_s
             harvested_power_W[p, a] = harvested / n_s
             max_current_A[p, a] = peak_i
             max_voltage_V[p, a] = peak_v
+            anodic_length_m[p, a] = anodic / flowing if flowing > 0 else 0.0
 
 
 def design_averages(

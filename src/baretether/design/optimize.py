@@ -341,7 +341,8 @@ def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
         w_grid = float(widths[np.argmin(np.abs(widths - w_cm))])
         design["deorbit_time_days"] *= w_grid / w_cm
     design["conductive_mass_ratio"] = rho * length_m * w_cm * 1e-2 * h / mass_kg
-    for key in ("system_mass_ratio", "energy_drawn_kWh", "energy_harvested_kWh"):
+    for key in ("system_mass_ratio", "energy_drawn_kWh", "energy_harvested_kWh",
+                "anodic_length_km"):  # fmt: skip
         design[key] = float(np.interp(np.log(x_opt), np.log(xs), t[key][sel]))
     out["design"] = design
     out.update(
@@ -358,6 +359,7 @@ def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
                 "system_mass_ratio",
                 "energy_drawn_kWh",
                 "energy_harvested_kWh",
+                "anodic_length_km",
             )
         }
     )

@@ -36,7 +36,9 @@ def design_table(
 ) -> dict[str, np.ndarray]:
     """One mission's rows: every tape of its grid with Π = N_c m_c/M_s (the paper's, on the
     expected number of cuts N_c), N_c and the cut probability 1 − e^(−N_c), m_c/M_s, t_d, Π·t, the
-    energies drawn and harvested, the power system's and the whole tether system's mass
+    anodic length (the electron-collecting part, time-averaged over the current's flow: the
+    cathodic rest collects nothing, and insulating it costs no current), the energies drawn
+    and harvested, the power system's and the whole tether system's mass
     (:func:`baretether.physics.masses.mass_budget` with the design's peak current and voltage
     and its time with current). ``cut_rates`` keeps the fatal-impact rate per metre and second
     at the altitude nodes for each (width, thickness [m], the nodes' years) across one grid (the
@@ -46,7 +48,7 @@ def design_table(
     L = lengths_km * 1e3
     w = widths_cm * 1e-2
     h = thick_um * 1e-6
-    power, supply, harvested, i_peak, v_peak = tape_electrics(m, prof, L, w, h)
+    power, supply, harvested, i_peak, v_peak, anodic = tape_electrics(m, prof, L, w, h)
     H = prof.altitudes_m
     years = np.array([decimal_year(t) for t in prof.times_s])
     rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
@@ -73,6 +75,8 @@ def design_table(
             ratio = conductive_kg / m.satellite.mass_kg
             with np.errstate(invalid="ignore"):
                 on_time = float((f_tau * dt_dh) @ q)
+                flowing = on_time > 0.0 and math.isfinite(on_time)
+                anodic_m = float((anodic[p] * f_tau * dt_dh) @ q) / on_time if flowing else 0.0
                 drawn = float((supply[p] * dt_dh) @ q) / 3.6e6
                 gained = float((harvested[p] * dt_dh) @ q) / 3.6e6
             on_hc = on_time if t.hollow_cathodes > 0 and math.isfinite(on_time) else 0.0
@@ -94,6 +98,7 @@ def design_table(
                 "mass_ratio_x_time": ratio * t_d / SECONDS_PER_DAY,
                 "max_current_A": float(i_peak[p]),
                 "max_voltage_V": float(v_peak[p]),
+                "anodic_length_km": anodic_m / 1e3,
                 "energy_drawn_kWh": drawn,
                 "energy_harvested_kWh": gained,
                 "power_system_mass_kg": budget.power_system,
@@ -114,6 +119,7 @@ class TapeElectrics(NamedTuple):
     harvested_power_W: np.ndarray  # (n_tapes, n_alt)
     max_current_A: np.ndarray  # (n_tapes,) over the nodes
     max_voltage_V: np.ndarray  # (n_tapes,)
+    anodic_length_m: np.ndarray  # (n_tapes, n_alt) mean over the samples with current
 
 
 def tape_electrics(
@@ -154,6 +160,7 @@ def tape_electrics(
         averages.harvested_power_W[order] * scale[:, None],
         averages.max_current_A[order].max(axis=1) * scale,
         averages.max_voltage_V[order].max(axis=1),
+        averages.anodic_length_m[order],
     )
 
 
@@ -238,7 +245,7 @@ def between_windows(
 TABLE_COLUMNS = (
     "length_km", "width_cm", "thickness_um", "L_over_h23", "s_cube_root", "Pi",
     "expected_cuts", "cut_probability", "conductive_mass_ratio", "deorbit_time_days",
-    "mass_ratio_x_time", "max_current_A", "max_voltage_V", "energy_drawn_kWh",
+    "mass_ratio_x_time", "max_current_A", "max_voltage_V", "anodic_length_km", "energy_drawn_kWh",
     "energy_harvested_kWh", "power_system_mass_kg", "tether_system_mass_kg", "system_mass_ratio",
 )  # fmt: skip
 """designs.csv's columns for each tape (then the design grids' fields, then ``pareto``)."""
