@@ -70,7 +70,11 @@ the runs' own ``progress`` reports cover the rest (issue 30, item 1)."""
 
 COMPILING = "compiling the propagation kernels (once per version, ~1 min)"
 
-DESIGN_PHASES = ("evaluating the design grid", "the averaged model's deorbits")
+DESIGN_PHASES = (
+    "evaluating the design grid",
+    "the averaged model's deorbits",
+    "the lightest designs flown to the requirements",
+)
 """The phases of :func:`optimize` whose ``progress`` is reported; ``stages`` receives each one's
 name (with its count, "evaluating the design grid: 10 combinations") as it begins."""
 
@@ -370,12 +374,16 @@ class DesignRun:
 
     def chosen_tape(self) -> list[str]:
         """The optimum as ``--set`` overrides (length, width, thickness, and the design grids'
-        fields at the optimum), for :func:`deorbit`: the width flown to the target cut
-        probability when the averaged model refined it (``optimum["flown_design"]``), else
-        the module's."""
+        fields at the optimum), for :func:`deorbit`: the lightest design meeting the
+        requirements when there were some and one met them (``optimum["requirement"]``); else
+        the width flown to the target cut probability when the averaged model refined it
+        (``optimum["flown_design"]``), else the module's."""
         from baretether.design.grids import INTEGER_FIELDS
 
         o = self.result.optimum
+        required = o.get("requirement", {})
+        if required.get("status") == "met":
+            return list(required["design"]["overrides"])
         fields = o.get("design_fields", {})
         width = o.get("flown_design", {}).get("width_cm", o["width_cm"])
         return [
@@ -394,6 +402,7 @@ def optimize(
     grids: Sequence[str] = (),
     time_model: str = "first-day",
     estimate: str = "window",
+    require: Sequence[str] = (),
     workers: int = 1,
     executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
@@ -423,9 +432,17 @@ def optimize(
     Those deorbits run as a scan does (:func:`scan`'s ``workers`` or ``executor``), into the
     folder's ``averaged/``. ``progress`` is called with (finished, total) combinations of the
     design grids, then (finished, total) of those deorbits; ``stages`` names each of the two
-    phases as it begins (:data:`DESIGN_PHASES`)."""
+    phases as it begins (:data:`DESIGN_PHASES`).
+
+    ``require``: requirements ``KEY OP VALUE`` (:mod:`baretether.design.requirements`, e.g.
+    ``"p_within_5_years>=0.9"``, ``"reentry_years<=5"``, ``"cut_probability<=0.05"``): the
+    lightest design of the table meeting all of them when flown (the averaged model; a rule's
+    probability by a sequential compliance study, on ``workers``/``executor``), in
+    ``optimum["requirement"]`` (its ``status`` "met" with the ``design``, or "not met" with the
+    ``closest``); :meth:`DesignRun.chosen_tape` is then that design."""
     from baretether.design.grids import design_grid
     from baretether.design.optimize import optimize as run_optimize
+    from baretether.design.requirements import parse_requirement
     from baretether.io.runs import start_run_folder, write_design_results
 
     risk = _checked_risk(risk)
@@ -436,10 +453,9 @@ def optimize(
     if problem:
         raise ValueError(problem)
     parsed = [design_grid(g, m) for g in grids]  # refused before a folder is made
-    if time_model not in TIME_MODELS:  # refused before a folder is made, too
-        raise ValueError(f"time_model = {time_model!r}: one of {', '.join(TIME_MODELS)}")
-    if estimate not in ESTIMATES:
-        raise ValueError(f"estimate = {estimate!r}: one of {', '.join(ESTIMATES)}")
+    _check_named(time_model=(time_model, TIME_MODELS), estimate=(estimate, ESTIMATES))
+    requirements = [parse_requirement(r) for r in ([require] if isinstance(require, str)
+                                                     else require)]  # fmt: skip
     out = None if folder is None else folder() if callable(folder) else Path(folder)
     if out is not None:
         start_run_folder(out, m, command)
@@ -456,6 +472,12 @@ def optimize(
             if stages is not None:
                 stages("the chosen width flown to the target (averaged model)")
             result.optimum["flown_design"] = refine_width(m, result)
+        if requirements and result.optimum["status"] == "found":
+            if stages is not None:
+                stages(f"{DESIGN_PHASES[2]}: {', '.join(r.text for r in requirements)}")
+            result.optimum["requirement"] = _required_design(
+                m, result, requirements, [g.field for g in parsed], workers, executor, progress
+            )
         if out is not None:
             write_design_results(out, result)
     if result.optimum["status"] == "failed":
@@ -463,10 +485,46 @@ def optimize(
     return DesignRun(m, result, out)
 
 
+def _check_named(**choices: tuple[str, Sequence[str]]) -> None:
+    """ValueError naming the first argument whose value is not one of its choices."""
+    for name, (value, allowed) in choices.items():
+        if value not in allowed:
+            raise ValueError(f"{name} = {value!r}: one of {', '.join(allowed)}")
+
+
 ESTIMATES = ("window", "first-day")
 """The optimization module's profiles (:data:`baretether.design.optimize.ESTIMATES`)."""
 TIME_MODELS = ("first-day", "averaged", "averaged-all")
 """The optimization's deorbit-time models (:func:`optimize`)."""
+
+
+def _required_design(
+    mission: Mission,
+    result: DesignResult,
+    requirements: Sequence[Any],
+    fields: Sequence[str],
+    workers: int,
+    executor: Executor | None,
+    progress: Callable[[int, int], None] | None,
+) -> dict[str, Any]:
+    """The lightest design meeting the requirements when flown
+    (:func:`baretether.design.requirements.search`), a rule's probability by a sequential
+    compliance study of each candidate (into a scratch folder)."""
+    import tempfile
+
+    from baretether.design.requirements import search
+
+    def study(design: Mission) -> dict[str, Any]:
+        with tempfile.TemporaryDirectory() as scratch:
+            run = compliance(
+                design, "auto", out=Path(scratch) / "cmp", workers=workers, executor=executor,
+                command="optimize --require: a candidate's compliance study",
+            )  # fmt: skip
+        if run.interrupted:
+            raise KeyboardInterrupt
+        return dict(run.summary)
+
+    return search(mission, result.table, fields, requirements, study, progress)
 
 
 def _averaged_times(

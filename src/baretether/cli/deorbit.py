@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.table import Table
@@ -211,6 +211,43 @@ def design_progress() -> Iterator[tuple[Callable[[int, int], None], Callable[[st
         yield progress, stages
 
 
+def print_requirement(answer: dict[str, Any]) -> None:
+    """The requirement search's answer: the design, its kit mass and flown values, or the
+    closest design and why none met; the lighter designs that failed."""
+    table = Table(
+        title=f"lightest design meeting {' and '.join(answer['requirements'])}",
+        title_justify="left", show_edge=False,
+    )  # fmt: skip
+    table.add_column("design", style="cyan")
+    table.add_column("tether system", justify="right")
+    table.add_column("flown (averaged model)")
+    table.add_column("verdict")
+
+    def add(record: dict[str, Any], verdict: str) -> None:
+        shown = []
+        for text, value in record["values"].items():
+            interval = record.get("intervals", {}).get(text)
+            extra = f" (90 % {interval[0]:.3f}–{interval[1]:.3f})" if interval else ""
+            shown.append(f"{text.split()[0]} = {value:.4g}{extra}")
+        tape = ", ".join(o.split(".", 1)[1] for o in record["overrides"])
+        table.add_row(tape, f"{record['tether_system_mass_kg']:.2f} kg", "; ".join(shown),
+                      verdict)  # fmt: skip
+
+    for record in answer.get("lighter_designs_that_failed", []):
+        add(record, "fails: " + ", ".join(record["failed"]))
+    if answer["status"] == "met":
+        add(answer["design"], "meets every requirement")
+    elif answer.get("closest"):
+        add(answer["closest"], "closest: fails " + ", ".join(answer["closest"]["failed"]))
+    console.print(table)
+    err.print(
+        f"{answer['screened_by_the_estimate']} lighter designs passed over by the estimate, "
+        f"{len(answer['flown'])} flown"
+    )
+    if answer["status"] != "met":
+        warn(answer["reason"])
+
+
 @app.command(short_help="Find the tape minimizing Π = N_c·m_c/M_s.")
 def optimize(
     mission_file: MissionArg,
@@ -251,6 +288,16 @@ def optimize(
             "mission's orbit, to self-consistency) or first-day (BETsMA's).",
         ),
     ] = "window",
+    require: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--require",
+            help='A requirement KEY OP VALUE (repeatable), e.g. "p_within_5_years>=0.9", '
+            '"reentry_years<=5", "cut_probability<=0.05", "system_mass_kg<=40": '
+            "the lightest design meeting all when flown (averaged model; a rule's "
+            "probability by a sequential compliance study).",
+        ),
+    ] = None,
     workers: WorkersOption = 1,
     scheduler: SchedulerOption = None,
     dask_local: DaskLocalOption = None,
@@ -264,7 +311,7 @@ def optimize(
 
     mission = read_mission(mission_file, set_)
     executor, close = (None, lambda: None)
-    if time_model != "first-day":
+    if time_model != "first-day" or require:
         executor, close = batch_executor(workers, scheduler, dask_local)
     with design_progress() as (progress, stages):
         try:
@@ -274,6 +321,7 @@ def optimize(
                 grids=grid or [],
                 time_model=time_model,
                 estimate=estimate,
+                require=require or [],
                 workers=workers,
                 executor=executor,
                 progress=progress,
@@ -345,6 +393,8 @@ def optimize(
             "optimization.FIELD=…), and design variables beyond the tape with --grid "
             "FIELD=START:STOP:STEP"
         )
+    if "requirement" in o:
+        print_requirement(o["requirement"])
     for note in design.result.notes:
         warn(note)
     err.print(f"run folder: {design.folder}")
