@@ -403,6 +403,7 @@ def optimize(
     time_model: str = "first-day",
     estimate: str = "window",
     require: Sequence[str] = (),
+    objectives: Sequence[str] = (),
     workers: int = 1,
     executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
@@ -439,9 +440,11 @@ def optimize(
     lightest design of the table meeting all of them when flown (the averaged model; a rule's
     probability by a sequential compliance study, on ``workers``/``executor``), in
     ``optimum["requirement"]`` (its ``status`` "met" with the ``design``, or "not met" with the
-    ``closest``); :meth:`DesignRun.chosen_tape` is then that design."""
+    ``closest``); :meth:`DesignRun.chosen_tape` is then that design. ``objectives``: the
+    Pareto front's (:data:`baretether.design.pareto.OBJECTIVES`)."""
     from baretether.design.grids import design_grid
     from baretether.design.optimize import optimize as run_optimize
+    from baretether.design.pareto import objectives_for
     from baretether.design.requirements import parse_requirement
     from baretether.io.runs import start_run_folder, write_design_results
 
@@ -454,6 +457,7 @@ def optimize(
         raise ValueError(problem)
     parsed = [design_grid(g, m) for g in grids]  # refused before a folder is made
     _check_named(time_model=(time_model, TIME_MODELS), estimate=(estimate, ESTIMATES))
+    objectives_for({}, objectives)  # refused before a folder is made
     requirements = [parse_requirement(r) for r in ([require] if isinstance(require, str)
                                                      else require)]  # fmt: skip
     out = None if folder is None else folder() if callable(folder) else Path(folder)
@@ -463,7 +467,10 @@ def optimize(
         combinations = math.prod(len(g.values) for g in parsed)
         if stages is not None and combinations > 1:
             stages(f"{DESIGN_PHASES[0]}: {combinations} combinations")
-        result = run_optimize(m, risk=risk, grids=parsed, progress=progress, estimate=estimate)
+        result = run_optimize(
+            m, risk=risk, grids=parsed, progress=progress, estimate=estimate,
+            objectives=objectives,
+        )  # fmt: skip
         if time_model != "first-day" and result.optimum["status"] == "found":
             from baretether.design.flown import refine_width
 

@@ -110,9 +110,9 @@ def test_pareto_front_is_the_non_dominated_set() -> None:
     rng = np.random.default_rng(7)
     values = np.round(rng.lognormal(size=(300, 3)), 1)  # rounding makes ties
     values[5, 1] = np.nan
-    table = dict(zip(("deorbit_time_days", "cut_probability", "system_mass_ratio"), values.T,
-                     strict=True))  # fmt: skip
-    front = pareto_front(table)
+    columns = ("deorbit_time_days", "cut_probability", "system_mass_ratio")
+    table = dict(zip(columns, values.T, strict=True))
+    front = pareto_front(table, columns)  # columns to minimize
     for i in range(300):
         if not np.all(np.isfinite(values[i])):
             assert not front[i]
@@ -259,3 +259,35 @@ def test_a_coatings_work_function_as_a_design_variable() -> None:
     low, high = (t["deorbit_time_days"][t["coating.work_function_eV"] == w][0] for w in (0.6, 2.6))
     assert low < high / 3
     assert t["cut_probability"][rows][0] < t["cut_probability"][~rows][0]
+
+
+def test_the_front_weighs_the_harvested_energy(resistor_grid) -> None:
+    """Issue 39, item 3: with a resistor every design harvests, and the front counts the energy
+    harvested as an objective (more is better) beside the deorbit time, the cut probability
+    and the tether system's mass: its designs are no longer all at the grid's lowest
+    resistance (Π alone prefers the smallest load)."""
+    _, result = resistor_grid
+    o = result.optimum
+    assert o["pareto_objectives"] == [
+        "deorbit_time", "cut_probability", "system_mass", "energy_harvested"
+    ]  # fmt: skip
+    t = result.table
+    on_front = set(t["circuit.resistance_ohm"][t["pareto"]])
+    assert len(on_front) > 1 and max(on_front) > 50.0
+
+
+def test_pareto_front_by_name_and_sense() -> None:
+    """Domination with a maximized objective: of two designs as fast, the one harvesting more
+    is on the front alone; an unknown objective is refused by name."""
+    from baretether.design.pareto import objectives_for, pareto_front
+
+    table = {
+        "deorbit_time_days": np.array([100.0, 100.0, 50.0]),
+        "energy_harvested_kWh": np.array([1.0, 2.0, 0.5]),
+    }
+    front = pareto_front(table, ["deorbit_time", "energy_harvested"])
+    assert front.tolist() == [False, True, True]
+    with pytest.raises(ValueError, match="'speed' unknown"):
+        objectives_for(table, ["speed", "deorbit_time"])
+    with pytest.raises(ValueError, match="two or more"):
+        objectives_for(table, ["deorbit_time"])

@@ -298,6 +298,16 @@ def optimize(
             "probability by a sequential compliance study).",
         ),
     ] = None,
+    objectives: Annotated[
+        str | None,
+        typer.Option(
+            "--objectives",
+            help="The Pareto front's objectives, comma-separated, of deorbit_time, "
+            "cut_probability, system_mass, mass_ratio, energy_harvested (more is better), "
+            "energy_drawn; default deorbit_time,cut_probability,system_mass (and "
+            "energy_harvested when a design harvests).",
+        ),
+    ] = None,
     workers: WorkersOption = 1,
     scheduler: SchedulerOption = None,
     dask_local: DaskLocalOption = None,
@@ -322,6 +332,9 @@ def optimize(
                 time_model=time_model,
                 estimate=estimate,
                 require=require or [],
+                objectives=[x.strip() for x in objectives.split(",") if x.strip()]
+                if objectives
+                else [],
                 workers=workers,
                 executor=executor,
                 progress=progress,
@@ -383,7 +396,11 @@ def optimize(
     for key, value in o.get("design_fields", {}).items():
         table.add_row(key, f"{value:g}")
     pareto = int(design.result.table["pareto"].sum())
-    table.add_row("Pareto front", f"{pareto} of {design.result.table['pareto'].size} designs")
+    table.add_row(
+        "Pareto front",
+        f"{pareto} of {design.result.table['pareto'].size} designs in "
+        + ", ".join(o.get("pareto_objectives", [])),
+    )
     console.print(table)
     if design.result.table["pareto"].size == 1:
         warn(

@@ -46,7 +46,7 @@ import numpy as np
 
 from baretether.config import Mission, with_overrides
 from baretether.design.grids import DesignGrid, design_grid, grid_values
-from baretether.design.pareto import pareto_front
+from baretether.design.pareto import objectives_for, pareto_front
 from baretether.design.profiles import DailyProfiles, DeorbitWindow, daily_profiles
 from baretether.design.table import between_windows, design_table
 from baretether.design.window import (
@@ -90,16 +90,19 @@ def optimize(
     grids: Sequence[str | DesignGrid] = (),
     progress: Callable[[int, int], None] | None = None,
     estimate: str = "window",
+    objectives: Sequence[str] = (),
 ) -> DesignResult:
     """Evaluate Π, N_c, m_c/M_s, t_d, the system mass and the energies on the mission's tape
     grid, for every combination of the ``grids`` over circuit and tether fields
     (:func:`design_grid`); find the optimum (the combination whose Fig. 14 design has the
-    smallest Π) and the Pareto front in (t_d, N_c, m_T/M_s). ``progress`` is called with
-    (finished, total) combinations after each. ``estimate``: one of :data:`ESTIMATES`; with
-    ``"window"`` the profiles are those of the mission's own tape's deorbit window, then of the
-    chosen design's, and the grid is evaluated again when the chosen design's deorbit time
-    moves by 1 % or more between the two (``optimum["window"]``: the chosen design's deorbit time
-    at each sampling, whether it settled, the grid's evaluations).
+    smallest Π) and the Pareto front in the ``objectives``
+    (:data:`baretether.design.pareto.OBJECTIVES`; default the deorbit time, the cut
+    probability and the tether system's mass, and the harvested energy when a design harvests:
+    ``optimum["pareto_objectives"]``). ``progress`` is called with (finished, total)
+    combinations after each. ``estimate``: one of :data:`ESTIMATES`; with ``"window"`` the
+    profiles are those of the mission's own tape's deorbit window, then the grid on the chosen
+    design's window and on those of :data:`WINDOW_FACTORS` (``optimum["window"]``: the chosen
+    design's deorbit time at each sampling, whether it settled, the windows' times).
 
     Raises ValueError when the grid is impossible (:meth:`Mission.optimization_grid_problem`)
     or a design grid is refused.
@@ -112,6 +115,7 @@ def optimize(
     parsed = [g if isinstance(g, DesignGrid) else design_grid(g, m) for g in grids]
     if estimate not in ESTIMATES:
         raise ValueError(f"estimate = {estimate!r}: one of {', '.join(ESTIMATES)}")
+    objectives_for({}, objectives)  # an unknown objective is refused before any work
     ctx = context or MissionContext.build(m, window_days=2.0)
     notes = []
     if m.models.current not in ("oml", "lwt"):
@@ -150,12 +154,14 @@ def optimize(
                 " days): the estimate is less certain than usual"
             )
     table_out = {k: np.concatenate([p.table[k] for p in parts]) for k in parts[0].table}
-    table_out["pareto"] = pareto_front(table_out)
+    front_objectives = objectives_for(table_out, objectives)
+    table_out["pareto"] = pareto_front(table_out, front_objectives)
     result = DesignResult(
         table_out, best.optimum, best.profiles, best.widths_cm, best.lengths_km,
         best.thicknesses_um, notes,
     )  # fmt: skip
     result.optimum["estimate"] = estimate
+    result.optimum["pareto_objectives"] = front_objectives
     if info is not None:
         result.optimum["window"] = info
     if parsed:

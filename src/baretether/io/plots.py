@@ -118,38 +118,66 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
     return paths
 
 
-PARETO_PANELS = (
-    ("deorbit_time_days", 1.0, "deorbit time t_d [days]"),
-    ("cut_probability", 100.0, "cut probability 1 − e^(−N_c) [%]"),
-    ("system_mass_ratio", 100.0, "tether system mass m_T/M_s [%]"),
-)
-"""The Pareto figure's objectives: column, scale, axis label."""
-
-
 def plot_pareto(result, stem: Path) -> list[Path]:
-    """The designs in (t_d, N_c, m_T/M_s), the three 2-D projections: every design, the
-    non-dominated ones marked (the front in all three objectives, so a projection shows some
-    above its own 2-D front) and the Π optimum's design."""
+    """The designs in the front's objectives (``optimum["pareto_objectives"]``), every pair's
+    2-D projection: every design coloured by a design variable (the first design grid's field,
+    else the varied tape dimension with most values) with its colour bar, the non-dominated
+    ones ringed (the front in all objectives, so a projection shows some above its own 2-D
+    front) and the Π optimum's design."""
+    import itertools
+    import math
+
     import numpy as np
 
+    from baretether.design.pareto import DEFAULT_OBJECTIVES, OBJECTIVES
+
     t, opt = result.table, result.optimum
+    names = opt.get("pareto_objectives") or list(DEFAULT_OBJECTIVES)
+    pairs = list(itertools.combinations(names, 2))[:6]
     front = np.asarray(t["pareto"], dtype=bool)
-    fig, axes = _subplots(1, 3, figsize=(13, 4.2))
+    cols = min(3, len(pairs))
+    rows = math.ceil(len(pairs) / cols)
+    fig, axes = _subplots(rows, cols, figsize=(4.4 * cols + 1.2, 4.0 * rows), squeeze=False)
+    colour_key, colour_label = _colour_variable(result)
+    colour = np.asarray(t[colour_key], dtype=float)
     design = opt.get("design", {})
-    for ax, (a, b) in zip(axes, ((0, 1), (0, 2), (1, 2)), strict=True):
-        (kx, sx, lx), (ky, sy, ly) = PARETO_PANELS[a], PARETO_PANELS[b]
-        ax.scatter(sx * t[kx], sy * t[ky], s=6, color="0.7", label="designs")
-        ax.scatter(sx * t[kx][front], sy * t[ky][front], s=14, color="C3", label="Pareto front")
-        if kx in design and ky in design:
-            ax.plot([sx * design[kx]], [sy * design[ky]], "k*", ms=12, label="Π optimum")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(lx)
-        ax.set_ylabel(ly)
+    points = None
+    for ax, (a, b) in zip(axes.ravel(), pairs, strict=False):
+        x, y = OBJECTIVES[a], OBJECTIVES[b]
+        xs, ys = x.scale * np.asarray(t[x.column]), y.scale * np.asarray(t[y.column])
+        points = ax.scatter(xs, ys, s=8, c=colour, cmap="viridis", label="designs")
+        ax.scatter(xs[front], ys[front], s=30, facecolors="none", edgecolors="C3",
+                   linewidths=1.0, label="Pareto front")  # fmt: skip
+        if x.column in design and y.column in design:
+            ax.plot([x.scale * design[x.column]], [y.scale * design[y.column]], "k*", ms=12,
+                    label="Π optimum")  # fmt: skip
+        ax.set_xscale("log" if x.log and np.all(xs[np.isfinite(xs)] > 0) else "linear")
+        ax.set_yscale("log" if y.log and np.all(ys[np.isfinite(ys)] > 0) else "linear")
+        ax.set_xlabel(x.label)
+        ax.set_ylabel(y.label)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8, loc="best")
-    fig.suptitle(f"{int(front.sum())} non-dominated of {front.size} designs")
+    for ax in axes.ravel()[len(pairs) :]:
+        ax.set_visible(False)
+    axes.ravel()[0].legend(fontsize=8, loc="best")
+    if points is not None:
+        fig.colorbar(points, ax=list(axes.ravel()[: len(pairs)]), label=colour_label)
+    fig.suptitle(f"{int(front.sum())} non-dominated of {front.size} designs in "
+                 + ", ".join(names))  # fmt: skip
     return _save(fig, stem)
+
+
+def _colour_variable(result) -> tuple[str, str]:
+    """The column the Pareto figure colours by, and its label: the first design grid's
+    field, else the tape dimension with most distinct values."""
+    import numpy as np
+
+    fields = list(result.optimum.get("design_fields", {}))
+    if fields:
+        return fields[0], fields[0]
+    t = result.table
+    units = {"length_km": "length [km]", "width_cm": "width [cm]", "thickness_um": "thickness [µm]"}
+    key = max(units, key=lambda k: np.unique(t[k]).size)
+    return key, units[key]
 
 
 PLOT_TYPES = (

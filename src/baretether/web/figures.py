@@ -237,17 +237,23 @@ def _design_diagram(t: dict, optimum: dict) -> dict:
 
 
 def _pareto(t: dict, optimum: dict) -> dict:
-    """The designs in (t_d, N_c, m_T/M_s): the three projections, the non-dominated designs
-    marked, the Π optimum's design (io.plots.plot_pareto's figure)."""
-    from baretether.io.plots import PARETO_PANELS
+    """The designs in the front's objectives (the first three pairs of
+    ``optimum["pareto_objectives"]``), the non-dominated designs marked, the Π optimum's design
+    (io.plots.plot_pareto's figure)."""
+    import itertools
+
+    from baretether.design.pareto import DEFAULT_OBJECTIVES, OBJECTIVES
 
     front = t["pareto"] > 0.5 if "pareto" in t else np.zeros(t["Pi"].size, dtype=bool)
     design = optimum.get("design", {})
     data: list[dict] = []
     layout: dict = {"title": {"text": f"{int(front.sum())} non-dominated of {front.size} designs"},
                     "height": 420, "legend": {"orientation": "h"}}  # fmt: skip
-    for k, (a, b) in enumerate(((0, 1), (0, 2), (1, 2)), start=1):
-        (kx, sx, lx), (ky, sy, ly) = PARETO_PANELS[a], PARETO_PANELS[b]
+    names = optimum.get("pareto_objectives") or list(DEFAULT_OBJECTIVES)
+    pairs = list(itertools.combinations(names, 2))[:3]
+    for k, (a, b) in enumerate(pairs, start=1):
+        ox, oy = OBJECTIVES[a], OBJECTIVES[b]
+        (kx, sx, lx), (ky, sy, ly) = ((o.column, o.scale, o.label) for o in (ox, oy))
         axes = {"xaxis": f"x{k}", "yaxis": f"y{k}", "showlegend": k == 1}
         data.append(
             {
@@ -282,9 +288,13 @@ def _pareto(t: dict, optimum: dict) -> dict:
             )
         layout[f"xaxis{k}"] = {
             "title": {"text": lx},
-            "type": "log",
+            "type": "log" if ox.log else "linear",
             "domain": [(k - 1) / 3 + 0.03, k / 3 - 0.03],
             "anchor": f"y{k}",
         }
-        layout[f"yaxis{k}"] = {"title": {"text": ly}, "type": "log", "anchor": f"x{k}"}
+        layout[f"yaxis{k}"] = {
+            "title": {"text": ly},
+            "type": "log" if oy.log else "linear",
+            "anchor": f"x{k}",
+        }
     return {"data": data, "layout": layout}  # fmt: skip
