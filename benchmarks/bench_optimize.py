@@ -1,4 +1,5 @@
-"""The manual's 2-parameter optimization grid (21 lengths × 15 widths), cold and warm; the
+"""The manual's 2-parameter optimization grid (21 lengths × 15 widths), cold and warm (the
+first-day and the window estimates, alternating); a requirement search on it; the
 same grid with a 150 Ω resistor and a 10-value resistance grid (21 × 15 × 10 designs, warm,
 three runs), and its Pareto front; the averaged model's deorbits of a small grid's front
 (time_model = "averaged", 2 workers, after one run has compiled the workers' kernels).
@@ -27,15 +28,26 @@ def main() -> None:
         ctx = MissionContext.build(mission, window_days=2.0)
         result = optimize(mission, ctx)
         print(f"cold (environment grids and tables built): {time.perf_counter() - t0:6.2f} s")
-        t0 = time.perf_counter()
-        result = optimize(mission, ctx)
-        print(f"warm (environment cached, 21 × 15 grid):   {time.perf_counter() - t0:6.2f} s")
+        for estimate in ("first-day", "window", "first-day", "window"):  # alternating
+            t0 = time.perf_counter()
+            result = optimize(mission, ctx, estimate=estimate)
+            print(f"warm (environment cached, 21 × 15 grid), {estimate:9s} estimate: "
+                  f"{time.perf_counter() - t0:6.2f} s")  # fmt: skip
         o = result.optimum
         print(
             f"optimal L/h^(2/3) = {o['optimal_L_over_h23']:.4g} m^(1/3) (manual: 2.06e6); "
             f"3 % design L = {o['length_km']:.3f} km, w = {o['width_cm']:.3f} cm, "
             f"t_d = {o['deorbit_time_days']:.1f} days, m_c/M_s = "
             f"{100 * o['conductive_mass_ratio']:.3f} %"
+        )
+        t0 = time.perf_counter()
+        run = api.optimize(mission, require=["reentry_years<=0.5", "cut_probability<=0.03"])
+        answer = run.optimum["requirement"]
+        print(
+            f"requirements reentry_years<=0.5, cut_probability<=0.03: "
+            f"{time.perf_counter() - t0:6.1f} s, {answer['status']}, "
+            f"{len(answer['flown'])} flown, {answer['screened_by_the_estimate']} passed over"
+            + (f": {answer['design']['overrides']}" if answer["status"] == "met" else "")
         )
         resistor = with_overrides(
             mission, ['circuit.element="resistor"', "circuit.resistance_ohm=150.0"]

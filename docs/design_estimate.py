@@ -62,11 +62,15 @@ def main(n: int) -> None:
                 ratios.append(est / flown)
                 ratios_first.append(est_first / flown)
             name_ = "chosen " if i == 0 else ""
-            print(f"| {name_}{length:.2f} km × {width:.2f} cm | {est:.1f} d | {est_first:.1f} d | "
-                  f"{flown:.1f} d | {est / flown:.3f} | {est_first / flown:.3f} |")
+            print(
+                f"| {name_}{length:.2f} km × {width:.2f} cm | {est:.1f} d | {est_first:.1f} d | "
+                f"{flown:.1f} d | {est / flown:.3f} | {est_first / flown:.3f} |"
+            )
         for tag, r in (("window", np.array(ratios)), ("first day", np.array(ratios_first))):
-            print(f"{tag}: median {np.median(r):.3f}, range {r.min():.3f}–{r.max():.3f}, "
-                  f"within 10 %: {np.mean(np.abs(r - 1) <= 0.1):.0%} of {r.size}")
+            print(
+                f"{tag}: median {np.median(r):.3f}, range {r.min():.3f}–{r.max():.3f}, "
+                f"within 10 %: {np.mean(np.abs(r - 1) <= 0.1):.0%} of {r.size}"
+            )
 
 
 if __name__ == "__main__":
