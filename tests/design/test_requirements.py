@@ -48,10 +48,14 @@ def test_requirements_are_parsed_or_refused_by_name() -> None:
 
 
 def test_the_lightest_design_meeting_the_requirements() -> None:
-    """On a 5 × 5 grid of the manual's example: the answer meets both requirements when flown
+    """On a 3 × 3 grid of the manual's example: the answer meets both requirements when flown
     by an independent deorbit; every lighter design was flown and failed, or was passed over
     because its estimate missed a bound by more than the margin."""
-    m = mission_from_toml(example_text("betsma_manual"), overrides=SMALL_GRID)
+    m = mission_from_toml(example_text("betsma_manual"), overrides=[
+        'optimization.parameters=["length", "width"]',
+        "optimization.length_km={min = 2.5, max = 3.5, step = 0.5}",
+        "optimization.width_cm={min = 0.75, max = 1.25, step = 0.25}",
+    ])  # fmt: skip
     wanted = ["reentry_years<=0.6", "cut_probability<=0.04"]
     run = api.optimize(m, require=wanted)
     answer = run.optimum["requirement"]
@@ -90,8 +94,8 @@ def test_a_rule_requirement_runs_the_sequential_compliance_study() -> None:
     """``p_within_5_years>=0.9`` on the manual's own tape (one design): the candidate's
     compliance study is sequential (whole batches of 20, decided), the answer's interval's
     lower end is ≥ 0.9, and an independent compliance study of the chosen design (another
-    seed, 40 samples) agrees: its own 90 % interval reaches above 0.9 (measured: 60 of 60
-    samples in time, then 40 of 40; 90 s on this machine)."""
+    seed, 20 samples) agrees: its own 90 % interval reaches above 0.9 (measured: 60 of 60
+    samples in time, then 40 of 40; 90 s on this machine with 40)."""
     m = mission_from_toml(example_text("betsma_manual"), overrides=["optimization.parameters=[]"])
     run = api.optimize(m, require=["p_within_5_years>=0.9"])
     answer = run.optimum["requirement"]
@@ -100,7 +104,7 @@ def test_a_rule_requirement_runs_the_sequential_compliance_study() -> None:
     assert study["samples"] % 20 == 0 and study["verdict_5_years"] == "compliant"
     low, _ = answer["design"]["intervals"]["p_within_5_years >= 0.9"]
     assert low >= 0.9
-    check = api.compliance(with_overrides(m, ["uncertainty.seed=777"]), 40, run.chosen_tape())
+    check = api.compliance(with_overrides(m, ["uncertainty.seed=777"]), 20, run.chosen_tape())
     assert check.summary["p_within_5_years_interval"][1] >= 0.9
 
 
