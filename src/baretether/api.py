@@ -443,6 +443,7 @@ def optimize(
     ``closest``); :meth:`DesignRun.chosen_tape` is then that design. ``objectives``: the
     Pareto front's (:data:`baretether.design.pareto.OBJECTIVES`)."""
     from baretether.design.grids import design_grid
+    from baretether.design.optimize import ESTIMATES
     from baretether.design.optimize import optimize as run_optimize
     from baretether.design.pareto import objectives_for
     from baretether.design.requirements import parse_requirement
@@ -499,8 +500,6 @@ def _check_named(**choices: tuple[str, Sequence[str]]) -> None:
             raise ValueError(f"{name} = {value!r}: one of {', '.join(allowed)}")
 
 
-ESTIMATES = ("window", "first-day")
-"""The optimization module's profiles (:data:`baretether.design.optimize.ESTIMATES`)."""
 TIME_MODELS = ("first-day", "averaged", "averaged-all")
 """The optimization's deorbit-time models (:func:`optimize`)."""
 

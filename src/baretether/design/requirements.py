@@ -34,10 +34,9 @@ from typing import Any
 import numpy as np
 
 from baretether.config import Mission, with_overrides
-from baretether.constants import SECONDS_PER_DAY, SECONDS_PER_YEAR
+from baretether.constants import JULIAN_YEAR_DAYS
 from baretether.design.grids import INTEGER_FIELDS
 
-DAYS_PER_YEAR = SECONDS_PER_YEAR / SECONDS_PER_DAY
 KEYS = {
     "reentry_years": "time to re-entry [years]",
     "deorbit_days": "time to the final altitude [days]",
@@ -123,8 +122,8 @@ def estimated_value(req: Requirement, table: dict[str, np.ndarray], row: int) ->
     """The module's estimate of ``req``'s quantity for a row of the design table (module doc;
     re-entry is estimated by the time to the final altitude, a lower bound)."""
     t_days = float(table["deorbit_time_days"][row])
-    if req.key in ("reentry_years",):
-        return t_days / DAYS_PER_YEAR
+    if req.key == "reentry_years":
+        return t_days / JULIAN_YEAR_DAYS
     if req.key == "deorbit_days":
         return t_days
     if req.key == "cut_probability":
@@ -133,7 +132,9 @@ def estimated_value(req: Requirement, table: dict[str, np.ndarray], row: int) ->
         return float(table["tether_system_mass_kg"][row])
     years = req.rule_years
     assert years is not None
-    return math.exp(-float(table["expected_cuts"][row])) if t_days <= years * DAYS_PER_YEAR else 0.0
+    return (
+        math.exp(-float(table["expected_cuts"][row])) if t_days <= years * JULIAN_YEAR_DAYS else 0.0
+    )
 
 
 def design_overrides(table: dict[str, np.ndarray], row: int, fields: Sequence[str]) -> list[str]:
@@ -187,7 +188,7 @@ def search(
         budget = budget_for(design, run)
         reentry = run.reentry_time_days
         values: dict[str, float] = {
-            "reentry_years": (reentry / DAYS_PER_YEAR) if reentry is not None else math.inf,
+            "reentry_years": (reentry / JULIAN_YEAR_DAYS) if reentry is not None else math.inf,
             "deorbit_days": run.deorbit_time_days if run.final_altitude else math.inf,
             "cut_probability": run.cut_probability,
             "system_mass_kg": budget.total,
