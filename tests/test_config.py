@@ -295,15 +295,21 @@ def test_validated_missions_are_frozen(manual_toml: str) -> None:
         with_overrides(mission, ['numerics.integrator="bogus"'])
 
 
-def test_a_tape_heavier_than_its_satellite_is_refused() -> None:
+def test_a_tape_heavier_than_its_satellite_is_refused_where_it_flies() -> None:
     """Issue 31, item 4: a 1 ng satellite "deorbiting" with a 4 kg tape sent the averaged model
-    into a loop of minimum steps; the schema refuses it, naming both masses (the manual's tape:
-    3.71 kg conductive + 0.30 kg PEEK inert)."""
+    into a loop of minimum steps; it is refused, naming both masses (the manual's tape: 3.71 kg
+    conductive + 0.30 kg PEEK inert). Issue 44, item 5: where the tape flies (a tethered run's
+    context), not by the schema: the satellite's natural decay flies no tape."""
     from baretether.errors import MissionError
+    from baretether.mission.context import MissionContext
 
+    light = mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=1e-9"])
+    assert "the tape (4.01 kg: 3.71 kg conductive" in (light.tape_mass_problem() or "")
     with pytest.raises(MissionError, match=r"the tape \(4\.01 kg: 3\.71 kg conductive"):
-        mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=1e-9"])
-    mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=5"])
+        MissionContext.build(light)
+    MissionContext.build(light, natural=True)
+    heavy = mission_from_toml(example_text("betsma_manual"), overrides=["satellite.mass_kg=5"])
+    assert heavy.tape_mass_problem() is None
 
 
 def test_many_unknown_keys_are_refused_unvalidated() -> None:

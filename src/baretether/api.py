@@ -126,7 +126,10 @@ def load_mission(source: Mission | str | Path, overrides: Sequence[str] = ()) ->
         raise MissionError(
             "satellite", [Problem("satellite.drag_history_file", str(exc), s.drag_history_file)]
         ) from None
-    return with_overrides(m, [f"satellite.frontal_area_m2={fit.area_m2!r}"], source="drag fit")
+    overrides = [f"satellite.frontal_area_m2={fit.area_m2!r}"]
+    if s.frontal_area_sigma is None:
+        overrides.append(f"satellite.frontal_area_sigma={fit.area_sigma!r}")
+    return with_overrides(m, overrides, source="drag fit")
 
 
 def _looks_like_toml(text: str) -> bool:
@@ -308,6 +311,7 @@ def deorbit(
         natural_result = None
         if natural and result.status != "interrupted":
             natural_result = run_natural(m, progress=progress and _relabelled(progress))
+        windows = _windows(m, result, natural_result, alone)
         with deferred_interrupts() as late:
             record = deorbit_record(m, result)
             record["run"] = "natural decay" if alone else "deorbit"
@@ -319,11 +323,34 @@ def deorbit(
                 record["collisions"] = collision_ledger(m, result, tethered=False)
             if natural_result is not None:
                 record["natural_decay"] = natural_summary(m, natural_result)
+            record.update(windows[0])
+            if natural_result is not None:
+                record["natural_decay"].update(windows[1])
             if out is not None:
                 write_deorbit_results(out, m, result, figures, record)
                 _log_outcome(out, result.status, result.deorbit_time_days)
         interrupted = result.status == "interrupted" or late.raised
         return DeorbitRun(m, result, DeorbitSummary.from_record(record), out, interrupted)
+
+
+def _windows(
+    m: Mission, result: DeorbitResult, natural_result: DeorbitResult | None, alone: bool
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The 90 % re-entry windows of a run with a fitted drag (``satellite.frontal_area_sigma``:
+    :mod:`baretether.mission.reentry_window`): the run's and its natural decay's ({} if none)."""
+    from baretether.mission.lifetime import reached_end
+    from baretether.mission.reentry_window import reentry_window
+
+    sigma = m.satellite.frontal_area_sigma
+
+    def window(run: DeorbitResult | None, natural: bool) -> dict[str, Any]:
+        if sigma is None or run is None or not reached_end(run.status):
+            return {}
+        if run.reentry_time_days is None:
+            return {}
+        return reentry_window(m, run.reentry_time_days, sigma, natural=natural)
+
+    return window(result, alone), window(natural_result, True)
 
 
 def _relabelled(progress: Progress) -> Progress:

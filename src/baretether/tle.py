@@ -14,6 +14,7 @@ within one run (precession, 50″ a year), which moves the Sun and the inertial 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
@@ -176,7 +177,25 @@ def read_element_history(path: str | Path, catalogue_number: str | None = None) 
     the file, ``catalogue_number`` chooses one. Raises ValueError with one line for: an
     unreadable file, no element set, mixed objects (and no number given), fewer than two
     epochs, epochs out of order, an object already decayed at an epoch."""
-    sats = _sets_of_one_object(path, catalogue_number, omm_only=False)
+    return _history(_sets_of_one_object(path, catalogue_number, omm_only=False), str(path))
+
+
+def tle_history(lines: Sequence[str], source: str = "element sets") -> list[ElementSet]:
+    """The history of the TLE ``lines`` (line pairs of one object, in epoch order), checked as
+    :func:`read_element_history` checks a file; ``source`` names them in errors."""
+    try:
+        sats = _tle_satrecs("\n".join(lines))
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from None
+    if not sats:
+        raise ValueError(f"{source} holds no element set (TLE line pairs)")
+    if len({n.lstrip("0") for n, _ in sats}) > 1:
+        raise ValueError(f"{source} mixes objects: one object's element sets are fitted")
+    return _history(sats, source)
+
+
+def _history(sats: list[tuple[str, Any]], path: str) -> list[ElementSet]:
+    """The element sets of ``sats`` (one object), each SGP4's state at its own epoch."""
     history: list[ElementSet] = []
     for k, (number, sat) in enumerate(sats):
         code, r_km, v_km_s = sat.sgp4(sat.jdsatepoch, sat.jdsatepochF)

@@ -39,6 +39,22 @@ def element_sets(days: list[float], number: int = 28057) -> list[Satrec]:
     return sats
 
 
+def decaying_sets(days: list[float], rate_per_day: float = 6e-5) -> list[Satrec]:
+    """Element sets at ``days`` of a 400 km orbit whose mean motion rises by ``rate_per_day``
+    (relative): a decaying orbit (≈ 270 m/day), as sgp4 itself would write it."""
+    base = Satrec.twoline2rv(LINE1, LINE2, WGS72)
+    n0 = 15.5 * 2.0 * math.pi / 1440.0  # 15.5 rev/day in rad/min
+    sats = []
+    for d in days:
+        sat = Satrec()
+        sat.sgp4init(WGS72, "i", 28057, base.jdsatepoch - 2433281.5 + base.jdsatepochF + d,
+                     0.0, 0.0, 0.0, 0.0005, base.argpo, base.inclo, base.mo,
+                     n0 * (1.0 + rate_per_day * d), base.nodeo)  # fmt: skip
+        sat.classification, sat.intldesg, sat.elnum, sat.revnum = "U", "03049A", 999, 14055
+        sats.append(sat)
+    return sats
+
+
 def tle_text(sats: list[Satrec]) -> str:
     return "\n".join("\n".join(export_tle(s)) for s in sats) + "\n"
 
@@ -108,10 +124,143 @@ def test_fit_recovers_a_known_area_from_a_dromo_history() -> None:
         r, v = elements_to_state(c["semi_major_axis_km"][k] * 1e3, c["eccentricity"][k], *angles)
         when = m.start + timedelta(seconds=float(c["time_s"][k]))
         history.append(ElementSet("99999", when, tuple(r), tuple(v)))
-    fit = fit_drag(m, history)
+    fit = fit_drag(m, history, predict=False)
     assert fit.area_m2 == pytest.approx(4.0, rel=0.02)
     assert len(fit.pair_coefficients_m2_kg) == 3
-    assert "frontal_area_m2 = " in fit.snippet()
+    assert fit.outliers == () and fit.change_epochs == ()
+    import tomllib
+
+    parsed = tomllib.loads(fit.snippet())  # the snippet is pasted into a mission: valid TOML
+    assert parsed["satellite"]["frontal_area_m2"] == pytest.approx(fit.area_m2, rel=1e-3)
+    assert parsed["satellite"]["frontal_area_sigma"] == pytest.approx(fit.area_sigma, rel=1e-2)
+
+
+# ------------------------------------------------------------------------------------------------
+# Synthetic histories in the fit's own convention (issue 44): the averaged model's natural decay
+# of a known C_D A/M, each element set a state whose mean a (the fit's reduction) is the run's
+# mean a at that epoch plus a known noise. They test the fit's statistics, not the physics (the
+# DROMO history above does that).
+
+B_TRUE = 0.02
+"""C_D A/M of the synthetic object [m²/kg] (A = 4.55 m² on 500 kg)."""
+
+
+def _base():
+    return mission_from_toml(example_text("betsma_manual"), overrides=[
+        "models.drag=true", "models.j2=true", "orbit.apogee_altitude_km=420.0",
+        "orbit.eccentricity=0.001", "orbit.final_altitude_km=150"])  # fmt: skip
+
+
+def _set_with_mean_a(number, when, r, v, target_m):
+    """An element set at (r, v) with |v| adjusted so that its mean a is ``target_m``
+    (δa = 2a²v δv/μ, two Newton steps)."""
+    from baretether.constants import MU_EARTH_M3_S2
+    from baretether.studies.drag_fit import mean_semi_major_axis_m
+
+    r, v = np.asarray(r, dtype=float), np.asarray(v, dtype=float)
+    for _ in range(3):
+        a = mean_semi_major_axis_m(ElementSet(number, when, tuple(r), tuple(v)))
+        speed = float(np.linalg.norm(v))
+        v = v * (1.0 + (target_m - a) * MU_EARTH_M3_S2 / (2.0 * a * a * speed) / speed)
+    return ElementSet(number, when, tuple(r), tuple(v))
+
+
+def synthetic_history(days, coefficients, noise_m=0.0, seed=0, bad=None):
+    """Element sets at ``days`` of a natural decay whose C_D A/M is ``coefficients[k]`` from
+    ``days[k]`` to ``days[k + 1]``; mean a plus N(0, noise_m); ``bad``: (index, metres) of a set
+    whose mean a is off by that much."""
+    from baretether.environment.time import elements_to_state
+    from baretether.studies.drag_fit import _natural, arc_mission, mean_semi_major_axis_m
+
+    rng = np.random.default_rng(seed)
+    base = _base()
+    r0, v0 = elements_to_state(base.orbit.semi_major_axis_m, base.orbit.e,
+                               *(math.radians(x) for x in (51.6, 20.0, 30.0, 0.0)))  # fmt: skip
+    state = ElementSet("99999", base.start, tuple(r0), tuple(v0))
+    history = [_set_with_mean_a("99999", state.epoch, r0, v0, mean_semi_major_axis_m(state))]
+    truth = [history[0]]
+    for k in range(len(days) - 1):
+        span = days[k + 1] - days[k]
+        c = _natural(arc_mission(base, truth[-1], span, coefficients[k])).columns
+        names = ("inclination_deg", "raan_deg", "arg_perigee_deg", "true_anomaly_deg")
+        angles = [math.radians(c[n][-1]) for n in names]
+        r, v = elements_to_state(c["semi_major_axis_km"][-1] * 1e3, c["eccentricity"][-1], *angles)
+        when = truth[-1].epoch + timedelta(days=span)
+        exact = _set_with_mean_a("99999", when, r, v, c["semi_major_axis_km"][-1] * 1e3)
+        truth.append(exact)
+        offset = rng.normal(0.0, noise_m) if noise_m else 0.0
+        if bad is not None and bad[0] == k + 1:
+            offset += bad[1]
+        target = mean_semi_major_axis_m(exact) + offset
+        history.append(_set_with_mean_a("99999", when, exact.position_m, exact.velocity_m_s,
+                                        target))  # fmt: skip
+    return base, history
+
+
+def test_fit_recovers_a_known_coefficient_and_its_interval_covers_it() -> None:
+    """Known B = 0.02 m²/kg, 7 sets 20 days apart, noise-free: recovered to 0.5 %, no outlier,
+    no change; the interval is narrow (the arcs agree: s → 0)."""
+    from baretether.studies.drag_fit import fit_drag
+
+    base, history = synthetic_history([0, 20, 40, 60, 80, 100, 120], [B_TRUE] * 6)
+    fit = fit_drag(base, history, predict=False)
+    assert fit.ballistic_coefficient_m2_kg == pytest.approx(B_TRUE, rel=5e-3)
+    assert fit.outliers == () and fit.change_epochs == ()
+    assert fit.arc_sigma < 0.02
+
+
+def test_a_step_change_of_area_is_found_and_the_last_segment_used() -> None:
+    """B doubles at day 100 (a deployed panel): the change is found at the arc that starts
+    there and the prediction uses the new B (within 3 %); one B for all would be ~1.5× off."""
+    from baretether.studies.drag_fit import fit_drag
+
+    days = [0, 20, 40, 60, 80, 100, 120, 140, 160, 180]
+    base, history = synthetic_history(days, [B_TRUE] * 5 + [2 * B_TRUE] * 4, noise_m=30.0, seed=4)
+    fit = fit_drag(base, history, predict=False)
+    assert len(fit.change_epochs) == 1
+    assert fit.change_epochs[0][:10] == history[5].epoch.isoformat()[:10]
+    assert fit.ballistic_coefficient_m2_kg == pytest.approx(2 * B_TRUE, rel=0.03)
+    assert [a.segment for a in fit.arcs] == [0] * 5 + [1] * 4
+
+
+@pytest.mark.parametrize(
+    ("offset_m", "words"),
+    [(3000.0, "a bad element set"), (-700.0, "from the other arcs' law")],
+)
+def test_a_bad_element_set_is_named_and_left_out(offset_m, words) -> None:
+    """Set 4 of 9 has its mean a off: 3 km too high (the orbit seems to rise, then falls below
+    it again) or 700 m too low (the arcs on either side ≈ ±35 % off, both beyond 3 σ of the
+    others' law): named, left out, and B recovered within its 90 % interval and 2 %."""
+    from baretether.studies.drag_fit import fit_drag
+
+    days = [0, 15, 30, 45, 60, 75, 90, 105, 120]
+    base, history = synthetic_history(days, [B_TRUE] * 8, noise_m=30.0, seed=7,
+                                      bad=(4, offset_m))  # fmt: skip
+    fit = fit_drag(base, history, predict=False)
+    assert len(fit.outliers) == 1, fit.outliers
+    assert history[4].epoch.strftime("%Y-%m-%dT%H:%M") in fit.outliers[0]
+    assert words in fit.outliers[0]
+    lo, hi = fit.as_dict()["ballistic_coefficient_interval_m2_kg"]
+    assert lo <= B_TRUE <= hi
+    assert fit.ballistic_coefficient_m2_kg == pytest.approx(B_TRUE, rel=0.02)
+
+
+@pytest.mark.slow
+def test_the_interval_covers_the_true_coefficient_at_its_rate() -> None:
+    """20 synthetic histories (6 sets 10 days apart, mean-a noise 300 m: 3× the fit's assumed
+    σ_a, so the scatter s must be estimated from the arcs): the 90 % interval of B covers
+    the true B in ≥ 15 of 20 (binomial(20, 0.9) gives ≥ 15 with probability 0.99; measured
+    18 of 20)."""
+    from baretether.studies.drag_fit import fit_drag
+
+    covered = 0
+    for seed in range(20):
+        base, history = synthetic_history([0, 10, 20, 30, 40, 50], [B_TRUE] * 5, noise_m=300.0,
+                                          seed=100 + seed)  # fmt: skip
+        fit = fit_drag(base, history, predict=False)
+        lo, hi = fit.as_dict()["ballistic_coefficient_interval_m2_kg"]
+        covered += lo <= B_TRUE <= hi
+    assert covered >= 15
 
 
 def test_fit_drag_command_reports_a_history_without_decay(tmp_path) -> None:
@@ -134,3 +283,26 @@ def test_fit_drag_command_reports_a_history_without_decay(tmp_path) -> None:
     )
     result = CliRunner().invoke(app, ["deorbit", str(mission), "--project", str(tmp_path)])
     assert result.exit_code == 2 and "satellite.drag_history_file" in result.output
+
+
+def test_fit_drag_prints_valid_toml_the_window_and_a_figure(tmp_path) -> None:
+    """Issue 44, item 5: the printed [satellite] snippet parses (tomllib) with the area and its
+    σ; the table names the natural re-entry's window; --plot writes a PNG."""
+    from typer.testing import CliRunner
+
+    from baretether.cli import app
+
+    path = tmp_path / "h.tle"
+    path.write_text(tle_text(decaying_sets([0.0, 60.0, 120.0, 180.0])))
+    figure = tmp_path / "fit.png"
+    result = CliRunner().invoke(app, ["fit-drag", str(path), "--mass-kg", "1450",
+                                 "--plot", str(figure)])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    snippet = result.stdout[result.stdout.index("[satellite]") :]
+    import tomllib
+
+    parsed = tomllib.loads(snippet)["satellite"]
+    assert parsed["mass_kg"] == 1450 and parsed["frontal_area_m2"] > 0
+    assert parsed["frontal_area_sigma"] > 0
+    assert "natural re-entry from the last set" in result.stdout
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -4,7 +4,8 @@ mission, user errors (one line, exit code 2) and the cache-building messages."""
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -88,6 +89,16 @@ def read_mission(path: Path, overrides: list[str] | None) -> Mission:
     except MissionError as exc:
         fail(str(exc))
         raise  # unreachable: fail() exits
+
+
+@contextmanager
+def refused_as_exit() -> Iterator[None]:
+    """A mission refused where its run starts (a check that needs the run, e.g. a tape heavier
+    than its satellite on a tethered run) ends the command as a refused input: exit code 2."""
+    try:
+        yield
+    except MissionError as exc:
+        fail(str(exc))
 
 
 def fail(message: str) -> None:

@@ -27,6 +27,7 @@ from baretether.cli.common import (
     fail,
     output_folder,
     read_mission,
+    refused_as_exit,
     stage_printer,
     warn,
 )
@@ -108,7 +109,7 @@ def deorbit(
         from baretether.io.plots import PLOT_TYPES
 
         figures = PLOT_TYPES
-    with deorbit_progress(mission) as (progress, stages):
+    with deorbit_progress(mission) as (progress, stages), refused_as_exit():
         run = api.deorbit(
             mission,
             progress=progress,

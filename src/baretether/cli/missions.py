@@ -10,11 +10,22 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from baretether.cli.common import MissionArg, SetOption, app, console, err, fail, read_mission
+from baretether.cli.common import (
+    MissionArg,
+    SetOption,
+    app,
+    console,
+    err,
+    fail,
+    read_mission,
+    warn,
+)
+from baretether.cli.tables import window_words
 from baretether.examples import EXAMPLES, example_text
 
 if TYPE_CHECKING:
     from baretether.config import Mission
+    from baretether.studies.drag_fit import DragFit
 
 
 @app.command(short_help="Write a bundled example mission file.")
@@ -56,7 +67,9 @@ def validate(
     if toml:
         sys.stdout.write(mission_to_toml(mission))
         return
-    console.print(f"[bold]{mission_file}[/]: valid")
+    console.print(f"[bold]{escape(str(mission_file))}[/]: valid")
+    if (problem := mission.tape_mass_problem()) is not None:
+        warn(f"{problem}: only its natural decay can be run")
     for section_name in Mission.model_fields:
         console.print(_section_table(mission, section_name))
     console.print(_derived_table(mission))
@@ -144,10 +157,18 @@ def fit_drag_command(
         Path | None,
         typer.Option("--mission", help="A mission whose models (solar indices...) the fit uses."),
     ] = None,
+    plot: Annotated[
+        Path | None,
+        typer.Option(
+            "--plot",
+            help="Also draw the history's mean altitude against the fitted decay (a PNG file).",
+        ),
+    ] = None,
 ) -> None:
-    """Fit the satellite's ballistic coefficient C_D·A/M to its element-set history (the
-    averaged model's natural decay reproducing the later mean semi-major axes) and print a
-    [satellite] snippet."""
+    """Fit the satellite's ballistic coefficient C_D·A/M to its whole element-set history (the
+    averaged model's natural decay reproducing every arc's decay of the mean semi-major axis),
+    name the sets left out, predict the natural re-entry from the last set with its 90 %
+    window, and print a [satellite] snippet."""
     from rich.status import Status
 
     from baretether import api
@@ -157,6 +178,22 @@ def fit_drag_command(
             fit = api.fit_drag(history_file, norad, mission, mass_kg)
     except ValueError as exc:
         fail(str(exc))
+    print_drag_fit(fit)
+    if plot is not None:
+        from baretether.io.plots import plot_drag_fit
+
+        try:
+            plot_drag_fit(fit, plot)
+        except OSError as exc:
+            fail(f"--plot {plot}: {exc.strerror or exc}")
+        err.print(f"figure: {escape(str(plot))}")
+    # plain text, never wrapped: the snippet is pasted into a mission file (valid TOML)
+    sys.stdout.write(fit.snippet())
+
+
+def print_drag_fit(fit: DragFit) -> None:
+    """The fit's table: the coefficient with its 90 % interval, the law, the arcs' scatter, the
+    sets left out, the predicted natural re-entry."""
     d = fit.as_dict()
     table = Table(title=f"drag fit: object {fit.catalogue_number}", title_justify="left",
                   show_edge=False)  # fmt: skip
@@ -165,15 +202,32 @@ def fit_drag_command(
     table.add_row(
         "element sets", f"{fit.epochs} ({d['first_epoch'][:10]} → {d['last_epoch'][:10]})"
     )
-    table.add_row("C_D·A/M, whole history", f"{fit.ballistic_coefficient_m2_kg:.4g} m²/kg")
-    lo, hi = d["pairs_min_max_m2_kg"]
+    lo, hi = d["ballistic_coefficient_interval_m2_kg"]
     table.add_row(
-        "C_D·A/M, consecutive pairs",
-        f"median {d['pairs_median_m2_kg']:.4g}, std {d['pairs_std_m2_kg']:.2g} "
-        f"({lo:.4g}–{hi:.4g}) m²/kg",
+        "C_D·A/M for the prediction",
+        f"{fit.ballistic_coefficient_m2_kg:.4g} m²/kg (90 %: {lo:.4g}–{hi:.4g})",
     )
+    values = fit.pair_coefficients_m2_kg
     table.add_row(
-        f"area at C_D = {fit.drag_coefficient:g}, {fit.mass_kg:g} kg", f"{fit.area_m2:.4g} m²"
+        "C_D·A/M of each arc", f"{min(values):.4g}–{max(values):.4g} m²/kg ({len(values)} arcs)"
     )
+    table.add_row("arc-to-arc scatter s (ln B)", f"{fit.arc_sigma:.3f}")
+    if fit.solar_exponent:
+        table.add_row(
+            "solar response β (d ln B / d ln F̄10.7)",
+            f"{fit.solar_exponent:+.2f} ± {fit.solar_exponent_sigma:.2f}",
+        )
+    for when in fit.change_epochs:
+        table.add_row("change of area from", when[:10])
+    table.add_row(
+        f"area at C_D = {fit.drag_coefficient:g}, {fit.mass_kg:g} kg",
+        f"{fit.area_m2:.4g} m² (σ of ln A {fit.area_sigma:.3f})",
+    )
+    p = fit.predicted_reentry
+    if p.get("reentry_time_days") is not None:
+        table.add_row("natural re-entry from the last set", window_words(p) or p["reentry_date"])
+    elif p:
+        table.add_row("natural re-entry from the last set", "beyond 25 years")
     console.print(table)
-    console.print(escape(fit.snippet()), end="")
+    for note in fit.outliers:
+        warn(f"element set left out: {note}")

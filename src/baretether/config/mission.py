@@ -49,24 +49,28 @@ class Mission(BaseModel):
             raise ValueError("epoch.start is missing (it may be left out with orbit.tle)")
         self._check_electrical()
         self._check_uncertainty_keys()
-        self._check_tape_mass()
         self._check_attitude()
         if source is None:
             self.check_with_elements()
         return self
 
-    def _check_tape_mass(self) -> None:
+    def tape_mass_problem(self) -> str | None:
         """A tape heavier than its satellite is not a deorbit kit (and the dynamics, which move
-        the satellite's mass M_S alone, do not hold for it): refused with both masses."""
+        the satellite's mass M_S alone, do not hold for it): the message naming both masses, or
+        None. Checked where the tape flies (:meth:`baretether.mission.context.MissionContext.
+        build` and ``baretether validate``), not by the schema: the satellite's natural decay
+        flies no tape and is never refused for one (issue 44, item 5)."""
         t = self.tether
         inert = t.inert_mass_kg
         tape = t.conductive_mass_kg + inert + t.insulation_mass_kg
-        if tape >= self.satellite.mass_kg:
-            raise ValueError(
-                f"satellite.mass_kg = {self.satellite.mass_kg:g} kg: the tape ({tape:.3g} kg: "
-                f"{t.conductive_mass_kg:.3g} kg conductive, {inert:.3g} kg inert) is heavier "
-                "than the satellite it should deorbit"
-            )
+        if tape < self.satellite.mass_kg:
+            return None
+        return (
+            f"satellite.mass_kg = {self.satellite.mass_kg:g} kg: the tape ({tape:.3g} kg: "
+            f"{t.conductive_mass_kg:.3g} kg conductive, {inert:.3g} kg inert) is heavier "
+            "than the satellite it should deorbit (a natural decay, deorbit --natural, flies "
+            "no tape)"
+        )
 
     def _check_attitude(self) -> None:
         """The rigid rod librates within an orbit: the averaged models cannot carry it."""

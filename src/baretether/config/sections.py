@@ -30,6 +30,13 @@ class Satellite(Section):
         gt=0,
         le=1e4,
     )
+    frontal_area_sigma: float | None = field(
+        None,
+        doc="σ of ln(frontal_area_m2), lognormal: the drag fit's uncertainty (baretether "
+        "fit-drag prints it); with it a run reports a 90 % re-entry window",
+        ge=0.0,
+        le=2.0,
+    )
     drag_history_file: str | None = field(
         None,
         file="element-set file",

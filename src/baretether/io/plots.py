@@ -6,6 +6,7 @@ pyplot's figure registry (no figure to close, no memory growing over a batch of 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -17,6 +18,7 @@ from baretether.mission.columns import FIGURE_PANELS, LOG_COLUMNS, panels
 from baretether.physics.masses import MASS_BARS
 
 if TYPE_CHECKING:
+    from baretether.studies.drag_fit import DragFit
     from baretether.studies.study import Study
 
 
@@ -164,6 +166,58 @@ def plot_pareto(result, stem: Path) -> list[Path]:
     fig.suptitle(f"{int(front.sum())} non-dominated of {front.size} designs in "
                  + ", ".join(names))  # fmt: skip
     return _save(fig, stem)
+
+
+def plot_drag_fit(fit: DragFit, path: Path) -> Path:
+    """The drag fit (:class:`baretether.studies.drag_fit.DragFit`) on two panels: above, the
+    element sets' mean altitude (kept and left out), each arc's fitted decay and the
+    predicted natural decay from the last set with its 90 % re-entry window; below, each arc's
+    C_D·A/M against the prediction's with its 90 % band. ``path``: a PNG file."""
+    import io
+    from datetime import datetime, timedelta
+
+    import numpy as np
+
+    fig, (top, bottom) = _subplots(2, 1, figsize=(8.0, 7.0), sharex=True)
+    for k, arc in enumerate(fit.arcs):
+        when = [arc.start + timedelta(days=d) for d, _ in arc.model_track]
+        top.plot(when, [h for _, h in arc.model_track], "C0-", lw=1.0,
+                 label="fitted decay of each arc" if k == 0 else None)  # fmt: skip
+        top.plot([arc.start, arc.end], [arc.start_altitude_km, arc.end_altitude_km], "ko", ms=4,
+                 label="element sets (mean altitude)" if k == 0 else None)  # fmt: skip
+    left_out = [datetime.fromisoformat(note.split(": ")[0] + ":00") for note in fit.outliers]
+    for k, moment in enumerate(left_out):
+        top.axvline(moment, color="C3", ls=":", lw=1.0,
+                    label="element set left out" if k == 0 else None)  # fmt: skip
+    p = fit.predicted_reentry
+    last = fit.arcs[-1].end
+    if p.get("track"):
+        track = np.asarray(p["track"], dtype=float)
+        top.plot([last + timedelta(days=float(d)) for d in track[:, 0]], track[:, 1], "C1--",
+                 lw=1.5, label="predicted natural decay")  # fmt: skip
+    if p.get("reentry_date_interval") and all(p["reentry_date_interval"]):
+        low, high = (datetime.fromisoformat(x) for x in p["reentry_date_interval"])
+        top.axvspan(low, high, color="C1", alpha=0.2, label="90 % re-entry window")
+    top.set_ylabel("mean altitude a − R_E [km]")
+    top.grid(True, alpha=0.3)
+    top.legend(fontsize=8, loc="lower left")
+    for k, arc in enumerate(fit.arcs):
+        bottom.plot([arc.start, arc.end], [arc.coefficient_m2_kg] * 2, "C0-", lw=2.0,
+                    label="each arc's C_D·A/M" if k == 0 else None)  # fmt: skip
+    b = fit.ballistic_coefficient_m2_kg
+    band = math.exp(fit.interval_z * fit.sigma_log)
+    end = last + timedelta(days=float(p.get("reentry_time_days") or 30.0))
+    bottom.fill_between([last, end], [b / band] * 2, [b * band] * 2, color="C1", alpha=0.25,
+                        label="prediction's C_D·A/M, 90 %")  # fmt: skip
+    bottom.plot([last, end], [b, b], "C1-", lw=2.0)
+    bottom.set_ylabel("C_D·A/M [m²/kg]")
+    bottom.set_xlabel("date (UTC)")
+    bottom.grid(True, alpha=0.3)
+    bottom.legend(fontsize=8, loc="best")
+    fig.suptitle(f"drag fit of object {fit.catalogue_number}: {fit.epochs} element sets")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=110)
+    return write_bytes_atomic(path, buffer.getvalue())
 
 
 def _colour_variable(result) -> tuple[str, str]:

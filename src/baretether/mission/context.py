@@ -147,6 +147,10 @@ class MissionContext:
         """The context of ``mission``; ``natural``: of the same satellite without its tether
         (the tether carries no current and adds no area: its natural decay)."""
         m = mission
+        if not natural and (problem := m.tape_mass_problem()) is not None:
+            from baretether.errors import MissionError, Problem
+
+            raise MissionError("mission", [Problem("satellite.mass_kg", problem)])
         start = m.start
         t0 = seconds_since_j2000(start)
         tether_area = tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)

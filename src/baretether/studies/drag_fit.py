@@ -1,9 +1,10 @@
-"""The satellite's ballistic coefficient from its own element-set history (issue 26, item 4).
+"""The satellite's ballistic coefficient from its whole element-set history (issues 26 and 44).
 
 The largest unknown of a natural decay is B = C_D A/M. Given an object's element sets (TLEs or
-OMM, :func:`baretether.tle.read_element_history`), B is the value for which the averaged
-model's natural decay (drag and J2 on, the mission's environment: the recorded solar indices,
-NRLMSIS 2.1) started from one element set reproduces the mean semi-major axis of a later one.
+OMM, :func:`baretether.tle.read_element_history`), B is fitted so that the averaged model's
+natural decay (drag and J2 on, the mission's environment: the recorded solar indices,
+NRLMSIS 2.1) reproduces the decay of the mean semi-major axis over *every* arc between
+consecutive element sets at once.
 
 **Mean elements, compared honestly.** SGP4's mean motion is a Brouwer/Kozai mean of SGP4's own
 theory, not the mean of this model; comparing it with our mean a would bias B by the
@@ -11,34 +12,100 @@ difference of the two theories (kilometres in a). So neither end uses it: each e
 propagated by SGP4 to its own epoch (the osculating TEME state, taken as GEI), and that state
 is reduced to this model's mean a by the same average the averaged model starts from (the time
 mean of h and e over one J2-only orbit, :func:`baretether.mission.averaged.mean_vectors_j2`).
-The start of each arc is that same state, so the model and the "observation" share one
-convention and the conversion's own offset cancels.
+Each arc starts from that same state, so model and "observation" share one convention.
 
-**The fit.** For an arc from set i to set j, Δa_model(B) − Δa_observed is monotonic in B (more
-area, more decay); it is solved by Brent's method on log B. The value reported is the fit over
-the whole history (first to last epoch); its spread is that of the fits over consecutive pairs
-(the short arcs carry the element sets' own noise: a TLE's mean a scatters by tens of metres).
-The area is A = B M / C_D with C_D = 2.2 (the model's drag coefficient). An arc over which the
-orbit rises (a manoeuvre) or that no B in [B_MIN, B_MAX] explains raises DragFitError.
+**One arc** (set k to set k+1): B_k is the root of Δa_model(B) = Δa_observed, found by the
+secant method on (ln B, ln decay) (Δa is nearly ∝ B: two or three propagations an arc). Its
+noise is σ(ln B_k) = √2 σ_a / |Δa_observed| with σ_a = :data:`MEAN_A_SIGMA_M` the scatter of
+one element set's mean a (both ends count).
+
+**The whole history**: weighted least squares on y_k = ln B_k,
+
+    y_k = c_s(k) + β x_k + ε_k,   x_k = ⟨ln F̄₁₀.₇⟩_k − ln 150 sfu,
+    var ε_k = σ_noise,k² + s²,
+
+with c_s one level per *segment* of constant area, β the response of the fitted B to solar
+activity (x_k: the 81-day F10.7 NRLMSIS uses, its log averaged over the arc weighted by the
+arc's own decay rate |da/dt|, where the arc's decay happens) and s the arc-to-arc scatter the
+model leaves (found so that the weighted residuals have their expected χ² = n − p, the
+Paule–Mandel estimate; s₀ = :data:`PRIOR_ARC_SIGMA` when there are no degrees of freedom).
+Why β: an empirical thermosphere's error depends on solar activity; on the development set of
+real re-entries (docs/validation.md) every object's B_k is 15–25 % lower over the 2019–2020
+minimum than over 2022–2023, so a constant B fitted on a quiet past under-predicts the decay
+of an active future. β is fitted per object from its own arcs, only where they span enough
+activity (the spread of x ≥ :data:`MIN_SOLAR_SPREAD`, three arcs or more); else β = 0.
+Sets more than one solar cycle (11 years) before the last one are left out: an arc across a
+cycle averages activity that one x cannot stand for, and the thermosphere cools secularly
+(not in NRLMSIS). Of the methods compared on the development set (one recent pair, one B for
+the whole history, β over all arcs, β within a cycle, β within a cycle held to the activity
+its arcs saw), the last had the smallest errors: docs/validation.md.
+
+**Outliers and changes of area.** An element set whose mean a stands above its predecessor's
+while the next one is below it again is a bad set (dropped, named); a rise that stays is a
+manoeuvre (the history before it is dropped, named). After the fit, two adjacent arcs whose
+residuals from the law of the *other* arcs are beyond ±:data:`OUTLIER_Z` σ, of opposite signs,
+name their shared set as an outlier (dropped, refitted), where the other arcs leave three
+degrees of freedom or more. A change of area (attitude,
+tumbling, a deployed panel) is one more level c from some arc on: accepted when it lowers
+−2 ln L (each model with its own s) by more than :data:`CHANGE_CHI2` (χ²₁ at 0.1 %: a change
+must be plain, not one of many tries), with two arcs or more after it; the prediction uses
+the last segment.
+
+**The prediction**: ln B_pred = c_last + β x_pred, x_pred over the natural decay from the last
+element set, held within the arcs' range of x (the law is not extrapolated beyond the activity
+it saw) (iterated twice: the future's activity sets B, B sets how long the future is); its
+variance gᵀ C g + s² (C the parameters' covariance, g = (1, x_pred): a new arc's own scatter
+and the fit's). The area is A = B M / C_D with C_D = 2.2 (the model's drag coefficient).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from datetime import datetime, timedelta
 from itertools import pairwise
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from baretether.config import Mission, mission_from_dict, mission_to_dict
-from baretether.constants import DRAG_COEFFICIENT, MU_EARTH_M3_S2, SECONDS_PER_DAY
+from baretether.constants import (
+    DRAG_COEFFICIENT,
+    EARTH_RADIUS_M,
+    MU_EARTH_M3_S2,
+    SECONDS_PER_DAY,
+)
 from baretether.tle import ElementSet
 
+if TYPE_CHECKING:
+    from baretether.mission.result import DeorbitResult
+
 B_MIN, B_MAX = 1e-5, 1.0
-"""The ballistic coefficients C_D A/M searched [m²/kg] (a dense sphere to a sail)."""
+"""The ballistic coefficients C_D A/M allowed [m²/kg] (a dense sphere to a sail)."""
 ARC_FINAL_ALTITUDE_KM = 100.0
 """The arcs' stop: far below any element set's orbit (an arc ends at the later epoch)."""
+MEAN_A_SIGMA_M = 100.0
+"""σ of one element set's mean a [m] (assumption: TLE-derived mean a scatters by tens to a
+hundred metres; the short arcs of the development set are consistent with it)."""
+PRIOR_ARC_SIGMA = 0.15
+"""s when the arcs leave no degree of freedom: NRLMSIS-class density error, 1σ (physics-notes
+§11; the compliance study's default air_density_sigma)."""
+F107_REFERENCE_SFU = 150.0
+"""x = 0 at this 81-day F10.7 [sfu] (a mid-cycle level; only moves where c is read)."""
+MIN_SOLAR_SPREAD = 0.1
+"""β is fitted only when the arcs' x spread (max − min) is at least this (F̄ varies by 10 %)."""
+OUTLIER_Z = 3.0
+"""|standardised residual| beyond which two adjacent arcs of opposite sign flag their set."""
+MIN_JUDGING_DOF = 3
+"""A set is judged bad only by a law of the other arcs with this many degrees of freedom."""
+CHANGE_CHI2 = 10.83
+"""Δχ² that accepts a change of area (χ² with one degree of freedom at p = 0.001)."""
+SOLAR_CYCLE_DAYS = 11.0 * 365.25
+"""Sets older than one mean solar cycle (11 years) before the last one are not used."""
+INTERVAL_Z = 1.645
+"""The two-sided 90 % normal quantile."""
+PREDICTION_DAYS = 25.0 * 365.25 + 1.0
+"""The natural decay from the last set is followed this long at most (the 25-year rule)."""
 
 
 class DragFitError(ValueError):
@@ -46,18 +113,70 @@ class DragFitError(ValueError):
 
 
 @dataclass(frozen=True)
+class Arc:
+    """One arc between consecutive kept element sets and the B it asks for."""
+
+    start: datetime
+    end: datetime
+    start_altitude_km: float
+    """Mean a − R_E at the start [km]."""
+    end_altitude_km: float
+    observed_decay_m: float
+    """Mean a at the start minus mean a at the end [m] (> 0)."""
+    coefficient_m2_kg: float
+    """B_k: C_D A/M that reproduces this arc's decay [m²/kg]."""
+    log_activity: float
+    """x_k = ⟨ln F̄10.7⟩ − ln 150 sfu over the arc, weighted by |da/dt|."""
+    noise: float
+    """σ(ln B_k) from the element sets' mean-a scatter."""
+    segment: int = 0
+    residual_z: float = 0.0
+    """(ln B_k − fit)/σ_k after the fit."""
+    model_track: tuple[tuple[float, float], ...] = ()
+    """The fitted run's (days from the start, mean altitude [km]), thinned (for the figure)."""
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "start": self.start.isoformat(),
+            "end": self.end.isoformat(),
+            "start_altitude_km": self.start_altitude_km,
+            "end_altitude_km": self.end_altitude_km,
+            "observed_decay_m": self.observed_decay_m,
+            "coefficient_m2_kg": self.coefficient_m2_kg,
+            "mean_f107a_sfu": F107_REFERENCE_SFU * math.exp(self.log_activity),
+            "noise_log": self.noise,
+            "segment": self.segment,
+            "residual_z": self.residual_z,
+        }
+
+
+@dataclass(frozen=True)
 class DragFit:
-    """The fitted ballistic coefficient and what it rests on."""
+    """The fitted ballistic coefficient, what it rests on, and the natural decay it predicts."""
 
     catalogue_number: str
     epochs: int
     first_epoch: str
     last_epoch: str
     ballistic_coefficient_m2_kg: float
-    """C_D A/M over the whole history [m²/kg]."""
-    pair_coefficients_m2_kg: tuple[float, ...]
-    """The fits over consecutive pairs of epochs (their spread is the fit's)."""
+    """C_D A/M for the prediction from the last element set [m²/kg]."""
+    sigma_log: float
+    """σ of ln B for that prediction (fit and arc scatter)."""
+    interval_z: float
+    """The 90 % quantile that goes with sigma_log (Student's t with the fit's dof, or 1.645)."""
+    solar_exponent: float
+    """β: d ln B / d ln F̄10.7 (0 when not fitted)."""
+    solar_exponent_sigma: float
+    arc_sigma: float
+    """s: the arc-to-arc scatter of ln B left by the model."""
+    arcs: tuple[Arc, ...]
+    outliers: tuple[str, ...]
+    """The element sets left out and why."""
+    change_epochs: tuple[str, ...]
+    """Where the area changes (the first arc of each later segment)."""
     mass_kg: float
+    predicted_reentry: dict[str, Any] = field(default_factory=dict)
+    """The natural decay from the last element set: days, date and 90 % interval."""
     drag_coefficient: float = DRAG_COEFFICIENT
 
     @property
@@ -66,35 +185,51 @@ class DragFit:
         return self.ballistic_coefficient_m2_kg * self.mass_kg / self.drag_coefficient
 
     @property
-    def spread_m2_kg(self) -> float:
-        """The standard deviation of the consecutive pairs' fits (0 for one pair)."""
-        values = self.pair_coefficients_m2_kg
-        return float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
+    def pair_coefficients_m2_kg(self) -> tuple[float, ...]:
+        """Each arc's own B_k [m²/kg]."""
+        return tuple(a.coefficient_m2_kg for a in self.arcs)
+
+    @property
+    def area_sigma(self) -> float:
+        """σ of ln A for a 90 % interval at ±1.645 σ (sigma_log widened to the fit's quantile)."""
+        return self.sigma_log * self.interval_z / INTERVAL_Z
 
     def as_dict(self) -> dict[str, Any]:
-        values = np.array(self.pair_coefficients_m2_kg)
         return {
             "catalogue_number": self.catalogue_number,
             "epochs": self.epochs,
             "first_epoch": self.first_epoch,
             "last_epoch": self.last_epoch,
             "ballistic_coefficient_m2_kg": self.ballistic_coefficient_m2_kg,
-            "pairs_median_m2_kg": float(np.median(values)),
-            "pairs_std_m2_kg": self.spread_m2_kg,
-            "pairs_min_max_m2_kg": [float(values.min()), float(values.max())],
+            "ballistic_coefficient_interval_m2_kg": [
+                self.ballistic_coefficient_m2_kg * math.exp(-self.interval_z * self.sigma_log),
+                self.ballistic_coefficient_m2_kg * math.exp(self.interval_z * self.sigma_log),
+            ],
+            "sigma_log": self.sigma_log,
+            "frontal_area_sigma": self.area_sigma,
+            "solar_exponent": self.solar_exponent,
+            "solar_exponent_sigma": self.solar_exponent_sigma,
+            "arc_sigma": self.arc_sigma,
+            "arcs": [a.as_dict() for a in self.arcs],
+            "outliers": list(self.outliers),
+            "change_epochs": list(self.change_epochs),
             "mass_kg": self.mass_kg,
             "drag_coefficient": self.drag_coefficient,
             "area_m2": self.area_m2,
+            "predicted_reentry": self.predicted_reentry,
         }
 
     def snippet(self) -> str:
-        """The ``[satellite]`` block that uses the fit."""
+        """The ``[satellite]`` block that uses the fit (valid TOML: comments on their own
+        lines, short enough not to wrap)."""
         return (
             "[satellite]\n"
+            f"# C_D A/M = {self.ballistic_coefficient_m2_kg:.4g} m²/kg at C_D = "
+            f"{self.drag_coefficient:g},\n"
+            f"# fitted to {self.epochs} element sets of object {self.catalogue_number}\n"
             f"mass_kg = {self.mass_kg:g}\n"
-            f"frontal_area_m2 = {self.area_m2:.4g}   # C_D A/M = "
-            f"{self.ballistic_coefficient_m2_kg:.4g} m²/kg (C_D = {self.drag_coefficient:g}) "
-            f"fitted to {self.epochs} element sets of object {self.catalogue_number}\n"
+            f"frontal_area_m2 = {self.area_m2:.4g}\n"
+            f"frontal_area_sigma = {self.area_sigma:.3g}\n"
         )
 
 
@@ -108,7 +243,7 @@ def mean_semi_major_axis_m(element: ElementSet) -> float:
 
 
 def arc_mission(base: Mission, start: ElementSet, days: float, coefficient: float) -> Mission:
-    """The natural decay over one arc: the base mission's environment, the element set's state
+    """The natural decay from one element set: the base mission's environment, the set's state
     at its epoch, drag and J2 on, the averaged model, area from ``coefficient`` = C_D A/M."""
     area = coefficient * base.satellite.mass_kg / DRAG_COEFFICIENT
     r = [float(x) / 1e3 for x in start.position_m]
@@ -122,62 +257,433 @@ def arc_mission(base: Mission, start: ElementSet, days: float, coefficient: floa
     }
     data["epoch"] = {"start": start.epoch}
     data["satellite"]["frontal_area_m2"] = area
+    data["satellite"].pop("frontal_area_sigma", None)
     data["models"].update(drag=True, j2=True)
     data["numerics"] = {"integrator": "averaged", "max_days": days}
     return mission_from_dict(data, source="drag fit")
 
 
-def arc_decay_m(base: Mission, start: ElementSet, end: ElementSet, coefficient: float) -> float:
-    """The modelled mean a at ``end``'s epoch minus the observed one [m] (> 0: too little decay)."""
+def _natural(mission: Mission) -> DeorbitResult:
     from baretether.mission.deorbit import run_natural
+
+    return run_natural(mission)
+
+
+class _Activity:
+    """ln F̄10.7 (the 81-day mean NRLMSIS gets) per day of the base mission's record."""
+
+    def __init__(self, base: Mission) -> None:
+        from baretether.mission.context import solar_drivers
+
+        drivers = solar_drivers(base)
+        self.first_day = drivers.first_day
+        self.log_f107a = np.log(np.asarray(drivers.msis_f107a, dtype=float))
+
+    def weighted(self, start: datetime, result: DeorbitResult) -> float:
+        """x = ⟨ln F̄⟩ − ln 150 over a run, weighted by its |da/dt| (module doc)."""
+        c = result.columns
+        days = np.asarray(c["time_days"], dtype=float)
+        rate = np.abs(np.asarray(c["da_dt_m_s"], dtype=float))
+        offset = (start.date() - self.first_day).days + start.hour / 24.0
+        grid = np.arange(days[0], max(days[-1], days[0] + 1.0), 0.25)
+        index = np.clip((offset + grid).astype(int), 0, self.log_f107a.size - 1)
+        weight = np.interp(grid, days, rate) if days.size > 1 else np.ones(grid.size)
+        if not np.any(weight > 0.0):
+            weight = np.ones(grid.size)
+        return float(np.average(self.log_f107a[index], weights=weight)) - math.log(
+            F107_REFERENCE_SFU
+        )
+
+
+def _decay_at(base: Mission, start: ElementSet, days: float, b: float) -> tuple[float, Any]:
+    """(mean a at the start minus the modelled mean a after ``days`` [m], the run); a
+    re-entry within the arc counts as an infinite decay."""
     from baretether.mission.lifetime import reached_end
 
-    days = (end.epoch - start.epoch).total_seconds() / SECONDS_PER_DAY
-    result = run_natural(arc_mission(base, start, days, coefficient))
+    result = _natural(arc_mission(base, start, days, b))
     if reached_end(result.status):
-        return -math.inf  # re-entered before the later epoch: far too much decay
-    return float(result.columns["semi_major_axis_km"][-1]) * 1e3 - mean_semi_major_axis_m(end)
+        return math.inf, result
+    return float(result.columns["semi_major_axis_km"][0] - result.columns[
+        "semi_major_axis_km"][-1]) * 1e3, result  # fmt: skip
 
 
-def fit_arc(base: Mission, start: ElementSet, end: ElementSet) -> float:
-    """C_D A/M [m²/kg] that the arc from ``start`` to ``end`` asks for (Brent on log B)."""
-    from scipy.optimize import brentq
-
-    observed = mean_semi_major_axis_m(end) - mean_semi_major_axis_m(start)
+def fit_arc(
+    base: Mission, start: ElementSet, end: ElementSet, a_start: float, a_end: float,
+    guess: float, activity: _Activity,
+) -> Arc:  # fmt: skip
+    """The arc's B_k (secant on ln B against ln decay, module doc) and its activity x_k."""
+    observed = a_start - a_end
     span = f"{start.epoch:%Y-%m-%d} → {end.epoch:%Y-%m-%d}"
-    if observed >= 0.0:
-        raise DragFitError(
-            f"the orbit rose by {observed:.0f} m from {span} (a manoeuvre, or element sets too "
-            "close for drag to show): no drag area explains it"
-        )
-
-    def g(log_b: float) -> float:
-        value = arc_decay_m(base, start, end, math.exp(log_b))
-        return max(value, -1e9)  # a re-entry counts as far too much decay
-
-    lo, hi = math.log(B_MIN), math.log(B_MAX)
-    g_lo, g_hi = g(lo), g(hi)
-    if g_lo < 0.0 or g_hi > 0.0:
+    days = (end.epoch - start.epoch).total_seconds() / SECONDS_PER_DAY
+    # the model's own offset between the state's mean a and its first row cancels: both ends
+    # are this model's means, the start's taken from the run itself
+    target = math.log(observed)
+    lo, hi = math.log(B_MIN), math.log(B_MAX)  # the bracket on ln B
+    x = math.log(min(max(guess, B_MIN), B_MAX))
+    points: list[tuple[float, float]] = []  # (ln B, ln decay) of the runs that did not re-enter
+    result, converged = None, False
+    for _ in range(40):
+        decay, result = _decay_at(base, start, days, math.exp(x))
+        if math.isfinite(decay) and decay > 0.0:
+            y = math.log(decay)
+            points.append((x, y))
+            if abs(y - target) < 1e-3:  # 0.1 % in B: far below the sets' noise
+                converged = True
+                break
+            lo, hi = (x, hi) if y < target else (lo, x)
+        else:  # re-entered within the arc: far too much drag (no decay at all: far too little)
+            lo, hi = (lo, x) if not math.isfinite(decay) else (x, hi)
+        if hi - lo < 1e-7:
+            break
+        if len(points) >= 2:
+            (x0, y0), (x1, y1) = points[-2], points[-1]
+            slope = (y1 - y0) / (x1 - x0) if abs(x1 - x0) > 1e-12 else 1.0
+        else:
+            slope = 1.0  # Δa ∝ B to first order
+        step = (target - points[-1][1]) / max(slope, 0.2) if points else -1.4
+        x_next = (points[-1][0] if points else x) + step
+        if not lo < x_next < hi:
+            x_next = 0.5 * (lo + hi)
+        x = x_next
+    if not converged:
         raise DragFitError(
             f"the fit does not converge over {span}: no C_D A/M in [{B_MIN:g}, {B_MAX:g}] m²/kg "
-            f"reproduces the observed decay of {-observed:.0f} m"
+            f"reproduces the observed decay of {observed:.0f} m"
         )
-    return math.exp(brentq(g, lo, hi, xtol=1e-6, rtol=1e-8, maxiter=60))
+    b = math.exp(points[-1][0])
+    assert result is not None
+    return Arc(
+        start.epoch,
+        end.epoch,
+        a_start / 1e3 - EARTH_RADIUS_M / 1e3,
+        a_end / 1e3 - EARTH_RADIUS_M / 1e3,
+        observed,
+        b,
+        activity.weighted(start.epoch, result),
+        math.sqrt(2.0) * MEAN_A_SIGMA_M / observed,
+        model_track=track_of(result),
+    )
 
 
-def fit_drag(base: Mission, history: list[ElementSet]) -> DragFit:
+def track_of(result: DeorbitResult, points: int = 60) -> tuple[tuple[float, float], ...]:
+    """A run's (days, mean altitude [km]), thinned to about ``points`` rows (for figures)."""
+    c = result.columns
+    days, alt = np.asarray(c["time_days"]), np.asarray(c["mean_altitude_km"])
+    keep = np.unique(np.linspace(0, days.size - 1, min(points, days.size)).astype(int))
+    return tuple((float(days[k]), float(alt[k])) for k in keep)
+
+
+def screened_sets(history: list[ElementSet], mean_a: list[float]) -> tuple[list[int], list[str]]:
+    """The indices of the sets kept and the reasons for those left out (module doc): a set
+    above its predecessor with the next below it again is bad; a rise that stays is a
+    manoeuvre (the history before it is dropped)."""
+    kept: list[int] = []
+    notes: list[str] = []
+    for k in range(len(history)):
+        if not kept:
+            kept.append(k)
+            continue
+        rise = mean_a[k] - mean_a[kept[-1]]
+        if rise < 0.0:
+            kept.append(k)
+            continue
+        when = f"{history[k].epoch:%Y-%m-%dT%H:%M}"
+        later = [mean_a[j] for j in range(k + 1, len(history))]
+        if later and min(later) < mean_a[kept[-1]]:
+            notes.append(
+                f"{when}: mean a {rise:.0f} m above the set before and the next sets below "
+                "it again (a bad element set): left out"
+            )
+            continue
+        notes.append(
+            f"{when}: the orbit rose by {rise:.0f} m and stayed up (a manoeuvre): the "
+            f"{len(kept)} set(s) before it left out"
+        )
+        kept = [k]
+    return kept, notes
+
+
+def recent_sets(history: list[ElementSet], kept: list[int]) -> tuple[list[int], list[str]]:
+    """The kept sets within one solar cycle (:data:`SOLAR_CYCLE_DAYS`) of the last one (at
+    least the last two), and a note on those left out (module doc)."""
+    last = history[kept[-1]].epoch
+    recent = [k for k in kept if (last - history[k].epoch).days <= SOLAR_CYCLE_DAYS]
+    if len(recent) < 2:
+        recent = kept[-2:]
+    old = [k for k in kept if k not in recent]
+    if not old:
+        return kept, []
+    first, final = history[old[0]].epoch, history[old[-1]].epoch
+    return recent, [
+        f"{first:%Y-%m-%dT%H:%M}: {len(old)} set(s) to {final:%Y-%m-%d}, more than a solar "
+        "cycle before the last set, left out (their arcs average over a cycle's activity "
+        "and an older thermosphere)"
+    ]
+
+
+@dataclass
+class _Law:
+    """The weighted least-squares fit of ln B_k (module doc)."""
+
+    params: np.ndarray
+    cov: np.ndarray
+    residual_z: np.ndarray
+    chi2: float
+    arc_sigma: float
+    dof: int
+    fits_beta: bool
+    segments: np.ndarray
+    x_range: tuple[float, float]
+    """The arcs' activity range: the law is not extrapolated beyond it."""
+    m2ll: float
+    """−2 ln L of the arcs under the law (Gaussian in ln B, up to a constant)."""
+
+
+def _solve(arcs: list[Arc], segments: np.ndarray, fits_beta: bool, s: float) -> tuple[Any, ...]:
+    y = np.log([a.coefficient_m2_kg for a in arcs])
+    x = np.array([a.log_activity for a in arcs])
+    n_seg = int(segments.max()) + 1
+    cols = [(segments == j).astype(float) for j in range(n_seg)]
+    if fits_beta:
+        cols.append(x)
+    design = np.column_stack(cols)
+    var = np.array([a.noise for a in arcs]) ** 2 + s * s
+    w = 1.0 / var
+    normal = design.T @ (design * w[:, None])
+    cov = np.linalg.pinv(normal)
+    params = cov @ (design.T @ (w * y))
+    resid = y - design @ params
+    return params, cov, resid, var, design.shape[1]
+
+
+def _fit_law(arcs: list[Arc], segments: np.ndarray, fits_beta: bool) -> _Law:
+    """The law with s by Paule–Mandel: Σ r²/(σ_k² + s²) = n − p (module doc)."""
+    n = len(arcs)
+    p = int(segments.max()) + 1 + int(fits_beta)
+    dof = n - p
+    if dof <= 0:
+        s = PRIOR_ARC_SIGMA
+    else:
+
+        def excess(s: float) -> float:
+            *_, resid, var, _ = _solve(arcs, segments, fits_beta, s)
+            return float(np.sum(resid * resid / var)) - dof
+
+        if excess(0.0) <= 0.0:
+            s = 0.0
+        else:
+            lo, hi = 0.0, 1.0
+            while excess(hi) > 0.0 and hi < 10.0:
+                hi *= 2.0
+            for _ in range(50):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if excess(mid) > 0.0 else (lo, mid)
+            s = hi
+    params, cov, resid, var, _ = _solve(arcs, segments, fits_beta, s)
+    x = [a.log_activity for a in arcs]
+    chi2 = float(np.sum(resid**2 / var))
+    return _Law(params, cov, resid / np.sqrt(var), chi2, s, dof, fits_beta, segments,
+                (min(x), max(x)), chi2 + float(np.sum(np.log(var))))  # fmt: skip
+
+
+def _bad_sets(arcs: list[Arc], law: _Law) -> list[tuple[int, float, float]]:
+    """(k, z before, z after) of each set k (between arcs k−1 and k) whose two arcs stand
+    beyond ±OUTLIER_Z of opposite signs from the law fitted to the *other* arcs (so the bad
+    set's own pull on s does not hide it; module doc)."""
+    found = []
+    for k in range(1, len(arcs)):
+        keep = [j for j in range(len(arcs)) if j not in (k - 1, k)]
+        levels = sorted({int(law.segments[j]) for j in keep})
+        if len(keep) < 2 or not {int(law.segments[k - 1]), int(law.segments[k])} <= set(levels):
+            continue
+        index = {level: n for n, level in enumerate(levels)}
+        sub = [arcs[j] for j in keep]
+        x = [a.log_activity for a in sub]
+        beta = law.fits_beta and len(sub) >= 3 and max(x) - min(x) >= MIN_SOLAR_SPREAD
+        other = _fit_law(sub, np.array([index[int(law.segments[j])] for j in keep]), beta)
+        if other.dof < MIN_JUDGING_DOF:  # too few others to tell a bad set from the law's shape
+            continue
+        z = []
+        for j in (k - 1, k):
+            g = np.zeros(other.params.size)
+            g[index[int(law.segments[j])]] = 1.0
+            if other.fits_beta:
+                g[-1] = arcs[j].log_activity
+            var = float(g @ other.cov @ g) + other.arc_sigma**2 + arcs[j].noise ** 2
+            z.append(
+                (math.log(arcs[j].coefficient_m2_kg) - float(g @ other.params)) / math.sqrt(var)
+            )
+        if z[0] * z[1] < 0.0 and min(abs(z[0]), abs(z[1])) > OUTLIER_Z:
+            found.append((k, z[0], z[1]))
+    return found
+
+
+def _best_law(arcs: list[Arc]) -> tuple[_Law, list[str]]:
+    """The law on one segment, or with one change of area where that lowers −2 ln L (each
+    model with its own s) by more than CHANGE_CHI2; the last segment needs two arcs or more
+    (one arc alone cannot tell a change from its own scatter) (module doc)."""
+    x = np.array([a.log_activity for a in arcs])
+    fits_beta = len(arcs) >= 3 and float(x.max() - x.min()) >= MIN_SOLAR_SPREAD
+    law = _fit_law(arcs, np.zeros(len(arcs), dtype=int), fits_beta)
+    best, best_gain = None, CHANGE_CHI2
+    for j in range(1, len(arcs) - 1):
+        split = _fit_law(arcs, (np.arange(len(arcs)) >= j).astype(int), fits_beta)
+        if split.dof < 1:
+            continue
+        gain = law.m2ll - split.m2ll
+        if gain > best_gain:
+            best, best_gain = split, gain
+    if best is None:
+        return law, []
+    first = int(np.argmax(best.segments))
+    return best, [arcs[first].start.isoformat()]
+
+
+def _prediction(law: _Law, x_pred: float) -> tuple[float, float]:
+    """(ln B, σ of ln B) of a new arc of the last segment at activity x_pred (held within
+    the activity the arcs saw: the law is not extrapolated)."""
+    g = np.zeros(law.params.size)
+    g[int(law.segments.max())] = 1.0
+    if law.fits_beta:
+        g[-1] = min(max(x_pred, law.x_range[0]), law.x_range[1])
+    mean = float(g @ law.params)
+    var = float(g @ law.cov @ g) + law.arc_sigma**2
+    return mean, math.sqrt(max(var, 0.0))
+
+
+def _quantile(dof: int) -> float:
+    """The 90 % two-sided quantile: Student's t with the fit's degrees of freedom (the scatter
+    s is estimated from them), normal when s is the prior."""
+    if dof <= 0:
+        return INTERVAL_Z
+    from scipy.stats import t
+
+    return float(t.ppf(0.95, dof))
+
+
+def _predict(
+    base: Mission, last: ElementSet, law: _Law, x_start: float, activity: _Activity
+) -> tuple[float, float, dict[str, Any]]:
+    """(B, σ ln B, the predicted natural decay from the last set), B iterated on the activity
+    of the decay it predicts (twice: module doc)."""
+    from baretether.mission.lifetime import reached_end
+
+    x = x_start
+    result, b, sigma = None, 0.0, 0.0
+    for _ in range(3):
+        ln_b, sigma = _prediction(law, x)
+        b = min(max(math.exp(ln_b), B_MIN), B_MAX)
+        mission = with_final(arc_mission(base, last, PREDICTION_DAYS, b))
+        result = _natural(mission)
+        x_new = activity.weighted(last.epoch, result)
+        if abs(x_new - x) < 1e-3 or not law.fits_beta:
+            break
+        x = x_new
+    assert result is not None
+    days = result.reentry_time_days if reached_end(result.status) else None
+    return (
+        b,
+        sigma,
+        {
+            "reentry_time_days": days,
+            "reentry_date": None
+            if days is None
+            else (last.epoch + timedelta(days=days)).isoformat(),
+            "mean_f107a_sfu": F107_REFERENCE_SFU * math.exp(x),
+            "track": [list(p) for p in track_of(result, 200)],
+        },
+    )
+
+
+def with_final(mission: Mission) -> Mission:
+    """The mission stopped at its re-entry altitude (the lifetime's end)."""
+    from baretether.config import with_overrides
+
+    reentry = mission.orbit.reentry_km
+    return with_overrides(mission, [f"orbit.final_altitude_km={reentry!r}"], source="drag fit")
+
+
+def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> DragFit:
     """The ballistic coefficient of ``history`` (module doc) in ``base``'s environment; its
-    satellite mass gives the area."""
+    satellite mass gives the area. ``predict``: also the natural decay from the last set, with
+    its 90 % interval (:func:`baretether.mission.reentry_window.reentry_window`)."""
     if len(history) < 2:
         raise DragFitError("a fit needs two element sets or more")
-    pairs = tuple(fit_arc(base, a, b) for a, b in pairwise(history))
-    whole = fit_arc(base, history[0], history[-1]) if len(history) > 2 else pairs[0]
-    return DragFit(
+    mean_a = [mean_semi_major_axis_m(e) for e in history]
+    kept, outliers = screened_sets(history, mean_a)
+    if len(kept) < 2:
+        first, last = history[0], history[-1]
+        raise DragFitError(
+            f"the orbit does not decay from {first.epoch:%Y-%m-%d} to {last.epoch:%Y-%m-%d} "
+            "(a manoeuvre, or element sets too close for drag to show): no drag area explains it"
+        )
+    kept, old = recent_sets(history, kept)
+    outliers.extend(old)
+    activity = _Activity(base)
+    cache: dict[tuple[int, int], Arc] = {}
+
+    def arcs_of(indices: list[int]) -> list[Arc]:
+        out, guess = [], 0.01
+        for i, j in pairwise(indices):
+            if (i, j) not in cache:
+                cache[i, j] = fit_arc(base, history[i], history[j], mean_a[i], mean_a[j],
+                                      guess, activity)  # fmt: skip
+            out.append(cache[i, j])
+            guess = out[-1].coefficient_m2_kg
+        return out
+
+    arcs = arcs_of(kept)
+    law, changes = _best_law(arcs)
+    for _ in range(len(kept)):  # outlier sets: two adjacent arcs pulled apart by one set
+        bad = _bad_sets(arcs, law)
+        if not bad or len(kept) <= 3:
+            break
+        k, z_before, z_after = max(bad, key=lambda b: min(abs(b[1]), abs(b[2])))
+        drop = kept[k]
+        outliers.append(
+            f"{history[drop].epoch:%Y-%m-%dT%H:%M}: the arcs on either side stand "
+            f"{z_before:+.1f} σ and {z_after:+.1f} σ from the other arcs' law (a bad element "
+            "set): left out"
+        )
+        kept = [i for i in kept if i != drop]
+        arcs = arcs_of(kept)
+        law, changes = _best_law(arcs)
+    segs = law.segments
+    arcs = [
+        Arc(**{**a.__dict__, "segment": int(segs[k]), "residual_z": float(law.residual_z[k])})
+        for k, a in enumerate(arcs)
+    ]
+    beta = float(law.params[-1]) if law.fits_beta else 0.0
+    beta_sigma = math.sqrt(float(law.cov[-1, -1])) if law.fits_beta else 0.0
+    z90 = _quantile(law.dof)
+    last = history[kept[-1]]
+    predicted: dict[str, Any] = {}
+    if predict:
+        b, sigma, predicted = _predict(base, last, law, arcs[-1].log_activity, activity)
+    else:
+        ln_b, sigma = _prediction(law, arcs[-1].log_activity)
+        b = math.exp(ln_b)
+    fit = DragFit(
         history[0].catalogue_number,
         len(history),
         history[0].epoch.isoformat(),
-        history[-1].epoch.isoformat(),
-        whole,
-        pairs,
+        last.epoch.isoformat(),
+        b,
+        sigma,
+        z90,
+        beta,
+        beta_sigma,
+        law.arc_sigma,
+        tuple(arcs),
+        tuple(outliers),
+        tuple(changes),
         float(base.satellite.mass_kg),
+        predicted,
     )
+    if predict and predicted.get("reentry_time_days") is not None:
+        from baretether.mission.reentry_window import reentry_window
+
+        mission = with_final(arc_mission(base, last, PREDICTION_DAYS, b))
+        window = reentry_window(mission, predicted["reentry_time_days"], fit.area_sigma)
+        predicted.update(window)
+    return fit
