@@ -151,50 +151,12 @@ def _base():
         "orbit.eccentricity=0.001", "orbit.final_altitude_km=150"])  # fmt: skip
 
 
-def _set_with_mean_a(number, when, r, v, target_m):
-    """An element set at (r, v) with |v| adjusted so that its mean a is ``target_m``
-    (δa = 2a²v δv/μ, two Newton steps)."""
-    from baretether.constants import MU_EARTH_M3_S2
-    from baretether.studies.drag_fit import mean_semi_major_axis_m
-
-    r, v = np.asarray(r, dtype=float), np.asarray(v, dtype=float)
-    for _ in range(3):
-        a = mean_semi_major_axis_m(ElementSet(number, when, tuple(r), tuple(v)))
-        speed = float(np.linalg.norm(v))
-        v = v * (1.0 + (target_m - a) * MU_EARTH_M3_S2 / (2.0 * a * a * speed) / speed)
-    return ElementSet(number, when, tuple(r), tuple(v))
-
-
 def synthetic_history(days, coefficients, noise_m=0.0, seed=0, bad=None):
-    """Element sets at ``days`` of a natural decay whose C_D A/M is ``coefficients[k]`` from
-    ``days[k]`` to ``days[k + 1]``; mean a plus N(0, noise_m); ``bad``: (index, metres) of a set
-    whose mean a is off by that much."""
-    from baretether.environment.time import elements_to_state
-    from baretether.studies.drag_fit import _natural, arc_mission, mean_semi_major_axis_m
+    """(the base mission, its synthetic history: studies.drag_history)."""
+    from baretether.studies.drag_history import synthetic_history as made
 
-    rng = np.random.default_rng(seed)
     base = _base()
-    r0, v0 = elements_to_state(base.orbit.semi_major_axis_m, base.orbit.e,
-                               *(math.radians(x) for x in (51.6, 20.0, 30.0, 0.0)))  # fmt: skip
-    state = ElementSet("99999", base.start, tuple(r0), tuple(v0))
-    history = [_set_with_mean_a("99999", state.epoch, r0, v0, mean_semi_major_axis_m(state))]
-    truth = [history[0]]
-    for k in range(len(days) - 1):
-        span = days[k + 1] - days[k]
-        c = _natural(arc_mission(base, truth[-1], span, coefficients[k])).columns
-        names = ("inclination_deg", "raan_deg", "arg_perigee_deg", "true_anomaly_deg")
-        angles = [math.radians(c[n][-1]) for n in names]
-        r, v = elements_to_state(c["semi_major_axis_km"][-1] * 1e3, c["eccentricity"][-1], *angles)
-        when = truth[-1].epoch + timedelta(days=span)
-        exact = _set_with_mean_a("99999", when, r, v, c["semi_major_axis_km"][-1] * 1e3)
-        truth.append(exact)
-        offset = rng.normal(0.0, noise_m) if noise_m else 0.0
-        if bad is not None and bad[0] == k + 1:
-            offset += bad[1]
-        target = mean_semi_major_axis_m(exact) + offset
-        history.append(_set_with_mean_a("99999", when, exact.position_m, exact.velocity_m_s,
-                                        target))  # fmt: skip
-    return base, history
+    return base, made(base, days, coefficients, noise_m=noise_m, seed=seed, bad=bad)
 
 
 def test_fit_recovers_a_known_coefficient_and_its_interval_covers_it() -> None:

@@ -31,7 +31,7 @@ def test_the_set_reads_with_its_checked_element_sets() -> None:
 def test_predictions_on_real_reentries_do_not_regress() -> None:
     """The whole set, in the manual's example's environment (the shipped solar record, NRLMSIS
     2.1): measured 2026-12-24 mean |error| 7.2 %, 13 of 19 within 10 %, 9 predicted late, the
-    90 % window covering 18 of 19; before issue 44 (one pair of element sets): 9.1 %, 12 of 19,
+    90 % window covering 19 of 19; before issue 44 (one pair of element sets): 9.1 %, 12 of 19,
     13 late. The guard keeps a margin for platform noise, not for a worse method. Every object
     is predicted, the 1 kg cubesats too (no tape flies in a natural decay)."""
     base = mission_from_toml(example_text("betsma_manual"))

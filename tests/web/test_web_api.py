@@ -339,6 +339,8 @@ def test_the_numbers_beside_a_run_are_in_its_summary() -> None:
             value: Any = summary
             for part in key.split("."):
                 value = value[part]
-            words = key == "status" or key.startswith("lifetime.") or key == "reentry_time_days"
+            words = key in ("status", "reentry_time_days", "reentry_date_window") or (
+                key.startswith("lifetime.")
+            )
             allowed = (float, int, str, bool, type(None)) if words else (float, int)
             assert isinstance(value, allowed) and label and scale > 0, (kind, key)

@@ -20,7 +20,6 @@ from baretether.cli.common import (
     read_mission,
     warn,
 )
-from baretether.cli.tables import window_words
 from baretether.examples import EXAMPLES, example_text
 
 if TYPE_CHECKING:
@@ -225,7 +224,8 @@ def print_drag_fit(fit: DragFit) -> None:
     )
     p = fit.predicted_reentry
     if p.get("reentry_time_days") is not None:
-        table.add_row("natural re-entry from the last set", window_words(p) or p["reentry_date"])
+        text = p.get("reentry_date_window") or p["reentry_date"][:10]
+        table.add_row("natural re-entry from the last set", text)
     elif p:
         table.add_row("natural re-entry from the last set", "beyond 25 years")
     console.print(table)

@@ -50,22 +50,9 @@ def time_rows(summary: dict) -> list[tuple[str, str]]:
             rows.append((reentry, f"{days:.1f} days ({days / 365.25:.2f} years)"))
         else:
             rows.append((reentry, f"not within the run's {run_days:.1f} days"))
-    window = window_words(summary)
-    if window:
-        rows.append(("re-entry date (90 % window)", window))
+    if summary.get("reentry_date_window"):
+        rows.append(("re-entry date (90 % window)", summary["reentry_date_window"]))
     return rows
-
-
-def window_words(summary: dict) -> str:
-    """The predicted re-entry date and its 90 % window (a run with a fitted drag), or ""."""
-    interval = summary.get("reentry_time_days_interval")
-    date, dates = summary.get("reentry_date"), summary.get("reentry_date_interval")
-    if not interval or not date or not dates:
-        return ""
-    low, high = interval
-    late = dates[1][:10] if dates[1] else "beyond the run"
-    high_days = f"{high:.0f}" if high is not None else "…"
-    return f"{date[:10]} ({dates[0][:10]} to {late}; {low:.0f}–{high_days} days)"
 
 
 def print_summary(label: str | None, summary: dict) -> None:

@@ -109,4 +109,15 @@ def reentry_window(
         (mission.start + timedelta(days=low)).isoformat(),
         None if high is None else (mission.start + timedelta(days=high)).isoformat(),
     ]
+    out["reentry_date_window"] = window_text(out)
     return out
+
+
+def window_text(window: dict[str, Any]) -> str:
+    """The date and its 90 % window in words, e.g. "2023-10-12 (2023-09-01 to 2023-11-30;
+    160–230 days)"."""
+    low, high = window["reentry_time_days_interval"]
+    first, last = window["reentry_date_interval"]
+    late = last[:10] if last else "beyond the run"
+    high_days = f"{high:.0f}" if high is not None else "…"
+    return f"{window['reentry_date'][:10]} ({first[:10]} to {late}; {low:.0f}–{high_days} days)"

@@ -58,6 +58,8 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         or result.status == "target-altitude",
         "reentry_time_days": result.reentry_time_days,
         "reentry_altitude_km": mission.orbit.reentry_km,
+        # the date and its 90 % window when the drag is fitted (api.deorbit fills it in)
+        "reentry_date_window": None,
         "run_time_days": float(c["time_days"][-1]),
         "expected_cuts": result.expected_cuts,
         "cut_probability": result.cut_probability,

@@ -40,8 +40,10 @@ cycle averages activity that one x cannot stand for, and the thermosphere cools 
 the whole history, β over all arcs, β within a cycle, β within a cycle held to the activity
 its arcs saw), the last had the smallest errors: docs/validation.md.
 
-**Outliers and changes of area.** An element set whose mean a stands above its predecessor's
-while the next one is below it again is a bad set (dropped, named); a rise that stays is a
+**Arcs, outliers and changes of area.** Consecutive sets whose decay is within their noise
+are merged into one arc (each arc decays by ≥ :data:`MIN_ARC_DECAY_M`). An element set whose
+mean a stands above its predecessor's by more than the noise while the next one is below it
+again is a bad set (dropped, named); a rise that stays is a
 manoeuvre (the history before it is dropped, named). After the fit, two adjacent arcs whose
 residuals from the law of the *other* arcs are beyond ±:data:`OUTLIER_Z` σ, of opposite signs,
 name their shared set as an outlier (dropped, refitted), where the other arcs leave three
@@ -96,6 +98,11 @@ MIN_SOLAR_SPREAD = 0.1
 """β is fitted only when the arcs' x spread (max − min) is at least this (F̄ varies by 10 %)."""
 OUTLIER_Z = 3.0
 """|standardised residual| beyond which two adjacent arcs of opposite sign flag their set."""
+RISE_NOISE_M = 3.0 * math.sqrt(2.0) * MEAN_A_SIGMA_M
+"""A rise of the mean a between two sets larger than this (3 σ of their difference) is not
+noise: a bad set or a manoeuvre."""
+MIN_ARC_DECAY_M = 5.0 * math.sqrt(2.0) * MEAN_A_SIGMA_M
+"""An arc's least decay: 5 σ of its two ends' noise (sets closer in decay are merged)."""
 MIN_JUDGING_DOF = 3
 """A set is judged bad only by a law of the other arcs with this many degrees of freedom."""
 CHANGE_CHI2 = 10.83
@@ -317,6 +324,11 @@ def fit_arc(
     days = (end.epoch - start.epoch).total_seconds() / SECONDS_PER_DAY
     # the model's own offset between the state's mean a and its first row cancels: both ends
     # are this model's means, the start's taken from the run itself
+    if observed <= 0.0:
+        raise DragFitError(
+            f"the mean a did not decay from {span} ({-observed:.0f} m up: a manoeuvre, or element "
+            "sets too close for drag to show): no drag area explains it"
+        )
     target = math.log(observed)
     lo, hi = math.log(B_MIN), math.log(B_MAX)  # the bracket on ln B
     x = math.log(min(max(guess, B_MIN), B_MAX))
@@ -384,7 +396,7 @@ def screened_sets(history: list[ElementSet], mean_a: list[float]) -> tuple[list[
             kept.append(k)
             continue
         rise = mean_a[k] - mean_a[kept[-1]]
-        if rise < 0.0:
+        if rise < RISE_NOISE_M:  # a decay, or a rise within the two sets' noise
             kept.append(k)
             continue
         when = f"{history[k].epoch:%Y-%m-%dT%H:%M}"
@@ -401,6 +413,22 @@ def screened_sets(history: list[ElementSet], mean_a: list[float]) -> tuple[list[
         )
         kept = [k]
     return kept, notes
+
+
+def arc_ends(kept: list[int], mean_a: list[float]) -> list[int]:
+    """The sets that end arcs: consecutive kept sets, merged until each arc's decay is at
+    least :data:`MIN_ARC_DECAY_M` (its ln B_k noise ≤ 0.2: a dense history's sets a day apart
+    hold no drag the noise does not drown); the last set always ends the last arc."""
+    ends = [kept[0]]
+    for k in kept[1:]:
+        if mean_a[ends[-1]] - mean_a[k] >= MIN_ARC_DECAY_M:
+            ends.append(k)
+    if ends[-1] != kept[-1]:
+        if len(ends) > 1:
+            ends[-1] = kept[-1]  # the short remainder joins the last arc
+        else:
+            ends.append(kept[-1])
+    return ends
 
 
 def recent_sets(history: list[ElementSet], kept: list[int]) -> tuple[list[int], list[str]]:
@@ -632,21 +660,23 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
             guess = out[-1].coefficient_m2_kg
         return out
 
-    arcs = arcs_of(kept)
+    ends = arc_ends(kept, mean_a)
+    arcs = arcs_of(ends)
     law, changes = _best_law(arcs)
     for _ in range(len(kept)):  # outlier sets: two adjacent arcs pulled apart by one set
         bad = _bad_sets(arcs, law)
-        if not bad or len(kept) <= 3:
+        if not bad or len(ends) <= 3:
             break
         k, z_before, z_after = max(bad, key=lambda b: min(abs(b[1]), abs(b[2])))
-        drop = kept[k]
+        drop = ends[k]
         outliers.append(
             f"{history[drop].epoch:%Y-%m-%dT%H:%M}: the arcs on either side stand "
             f"{z_before:+.1f} σ and {z_after:+.1f} σ from the other arcs' law (a bad element "
             "set): left out"
         )
         kept = [i for i in kept if i != drop]
-        arcs = arcs_of(kept)
+        ends = arc_ends(kept, mean_a)
+        arcs = arcs_of(ends)
         law, changes = _best_law(arcs)
     segs = law.segments
     arcs = [

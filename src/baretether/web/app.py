@@ -58,6 +58,7 @@ RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
         ("status", "status", 1.0),
         ("deorbit_time_days", "time to the final altitude [days]", 1.0),
         ("reentry_time_days", "time to re-entry [days]", 1.0),
+        ("reentry_date_window", "re-entry date (90 % window, fitted drag)", 1.0),
         ("lifetime.meets_5_year_rule", "5-year rule (re-entry)", 1.0),
         ("lifetime.meets_25_year_rule", "25-year rule (re-entry)", 1.0),
         ("cut_probability", "cut probability 1 − e^(−N_c) [%]", 100.0),
