@@ -70,6 +70,8 @@ the runs' own ``progress`` reports cover the rest (issue 30, item 1)."""
 
 COMPILING = "compiling the propagation kernels (once per version, ~1 min)"
 
+WINDOW_STAGE = "the re-entry window: the fitted drag's 5 % and 95 % runs"
+
 DESIGN_PHASES = (
     "evaluating the design grid",
     "the averaged model's deorbits",
@@ -311,6 +313,8 @@ def deorbit(
         natural_result = None
         if natural and result.status != "interrupted":
             natural_result = run_natural(m, progress=progress and _relabelled(progress))
+        if m.satellite.frontal_area_sigma is not None and stages is not None:
+            stages(WINDOW_STAGE)
         windows = _windows(m, result, natural_result, alone)
         with deferred_interrupts() as late:
             record = deorbit_record(m, result)

@@ -210,18 +210,22 @@ def test_a_bad_element_set_is_named_and_left_out(offset_m, words) -> None:
 @pytest.mark.slow
 def test_the_interval_covers_the_true_coefficient_at_its_rate() -> None:
     """20 synthetic histories (6 sets 10 days apart, mean-a noise 300 m: 3× the fit's assumed
-    σ_a, so the scatter s must be estimated from the arcs): the 90 % interval of B covers
-    the true B in ≥ 15 of 20 (binomial(20, 0.9) gives ≥ 15 with probability 0.99; measured
-    18 of 20)."""
+    σ_a, so the scatter s must be estimated from the arcs): the estimates centre on the truth
+    (median within 3 %; measured 0.0199 for 0.02) and the 90 % interval covers the true B in
+    ≥ 15 of 20 (binomial(20, 0.9) gives ≥ 15 with probability 0.99; measured 20 of 20: the
+    interval is a *prediction* interval, a new arc's own scatter s included, so it is wider
+    than a confidence interval of B alone)."""
     from baretether.studies.drag_fit import fit_drag
 
-    covered = 0
+    covered, estimates = 0, []
     for seed in range(20):
         base, history = synthetic_history([0, 10, 20, 30, 40, 50], [B_TRUE] * 5, noise_m=300.0,
                                           seed=100 + seed)  # fmt: skip
         fit = fit_drag(base, history, predict=False)
         lo, hi = fit.as_dict()["ballistic_coefficient_interval_m2_kg"]
         covered += lo <= B_TRUE <= hi
+        estimates.append(fit.ballistic_coefficient_m2_kg)
+    assert float(np.median(estimates)) == pytest.approx(B_TRUE, rel=0.03)
     assert covered >= 15
 
 

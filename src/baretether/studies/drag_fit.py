@@ -74,6 +74,7 @@ from baretether.config import Mission, mission_from_dict, mission_to_dict
 from baretether.constants import (
     DRAG_COEFFICIENT,
     EARTH_RADIUS_M,
+    JULIAN_YEAR_DAYS,
     MU_EARTH_M3_S2,
     SECONDS_PER_DAY,
 )
@@ -107,11 +108,11 @@ MIN_JUDGING_DOF = 3
 """A set is judged bad only by a law of the other arcs with this many degrees of freedom."""
 CHANGE_CHI2 = 10.83
 """Δχ² that accepts a change of area (χ² with one degree of freedom at p = 0.001)."""
-SOLAR_CYCLE_DAYS = 11.0 * 365.25
+SOLAR_CYCLE_DAYS = 11.0 * JULIAN_YEAR_DAYS
 """Sets older than one mean solar cycle (11 years) before the last one are not used."""
 INTERVAL_Z = 1.645
 """The two-sided 90 % normal quantile."""
-PREDICTION_DAYS = 25.0 * 365.25 + 1.0
+PREDICTION_DAYS = 25.0 * JULIAN_YEAR_DAYS + 1.0
 """The natural decay from the last set is followed this long at most (the 25-year rule)."""
 
 
