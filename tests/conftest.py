@@ -29,9 +29,18 @@ def _isolated_cache(tmp_path_factory: pytest.TempPathFactory) -> None:
     """Tests build their own caches (current tables, environment tables, ...) instead of using
     the user's. Under pytest-xdist the workers of one run share one folder (the cache's writes
     are atomic renames, so concurrent builders keep one whole entry), so the tables are built
-    once per run, not once per worker."""
+    once per run, not once per worker. The compiled kernels stay in the user's kernel folder
+    (issue 40, item 4): it is keyed by the sources the kernels depend on
+    (baretether.jit.kernel_sources), so a run reuses kernels compiled from the very code under
+    test and compiles afresh after any edit that could change them."""
     import os
 
+    from baretether.jit import kernel_cache_folder
+
+    if "NUMBA_CACHE_DIR" not in os.environ and os.environ.get("BARETETHER_JIT", "1") != "0":
+        kernels = kernel_cache_folder()  # the user's cache: BARETETHER_CACHE is not set yet
+        kernels.mkdir(parents=True, exist_ok=True)
+        os.environ["NUMBA_CACHE_DIR"] = str(kernels)
     if os.environ.get("PYTEST_XDIST_WORKER"):
         folder = tmp_path_factory.getbasetemp().parent / "shared-cache"
         folder.mkdir(exist_ok=True)

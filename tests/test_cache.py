@@ -140,3 +140,37 @@ def test_a_bad_cache_limit_is_reported(monkeypatch: pytest.MonkeyPatch, messages
         monkeypatch.setenv("BARETETHER_CACHE_LIMIT_MB", text)
         assert limit_bytes() == DEFAULT_LIMIT_MB * 1e6
         assert "BARETETHER_CACHE_LIMIT_MB" in messages[-1] and repr(text) in messages[-1]
+
+
+def test_kernels_keep_their_folder_after_an_edit_outside_them(tmp_path) -> None:
+    """Issue 40, item 4: the compiled kernels' folder is keyed by the sources a kernel can
+    depend on (jit.kernel_sources): an edit of the CLI, the page, the writers, a study or the
+    API keeps it (no recompilation); an edit of a kernel module, of a constant kernels read, or
+    of a module their imports reach moves it. Checked on a copy of the package's sources."""
+    import shutil
+    from pathlib import Path
+
+    import baretether
+    from baretether.jit import kernel_sources, kernel_sources_digest
+
+    root = tmp_path / "baretether"
+    skipped = shutil.ignore_patterns("__pycache__", "*.txt", "*.toml", "*.html")
+    shutil.copytree(Path(baretether.__file__).parent, root, ignore=skipped)
+    names = {p.relative_to(root).as_posix() for p in kernel_sources(root)}
+    assert {"physics/oml.py", "mission/averaged_kernels.py", "constants.py", "jit.py"} <= names
+    assert not any(n.startswith(("cli/", "web/", "io/")) for n in names)
+    before = kernel_sources_digest(root)
+
+    def edited(rel: str) -> str:
+        path = root / rel
+        text = path.read_text()
+        path.write_text(text + "\n# an edit\n")
+        try:
+            return kernel_sources_digest(root)
+        finally:
+            path.write_text(text)
+
+    for rel in ("cli/tables.py", "web/app.py", "io/plots.py", "studies/drag_fit.py", "api.py"):
+        assert edited(rel) == before, rel
+    for rel in ("physics/oml.py", "constants.py", "environment/atmosphere.py", "config/models.py"):
+        assert edited(rel) != before, rel

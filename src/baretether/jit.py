@@ -1,9 +1,11 @@
 """The package's numba policy: every kernel is compiled through :func:`njit` from here.
 
-- **Cache.** ``cache=True`` by default, in a folder keyed by the hash of the package's sources
-  (:func:`kernel_cache_folder`): numba keeps a compiled kernel until *its own* file changes, and
-  a kernel calling jitted functions of other modules is not recompiled when those change, so a
-  stale kernel could run after an edit. The folder lives in the user cache
+- **Cache.** ``cache=True`` by default, in a folder keyed by the hash of the sources the kernels
+  can depend on (:func:`kernel_cache_folder`, :func:`kernel_sources`: the kernel modules and
+  what their module-level imports reach): numba keeps a compiled kernel until *its own* file
+  changes, and a kernel calling jitted functions of other modules is not recompiled when those
+  change, so a stale kernel could run after an edit. An edit outside them (the CLI, the web
+  page, the writers, the studies) keeps the compiled kernels. The folder lives in the user cache
   (``$BARETETHER_CACHE`` or ``~/.cache/baretether``, ``numba/<hash>``); an explicit
   ``NUMBA_CACHE_DIR`` is respected. The folder is chosen when the first kernel is decorated
   (importing this module does nothing); old folders are evicted with the rest of the cache,
@@ -40,6 +42,8 @@ __all__ = [
     "JIT_ENABLED",
     "SAFE_FASTMATH",
     "kernel_cache_folder",
+    "kernel_sources",
+    "kernel_sources_digest",
     "njit",
     "use_kernel_cache_folder",
 ]
@@ -49,30 +53,130 @@ SAFE_FASTMATH: set[str] = {"nsz", "arcp", "contract", "reassoc"}
 reciprocals and signless zeros (results change in the last bits only), but *not* the no-NaN and
 no-infinity assumptions, so a NaN still propagates and ``math.isfinite`` still works (issue 19)."""
 
+INDEX_ENTRIES = 20
+"""Source states remembered in ``sources-index.json`` (most recent last)."""
+
 JIT_ENABLED = os.environ.get("BARETETHER_JIT", "1").strip() not in ("0", "false", "no")
 """False when ``BARETETHER_JIT=0``: kernels run as plain Python."""
 
 
 @cache
 def _sources_digest() -> str:
-    """SHA-256 over the package's Python sources (relative path and contents), 16 hex digits;
-    once per process (the cache's eviction and the CLI ask for the folder again)."""
+    """:func:`kernel_sources_digest` of this package, once per process (the cache's eviction
+    and the CLI ask for the folder again). Parsing every module costs ~0.2 s, so the answer is
+    kept in ``numba/sources-index.json`` of the user cache under the files' (path, mtime, size)
+    list: a process start then stats the files only."""
+    import json
+
     root = Path(__file__).parent
+    stats = sorted(
+        (p.relative_to(root).as_posix(), st.st_mtime_ns, st.st_size)
+        for p in root.rglob("*.py")
+        for st in (p.stat(),)
+    )
+    key = hashlib.sha256(repr(stats).encode()).hexdigest()[:16]
+    index_file = _cache_base() / "numba" / "sources-index.json"
+    try:
+        index = json.loads(index_file.read_text())
+        if isinstance(index, dict) and isinstance(index.get(key), str):
+            return index[key]
+    except (OSError, ValueError):
+        index = {}
+    digest = kernel_sources_digest(root)
+    try:
+        kept = dict(list(index.items())[-(INDEX_ENTRIES - 1) :]) if isinstance(index, dict) else {}
+        kept[key] = digest
+        index_file.parent.mkdir(parents=True, exist_ok=True)
+        temporary = index_file.with_name(f"{index_file.name}.{os.getpid()}.tmp")
+        temporary.write_text(json.dumps(kept))
+        temporary.replace(index_file)  # atomic: a concurrent reader sees the old or the new
+    except OSError:
+        pass  # an unwritable cache: parse again next time
+    return digest
+
+
+def kernel_sources_digest(root: Path) -> str:
+    """SHA-256 over the sources a compiled kernel can depend on (relative path and contents,
+    :func:`kernel_sources`), 16 hex digits: an edit of the CLI, the web page, the writers or
+    the studies leaves the kernels' folder (and the compiled kernels) as they are (issue 40)."""
     digest = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
+    for path in kernel_sources(root):
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
 
-def kernel_cache_folder() -> Path:
-    """Where the compiled kernels of these sources live: ``<user cache>/numba/<sources hash>``
-    (not created here)."""
+def kernel_sources(root: Path) -> list[Path]:
+    """The package's modules (under ``root``, the package folder) a compiled kernel can depend
+    on: every module that imports this one (a kernel module: numba freezes the globals it
+    reads and compiles the jitted functions it calls), and everything their top-level imports
+    reach, transitively, with the packages' ``__init__`` files on the way (a jitted call or a
+    constant can only come from a module imported at module level; imports inside functions
+    and under ``if TYPE_CHECKING`` run no kernel code). Sorted by path."""
+    package = root.name
+    files: dict[str, Path] = {}
+    for path in root.rglob("*.py"):
+        parts = list(path.relative_to(root.parent).with_suffix("").parts)
+        files[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+
+    def known(name: str) -> str:
+        while name and name not in files:
+            name = name.rpartition(".")[0]
+        return name
+
+    top: dict[str, set[str]] = {}
+    stack = [f"{package}.jit"]
+    for name, path in files.items():
+        imported, uses_jit = _imports_of(path, f"{package}.jit")
+        top[name] = {known(i) for i in imported if i.split(".")[0] == package} - {""}
+        if uses_jit:
+            stack.append(name)
+    reached: set[str] = set()
+    while stack:
+        name = stack.pop()
+        if name in reached or name not in files:
+            continue
+        reached.add(name)
+        stack.extend(".".join(name.split(".")[:k]) for k in range(1, name.count(".") + 1))
+        stack.extend(top[name])
+    return sorted(files[name] for name in reached)
+
+
+def _imports_of(path: Path, jit_module: str) -> tuple[set[str], bool]:
+    """(the modules and names a file imports at its top level, whether it imports
+    ``jit_module`` anywhere)."""
+    import ast
+
+    tree = ast.parse(path.read_bytes(), filename=str(path))
+    imported: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.Import):
+            imported |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            imported |= {node.module, *(f"{node.module}.{a.name}" for a in node.names)}
+    uses_jit = False
+    for item in ast.walk(tree):
+        if isinstance(item, ast.ImportFrom):
+            uses_jit = uses_jit or item.module == jit_module
+        elif isinstance(item, ast.Import):
+            uses_jit = uses_jit or any(a.name == jit_module for a in item.names)
+    return imported, uses_jit
+
+
+def _cache_base() -> Path:
+    """The user cache: ``$BARETETHER_CACHE`` or ``$XDG_CACHE_HOME/baretether`` or
+    ``~/.cache/baretether``."""
     base = os.environ.get("BARETETHER_CACHE")
     if not base:
         xdg = os.environ.get("XDG_CACHE_HOME")
         base = str((Path(xdg) if xdg else Path.home() / ".cache") / "baretether")
-    return Path(base) / "numba" / _sources_digest()
+    return Path(base)
+
+
+def kernel_cache_folder() -> Path:
+    """Where the compiled kernels of these sources live: ``<user cache>/numba/<kernel sources
+    hash>`` (not created here)."""
+    return _cache_base() / "numba" / _sources_digest()
 
 
 _cache_folder_chosen = False
