@@ -272,3 +272,25 @@ def test_fit_drag_prints_valid_toml_the_window_and_a_figure(tmp_path) -> None:
     assert parsed["frontal_area_sigma"] > 0
     assert "natural re-entry from the last set" in result.stdout
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_mission_with_a_drag_history_flies_its_window(tmp_path) -> None:
+    """Issue 44, item 2: a mission whose satellite names its element-set history gets the
+    fitted area *and* its σ (satellite.frontal_area_sigma) when loaded, and its natural decay
+    reports the re-entry date inside a 90 % window."""
+    import baretether as bt
+
+    history = tmp_path / "h.tle"
+    history.write_text(tle_text(decaying_sets([0.0, 60.0, 120.0, 180.0])))
+    mission = tmp_path / "m.toml"
+    mission.write_text(example_text("betsma_manual").replace(
+        "mass_kg = 500.0", 'mass_kg = 500.0\ndrag_history_file = "h.tle"'))  # fmt: skip
+    m = bt.load_mission(mission, ["models.drag=true", 'numerics.integrator="averaged"',
+                                  "orbit.apogee_altitude_km=400.0", "orbit.eccentricity=0.0",
+                                  "orbit.final_altitude_km=250.0"])  # fmt: skip
+    assert m.satellite.frontal_area_m2 is not None
+    assert m.satellite.frontal_area_sigma is not None and m.satellite.frontal_area_sigma > 0
+    run = bt.deorbit(m, alone=True)
+    low, high = run.summary["reentry_time_days_interval"]
+    assert low < run.summary.reentry_time_days < high
+    assert run.summary["reentry_date_window"].startswith(run.summary["reentry_date"][:10])
