@@ -78,6 +78,16 @@ from baretether.constants import (
     MU_EARTH_M3_S2,
     SECONDS_PER_DAY,
 )
+from baretether.studies.drag_law import (
+    F107_REFERENCE_SFU,
+    INTERVAL_Z,
+    Arc,
+    Law,
+    bad_sets,
+    best_law,
+    prediction,
+    quantile,
+)
 from baretether.tle import ElementSet
 
 if TYPE_CHECKING:
@@ -90,72 +100,19 @@ ARC_FINAL_ALTITUDE_KM = 100.0
 MEAN_A_SIGMA_M = 100.0
 """σ of one element set's mean a [m] (assumption: TLE-derived mean a scatters by tens to a
 hundred metres; the short arcs of the development set are consistent with it)."""
-PRIOR_ARC_SIGMA = 0.15
-"""s when the arcs leave no degree of freedom: NRLMSIS-class density error, 1σ (physics-notes
-§11; the compliance study's default air_density_sigma)."""
-F107_REFERENCE_SFU = 150.0
-"""x = 0 at this 81-day F10.7 [sfu] (a mid-cycle level; only moves where c is read)."""
-MIN_SOLAR_SPREAD = 0.1
-"""β is fitted only when the arcs' x spread (max − min) is at least this (F̄ varies by 10 %)."""
-OUTLIER_Z = 3.0
-"""|standardised residual| beyond which two adjacent arcs of opposite sign flag their set."""
 RISE_NOISE_M = 3.0 * math.sqrt(2.0) * MEAN_A_SIGMA_M
 """A rise of the mean a between two sets larger than this (3 σ of their difference) is not
 noise: a bad set or a manoeuvre."""
 MIN_ARC_DECAY_M = 5.0 * math.sqrt(2.0) * MEAN_A_SIGMA_M
 """An arc's least decay: 5 σ of its two ends' noise (sets closer in decay are merged)."""
-MIN_JUDGING_DOF = 3
-"""A set is judged bad only by a law of the other arcs with this many degrees of freedom."""
-CHANGE_CHI2 = 10.83
-"""Δχ² that accepts a change of area (χ² with one degree of freedom at p = 0.001)."""
 SOLAR_CYCLE_DAYS = 11.0 * JULIAN_YEAR_DAYS
 """Sets older than one mean solar cycle (11 years) before the last one are not used."""
-INTERVAL_Z = 1.645
-"""The two-sided 90 % normal quantile."""
 PREDICTION_DAYS = 25.0 * JULIAN_YEAR_DAYS + 1.0
 """The natural decay from the last set is followed this long at most (the 25-year rule)."""
 
 
 class DragFitError(ValueError):
     """The element sets do not give a ballistic coefficient (the message says why)."""
-
-
-@dataclass(frozen=True)
-class Arc:
-    """One arc between consecutive kept element sets and the B it asks for."""
-
-    start: datetime
-    end: datetime
-    start_altitude_km: float
-    """Mean a − R_E at the start [km]."""
-    end_altitude_km: float
-    observed_decay_m: float
-    """Mean a at the start minus mean a at the end [m] (> 0)."""
-    coefficient_m2_kg: float
-    """B_k: C_D A/M that reproduces this arc's decay [m²/kg]."""
-    log_activity: float
-    """x_k = ⟨ln F̄10.7⟩ − ln 150 sfu over the arc, weighted by |da/dt|."""
-    noise: float
-    """σ(ln B_k) from the element sets' mean-a scatter."""
-    segment: int = 0
-    residual_z: float = 0.0
-    """(ln B_k − fit)/σ_k after the fit."""
-    model_track: tuple[tuple[float, float], ...] = ()
-    """The fitted run's (days from the start, mean altitude [km]), thinned (for the figure)."""
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "start": self.start.isoformat(),
-            "end": self.end.isoformat(),
-            "start_altitude_km": self.start_altitude_km,
-            "end_altitude_km": self.end_altitude_km,
-            "observed_decay_m": self.observed_decay_m,
-            "coefficient_m2_kg": self.coefficient_m2_kg,
-            "mean_f107a_sfu": F107_REFERENCE_SFU * math.exp(self.log_activity),
-            "noise_log": self.noise,
-            "segment": self.segment,
-            "residual_z": self.residual_z,
-        }
 
 
 @dataclass(frozen=True)
@@ -450,148 +407,8 @@ def recent_sets(history: list[ElementSet], kept: list[int]) -> tuple[list[int], 
     ]
 
 
-@dataclass
-class _Law:
-    """The weighted least-squares fit of ln B_k (module doc)."""
-
-    params: np.ndarray
-    cov: np.ndarray
-    residual_z: np.ndarray
-    chi2: float
-    arc_sigma: float
-    dof: int
-    fits_beta: bool
-    segments: np.ndarray
-    x_range: tuple[float, float]
-    """The arcs' activity range: the law is not extrapolated beyond it."""
-    m2ll: float
-    """−2 ln L of the arcs under the law (Gaussian in ln B, up to a constant)."""
-
-
-def _solve(arcs: list[Arc], segments: np.ndarray, fits_beta: bool, s: float) -> tuple[Any, ...]:
-    y = np.log([a.coefficient_m2_kg for a in arcs])
-    x = np.array([a.log_activity for a in arcs])
-    n_seg = int(segments.max()) + 1
-    cols = [(segments == j).astype(float) for j in range(n_seg)]
-    if fits_beta:
-        cols.append(x)
-    design = np.column_stack(cols)
-    var = np.array([a.noise for a in arcs]) ** 2 + s * s
-    w = 1.0 / var
-    normal = design.T @ (design * w[:, None])
-    cov = np.linalg.pinv(normal)
-    params = cov @ (design.T @ (w * y))
-    resid = y - design @ params
-    return params, cov, resid, var, design.shape[1]
-
-
-def _fit_law(arcs: list[Arc], segments: np.ndarray, fits_beta: bool) -> _Law:
-    """The law with s by Paule–Mandel: Σ r²/(σ_k² + s²) = n − p (module doc)."""
-    n = len(arcs)
-    p = int(segments.max()) + 1 + int(fits_beta)
-    dof = n - p
-    if dof <= 0:
-        s = PRIOR_ARC_SIGMA
-    else:
-
-        def excess(s: float) -> float:
-            *_, resid, var, _ = _solve(arcs, segments, fits_beta, s)
-            return float(np.sum(resid * resid / var)) - dof
-
-        if excess(0.0) <= 0.0:
-            s = 0.0
-        else:
-            lo, hi = 0.0, 1.0
-            while excess(hi) > 0.0 and hi < 10.0:
-                hi *= 2.0
-            for _ in range(50):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (mid, hi) if excess(mid) > 0.0 else (lo, mid)
-            s = hi
-    params, cov, resid, var, _ = _solve(arcs, segments, fits_beta, s)
-    x = [a.log_activity for a in arcs]
-    chi2 = float(np.sum(resid**2 / var))
-    return _Law(params, cov, resid / np.sqrt(var), chi2, s, dof, fits_beta, segments,
-                (min(x), max(x)), chi2 + float(np.sum(np.log(var))))  # fmt: skip
-
-
-def _bad_sets(arcs: list[Arc], law: _Law) -> list[tuple[int, float, float]]:
-    """(k, z before, z after) of each set k (between arcs k−1 and k) whose two arcs stand
-    beyond ±OUTLIER_Z of opposite signs from the law fitted to the *other* arcs (so the bad
-    set's own pull on s does not hide it; module doc)."""
-    found = []
-    for k in range(1, len(arcs)):
-        keep = [j for j in range(len(arcs)) if j not in (k - 1, k)]
-        levels = sorted({int(law.segments[j]) for j in keep})
-        if len(keep) < 2 or not {int(law.segments[k - 1]), int(law.segments[k])} <= set(levels):
-            continue
-        index = {level: n for n, level in enumerate(levels)}
-        sub = [arcs[j] for j in keep]
-        x = [a.log_activity for a in sub]
-        beta = law.fits_beta and len(sub) >= 3 and max(x) - min(x) >= MIN_SOLAR_SPREAD
-        other = _fit_law(sub, np.array([index[int(law.segments[j])] for j in keep]), beta)
-        if other.dof < MIN_JUDGING_DOF:  # too few others to tell a bad set from the law's shape
-            continue
-        z = []
-        for j in (k - 1, k):
-            g = np.zeros(other.params.size)
-            g[index[int(law.segments[j])]] = 1.0
-            if other.fits_beta:
-                g[-1] = arcs[j].log_activity
-            var = float(g @ other.cov @ g) + other.arc_sigma**2 + arcs[j].noise ** 2
-            z.append(
-                (math.log(arcs[j].coefficient_m2_kg) - float(g @ other.params)) / math.sqrt(var)
-            )
-        if z[0] * z[1] < 0.0 and min(abs(z[0]), abs(z[1])) > OUTLIER_Z:
-            found.append((k, z[0], z[1]))
-    return found
-
-
-def _best_law(arcs: list[Arc]) -> tuple[_Law, list[str]]:
-    """The law on one segment, or with one change of area where that lowers −2 ln L (each
-    model with its own s) by more than CHANGE_CHI2; the last segment needs two arcs or more
-    (one arc alone cannot tell a change from its own scatter) (module doc)."""
-    x = np.array([a.log_activity for a in arcs])
-    fits_beta = len(arcs) >= 3 and float(x.max() - x.min()) >= MIN_SOLAR_SPREAD
-    law = _fit_law(arcs, np.zeros(len(arcs), dtype=int), fits_beta)
-    best, best_gain = None, CHANGE_CHI2
-    for j in range(1, len(arcs) - 1):
-        split = _fit_law(arcs, (np.arange(len(arcs)) >= j).astype(int), fits_beta)
-        if split.dof < 1:
-            continue
-        gain = law.m2ll - split.m2ll
-        if gain > best_gain:
-            best, best_gain = split, gain
-    if best is None:
-        return law, []
-    first = int(np.argmax(best.segments))
-    return best, [arcs[first].start.isoformat()]
-
-
-def _prediction(law: _Law, x_pred: float) -> tuple[float, float]:
-    """(ln B, σ of ln B) of a new arc of the last segment at activity x_pred (held within
-    the activity the arcs saw: the law is not extrapolated)."""
-    g = np.zeros(law.params.size)
-    g[int(law.segments.max())] = 1.0
-    if law.fits_beta:
-        g[-1] = min(max(x_pred, law.x_range[0]), law.x_range[1])
-    mean = float(g @ law.params)
-    var = float(g @ law.cov @ g) + law.arc_sigma**2
-    return mean, math.sqrt(max(var, 0.0))
-
-
-def _quantile(dof: int) -> float:
-    """The 90 % two-sided quantile: Student's t with the fit's degrees of freedom (the scatter
-    s is estimated from them), normal when s is the prior."""
-    if dof <= 0:
-        return INTERVAL_Z
-    from scipy.stats import t
-
-    return float(t.ppf(0.95, dof))
-
-
 def _predict(
-    base: Mission, last: ElementSet, law: _Law, x_start: float, activity: _Activity
+    base: Mission, last: ElementSet, law: Law, x_start: float, activity: _Activity
 ) -> tuple[float, float, dict[str, Any]]:
     """(B, σ ln B, the predicted natural decay from the last set), B iterated on the activity
     of the decay it predicts (twice: module doc)."""
@@ -600,7 +417,7 @@ def _predict(
     x = x_start
     result, b, sigma = None, 0.0, 0.0
     for _ in range(3):
-        ln_b, sigma = _prediction(law, x)
+        ln_b, sigma = prediction(law, x)
         b = min(max(math.exp(ln_b), B_MIN), B_MAX)
         mission = with_final(arc_mission(base, last, PREDICTION_DAYS, b))
         result = _natural(mission)
@@ -663,9 +480,9 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
 
     ends = arc_ends(kept, mean_a)
     arcs = arcs_of(ends)
-    law, changes = _best_law(arcs)
+    law, changes = best_law(arcs)
     for _ in range(len(kept)):  # outlier sets: two adjacent arcs pulled apart by one set
-        bad = _bad_sets(arcs, law)
+        bad = bad_sets(arcs, law)
         if not bad or len(ends) <= 3:
             break
         k, z_before, z_after = max(bad, key=lambda b: min(abs(b[1]), abs(b[2])))
@@ -678,7 +495,7 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
         kept = [i for i in kept if i != drop]
         ends = arc_ends(kept, mean_a)
         arcs = arcs_of(ends)
-        law, changes = _best_law(arcs)
+        law, changes = best_law(arcs)
     segs = law.segments
     arcs = [
         Arc(**{**a.__dict__, "segment": int(segs[k]), "residual_z": float(law.residual_z[k])})
@@ -686,13 +503,13 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
     ]
     beta = float(law.params[-1]) if law.fits_beta else 0.0
     beta_sigma = math.sqrt(float(law.cov[-1, -1])) if law.fits_beta else 0.0
-    z90 = _quantile(law.dof)
+    z90 = quantile(law.dof)
     last = history[kept[-1]]
     predicted: dict[str, Any] = {}
     if predict:
         b, sigma, predicted = _predict(base, last, law, arcs[-1].log_activity, activity)
     else:
-        ln_b, sigma = _prediction(law, arcs[-1].log_activity)
+        ln_b, sigma = prediction(law, arcs[-1].log_activity)
         b = math.exp(ln_b)
     fit = DragFit(
         history[0].catalogue_number,
