@@ -173,10 +173,10 @@ class ElementSet:
 
 def read_element_history(path: str | Path, catalogue_number: str | None = None) -> list[ElementSet]:
     """The element sets of one object in ``path``: TLEs (two- or three-line sets) or CelesTrak's
-    OMM as CSV, JSON or XML (read by sgp4.omm), in the file's order. With several objects in
-    the file, ``catalogue_number`` chooses one. Raises ValueError with one line for: an
-    unreadable file, no element set, mixed objects (and no number given), fewer than two
-    epochs, epochs out of order, an object already decayed at an epoch."""
+    OMM as CSV, JSON or XML (read by sgp4.omm), sorted by epoch (a repeated epoch keeps the set
+    listed last). With several objects in the file, ``catalogue_number`` chooses one. Raises
+    ValueError with one line for: an unreadable file, no element set, mixed objects (and no
+    number given), fewer than two epochs, an object already decayed at an epoch."""
     return _history(_sets_of_one_object(path, catalogue_number, omm_only=False), str(path))
 
 
@@ -195,8 +195,10 @@ def tle_history(lines: Sequence[str], source: str = "element sets") -> list[Elem
 
 
 def _history(sats: list[tuple[str, Any]], path: str) -> list[ElementSet]:
-    """The element sets of ``sats`` (one object), each SGP4's state at its own epoch."""
-    history: list[ElementSet] = []
+    """The element sets of ``sats`` (one object), each SGP4's state at its own epoch, sorted by
+    epoch (a catalogue's history may list them in any order); of sets with the same epoch (to
+    the second: a re-issued set) the one listed last is kept."""
+    by_epoch: dict[int, ElementSet] = {}
     for k, (number, sat) in enumerate(sats):
         code, r_km, v_km_s = sat.sgp4(sat.jdsatepoch, sat.jdsatepochF)
         epoch = _jd_datetime(sat.jdsatepoch, sat.jdsatepochF)
@@ -205,14 +207,10 @@ def _history(sats: list[tuple[str, Any]], path: str) -> list[ElementSet]:
                 f"{path}: element set {k + 1} (epoch {epoch:%Y-%m-%d}): SGP4 fails at its own "
                 f"epoch: {SGP4_ERRORS.get(code, code)}"
             )
-        if history and epoch <= history[-1].epoch:
-            raise ValueError(
-                f"{path}: element set {k + 1} (epoch {epoch:%Y-%m-%dT%H:%M}) is not after the "
-                f"one before ({history[-1].epoch:%Y-%m-%dT%H:%M}): epochs must increase"
-            )
         r = tuple(1e3 * x for x in r_km)
         v = tuple(1e3 * x for x in v_km_s)
-        history.append(ElementSet(number, epoch, r, v))
+        by_epoch[round(epoch.timestamp())] = ElementSet(number, epoch, r, v)
+    history = [by_epoch[key] for key in sorted(by_epoch)]
     if len(history) < 2:
         raise ValueError(
             f"{path}: one epoch of object {history[0].catalogue_number}; a fit needs two or more"

@@ -77,7 +77,7 @@ def test_tle_and_omm_histories_read_alike(tmp_path) -> None:
     ("days", "numbers", "words"),
     [
         ([0.0], [28057], "one epoch"),
-        ([0.0, 5.0, 3.0], [28057] * 3, "epochs must increase"),
+        ([0.0, 0.0], [28057] * 2, "one epoch"),
         ([0.0, 5.0], [28057, 40000], "mixes 2 objects"),
     ],
 )
@@ -87,6 +87,16 @@ def test_bad_histories_get_one_line(tmp_path, days, numbers, words) -> None:
     path.write_text(tle_text(sats))
     with pytest.raises(ValueError, match=words):
         read_element_history(path)
+
+
+def test_a_history_is_sorted_and_a_repeated_epoch_kept_once(tmp_path) -> None:
+    """A catalogue's history may list its sets in any order and re-issue one at the same
+    epoch: the history comes sorted, each epoch once (the set listed last)."""
+    path = tmp_path / "h.tle"
+    path.write_text(tle_text(element_sets([0.0, 10.0, 5.0, 10.0])))
+    history = read_element_history(path)
+    days = [(h.epoch - history[0].epoch).total_seconds() / 86400.0 for h in history]
+    assert days == pytest.approx([0.0, 5.0, 10.0], abs=1e-6)
 
 
 def test_a_decayed_object_is_refused(tmp_path) -> None:
