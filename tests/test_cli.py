@@ -430,3 +430,15 @@ def test_show_gives_percentiles_their_quantitys_unit(tmp_path: Path) -> None:
     assert any("percentiles: p5" in x and "162.9" in x and x.endswith("days") for x in lines)
     assert any("cut probability percentiles: p50" in x and "2.961" in x and x.endswith("%")
                for x in lines)  # fmt: skip
+
+
+def test_user_text_is_printed_as_written(tmp_path) -> None:
+    """Issue 42, item 5: rich turned ":100:" in a user's path into an emoji, and a "[...]" in
+    it into markup; the CLI prints user text as written."""
+    from baretether.examples import example_text
+
+    path = tmp_path / "run:100:[bold].toml"
+    path.write_text(example_text("betsma_manual"))
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 0, result.output
+    assert "run:100:[bold].toml" in result.output and "💯" not in result.output

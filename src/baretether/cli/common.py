@@ -27,8 +27,9 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # help texts are plain: "[uncertainty]" is a section, not markup
 )
-console = Console()
-err = Console(stderr=True)
+# emoji off: ":100:" in a path or a grid is the user's text, not an emoji (issue 42, item 5)
+console = Console(emoji=False)
+err = Console(stderr=True, emoji=False)
 
 SetOption = Annotated[
     list[str] | None,

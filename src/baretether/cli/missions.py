@@ -66,7 +66,7 @@ def validate(
     if toml:
         sys.stdout.write(mission_to_toml(mission))
         return
-    console.print(f"[bold]{escape(str(mission_file))}[/]: valid")
+    console.print(f"[bold]{escape(str(mission_file))}[/]: valid", soft_wrap=True)
     if (problem := mission.tape_mass_problem()) is not None:
         warn(f"{problem}: only its natural decay can be run")
     for section_name in Mission.model_fields:
