@@ -442,3 +442,20 @@ def test_user_text_is_printed_as_written(tmp_path) -> None:
     result = runner.invoke(app, ["validate", str(path)])
     assert result.exit_code == 0, result.output
     assert "run:100:[bold].toml" in result.output and "💯" not in result.output
+
+
+def test_validate_gives_the_steps_unit_and_says_default(tmp_path) -> None:
+    """Issue 42, item 5: `validate` printed "step 0.4" with no unit and no "default" (the
+    integrator fills it in): DROMO's step is Δσ in rad, the averaged model's Δt in s."""
+    from baretether.examples import example_text
+
+    path = tmp_path / "m.toml"
+    path.write_text(example_text("betsma_manual"))
+    dromo = runner.invoke(app, ["validate", str(path)])
+    line = next(x for x in dromo.output.splitlines() if x.startswith("step "))
+    assert "0.4" in line and "rad" in line and "default" in line
+    averaged = runner.invoke(
+        app, ["validate", str(path), "--set", 'numerics.integrator="averaged"']
+    )
+    line = next(x for x in averaged.output.splitlines() if x.startswith("step "))
+    assert "432000" in line and " s " in f"{line} " and "default" in line

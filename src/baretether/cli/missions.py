@@ -117,8 +117,28 @@ def _section_table(mission: Mission, name: str) -> Table:
             implied = _IMPLIED.get((name, key))
             value = implied(mission) if implied is not None else "—"
         note = "" if key in section.model_fields_set else "default"
-        table.add_row(key, str(value), str(extra.get("unit", "")), note)
+        if (name, key) in _BY_INTEGRATOR:  # filled in by the integrator: default when equal
+            note = "default" if value == _BY_INTEGRATOR[name, key](mission) else ""
+        unit = _UNITS[name, key](mission) if (name, key) in _UNITS else extra.get("unit", "")
+        table.add_row(key, str(value), str(unit), note)
     return table
+
+
+# Units and defaults that depend on the integrator (numerics.step is Δσ or Δt).
+_UNITS: dict[tuple[str, str], Any] = {
+    ("numerics", "step"): lambda m: "rad (Δσ)" if m.numerics.integrator == "dromo" else "s",
+}
+_BY_INTEGRATOR: dict[tuple[str, str], Any] = {
+    ("numerics", "step"): lambda m: _integrator_defaults(m)[0],
+    ("numerics", "save_every"): lambda m: _integrator_defaults(m)[1],
+}
+
+
+def _integrator_defaults(mission: Mission) -> tuple[float, int]:
+    from baretether.config.numerics import DEFAULT_SAVE_EVERY, DEFAULT_STEP
+
+    integrator = mission.numerics.integrator
+    return DEFAULT_STEP[integrator], DEFAULT_SAVE_EVERY[integrator]
 
 
 def _derived_table(mission: Mission) -> Table:
