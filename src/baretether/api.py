@@ -325,6 +325,10 @@ def deorbit(
                 record.update(expected_cuts=0.0, cut_probability=0.0, survival_probability=1.0)
                 record.update(expected_cuts_to_reentry=0.0, cut_probability_to_reentry=0.0)
                 record["collisions"] = collision_ledger(m, result, tethered=False)
+                # nor does its mass: a 1 kg cubesat's file with a 4 kg tape read "m_c/M_s 337 %"
+                record.update(conductive_mass_ratio=0.0, tether_system_mass_kg=0.0,
+                              tether_system_mass_ratio=0.0)  # fmt: skip
+                record.pop("masses", None)
             if natural_result is not None:
                 record["natural_decay"] = natural_summary(m, natural_result)
             record.update(windows[0])

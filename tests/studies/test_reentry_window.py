@@ -67,6 +67,7 @@ def test_a_cubesat_decays_naturally_and_its_tape_is_refused_only_where_it_flies(
     summary = json.loads((tmp_path / "p" / "run_0001" / "summary.json").read_text())
     low, high = summary["reentry_time_days_interval"]
     assert low < summary["reentry_time_days"] < high
+    assert summary["conductive_mass_ratio"] == 0.0 and "masses" not in summary  # no tape flies
     tethered = runner.invoke(app, ["deorbit", str(path), "--project", project, *sets])
     assert tethered.exit_code == 2
     assert "heavier than the satellite" in tethered.output and "Traceback" not in tethered.output
