@@ -182,9 +182,11 @@ def fit_drag(
     mission: Mission | str | Path | None = None,
     mass_kg: float | None = None,
 ) -> DragFit:
-    """C_D·A/M of an object from its element sets (TLEs or OMM; :mod:`baretether.mission.
-    drag_fit`), in the environment of ``mission`` (default: the manual's example's models);
-    the area is for ``mass_kg`` (default the mission's satellite mass). Fits are kept per
+    """C_D·A/M of an object from its whole element-set history (TLEs or OMM;
+    :mod:`baretether.studies.drag_fit`: the sets left out and why, the fit's σ, the natural
+    re-entry from the last set with its 90 % window in ``predicted_reentry``), in the
+    environment of ``mission`` (default: the manual's example's models); the area is for
+    ``mass_kg`` (default the mission's satellite mass). Fits are kept per
     process (a file read twice is fitted once). Raises ValueError with one line on a bad
     history or a fit that does not converge."""
     base = example() if mission is None else (
