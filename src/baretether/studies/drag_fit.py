@@ -63,14 +63,14 @@ and the fit's). The area is A = B M / C_D with C_D = 2.2 (the model's drag coeff
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import datetime, timedelta
 from itertools import pairwise
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from baretether.config import Mission, mission_from_dict, mission_to_dict
+from baretether.config import Mission, mission_from_dict, mission_to_dict, with_overrides
 from baretether.constants import (
     DRAG_COEFFICIENT,
     EARTH_RADIUS_M,
@@ -78,9 +78,9 @@ from baretether.constants import (
     MU_EARTH_M3_S2,
     SECONDS_PER_DAY,
 )
+from baretether.mission.reentry_window import QUANTILE_Z
 from baretether.studies.drag_law import (
     F107_REFERENCE_SFU,
-    INTERVAL_Z,
     Arc,
     Law,
     bad_sets,
@@ -157,7 +157,7 @@ class DragFit:
     @property
     def area_sigma(self) -> float:
         """σ of ln A for a 90 % interval at ±1.645 σ (sigma_log widened to the fit's quantile)."""
-        return self.sigma_log * self.interval_z / INTERVAL_Z
+        return self.sigma_log * self.interval_z / QUANTILE_Z
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -443,8 +443,6 @@ def _predict(
 
 def with_final(mission: Mission) -> Mission:
     """The mission stopped at its re-entry altitude (the lifetime's end)."""
-    from baretether.config import with_overrides
-
     reentry = mission.orbit.reentry_km
     return with_overrides(mission, [f"orbit.final_altitude_km={reentry!r}"], source="drag fit")
 
@@ -498,7 +496,7 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
         law, changes = best_law(arcs)
     segs = law.segments
     arcs = [
-        Arc(**{**a.__dict__, "segment": int(segs[k]), "residual_z": float(law.residual_z[k])})
+        replace(a, segment=int(segs[k]), residual_z=float(law.residual_z[k]))
         for k, a in enumerate(arcs)
     ]
     beta = float(law.params[-1]) if law.fits_beta else 0.0

@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from baretether.mission.reentry_window import QUANTILE_Z
+
 PRIOR_ARC_SIGMA = 0.15
 """s when the arcs leave no degree of freedom: NRLMSIS-class density error, 1σ (physics-notes
 §11; the compliance study's default air_density_sigma)."""
@@ -33,8 +35,6 @@ MIN_JUDGING_DOF = 3
 """A set is judged bad only by a law of the other arcs with this many degrees of freedom."""
 CHANGE_CHI2 = 10.83
 """Δχ² that accepts a change of area (χ² with one degree of freedom at p = 0.001)."""
-INTERVAL_Z = 1.645
-"""The two-sided 90 % normal quantile."""
 
 
 @dataclass(frozen=True)
@@ -209,7 +209,7 @@ def quantile(dof: int) -> float:
     """The 90 % two-sided quantile: Student's t with the fit's degrees of freedom (the scatter
     s is estimated from them), normal when s is the prior."""
     if dof <= 0:
-        return INTERVAL_Z
+        return QUANTILE_Z
     from scipy.stats import t
 
     return float(t.ppf(0.95, dof))
