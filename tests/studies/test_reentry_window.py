@@ -49,6 +49,22 @@ def test_the_window_brackets_the_run_at_the_stated_quantiles() -> None:
     assert w["reentry_date_interval"][0] < w["reentry_date"] < w["reentry_date_interval"][1]
 
 
+def test_a_stated_air_density_sigma_widens_the_window_in_quadrature() -> None:
+    """σ_A = 0.1 and uncertainty.air_density_sigma = 0.1: the natural decay depends on A ρ
+    alone, so the window's ends are the runs at A e^(∓1.645 √(0.1² + 0.1²))."""
+    from baretether.mission.deorbit import run_natural
+    from baretether.mission.reentry_window import reentry_window
+
+    stated = [*LOW_ORBIT, "uncertainty.air_density_sigma=0.1"]
+    m = mission_from_toml(example_text("betsma_manual"), overrides=stated)
+    w = reentry_window(m, run_natural(m).reentry_time_days, 0.1)
+    area, sigma = m.satellite.area_m2, math.hypot(0.1, 0.1)
+    for value, sign in zip(w["reentry_time_days_interval"], (1.0, -1.0), strict=True):
+        scaled = f"satellite.frontal_area_m2={area * math.exp(sign * 1.645 * sigma)!r}"
+        run = mission_from_toml(example_text("betsma_manual"), overrides=[*LOW_ORBIT, scaled])
+        assert value == pytest.approx(run_natural(run).reentry_time_days, rel=1e-6)
+
+
 def test_a_cubesat_decays_naturally_and_its_tape_is_refused_only_where_it_flies(
     tmp_path,
 ) -> None:

@@ -82,8 +82,9 @@ def reentry_window(
         area = m.satellite.area_m2
         ends = []
         for sign in (1.0, -1.0):  # more drag: the early end
-            factor_a = math.exp(sign * QUANTILE_Z * sigma * area_sigma / sigma)
-            factor_r = math.exp(sign * QUANTILE_Z * sigma * density_sigma / sigma)
+            # the product A ρ at its quantile z σ, shared in proportion to each part's variance
+            factor_a = math.exp(sign * QUANTILE_Z * area_sigma**2 / sigma)
+            factor_r = math.exp(sign * QUANTILE_Z * density_sigma**2 / sigma)
             scale = m.models.air_density_scale * factor_r
             overrides = [
                 f"satellite.frontal_area_m2={area * factor_a!r}",
