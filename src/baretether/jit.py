@@ -20,7 +20,13 @@
   for the call. Counted, every call that passes the current's tables (a named tuple of four
   arrays) increments and decrements each array's counter atomically: ~30 % of a circuit solve,
   and the threads of the design kernel contend for the same counters. A kernel that would
-  allocate fails to compile with this flag, so the promise is checked.
+  allocate fails to compile with this flag, so the promise is checked; the functions it calls
+  are compiled under the same flag, so the whole chain below it must allocate nothing either.
+  Such a kernel returns scalars (or writes into arrays it was lent), never an array. The
+  force path is compiled so (issue 40): DROMO's step and right-hand side, the force model and
+  every look-up under it (field, plasma, air, Sun, current, cut rate), with their scratch lent
+  by the caller (``dromo.StepWork``): passing the environment's ~25 arrays into every call
+  counted them twice per call, half of DROMO's time per step.
 - **Pure Python.** ``BARETETHER_JIT=0`` returns every kernel as the plain Python function: for
   coverage (the kernels' lines are then counted) and for a debugger. Slow: a test-sized mission
   only.

@@ -153,7 +153,7 @@ def test_against_cowell_over_a_day(ctx: MissionContext) -> None:
 
     def cowell(t, s):
         r, v = s[:3], s[3:]
-        a = pt.evaluate(ctx.t0 + t, r, v, p, work, ctx.env, diag)
+        a = np.array(pt.evaluate(ctx.t0 + t, r, v, p, work, ctx.env, diag))
         return np.concatenate([v, -MU_EARTH_M3_S2 * r / np.linalg.norm(r) ** 3 + a])
 
     day = 86400.0

@@ -23,12 +23,18 @@ def _f(y: np.ndarray) -> np.ndarray:
 
 
 def _rk4(y: np.ndarray, h: float) -> np.ndarray:
-    stage = np.empty(y.size)
+    def stage(a: float, k: np.ndarray) -> np.ndarray:
+        out = np.empty(y.size)
+        rk.stage_state(y, a, k, out)  # in place
+        return out
+
     k1 = _f(y)
-    k2 = _f(rk.stage_state(y, 0.5 * h, k1, stage).copy())
-    k3 = _f(rk.stage_state(y, 0.5 * h, k2, stage).copy())
-    k4 = _f(rk.stage_state(y, h, k3, stage).copy())
-    return rk.rk4_solution(y, h, k1, k2, k3, k4, np.empty(y.size))
+    k2 = _f(stage(0.5 * h, k1))
+    k3 = _f(stage(0.5 * h, k2))
+    k4 = _f(stage(h, k3))
+    out = np.empty(y.size)
+    rk.rk4_solution(y, h, k1, k2, k3, k4, out)
+    return out
 
 
 def _dopri5(y: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:

@@ -373,7 +373,7 @@ def _periodic(f: float, n: int) -> tuple[int, int, float]:
     return i, (i + 1) % n, w
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _lookup6(
     tab: np.ndarray,
     t0: int,
@@ -412,7 +412,7 @@ def _lookup6(
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def air_density(atm: AtmosphereKernel, t: float, lat: float, lon: float, alt_m: float) -> float:
     """ρ [kg/m³] from the tables of the module doc at time t [s since J2000], geocentric
     latitude, east longitude [rad] and altitude [m]."""

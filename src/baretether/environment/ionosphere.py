@@ -331,7 +331,7 @@ def _epstein(peak4: float, hm: float, thickness: float, alt_km: float) -> float:
     return peak4 * e / (1.0 + e) ** 2
 
 
-@njit(cache=True, fastmath=SAFE_FASTMATH)
+@njit(cache=True, fastmath=SAFE_FASTMATH, refcount=False)
 def electron_density(  # noqa: C901  (one numba kernel: a call per branch costs in the hot loop)
     ion: IonosphereKernel, t: float, lat: float, lon: float, alt_m: float
 ) -> float:
@@ -413,8 +413,9 @@ def electron_density(  # noqa: C901  (one numba kernel: a call per branch costs 
         z = dh / (h0 * (1.0 + 100.0 * gg / (100.0 * h0 + gg)))
         ez = math.exp(-abs(z))
         return max(nm * 4.0 * ez / (1.0 + ez) ** 2, 1.0)
-    # bottomside: F1 and E parameters (one epoch), F1 present where its corners are finite
-    acc = np.zeros(7)
+    # bottomside: F1 and E parameters (one epoch), F1 present where its corners are finite;
+    # seven scalar sums (foF1, hmF1, BF1bot, foE, hmE, BEbot, BEtop): nothing is allocated
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = 0.0
     w_f1 = 0.0
     w_all = 0.0
     for b in range(2):
@@ -435,19 +436,22 @@ def electron_density(  # noqa: C901  (one numba kernel: a call per branch costs 
                         w_all += abs(w)
                         if math.isfinite(p[0]) and math.isfinite(p[1]) and math.isfinite(p[2]):
                             w_f1 += abs(w)
-                            for k in range(3):
-                                acc[k] += w * p[k]
-                        for k in range(3, 7):
-                            acc[k] += w * p[k]
+                            a0 += w * p[0]
+                            a1 += w * p[1]
+                            a2 += w * p[2]
+                        a3 += w * p[3]
+                        a4 += w * p[4]
+                        a5 += w * p[5]
+                        a6 += w * p[6]
     has_f1 = w_f1 >= 0.5 * w_all
-    nmE = max(1.24e10 * acc[3] * acc[3], 1e6)
-    hmE, beb, bet = acc[4], acc[5], acc[6]
+    nmE = max(1.24e10 * a3 * a3, 1e6)
+    hmE, beb, bet = a4, a5, a6
     density = 0.0
     if has_f1:
         scale = w_all / w_f1
-        nmF1 = 1.24e10 * (acc[0] * scale) ** 2
-        hmF1 = acc[1] * scale
-        bf1 = acc[2] * scale
+        nmF1 = 1.24e10 * (a0 * scale) ** 2
+        hmF1 = a1 * scale
+        bf1 = a2 * scale
         if bf1 <= 0.0:
             bf1 = 10.0
         top = hmF1

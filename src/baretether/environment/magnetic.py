@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from baretether.constants import IGRF_REFERENCE_RADIUS_M, JULIAN_YEAR_DAYS
-from baretether.environment.time import corotation_velocity, seconds_since_j2000
+from baretether.constants import EARTH_ROTATION_RAD_S, IGRF_REFERENCE_RADIUS_M, JULIAN_YEAR_DAYS
+from baretether.environment.time import seconds_since_j2000
 from baretether.jit import SAFE_FASTMATH, njit
 
 NMAX = 13
@@ -104,7 +104,7 @@ def igrf_coefficients() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return arrays["epochs"], arrays["g"], arrays["h"]
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def field_time(t_s: float, epochs: np.ndarray) -> float:
     """The time whose coefficients the field at ``t_s`` uses: ``t_s`` itself up to
     EXTRAPOLATION_YEARS past the last epoch (the last secular variation continued), that time
@@ -151,7 +151,7 @@ def synthesize(
     return _synthesize(x, y, z, g, g, h, h, 0.0, nmax, work)
 
 
-@njit(cache=True, fastmath=SAFE_FASTMATH)
+@njit(cache=True, fastmath=SAFE_FASTMATH, refcount=False)
 def _synthesize(
     x: float,
     y: float,
@@ -233,7 +233,7 @@ def _synthesize(
     return bx, by, bz
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def igrf_point(
     x: float,
     y: float,
@@ -380,7 +380,7 @@ def _dipole(pos: np.ndarray, u_m: np.ndarray, offset: np.ndarray, b0: float) -> 
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def dipole_point(
     x: float, y: float, z: float, u_m: np.ndarray, offset: np.ndarray, b0: float
 ) -> tuple[float, float, float]:
@@ -411,18 +411,30 @@ def motional_field(r: np.ndarray, v: np.ndarray, b: np.ndarray, upward: bool) ->
     """
     rn = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
     sign = 1.0 if upward else -1.0
-    return motional_field_along(r, v, b, sign * r[0] / rn, sign * r[1] / rn, sign * r[2] / rn)
+    return motional_field_along(
+        r, v, b[0], b[1], b[2], sign * r[0] / rn, sign * r[1] / rn, sign * r[2] / rn
+    )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def motional_field_along(
-    r: np.ndarray, v: np.ndarray, b: np.ndarray, ux: float, uy: float, uz: float
+    r: np.ndarray,
+    v: np.ndarray,
+    bx: float,
+    by: float,
+    bz: float,
+    ux: float,
+    uy: float,
+    uz: float,
 ) -> float:
     """E_m = u·((v − ω_E × r) × B) [V/m] along the tether's unit axis u = (ux, uy, uz) (GEI):
-    the vertical's ±r̂ or a librating rod's direction (physics.attitude)."""
-    w = corotation_velocity(r)
-    rel0, rel1, rel2 = v[0] - w[0], v[1] - w[1], v[2] - w[2]
-    c0 = rel1 * b[2] - rel2 * b[1]
-    c1 = rel2 * b[0] - rel0 * b[2]
-    c2 = rel0 * b[1] - rel1 * b[0]
+    the vertical's ±r̂ or a librating rod's direction (physics.attitude). The corotation
+    ω_E × r (:func:`baretether.environment.time.corotation_velocity`) in scalars: no array is
+    allocated in the force path."""
+    rel0 = v[0] + EARTH_ROTATION_RAD_S * r[1]
+    rel1 = v[1] - EARTH_ROTATION_RAD_S * r[0]
+    rel2 = v[2]
+    c0 = rel1 * bz - rel2 * by
+    c1 = rel2 * bx - rel0 * bz
+    c2 = rel0 * by - rel1 * bx
     return ux * c0 + uy * c1 + uz * c2

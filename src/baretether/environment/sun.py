@@ -23,7 +23,7 @@ from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.jit import njit
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def sun_direction(t: float) -> tuple[float, float, float, float]:
     """(ŝ_x, ŝ_y, ŝ_z, distance [AU]) of the Sun at t [s since J2000], GEI."""
     n = t / SECONDS_PER_DAY
@@ -36,7 +36,7 @@ def sun_direction(t: float) -> tuple[float, float, float, float]:
     return math.cos(lam), math.cos(eps) * s, math.sin(eps) * s, distance
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def in_sunlight(r: np.ndarray, t: float) -> bool:
     """True unless the GEI position r [m] is inside the Earth's cylindrical shadow at t."""
     sx, sy, sz, _ = sun_direction(t)

@@ -60,7 +60,7 @@ def decimal_year(t_s: float) -> float:
     return epoch.year + (epoch - start).total_seconds() / (end - start).total_seconds()
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def gmst_rad(t_s: float) -> float:
     """Greenwich mean sidereal time [rad] at t seconds since J2000 (IAU-1982)."""
     T = t_s / SECONDS_PER_JULIAN_CENTURY
@@ -170,7 +170,7 @@ def state_to_elements(
     return _elements(np.asarray(r, dtype=float), np.asarray(v, dtype=float), mu)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def inclination_of(normal_z: float) -> float:
     """The inclination i = arccos(ĥ_z) [rad] from the orbit normal's z component (GEI; clipped
     to [−1, 1] against rounding): the one formula every propagator, driver and element set

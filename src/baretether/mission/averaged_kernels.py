@@ -202,19 +202,19 @@ def averaged_rates(
         t = t_env + j * (SECONDS_PER_DAY / N_ROTATION)
         for k in range(N_ANOMALY):
             w = orbit_point(orbit, anomaly_node(j, k), j2, r, v) * norm
-            f = pt.evaluate(t, r, v, p, work, env, diag)
+            f0, f1, f2 = pt.evaluate(t, r, v, p, work, env, diag)
             # r × f
-            c0 = r[1] * f[2] - r[2] * f[1]
-            c1 = r[2] * f[0] - r[0] * f[2]
-            c2 = r[0] * f[1] - r[1] * f[0]
+            c0 = r[1] * f2 - r[2] * f1
+            c1 = r[2] * f0 - r[0] * f2
+            c2 = r[0] * f1 - r[1] * f0
             dh0 += w * c0
             dh1 += w * c1
             dh2 += w * c2
             # f × h + v × (r × f)
-            de0 += w * ((f[1] * hz - f[2] * hy) + (v[1] * c2 - v[2] * c1))
-            de1 += w * ((f[2] * hx - f[0] * hz) + (v[2] * c0 - v[0] * c2))
-            de2 += w * ((f[0] * hy - f[1] * hx) + (v[0] * c1 - v[1] * c0))
-            power += w * (f[0] * v[0] + f[1] * v[1] + f[2] * v[2])
+            de0 += w * ((f1 * hz - f2 * hy) + (v[1] * c2 - v[2] * c1))
+            de1 += w * ((f2 * hx - f0 * hz) + (v[2] * c0 - v[0] * c2))
+            de2 += w * ((f0 * hy - f1 * hx) + (v[0] * c1 - v[1] * c0))
+            power += w * (f0 * v[0] + f1 * v[1] + f2 * v[2])
             cut += w * diag[dg.DIAG.cut_rate_per_m_yr]
             if with_fields:
                 # evaluate skips the Sun where nothing depends on it: the average does not

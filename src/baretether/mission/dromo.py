@@ -68,15 +68,57 @@ from baretether.mission.perturbations import (
     evaluate_along,
 )
 from baretether.mission.rod_kernels import (
+    RodWork,
     attitude_rates,
     attitude_substeps,
+    rod_work,
     sample_torque,
     watch_attitude,
 )
 from baretether.numerics import rk, roots
 
 
+class StepWork(NamedTuple):
+    """The scratch arrays of DROMO's steps, allocated once a :func:`propagate` call
+    (:func:`step_work`) and lent to the right-hand side and the steps, which allocate nothing
+    and count no references (jit module doc): the IGRF synthesis' workspace, the force model's
+    diagnostics, the state handed to it (r, v GEI), a stage state, the stage rates (one row a
+    stage, as many as Dormand–Prince's), the step's result, a second result (the stop's best
+    trial), the rod's torque samples (B and the current moment at the four RK4 stages), one
+    torque's scratch and the rod's substeps' scratch."""
+
+    work: np.ndarray
+    diag: np.ndarray
+    r: np.ndarray
+    v: np.ndarray
+    stage: np.ndarray
+    k: np.ndarray
+    out: np.ndarray
+    best: np.ndarray
+    samples: np.ndarray
+    torque: np.ndarray
+    rod: RodWork
+
+
 @njit(cache=True)
+def step_work() -> StepWork:
+    """Fresh :class:`StepWork` (the diagnostics zero)."""
+    return StepWork(
+        synthesis_workspace(),
+        np.zeros(N_DIAG),
+        np.empty(3),
+        np.empty(3),
+        np.empty(N_STATE),
+        np.zeros((rk.DOPRI5_STAGES, N_STATE)),
+        np.empty(N_STATE),
+        np.empty(N_STATE),
+        np.zeros((4, 4)),
+        np.empty(4),
+        rod_work(),
+    )
+
+
+@njit(cache=True, refcount=False)
 def rhs(
     sigma: float,
     y: np.ndarray,
@@ -84,23 +126,24 @@ def rhs(
     V_c: float,
     t_origin: float,
     p: ForceParameters,
-    work: np.ndarray,
     env,
-    diag: np.ndarray,
+    w: StepWork,
     perturbed: bool,
-) -> np.ndarray:
-    """dy/dσ (module doc); also fills ``diag`` at this state.
+    dy: np.ndarray,
+) -> None:
+    """dy/dσ (module doc) into ``dy``; also fills ``w.diag`` at this state.
 
-    The ideal frame (:func:`frame_columns`), r̂ and ĵ are scalars here: only the state arrays
-    handed to the force model are allocated (issue 19)."""
+    The ideal frame (:func:`frame_columns`), r̂ and ĵ are scalars; the state handed to the
+    force model goes through ``w.r`` and ``w.v``: nothing is allocated (issues 19 and 40)."""
+    for i in range(N_STATE):
+        dy[i] = 0.0
     z1, z2, z3 = y[1], y[2], y[3]
     c, s_ = math.cos(sigma), math.sin(sigma)
     s = 1.0 + z1 * c + z2 * s_
-    dy = np.zeros(N_STATE)
     dtau = 1.0 / (z3 * z3 * z3 * s * s)
     dy[0] = dtau
     if not perturbed:
-        return dy
+        return
     omega_c = V_c / L_c
     t = t_origin + y[0] / omega_c
     e1, e2, e3, e4 = y[4], y[5], y[6], y[7]
@@ -110,8 +153,7 @@ def rhs(
     rn = L_c / (z3 * z3 * s)
     radial = V_c * z3 * (z1 * s_ - z2 * c)
     transverse = V_c * z3 * s
-    r = np.empty(3)
-    v = np.empty(3)
+    r, v = w.r, w.v
     r[0], r[1], r[2] = rn * rx, rn * ry, rn * rz
     v[0] = radial * rx + transverse * jx
     v[1] = radial * ry + transverse * jy
@@ -122,11 +164,11 @@ def rhs(
     else:
         sign = 1.0 if p.upward else -1.0
         ux, uy, uz = sign * rx, sign * ry, sign * rz
-    a = evaluate_along(t, r, v, ux, uy, uz, y[Y_CONTACTOR], p, work, env, diag)
+    a0, a1, a2 = evaluate_along(t, r, v, ux, uy, uz, y[Y_CONTACTOR], p, w.work, env, w.diag)
     scale = L_c * L_c / MU_EARTH_M3_S2 / (s * s * s * z3 * z3 * z3 * z3)
-    ax = (a[0] * rx + a[1] * ry + a[2] * rz) * scale
-    ay = (a[0] * jx + a[1] * jy + a[2] * jz) * scale
-    az = (a[0] * kx + a[1] * ky + a[2] * kz) * scale
+    ax = (a0 * rx + a1 * ry + a2 * rz) * scale
+    ay = (a0 * jx + a1 * jy + a2 * jz) * scale
+    az = (a0 * kx + a1 * ky + a2 * kz) * scale
     dy[1] = s * ax * s_ + ay * (z1 + (1.0 + s) * c)
     dy[2] = -s * ax * c + ay * (z2 + (1.0 + s) * s_)
     dy[3] = -z3 * ay
@@ -134,48 +176,47 @@ def rhs(
     dy[5] = 0.5 * az * (e3 * c + e4 * s_)
     dy[6] = -0.5 * az * (e2 * c - e1 * s_)
     dy[7] = -0.5 * az * (e1 * c + e2 * s_)
-    dy[Y_NC] = p.length_m * diag[DIAG.cut_rate_per_m_yr] / SECONDS_PER_YEAR * dtau / omega_c
+    dy[Y_NC] = p.length_m * w.diag[DIAG.cut_rate_per_m_yr] / SECONDS_PER_YEAR * dtau / omega_c
     if att.rigid:
-        attitude_rates(y, r, diag, att.inertia_kg_m2, dtau, omega_c, dy)
-    return dy
+        attitude_rates(y, r, w.diag, att.inertia_kg_m2, dtau, omega_c, w.torque, dy)
 
 
-@njit(cache=True)
-def _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
-    """One classical Runge–Kutta step (numerics.rk); the stage states in one scratch array.
-    A rigid rod's attitude then takes :data:`ATTITUDE_SUBSTEPS` substeps of its own."""
-    stage = np.empty(N_STATE)
+RK4_NODES = (0.0, 0.5, 0.5, 1.0)
+"""RK4's stage nodes c_i: stage i is at σ + c_i h, from y + c_i h k_{i−1} (numerics.rk)."""
+
+
+@njit(cache=True, refcount=False)
+def _rk4(sigma, y, h, L_c, V_c, t0, p, env, w, perturbed, out) -> None:
+    """One classical Runge–Kutta step (numerics.rk) into ``out``; the stages in ``w`` (one
+    right-hand side call site: the force model is compiled into this step once). A rigid
+    rod's attitude then takes :data:`ATTITUDE_SUBSTEPS` substeps of its own, from B and the
+    current moment at the stages (the vertical tether needs none)."""
     rigid = p.attitude.rigid and perturbed
-    # B (GEI) [T] and the current moment [A m²] at the stages (the vertical tether needs none)
-    samples = np.empty((4 if rigid else 0, 4))
-    k1 = rhs(sigma, y, L_c, V_c, t0, p, work, env, diag, perturbed)
+    k = w.k
+    for i in range(4):
+        if i == 0:
+            rhs(sigma, y, L_c, V_c, t0, p, env, w, perturbed, k[0])
+        else:
+            rk.stage_state(y, RK4_NODES[i] * h, k[i - 1], w.stage)
+            rhs(sigma + RK4_NODES[i] * h, w.stage, L_c, V_c, t0, p, env, w, perturbed, k[i])
+        if rigid:
+            sample_torque(w.diag, w.samples[i])
+    rk.rk4_solution(y, h, k[0], k[1], k[2], k[3], out)
     if rigid:
-        sample_torque(diag, samples[0])
-    k2 = rhs(sigma + 0.5 * h, rk.stage_state(y, 0.5 * h, k1, stage), L_c, V_c, t0, p, work, env,
-             diag, perturbed)  # fmt: skip
-    if rigid:
-        sample_torque(diag, samples[1])
-    k3 = rhs(sigma + 0.5 * h, rk.stage_state(y, 0.5 * h, k2, stage), L_c, V_c, t0, p, work, env,
-             diag, perturbed)  # fmt: skip
-    if rigid:
-        sample_torque(diag, samples[2])
-    k4 = rhs(sigma + h, rk.stage_state(y, h, k3, stage), L_c, V_c, t0, p, work, env, diag,
-             perturbed)  # fmt: skip
-    out = rk.rk4_solution(y, h, k1, k2, k3, k4, stage)
-    if rigid:
-        sample_torque(diag, samples[3])
-        attitude_substeps(sigma, y, h, L_c, V_c, p.attitude.inertia_kg_m2, samples, out)
-    return out
+        attitude_substeps(sigma, y, h, L_c, V_c, p.attitude.inertia_kg_m2, w.samples, w.rod, out)
 
 
 @njit(cache=True)
-def _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed):
-    """One Dormand–Prince 5(4) step (numerics.rk): (5th-order solution, error estimate)."""
-    k = np.zeros((rk.DOPRI5_STAGES, N_STATE))
+def _dopri(sigma, y, h, L_c, V_c, t0, p, env, w, perturbed, out) -> np.ndarray:
+    """One Dormand–Prince 5(4) step (numerics.rk): the 5th-order solution into ``out``,
+    the error estimate returned."""
+    k = w.k
     for i in range(rk.DOPRI5_STAGES):
         yi = rk.dopri5_stage_state(y, h, k, i)
-        k[i] = rhs(sigma + rk.DOPRI5_C[i] * h, yi, L_c, V_c, t0, p, work, env, diag, perturbed)
-    return rk.dopri5_solution(y, h, k)
+        rhs(sigma + rk.DOPRI5_C[i] * h, yi, L_c, V_c, t0, p, env, w, perturbed, k[i])
+    y5, err = rk.dopri5_solution(y, h, k)
+    out[:] = y5
+    return err
 
 
 CONTROLLED = (0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14)
@@ -256,8 +297,8 @@ def propagate(
     L_c, V_c, t_origin = units
     t_stop, t_window = stop.t_stop, stop.t_window
     incl_ref, incl_tol = stop.inclination_ref_rad, stop.inclination_tolerance_rad
-    work = synthesis_workspace()
-    diag = np.zeros(N_DIAG)
+    w = step_work()
+    y_new = w.out
     omega_c = V_c / L_c
     n_saved = 0
     status = st.CHUNK
@@ -265,7 +306,7 @@ def propagate(
     for _ in range(max_steps):
         if tolerance > 0.0:
             while True:
-                y_new, err = _dopri(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
+                err = _dopri(sigma, y, h, L_c, V_c, t_origin, p, env, w, perturbed, y_new)
                 norm = _error_ratio(err, y, y_new, tolerance)
                 if norm <= 1.0:
                     taken = h
@@ -274,16 +315,16 @@ def propagate(
                 h *= rk.step_factor(norm, -0.25)
         else:
             taken = h
-            y_new = _rk4(sigma, y, h, L_c, V_c, t_origin, p, work, env, diag, perturbed)
+            _rk4(sigma, y, h, L_c, V_c, t_origin, p, env, w, perturbed, y_new)
         _normalize(y_new, p.attitude.rigid)
         new_gap = _stop_gap(sigma + taken, y_new, L_c, stop)
         reached = new_gap <= 0.0
         if reached and gap > 0.0:
             # end on the stop itself, not on the first step past it (the deorbit time is then
             # not quantized by the step: issue 19's error-per-cost measurement)
-            taken, y_new = _step_to_stop(
-                sigma, y, taken, gap, new_gap, tolerance, L_c, V_c, t_origin, p, work, env,
-                diag, perturbed, stop,
+            taken = _step_to_stop(
+                sigma, y, taken, gap, new_gap, tolerance, L_c, V_c, t_origin, p, env, w,
+                perturbed, stop,
             )  # fmt: skip
         t_before = t_origin + y[0] / omega_c
         sigma += taken
@@ -291,7 +332,7 @@ def propagate(
         gap = new_gap
         steps_done += 1
         t = t_origin + y[0] / omega_c
-        watch_attitude(sigma, y, L_c, V_c, t_before, t, p, diag, watch)
+        watch_attitude(sigma, y, L_c, V_c, t_before, t, p, w.diag, watch)
         incl = orbit_inclination(y)
         if reached:
             status = st.TARGET_ALTITUDE if stop.rising else st.FINAL_ALTITUDE
@@ -302,7 +343,7 @@ def propagate(
         elif abs(incl - incl_ref) > incl_tol:
             status = st.INCLINATION
         if (steps_done % save_every == 0 or status != st.CHUNK) and n_saved < hist.shape[0]:
-            rhs(sigma, y, L_c, V_c, t_origin, p, work, env, diag, True)
+            rhs(sigma, y, L_c, V_c, t_origin, p, env, w, True, w.stage)
             r, v = dromo_to_state(sigma, y, L_c, V_c)
             row = hist[n_saved]
             row[HIST_T] = t
@@ -314,27 +355,29 @@ def propagate(
             row[HIST_U : HIST_U + 3] = y[Y_U : Y_U + 3]
             row[HIST_W : HIST_W + 3] = y[Y_W : Y_W + 3] * omega_c
             row[HIST_CONTACTOR] = y[Y_CONTACTOR]
-            row[HIST_DIAG : HIST_DIAG + N_DIAG] = diag
+            row[HIST_DIAG : HIST_DIAG + N_DIAG] = w.diag
             n_saved += 1
         if status != st.CHUNK:
             break
     return sigma, h, status, steps_done, n_saved
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _normalize(y: np.ndarray, rigid: bool) -> None:
     """Keep η a unit quaternion and, for the rigid rod, u a unit vector with ω ⊥ u."""
     qn = math.sqrt(y[4] ** 2 + y[5] ** 2 + y[6] ** 2 + y[7] ** 2)
-    y[4:8] /= qn
+    for i in range(4, 8):
+        y[i] /= qn
     if rigid:
         un = math.sqrt(y[Y_U] ** 2 + y[Y_U + 1] ** 2 + y[Y_U + 2] ** 2)
-        y[Y_U : Y_U + 3] /= un
+        for i in range(3):
+            y[Y_U + i] /= un
         wu = y[Y_W] * y[Y_U] + y[Y_W + 1] * y[Y_U + 1] + y[Y_W + 2] * y[Y_U + 2]
         for i in range(3):
             y[Y_W + i] -= wu * y[Y_U + i]
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _stop_gap(sigma: float, y: np.ndarray, L_c: float, stop: StopRules) -> float:
     """How far the state is from the stop [m], ≤ 0 once reached: the radius (the perigee radius
     for an eccentric orbit) above ``stop.radius_m``, or for a reboost (``stop.rising``) the
@@ -344,7 +387,7 @@ def _stop_gap(sigma: float, y: np.ndarray, L_c: float, stop: StopRules) -> float
     return watched_radius(sigma, y, L_c, stop.on_perigee) - stop.radius_m
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def watched_radius(sigma: float, y: np.ndarray, L_c: float, on_perigee: bool) -> float:
     """The radius a falling orbit's stop watches [m]: the osculating perigee's, p/(1 + e), with
     ``on_perigee`` (eccentric orbits), else the satellite's, p/(1 + e cos ν)."""
@@ -360,39 +403,43 @@ STOP_GAP_TOLERANCE_M = 1.0
 
 @njit(cache=True)
 def _step_to_stop(
-    sigma, y, h, gap0, gap1, tolerance, L_c, V_c, t0, p, work, env, diag, perturbed,
-    stop,
-):  # fmt: skip
-    """(Δσ, state) of the partial step from (σ, y) that ends on the stop, inside a step of Δσ = h
-    whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0): regula falsi with the
-    Illinois modification on the length of one step of the same integrator (RK4, or the
-    Dormand–Prince 5th-order solution), started from σ each time. The state returned has
-    reached the stop (gap ≤ 0, within :data:`STOP_GAP_TOLERANCE_M`)."""
+    sigma, y, h, gap0, gap1, tolerance, L_c, V_c, t0, p, env, w, perturbed, stop,
+) -> float:  # fmt: skip
+    """Δσ of the partial step from (σ, y) that ends on the stop, inside a step of Δσ = h
+    whose start is above it (gap0 > 0) and whose end is not (gap1 ≤ 0), its state left in
+    ``w.out``: regula falsi with the Illinois modification on the length of one step of the
+    same integrator (RK4, or the Dormand–Prince 5th-order solution), started from σ each
+    time. The state left has reached the stop (gap ≤ 0, within :data:`STOP_GAP_TOLERANCE_M`)."""
     b = roots.start_bracket(0.0, h, gap0, gap1)
-    best = np.empty(0)
+    found = False
     for _ in range(30):
         if roots.on_the_stop(b, STOP_GAP_TOLERANCE_M, 1e-12 * h, False):
             break
         x = roots.next_trial(b)
-        if tolerance > 0.0:
-            y_x, _ = _dopri(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
-        else:
-            y_x = _rk4(sigma, y, x, L_c, V_c, t0, p, work, env, diag, perturbed)
-        _normalize(y_x, p.attitude.rigid)
-        g_x = _stop_gap(sigma + x, y_x, L_c, stop)
+        _one_step(sigma, y, x, tolerance, L_c, V_c, t0, p, env, w, perturbed, w.out)
+        g_x = _stop_gap(sigma + x, w.out, L_c, stop)
         b = roots.narrowed(b, x, g_x)
         if g_x <= 0.0:
-            best = y_x
-    if best.size == 0:  # never inside the tolerance: the full step (it has reached the stop)
-        if tolerance > 0.0:
-            best, _ = _dopri(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed)
-        else:
-            best = _rk4(sigma, y, h, L_c, V_c, t0, p, work, env, diag, perturbed)
-        _normalize(best, p.attitude.rigid)
-    return b.hi, best
+            w.best[:] = w.out
+            found = True
+    if found:
+        w.out[:] = w.best
+    else:  # never inside the tolerance: the full step (it has reached the stop)
+        _one_step(sigma, y, h, tolerance, L_c, V_c, t0, p, env, w, perturbed, w.out)
+    return b.hi
 
 
 @njit(cache=True)
+def _one_step(sigma, y, h, tolerance, L_c, V_c, t0, p, env, w, perturbed, out) -> None:
+    """One step of Δσ = h of the integrator the tolerance selects into ``out``, normalized."""
+    if tolerance > 0.0:
+        _dopri(sigma, y, h, L_c, V_c, t0, p, env, w, perturbed, out)
+    else:
+        _rk4(sigma, y, h, L_c, V_c, t0, p, env, w, perturbed, out)
+    _normalize(out, p.attitude.rigid)
+
+
+@njit(cache=True, refcount=False)
 def dtau_dsigma(sigma: float, y: np.ndarray) -> float:
     s = 1.0 + y[1] * math.cos(sigma) + y[2] * math.sin(sigma)
     return 1.0 / (y[3] ** 3 * s * s)

@@ -17,7 +17,6 @@ import numpy as np
 from baretether.config import Mission
 from baretether.config.numerics import DEFAULT_STEP
 from baretether.constants import EARTH_RADIUS_M, SECONDS_PER_DAY
-from baretether.environment.magnetic import synthesis_workspace
 from baretether.environment.sun import sunlit_many
 from baretether.environment.time import elements_of_states
 from baretether.mission import dromo as dr
@@ -25,7 +24,7 @@ from baretether.mission import dromo_state as ds
 from baretether.mission import status as st
 from baretether.mission.chunks import ChunkEnd, run_to_stops
 from baretether.mission.context import INCLINATION_UPDATE_RAD, MissionContext
-from baretether.mission.diagnostics import N_DIAG, NAMES
+from baretether.mission.diagnostics import NAMES
 from baretether.mission.result import (
     DeorbitResult,
     Passage,
@@ -261,8 +260,9 @@ def _initial_row(
     """The history row at the start t [s since J2000] (the kernel saves only after steps)."""
     row = np.zeros((1, ds.N_HIST))
     r, v = ds.dromo_to_state(sigma, y, L_c, V_c)
-    diag = np.zeros(N_DIAG)
-    dr.rhs(sigma, y, L_c, V_c, t, ctx.params, synthesis_workspace(), ctx.env, diag, True)
+    work = dr.step_work()
+    dr.rhs(sigma, y, L_c, V_c, t, ctx.params, ctx.env, work, True, work.stage)
+    diag = work.diag
     row[0, ds.HIST_T] = t
     row[0, ds.HIST_SIGMA] = sigma
     row[0, ds.HIST_R : ds.HIST_R + 3] = r

@@ -34,7 +34,7 @@ def new_watch() -> np.ndarray:
     return watch
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def frame_columns(e1: float, e2: float, e3: float, e4: float):
     """u₁, u₂, k of the ideal frame from the quaternion η = (e1, e2, e3, e4) (scalar e4), as nine
     scalars (x, y, z of each column in turn): the allocation-free form of :func:`frame`."""
@@ -51,7 +51,7 @@ def frame_columns(e1: float, e2: float, e3: float, e4: float):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def orbit_inclination(y: np.ndarray) -> float:
     """The osculating inclination [rad] of a DROMO state: from k = ĥ of the ideal frame,
     k_z = 1 − 2(η₁² + η₂²)."""

@@ -108,7 +108,7 @@ class ForceParameters(NamedTuple):
 MAGNETIC_IGRF, MAGNETIC_DIPOLE = 0, 1
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def emitter_fraction(schedule: EmitterSchedule, t: float, t0: float, sunlit: bool) -> float:
     """Fraction of full current the emitter allows at t: 0 or 1 on the duty schedule (on for the
     first ``duty_cycle`` of each period from t₀), the duty fraction itself when averaged."""
@@ -123,7 +123,7 @@ def emitter_fraction(schedule: EmitterSchedule, t: float, t0: float, sunlit: boo
     return 1.0 if phase < duty else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def coating_illumination(
     circuit: TetherCircuit, r: np.ndarray, t: float, sunlit: bool
 ) -> tuple[float, float, float]:
@@ -136,7 +136,7 @@ def coating_illumination(
     return tape_temperature(circuit.coating, lit, cos_psi, rn, au), lit, au
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def _coating_emission(
     circuit: TetherCircuit, r: np.ndarray, t: float, sunlit: bool
 ) -> tuple[float, float]:
@@ -149,7 +149,7 @@ def _coating_emission(
     return temperature, emission
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def evaluate(
     t: float,
     r: np.ndarray,
@@ -158,7 +158,7 @@ def evaluate(
     work: np.ndarray,
     env: KernelEnvironment,
     diag: np.ndarray,
-) -> np.ndarray:
+) -> tuple[float, float, float]:
     """:func:`evaluate_along` for the tether on the deployment's vertical, u = ±r̂, with the
     contactor closed (BETsMA's tether; the averaged model's)."""
     rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
@@ -168,7 +168,7 @@ def evaluate(
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", refcount=False)
 def evaluate_along(
     t: float,
     r: np.ndarray,
@@ -181,14 +181,16 @@ def evaluate_along(
     work: np.ndarray,
     env: KernelEnvironment,
     diag: np.ndarray,
-) -> np.ndarray:
+) -> tuple[float, float, float]:
     """Total perturbing acceleration [m/s²] (GEI) at time t [s since J2000], filling ``diag``,
     for the tether along the unit axis u = (ux, uy, uz) (from the satellite to the far end:
     E_m = u·(v_rel × B), force I_av L u × B) with the contactor's state ``contactor`` (1
     closed, 0 open: the attitude control's switch).
 
-    Only ``b`` and the returned acceleration are arrays: the frame rotation is done once, in
-    place, and the forces return tuples (allocations cost ~10 % of an evaluation, issue 19)."""
+    Nothing is allocated and no reference is counted (``refcount=False``, jit module doc):
+    the field, the forces and the result are scalars, and every look-up it calls is
+    compiled alike, so the environment's arrays are borrowed, never counted (numba's counting
+    of the ~25 arrays at every call was ~20 % of an evaluation, issue 40)."""
     theta = gmst_rad(t)  # GEI → Earth-fixed is R₃(θ_GMST) (environment.time.gei_to_ecef)
     cos_th, sin_th = math.cos(theta), math.sin(theta)
     xe = cos_th * r[0] + sin_th * r[1]
@@ -202,10 +204,9 @@ def evaluate_along(
         )
     else:
         bx, by, bz = dipole_point(xe, ye, ze, env.dip_um, env.dip_offset, env.dip_offset[3])
-    b = np.empty(3)  # back to GEI: R₃(−θ_GMST)
-    b[0] = cos_th * bx - sin_th * by
-    b[1] = sin_th * bx + cos_th * by
-    b[2] = bz
+    gx = cos_th * bx - sin_th * by  # B back to GEI: R₃(−θ_GMST)
+    gy = sin_th * bx + cos_th * by
+    gz = bz
     rn = math.sqrt(xe * xe + ye * ye + ze * ze)
     lat = math.asin(ze / rn)
     lon = math.atan2(ye, xe)
@@ -215,7 +216,7 @@ def evaluate_along(
         if p.lorentz
         else math.nan
     )
-    E_m = motional_field_along(r, v, b, ux, uy, uz) if p.lorentz else 0.0
+    E_m = motional_field_along(r, v, gx, gy, gz, ux, uy, uz) if p.lorentz else 0.0
     # the Sun only where it matters: it costs ~40 % of a force evaluation here (the history's
     # sunlit column is computed afterwards from the saved states, environment.sun.sunlit_many)
     needs_sun = env.schedule.sunlight_only or env.circuit.model == MODEL_LWT
@@ -237,7 +238,9 @@ def evaluate_along(
         state = no_current(0.0, 0.0)
     ax = ay = az = 0.0
     if p.lorentz:
-        fx, fy, fz = lorentz_acceleration(ux, uy, uz, b, state.current_A, p.length_m, p.mass_kg)
+        fx, fy, fz = lorentz_acceleration(
+            ux, uy, uz, gx, gy, gz, state.current_A, p.length_m, p.mass_kg
+        )
         ax, ay, az = ax + fx, ay + fy, az + fz
     rho = 0.0
     if p.drag:
@@ -247,15 +250,13 @@ def evaluate_along(
     if p.j2:
         fx, fy, fz = j2_acceleration(r)
         ax, ay, az = ax + fx, ay + fy, az + fz
-    acc = np.empty(3)
-    acc[0], acc[1], acc[2] = ax, ay, az
     year = p.year0 + (t - p.t0) / SECONDS_PER_YEAR
     d = DIAG
     diag[d.E_m_V_m] = E_m
     diag[d.n_e_m3] = n_e
-    diag[d.B_x_nT] = b[0] * 1e9
-    diag[d.B_y_nT] = b[1] * 1e9
-    diag[d.B_z_nT] = b[2] * 1e9
+    diag[d.B_x_nT] = gx * 1e9
+    diag[d.B_y_nT] = gy * 1e9
+    diag[d.B_z_nT] = gz * 1e9
     diag[d.B_nT] = bmag * 1e9
     diag[d.i_av] = state.i_av
     diag[d.I_av_A] = state.current_A
@@ -283,7 +284,7 @@ def evaluate_along(
     diag[d.current_on_fraction] = on if state.current_A != 0.0 else 0.0
     diag[d.tape_temperature_K] = temperature
     diag[d.emitted_fraction] = state.emitted_fraction
-    return acc
+    return ax, ay, az
 
 
 @njit(cache=True)
@@ -300,6 +301,7 @@ def evaluate_batch(
     work = synthesis_workspace()
     diag = np.zeros(N_DIAG)
     for k in range(ts.size):
-        a = evaluate(ts[k], rs[k], vs[k], p, work, env, diag)
-        acc_out[k, :] = a
+        acc_out[k, 0], acc_out[k, 1], acc_out[k, 2] = evaluate(
+            ts[k], rs[k], vs[k], p, work, env, diag
+        )
         diag_out[k, :] = diag

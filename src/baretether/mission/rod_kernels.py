@@ -5,6 +5,7 @@ the force kernel leaves, and the watch after each step with the switch control."
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -32,7 +33,7 @@ from baretether.physics.attitude import (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def attitude_rates(
     y: np.ndarray,
     r: np.ndarray,
@@ -40,11 +41,12 @@ def attitude_rates(
     inertia: float,
     dtau: float,
     omega_c: float,
+    torque: np.ndarray,
     dy: np.ndarray,
 ) -> None:
     """du/dσ and dω/dσ of the rod (module doc) into ``dy``: gravity gradient and the Lorentz
-    torque of the current's first moment about G (``diag``, filled by the force kernel)."""
-    torque = np.empty(4)
+    torque of the current's first moment about G (``diag``, filled by the force kernel;
+    ``torque``: four entries of scratch, so nothing is allocated)."""
     sample_torque(diag, torque)
     u = y[Y_U : Y_U + 3]
     g = angular_acceleration(r, u, torque[:3], torque[3], inertia)
@@ -53,7 +55,7 @@ def attitude_rates(
         dy[Y_U + i] = rates[i]
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def rod_rates(u: np.ndarray, w: np.ndarray, g: tuple, dtau: float, omega_c: float):
     """(du/dσ, dω/dσ) as six scalars: du/dt = ω × u and dω/dt = g [rad/s²], ω in units of ω_c
     (module doc)."""
@@ -78,7 +80,7 @@ gradient and the field and current moment of the four stages, interpolated (mult
 integration; the orbit's stages see the attitude the coarse step predicts)."""
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def sample_torque(diag: np.ndarray, out: np.ndarray) -> None:
     """B [T] (GEI) and the current's first moment from the force kernel's diagnostics (zero
     when no field was computed: no Lorentz force)."""
@@ -90,7 +92,28 @@ def sample_torque(diag: np.ndarray, out: np.ndarray) -> None:
         out[:] = 0.0
 
 
+class RodWork(NamedTuple):
+    """Scratch of :func:`attitude_substeps` (allocated once a propagation, so the step
+    allocates nothing): the stages' mean sample, the attitude (u, ω), its stage rates, a stage
+    attitude, the position and the field."""
+
+    mid: np.ndarray
+    att: np.ndarray
+    k: np.ndarray
+    tmp: np.ndarray
+    r: np.ndarray
+    b: np.ndarray
+
+
 @njit(cache=True)
+def rod_work() -> RodWork:
+    """Fresh :class:`RodWork`."""
+    return RodWork(
+        np.empty(4), np.empty(6), np.empty((4, 6)), np.empty(6), np.empty(3), np.empty(3)
+    )
+
+
+@njit(cache=True, refcount=False)
 def attitude_substeps(
     sigma: float,
     y: np.ndarray,
@@ -99,6 +122,7 @@ def attitude_substeps(
     V_c: float,
     inertia: float,
     samples: np.ndarray,
+    rw: RodWork,
     out: np.ndarray,
 ) -> None:
     """The rod's u, ω over [σ, σ + h] by RK4 substeps (:data:`ATTITUDE_SUBSTEPS`) into ``out``:
@@ -107,18 +131,14 @@ def attitude_substeps(
     omega_c = V_c / L_c
     z1, z2, z3 = y[1], y[2], y[3]
     u1x, u1y, u1z, u2x, u2y, u2z, _, _, _ = frame_columns(y[4], y[5], y[6], y[7])
-    mid = np.empty(4)
+    mid, att, k, tmp, r, b = rw
     for i in range(4):
         mid[i] = 0.5 * (samples[1, i] + samples[2, i])
-    att = np.empty(6)
-    att[:3] = y[Y_U : Y_U + 3]
-    att[3:] = y[Y_W : Y_W + 3]
+    for i in range(3):
+        att[i] = y[Y_U + i]
+        att[3 + i] = y[Y_W + i]
     n = ATTITUDE_SUBSTEPS
     dh = h / n
-    k = np.empty((4, 6))
-    tmp = np.empty(6)
-    r = np.empty(3)
-    b = np.empty(3)
     for j in range(n):
         for st in range(4):
             c_st = 0.0 if st == 0 else (0.5 if st < 3 else 1.0)
@@ -139,7 +159,8 @@ def attitude_substeps(
             r[2] = rn * (c * u1z + s_ * u2z)
             dtau = 1.0 / (z3 * z3 * z3 * s * s)
             if st == 0:
-                tmp[:] = att
+                for i in range(6):
+                    tmp[i] = att[i]
             else:
                 a = 0.5 * dh if st < 3 else dh
                 for i in range(6):
@@ -150,8 +171,9 @@ def attitude_substeps(
                 k[st, i] = rates[i]
         for i in range(6):
             att[i] += dh / 6.0 * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
-    out[Y_U : Y_U + 3] = att[:3]
-    out[Y_W : Y_W + 3] = att[3:]
+    for i in range(3):
+        out[Y_U + i] = att[i]
+        out[Y_W + i] = att[3 + i]
 
 
 @njit(cache=True)

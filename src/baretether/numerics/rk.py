@@ -43,15 +43,15 @@ BS3_C = (0.0, 0.5, 0.75, 1.0)
 """BS3's stage times: k2 at y + h/2 k1, k3 at y + 3h/4 k2, k4 (FSAL) at the solution."""
 
 
-@njit
-def stage_state(y: np.ndarray, a: float, k: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """out = y + a k (a = the stage's coefficient times h), in place; returns out."""
+@njit(refcount=False)
+def stage_state(y: np.ndarray, a: float, k: np.ndarray, out: np.ndarray) -> None:
+    """out = y + a k (a = the stage's coefficient times h), in place (nothing returned: a
+    kernel without reference counts must not hand back an array it was lent)."""
     for i in range(y.size):
         out[i] = y[i] + a * k[i]
-    return out
 
 
-@njit
+@njit(refcount=False)
 def rk4_solution(
     y: np.ndarray,
     h: float,
@@ -60,11 +60,10 @@ def rk4_solution(
     k3: np.ndarray,
     k4: np.ndarray,
     out: np.ndarray,
-) -> np.ndarray:
-    """out = y + h/6 (k1 + 2 k2 + 2 k3 + k4), in place; returns out."""
+) -> None:
+    """out = y + h/6 (k1 + 2 k2 + 2 k3 + k4), in place."""
     for i in range(y.size):
         out[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return out
 
 
 @njit

@@ -82,7 +82,7 @@ def orbit_frame(r: np.ndarray, v: np.ndarray):
     return rx, ry, rz, tx, ty, tz, hx, hy, hz, hn / (rn * rn)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def angular_acceleration(
     r: np.ndarray, u: np.ndarray, b: np.ndarray, moment_A_m2: float, inertia_kg_m2: float
 ) -> tuple[float, float, float]:

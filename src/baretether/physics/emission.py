@@ -60,7 +60,7 @@ NO_COATING = Coating(10.0, 0.0, 0.0, 0.5, 0.5)
 """A bare aluminium tape for the kernel's input: no emission (its temperature is not used)."""
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def thermionic_current_density(coating: Coating, T_K: float) -> float:
     """j_th = f A_RD T² exp(−W/(k_B T)) [A/m²]."""
     if T_K <= 0.0:
@@ -74,7 +74,7 @@ def thermionic_current_density(coating: Coating, T_K: float) -> float:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def earth_view_factor(radius_m: float) -> float:
     """F_E = (ρ − sin ρ cos ρ)/π from one face of a vertical plate, sin ρ = R_E/r."""
     s = min(EARTH_RADIUS_M / radius_m, 1.0)
@@ -82,7 +82,7 @@ def earth_view_factor(radius_m: float) -> float:
     return (rho - s * math.sqrt(1.0 - s * s)) / math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def tape_temperature(
     coating: Coating, lit_fraction: float, cos_zenith: float, radius_m: float, sun_au: float
 ) -> float:
@@ -102,7 +102,7 @@ def tape_temperature(
     return (absorbed / (2.0 * coating.emissivity * STEFAN_BOLTZMANN_W_M2_K4)) ** 0.25
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def emission_per_length(
     coating: Coating,
     width_m: float,

@@ -30,7 +30,7 @@ from baretether.constants import (
 from baretether.jit import njit
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def j2_acceleration(r: np.ndarray) -> tuple[float, float, float]:
     """J2 acceleration [m/s²] at GEI position r [m] (manual eq. 13)."""
     x, y, z = r[0], r[1], r[2]
@@ -42,7 +42,7 @@ def j2_acceleration(r: np.ndarray) -> tuple[float, float, float]:
     return k * x * c, k * y * c, k * z * (3.0 * z * z - 4.5 * rho2)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def drag_acceleration(
     r: np.ndarray, v: np.ndarray, rho: float, area_over_mass: float
 ) -> tuple[float, float, float]:
@@ -55,12 +55,14 @@ def drag_acceleration(
     return k * rel0, k * rel1, k * rel2
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def lorentz_acceleration(
     ux: float,
     uy: float,
     uz: float,
-    b: np.ndarray,
+    bx: float,
+    by: float,
+    bz: float,
     signed_current_A: float,
     length_m: float,
     mass_kg: float,
@@ -69,9 +71,9 @@ def lorentz_acceleration(
     tether (upward or downward deployment), the rod's direction when it librates."""
     k = signed_current_A * length_m / mass_kg
     return (
-        k * (uy * b[2] - uz * b[1]),
-        k * (uz * b[0] - ux * b[2]),
-        k * (ux * b[1] - uy * b[0]),
+        k * (uy * bz - uz * by),
+        k * (uz * bx - ux * bz),
+        k * (ux * by - uy * bx),
     )
 
 

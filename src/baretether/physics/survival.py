@@ -185,7 +185,7 @@ def build_cut_rate_table(
     return CutRateTable(altitudes_m, years, np.log(np.maximum(rates, 1e-300)), inclination_rad)
 
 
-@njit(cache=True)
+@njit(cache=True, refcount=False)
 def cut_rate_kernel(
     altitudes_m: np.ndarray, years: np.ndarray, log_rate: np.ndarray, altitude_m: float, year: float
 ) -> float:
