@@ -27,6 +27,7 @@ from baretether.environment.debris import (
     load_flux_table,
     nasa91_size_factor,
     read_master_file,
+    weighted_flux_grid,
 )
 
 I71 = math.radians(71.0)
@@ -116,6 +117,28 @@ def test_combined_and_factory() -> None:
     assert np.allclose(_f(scaled, d), 2.0 * _f(NASA91(140.0), d))
     with pytest.raises(ValueError):
         build_flux_model("ordem")
+
+
+@pytest.mark.parametrize(
+    "name", ["nasa91", "meteoroids", "nasa91+meteoroids", "power-law", "cycle", "scaled"]
+)
+def test_weighted_grid_is_the_sum_point_by_point(name: str) -> None:
+    """The cut-rate table's quadrature on an (altitude, year) grid (the factored NASA-91 and
+    Grün forms, their sums and scalings, and the point-by-point fallback) equals
+    Σ_k w_k F(δ_k, h, i, t) evaluated one point at a time, the definition (to rounding), over
+    altitudes 200–2000 km and years 1980–2110 (across NASA-91's held ends and 2011's break)."""
+    models = {
+        "cycle": NASA91(solar_flux_sfu=lambda year: 120.0 + 60.0 * math.sin(year)),
+        "scaled": build_flux_model("nasa91+meteoroids", scale=2.0),
+    }
+    model = models.get(name) or build_flux_model(name, solar_flux_sfu=140.0)
+    d = np.geomspace(1e-4, 2e-2, 7)
+    w = np.linspace(1.0, 2.0, d.size)
+    alts, years = np.linspace(200e3, 2000e3, 7), np.linspace(1980.0, 2110.0, 9)
+    grid = weighted_flux_grid(model, d, w, alts, I71, years)
+    expected = [[w @ model.cumulative_flux(d, h, I71, y) for y in years] for h in alts]
+    assert grid.shape == (alts.size, years.size)
+    assert np.allclose(grid, expected, rtol=1e-13, atol=0.0)
 
 
 def test_power_law_fit_recovers_parameters() -> None:

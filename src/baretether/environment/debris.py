@@ -108,6 +108,32 @@ class NASA91:
         g2 = 1.0 + 0.05 * (t - 1988.0)
         return self.k * phi * psi * (HF1 * g1 + F2 * g2)
 
+    def weighted_grid(
+        self,
+        diameters_m: np.ndarray,
+        weights: np.ndarray,
+        altitudes_m: np.ndarray,
+        inclination_rad: float,
+        years: np.ndarray,
+    ) -> np.ndarray:
+        """Σ_k w_k F(δ_k, h, i, t) on the (altitude, year) grid, (n_h, n_t): F factors into
+        k Φ(h, S(t)) Ψ(i) [H F₁ g₁(t) + F₂ g₂(t)] (class doc), so the sum over δ is two dot
+        products and the grid a few array operations (equal to :meth:`cumulative_flux` point
+        by point to rounding)."""
+        d = np.asarray(diameters_m, dtype=float) * 100.0
+        HF1, F2 = _nasa91_size_terms(d.tobytes(), d.shape)
+        w = np.asarray(weights, dtype=float)
+        years = np.asarray(years, dtype=float)
+        s = np.array([self.solar_flux_at(float(y)) for y in years])
+        h_km = np.asarray(altitudes_m, dtype=float)[:, None] / 1e3
+        phi_1 = 10.0 ** (h_km / 200.0 - s[None, :] / 140.0 - 1.5)
+        psi = float(np.interp(math.degrees(inclination_rad), NASA91_INCLINATION_DEG, NASA91_PSI))
+        t = np.clip(years, *NASA91_YEARS)
+        g1 = np.where(t < 2011.0, 1.02 ** (t - 1988.0), 1.02**23 * 1.04 ** (t - 2011.0))
+        g2 = 1.0 + 0.05 * (t - 1988.0)
+        sizes = float(w @ HF1) * g1 + float(w @ F2) * g2
+        return self.k * phi_1 / (phi_1 + 1.0) * psi * sizes[None, :]
+
 
 @lru_cache(maxsize=64)
 def _nasa91_size_terms(d_bytes: bytes, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -137,19 +163,43 @@ class GrunMeteoroids:
 
     density_kg_m3: float = 2500.0
 
-    def cumulative_flux(
-        self, diameters_m: np.ndarray, altitude_m: float, inclination_rad: float, year: float
-    ) -> np.ndarray:
+    def size_flux(self, diameters_m: np.ndarray) -> np.ndarray:
+        """3.15576e7 (F₁ + F₂ + F₃) [m⁻² yr⁻¹] at 1 AU of the diameters (class doc)."""
         d = np.asarray(diameters_m, dtype=float)
         m = self.density_kg_m3 * math.pi * d**3 / 6.0 * 1e3  # grams
         f1 = (2.2e3 * m**0.306 + 15.0) ** -4.38
         f2 = 1.3e-9 * (m + 1e11 * m**2 + 1e27 * m**4) ** -0.36
         f3 = 1.3e-16 * (m + 1e6 * m**2) ** -0.85
-        r = EARTH_RADIUS_M + altitude_m
-        sin_eta = min((EARTH_RADIUS_M + 100e3) / r, 1.0)
-        shielding = (1.0 + math.sqrt(1.0 - sin_eta**2)) / 2.0
-        focusing = 1.0 + EARTH_RADIUS_M / r
-        return SECONDS_PER_YEAR * (f1 + f2 + f3) * shielding * focusing
+        return SECONDS_PER_YEAR * (f1 + f2 + f3)
+
+    def cumulative_flux(
+        self, diameters_m: np.ndarray, altitude_m: float, inclination_rad: float, year: float
+    ) -> np.ndarray:
+        return self.size_flux(diameters_m) * _earth_factor(altitude_m)
+
+    def weighted_grid(
+        self,
+        diameters_m: np.ndarray,
+        weights: np.ndarray,
+        altitudes_m: np.ndarray,
+        inclination_rad: float,
+        years: np.ndarray,
+    ) -> np.ndarray:
+        """Σ_k w_k F(δ_k, h) on the (altitude, year) grid (no inclination or year dependence:
+        the sum over δ once, times the Earth's shielding and focusing at each altitude)."""
+        at_1_au = float(np.asarray(weights, dtype=float) @ self.size_flux(diameters_m))
+        factors = np.array([_earth_factor(float(h)) for h in np.asarray(altitudes_m)])
+        return np.repeat((at_1_au * factors)[:, None], np.size(years), axis=1)
+
+
+def _earth_factor(altitude_m: float) -> float:
+    """Grün's flux at altitude h relative to 1 AU: the Earth's shielding (1 + cos η)/2,
+    sin η = (R_E + 100 km)/(R_E + h), times the focusing 1 + R_E/r (:class:`GrunMeteoroids`)."""
+    r = EARTH_RADIUS_M + altitude_m
+    sin_eta = min((EARTH_RADIUS_M + 100e3) / r, 1.0)
+    shielding = (1.0 + math.sqrt(1.0 - sin_eta**2)) / 2.0
+    focusing = 1.0 + EARTH_RADIUS_M / r
+    return shielding * focusing
 
 
 @dataclass(frozen=True)
@@ -166,6 +216,22 @@ class CombinedFlux:
             total = total + model.cumulative_flux(diameters_m, altitude_m, inclination_rad, year)
         return total
 
+    def weighted_grid(
+        self,
+        diameters_m: np.ndarray,
+        weights: np.ndarray,
+        altitudes_m: np.ndarray,
+        inclination_rad: float,
+        years: np.ndarray,
+    ) -> np.ndarray:
+        """The sum of the models' :func:`weighted_flux_grid`."""
+        total = np.zeros((np.size(altitudes_m), np.size(years)))
+        for m in self.models:
+            total += weighted_flux_grid(
+                m, diameters_m, weights, altitudes_m, inclination_rad, years
+            )
+        return total
+
 
 @dataclass(frozen=True)
 class ScaledFlux:
@@ -180,6 +246,45 @@ class ScaledFlux:
         return self.factor * self.model.cumulative_flux(
             diameters_m, altitude_m, inclination_rad, year
         )
+
+    def weighted_grid(
+        self,
+        diameters_m: np.ndarray,
+        weights: np.ndarray,
+        altitudes_m: np.ndarray,
+        inclination_rad: float,
+        years: np.ndarray,
+    ) -> np.ndarray:
+        """The factor times the model's :func:`weighted_flux_grid`."""
+        return self.factor * weighted_flux_grid(
+            self.model, diameters_m, weights, altitudes_m, inclination_rad, years
+        )
+
+
+def weighted_flux_grid(
+    flux: FluxModel,
+    diameters_m: np.ndarray,
+    weights: np.ndarray,
+    altitudes_m: np.ndarray,
+    inclination_rad: float,
+    years: np.ndarray,
+) -> np.ndarray:
+    """Σ_k w_k F(δ_k, h_i, inclination, t_j), shape (n_h, n_t): a quadrature over diameters
+    on an (altitude, year) grid (a tape's cut-rate table, physics.survival). Models whose flux
+    factors in δ, h and t (NASA-91, Grün, their sums and scalings) do it in a few array
+    operations (``weighted_grid``); any other is evaluated point by point. A table of a 25-year
+    mission was 0.37 s of Python calls (issue 40)."""
+    own = getattr(flux, "weighted_grid", None)
+    if own is not None:
+        return np.asarray(own(diameters_m, weights, altitudes_m, inclination_rad, years))
+    w = np.asarray(weights, dtype=float)
+    return np.array(
+        [
+            [float(w @ flux.cumulative_flux(diameters_m, float(h), inclination_rad, float(y)))
+             for y in np.asarray(years)]
+            for h in np.asarray(altitudes_m)
+        ]
+    )  # fmt: skip
 
 
 # ------------------------------------------------------------------------------------------------

@@ -26,7 +26,7 @@ from functools import lru_cache
 import numpy as np
 
 from baretether.constants import SECONDS_PER_YEAR
-from baretether.environment.debris import FluxModel, PowerLawParameters
+from baretether.environment.debris import FluxModel, PowerLawParameters, weighted_flux_grid
 from baretether.jit import njit
 
 F_M = 1.0 / 3.0
@@ -176,12 +176,7 @@ def build_cut_rate_table(
     altitudes_m = np.asarray(altitudes_m, dtype=float)
     years = np.atleast_1d(np.asarray(years, dtype=float))
     diameters, weights = tape_rate_quadrature(width_m, thickness_m)
-    rates = np.array(
-        [
-            [weights @ flux.cumulative_flux(diameters, h, inclination_rad, y) for y in years]
-            for h in altitudes_m
-        ]
-    )
+    rates = weighted_flux_grid(flux, diameters, weights, altitudes_m, inclination_rad, years)
     return CutRateTable(altitudes_m, years, np.log(np.maximum(rates, 1e-300)), inclination_rad)
 
 
