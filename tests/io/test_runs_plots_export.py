@@ -69,7 +69,9 @@ def test_deorbit_run_reloads(run_folder: Path) -> None:
     history = read_history(run_folder)
     assert summary["status"] == "time-limit"
     assert summary["deorbit_time_days"] == pytest.approx(history["time_days"][-1], rel=1e-8)
-    assert summary["points"] == history["time_s"].size
+    # every saved point is in the summary; history.csv holds those of the cadence (24 a day)
+    assert summary["history_rows_written"] == history["time_s"].size < summary["points"]
+    assert abs(history["time_s"].size - 24 * summary["deorbit_time_days"]) <= 3
 
 
 def test_export_layout(run_folder: Path) -> None:

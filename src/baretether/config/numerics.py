@@ -26,6 +26,10 @@ override, without a stale step."""
 DEFAULT_SAVE_EVERY = {"dromo": 1, "averaged": 1, "circular": 1}
 """Rows saved: every DROMO step (16 an orbit at Δσ = 0.4), every averaged step."""
 
+DEFAULT_HISTORY_ROWS_PER_DAY = 24.0
+"""Rows a day written (mission.cadence): an hour apart, ~4 MB a year of DROMO history.csv
+(every saved row was ~100 kB a day: 35 MB for 327 days, issue 40)."""
+
 
 DEFAULT_HANDOVER_ALTITUDE_KM = 200.0
 """Below about 200 km a revolution-averaged model is too coarse: the decay per orbit is no longer
@@ -74,6 +78,16 @@ class Numerics(Section):
         doc="Save one point every N steps (default 1: every step)",
         ge=1,
         le=1_000_000,
+    )
+    history_rows_per_day: float = field(
+        DEFAULT_HISTORY_ROWS_PER_DAY,
+        unit="rows/day",
+        doc="Rows a day written to history.csv (and the OEM made from it): the first saved row "
+        "of each 1/N day, the first and last rows and both sides of each event (a contactor "
+        "change, a hand-over between models); 0 writes every saved row. The summary is "
+        "computed from every saved row whatever this is",
+        ge=0.0,
+        le=100_000.0,
     )
 
     @model_validator(mode="before")

@@ -1,8 +1,10 @@
 """A deorbit run's trajectory as a CCSDS Orbit Ephemeris Message (OEM, CCSDS 502.0-B-3), in
 the KVN text form other tools read (GMAT, Orekit, STK).
 
-The states are the run's saved DROMO states (osculating position and velocity, rebuilt from the
-history's osculating elements), in km and km/s, epochs in UTC. REF_FRAME is TEME: the project's
+The states are the run's written DROMO states (osculating position and velocity, rebuilt from
+the history's osculating elements), in km and km/s, epochs in UTC: history.csv's rows, at
+``numerics.history_rows_per_day`` (24 a day by default; 0 for every step, 16 an orbit;
+mission.cadence). REF_FRAME is TEME: the project's
 inertial frame is the one SGP4 works in, the true equator and mean equinox of date turned to
 Earth-fixed by GMST (:mod:`baretether.tle`). The averaged model's history holds mean elements
 with no phase of its own: it is not a trajectory and is refused.

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 from baretether.cache import report
 from baretether.io import results
+from baretether.mission.cadence import written_history
 
 if TYPE_CHECKING:
     from baretether.config import Mission
@@ -45,13 +46,17 @@ def write_deorbit_results(
 ) -> dict[str, Any]:
     """Write the results of ``result`` into ``folder`` and return the summary written; draw the
     figures of the kinds in ``figures`` (``io.plots.PLOT_TYPES``; none by default: matplotlib
-    costs ~0.8 s of a command's start-up)."""
+    costs ~0.8 s of a command's start-up). The summary is of every saved row; the history
+    written (and drawn) is at ``numerics.history_rows_per_day`` (mission.cadence)."""
     folder = Path(folder)
     summary = summary if summary is not None else deorbit_record(mission, result)
-    results.write_history(folder, result.columns)
+    columns = written_history(result.columns, mission.numerics.history_rows_per_day)
+    # the summary counts every saved point; say what history.csv holds of them
+    summary["history_rows_written"] = int(len(columns["time_s"]))
+    results.write_history(folder, columns)
     results.write_summary(folder, summary)
     if figures:
-        write_figures(folder, result.columns, summary, figures)
+        write_figures(folder, columns, summary, figures)
     return summary
 
 

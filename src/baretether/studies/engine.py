@@ -105,6 +105,7 @@ def check_cases(mission: Mission, cases: Iterable[Case]) -> None:
 def run_case(mission: Mission, case: Case, keep_history: bool = False) -> CaseOutcome:
     """Deorbit one case of the base ``mission``. A plain top-level function of picklable
     arguments, so it runs on process pools and Dask workers."""
+    from baretether.mission.cadence import written_history
     from baretether.mission.deorbit import run_deorbit
     from baretether.mission.summary import deorbit_summary
 
@@ -113,7 +114,9 @@ def run_case(mission: Mission, case: Case, keep_history: bool = False) -> CaseOu
     summary = deorbit_summary(m, result)
     row = {"case": case.index, **case.inputs}
     row.update({k: summary[k] for k in ROW_KEYS})
-    return CaseOutcome(case, row, result.columns if keep_history else None)
+    rows_per_day = m.numerics.history_rows_per_day
+    history = written_history(result.columns, rows_per_day) if keep_history else None
+    return CaseOutcome(case, row, history)
 
 
 CaseRunner = Callable[[Mission, Case, bool], CaseOutcome]

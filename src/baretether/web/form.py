@@ -54,6 +54,7 @@ LABELS = {
     "numerics.step": "Step (Δσ for DROMO [rad]; longest Δt [s] averaged)",
     "numerics.stop": "Stop at",
     "numerics.save_every": "Save every N steps",
+    "numerics.history_rows_per_day": "History rows a day (0: every saved row)",
     "attitude.tip_mass_kg": "Tip mass",
     "attitude.initial_inplane_deg": "Initial in-plane angle θ",
     "attitude.initial_outofplane_deg": "Initial out-of-plane angle φ",
