@@ -65,6 +65,11 @@ def test_a_year_of_dromo_is_under_5_mb_and_the_summary_is_unchanged(tmp_path, dr
     thin = write_deorbit_results(tmp_path / "thin", m, result)
     dense_m = with_overrides(m, ["numerics.history_rows_per_day=0"])
     dense = write_deorbit_results(tmp_path / "dense", dense_m, result)
+    assert (
+        thin.pop("history_rows_written")
+        < dense.pop("history_rows_written")
+        == len(result.columns["time_s"])
+    )
     thin.pop("versions"), dense.pop("versions")
     assert json.dumps(thin, default=str) == json.dumps(dense, default=str)
     size = (tmp_path / "thin" / "history.csv").stat().st_size
