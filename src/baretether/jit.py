@@ -25,8 +25,9 @@
   Such a kernel returns scalars (or writes into arrays it was lent), never an array. The
   force path is compiled so (issue 40): DROMO's step and right-hand side, the force model and
   every look-up under it (field, plasma, air, Sun, current, cut rate), with their scratch lent
-  by the caller (``dromo.StepWork``): passing the environment's ~25 arrays into every call
-  counted them twice per call, half of DROMO's time per step.
+  by the caller (``dromo.StepWork``): counted, every call that passed the environment's ~25
+  arrays incremented and decremented each; without, DROMO's propagation is ~20 % faster
+  (3.4 → 2.8 ms per simulated day on TEMPEST's case, A/B in alternating runs).
 - **Pure Python.** ``BARETETHER_JIT=0`` returns every kernel as the plain Python function: for
   coverage (the kernels' lines are then counted) and for a debugger. Slow: a test-sized mission
   only.

@@ -189,8 +189,8 @@ def evaluate_along(
 
     Nothing is allocated and no reference is counted (``refcount=False``, jit module doc):
     the field, the forces and the result are scalars, and every look-up it calls is
-    compiled alike, so the environment's arrays are borrowed, never counted (numba's counting
-    of the ~25 arrays at every call was ~20 % of an evaluation, issue 40)."""
+    compiled alike, so the environment's arrays are borrowed, never counted (issue 40: with
+    the step's own counting, ~20 % of DROMO's propagation)."""
     theta = gmst_rad(t)  # GEI → Earth-fixed is R₃(θ_GMST) (environment.time.gei_to_ecef)
     cos_th, sin_th = math.cos(theta), math.sin(theta)
     xe = cos_th * r[0] + sin_th * r[1]
