@@ -82,13 +82,15 @@ class StepWork(NamedTuple):
     """The scratch arrays of DROMO's steps, allocated once a :func:`propagate` call
     (:func:`step_work`) and lent to the right-hand side and the steps, which allocate nothing
     and count no references (jit module doc): the IGRF synthesis' workspace, the force model's
-    diagnostics, the state handed to it (r, v GEI), a stage state, the stage rates (one row a
+    diagnostics (and a copy of those of a step's first stage, at its initial state), the state
+    handed to it (r, v GEI), a stage state, the stage rates (one row a
     stage, as many as Dormand–Prince's), the step's result, a second result (the stop's best
     trial), the rod's torque samples (B and the current moment at the four RK4 stages), one
     torque's scratch and the rod's substeps' scratch."""
 
     work: np.ndarray
     diag: np.ndarray
+    diag0: np.ndarray
     r: np.ndarray
     v: np.ndarray
     stage: np.ndarray
@@ -105,6 +107,7 @@ def step_work() -> StepWork:
     """Fresh :class:`StepWork` (the diagnostics zero)."""
     return StepWork(
         synthesis_workspace(),
+        np.zeros(N_DIAG),
         np.zeros(N_DIAG),
         np.empty(3),
         np.empty(3),
@@ -196,6 +199,8 @@ def _rk4(sigma, y, h, L_c, V_c, t0, p, env, w, perturbed, out) -> None:
     for i in range(4):
         if i == 0:
             rhs(sigma, y, L_c, V_c, t0, p, env, w, perturbed, k[0])
+            for j in range(N_DIAG):
+                w.diag0[j] = w.diag[j]
         else:
             rk.stage_state(y, RK4_NODES[i] * h, k[i - 1], w.stage)
             rhs(sigma + RK4_NODES[i] * h, w.stage, L_c, V_c, t0, p, env, w, perturbed, k[i])
@@ -214,6 +219,8 @@ def _dopri(sigma, y, h, L_c, V_c, t0, p, env, w, perturbed, out) -> np.ndarray:
     for i in range(rk.DOPRI5_STAGES):
         yi = rk.dopri5_stage_state(y, h, k, i)
         rhs(sigma + rk.DOPRI5_C[i] * h, yi, L_c, V_c, t0, p, env, w, perturbed, k[i])
+        if i == 0:
+            w.diag0[:] = w.diag  # (counted here: Dormand–Prince allocates its stages)
     y5, err = rk.dopri5_solution(y, h, k)
     out[:] = y5
     return err
@@ -295,12 +302,14 @@ def propagate(
     STATUS_* codes (``stop`` says which)."""
     tolerance, max_steps, save_every, perturbed = control
     L_c, V_c, t_origin = units
-    t_stop, t_window = stop.t_stop, stop.t_window
-    incl_ref, incl_tol = stop.inclination_ref_rad, stop.inclination_tolerance_rad
     w = step_work()
     y_new = w.out
     omega_c = V_c / L_c
     n_saved = 0
+    # a saved row's diagnostics are those of the next step's first stage, evaluated at the
+    # saved state itself (one force evaluation of five saved a step; bit-identical): the row
+    # waits for them here (-1: none waits)
+    waiting = -1
     status = st.CHUNK
     gap = _stop_gap(sigma, y, L_c, stop)
     for _ in range(max_steps):
@@ -316,6 +325,9 @@ def propagate(
         else:
             taken = h
             _rk4(sigma, y, h, L_c, V_c, t_origin, p, env, w, perturbed, y_new)
+        if waiting >= 0:
+            hist[waiting, HIST_DIAG : HIST_DIAG + N_DIAG] = w.diag0
+            waiting = -1
         _normalize(y_new, p.attitude.rigid)
         new_gap = _stop_gap(sigma + taken, y_new, L_c, stop)
         reached = new_gap <= 0.0
@@ -333,33 +345,55 @@ def propagate(
         steps_done += 1
         t = t_origin + y[0] / omega_c
         watch_attitude(sigma, y, L_c, V_c, t_before, t, p, w.diag, watch)
-        incl = orbit_inclination(y)
-        if reached:
-            status = st.TARGET_ALTITUDE if stop.rising else st.FINAL_ALTITUDE
-        elif t >= t_stop:
-            status = st.TIME
-        elif t >= t_window:
-            status = st.WINDOW
-        elif abs(incl - incl_ref) > incl_tol:
-            status = st.INCLINATION
+        status = _status_after_step(reached, t, orbit_inclination(y), stop)
         if (steps_done % save_every == 0 or status != st.CHUNK) and n_saved < hist.shape[0]:
-            rhs(sigma, y, L_c, V_c, t_origin, p, env, w, True, w.stage)
-            r, v = dromo_to_state(sigma, y, L_c, V_c)
-            row = hist[n_saved]
-            row[HIST_T] = t
-            row[HIST_SIGMA] = sigma
-            row[HIST_R : HIST_R + 3] = r
-            row[HIST_V : HIST_V + 3] = v
-            row[HIST_NC] = y[8]
-            row[HIST_STEP] = h / omega_c * (dtau_dsigma(sigma, y))
-            row[HIST_U : HIST_U + 3] = y[Y_U : Y_U + 3]
-            row[HIST_W : HIST_W + 3] = y[Y_W : Y_W + 3] * omega_c
-            row[HIST_CONTACTOR] = y[Y_CONTACTOR]
-            row[HIST_DIAG : HIST_DIAG + N_DIAG] = w.diag
+            if perturbed and status == st.CHUNK:
+                waiting = n_saved
+            else:
+                rhs(sigma, y, L_c, V_c, t_origin, p, env, w, True, w.stage)
+                hist[n_saved, HIST_DIAG : HIST_DIAG + N_DIAG] = w.diag
+            _save_row(hist[n_saved], sigma, y, t, h, L_c, V_c)
             n_saved += 1
         if status != st.CHUNK:
             break
+    if waiting >= 0:  # the call's last step saved a row: no next step evaluates its state
+        rhs(sigma, y, L_c, V_c, t_origin, p, env, w, True, w.stage)
+        hist[waiting, HIST_DIAG : HIST_DIAG + N_DIAG] = w.diag
     return sigma, h, status, steps_done, n_saved
+
+
+@njit(cache=True, refcount=False)
+def _status_after_step(reached: bool, t: float, inclination: float, stop: StopRules) -> int:
+    """The STATUS_* code after a step ending at t [s since J2000]: the stop reached (falling
+    to the final altitude, or a reboost's target), the time limit, the environment window's
+    end, the inclination beyond its tolerance (the cut-rate table's), else st.CHUNK."""
+    if reached:
+        return st.TARGET_ALTITUDE if stop.rising else st.FINAL_ALTITUDE
+    if t >= stop.t_stop:
+        return st.TIME
+    if t >= stop.t_window:
+        return st.WINDOW
+    if abs(inclination - stop.inclination_ref_rad) > stop.inclination_tolerance_rad:
+        return st.INCLINATION
+    return st.CHUNK
+
+
+@njit(cache=True)
+def _save_row(row: np.ndarray, sigma: float, y: np.ndarray, t: float, h: float, L_c: float,
+              V_c: float) -> None:  # fmt: skip
+    """The history row of the state (σ, y) at t, but for its diagnostics (:func:`propagate`
+    fills those); h the step's Δσ (the row's step in seconds)."""
+    omega_c = V_c / L_c
+    r, v = dromo_to_state(sigma, y, L_c, V_c)
+    row[HIST_T] = t
+    row[HIST_SIGMA] = sigma
+    row[HIST_R : HIST_R + 3] = r
+    row[HIST_V : HIST_V + 3] = v
+    row[HIST_NC] = y[8]
+    row[HIST_STEP] = h / omega_c * (dtau_dsigma(sigma, y))
+    row[HIST_U : HIST_U + 3] = y[Y_U : Y_U + 3]
+    row[HIST_W : HIST_W + 3] = y[Y_W : Y_W + 3] * omega_c
+    row[HIST_CONTACTOR] = y[Y_CONTACTOR]
 
 
 @njit(cache=True, refcount=False)
