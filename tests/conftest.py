@@ -69,9 +69,10 @@ def _environment_tables(_isolated_cache: None, request: pytest.FixtureRequest) -
     ):
         return
     if worker == "gw0":
-        from baretether.environment.ionosphere import layer_parameters
+        from baretether.environment.ionosphere import EPOCHS, f2_epochs, layer_parameters
 
         layer_parameters()
+        f2_epochs(0, EPOCHS.size - 1)  # every epoch: the tests fly 1957–2100
     else:
         from baretether.environment.atmosphere import density_tables
 

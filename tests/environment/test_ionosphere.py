@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baretether.environment.ionosphere import IonosphereModel, density_profiles
+from baretether.environment.ionosphere import IonosphereModel, density_profiles, epochs_for
 from baretether.environment.solar import SolarDrivers, drivers_from_record_file
 from baretether.environment.time import seconds_since_j2000
 
@@ -151,6 +151,33 @@ def test_model_is_cached_and_offline(model: IonosphereModel, no_network: None) -
     """A second build comes from the cache (no PyIRI run), with the network disabled."""
     again = IonosphereModel.build(drivers_from_record_file())
     assert again.kernel.f2 is model.kernel.f2
+
+
+def test_epochs_for_a_span_of_days() -> None:
+    """The epoch nodes (every 10 years from 1960) around a mission's days, clamped to the
+    nodes and at least the kernel's pair (counted by hand)."""
+    assert epochs_for(date(2013, 1, 1), date(2038, 1, 2)) == (5, 7)  # 2010, 2020, 2030
+    assert epochs_for(date(1995, 3, 1), date(1996, 3, 1)) == (3, 4)  # 1990, 2000
+    assert epochs_for(date(2000, 1, 1), date(2000, 6, 1)) == (4, 5)  # on a node: the pair
+    assert epochs_for(date(1957, 10, 2), date(1958, 1, 1)) == (0, 1)
+    assert epochs_for(date(2045, 1, 1), date(2070, 1, 1)) == (6, 7)
+
+
+def test_a_missions_epochs_give_the_whole_tables_density(
+    model: IonosphereModel, drivers: SolarDrivers
+) -> None:
+    """Built for a mission's span (2013 + 25 years: nodes 2010–2030, three of eight), the
+    model's n_e equals the all-epochs model's bit for bit over the span (the same nodes, the
+    same interpolation weights: issue 40, item 3)."""
+    span = IonosphereModel.build(drivers, span=(date(2013, 1, 1), date(2038, 1, 2)))
+    assert span.kernel.f2.shape[0] == 3 and span.kernel.first_epoch == 5
+    rng = np.random.default_rng(3)
+    t0 = seconds_since_j2000(datetime(2013, 1, 1, tzinfo=UTC))
+    t = t0 + rng.uniform(0.0, 25.0 * 365.25 * 86400.0, 4000)
+    lat = rng.uniform(-1.5, 1.5, t.size)
+    lon = rng.uniform(-math.pi, math.pi, t.size)
+    alt = rng.uniform(150e3, 1500e3, t.size)  # the bottomside and the topside
+    assert np.array_equal(span.at_many(t, lat, lon, alt), model.at_many(t, lat, lon, alt))
 
 
 def test_pyiri_runs_offline(no_network: None) -> None:

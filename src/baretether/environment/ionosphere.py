@@ -33,7 +33,10 @@ position and the solar driver that needs no per-mission build, its error is only
 interpolation in UT, latitude, longitude and epoch (measured in docs/validation.md against
 direct PyIRI calls), and a 100-year mission costs no more memory than a day's. The F2 peak and
 topside parameters (foF2, hmF2, B_top, B_bot), which set n_e above the peak, are stored per
-epoch; the F1 and E parameters, which matter only below hmF2, at the 2000 epoch.
+epoch; the F1 and E parameters, which matter only below hmF2, at the 2000 epoch. Each epoch is
+its own cache entry, built the first time a mission's dates need it (:func:`epochs_for`: the
+nodes around the mission's solar drivers, three for a 25-year mission; ~2.5 s each), so a first
+run builds the years it flies, not all eight (issue 40, item 3).
 
 Per day, the kernel reads a small table built from the mission's solar drivers: the month pair
 and its weight, the epoch pair and its weight, the IG12 weight and R12 (from the 13-month
@@ -149,7 +152,7 @@ LOWER_KEYS = (
     ("E", "B_top"),
 )
 TOPSIDE_CODES = {name: code for code, name in enumerate(TOPSIDE_MODELS)}
-MODEL_VERSION = "ionosphere-model-3"
+MODEL_VERSION = "ionosphere-model-4"
 F107_GRID = np.arange(30.0, 500.0 + 1e-9, 0.05)
 """F10.7 nodes of the tabulated IG12 and R12 (smooth quadratic roots: interpolation error
 below 1e-6)."""
@@ -161,6 +164,7 @@ class IonosphereKernel(NamedTuple):
     f2: np.ndarray  # float32 (epoch, month, level, UT, lat, lon, 4): foF2 MHz, hmF2, Btop, Bbot km
     lower: np.ndarray  # float32 (month, level, UT, lat, lon, 7): foF1, hmF1, BF1bot, foE, hmE,...
     day_table: np.ndarray  # float64 (day, 4): month coordinate, epoch position, w_solar, R12
+    first_epoch: int  # the index in EPOCHS of f2's first epoch (f2 holds the nodes a mission needs)
     t_first: float  # s since J2000 of 00:00 UT of the table's first day
     lat0: float
     dlat: float
@@ -175,67 +179,66 @@ def _grid_points() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return lats, lons, lat_grid.ravel(), lon_grid.ravel()
 
 
+def _monthly(year: int, month: int) -> dict[str, dict[str, np.ndarray]]:
+    """PyIRI's monthly mean F2, F1 and E parameters of ``year``, ``month`` on the grid, at the
+    24 hours of UT and both solar levels (module doc)."""
+    coeff_dir, ml = _pyiri()
+    _, _, lat_flat, lon_flat = _grid_points()
+    F2, F1, E, *_ = ml.IRI_monthly_mean_par(
+        year, month, np.arange(24.0), lon_flat, lat_flat, coeff_dir, ccir_or_ursi=URSI
+    )
+    return {"F2": F2, "F1": F1, "E": E}
+
+
+def _arrange(x: np.ndarray) -> np.ndarray:
+    """(UT, grid, level) → (level, UT, lat, lon)."""
+    lats, lons, _, _ = _grid_points()
+    return np.asarray(x, float).transpose(2, 0, 1).reshape(2, 24, lats.size, lons.size)
+
+
+def build_f2_epoch(
+    year: float, progress: Callable[[float], None] | None = None
+) -> dict[str, np.ndarray]:
+    """The F2 parameters (F2_KEYS) of one epoch node, 12 months: (month, level, UT, lat, lon,
+    4), float16 on disk (relative precision 5e-4: 0.1 % in N_m, 0.15 km in hmF2)."""
+    lats, lons, _, _ = _grid_points()
+    f2 = np.empty((12, 2, 24, lats.size, lons.size, len(F2_KEYS)), dtype=np.float32)
+    for month in range(1, 13):
+        layers = _monthly(int(year), month)
+        for j, key in enumerate(F2_KEYS):
+            f2[month - 1, ..., j] = _arrange(layers["F2"][key])
+        if progress:
+            progress(month / 12)
+    return {"f2": f2.astype(np.float16)}
+
+
 def build_layer_parameters(
     progress: Callable[[float], None] | None = None,
 ) -> dict[str, np.ndarray]:
-    """PyIRI's monthly mean layer parameters at both solar levels on the grid (module doc)."""
-    coeff_dir, ml = _pyiri()
-    lats, lons, lat_flat, lon_flat = _grid_points()
-    uts = np.arange(24.0)
-    shape = (12, 2, uts.size, lats.size, lons.size)
-    f2 = np.empty((EPOCHS.size, *shape, len(F2_KEYS)), dtype=np.float32)
-    lower = np.empty((*shape, len(LOWER_KEYS)), dtype=np.float32)
-    total, done = EPOCHS.size * 12 + 12, 0
-
-    def monthly(year: int, month: int):
-        F2, F1, E, *_ = ml.IRI_monthly_mean_par(
-            year, month, uts, lon_flat, lat_flat, coeff_dir, ccir_or_ursi=URSI
-        )
-        return {"F2": F2, "F1": F1, "E": E}
-
-    def arrange(x: np.ndarray) -> np.ndarray:  # (UT, grid, level) → (level, UT, lat, lon)
-        return np.asarray(x, float).transpose(2, 0, 1).reshape(2, uts.size, lats.size, lons.size)
-
-    for e, year in enumerate(EPOCHS):
-        for month in range(1, 13):
-            layers = monthly(int(year), month)
-            for j, key in enumerate(F2_KEYS):
-                f2[e, month - 1, ..., j] = arrange(layers["F2"][key])
-            done += 1
-            if progress:
-                progress(done / total)
+    """The E and F1 parameters of LOWER_EPOCH (month, level, UT, lat, lon, 7) and PyIRI's
+    F10.7 → IG12 → R12 conversions, tabulated so that runs never import PyIRI (1 s)."""
+    _, ml = _pyiri()
+    lats, lons, _, _ = _grid_points()
+    lower = np.empty((12, 2, 24, lats.size, lons.size, len(LOWER_KEYS)), dtype=np.float32)
     for month in range(1, 13):
-        layers = monthly(LOWER_EPOCH, month)
+        layers = _monthly(LOWER_EPOCH, month)
         for j, (layer, key) in enumerate(LOWER_KEYS):
-            lower[month - 1, ..., j] = arrange(layers[layer][key])
-        done += 1
+            lower[month - 1, ..., j] = _arrange(layers[layer][key])
         if progress:
-            progress(done / total)
-    # PyIRI's F10.7 → IG12 → R12 conversions, tabulated so that runs never import PyIRI (1 s)
+            progress(month / 12)
     ig12 = np.asarray(ml.F107_2_IG12(F107_GRID), float)
     r12 = np.asarray(ml.IG12_2_R12(ig12), float)
-    # float16 on disk (relative precision 5e-4: 0.1 % in N_m, 0.15 km in hmF2), float32 in use
-    return {
-        "f2": f2.astype(np.float16),
-        "lower": lower.astype(np.float16),
-        "ig12": ig12,
-        "r12": r12,
-    }
+    return {"lower": lower.astype(np.float16), "ig12": ig12, "r12": r12}
 
 
 def layer_parameters(progress: Callable[[float], None] | None = None) -> dict[str, np.ndarray]:
-    """The cached layer parameters (built on first use, about half a minute; never again;
-    loaded once per process), float32."""
-    inputs = {
-        "version": MODEL_VERSION,
-        "epochs": EPOCHS.tolist(),
-        "lower_epoch": LOWER_EPOCH,
-        "grid": [DLAT_DEG, DLON_DEG],
-        "ursi": URSI,
-    }
+    """The cached E and F1 parameters and the solar conversions (built on first use, ~3 s;
+    never again; loaded once per process), float32."""
+    inputs = {"version": MODEL_VERSION, "lower_epoch": LOWER_EPOCH, "grid": [DLAT_DEG, DLON_DEG],
+              "ursi": URSI}  # fmt: skip
 
     def in_use(stored: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        out = {k: np.ascontiguousarray(stored[k], dtype=np.float32) for k in ("f2", "lower")}
+        out = {"lower": np.ascontiguousarray(stored["lower"], dtype=np.float32)}
         out.update(ig12=stored["ig12"], r12=stored["r12"])
         return out
 
@@ -243,9 +246,47 @@ def layer_parameters(progress: Callable[[float], None] | None = None) -> dict[st
         "ionosphere-model",
         inputs,
         lambda: build_layer_parameters(progress),
-        label="ionosphere (PyIRI layer parameters, 1960–2030)",
+        label=f"ionosphere (PyIRI E and F1 layers, {LOWER_EPOCH})",
         convert=in_use,
     )
+
+
+def f2_epoch(index: int, progress: Callable[[float], None] | None = None) -> np.ndarray:
+    """The cached F2 parameters of epoch node ``EPOCHS[index]`` (built on first use, ~2.5 s,
+    never again; loaded once per process), float32 (month, level, UT, lat, lon, 4)."""
+    year = float(EPOCHS[index])
+    inputs = {"version": MODEL_VERSION, "epoch": year, "grid": [DLAT_DEG, DLON_DEG], "ursi": URSI}
+    arrays = shared_arrays(
+        f"ionosphere-f2-{int(year)}",
+        inputs,
+        lambda: build_f2_epoch(year, progress),
+        label=f"ionosphere (PyIRI F2 layer, epoch {int(year)})",
+        convert=lambda stored: {"f2": np.ascontiguousarray(stored["f2"], dtype=np.float32)},
+    )
+    return arrays["f2"]
+
+
+def epochs_for(first: date, last: date) -> tuple[int, int]:
+    """(first, last) index of the epoch nodes a span of days interpolates between: the node
+    at or before ``first`` to the node at or after ``last`` (clamped to the nodes; at least
+    two, the kernel's pair)."""
+
+    def position(day: date) -> float:
+        return (day.year + (day.timetuple().tm_yday - 1) / JULIAN_YEAR_DAYS - EPOCHS[0]) / (
+            EPOCHS[1] - EPOCHS[0]
+        )
+
+    n = EPOCHS.size
+    lo = min(max(math.floor(position(first)), 0), n - 2)
+    hi = max(min(math.ceil(position(last)), n - 1), lo + 1)
+    return lo, hi
+
+
+@lru_cache(maxsize=16)
+def f2_epochs(lo: int, hi: int) -> np.ndarray:
+    """The F2 parameters of epoch nodes lo…hi stacked (epoch, month, level, UT, lat, lon, 4):
+    what the kernel of a mission needs (tables are built, and cached, by epoch on demand)."""
+    return np.ascontiguousarray(np.stack([f2_epoch(k) for k in range(lo, hi + 1)]))
 
 
 @lru_cache(maxsize=32)
@@ -293,16 +334,21 @@ class IonosphereModel:
         drivers: SolarDrivers,
         topside: str = "iri",
         progress: Callable[[float], None] | None = None,
+        span: tuple[date, date] | None = None,
     ) -> IonosphereModel:
+        """The model over the drivers' days, its F2 epochs those ``span`` (the first and last
+        day a mission can fly) needs (default: every day of the drivers)."""
         if topside not in TOPSIDE_MODELS:
             raise ValueError(f"topside {topside!r}: must be one of {', '.join(TOPSIDE_MODELS)}")
         params = layer_parameters(progress)
         first = drivers.first_day
+        lo, hi = epochs_for(*(span or (first, drivers.last_day)))
         t_first = seconds_since_j2000(datetime(first.year, first.month, first.day, tzinfo=UTC))
         kernel = IonosphereKernel(
-            params["f2"],
+            f2_epochs(lo, hi),
             params["lower"],
             day_table(drivers),
+            lo,
             t_first,
             math.radians(-90.0),
             math.radians(DLAT_DEG),
@@ -349,8 +395,10 @@ def electron_density(  # noqa: C901  (one numba kernel: a call per branch costs 
     m1 = (m0 + 1) % 12
     wm = month - math.floor(month)
     epoch = (1.0 - wday) * a_row[1] + wday * b_row[1]
-    e0 = min(int(epoch), ion.f2.shape[0] - 2)
+    # the epoch position is counted from EPOCHS[0]; f2 holds the nodes from ion.first_epoch
+    e0 = max(min(int(epoch), ion.first_epoch + ion.f2.shape[0] - 2), ion.first_epoch)
     we = epoch - e0
+    e0 -= ion.first_epoch
     ws = (1.0 - wday) * a_row[2] + wday * b_row[2]
     r12 = (1.0 - wday) * a_row[3] + wday * b_row[3]
     n_ut = ion.f2.shape[3]

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from datetime import timedelta
 
 import numpy as np
 
@@ -174,7 +175,9 @@ class MissionContext:
         )
         drivers = solar_drivers(m)
         flux = flux_model_of(m, drivers)
-        ionosphere = IonosphereModel.build(drivers, m.models.topside)
+        # the F2 epochs of the days this mission can fly (built on demand, issue 40 item 3)
+        last_day = (start + timedelta(days=m.numerics.max_days + 1.0)).date()
+        ionosphere = IonosphereModel.build(drivers, m.models.topside, span=(start.date(), last_day))
         atmosphere = AtmosphereModel.build(drivers) if m.models.drag else AtmosphereModel.empty()
         ctx = cls(
             mission=m,
