@@ -388,3 +388,26 @@ def test_below_the_final_altitude_the_tape_collects_or_is_passive() -> None:
     assert off.reentry_time_days > on.reentry_time_days > on.deorbit_time_days
     assert any("air drag is on below the final altitude" in n for n in on.notes)
     assert any("handed over to DROMO" in n for n in on.notes) and on.handover
+
+
+def test_the_argument_of_perigee_change_is_none_on_a_circular_orbit() -> None:
+    """Issue 42: ω is undefined at e ≈ 0, and a near-circular orbit's unwrapped ω accumulated
+    noise (300 kg, 700 km, 98°: 803 239°). Below e = 1e-3 (J2's short-period scatter of the
+    osculating e, mission.summary.OMEGA_MIN_ECCENTRICITY) the change is None; the manual
+    example's e = 0.005 keeps its number, and the node's change (defined) stays reported."""
+    circular = [
+        "satellite.mass_kg=300.0", "orbit.apogee_altitude_km=700.0", "orbit.eccentricity=0.0",
+        "orbit.inclination_deg=98.0", "models.j2=true", "numerics.max_days=2.0",
+        'numerics.stop="time"',
+    ]  # fmt: skip
+    m = mission_from_toml(example_text("betsma_manual"), overrides=circular)
+    result = run_deorbit(m)
+    s = deorbit_summary(m, result)
+    assert float(np.min(result.columns["eccentricity"])) < 1e-3
+    assert s["arg_perigee_change_deg"] is None
+    assert abs(s["raan_change_deg"]) < 10.0  # 2 days of J2's (sun-synchronous) precession
+    eccentric = mission_from_toml(
+        example_text("betsma_manual"), overrides=["numerics.max_days=2.0", 'numerics.stop="time"']
+    )
+    s = deorbit_summary(eccentric, run_deorbit(eccentric))
+    assert s["arg_perigee_change_deg"] is not None and abs(s["arg_perigee_change_deg"]) < 5.0

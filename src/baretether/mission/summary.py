@@ -27,6 +27,12 @@ from baretether.physics.stability import (
 )
 from baretether.physics.survival import cut_probability_of
 
+OMEGA_MIN_ECCENTRICITY = 1e-3
+"""Below this eccentricity anywhere on the way down, the argument of perigee's change is not
+reported (None): ω is undefined at e = 0, and in LEO J2's short-period terms alone move the
+osculating e by ~1e-3 (J2 (R_E/a)² ≈ 9e-4 at 700 km), so below it ω follows the noise of the
+eccentricity vector (it wanders by ±180° from row to row and its unwrapping accumulates that)."""
+
 
 def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     """Key numbers of a run: times (to the final altitude, BETsMA's deorbit; to re-entry), cuts
@@ -76,7 +82,11 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "eccentricity_change": change("eccentricity"),
         "inclination_change_deg": change("inclination_deg"),
         "raan_change_deg": angle_change("raan_deg"),
-        "arg_perigee_change_deg": angle_change("arg_perigee_deg"),
+        # ω is undefined on a circular orbit: its "change" there accumulates the noise of the
+        # unwrapping (a 700 km, 98° circular orbit reported 803 239°, issue 42)
+        "arg_perigee_change_deg": angle_change("arg_perigee_deg")
+        if float(np.nanmin(c["eccentricity"][: last + 1])) >= OMEGA_MIN_ECCENTRICITY
+        else None,
         "final_altitude_km": float(c[altitude][last]),
         # the input's stop and what was reached, named apart (the history's row there); a
         # reboost's target is a mean altitude (orbit.target_altitude_km)
