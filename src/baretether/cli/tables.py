@@ -79,10 +79,7 @@ def print_summary(label: str | None, summary: dict) -> None:
             f"{summary['tether_system_mass_kg']:.2f} kg "
             f"({100 * summary['tether_system_mass_ratio']:.2f} %)",
         ),
-        (
-            "growth rate Γ (orbit mean)",
-            f"{summary['stability']['max_orbit_mean_growth_rate_1_s']:.3g} 1/s max",
-        ),
+        ("growth rate |Γ| (orbit mean, eq. 64)", _growth_rate_text(summary["stability"])),
     ]
     rows += attitude_rows(summary.get("attitude"))
     if alone:  # no tether: none of its rows
@@ -216,3 +213,13 @@ def attitude_rows(att: dict | None) -> list[tuple[str, str]]:
             )
         )
     return rows
+
+
+def _growth_rate_text(stability: dict) -> str:
+    """The largest |Γ| with its e-folding time, said to be an indicator (manual §0.4.5): Γ's
+    sign in the history (that of ε_i³ cos i) is no damping."""
+    largest = stability["max_abs_orbit_mean_growth_rate_1_s"]
+    days = stability.get("shortest_e_folding_days")
+    if not days:
+        return "0 1/s (no current)"
+    return f"{largest:.3g} 1/s max: e-folding in {days:.3g} days (an indicator of the instability)"
