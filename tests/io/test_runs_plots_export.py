@@ -116,7 +116,7 @@ def test_overlay_report_runs_show(run_folder: Path) -> None:
     assert shown.exit_code == 0 and "cut probability" in shown.output  # words, units, %
     rows = {line.split("│")[0].strip(): line for line in shown.output.splitlines() if "│" in line}
     assert rows["cut probability"].rstrip().endswith("%")
-    growth = next(k for k in rows if k.startswith("stability: max orbit mean growth"))
+    growth = next(k for k in rows if k.startswith("stability: max abs growth rate"))
     assert rows[growth].rstrip().endswith("1/s")
     missing = runner.invoke(app, ["show", str(run_folder.parent / "nope")])
     assert missing.exit_code == 2 and "not a baretether run folder" in missing.output

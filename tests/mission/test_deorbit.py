@@ -360,7 +360,7 @@ def test_growth_rate_is_the_same_quantity_in_both_integrators(circular_runs) -> 
     dromo, circular, mission = circular_runs
     a = deorbit_summary(mission, dromo)["stability"]
     b = deorbit_summary(mission, circular)["stability"]
-    for key in ("max_abs_orbit_mean_growth_rate_1_s", "mean_abs_orbit_mean_growth_rate_1_s"):
+    for key in ("max_abs_growth_rate_1_s", "mean_abs_growth_rate_1_s"):
         assert a[key] == pytest.approx(b[key], rel=0.1), key
     assert a["max_abs_orbit_mean_epsilon_i"] == pytest.approx(
         b["max_abs_orbit_mean_epsilon_i"], rel=0.05
@@ -368,9 +368,9 @@ def test_growth_rate_is_the_same_quantity_in_both_integrators(circular_runs) -> 
     # issue 42: the summary names Γ's magnitude (the history's column keeps eq. 64's sign)
     # and its e-folding time 1/|Γ|
     column = dromo.columns["orbit_mean_growth_rate_1_s"][: final_altitude_row(dromo) + 1]
-    assert a["max_abs_orbit_mean_growth_rate_1_s"] == pytest.approx(np.max(np.abs(column)))
+    assert a["max_abs_growth_rate_1_s"] == pytest.approx(np.max(np.abs(column)))
     assert a["shortest_e_folding_days"] == pytest.approx(
-        1.0 / a["max_abs_orbit_mean_growth_rate_1_s"] / 86400.0
+        1.0 / a["max_abs_growth_rate_1_s"] / 86400.0
     )
 
 

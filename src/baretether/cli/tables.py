@@ -218,7 +218,7 @@ def attitude_rows(att: dict | None) -> list[tuple[str, str]]:
 def _growth_rate_text(stability: dict) -> str:
     """The largest |Γ| with its e-folding time, said to be an indicator (manual §0.4.5): Γ's
     sign in the history (that of ε_i³ cos i) is no damping."""
-    largest = stability["max_abs_orbit_mean_growth_rate_1_s"]
+    largest = stability["max_abs_growth_rate_1_s"]
     days = stability.get("shortest_e_folding_days")
     if not days:
         return "0 1/s (no current)"

@@ -407,9 +407,10 @@ def stability_summary(
     the time-mean |Γ| and the largest |ε̄_i| of the orbit means (:func:`stability_columns`,
     computed here only for a result that lacks them), over the deorbit to the final altitude
     (history row ``last``; BETsMA's phase: below it an averaged run's rows are DROMO's, whose
-    instantaneous ε_i is not an orbit mean). Γ's magnitude is reported (``max_abs_...``): the
-    history's column keeps eq. 64's sign (that of ε_i³ cos i), which is no damping (manual
-    §0.4.5: with a current the vertical is unstable; issue 42 read Γ ≤ 0 as stable)."""
+    instantaneous ε_i is not an orbit mean). Γ's magnitude is reported
+    (``max_abs_growth_rate_1_s``): the history's column keeps eq. 64's sign (that of
+    ε_i³ cos i), which is no damping (manual §0.4.5: with a current the vertical is unstable;
+    issue 42 read Γ ≤ 0 as stable)."""
     c = result.columns
     if "orbit_mean_growth_rate_1_s" not in c:
         c = {**c, **stability_columns(mission, result, budget)}
@@ -429,8 +430,8 @@ def stability_summary(
         "mean_f_hat": dist.cos2_phi - f_e_mean,
         "self_balanced": abs(dist.cos2_phi - f_e_mean) < 0.01,
         "balancing_end_mass_kg": dist.balancing_end_mass(f_e_mean),
-        "max_abs_orbit_mean_growth_rate_1_s": largest,
-        "mean_abs_orbit_mean_growth_rate_1_s": time_mean({**c, "g": gamma}, "g"),
+        "max_abs_growth_rate_1_s": largest,
+        "mean_abs_growth_rate_1_s": time_mean({**c, "g": gamma}, "g"),
         # 1/|Γ|: the shortest e-folding time of the libration's amplitude the indicator gives
         "shortest_e_folding_days": 1.0 / largest / SECONDS_PER_DAY if largest > 0.0 else None,
         "max_abs_orbit_mean_epsilon_i": float(np.max(np.abs(c["orbit_mean_epsilon_i"]))),
