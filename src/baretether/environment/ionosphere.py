@@ -35,8 +35,8 @@ direct PyIRI calls), and a 100-year mission costs no more memory than a day's. T
 topside parameters (foF2, hmF2, B_top, B_bot), which set n_e above the peak, are stored per
 epoch; the F1 and E parameters, which matter only below hmF2, at the 2000 epoch. Each epoch is
 its own cache entry, built the first time a mission's dates need it (:func:`epochs_for`: the
-nodes around the mission's solar drivers, three for a 25-year mission; ~2.5 s each), so a first
-run builds the years it flies, not all eight (issue 40, item 3).
+nodes around the days the mission can fly, three for a 25-year mission; ~2.5 s each), so a
+first run builds the years it flies, not all eight (issue 40, item 3).
 
 Per day, the kernel reads a small table built from the mission's solar drivers: the month pair
 and its weight, the epoch pair and its weight, the IG12 weight and R12 (from the 13-month
@@ -282,10 +282,12 @@ def epochs_for(first: date, last: date) -> tuple[int, int]:
     return lo, hi
 
 
-@lru_cache(maxsize=16)
+@lru_cache(maxsize=4)
 def f2_epochs(lo: int, hi: int) -> np.ndarray:
     """The F2 parameters of epoch nodes lo…hi stacked (epoch, month, level, UT, lat, lon, 4):
-    what the kernel of a mission needs (tables are built, and cached, by epoch on demand)."""
+    what the kernel of a mission needs (tables are built, and cached, by epoch on demand). The
+    stack is a copy in this process (12 MB a node; the cached nodes themselves are memory-mapped
+    and shared between processes), so only the last four spans are kept."""
     return np.ascontiguousarray(np.stack([f2_epoch(k) for k in range(lo, hi + 1)]))
 
 
