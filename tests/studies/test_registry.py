@@ -156,8 +156,11 @@ def test_a_new_study_needs_only_its_module_and_a_registry_line(
     assert drawn.exit_code == 0 and (tmp_path / "figures" / "histograms.png").exists()
     client = TestClient(create_app(project), base_url="http://127.0.0.1")
     lists = client.get("/api/catalogue").json()
-    assert {"prefix": "toy", "label": "toy study", "unit": "cases",
-            "figures": ["histograms"], "statement": False} in lists["studies"]  # fmt: skip
+    (toy,) = [s for s in lists["studies"] if s["prefix"] == "toy"]
+    assert {k: toy[k] for k in ("label", "unit", "figures", "statement")} == {
+        "label": "toy study", "unit": "cases", "figures": ["histograms"], "statement": False
+    }  # fmt: skip
+    assert toy["request"]["kind"] == "samples"  # the Study's default request: the page's form
     assert [r["name"] for r in client.get("/api/runs").json()] == ["toy_0001"]
     cases = client.get("/api/runs/toy_0001/cases").json()
     assert cases["table"]["rows"] == [["heaviest", "600 kg"]]

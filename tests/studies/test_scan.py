@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from baretether.config import mission_from_toml
+from baretether.config import mission_from_toml, with_overrides
 from baretether.examples import example_text
 from baretether.io import runs
 from baretether.studies import engine as sc
@@ -187,3 +187,33 @@ def test_a_used_batch_folder_is_resumed_or_refused(tmp_path: Path) -> None:
         runs.batch_folder(tmp_path, "scan", used)
     assert runs.batch_folder(tmp_path, "scan", used, resume=True) == used
     assert runs.batch_folder(tmp_path, "scan", tmp_path / "new") == tmp_path / "new"
+
+
+def test_a_case_stopped_midway_stops_the_batch(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A Ctrl-C (or the web page's stop, a SIGINT) inside a case's propagation makes the
+    propagator return what it computed as status "interrupted" (mission.chunks): for a batch
+    that case is not finished. Its cases before it are kept, it is not written, the next case
+    does not start. On the previous main, with one worker, the interrupted case was written as
+    a finished one and the batch went on."""
+    from baretether.mission import deorbit
+
+    real = deorbit.run_deorbit
+    calls: list[int] = []
+
+    def interrupted_second(mission, *args, **kwargs):
+        result = real(mission, *args, **kwargs)
+        calls.append(1)
+        if len(calls) == 2:  # as run_chunks returns on a KeyboardInterrupt
+            result.status = "interrupted"
+        return result
+
+    monkeypatch.setattr(deorbit, "run_deorbit", interrupted_second)
+    short = with_overrides(BASE_MISSION, ['numerics.stop="time"', "numerics.max_days=2.0"])
+    writer = runs.CaseWriter(tmp_path, 4)
+    with pytest.raises(KeyboardInterrupt):
+        sc.run_cases(short, _cases(), None, writer)
+    assert len(calls) == 2
+    assert [r["case"] for r in runs.collect(tmp_path)] == [0]
+    assert sorted(p.name for p in (tmp_path / "cases").glob("case_*.json")) == ["case_0000.json"]

@@ -333,14 +333,61 @@ def test_the_numbers_beside_a_run_are_in_its_summary() -> None:
     m = bt.load_mission(bt.example(), ['models.attitude="rigid"', "numerics.max_days=0.2",
                                        'numerics.stop="time"'])  # fmt: skip
     deorbit = deorbit_record(m, run_deorbit(m))
-    optimum = bt.optimize(bt.example()).optimum
+    optimum = bt.optimize(bt.example(), require=["reentry_years<=5"]).optimum
     for kind, summary in (("deorbit", deorbit), ("optimize", optimum)):
         for key, label, scale in RESULT_NUMBERS[kind]:
             value: Any = summary
             for part in key.split("."):
                 value = value[part]
             words = key in ("status", "reentry_time_days", "reentry_date_window") or (
-                key.startswith("lifetime.")
+                key.startswith("lifetime.") or key == "requirement.status"
             )
             allowed = (float, int, str, bool, type(None)) if words else (float, int)
+            if key.endswith(".overrides"):  # the design as the mission keys it sets
+                allowed = (list,)
             assert isinstance(value, allowed) and label and scale > 0, (kind, key)
+
+
+def test_a_study_job_refused_by_field_and_stopped_midway(tmp_path: Path) -> None:
+    """Issue 42, item 1: POST /api/jobs runs every study of the registry (the previous main
+    answered 400 "kind must be 'deorbit' or 'optimize'"). A refused request names its field,
+    the value and what is allowed, before anything is queued; a study stopped while its first
+    case propagates (a ten-year DROMO case: the stop reaches it as a SIGINT, as Ctrl-C reaches
+    the CLI's) ends "cancelled" within the grace, with its folder, summary and no case written
+    as finished."""
+    import json
+
+    app = create_app(tmp_path / "project")
+    with TestClient(app, base_url="http://127.0.0.1") as client:
+        mission = client.get("/api/example").json()
+        refused = {
+            "scan": ({"params": ["tether.length_km=2:3"]}, "request.params", "START:STOP:STEP"),
+            "mc": ({"samples": 3}, "request", "[uncertainty.vary] is empty"),
+            "cmp": ({"samples": 0}, "request.samples", "or auto"),
+            "optimize": ({"require": ["lifetime<5"]}, "request.require", "reentry_years"),
+        }
+        for kind, (request, field, words) in refused.items():
+            reply = client.post("/api/jobs", json={"kind": kind, "mission": mission,
+                                                   "request": request})  # fmt: skip
+            assert reply.status_code == 422, (kind, reply.text)
+            (problem,) = reply.json()["problems"]
+            assert problem["field"] == field and words in problem["message"], (kind, problem)
+        assert not list((tmp_path / "project").iterdir())  # nothing queued, no folder
+        wrong = client.post("/api/jobs", json={"kind": "sweep", "mission": mission})
+        assert wrong.status_code == 400 and "scan, mc, cmp" in wrong.json()["detail"]
+        mission["orbit"].update(apogee_altitude_km=1400.0)
+        mission["tether"].update(length_km=0.5)
+        mission["numerics"].update(max_days=3650.0, stop="time")
+        body = {"kind": "scan", "mission": mission,
+                "request": {"params": ["tether.length_km=0.5:1.0:0.5"]}}  # fmt: skip
+        job = client.post("/api/jobs", json=body).json()["job"]
+        _wait(client, job, lambda s: s["status"] == "running" and s.get("total") == 2)
+        time.sleep(3.0)  # into the first case's propagation
+        assert client.post(f"/api/jobs/{job}/cancel").json()["status"] == "cancelling"
+        state = _wait(client, job, lambda s: s["status"] not in ("running", "cancelling"))
+        assert state["status"] == "cancelled", state
+        folder = tmp_path / "project" / state["run"]
+        summary = json.loads((folder / "summary.json").read_text())
+        assert summary["kind"] == "scan" and summary["complete"] is False
+        assert summary["finished_cases"] == 0 and summary["total_cases"] == 2
+        assert not list((folder / "cases").glob("case_*.json"))

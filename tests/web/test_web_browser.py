@@ -331,3 +331,116 @@ def test_rigid_tether_run(server, browser) -> None:
     assert float(cell.text_content()) > 90.0
     page.wait_for_selector("#plots-deorbit #plot-libration .main-svg", timeout=60_000)
     page.close()
+
+
+def _wait_title(page, words: str, timeout: int = 300_000) -> str:
+    page.wait_for_function(
+        f"document.querySelector('#study-title') && "
+        f"document.querySelector('#study-title').textContent.includes({json.dumps(words)})",
+        timeout=timeout,
+    )
+    return page.inner_text("#study-title")
+
+
+def test_studies_run_from_the_page(server, browser, tmp_path: Path) -> None:
+    """Issue 42, item 1: the Studies tab runs a scan, a Monte Carlo and a compliance study from
+    the page (the mission's form with [uncertainty] labelled from the schema, the study's own
+    inputs from the registry's request forms), follows their progress and opens their views
+    (the study's table and figures, its cases; the compliance statement). A refused request
+    names its field beside the input. On the previous main the page had no Studies tab and
+    POST /api/jobs refused every kind but deorbit and optimize."""
+    url, project = server
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto(url)
+    page.wait_for_selector('#form-optimize [name="tether.width_cm"]')
+    page.click("#tab-study")
+    label = page.locator('#form-study label[data-key="uncertainty.deployment_failure_probability"]')
+    assert label.text_content().startswith("Deployment failure probability")
+    _unfold(page, "study", "numerics")
+    _field(page, "study", "numerics.integrator").select_option('"circular"')
+    _field(page, "study", "numerics.step").fill("3600")
+    _field(page, "study", "numerics.stop").select_option('"time"')  # 60 days of each case
+    _field(page, "study", "numerics.max_days").fill("60")
+    _field(page, "study", "numerics.max_days").dispatch_event("change")
+    # a scan over the tape's length: a range without its key is refused, beside the input
+    page.select_option("#study-kind", "scan")
+    row = page.locator(".scan-range").first
+    row.locator('[data-part="start"]').fill("2")
+    page.click("#run-study")
+    error = page.locator('#request-study [data-error="request.params"]')
+    page.wait_for_function(
+        "document.querySelector('#request-study [data-error=\"request.params\"]')"
+        ".textContent.length > 0"
+    )
+    assert "section.key=START:STOP:STEP" in error.text_content()
+    row.locator(".range-key").fill("tether.length_km")
+    row.locator('[data-part="stop"]').fill("3")
+    row.locator('[data-part="step"]').fill("1")
+    page.click("#run-study")
+    title = _wait_title(page, "(2 of 2 cases)")
+    assert title.startswith("scan: scan_")
+    name = title.split()[1]
+    assert page.locator(f"#cases-{name} tr").count() == 3  # the header and two cases
+    page.wait_for_function(
+        "[...document.querySelectorAll('#study-view img')].length >= 1 && "
+        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)"
+    )
+    page.locator("#study-view").screenshot(path=str(tmp_path / "scan.png"))
+    # a Monte Carlo over the satellite's mass, entered in [uncertainty]'s table
+    page.click("#form-study .vary-add")
+    vary = page.locator("#form-study .vary-row").first
+    vary.locator(".vary-key").fill("satellite.mass_kg")
+    vary.locator('[data-part="distribution"]').select_option("uniform")
+    vary.locator('[data-part="min"]').fill("900")
+    vary.locator('[data-part="max"]').fill("1100")
+    vary.locator('[data-part="max"]').dispatch_event("change")
+    page.select_option("#study-kind", "mc")
+    page.fill("#study-samples", "3")
+    page.click("#run-study")
+    title = _wait_title(page, "(3 of 3 cases)")
+    assert title.startswith("Monte Carlo: mc_")
+    cases = page.locator(f"#cases-{title.split()[2]}")
+    assert "satellite.mass_kg" in cases.locator("tr").first.inner_text()
+    # a compliance study of three samples: its verdicts and the statement to sign (the
+    # averaged model at its default step: a 1-hour cap makes each natural decay ~100 s)
+    _field(page, "study", "numerics.step").fill("")
+    _field(page, "study", "numerics.stop").select_option('"perigee"')
+    _field(page, "study", "numerics.max_days").fill("")
+    _field(page, "study", "numerics.max_days").dispatch_event("change")
+    page.select_option("#study-kind", "cmp")
+    page.fill("#study-samples", "3")
+    page.click("#run-study")
+    title = _wait_title(page, "(3 of 3 samples)")
+    assert title.startswith("compliance study: cmp_")
+    assert "natural decay" in page.locator("#study-table tr").first.inner_text()
+    statement = page.frame_locator("#study-statement")
+    assert "Compliance statement" in statement.locator("#statement-title").inner_text()
+    assert (project / title.split()[2] / "summary.json").exists()  # an ordinary study folder
+    page.close()
+
+
+def test_a_design_requirement_from_the_page(server, browser) -> None:
+    """Issue 42, item 1: the Optimization tab's design search: a requirement ("reentry_years
+    <=5", flown by the averaged model) returns the lightest design meeting it, shown beside the
+    optimum; a refused requirement names what is allowed beside its input."""
+    url, _ = server
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto(url)
+    page.wait_for_selector('#form-optimize [name="tether.width_cm"]')
+    page.locator(".requirement").first.fill("lifetime<5")
+    page.click("#run-optimize")
+    page.wait_for_function(
+        "document.querySelector('#request-optimize [data-error=\"request.require\"]')"
+        ".textContent.length > 0"
+    )
+    assert "reentry_years" in page.inner_text('#request-optimize [data-error="request.require"]')
+    page.locator(".requirement").first.fill("reentry_years<=5")
+    page.click("#run-optimize")
+    status = page.locator('#result-optimize [data-key="requirement.status"]')
+    status.wait_for(timeout=300_000)
+    assert status.text_content() == "met"
+    design = page.inner_text('#result-optimize [data-key="requirement.design.overrides"]')
+    assert "tether.length_km=" in design and "tether.width_cm=" in design
+    mass = page.inner_text('#result-optimize [data-key="requirement.design.tether_system_mass_kg"]')
+    assert float(mass) > 0
+    page.close()

@@ -76,6 +76,7 @@ def refine_width(mission: Mission, result: DesignResult) -> dict[str, Any]:
     the estimate's flight, and adds a note to the result when the estimate is > 10 % off."""
     from baretether.mission.deorbit import run_deorbit
     from baretether.mission.summary import budget_for
+    from baretether.studies.engine import completed
 
     o = result.optimum
     target = float(o["target_cut_probability"])
@@ -90,7 +91,7 @@ def refine_width(mission: Mission, result: DesignResult) -> dict[str, Any]:
     floor_cm = 2.0 * base.tether.thickness_um * 1e-4  # a tape stays wider than thick
 
     def fly(width_cm: float) -> Any:
-        return run_deorbit(with_overrides(base, [f"tether.width_cm={width_cm!r}"]))
+        return completed(run_deorbit(with_overrides(base, [f"tether.width_cm={width_cm!r}"])))
 
     widths = [float(o["width_cm"])]
     runs = [fly(widths[0])]

@@ -164,6 +164,7 @@ def search(
     ``design``, or "not met" with ``closest``), the flown candidates and the screened count."""
     from baretether.mission.deorbit import run_deorbit
     from baretether.mission.summary import budget_for
+    from baretether.studies.engine import completed
 
     rules = [r for r in requirements if r.rule_years]
     plain = [r for r in requirements if not r.rule_years]
@@ -184,7 +185,7 @@ def search(
             continue
         overrides = design_overrides(table, row, fields)
         design = with_overrides(averaged, overrides, source="--require")
-        run = run_deorbit(design)
+        run = completed(run_deorbit(design))  # a Ctrl-C stops the search
         budget = budget_for(design, run)
         reentry = run.reentry_time_days
         values: dict[str, float] = {

@@ -178,7 +178,8 @@ def batch_folder(project: Path, kind: str, out: Path | None = None, resume: bool
     study_of(kind)  # a study's prefix, or ValueError
     if out is not None:
         out = Path(out)
-        if out.is_dir() and any(out.iterdir()) and not resume:
+        held = out.is_dir() and any(p.name != results.CLAIM_FILE for p in out.iterdir())
+        if held and not resume:  # only a claim: the folder a caller made for it (the page's)
             raise results.RunFolderError(
                 f"--out {out}: the folder exists and is not empty; give --resume to continue "
                 "its batch, or choose a new folder"

@@ -49,14 +49,22 @@ from baretether.mission.cuts import TetherCut
 from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
 from baretether.physics.survival import cut_probability_of
 from baretether.studies import sequential as sq
-from baretether.studies.engine import Case, CaseOutcome, case_mission, stream
+from baretether.studies.engine import Case, CaseOutcome, case_mission, completed, stream
 from baretether.studies.montecarlo import (
     CHECKED_SAMPLES,
+    MAX_SAMPLES,
     check_samples,
     drawn_keys,
     montecarlo_cases,
 )
-from baretether.studies.study import Prepared, Study, StudyFacts, StudyTable, percent
+from baretether.studies.study import (
+    Prepared,
+    Study,
+    StudyFacts,
+    StudyRequest,
+    StudyTable,
+    percent,
+)
 
 REQUIRED_PROBABILITY = 0.9
 """A rule is met with probability ≥ 0.9 (STELA's criterion, CNES)."""
@@ -207,11 +215,11 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
     failures = case.draws.get("emitter_failures_days", ())
     deployed = not case.draws.get("deployment_failed", False)
     if deployed:
-        tethered = run_deorbit(m, cuts=cuts, emitter_failures_days=failures)
+        tethered = completed(run_deorbit(m, cuts=cuts, emitter_failures_days=failures))
     else:  # the tape stays stowed: the satellite's natural decay
-        tethered = run_natural(m)
+        tethered = completed(run_natural(m))
         tethered.notes.insert(0, "the tape did not deploy (drawn): the natural decay")
-    natural = run_natural(m)
+    natural = completed(run_natural(m))
     ledger = collision_ledger(m, tethered, tethered=deployed)
     flown_days = tethered.handover.get("time_days", float(tethered.columns["time_days"][-1]))
     natural_ledger = collision_ledger(m, natural, tethered=False)
@@ -481,4 +489,12 @@ COMPLIANCE = Study(
     statement=True,
     decided=rules_decided,
     runner=run_compliance_case,
+    request=StudyRequest(
+        "samples",
+        "samples",
+        f"a whole number, or auto: batches of {sq.BATCH} until both rules are decided (at most "
+        f"{sq.MAX_SAMPLES})",
+        most=MAX_SAMPLES,
+        auto=True,
+    ),
 )

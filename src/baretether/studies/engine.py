@@ -16,11 +16,14 @@ import zlib
 from collections.abc import Callable, Iterable
 from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from baretether.config import Mission, with_overrides
+
+if TYPE_CHECKING:
+    from baretether.mission.result import DeorbitResult
 
 ROW_KEYS = (
     "deorbit_time_days",
@@ -110,13 +113,24 @@ def run_case(mission: Mission, case: Case, keep_history: bool = False) -> CaseOu
     from baretether.mission.summary import deorbit_summary
 
     m = case_mission(mission, case)
-    result = run_deorbit(m)
+    result = completed(run_deorbit(m))
     summary = deorbit_summary(m, result)
     row = {"case": case.index, **case.inputs}
     row.update({k: summary[k] for k in ROW_KEYS})
     rows_per_day = m.numerics.history_rows_per_day
     history = written_history(result.columns, rows_per_day) if keep_history else None
     return CaseOutcome(case, row, history)
+
+
+def completed(result: DeorbitResult) -> DeorbitResult:
+    """A case's deorbit, or KeyboardInterrupt when it was interrupted: a propagation stopped by
+    Ctrl-C (or the web page's stop) returns what it computed as status "interrupted", which for
+    a batch's case is not a finished case: the batch stops and keeps the cases before it
+    (recorded as they were, a scan with one worker went on to the next case and wrote the
+    interrupted one as if it had finished)."""
+    if result.status == "interrupted":
+        raise KeyboardInterrupt
+    return result
 
 
 CaseRunner = Callable[[Mission, Case, bool], CaseOutcome]

@@ -14,7 +14,14 @@ from baretether.config import Mission
 from baretether.constants import JULIAN_YEAR_DAYS
 from baretether.mission.lifetime import LIFETIME_RULES_YEARS, end_years
 from baretether.studies.engine import ROW_KEYS, Case, stream
-from baretether.studies.study import Prepared, Study, StudyFacts, StudyTable, percent
+from baretether.studies.study import (
+    Prepared,
+    Study,
+    StudyFacts,
+    StudyRequest,
+    StudyTable,
+    percent,
+)
 
 MAX_SAMPLES = 100_000
 CHECKED_SAMPLES = 200
@@ -229,4 +236,10 @@ MONTECARLO = Study(
     table=montecarlo_table,
     listing=montecarlo_listing,
     figures=("histograms",),
+    request=StudyRequest(
+        "samples",
+        "samples",
+        f"a whole number from 1 to {MAX_SAMPLES}, drawn from [uncertainty]",
+        most=MAX_SAMPLES,
+    ),
 )

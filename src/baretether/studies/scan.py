@@ -11,7 +11,14 @@ from typing import Any
 
 from baretether.config import Mission
 from baretether.studies.engine import ROW_KEYS, Case
-from baretether.studies.study import Prepared, Study, StudyFacts, StudyTable, percent
+from baretether.studies.study import (
+    Prepared,
+    Study,
+    StudyFacts,
+    StudyRequest,
+    StudyTable,
+    percent,
+)
 
 MAX_RANGE_VALUES = 1000
 
@@ -136,4 +143,11 @@ SCAN = Study(
     table=scan_table,
     listing=scan_listing,
     figures=("scan_curve", "scan_map", "histograms"),
+    request=StudyRequest(
+        "ranges",
+        "keys scanned",
+        "section.key=START:STOP:STEP, STOP included (e.g. tether.length_km=2:5:0.5); one or "
+        "two keys (a curve, or a map over both)",
+        most=2,
+    ),
 )

@@ -60,6 +60,22 @@ class StudyTable:
 
 
 @dataclass(frozen=True)
+class StudyRequest:
+    """What a study asks for besides the mission (its ``prepare``'s request), for a shell's
+    form: ``kind`` "ranges" (a list of 1 to ``most`` ``section.key=START:STOP:STEP``) or
+    "samples" (a whole number from 1 to ``most``, or "auto" when ``auto``)."""
+
+    kind: str
+    label: str
+    """What the input is, for people ("keys scanned", "samples")."""
+    help: str
+    """How to give it (one line)."""
+    most: int
+    auto: bool = False
+    """"auto" is accepted: a sequential study's own stopping rule."""
+
+
+@dataclass(frozen=True)
 class Study:
     """One kind of batch (module doc)."""
 
@@ -91,6 +107,8 @@ class Study:
     statement`), which the page shows in the study's view."""
     decided: Callable[[list[dict[str, Any]], int], bool] | None = None
     """(rows, batch) → whether a sequential study can stop (:attr:`Prepared.batch`)."""
+    request: StudyRequest = StudyRequest("samples", "samples", "a whole number ≥ 1", 100_000)
+    """Its request's form (:class:`StudyRequest`)."""
     runner: CaseRunner = run_case
     """Runs one case (a top-level function: it travels to process pools and Dask workers); it
     is given the *base* mission and applies the case itself

@@ -33,6 +33,7 @@ from baretether.web.paths import (
     web_mission,
     without_server_paths,
 )
+from baretether.web.requests import JOB_KINDS, RequestError, job_request
 from baretether.web.worker import JobLimits
 
 __all__ = ["create_app", "form_schema"]
@@ -52,7 +53,6 @@ MAX_CASE_ROWS = 500
 MAX_PROBLEMS = 50
 """Problems reported for one request; the rest are counted."""
 MAX_COMPARED_RUNS = 12
-JOB_KINDS = ("deorbit", "optimize")
 RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
     "deorbit": [
         ("status", "status", 1.0),
@@ -83,11 +83,15 @@ RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
         ("system_mass_ratio", "m_T/M_s [%]", 100.0),
         ("energy_harvested_kWh", "energy harvested [kWh]", 1.0),
         ("energy_drawn_kWh", "energy drawn [kWh]", 1.0),
+        ("requirement.status", "requirements, flown (averaged model)", 1.0),
+        ("requirement.design.overrides", "lightest design meeting them", 1.0),
+        ("requirement.design.tether_system_mass_kg", "its tether system mass [kg]", 1.0),
     ],
 }
 """The numbers the page shows beside a run, by its kind: (the summary's key, dotted into a
-nested one; label with unit; factor to that unit). A test checks each key against the
-summaries a deorbit and an optimization write."""
+nested one; label with unit; factor to that unit); a key the run's summary lacks is not shown
+(an optimization's requirement, without requirements). A test checks each key against the
+summaries a deorbit and an optimization with a requirement write."""
 
 
 def downloads() -> tuple[str, ...]:
@@ -102,8 +106,12 @@ def catalogue() -> dict[str, Any]:
     """The page's lists from their registries: a deorbit's figures (``io.plots.PLOT_TYPES``;
     ``rigid``: the rigid tether's own), an optimization's (``web.figures.DESIGN_TYPES``), every
     study (prefix, label, unit, figures), the files a run may offer, the numbers shown beside a
-    run (:data:`RESULT_NUMBERS`) and every history column (name, unit, meaning, label, which
-    histories: ``mission.columns``)."""
+    run (:data:`RESULT_NUMBERS`), every history column (name, unit, meaning, label, which
+    histories: ``mission.columns``) and an optimization's design inputs (the grids' fields,
+    the requirements' keys, the time models)."""
+    from baretether.api import TIME_MODELS
+    from baretether.design.grids import DESIGN_FIELDS
+    from baretether.design.requirements import KEYS
     from baretether.io.plots import PLOT_TYPES, plot_types_of
     from baretether.mission.columns import COLUMNS
     from baretether.studies.registry import STUDIES
@@ -123,9 +131,17 @@ def catalogue() -> dict[str, Any]:
                 "unit": s.unit,
                 "figures": list(s.figures),
                 "statement": s.statement,
+                "request": {"kind": s.request.kind, "label": s.request.label,
+                            "help": s.request.help, "most": s.request.most,
+                            "auto": s.request.auto},
             }
             for s in STUDIES.values()
         ],
+        "design": {
+            "grid_fields": [{"name": k, "element": v} for k, v in DESIGN_FIELDS.items()],
+            "requirements": [{"key": k, "meaning": v} for k, v in KEYS.items()],
+            "time_models": list(TIME_MODELS),
+        },
         "downloads": list(downloads()),
         "numbers": RESULT_NUMBERS,
         "columns": [
@@ -269,13 +285,18 @@ def _job_routes(app: Any, jobs: Jobs, project: Path) -> None:
     def start(payload: dict) -> JSONResponse:
         kind = payload.get("kind")
         if kind not in JOB_KINDS:
-            raise HTTPException(400, "kind must be 'deorbit' or 'optimize'")
+            raise HTTPException(400, f"kind = {kind!r}: one of {', '.join(JOB_KINDS)}")
         try:
             mission = web_mission(payload.get("mission", {}), project)
         except MissionError as exc:
             return JSONResponse({"ok": False, "problems": _problems(exc)}, status_code=422)
         try:
-            job = jobs.submit(kind, mission)
+            request = job_request(kind, mission, payload.get("request"))
+        except RequestError as exc:
+            problem = {"field": exc.field, "message": _problem_text(exc, project)}
+            return JSONResponse({"ok": False, "problems": [problem]}, status_code=422)
+        try:
+            job = jobs.submit(kind, mission, request)
         except QueueFullError as exc:
             raise HTTPException(429, str(exc)) from None
         return JSONResponse({"ok": True, "job": job})

@@ -5,6 +5,7 @@ whether it is an advanced field (folded on the page until opened or set)."""
 from __future__ import annotations
 
 import re
+import typing
 from typing import Any
 
 from baretether.config import Mission
@@ -14,6 +15,9 @@ SECTIONS_OPTIMIZE = (*SECTIONS_BOTH, "optimization")
 """The Optimization tab's sections."""
 SECTIONS_DEORBIT = (*SECTIONS_BOTH, "coating", "numerics", "attitude", "other_systems", "masses")
 """The Deorbiting tab's sections."""
+SECTIONS_STUDY = (*SECTIONS_DEORBIT, "uncertainty")
+"""The Studies tab's sections (a scan, a Monte Carlo, a compliance study): the deorbit's and
+the Monte Carlo inputs."""
 LABELS = {
     # where the doc's first phrase is not a name for the field (the key stays its tooltip)
     "satellite.drag_history_file": "Drag history file (element sets)",
@@ -63,6 +67,14 @@ LABELS = {
     "attitude.control": "Attitude control",
     "attitude.switch_angle_deg": "Switch threshold angle",
     "attitude.switch_energy_fraction": "Switch threshold energy fraction",
+    "uncertainty.seed": "Random seed",
+    "uncertainty.vary": "Uncertain inputs (a distribution per mission key)",
+    "uncertainty.solar_cycles": "Draw the future solar cycles",
+    "uncertainty.cuts": "Draw the tape's cuts",
+    "uncertainty.deployment_failure_probability": "Deployment failure probability",
+    "uncertainty.emitter_failure_rate_per_year": "Hollow-cathode failure rate",
+    "uncertainty.plasma_density_sigma": "σ of ln n_e (ionosphere model error)",
+    "uncertainty.air_density_sigma": "σ of ln ρ (thermosphere model error)",
 }
 """Labels written here; the others are the doc's first phrase (up to a bracket, a colon, a
 semicolon or a sentence's end)."""
@@ -122,8 +134,6 @@ def form_schema() -> dict[str, Any]:
 
     sections = {}
     for section, info in Mission.model_fields.items():
-        if section == "uncertainty":
-            continue
         model = section_model_of(info.annotation)
         assert model is not None
         fields = []
@@ -135,24 +145,57 @@ def form_schema() -> dict[str, Any]:
             default = None if f.is_required() else f.get_default(call_default_factory=True)
             if isinstance(default, BaseModel):
                 default = default.model_dump()
-            fields.append(
-                {
-                    "name": name,
-                    "label": field_label(
-                        section, name, f.description or "", str(extra.get("unit", ""))
-                    ),
-                    "advanced": section in ADVANCED_SECTIONS or f"{section}.{name}" in ADVANCED,
-                    "kind": "range" if sub else kind,
-                    "choices": choices,
-                    "unit": extra.get("unit", ""),
-                    "doc": f.description or "",
-                    "required": f.is_required(),
-                    "default": default,
-                    "allowed": _allowed(f),
-                }
-            )
+            spec = {
+                "name": name,
+                "label": field_label(
+                    section, name, f.description or "", str(extra.get("unit", ""))
+                ),
+                "advanced": section in ADVANCED_SECTIONS or f"{section}.{name}" in ADVANCED,
+                "kind": "range" if sub and kind != "vary" else kind,
+                "choices": choices,
+                "unit": extra.get("unit", ""),
+                "doc": f.description or "",
+                "required": f.is_required(),
+                "default": default,
+                "allowed": _allowed(f),
+            }
+            if kind == "vary":  # a distribution per mission key: the entry's own fields
+                spec["entry"] = _entry_fields(sub)
+            fields.append(spec)
         sections[section] = fields
-    return {"sections": sections, "optimize": SECTIONS_OPTIMIZE, "deorbit": SECTIONS_DEORBIT}
+    return {
+        "sections": sections,
+        "optimize": SECTIONS_OPTIMIZE,
+        "deorbit": SECTIONS_DEORBIT,
+        "study": SECTIONS_STUDY,
+        "numeric_keys": numeric_keys(),
+    }
+
+
+def _entry_fields(model: Any) -> list[dict[str, Any]]:
+    """The fields of one entry of a mapping field ([uncertainty.vary]'s distribution): name,
+    kind, choices, whether required."""
+    entry = []
+    for name, f in model.model_fields.items():
+        kind, choices = _kind(f.annotation)
+        entry.append({"name": name, "kind": kind, "choices": choices, "required": f.is_required()})
+    return entry
+
+
+def numeric_keys() -> list[str]:
+    """Every mission key holding a number (``section.key``): what a scan scans and a Monte
+    Carlo draws (the page's list of keys)."""
+    from baretether.config import section_model_of
+
+    keys = []
+    for section, info in Mission.model_fields.items():
+        model = section_model_of(info.annotation)
+        if model is None or section == "uncertainty":
+            continue
+        for name, f in model.model_fields.items():
+            if _kind(f.annotation)[0] == "number":
+                keys.append(f"{section}.{name}")
+    return keys
 
 
 def _allowed(field) -> str:
@@ -167,10 +210,10 @@ def _allowed(field) -> str:
 
 
 def _kind(annotation) -> tuple[str, list]:
-    import typing
-
     origin = typing.get_origin(annotation)
     args = typing.get_args(annotation)
+    if origin is dict:  # a section per key ([uncertainty.vary])
+        return "vary", []
     if origin is typing.Literal:
         return "choice", list(args)
     if origin is list:

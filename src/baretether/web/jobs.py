@@ -36,6 +36,8 @@ def folder_megabytes(folder: Path) -> float:
 
 
 FINISHED = ("done", "failed", "cancelled")
+FOLDER_PREFIXES = {"deorbit": "run", "optimize": "opt"}
+"""A job's run folder prefix (a study's is its own: ``scan_NNNN``, ``mc_NNNN``, ``cmp_NNNN``)."""
 
 
 class QueueFullError(RuntimeError):
@@ -51,7 +53,9 @@ class Jobs:
     whatever a job does, the server keeps answering. Cancelling a queued job means it never
     runs; a running deorbit stops at its next progress report (a chunk of the propagation:
     seconds) exactly as Ctrl-C stops the CLI's: what it computed is written as a run marked
-    interrupted; an optimization, or a deorbit that does not stop in time, is terminated. A job
+    interrupted; a study (scan, Monte Carlo, compliance) stops within its running case and
+    writes its tables from the finished ones; an optimization, or a job that does not stop in
+    time, is terminated. A job
     beyond ``limits`` (time, address space) ends as "failed: time limit" / "failed: memory
     limit"; every file a job reads is inside ``roots`` (the project, the package's data).
     :meth:`shutdown` cancels everything (the server's Ctrl-C)."""
@@ -87,11 +91,13 @@ class Jobs:
             "delete old runs or give serve a larger --max-project-mb"
         )
 
-    def submit(self, kind: str, mission: Mission) -> str:
-        """Queue a job; QueueFullError when ``max_queued`` jobs already wait or the project is
-        over its disk budget (the run folders of finished jobs are never touched: only their
-        records here are pruned). A running job that takes the project past the budget is
-        stopped (:func:`baretether.web.worker.run_job`'s ``over_budget``)."""
+    def submit(self, kind: str, mission: Mission, request: dict[str, Any] | None = None) -> str:
+        """Queue a job (``request``: the API's keyword arguments for it, checked by
+        :func:`baretether.web.requests.job_request`); QueueFullError when ``max_queued`` jobs
+        already wait or the project is over its disk budget (the run folders of finished jobs
+        are never touched: only their records here are pruned). A running job that takes the
+        project past the budget is stopped (:func:`baretether.web.worker.run_job`'s
+        ``over_budget``)."""
         job = uuid.uuid4().hex[:12]
         problem = self.budget_problem()
         if problem is not None:
@@ -106,7 +112,7 @@ class Jobs:
             self._prune()
             self.state[job] = {"id": job, "kind": kind, "status": "queued", "days": 0.0}
             self.stop[job] = threading.Event()
-        self.pool.submit(self._run, job, kind, mission)
+        self.pool.submit(self._run, job, kind, mission, request or {})
         return job
 
     def _prune(self) -> None:
@@ -142,7 +148,7 @@ class Jobs:
                     state["status"] = "cancelled"
         self.pool.shutdown(wait=True, cancel_futures=True)
 
-    def _run(self, job: str, kind: str, mission: Mission) -> None:
+    def _run(self, job: str, kind: str, mission: Mission, request: dict[str, Any]) -> None:
         from baretether.io import results
 
         with self.lock:
@@ -150,11 +156,12 @@ class Jobs:
                 return  # cancelled while queued
             self.state[job].update(status="running", started=time.time())
         stop = self.stop[job]
-        folder = results.new_run_folder(self.project, "run" if kind == "deorbit" else "opt")
+        folder = results.new_run_folder(self.project, FOLDER_PREFIXES.get(kind, kind))
         try:
             outcome = run_job(
                 kind,
                 mission,
+                request,
                 folder,
                 on_progress=lambda report: self._update(job, **report),
                 should_stop=stop.is_set,

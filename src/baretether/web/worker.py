@@ -1,18 +1,22 @@
 """A web job in its own process: the server's process only answers HTTP (issue 31, item 2).
 
 :func:`run_job` starts one child process per job (``spawn``: the server has threads, a fork of
-it is not safe), sends it the mission and its run folder, and relays what the child reports
-through a pipe: progress, then the result or the failure. The child runs the same API
-workflows as the CLI (:func:`baretether.api.deorbit`, :func:`baretether.api.optimize`) under an
-address-space limit (``resource.RLIMIT_AS``). A stop request reaches a running deorbit at its
-next progress report, as Ctrl-C does in the CLI (what it computed is written as an interrupted
-run); a job that does not stop within :data:`STOP_GRACE_S` (an optimization has no progress
-reports), or that outlives its time limit, is terminated.
+it is not safe), sends it the mission, the job's request (:mod:`baretether.web.requests`) and
+its run folder, and relays what the child reports through a pipe: progress, then the result or
+the failure. The child runs the same API workflows as the CLI (:func:`baretether.api.deorbit`,
+:func:`baretether.api.optimize`, :func:`baretether.api.run_study`) under an address-space limit
+(``resource.RLIMIT_AS``). A stop request reaches a running deorbit at its next progress report,
+and a study as a SIGINT, exactly as Ctrl-C reaches the CLI's: a deorbit is written as an
+interrupted run, a study keeps its finished cases and writes its tables from them; a job that
+does not stop within :data:`STOP_GRACE_S` (an optimization is not stopped, only ended), or that
+outlives its time limit, is terminated.
 """
 
 from __future__ import annotations
 
 import contextlib
+import os
+import signal
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -49,13 +53,20 @@ class JobOutcome:
 
 
 def _job_main(
-    kind: str, mission: Any, folder: Path, conn: Any, memory_mb: int, roots: tuple[Path, ...]
+    kind: str,
+    mission: Any,
+    request: dict[str, Any],
+    folder: Path,
+    conn: Any,
+    memory_mb: int,
+    roots: tuple[Path, ...],
 ) -> None:
     """The child: limit the address space, confine its reads to ``roots`` (the project and the
     package's data: a file the mission names, a drag history, is read nowhere else), run the
     workflow, report on ``conn`` (its progress and the one-off steps it takes)."""
     import os
     import resource
+    import signal
 
     from baretether.user_files import confined_to
 
@@ -67,11 +78,25 @@ def _job_main(
 
     stopped = []  # a stop request received (a KeyboardInterrupt without one is a failure)
 
-    def progress(report: Any) -> None:
+    def stop_here() -> None:
         if conn.poll() and conn.recv() == "stop":
             stopped.append(True)
             raise KeyboardInterrupt  # the propagators keep what they computed, as on Ctrl-C
+
+    def progress(report: Any) -> None:
+        stop_here()
         conn.send(("progress", {"days": report.days, "fraction": report.fraction}))
+
+    def cases(finished: int, total: int) -> None:  # a study's or a design search's
+        stop_here()
+        fraction = finished / total if total else 0.0
+        conn.send(("progress", {"cases": finished, "total": total, "fraction": fraction}))
+
+    def interrupted(_signum: int, _frame: Any) -> None:  # the parent's stop of a study
+        stopped.append(True)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, interrupted)
 
     try:
         from baretether import api
@@ -80,10 +105,12 @@ def _job_main(
         def stages(message: str) -> None:  # the one-off steps, named on the page
             conn.send(("stage", {"stage": message}))
 
-        stages(f"starting the {kind}")
+        stages(f"starting the {_what(kind)}")
         confinement = confined_to(roots) if roots else contextlib.nullcontext()
         with confinement:
-            _run_workflow(api, results, kind, mission, folder, conn, progress, stages)
+            _run_workflow(
+                api, results, kind, mission, request, folder, conn, (progress, cases), stages
+            )
     except (Exception, KeyboardInterrupt) as exc:  # reported to the page
         if isinstance(exc, KeyboardInterrupt) and stopped:
             conn.send(("cancelled", None))
@@ -100,19 +127,39 @@ def _job_main(
 
 
 def _run_workflow(
-    api: Any, results: Any, kind: str, mission: Any, folder: Path, conn: Any,
-    progress: Callable[[Any], None], stages: Callable[[str], None],
+    api: Any, results: Any, kind: str, mission: Any, request: dict[str, Any], folder: Path,
+    conn: Any, progress: tuple[Callable[[Any], None], Callable[[int, int], None]],
+    stages: Callable[[str], None],
 ) -> None:  # fmt: skip
-    """The job's API call, its result sent on ``conn``."""
+    """The job's API call (``request``: its keyword arguments, :func:`baretether.web.requests.
+    job_request`), its result sent on ``conn``; ``progress``: (a deorbit's, a batch's)."""
+    days, cases = progress
     if kind == "deorbit":
         run = api.deorbit(
-            mission, progress=progress, folder=folder, command="deorbit (web page)", stages=stages
+            mission, progress=days, folder=folder, command="deorbit (web page)", stages=stages
         )
         status = "cancelled" if run.result.status == "interrupted" else "done"
         conn.send((status, results.jsonable(run.summary.record)))
-    else:
-        api.optimize(mission, folder=folder, command="optimize (web page)", stages=stages)
+    elif kind == "optimize":
+        api.optimize(
+            mission, folder=folder, command="optimize (web page)", stages=stages,
+            progress=cases, **request,
+        )  # fmt: skip
         conn.send(("done", results.read_result(folder)[1]))
+    else:
+        batch = api.run_study(
+            kind, mission, request["request"], out=folder, progress=cases, stages=stages,
+            command=f"{_what(kind)} (web page)",
+        )  # fmt: skip
+        summary = {k: v for k, v in batch.summary.items() if k != "cases"}  # cases.csv has them
+        conn.send(("cancelled" if batch.interrupted else "done", results.jsonable(summary)))
+
+
+def _what(kind: str) -> str:
+    """A job's kind in words ("deorbit", "optimization", a study's label)."""
+    from baretether.studies.registry import STUDIES
+
+    return STUDIES[kind].label if kind in STUDIES else {"optimize": "optimization"}.get(kind, kind)
 
 
 def _near_limit(limit_bytes: int) -> bool:
@@ -130,6 +177,7 @@ def _near_limit(limit_bytes: int) -> bool:
 def run_job(
     kind: str,
     mission: Any,
+    request: dict[str, Any],
     folder: Path,
     on_progress: Callable[[dict[str, float]], None],
     should_stop: Callable[[], bool],
@@ -138,7 +186,8 @@ def run_job(
     over_budget: Callable[[], str | None] | None = None,
 ) -> JobOutcome:
     """Run one job in a child process and wait for it (module doc); never raises for what the
-    job does. ``roots``: the folders the job may read files from (all, when empty);
+    job does. ``request``: the API's keyword arguments for it (:mod:`baretether.web.requests`);
+    ``roots``: the folders the job may read files from (all, when empty);
     ``over_budget``: asked every :data:`BUDGET_POLL_S` while the job runs, a message when the
     project has passed its disk budget (the job is then terminated and fails with it)."""
     import multiprocessing
@@ -147,15 +196,16 @@ def run_job(
     parent, child = ctx.Pipe()
     proc = ctx.Process(
         target=_job_main,
-        args=(kind, mission, folder, child, limits.memory_mb, tuple(roots)),
+        args=(kind, mission, request, folder, child, limits.memory_mb, tuple(roots)),
         daemon=True,
     )
     proc.start()
     child.close()
-    grace = STOP_GRACE_S if kind == "deorbit" else 0.0  # an optimization has no progress
+    grace = 0.0 if kind == "optimize" else STOP_GRACE_S  # an optimization is ended, not stopped
     watch = _Watch(should_stop, over_budget)
+    interrupt = kind not in ("deorbit", "optimize")  # a study: SIGINT, as Ctrl-C
     try:
-        outcome, pid = _relay(proc, parent, on_progress, watch, grace, limits.timeout_s)
+        outcome, pid = _relay(proc, parent, on_progress, watch, grace, limits.timeout_s, interrupt)
     finally:
         proc.join(10.0)
         if proc.is_alive():
@@ -204,9 +254,12 @@ def _relay(
     watch: _Watch,
     grace_s: float,
     timeout_s: float,
+    interrupt: bool = False,
 ) -> tuple[tuple[str, Any] | None, int | None]:
     """Relay the child's messages until it has reported its end, died, been stopped or run out
-    of time (terminated then): (its outcome or None, its pid)."""
+    of time (terminated then): (its outcome or None, its pid). A stop is sent on the pipe (read
+    at the child's next progress report) and, ``interrupt``, also as SIGINT (a study's case
+    stops within a chunk of its propagation)."""
     start = time.monotonic()
     stop_sent: float | None = None
     outcome: tuple[str, Any] | None = None
@@ -233,6 +286,9 @@ def _relay(
             stop_sent = now
             with contextlib.suppress(BrokenPipeError, OSError):
                 conn.send("stop")
+            if interrupt:
+                with contextlib.suppress(OSError):
+                    os.kill(proc.pid, signal.SIGINT)
         if outcome is None and stop_sent is not None and now - stop_sent > grace_s:
             proc.terminate()
             return ("cancelled", None), proc.pid
