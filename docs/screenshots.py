@@ -1,9 +1,10 @@
-"""Screenshots of the web interface's two tabs, from the example mission, for the docs.
+"""Screenshots of the web interface's three tabs, from the example mission, for the docs.
 
 Run: .venv/bin/python docs/screenshots.py   (needs Debian's chromium and the 'web' and
-playwright packages). Writes docs/web_optimization.png, docs/web_deorbiting.png and
-docs/web_batch.png (a three-case scan over the tether length, circular model, opened from the
-run list: its figure and its table of cases).
+playwright packages). Writes docs/web_optimization.png, docs/web_deorbiting.png,
+docs/web_studies.png (the Studies tab set for a three-case scan over the tether length, circular
+model), docs/web_batch.png (that scan's view once run from the page: its figures and its table of
+cases) and docs/web_compliance.png (a three-sample compliance study's view, run from the page).
 """
 
 from __future__ import annotations
@@ -62,29 +63,48 @@ def main() -> None:
             page.click("#run-deorbit")
             page.wait_for_selector("#plots-deorbit #plot-electrical .main-svg", timeout=300_000)
             page.screenshot(path=str(DOCS / "web_deorbiting.png"))
-            scan_folder(Path(folder))
-            page.reload()
-            page.locator("a.batch").first.click()
-            page.wait_for_function(
-                "document.querySelector('#compliance-view img') && "
-                "document.querySelector('#compliance-view img').naturalWidth > 0"
-            )
-            page.locator("#compliance-view").screenshot(path=str(DOCS / "web_batch.png"))
+            studies(page)
             browser.close()
         server.should_exit = True
-    print("wrote docs/web_optimization.png, docs/web_deorbiting.png and docs/web_batch.png")
+    print("wrote docs/web_optimization.png, web_deorbiting.png, web_studies.png, web_batch.png "
+          "and web_compliance.png")  # fmt: skip
 
 
-def scan_folder(project: Path) -> None:
-    """A small scan in the project (the API's, as `baretether scan` makes it)."""
-    from baretether import api
-
-    api.scan(
-        api.example("betsma_manual"),
-        ["tether.length_km=2:4:1"],
-        ['numerics.integrator="circular"', "numerics.step=3600.0"],
-        project=project,
+def studies(page) -> None:
+    """The Studies tab: a two-case scan over the tape's length run from the page (its form,
+    its inputs and its view), then a three-sample compliance study (its verdicts beside the
+    natural decay and the statement)."""
+    page.click("#tab-study")
+    numerics = page.locator('#form-study details[data-section="numerics"]')
+    if numerics.get_attribute("open") is None:  # open already when the mission sets one
+        numerics.locator("summary").click()
+    page.select_option('#form-study [name="numerics.integrator"]', '"circular"')
+    page.select_option("#study-kind", "scan")
+    row = page.locator(".scan-range").first
+    row.locator(".range-key").fill("tether.length_km")
+    for part, value in (("start", "2"), ("stop", "4"), ("step", "1")):
+        row.locator(f'[data-part="{part}"]').fill(value)
+    page.screenshot(path=str(DOCS / "web_studies.png"))  # the form and the study's inputs
+    page.click("#run-study")
+    page.wait_for_function(
+        "document.querySelector('#study-title') && "
+        "document.querySelector('#study-title').textContent.includes('(3 of 3 cases)') && "
+        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)",
+        timeout=600_000,
     )
+    page.locator("#study-view").screenshot(path=str(DOCS / "web_batch.png"))
+    page.fill('#form-study [name="numerics.step"]', "")  # the averaged model's own step
+    page.dispatch_event('#form-study [name="numerics.step"]', "change")
+    page.select_option("#study-kind", "cmp")
+    page.fill("#study-samples", "3")
+    page.click("#run-study")
+    page.wait_for_function(
+        "document.querySelector('#study-title') && "
+        "document.querySelector('#study-title').textContent.includes('(3 of 3 samples)') && "
+        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)",
+        timeout=600_000,
+    )
+    page.locator("#study-view").screenshot(path=str(DOCS / "web_compliance.png"))
 
 
 if __name__ == "__main__":

@@ -382,6 +382,7 @@ def test_the_disk_budget_stops_a_running_job(tmp_path: Path) -> None:
     outcome = run_job(
         "deorbit",
         mission,
+        {},
         folder,
         on_progress=lambda _report: None,
         should_stop=lambda: False,
