@@ -205,3 +205,36 @@ def test_plot_in_its_own_process_draws_on_every_core(run_folder: Path, tmp_path:
             continue
         png = out / f"{kind}.png"
         assert png.exists() and png.stat().st_size > 5000, kind
+
+
+def test_the_argument_of_perigee_is_drawn_only_where_it_is_defined() -> None:
+    """Issue 42, item 3: on a near-circular orbit (e ~ 1e-4, J2's short-period scatter) ω is
+    undefined and wanders by ±180° from row to row; the previous main unwrapped that noise into
+    a 700 km, 98° orbit's ω from −400 000° to +400 000°. The elements figure now draws ω only
+    where e ≥ 1e-3 (mission.summary.OMEGA_MIN_ECCENTRICITY) and says so; on e = 0.005 every
+    point is drawn. Source: ω is the angle of the eccentricity vector, undefined at e = 0."""
+    from baretether.io.plots import drawn_angle, runs_figure
+
+    rng = np.random.default_rng(1)
+    n = 3000
+    days = np.linspace(0.0, 100.0, n)
+    h = {
+        "time_days": days,
+        "semi_major_axis_km": np.full(n, 7078.0),
+        "eccentricity": 1e-4 * (1.0 + rng.random(n)),
+        "inclination_deg": np.full(n, 98.0),
+        "raan_deg": np.mod(0.98 * days, 360.0),
+        "arg_perigee_deg": rng.uniform(0.0, 360.0, n),  # the direction of a noise vector
+        "perigee_altitude_km": np.full(n, 700.0),
+    }
+    fig = runs_figure([("circular", h, {})], "elements")
+    (omega,) = [ax for ax in fig.axes if ax.get_ylabel().startswith("ω")]
+    drawn = [np.asarray(line.get_ydata(), dtype=float) for line in omega.get_lines()]
+    drawn += [
+        np.asarray(c.get_paths()[0].vertices[:, 1]) for c in omega.collections if c.get_paths()
+    ]
+    assert all(not np.isfinite(y).any() for y in drawn), "ω drawn on a circular orbit"
+    assert any("e ≥ 0.001" in t.get_text() for t in omega.texts)
+    eccentric = {**h, "eccentricity": np.full(n, 0.005)}
+    assert np.isfinite(drawn_angle(eccentric, "arg_perigee_deg", h["arg_perigee_deg"])).all()
+    assert np.isfinite(drawn_angle(h, "raan_deg", h["raan_deg"])).all()  # Ω: always defined

@@ -261,13 +261,37 @@ ANGLE_COLUMNS = ("raan_deg", "arg_perigee_deg")
 def continuous_degrees(angles_deg):
     """An angle history [deg] without the jumps of its 0/360° wrap: unwrapped, then shifted by
     whole turns so that its median lies in [0°, 360°) (Ω near 0 shows as −0.1 … 0.1, not as
-    spikes to 360)."""
+    spikes to 360). NaN (an undefined angle: :func:`drawn_angle`) stays NaN, and the values on
+    either side of it are unwrapped as one history."""
     import numpy as np
 
-    unwrapped = np.degrees(np.unwrap(np.radians(np.asarray(angles_deg, dtype=float))))
-    if unwrapped.size == 0:
-        return unwrapped
-    return unwrapped - 360.0 * np.floor(np.median(unwrapped) / 360.0)
+    angles = np.asarray(angles_deg, dtype=float)
+    out = np.full(angles.shape, np.nan)
+    defined = np.isfinite(angles)
+    if not defined.any():
+        return out
+    unwrapped = np.degrees(np.unwrap(np.radians(angles[defined])))
+    out[defined] = unwrapped - 360.0 * np.floor(np.median(unwrapped) / 360.0)
+    return out
+
+
+def drawn_angle(history: dict, name: str, angles_deg):
+    """An angle column as a figure draws it: the argument of perigee only where it is defined
+    (NaN where the eccentricity is below
+    :data:`baretether.mission.summary.OMEGA_MIN_ECCENTRICITY`: on a near-circular orbit ω is
+    the direction of a perigee that J2's short-period terms move at will, and unwrapping its
+    noise drew a 700 km circular orbit's ω from −400 000° to +400 000°, issue 42), without its
+    wrap jumps (:func:`continuous_degrees`). The node is drawn everywhere (undefined only at
+    i = 0, which no tether mission flies)."""
+    import numpy as np
+
+    from baretether.mission.summary import OMEGA_MIN_ECCENTRICITY
+
+    angles = np.asarray(angles_deg, dtype=float)
+    if name == "arg_perigee_deg" and "eccentricity" in history:
+        e = np.asarray(history["eccentricity"], dtype=float)
+        angles = np.where(e >= OMEGA_MIN_ECCENTRICITY, angles, np.nan)
+    return continuous_degrees(angles)
 
 
 def plot_runs(runs: list[tuple[str, dict, dict]], kind: str, stem: Path) -> list[Path]:
@@ -334,7 +358,7 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
                 continue
             y = h[name] * scale
             if name in ANGLE_COLUMNS:
-                y = continuous_degrees(y)
+                y = drawn_angle(h, name, y)
             days = h["time_days"]
             color = f"C{k}"
             if days.size > 20 * max(days[-1], 1.0):
@@ -354,6 +378,11 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
                 ax.plot(days, y, lw=1.2, color=color, label=run_label)
         ax.set_xlabel("time [days]")
         ax.set_ylabel(label)
+        if name == "arg_perigee_deg" and any(
+            name in h and not np.isfinite(drawn_angle(h, name, h[name])).all() for _, h, _ in runs
+        ):  # say why the panel has gaps, or is empty
+            ax.text(0.02, 0.95, "ω drawn where e ≥ 0.001 (undefined on a circular orbit)",
+                    transform=ax.transAxes, fontsize=7, va="top")  # fmt: skip
         if name in LOG_COLUMNS and any(np.any(h.get(name, np.zeros(1)) > 0) for _, h, _ in runs):
             ax.set_yscale("log")
         elif name == "air_density_kg_m3":
@@ -449,14 +478,15 @@ def envelope(x, y, bins: int = ENVELOPE_BINS):
 
 
 def daily_mean_and_max(days, y):
-    """Daily means and maxima of a history column."""
+    """Daily means and maxima of a history column (a day holding a NaN has a NaN mean)."""
     import numpy as np
 
     bins = np.floor(days).astype(int)
     keys, index = np.unique(bins, return_inverse=True)
     mean = np.bincount(index, weights=y) / np.bincount(index)
     peak = np.full(keys.size, -np.inf)
-    np.maximum.at(peak, index, y)
+    np.fmax.at(peak, index, y)  # NaN (an undefined angle) skipped
+    peak[np.isneginf(peak)] = np.nan
     return keys + 0.5, mean, peak
 
 

@@ -17,8 +17,8 @@ from baretether.io.plots import (
     ANGLE_COLUMNS,
     PANELS,
     PLOT_TYPES,
-    continuous_degrees,
     daily_mean_and_max,
+    drawn_angle,
 )
 from baretether.io.results import read_history
 from baretether.physics.masses import MASS_BARS
@@ -30,7 +30,7 @@ def _series(h: dict, name: str, scale: float) -> list[dict]:
     days = h["time_days"]
     y = h[name] * scale
     if name in ANGLE_COLUMNS:
-        y = continuous_degrees(y)
+        y = drawn_angle(h, name, y)
     if days.size > 20 * max(days[-1], 1.0):
         day, mean, peak = daily_mean_and_max(days, y)
         traces = [{"x": day.tolist(), "y": mean.tolist(), "name": "daily mean", "mode": "lines"}]
