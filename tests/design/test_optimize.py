@@ -293,3 +293,35 @@ def test_one_design_optimize_says_so(tmp_path) -> None:
     assert "one design evaluated" in text and "[optimization]" in text and "--grid" in text
     bad = CliRunner().invoke(app, ["optimize", str(path), "--estimate", "weekly"])
     assert bad.exit_code == 2 and "estimate" in bad.output
+
+
+def test_design_figures_in_km_with_a_colour_per_width(manual, tmp_path, monkeypatch) -> None:
+    """Issue 42, item 3: the design figures read in the tape's length [km] at the optimum's
+    thickness (the manual's L/h^(2/3), in m^(1/3) × 10⁶, on the top axis), and each of the
+    example's 15 widths has its own colour (the previous main drew them in matplotlib's ten
+    cycle colours, width 11 repeating width 1, and on an axis of L/h^(2/3) × 10⁶), in the PNG
+    and on the page (Plotly)."""
+    from matplotlib.colors import to_hex
+
+    from baretether.io import plots
+    from baretether.io.runs import write_design_results
+    from baretether.web.figures import figure
+
+    assert len(manual.widths_cm) == 15
+    shown: dict = {}
+    monkeypatch.setattr(plots, "_save", lambda fig, stem: shown.setdefault(stem.name, fig) and [])
+    plots.plot_design(manual, tmp_path)
+    monkeypatch.undo()
+    ax = shown["design_pi"].axes[0]
+    curves = [line for line in ax.get_lines() if line.get_label().startswith("w = ")]
+    assert len(curves) == 15 and len({to_hex(c.get_color()) for c in curves}) == 15
+    assert ax.get_xlabel().startswith("tape length L [km]")
+    lengths = np.concatenate([c.get_xdata() for c in curves])
+    assert lengths.min() == pytest.approx(min(manual.lengths_km)) and lengths.max() <= 100.0
+    write_design_results(tmp_path / "opt", manual)
+    page = figure(tmp_path / "opt", "design-pi")
+    assert len({trace["line"]["color"] for trace in page["data"]}) == 15
+    assert page["layout"]["xaxis"]["title"]["text"].startswith("tape length L [km]")
+    assert max(max(trace["x"]) for trace in page["data"]) <= max(manual.lengths_km) + 1e-9
+    diagram = figure(tmp_path / "opt", "design-diagram")
+    assert max(diagram["data"][0]["x"]) <= max(manual.lengths_km) + 1e-9

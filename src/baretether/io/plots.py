@@ -43,8 +43,10 @@ def _subplots(*grid: int, figsize: tuple[float, float], **options: Any):
 
 
 def plot_design(result, stem_dir: Path) -> list[Path]:
-    """The manual's Figs. 12–14 for an optimization: Π and m_c/M_s·t_d against L/h^{2/3} for
-    each width, and the design diagram (t_d, m_c/M_s, N_c over L/h^{2/3} and w)."""
+    """The manual's Figs. 12–14 for an optimization: Π and m_c/M_s·t_d against the tape's
+    length for each width (one colour each), and the design diagram (t_d, m_c/M_s, N_c over the
+    length and w); the manual's abscissa L/h^{2/3} on the top axis (the thickness is the
+    optimum's, so the two are proportional)."""
     import numpy as np
 
     t = result.table
@@ -52,23 +54,31 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
     h_um = opt.get("thickness_um", float(result.thicknesses_um[0]))
     sel = (t["thickness_um"] == h_um) & result.chosen_rows()  # the optimum's design grid point
     x_opt = opt.get("optimal_L_over_h23")
+    km_per_x = (h_um * 1e-6) ** (2.0 / 3.0) / 1e3  # L [km] = (L/h^{2/3}) h^{2/3} at this h
+    l_opt = x_opt * km_per_x if x_opt else None
+    length_label = f"tape length L [km]   (h = {h_um:g} µm)"
+    colours = width_colours(result.widths_cm)
     paths: list[Path] = []
     for key, label, name in (
         ("Pi", r"$\Pi = N_c\, m_c/M_s$", "design_pi"),
         ("mass_ratio_x_time", r"$m_c/M_s \times t_d$ [days]", "design_mass_time"),
     ):
         fig, ax = _subplots(figsize=(7.5, 4.8))
-        for w in result.widths_cm:
+        for w, colour in zip(result.widths_cm, colours, strict=True):
             rows = sel & (t["width_cm"] == w)
-            ax.plot(t["L_over_h23"][rows], t[key][rows], label=f"w = {w:g} cm")
-        if x_opt:
-            ax.axvline(x_opt, color="k", ls="--", lw=1, label="optimum")
-        ax.set_xlabel(r"$L/h^{2/3}$ [m$^{1/3}$]" + f"   (h = {h_um:g} µm)")
+            ax.plot(t["length_km"][rows], t[key][rows], color=colour, label=f"w = {w:g} cm")
+        if l_opt:
+            ax.axvline(l_opt, color="k", ls="--", lw=1, label=f"optimum ({l_opt:.2f} km)")
+        ax.set_xlabel(length_label)
+        _paper_abscissa(ax, km_per_x)
         ax.set_ylabel(label)
         ax.set_yscale("log")
         ax.grid(True, which="both", alpha=0.3)
-        if len(result.widths_cm) <= 16:
+        if len(result.widths_cm) <= LEGEND_WIDTHS:
             ax.legend(fontsize=7, ncol=2)
+        else:  # one colour per width, read on a bar (a legend of 15 repeats nothing but is long)
+            _width_bar(fig, ax, result.widths_cm)
+            ax.legend(handles=[h for h in ax.get_lines() if h.get_linestyle() == "--"], fontsize=7)
         paths += _save(fig, stem_dir / name)
     if len(result.widths_cm) > 1 and len(result.lengths_km) > 1:
         xs = np.unique(t["L_over_h23"][sel])
@@ -91,26 +101,30 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
             return np.unique(np.round(np.geomspace(lo * 1.05, hi, 7), 3))
 
         fig, ax = _subplots(figsize=(8, 5.5))
+        ls = xs * km_per_x
         c1 = ax.contour(
-            xs, ws, grid["deorbit_time_days"], levels=levels(grid["deorbit_time_days"]), colors="C0"
+            ls, ws, grid["deorbit_time_days"], levels=levels(grid["deorbit_time_days"]), colors="C0"
         )
-        ax.clabel(c1, fmt="%.0f d", fontsize=7)
+        # labels spaced along each line, fewer where three families cross
+        ax.clabel(c1, c1.levels[::2], fmt="%.0f d", fontsize=7, inline_spacing=4)
         c2 = ax.contour(
-            xs, ws, 100 * grid["conductive_mass_ratio"], levels=8, colors="C2", linestyles="dotted"
+            ls, ws, 100 * grid["conductive_mass_ratio"], levels=5, colors="C2", linestyles="dotted"
         )
-        ax.clabel(c2, fmt="%.2f %%", fontsize=7)
+        ax.clabel(c2, c2.levels[2:], fmt="%.2f %%", fontsize=7, inline_spacing=4)
         nc = 100 * grid["cut_probability"]
-        c3 = ax.contour(xs, ws, nc, levels=levels(nc), colors="C3", linestyles="dashed")
-        ax.clabel(c3, fmt="P_cut %.2g %%", fontsize=7)
+        c3 = ax.contour(ls, ws, nc, levels=levels(nc), colors="C3", linestyles="dashed")
+        ax.clabel(c3, c3.levels[1::2], fmt="P_cut %.2g %%", fontsize=7, inline_spacing=4)
         target = opt.get("target_cut_probability")
         if target:
-            ax.contour(xs, ws, grid["cut_probability"], levels=[target], colors="k", linewidths=2)
-        if x_opt:
-            ax.axvline(x_opt, color="k", ls="--", lw=1)
-        if "width_cm" in opt and x_opt:
-            ax.plot([x_opt], [opt["width_cm"]], "ko")
-        ax.set_xlabel(r"$L/h^{2/3}$ [m$^{1/3}$]")
+            ax.contour(ls, ws, grid["cut_probability"], levels=[target], colors="k", linewidths=2)
+        if l_opt:
+            ax.axvline(l_opt, color="k", ls="--", lw=1)
+        if "width_cm" in opt and l_opt:
+            ax.plot([l_opt], [opt["width_cm"]], "ko")
+        ax.set_xlabel(length_label)
+        _paper_abscissa(ax, km_per_x)
         ax.set_ylabel("width w [cm]")
+        _diagram_legend(ax, target, "width_cm" in opt and bool(l_opt))
         ax.set_title(
             "Design diagram: deorbit time (solid), m_c/M_s (dotted), cut probability (dashed)"
         )
@@ -118,6 +132,54 @@ def plot_design(result, stem_dir: Path) -> list[Path]:
     if "pareto" in t:
         paths += plot_pareto(result, stem_dir / "design_pareto")
     return paths
+
+
+def _diagram_legend(ax, target: float | None, chosen: bool) -> None:
+    """The design diagram's key: its three families of lines, the target's, the design."""
+    from matplotlib.lines import Line2D
+
+    keys = [Line2D([], [], color="C0", label="deorbit time [days]"),
+            Line2D([], [], color="C2", ls="dotted", label="m_c/M_s [%]"),
+            Line2D([], [], color="C3", ls="dashed", label="cut probability [%]")]  # fmt: skip
+    if target:
+        keys.append(Line2D([], [], color="k", lw=2, label=f"target {100 * target:g} %"))
+    if chosen:
+        keys.append(Line2D([], [], color="k", marker="o", ls="none", label="chosen design"))
+    ax.legend(handles=keys, fontsize=7, loc="upper right", framealpha=0.9)
+
+
+LEGEND_WIDTHS = 12
+"""Widths listed in a design figure's legend; more are read on a colour bar."""
+
+
+def width_colours(widths_cm) -> list:
+    """One distinct colour per width, in order along viridis (the default cycle's ten colours
+    repeated from the eleventh width on: issue 42)."""
+    import numpy as np
+    from matplotlib import colormaps
+
+    return list(colormaps["viridis"](np.linspace(0.0, 0.92, len(widths_cm))))
+
+
+def _width_bar(fig, ax, widths_cm) -> None:
+    """The widths' colour bar beside a figure of one curve per width."""
+    import numpy as np
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    top = min(widths_cm) + (max(widths_cm) - min(widths_cm)) / 0.92  # the colours' 0–0.92 span
+    bar = ScalarMappable(Normalize(min(widths_cm), top), colormaps["viridis"])
+    fig.colorbar(bar, ax=ax, label="width w [cm]", boundaries=np.linspace(min(widths_cm),
+                 max(widths_cm), 64))  # fmt: skip
+
+
+def _paper_abscissa(ax, km_per_x: float) -> None:
+    """The manual's abscissa L/h^{2/3} (Figs. 12–14) on the top axis, in 10⁶ m^{1/3}."""
+    axis = ax.secondary_xaxis(
+        "top", functions=(lambda km: km / km_per_x / 1e6, lambda x: x * 1e6 * km_per_x)
+    )
+    axis.set_xlabel(r"$L/h^{2/3}$ [10$^6$ m$^{1/3}$] (the manual's abscissa)", fontsize=8)
 
 
 def plot_pareto(result, stem: Path) -> list[Path]:

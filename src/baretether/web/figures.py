@@ -147,52 +147,74 @@ def _design(folder: Path, kind: str) -> dict:
     return _design_diagram(t, optimum)
 
 
+def _length_axis(t: dict, optimum: dict) -> tuple[float, str]:
+    """(km per unit of L/h^(2/3), the axis title): the figures' abscissa is the tape's length
+    in km at the optimum's thickness (the manual's L/h^(2/3) in the title), not m^(1/3) × 10⁶."""
+    h_um = float(optimum.get("thickness_um", t["thickness_um"][0]))
+    km_per_x = (h_um * 1e-6) ** (2.0 / 3.0) / 1e3
+    return (
+        km_per_x,
+        f"tape length L [km] (h = {h_um:g} µm; L/h^(2/3) = L/{km_per_x * 1e6:.3g} ×10⁶)",
+    )
+
+
 def _pi_curves(t: dict, optimum: dict, key: str) -> dict:
-    """Π (or m_c/M_s × t_d) against L/h^(2/3), one curve per width (manual Figs. 12–13)."""
+    """Π (or m_c/M_s × t_d) against the tape's length, one curve per width, each its own colour
+    (manual Figs. 12–13)."""
+    from plotly.colors import sample_colorscale
+
+    widths = np.unique(t["width_cm"])
+    colours = sample_colorscale("Viridis", list(np.linspace(0.0, 0.92, len(widths))))
+    km_per_x, title = _length_axis(t, optimum)
     data = []
-    for w in np.unique(t["width_cm"]):
+    for w, colour in zip(widths, colours, strict=True):
         sel = t["width_cm"] == w
         data.append(
             {
-                "x": t["L_over_h23"][sel].tolist(),
+                "x": (t["L_over_h23"][sel] * km_per_x).tolist(),
                 "y": t[key][sel].tolist(),
                 "name": f"w = {w:g} cm",
                 "mode": "lines",
+                "line": {"color": colour},
             }
         )
     x_opt = optimum.get("optimal_L_over_h23")
+    l_opt = x_opt * km_per_x if x_opt else None
     layout = {
         "title": {"text": "Π = N_c m_c/M_s" if key == "Pi" else "m_c/M_s × t_d [days]"},
-        "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
+        "xaxis": {"title": {"text": title}},
         "yaxis": {"type": "log"},
         "shapes": [
             {
                 "type": "line",
-                "x0": x_opt,
-                "x1": x_opt,
+                "x0": l_opt,
+                "x1": l_opt,
                 "yref": "paper",
                 "y0": 0,
                 "y1": 1,
                 "line": {"dash": "dash"},
             }
         ]
-        if x_opt
+        if l_opt
         else [],
     }
     return {"data": data, "layout": layout}
 
 
 def _design_diagram(t: dict, optimum: dict) -> dict:
-    """log10 t_d and N_c over (L/h^(2/3), width), and the chosen design (manual Fig. 14)."""
+    """log10 t_d and N_c over (the tape's length, width), and the chosen design (manual
+    Fig. 14)."""
     xs, ws = np.unique(t["L_over_h23"]), np.unique(t["width_cm"])
+    km_per_x, title = _length_axis(t, optimum)
     z = {
         k: [[float(t[k][(t["width_cm"] == w) & (t["L_over_h23"] == x)][0]) for x in xs] for w in ws]
         for k in ("deorbit_time_days", "cut_probability")
     }
+    lengths = (xs * km_per_x).tolist()
     data = [
         {
             "type": "contour",
-            "x": xs.tolist(),
+            "x": lengths,
             "y": ws.tolist(),
             "z": np.log10(z["deorbit_time_days"]).tolist(),
             "name": "log10 deorbit time [days]",
@@ -201,7 +223,7 @@ def _design_diagram(t: dict, optimum: dict) -> dict:
         },
         {
             "type": "contour",
-            "x": xs.tolist(),
+            "x": lengths,
             "y": ws.tolist(),
             "z": (100 * np.array(z["cut_probability"])).tolist(),
             "name": "cut probability [%]",
@@ -219,7 +241,7 @@ def _design_diagram(t: dict, optimum: dict) -> dict:
     if "width_cm" in optimum:
         data.append(
             {
-                "x": [optimum["optimal_L_over_h23"]],
+                "x": [optimum["optimal_L_over_h23"] * km_per_x],
                 "y": [optimum["width_cm"]],
                 "mode": "markers",
                 "name": "design",
@@ -230,7 +252,7 @@ def _design_diagram(t: dict, optimum: dict) -> dict:
         "data": data,
         "layout": {
             "title": {"text": "Design diagram: log10 t_d (blue), cut probability % (red)"},
-            "xaxis": {"title": {"text": "L/h^(2/3) [m^(1/3)]"}},
+            "xaxis": {"title": {"text": title}},
             "yaxis": {"title": {"text": "width [cm]"}},
         },
     }
