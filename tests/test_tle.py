@@ -61,6 +61,17 @@ def test_states_match_sgp4_verification_output(lines, number) -> None:
         assert np.allclose(v, v_ref * 1e3, atol=2e-6), minutes
 
 
+def test_international_designator_as_ccsds_writes_it() -> None:
+    """Columns 10–17 of line 1 (launch year, launch number, piece) as the COSPAR designator
+    CCSDS 502.0-B-3 recommends for an OEM's OBJECT_ID; two-digit years 57–99 are 19xx (the
+    same rule as the epoch's). Source: the NORAD two-line element set format."""
+    assert parse_tle(VANGUARD).international_designator == "1958-002B"
+    assert parse_tle(DELTA_DEB).international_designator == "1962-025E"
+    cbers = "1 28057U 03049A   06177.78615833  .00000060  00000-0  35940-4 0  1836"
+    second = "2 28057  98.4283 247.6961 0000884  88.1964 271.9322 14.35478080140550"
+    assert parse_tle([cbers, second]).international_designator == "2003-049A"
+
+
 def test_tle_fields_and_checksum() -> None:
     """The epoch of 00005 is 2000, day 179.78495062 (27 June 2000, 18:50:19.7 UTC — the time
     tcppver.out prints for its epoch); the checksums of both lines are their last digits."""

@@ -50,6 +50,17 @@ class TwoLineElements:
         return self.line1[2:7].strip()
 
     @property
+    def international_designator(self) -> str | None:
+        """The COSPAR international designator as CCSDS writes it (``OBJECT_ID``: launch year,
+        launch number, piece, "1998-067A") from columns 10–17 ("98067A"; two-digit years 57–99
+        are 19xx, as the epoch's); None when the TLE leaves them blank."""
+        field = self.line1[9:17].strip()
+        if len(field) < 6 or not field[:5].isdigit():
+            return None
+        year = int(field[:2])
+        return f"{year + (1900 if year >= 57 else 2000)}-{field[2:5]}{field[5:]}"
+
+    @property
     def epoch(self) -> datetime:
         """The TLE's epoch (UTC): two-digit year (57–99: 19xx) and fractional day of year."""
         year = int(self.line1[18:20])

@@ -57,3 +57,32 @@ def test_oem_of_a_dromo_run_reads_back(tmp_path: Path) -> None:
     assert averaged.exit_code == 0
     refused = runner.invoke(app, ["export", str(project / "run_0002"), "--format", "oem"])
     assert refused.exit_code == 2 and "not a trajectory" in refused.output
+
+
+def test_the_oem_names_the_object_of_its_tle(tmp_path: Path) -> None:
+    """Issue 42, item 4: a run started from a three-line TLE writes OBJECT_NAME from the name
+    line and OBJECT_ID as the COSPAR international designator (CCSDS 502.0-B-3 recommends the
+    designator for OBJECT_ID: "2003-049A" for CBERS 2's "03049A"), the NORAD number in a
+    comment; read back by ccsds-ndm. The previous main wrote the run folder's name and the
+    NORAD number (or UNKNOWN), and dropped the name line when resolving the orbit."""
+    import tomllib
+
+    runner = CliRunner()
+    example = tomllib.loads(example_text("tle"))
+    lines = example["orbit"]["tle"]
+    named = example_text("tle").replace(f'"{lines[0]}"', f'"0 CBERS 2", "{lines[0]}"', 1)
+    assert "CBERS 2" in named
+    from baretether.config import mission_from_toml
+    from baretether.io import results, runs
+    from baretether.mission.deorbit import run_deorbit
+
+    short = ['numerics.integrator="dromo"', "numerics.max_days=0.05", 'numerics.stop="time"']
+    mission = mission_from_toml(named, overrides=short)
+    folder = results.new_run_folder(tmp_path / "p", "run")
+    results.write_mission(folder, mission)  # the resolved mission, as a run folder holds it
+    runs.write_deorbit_results(folder, mission, run_deorbit(mission))
+    assert runner.invoke(app, ["export", str(folder), "--format", "oem"]).exit_code == 0
+    text = (folder / "run_0001.oem").read_text()
+    metadata = ndm.NdmIo().from_path(folder / "run_0001.oem").body.segment[0].metadata
+    assert metadata.object_name == "CBERS 2" and metadata.object_id == "2003-049A"
+    assert "COMMENT NORAD catalogue number 28057" in text

@@ -88,8 +88,9 @@ def _resolve_orbit(mission: Mission) -> Mission:
     except ValueError as exc:
         raise _FieldError(f"orbit.{source}", str(exc)) from None
     # the resolved mission carries the TLE itself (a run folder needs no catalogue file)
-    carried = orbit.model_copy(update={"tle": [tle.line1, tle.line2], "tle_file": None,
-                                       "norad_id": None})  # fmt: skip
+    # (with its name line, when it has one: the OEM's OBJECT_NAME)
+    lines = [tle.line1, tle.line2] if tle.name is None else [tle.name, tle.line1, tle.line2]
+    carried = orbit.model_copy(update={"tle": lines, "tle_file": None, "norad_id": None})
     return mission.model_copy(
         update={"orbit": _with_state(carried, r, v, f"orbit.{source}"), "epoch": epoch}
     )

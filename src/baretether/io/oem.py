@@ -5,9 +5,12 @@ The states are the run's written DROMO states (osculating position and velocity,
 the history's osculating elements), in km and km/s, epochs in UTC: history.csv's rows, at
 ``numerics.history_rows_per_day`` (24 a day by default; 0 for every step, 16 an orbit;
 mission.cadence). REF_FRAME is TEME: the project's
-inertial frame is the one SGP4 works in, the true equator and mean equinox of date turned to
-Earth-fixed by GMST (:mod:`baretether.tle`). The averaged model's history holds mean elements
-with no phase of its own: it is not a trajectory and is refused.
+inertial frame ("GEI" in the mission's words) is the one SGP4 works in, the true equator and
+mean equinox of date turned to Earth-fixed by GMST alone (:mod:`baretether.tle`,
+:func:`baretether.environment.time.gei_to_ecef`), which is TEME's definition, so the states
+are written in the frame they are in, untransformed. OBJECT_NAME and OBJECT_ID come from the
+TLE the orbit started from (:func:`object_identity`). The averaged model's history holds mean
+elements with no phase of its own: it is not a trajectory and is refused.
 """
 
 from __future__ import annotations
@@ -23,6 +26,23 @@ from baretether.environment.time import elements_to_state
 from baretether.io.results import read_history, read_summary
 
 OEM_VERSION = "3.0"
+
+
+def object_identity(mission, run_name: str) -> tuple[str, str, str | None]:
+    """(OBJECT_NAME, OBJECT_ID, NORAD number) of a run's object: from the TLE its orbit started
+    from, the name line's name (else the run's name) and the international designator as CCSDS
+    recommends for OBJECT_ID (else "UNKNOWN": an orbit from elements, a state or an OMM file,
+    whose resolved mission keeps only the state)."""
+    from baretether.tle import parse_tle
+
+    if not mission.orbit.tle:
+        return run_name, "UNKNOWN", None
+    tle = parse_tle(mission.orbit.tle)
+    return (
+        tle.name or run_name,
+        tle.international_designator or "UNKNOWN",
+        tle.catalogue_number,
+    )
 
 
 class NotATrajectoryError(ValueError):
@@ -55,8 +75,7 @@ def oem_text(folder: Path, created: datetime | None = None) -> str:
         when = start + timedelta(seconds=float(h["time_s"][k]))
         rows.append((when, np.asarray(r) / 1e3, np.asarray(v) / 1e3))
     rows = _increasing(rows)
-    tle = mission.orbit.tle
-    object_id = tle[0][2:7].strip() if tle else "UNKNOWN"
+    object_name, object_id, norad = object_identity(mission, folder.name)
     created = (created or datetime.now(UTC)).astimezone(UTC)
     lines = [
         f"CCSDS_OEM_VERS = {OEM_VERSION}",
@@ -64,7 +83,7 @@ def oem_text(folder: Path, created: datetime | None = None) -> str:
         "ORIGINATOR = baretether",
         "",
         "META_START",
-        f"OBJECT_NAME = {folder.name}",
+        f"OBJECT_NAME = {object_name}",
         f"OBJECT_ID = {object_id}",
         "CENTER_NAME = EARTH",
         "REF_FRAME = TEME",
@@ -74,6 +93,7 @@ def oem_text(folder: Path, created: datetime | None = None) -> str:
         "META_STOP",
         "",
         "COMMENT position [km] and velocity [km/s], osculating, from a baretether DROMO run",
+        *([f"COMMENT NORAD catalogue number {norad}"] if norad else []),
     ]
     for when, r, v in rows:
         lines.append(
