@@ -459,3 +459,45 @@ def test_validate_gives_the_steps_unit_and_says_default(tmp_path) -> None:
     )
     line = next(x for x in averaged.output.splitlines() if x.startswith("step "))
     assert "432000" in line and " s " in f"{line} " and "default" in line
+
+
+def test_runs_reads_at_80_columns_with_the_mission_file(tmp_path: Path) -> None:
+    """Issue 42, item 5: `runs` at 80 columns shows what each folder is and its result in
+    words, none truncated ("integrat…", "complian…" on the previous main), with the mission
+    file the run was started from (run.log's command) and the cut probability named P_cut
+    (it is 1 − e^(−N_c), not the expected number of cuts N_c)."""
+    from baretether.io import results, runs
+    from baretether.studies.registry import STUDIES
+
+    project = tmp_path / "p"
+    run = project / "run_0001"
+    run.mkdir(parents=True)
+    (run / "mission.toml").write_text(example_text("betsma_manual"))
+    (run / "run.log").write_text("2026-12-24T13:11:37Z deorbit /home/me/cbers_tape.toml\n")
+    summary = {
+        "status": "reentered",
+        "integrator": "circular",
+        "deorbit_time_days": 196.6,
+        "cut_probability": 0.031,
+        "conductive_mass_ratio": 0.00742,
+        "max_current_A": 1.89,
+    }
+    (run / "summary.json").write_text(json.dumps(summary))  # fmt: skip
+    folder = results.new_run_folder(project, "cmp")
+    results.write_mission(folder, mission_from_toml(example_text("betsma_manual")))
+    rows = [{"case": k, "deorbit_time_days": 200.0, "reentry_time_days": 230.0,
+             "status": "reentered", "expected_cuts_to_reentry": 0.02,
+             "cut_probability_to_reentry": 0.0198, "cuts": 0, "natural_deorbit_time_days": 9132.0,
+             "natural_reentry_time_days": None, "natural_status": "time-limit",
+             "first_cut_days": None, "kept_length_km": None, "expected_collisions_1cm": 1e-3,
+             "expected_collisions_10cm": 1e-4, "natural_expected_collisions_1cm": 1e-2,
+             "natural_expected_collisions_10cm": 1e-3}
+            for k in range(4)]  # fmt: skip
+    runs.write_batch_results(folder, STUDIES["cmp"], [], rows, 4, True)
+    listing = CliRunner().invoke(app, ["runs", "--project", str(project)], env={"COLUMNS": "80"})
+    assert listing.exit_code == 0, listing.output
+    assert max(len(line) for line in listing.output.splitlines()) <= 80
+    assert "…" not in listing.output
+    text = " ".join(listing.output.split())
+    assert "cbers_tape.toml" in text and "deorbit (circular)" in text
+    assert "compliance, 4 of 4" in text and "P_cut 3." in text

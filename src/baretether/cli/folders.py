@@ -49,15 +49,18 @@ def damaged_folder_guard(folder: Path | str, doing: str) -> Iterator[None]:
 def runs(
     project: Annotated[Path, typer.Option("--project", help="Project folder.")] = DEFAULT_PROJECT,
 ) -> None:
-    """List the runs of a project (deorbits, optimizations, scans, Monte Carlo) with their key
-    numbers."""
+    """List the runs of a project (deorbits, optimizations, scans, Monte Carlo, compliance
+    studies): what each is, its result in a few words with units, and the mission file it
+    ran."""
     from baretether.io.results import ResultFileError, list_runs, read_result
 
     table = Table(title=str(project), title_justify="left", show_edge=False)
-    for name in ("run", "status", "integrator", "deorbit [days]", "N_c [%]", "m_c/M_s [%]"):
-        table.add_column(name)
-    table.add_column("I_max [A]")
+    table.add_column("run", no_wrap=True)
+    table.add_column("what", ratio=2)
+    table.add_column("result", ratio=4)
+    table.add_column("mission file", ratio=2, overflow="fold")
     for folder in list_runs(project):
+        mission = _mission_file(folder)
         try:
             name, s = read_result(folder)
         except ResultFileError as exc:
@@ -66,43 +69,54 @@ def runs(
             )
             if not missing:
                 warn(str(exc))
-            table.add_row(folder.name, "incomplete" if missing else "unreadable", *[""] * 5)
+            table.add_row(folder.name, "incomplete" if missing else "unreadable", "", mission)
             continue
         try:
-            row = _run_row(name, s)
+            what, result = _run_row(name, s)
         except DAMAGED:  # a summary.json edited or damaged: the other runs are still listed
             warn(f"{folder}/{name}: not the summary it should be (damaged?)")
-            row = ["unreadable", *[""] * 5]
-        table.add_row(folder.name, *row)
+            what, result = "unreadable", ""
+        table.add_row(folder.name, what, result, mission)
     console.print(table)
 
 
-def _run_row(name: str, s: dict) -> list[str]:
-    """The columns of one folder in ``runs``, whatever its kind."""
+def _mission_file(folder: Path) -> str:
+    """The mission file a run was started from: the first ``.toml`` of run.log's first line
+    (the command; its name only, the folder keeps a copy as mission.toml), "—" when the run
+    came from the Python API or the web page."""
+    try:
+        with (folder / "run.log").open(encoding="utf-8", errors="replace") as log:
+            first = log.readline(4096)
+    except OSError:
+        return "—"
+    for word in first.split()[1:]:
+        if word.endswith(".toml"):
+            return Path(word).name
+    return "—"
+
+
+def _run_row(name: str, s: dict) -> tuple[str, str]:
+    """(what the folder is, its result in words with units) in ``runs``, whatever its kind."""
     if name == "optimum.json":
-        return [
-            "optimization",
-            "",
-            f"{s.get('deorbit_time_days', float('nan')):.1f}",
-            f"{100 * s.get('cut_probability', float('nan')):.2f}",
-            f"{100 * s.get('conductive_mass_ratio', float('nan')):.3f}",
-            "",
-        ]
+        result = (
+            f"{s.get('length_km', float('nan')):.2f} km × {s.get('width_cm', float('nan')):.2f} "
+            f"cm, {s.get('deorbit_time_days', float('nan')):.0f} d (estimate), "
+            f"P_cut {100 * s.get('cut_probability', float('nan')):.2f} %"
+        )
+        return "optimization", result
     from baretether.studies.registry import STUDIES
 
     if s.get("kind") in STUDIES:
         study = STUDIES[s["kind"]]
         done = f"{s.get('finished_cases', 0)} of {s.get('total_cases', 0)} {study.unit}"
-        status = f"{study.short_label}, {done}" + ("" if s.get("complete") else " (incomplete)")
-        return [status, "", study.listing(s), "", "", ""]
-    return [
-        s["status"],
-        s["integrator"],
-        f"{s['deorbit_time_days']:.1f}",
-        f"{100 * s['cut_probability']:.2f}",
-        f"{100 * s['conductive_mass_ratio']:.3f}",
-        f"{s['max_current_A']:.2f}",
-    ]
+        what = f"{study.short_label}, {done}" + ("" if s.get("complete") else " (incomplete)")
+        return what, study.listing(s)
+    result = (
+        f"{s['status']}, {s['deorbit_time_days']:.1f} d, "
+        f"P_cut {100 * s['cut_probability']:.2f} %, m_c/M_s {100 * s['conductive_mass_ratio']:.3f} "
+        f"%, I_max {s['max_current_A']:.2f} A"
+    )
+    return f"deorbit ({s['integrator']})", result
 
 
 @app.command(short_help="Print a run's summary as a table.")
