@@ -238,3 +238,27 @@ def test_the_argument_of_perigee_is_drawn_only_where_it_is_defined() -> None:
     eccentric = {**h, "eccentricity": np.full(n, 0.005)}
     assert np.isfinite(drawn_angle(eccentric, "arg_perigee_deg", h["arg_perigee_deg"])).all()
     assert np.isfinite(drawn_angle(h, "raan_deg", h["raan_deg"])).all()  # Ω: always defined
+
+
+def test_the_report_reads_as_a_result(run_folder: Path) -> None:
+    """Issue 42, item 2: report.html is for people — the run's result in words with units
+    (status, the times, the cut probability as 1 − e^(−N_c), the rules' verdicts: the CLI's
+    table), every number of the summary with its unit (its key as the row's tooltip), the
+    figures and the mission; the previous main's page was a list of summary keys."""
+    import re
+
+    assert runner.invoke(app, ["report", str(run_folder)]).exit_code == 0
+    page = (run_folder / "report.html").read_text()
+    result = page[page.index("<h2>Result</h2>") : page.index("<h2>Every number</h2>")]
+    for words in ("status", "time to the final altitude", "cut probability 1 − e^(−N_c)",
+                  "5-year rule (re-entry)", "tether system mass", " kg ", " %"):  # fmt: skip
+        assert words in result, words
+    numbers = re.findall(r'<tr title="([^"]+)"><th>([^<]+)</th><td class="n">([^<]*)</td>'
+                         r"<td>([^<]*)</td></tr>", page)  # fmt: skip
+    by_key = {key: (quantity, value, unit) for key, quantity, value, unit in numbers}
+    assert (
+        by_key["deorbit_time_days"][0] == "deorbit time"
+        and by_key["deorbit_time_days"][2] == "days"
+    )
+    assert by_key["cut_probability"][2] == "%" and by_key["max_current_A"][2] == "A"
+    assert "<h2>Inputs: the mission (resolved)</h2>" in page and "[tether]" in page

@@ -163,8 +163,8 @@ def test_switch_control_keeps_the_manual_example_from_tumbling(manual, tmp_path)
     png, svg = plot_runs(runs, "libration", tmp_path / "libration")
     assert png.stat().st_size > 20_000 and svg.exists()
     # the run folder: the summary's attitude block, the CLI rows, the web page's figure
-    from baretether.cli.tables import attitude_rows
     from baretether.io.runs import write_deorbit_results
+    from baretether.io.summary_text import attitude_rows
     from baretether.web.figures import figure
 
     m = with_overrides(manual, limit)

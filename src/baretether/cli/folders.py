@@ -148,59 +148,15 @@ def _show(folder: Path, data: dict) -> None:
 
 def _show_summary(folder: Path, data: dict) -> None:
     """The summary's numbers, one row each, units in their own column."""
+    from baretether.io.summary_text import quantity_rows
+
     table = Table(title=folder.name, title_justify="left", show_edge=False)
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")
     table.add_column("unit")
-    for key, value in data.items():
-        if key in ("versions", "cases", "f_tau", "altitudes_km"):
-            continue
-        if isinstance(value, dict):
-            # a percentile's unit is its quantity's (deorbit_time_days_percentiles: p5 in days)
-            quantity = key.removesuffix("_percentiles")
-            for sub, v in value.items():
-                if not isinstance(v, list | dict):
-                    unit_key = quantity if quantity != key else sub
-                    table.add_row(f"{_words(key)}: {_words(sub)}", *_value_and_unit(unit_key, v))
-        elif not isinstance(value, list):
-            table.add_row(_words(key), *_value_and_unit(key, value))
+    for quantity, value, unit, _key in quantity_rows(data):
+        table.add_row(quantity, value, unit)
     console.print(table)
-
-
-UNIT_SUFFIXES: tuple[tuple[str, str], ...] = (
-    ("_days", "days"), ("_km", "km"), ("_deg", "°"), ("_kg", "kg"), ("_A", "A"), ("_V", "V"),
-    ("_W", "W"), ("_kWh", "kWh"), ("_s", "s"), ("_m2_yr", "m² yr"), ("_1_s", "1/s"),
-    ("_m", "m"), ("_sfu", "sfu"), ("_per_day", "/day"),
-)  # fmt: skip
-"""Key suffixes and the units they name (the summaries' naming rule: unit in the name)."""
-UNIT_SUFFIXES = tuple(sorted(UNIT_SUFFIXES, key=lambda pair: -len(pair[0])))  # "_1_s" before "_s"
-UNIT_SUFFIXES += (("_cm", "cm"), ("_um", "µm"))
-KEY_UNITS = {"L_over_h23": "m^(1/3)", "s_cube_root": "m^(1/3)", "mass_ratio_x_time": "days"}
-"""Keys whose whole name implies their unit (the optimization's: L/h^(2/3), (L³/h²)^(1/3), and
-Π·t = m_c/M_s × t_d in days, not a fraction)."""
-FRACTION_WORDS = ("probability", "ratio", "fraction")
-"""Keys holding a fraction, shown as a percentage."""
-
-
-def _words(key: str) -> str:
-    """``max_current_A`` → "max current" (the unit goes to its own column)."""
-    for suffix, _ in UNIT_SUFFIXES:
-        if key.endswith(suffix):
-            key = key.removesuffix(suffix)
-            break
-    return key.replace("_", " ")
-
-
-def _value_and_unit(key: str, value: object) -> tuple[str, str]:
-    if isinstance(value, bool) or value is None or isinstance(value, str):
-        return str(value), ""
-    if isinstance(value, int):
-        return str(value), ""
-    named = next((u for name, u in KEY_UNITS.items() if key.endswith(name)), "")
-    unit = named or next((u for suf, u in UNIT_SUFFIXES if key.endswith(suf)), "")
-    if not unit and any(word in key for word in FRACTION_WORDS) and isinstance(value, float):
-        return f"{100 * value:.4g}", "%"
-    return (f"{value:.6g}" if isinstance(value, float) else str(value)), unit
 
 
 @app.command(short_help="Draw the figures of runs or a batch.")
