@@ -151,13 +151,30 @@ def test_two_tabs_at_once(server, browser) -> None:
         _field(page, "deorbit", "tether.length_km").dispatch_event("change")
     for page in pages:
         page.click("#run-deorbit")
-    values = []
+    values, names = [], []
     for page in pages:
         cell = page.locator('#result-deorbit [data-key="deorbit_time_days"]')
         cell.wait_for(timeout=180_000)
         values.append(float(cell.text_content()))
-        page.close()
+        names.append(page.inner_text("#run-title-deorbit"))
     assert values[0] > values[1] > 0  # the longer tether deorbits faster
+    # issue 42, item 2: the two runs compared side by side, numbers and figure
+    page = pages[0]
+    page.reload()
+    page.wait_for_selector("#runs .reopen")
+    for name in names:
+        page.locator(f'#runs .pick[value="{name}"]').check()
+    page.click("#compare")
+    row = page.locator('#compare-table tr[data-key="deorbit_time_days"]')
+    row.wait_for(timeout=60_000)
+    cells = [float(c) for c in row.locator("td").all_text_contents()]
+    header = page.locator("#compare-table tr").first.inner_text().split("\t")[1:]
+    assert sorted(header) == sorted(names)  # one column per ticked run (the list's order)
+    shown = dict(zip(header, cells, strict=True))
+    assert [shown[n] for n in names] == pytest.approx(values, rel=1e-3)
+    page.wait_for_selector("#plot-compare .main-svg", timeout=60_000)
+    for page in pages:
+        page.close()
 
 
 def test_compliance_view(server, browser) -> None:
