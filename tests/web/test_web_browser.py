@@ -461,3 +461,28 @@ def test_a_design_requirement_from_the_page(server, browser) -> None:
     mass = page.inner_text('#result-optimize [data-key="requirement.design.tether_system_mass_kg"]')
     assert float(mass) > 0
     page.close()
+
+
+def test_an_uploaded_file_fills_the_form_and_nothing_is_missing(server, browser) -> None:
+    """Issue 42: after uploading a mission file that leaves a choice unset (the TLE example's
+    solar activity), its select says "(default)" (the previous main showed "—", read as
+    "nothing"), the orbit's TLE is in the form, and the page requests nothing that is not
+    there (the previous main logged a 404: the browser's icon request)."""
+    from importlib import resources
+
+    url, _ = server
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    missing: list[str] = []
+    page.on("response", lambda r: missing.append(r.url) if r.status == 404 else None)
+    page.goto(url)
+    page.wait_for_selector('#form-optimize [name="tether.width_cm"]')
+    example = resources.files("baretether.examples").joinpath("tle.toml")
+    page.set_input_files("#upload", str(example))
+    page.wait_for_function(
+        "document.querySelector('#form-optimize [name=\"orbit.tle\"]').value.includes('28057')"
+    )
+    select = page.locator('#form-optimize [name="models.solar_activity"]')
+    assert select.evaluate("s => s.options[s.selectedIndex].textContent") == "(default)"
+    page.wait_for_timeout(500)
+    assert not missing, missing
+    page.close()
