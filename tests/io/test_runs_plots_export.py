@@ -262,3 +262,19 @@ def test_the_report_reads_as_a_result(run_folder: Path) -> None:
     )
     assert by_key["cut_probability"][2] == "%" and by_key["max_current_A"][2] == "A"
     assert "<h2>Inputs: the mission (resolved)</h2>" in page and "[tether]" in page
+
+
+def test_the_stability_figure_says_what_gammas_sign_is(run_folder: Path) -> None:
+    """Issue 42, item 3: the Γ panel says |Γ| is eq. 64's growth-rate indicator and its sign
+    that of ε_i³ cos i, not a damping (manual §0.4.5: any current destabilizes the vertical), so
+    a curve at Γ ≤ 0 is not read as "stable"; the page lists the largest |Γ| and 1/|Γ|."""
+    from baretether.io.plots import runs_figure
+    from baretether.io.results import read_history, read_summary
+    from baretether.web.app import RESULT_NUMBERS
+
+    fig = runs_figure([("run", read_history(run_folder), read_summary(run_folder))], "stability")
+    (gamma,) = [ax for ax in fig.axes if ax.get_ylabel().startswith("Γ")]
+    assert any("not a damping" in t.get_text() for t in gamma.texts)
+    keys = [key for key, _, _ in RESULT_NUMBERS["deorbit"]]
+    assert "stability.max_abs_growth_rate_1_s" in keys
+    assert "stability.shortest_e_folding_days" in keys

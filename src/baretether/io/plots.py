@@ -316,6 +316,13 @@ PANELS = {kind: panels(kind) for kind in FIGURE_PANELS}
 (:mod:`baretether.mission.columns`)."""
 
 
+GROWTH_RATE_NOTE = (
+    "eq. 64: |Γ| indicates the growth rate; its sign is\n"
+    "that of ε_i³ cos i, not a damping (any current\n"
+    "destabilizes the vertical: manual §0.4.5)"
+)
+"""The stability figure's note on Γ (issue 42: a Γ ≤ 0 curve was read as "stable")."""
+
 ANGLE_COLUMNS = ("raan_deg", "arg_perigee_deg")
 """Angles drawn without their 0/360° jumps."""
 
@@ -445,6 +452,9 @@ def runs_figure(runs: list[tuple[str, dict, dict]], kind: str):  # noqa: C901 (p
         ):  # say why the panel has gaps, or is empty
             ax.text(0.02, 0.95, "ω drawn where e ≥ 0.001 (undefined on a circular orbit)",
                     transform=ax.transAxes, fontsize=7, va="top")  # fmt: skip
+        if name == "orbit_mean_growth_rate_1_s":  # what Γ's sign is, and is not
+            ax.text(0.02, 0.95, GROWTH_RATE_NOTE, transform=ax.transAxes, fontsize=6.5,
+                    va="top")  # fmt: skip
         if name in LOG_COLUMNS and any(np.any(h.get(name, np.zeros(1)) > 0) for _, h, _ in runs):
             ax.set_yscale("log")
         elif name == "air_density_kg_m3":

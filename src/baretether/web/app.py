@@ -67,6 +67,8 @@ RESULT_NUMBERS: dict[str, list[tuple[str, str, float]]] = {
         ("max_current_A", "I_max [A]", 1.0),
         ("max_voltage_V", "V_max [V]", 1.0),
         ("tether_system_mass_ratio", "m_T/M_s [%]", 100.0),
+        ("stability.max_abs_growth_rate_1_s", "largest |Γ|, eq. 64's indicator [1/s]", 1.0),
+        ("stability.shortest_e_folding_days", "its e-folding time 1/|Γ| [days]", 1.0),
         ("attitude.max_inplane_deg", "max in-plane libration [deg]", 1.0),
         ("attitude.max_outofplane_deg", "max out-of-plane libration [deg]", 1.0),
         ("attitude.contactor_closed_fraction", "contactor closed [%]", 100.0),
