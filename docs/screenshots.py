@@ -70,6 +70,16 @@ def main() -> None:
           "and web_compliance.png")  # fmt: skip
 
 
+def wait_for_view(page, words: str) -> None:
+    """Until the study's view is open with ``words`` in its title and its figures loaded."""
+    page.wait_for_function(
+        "document.querySelector('#study-title') && "
+        f"document.querySelector('#study-title').textContent.includes('{words}') && "
+        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)",
+        timeout=600_000,
+    )
+
+
 def studies(page) -> None:
     """The Studies tab: a two-case scan over the tape's length run from the page (its form,
     its inputs and its view), then a three-sample compliance study (its verdicts beside the
@@ -86,24 +96,14 @@ def studies(page) -> None:
         row.locator(f'[data-part="{part}"]').fill(value)
     page.screenshot(path=str(DOCS / "web_studies.png"))  # the form and the study's inputs
     page.click("#run-study")
-    page.wait_for_function(
-        "document.querySelector('#study-title') && "
-        "document.querySelector('#study-title').textContent.includes('(3 of 3 cases)') && "
-        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)",
-        timeout=600_000,
-    )
+    wait_for_view(page, "(3 of 3 cases)")
     page.locator("#study-view").screenshot(path=str(DOCS / "web_batch.png"))
     page.fill('#form-study [name="numerics.step"]', "")  # the averaged model's own step
     page.dispatch_event('#form-study [name="numerics.step"]', "change")
     page.select_option("#study-kind", "cmp")
     page.fill("#study-samples", "3")
     page.click("#run-study")
-    page.wait_for_function(
-        "document.querySelector('#study-title') && "
-        "document.querySelector('#study-title').textContent.includes('(3 of 3 samples)') && "
-        "[...document.querySelectorAll('#study-view img')].every(i => i.naturalWidth > 0)",
-        timeout=600_000,
-    )
+    wait_for_view(page, "(3 of 3 samples)")
     page.locator("#study-view").screenshot(path=str(DOCS / "web_compliance.png"))
 
 
