@@ -70,6 +70,7 @@ def test_international_designator_as_ccsds_writes_it() -> None:
     cbers = "1 28057U 03049A   06177.78615833  .00000060  00000-0  35940-4 0  1836"
     second = "2 28057  98.4283 247.6961 0000884  88.1964 271.9322 14.35478080140550"
     assert parse_tle([cbers, second]).international_designator == "2003-049A"
+    assert mission_from_toml(example_text("tle")).orbit.object_id == "2003-049A"  # resolved
 
 
 def test_tle_fields_and_checksum() -> None:
@@ -231,6 +232,7 @@ def test_a_mission_from_an_omm_file(tmp_path: Path) -> None:
         assert abs((m.start - by_tle.start).total_seconds()) < 1e-3
         assert m.orbit.semi_major_axis_m == pytest.approx(by_tle.orbit.semi_major_axis_m, rel=1e-6)
         assert m.orbit.omm_file is None and m.orbit.position_km is not None
+        assert m.orbit.object_id == "2003-049A"  # OBJECT_ID kept for the OEM (issue 42)
         again = mission_from_toml(mission_to_toml(m))
         assert again.orbit.semi_major_axis_m == pytest.approx(m.orbit.semi_major_axis_m, rel=1e-12)
     other = dict(fields, NORAD_CAT_ID="40000")

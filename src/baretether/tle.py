@@ -54,11 +54,7 @@ class TwoLineElements:
         """The COSPAR international designator as CCSDS writes it (``OBJECT_ID``: launch year,
         launch number, piece, "1998-067A") from columns 10–17 ("98067A"; two-digit years 57–99
         are 19xx, as the epoch's); None when the TLE leaves them blank."""
-        field = self.line1[9:17].strip()
-        if len(field) < 6 or not field[:5].isdigit():
-            return None
-        year = int(field[:2])
-        return f"{year + (1900 if year >= 57 else 2000)}-{field[2:5]}{field[5:]}"
+        return cospar_designator(self.line1[9:17])
 
     @property
     def epoch(self) -> datetime:
@@ -69,6 +65,16 @@ class TwoLineElements:
         start = datetime(year, 1, 1, tzinfo=UTC)
         # microseconds: the TLE gives the day to 1e-8 (≈ 1 ms)
         return start + timedelta(microseconds=round((day - 1.0) * 86400e6))
+
+
+def cospar_designator(field: str) -> str | None:
+    """A TLE's (or sgp4's ``intldesg``) designator "03049A" as CCSDS writes it, "2003-049A"
+    (two-digit years 57–99 are 19xx); None when it is blank or not one."""
+    field = field.strip()
+    if len(field) < 6 or not field[:5].isdigit():
+        return None
+    year = int(field[:2])
+    return f"{year + (1900 if year >= 57 else 2000)}-{field[2:5]}{field[5:]}"
 
 
 def checksum(line: str) -> int:

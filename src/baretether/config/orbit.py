@@ -99,6 +99,11 @@ class Orbit(Section):
     norad_id: int | None = field(
         None, doc="Catalogue number of the satellite in tle_file or omm_file", ge=1
     )
+    object_id: str | None = field(
+        None,
+        doc="The object's international (COSPAR) designator, e.g. 2003-049A: the OEM's "
+        "OBJECT_ID; default: the TLE's or the OMM file's when the orbit starts from one",
+    )
     position_km: list[float] | None = field(
         None, unit="km", doc="Initial position (with velocity_km_s, state_frame and epoch.start)"
     )

@@ -90,7 +90,10 @@ def _resolve_orbit(mission: Mission) -> Mission:
     # the resolved mission carries the TLE itself (a run folder needs no catalogue file)
     # (with its name line, when it has one: the OEM's OBJECT_NAME)
     lines = [tle.line1, tle.line2] if tle.name is None else [tle.name, tle.line1, tle.line2]
-    carried = orbit.model_copy(update={"tle": lines, "tle_file": None, "norad_id": None})
+    carried = orbit.model_copy(
+        update={"tle": lines, "tle_file": None, "norad_id": None,
+                "object_id": orbit.object_id or tle.international_designator}
+    )  # fmt: skip
     return mission.model_copy(
         update={"orbit": _with_state(carried, r, v, f"orbit.{source}"), "epoch": epoch}
     )
@@ -100,7 +103,7 @@ def _resolve_omm(mission: Mission) -> Mission:
     """An orbit from an OMM file: SGP4 from the object's latest element set to the epoch (which
     defaults to the set's); the resolved mission carries the state it gave (TEME), so a run
     folder needs no OMM file."""
-    from baretether.tle import omm_satellite, satellite_state
+    from baretether.tle import cospar_designator, omm_satellite, satellite_state
 
     orbit = mission.orbit
     norad = str(orbit.norad_id) if orbit.norad_id is not None else None
@@ -120,6 +123,8 @@ def _resolve_omm(mission: Mission) -> Mission:
             "position_km": [float(x) / 1e3 for x in r],
             "velocity_km_s": [float(x) / 1e3 for x in v],
             "state_frame": "teme",
+            # the object's designator (the OEM's OBJECT_ID), which the state alone loses
+            "object_id": orbit.object_id or cospar_designator(sat.intldesg),
         }
     )
     return mission.model_copy(

@@ -29,18 +29,19 @@ OEM_VERSION = "3.0"
 
 
 def object_identity(mission, run_name: str) -> tuple[str, str, str | None]:
-    """(OBJECT_NAME, OBJECT_ID, NORAD number) of a run's object: from the TLE its orbit started
-    from, the name line's name (else the run's name) and the international designator as CCSDS
-    recommends for OBJECT_ID (else "UNKNOWN": an orbit from elements, a state or an OMM file,
-    whose resolved mission keeps only the state)."""
+    """(OBJECT_NAME, OBJECT_ID, NORAD number) of a run's object: the name line of the TLE its
+    orbit started from (else the run's name), and ``orbit.object_id``, the international
+    designator CCSDS recommends for OBJECT_ID (given, or resolved from the TLE or the OMM file:
+    else "UNKNOWN", an orbit from elements or a state)."""
     from baretether.tle import parse_tle
 
+    given = mission.orbit.object_id
     if not mission.orbit.tle:
-        return run_name, "UNKNOWN", None
+        return run_name, given or "UNKNOWN", None
     tle = parse_tle(mission.orbit.tle)
     return (
         tle.name or run_name,
-        tle.international_designator or "UNKNOWN",
+        given or tle.international_designator or "UNKNOWN",
         tle.catalogue_number,
     )
 
