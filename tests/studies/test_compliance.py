@@ -343,3 +343,22 @@ def test_late_samples_by_cause() -> None:
         "cut": 0.0,
         "slow decay": 1 / 6,
     }
+
+
+def test_the_study_step_of_a_mission_with_its_own_step() -> None:
+    """A DROMO mission with its own step (Δσ in rad) gets a compliance study: the averaged
+    model cannot take Δσ = 0.3 as a Δt of 0.3 s (the previous main refused the study: "step =
+    0.3 is out of range for integrator = 'averaged'"), so it steps at most the study's 10 days,
+    said in a note. An averaged step the user gave below a day is kept, with a note of what it
+    costs (a 1-hour cap made each sample's natural decay ~100 s instead of ~1 s)."""
+    from baretether.config import with_overrides
+    from baretether.studies.compliance import STUDY_STEP_S, study_mission
+
+    base = mission_from_toml(example_text("betsma_manual"))
+    study, notes = study_mission(with_overrides(base, ["numerics.step=0.3"]))
+    assert study.numerics.integrator == "averaged" and study.numerics.step == STUDY_STEP_S
+    assert any("DROMO's Δσ [rad]" in note for note in notes)
+    small = with_overrides(base, ['numerics.integrator="circular"', "numerics.step=3600.0"])
+    study, notes = study_mission(small)
+    assert study.numerics.step == 3600.0
+    assert any("numerics.step = 3600 s caps" in note for note in notes)

@@ -113,6 +113,9 @@ STEP_NOTE = (
     "the comparison cases by less than 0.7 %)"
 )
 INTEGRATOR_NOTE = "DROMO missions are run with the averaged model in a compliance study"
+SMALL_STEP_S = SECONDS_PER_DAY
+"""A step the user gave below a day is kept, with a note of its cost (a 1-hour cap made each
+sample's natural decay ~100 s instead of ~1 s, on the web page whose tabs share the form)."""
 
 
 def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
@@ -129,6 +132,12 @@ def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
     if mission.numerics.integrator == "dromo":
         changes.append('numerics.integrator="averaged"')
         notes.append(INTEGRATOR_NOTE)
+        if not mission.numerics.is_default("step"):  # DROMO's Δσ [rad] is no averaged Δt [s]
+            changes.append(f"numerics.step={STUDY_STEP_S!r}")
+            notes.append(
+                f"numerics.step = {mission.numerics.step:g} is DROMO's Δσ [rad]: the averaged "
+                f"model steps at most {STUDY_STEP_S / SECONDS_PER_DAY:g} days instead"
+            )
     if mission.numerics.max_days < MIN_SPAN_DAYS:
         changes.append(f"numerics.max_days={MIN_SPAN_DAYS!r}")
         notes.append(
@@ -143,6 +152,12 @@ def study_mission(mission: Mission) -> tuple[Mission, list[str]]:
     if m.numerics.is_default("step") and m.numerics.step < STUDY_STEP_S:
         m = with_overrides(m, [f"numerics.step={STUDY_STEP_S!r}"], source="compliance study")
         notes.append(STEP_NOTE)
+    elif m.numerics.step < SMALL_STEP_S:  # kept as given: the user's choice, but say its cost
+        notes.append(
+            f"numerics.step = {m.numerics.step:g} s caps the averaged model's step (the study's "
+            f"is {STUDY_STEP_S / SECONDS_PER_DAY:g} days): each sample's decades of natural "
+            "decay take that many more steps; leave it unset for the study's"
+        )
     return m, notes
 
 
