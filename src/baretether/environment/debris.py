@@ -98,14 +98,10 @@ class NASA91:
         self, diameters_m: np.ndarray, altitude_m: float, inclination_rad: float, year: float
     ) -> np.ndarray:
         d = np.asarray(diameters_m, dtype=float) * 100.0
-        h_km = altitude_m / 1e3
-        phi_1 = 10.0 ** (h_km / 200.0 - self.solar_flux_at(year) / 140.0 - 1.5)
-        phi = phi_1 / (phi_1 + 1.0)
+        phi = _nasa91_phi(altitude_m / 1e3, self.solar_flux_at(year))
         psi = float(np.interp(math.degrees(inclination_rad), NASA91_INCLINATION_DEG, NASA91_PSI))
         HF1, F2 = _nasa91_size_terms(d.tobytes(), d.shape)
-        t = min(max(year, NASA91_YEARS[0]), NASA91_YEARS[1])  # held at the ends (class doc)
-        g1 = 1.02 ** (t - 1988.0) if t < 2011.0 else 1.02**23 * 1.04 ** (t - 2011.0)
-        g2 = 1.0 + 0.05 * (t - 1988.0)
+        g1, g2 = _nasa91_growth(year)
         return self.k * phi * psi * (HF1 * g1 + F2 * g2)
 
     def weighted_grid(
@@ -126,13 +122,27 @@ class NASA91:
         years = np.asarray(years, dtype=float)
         s = np.array([self.solar_flux_at(float(y)) for y in years])
         h_km = np.asarray(altitudes_m, dtype=float)[:, None] / 1e3
-        phi_1 = 10.0 ** (h_km / 200.0 - s[None, :] / 140.0 - 1.5)
+        phi = _nasa91_phi(h_km, s[None, :])
         psi = float(np.interp(math.degrees(inclination_rad), NASA91_INCLINATION_DEG, NASA91_PSI))
-        t = np.clip(years, *NASA91_YEARS)
-        g1 = np.where(t < 2011.0, 1.02 ** (t - 1988.0), 1.02**23 * 1.04 ** (t - 2011.0))
-        g2 = 1.0 + 0.05 * (t - 1988.0)
+        g1, g2 = _nasa91_growth(years)
         sizes = float(w @ HF1) * g1 + float(w @ F2) * g2
-        return self.k * phi_1 / (phi_1 + 1.0) * psi * sizes[None, :]
+        return self.k * phi * psi * sizes[None, :]
+
+
+def _nasa91_phi(h_km, solar_sfu):
+    """NASA-91's altitude and solar term Φ = Φ₁/(Φ₁ + 1), Φ₁ = 10^(h/200 − S/140 − 1.5) (class
+    doc), of scalars or arrays."""
+    phi_1 = 10.0 ** (h_km / 200.0 - solar_sfu / 140.0 - 1.5)
+    return phi_1 / (phi_1 + 1.0)
+
+
+def _nasa91_growth(year):
+    """NASA-91's growth laws (g₁, g₂) of the decimal year, held at :data:`NASA91_YEARS`' ends
+    (class doc): g₁ = 1.02^(t−1988) to 2011, then 1.02²³ 1.04^(t−2011); g₂ = 1 + 0.05 (t−1988).
+    Scalars or arrays."""
+    t = np.clip(year, *NASA91_YEARS)
+    g1 = np.where(t < 2011.0, 1.02 ** (t - 1988.0), 1.02**23 * 1.04 ** (t - 2011.0))
+    return g1, 1.0 + 0.05 * (t - 1988.0)
 
 
 @lru_cache(maxsize=64)
