@@ -33,7 +33,7 @@ from baretether.web.paths import (
     web_mission,
     without_server_paths,
 )
-from baretether.web.requests import JOB_KINDS, RequestError, job_request
+from baretether.web.requests import RequestError, job_kinds, job_request
 from baretether.web.worker import JobLimits
 
 __all__ = ["create_app", "form_schema"]
@@ -286,8 +286,8 @@ def _job_routes(app: Any, jobs: Jobs, project: Path) -> None:
     @app.post("/api/jobs")
     def start(payload: dict) -> JSONResponse:
         kind = payload.get("kind")
-        if kind not in JOB_KINDS:
-            raise HTTPException(400, f"kind = {kind!r}: one of {', '.join(JOB_KINDS)}")
+        if kind not in job_kinds():
+            raise HTTPException(400, f"kind = {kind!r}: one of {', '.join(job_kinds())}")
         try:
             mission = web_mission(payload.get("mission", {}), project)
         except MissionError as exc:

@@ -12,8 +12,13 @@ from typing import Any
 from baretether.config import Mission
 from baretether.studies.registry import STUDIES, study_of
 
-JOB_KINDS = ("deorbit", "optimize", *STUDIES)
-"""What the page runs: a deorbit, an optimization, and every study of the registry (by prefix)."""
+
+def job_kinds() -> tuple[str, ...]:
+    """What the page runs: a deorbit, an optimization, and every study of the registry (by
+    prefix; read at each request, so a study registered later is run too)."""
+    return ("deorbit", "optimize", *STUDIES)
+
+
 MAX_LIST_ITEMS = 8
 """The most design grids or requirements one optimization is given."""
 
@@ -30,8 +35,8 @@ def job_request(kind: str, mission: Mission, payload: Any) -> dict[str, Any]:
     """The request of a job of ``kind`` on ``mission``, checked (RequestError otherwise) and as
     the API's keyword arguments: ``{}`` for a deorbit; ``grids``, ``require`` and ``time_model``
     for an optimization; ``request`` (as the study's ``prepare`` takes it) for a study."""
-    if kind not in JOB_KINDS:
-        raise RequestError("kind", f"kind = {kind!r}: one of {', '.join(JOB_KINDS)}")
+    if kind not in job_kinds():
+        raise RequestError("kind", f"kind = {kind!r}: one of {', '.join(job_kinds())}")
     payload = payload if payload is not None else {}
     if not isinstance(payload, dict):
         raise RequestError("request", f"request = {payload!r}: an object of the job's inputs")

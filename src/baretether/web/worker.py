@@ -64,9 +64,7 @@ def _job_main(
     """The child: limit the address space, confine its reads to ``roots`` (the project and the
     package's data: a file the mission names, a drag history, is read nowhere else), run the
     workflow, report on ``conn`` (its progress and the one-off steps it takes)."""
-    import os
     import resource
-    import signal
 
     from baretether.user_files import confined_to
 
