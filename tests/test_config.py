@@ -122,9 +122,10 @@ def test_value_is_quoted(manual_toml: str) -> None:
 
 
 def test_missing_required_field() -> None:
+    """[orbit] is required; [tether] is not (a mission without it is the satellite alone:
+    tests/studies/test_reentry_window.py flies one)."""
     text = str(_error("[satellite]\nmass_kg = 10\n"))
-    for name in ("tether", "orbit"):
-        assert f"{name}: is required" in text
+    assert "orbit: is required" in text and "tether" not in text
 
 
 def test_missing_epoch_is_named() -> None:
@@ -203,12 +204,14 @@ def test_round_trip(name: str) -> None:
 def test_resolved_toml_names_every_key(manual_toml: str) -> None:
     """Issue 30, item 4: `validate --toml` writes every key: a value, or (TOML has no null; some
     defaults follow the integrator) a comment saying why it is not written and what it means."""
-    from baretether.config import Mission
+    from baretether.config import Mission, section_model_of
 
     text = mission_to_toml(mission_from_toml(manual_toml))
     written = tomllib.loads(text)
     for section, info in Mission.model_fields.items():
-        for name in info.annotation.model_fields:
+        model = section_model_of(info.annotation)
+        assert model is not None, section
+        for name in model.model_fields:
             assert name in written.get(section, {}) or f"# {section}.{name} (" in text, name
     assert "# satellite.frontal_area_m2 (unset): " in text
     assert "# numerics.step (0.4: the integrator's default)" in text

@@ -264,8 +264,12 @@ class DeorbitRun:
 
 
 ALONE_NOTE = (
-    "the satellite alone, without its tether: its natural decay (drag on, the averaged model); "
-    "the tether masses in this summary are the mission's, not flown"
+    "the satellite alone, without a tether: its natural decay (drag on, the averaged model); "
+    "no tape flies, so nothing is cut and no kit's mass counts"
+)
+NO_TETHER_COMPARISON = (
+    "the mission has no [tether] section: its deorbit is the satellite's natural decay, with "
+    "no tethered run to compare it with (leave out natural/--compare-natural)"
 )
 
 
@@ -307,6 +311,12 @@ def deorbit(
             raise ValueError(
                 "natural (a comparison) and alone (the natural decay only) exclude each other"
             )
+        if m.tether is None:  # the satellite alone: its natural decay is the run
+            if natural:
+                from baretether.errors import MissionError, Problem
+
+                raise MissionError("mission", [Problem("tether", NO_TETHER_COMPARISON)])
+            alone = True
         if alone:
             result = run_natural(m, progress=progress)
             result.notes.insert(0, ALONE_NOTE)
@@ -319,18 +329,8 @@ def deorbit(
             stages(WINDOW_STAGE)
         windows = _windows(m, result, natural_result, alone)
         with deferred_interrupts() as late:
-            record = deorbit_record(m, result)
+            record = deorbit_record(m, result, tethered=not alone)
             record["run"] = "natural decay" if alone else "deorbit"
-            if alone:  # no tether flies: nothing to cut, the satellite's own collision ledger
-                from baretether.mission.summary import collision_ledger
-
-                record.update(expected_cuts=0.0, cut_probability=0.0, survival_probability=1.0)
-                record.update(expected_cuts_to_reentry=0.0, cut_probability_to_reentry=0.0)
-                record["collisions"] = collision_ledger(m, result, tethered=False)
-                # nor does its mass: a 1 kg cubesat's file with a 4 kg tape read "m_c/M_s 337 %"
-                record.update(conductive_mass_ratio=0.0, tether_system_mass_kg=0.0,
-                              tether_system_mass_ratio=0.0)  # fmt: skip
-                record.pop("masses", None)
             if natural_result is not None:
                 record["natural_decay"] = natural_summary(m, natural_result)
             record.update(windows[0])

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import reprlib
 from dataclasses import dataclass
+from datetime import date, datetime
 
 _REPR = reprlib.Repr()
 _REPR.maxlevel, _REPR.maxstring, _REPR.maxother = 3, 80, 80
@@ -50,5 +51,7 @@ class MissionError(ValueError):
 def _short_repr(value: object, limit: int = 60) -> str:
     """``repr`` cut to ``limit`` characters; nested containers shown a few levels deep only
     (reprlib: a 3000-deep list is no RecursionError)."""
+    if isinstance(value, (datetime, date)):  # as the file wrote it, not datetime.datetime(…)
+        return value.isoformat()
     text = _REPR.repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -89,3 +89,49 @@ def test_a_cubesat_decays_naturally_and_its_tape_is_refused_only_where_it_flies(
     assert "heavier than the satellite" in tethered.output and "Traceback" not in tethered.output
     checked = runner.invoke(app, ["validate", str(path), *sets])
     assert checked.exit_code == 0 and "only its natural decay" in checked.output
+
+
+def satellite_only_text() -> str:
+    """The manual's example without its [tether] section: the satellite alone."""
+    text = example_text("betsma_manual")
+    start = text.index("[tether]")
+    end = text.index("\n[", start + 1)
+    return text[:start] + text[end + 1 :]
+
+
+def test_a_satellite_only_mission_runs_its_natural_decay(tmp_path) -> None:
+    """Issue 44, item 5: a mission file without [tether] is the satellite alone. `deorbit` runs
+    its natural decay, equal to `deorbit --natural` of the same satellite with a tape in its
+    file (the tape does not fly in either: no cut, no kit, no Γ, the natural figures only).
+    What needs a tape (a comparison, an optimization, a compliance study) is refused with exit
+    code 2 naming [tether], never a traceback; validate says what the file is."""
+    from baretether.config import mission_to_toml
+
+    bare = tmp_path / "bare.toml"
+    bare.write_text(satellite_only_text())
+    taped = tmp_path / "taped.toml"
+    taped.write_text(example_text("betsma_manual"))
+    sets = [x for item in LOW_ORBIT for x in ("--set", item)]
+    project = str(tmp_path / "p")
+    alone = runner.invoke(app, ["deorbit", str(bare), "--project", project, "--plots", *sets])
+    assert alone.exit_code == 0, alone.output
+    assert "natural decay (the satellite alone)" in alone.output
+    first = tmp_path / "p" / "run_0001"
+    summary = json.loads((first / "summary.json").read_text())
+    assert summary["run"] == "natural decay" and summary["status"] == "reentered"
+    assert summary["expected_cuts"] == 0.0 and summary["tether_system_mass_kg"] == 0.0
+    assert "stability" not in summary and "masses" not in summary
+    assert sorted(p.stem for p in first.glob("*.png")) == ["elements", "environment", "orbit"]
+    same = runner.invoke(app, ["deorbit", str(taped), "--natural", "--project", project, *sets])
+    assert same.exit_code == 0, same.output
+    other = json.loads((tmp_path / "p" / "run_0002" / "summary.json").read_text())
+    assert summary["reentry_time_days"] == pytest.approx(other["reentry_time_days"], rel=1e-12)
+    for command in (["deorbit", "--compare-natural"], ["optimize"], ["compliance"]):
+        refused = runner.invoke(app, [*command, str(bare), "--project", project, *sets])
+        assert refused.exit_code == 2, (command, refused.output)
+        assert "tether" in refused.output and "Traceback" not in refused.output
+    checked = runner.invoke(app, ["validate", str(bare)])
+    assert checked.exit_code == 0 and "no [tether]" in checked.output
+    m = mission_from_toml(bare.read_text())
+    assert m.tether is None and "[tether]" not in mission_to_toml(m)
+    assert mission_from_toml(mission_to_toml(m)) == m

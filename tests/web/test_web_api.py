@@ -12,6 +12,7 @@ import pytest
 pytest.importorskip("fastapi")
 from fastapi.testclient import TestClient
 
+from baretether.examples import example_text
 from baretether.studies.registry import STUDIES
 from baretether.web.app import create_app
 
@@ -80,6 +81,26 @@ def test_validation_names_the_field(client: TestClient) -> None:
     assert not result["ok"]
     assert result["problems"][0]["field"] == "tether.width_cm"
     assert "> 0" in result["problems"][0]["message"]
+
+
+def test_a_satellite_alone_through_the_form(client: TestClient) -> None:
+    """Issue 44, item 5: a file without [tether] uploads; the form sends back its [tether] with
+    the defaults and no dimension, which is still the satellite alone; one dimension given is
+    a tape missing the others (named)."""
+    text = example_text("betsma_manual")
+    start = text.index("[tether]")
+    bare = text[:start] + text[text.index("\n[", start + 1) + 1 :]
+    uploaded = client.post("/api/upload", json={"text": bare}).json()
+    assert uploaded["ok"], uploaded
+    assert "tether" not in uploaded["mission"]
+    form = dict(uploaded["mission"], tether={"material": "aluminium", "hollow_cathodes": 1,
+                                             "length_km": None, "width_cm": ""})  # fmt: skip
+    result = client.post("/api/validate", json=form).json()
+    assert result["ok"] and "tether" not in result["mission"], result
+    form["tether"]["length_km"] = 2.5
+    result = client.post("/api/validate", json=form).json()
+    fields = {p["field"] for p in result["problems"]}
+    assert not result["ok"] and {"tether.width_cm", "tether.thickness_um"} <= fields
 
 
 def test_job_runs_and_reopens(client: TestClient, tmp_path: Path) -> None:

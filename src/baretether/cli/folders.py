@@ -216,7 +216,7 @@ def _draw_figures(folders: list[Path], kind: str | None, target: Path) -> list[P
             )
         data.append((folder.name, read_history(folder), read_summary(folder)))
     suffix = "" if len(folders) == 1 else "_compare"
-    kinds = (kind,) if kind is not None else plot_types_of(data[0][1])
+    kinds = (kind,) if kind is not None else plot_types_of(data[0][1], data[0][2])
     return written + plot_many(data, [(name, target / f"{name}{suffix}") for name in kinds])
 
 

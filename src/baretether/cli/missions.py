@@ -69,8 +69,11 @@ def validate(
     console.print(f"[bold]{escape(str(mission_file))}[/]: valid", soft_wrap=True)
     if (problem := mission.tape_mass_problem()) is not None:
         warn(f"{problem}: only its natural decay can be run")
+    if mission.tether is None:
+        console.print(escape("no [tether]: the satellite alone (deorbit runs its natural decay)"))
     for section_name in Mission.model_fields:
-        console.print(_section_table(mission, section_name))
+        if getattr(mission, section_name) is not None:
+            console.print(_section_table(mission, section_name))
     console.print(_derived_table(mission))
 
 
@@ -144,13 +147,18 @@ def _integrator_defaults(mission: Mission) -> tuple[float, int]:
 def _derived_table(mission: Mission) -> Table:
     t, o = mission.tether, mission.orbit
     rows = [
-        ("conductive tape mass m_c", f"{t.conductive_mass_kg:.3f}", "kg"),
-        ("m_c / M_S", f"{100 * t.conductive_mass_kg / mission.satellite.mass_kg:.3f}", "%"),
-        ("inert tether length", f"{t.inert_length_m / 1e3:.3f}", "km"),
         ("semi-major axis", f"{o.semi_major_axis_m / 1e3:.2f}", "km"),
         ("initial perigee altitude", f"{o.perigee_altitude_km:.2f}", "km"),
-        ("deployment", "upward (prograde)" if o.prograde else "downward (retrograde)", ""),
     ]
+    if t is not None:  # a satellite-only mission has no tape to weigh or deploy
+        rows[:0] = [
+            ("conductive tape mass m_c", f"{t.conductive_mass_kg:.3f}", "kg"),
+            ("m_c / M_S", f"{100 * t.conductive_mass_kg / mission.satellite.mass_kg:.3f}", "%"),
+            ("inert tether length", f"{t.inert_length_m / 1e3:.3f}", "km"),
+        ]
+        rows.append(
+            ("deployment", "upward (prograde)" if o.prograde else "downward (retrograde)", "")
+        )
     table = Table(title="derived", title_justify="left", show_edge=False, pad_edge=False)
     table.add_column("quantity", style="cyan")
     table.add_column("value", justify="right")

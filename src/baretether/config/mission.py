@@ -17,6 +17,12 @@ from baretether.config.orbit import Orbit
 from baretether.config.sections import Epoch, Masses, OtherSystems, Satellite, Tether
 from baretether.config.study import Optimization, Uncertainty
 
+NO_TETHER = (
+    "the mission has no [tether] section: it is the satellite alone, whose natural decay "
+    "`baretether deorbit` runs; add a [tether] (length_km, width_cm, thickness_um) to fly a tape"
+)
+"""What a tape-flying command says of a satellite-only mission."""
+
 
 class Mission(BaseModel):
     """A whole mission file: every default filled in, every range checked. The missions the
@@ -27,7 +33,9 @@ class Mission(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
 
     satellite: Satellite
-    tether: Tether
+    tether: Tether | None = None
+    """The tape; a mission without it is the satellite alone (its natural decay: issue 44,
+    item 5). Code that flies the tape reads :attr:`tape`, which names the missing section."""
     orbit: Orbit
     epoch: Epoch = Field(default_factory=Epoch)
     models: Models = Field(default_factory=Models)
@@ -54,6 +62,17 @@ class Mission(BaseModel):
             self.check_with_elements()
         return self
 
+    @property
+    def tape(self) -> Tether:
+        """The mission's tether; a satellite-only mission (no ``[tether]``) raises
+        :class:`~baretether.errors.MissionError` naming the section: only its natural decay
+        can be run (``deorbit`` runs it)."""
+        if self.tether is None:
+            from baretether.errors import MissionError, Problem
+
+            raise MissionError("mission", [Problem("tether", NO_TETHER)])
+        return self.tether
+
     def tape_mass_problem(self) -> str | None:
         """A tape heavier than its satellite is not a deorbit kit (and the dynamics, which move
         the satellite's mass M_S alone, do not hold for it): the message naming both masses, or
@@ -61,6 +80,8 @@ class Mission(BaseModel):
         build` and ``baretether validate``), not by the schema: the satellite's natural decay
         flies no tape and is never refused for one (issue 44, item 5)."""
         t = self.tether
+        if t is None:
+            return None
         inert = t.inert_mass_kg
         tape = t.conductive_mass_kg + inert + t.insulation_mass_kg
         if tape < self.satellite.mass_kg:
@@ -137,12 +158,12 @@ class Mission(BaseModel):
         widths = (
             opt.width_cm.values()
             if "width" in opt.parameters and opt.width_cm
-            else [self.tether.width_cm]
+            else [self.tape.width_cm]
         )
         thicknesses = (
             opt.thickness_um.values()
             if "thickness" in opt.parameters and opt.thickness_um
-            else [self.tether.thickness_um]
+            else [self.tape.thickness_um]
         )
         if min(thicknesses) < MIN_THICKNESS_UM:
             return (
@@ -160,6 +181,8 @@ class Mission(BaseModel):
     def _check_electrical(self) -> None:
         """Combinations of current model, cathodes and circuit that are not (yet) possible."""
         current, t, c = self.models.current, self.tether, self.circuit
+        if t is None:  # the satellite alone: no tape, no circuit flies
+            return
         if t.hollow_cathodes == 0 and current != "lwt":
             raise ValueError(
                 f"tether.hollow_cathodes = 0 needs models.current = 'lwt' (a floating tether "

@@ -88,7 +88,7 @@ def refine_width(mission: Mission, result: DesignResult) -> dict[str, Any]:
            for f, v in o.get("design_fields", {}).items())],
         source="the chosen design",
     )  # fmt: skip
-    floor_cm = 2.0 * base.tether.thickness_um * 1e-4  # a tape stays wider than thick
+    floor_cm = 2.0 * base.tape.thickness_um * 1e-4  # a tape stays wider than thick
 
     def fly(width_cm: float) -> Any:
         return completed(run_deorbit(with_overrides(base, [f"tether.width_cm={width_cm!r}"])))
@@ -114,7 +114,7 @@ def refine_width(mission: Mission, result: DesignResult) -> dict[str, Any]:
     budget = budget_for(design, flown)  # the kit the flown tape needs (its peak current, …)
     out = {
         "width_cm": widths[-1],
-        "conductive_mass_ratio": design.tether.conductive_mass_kg / design.satellite.mass_kg,
+        "conductive_mass_ratio": design.tape.conductive_mass_kg / design.satellite.mass_kg,
         "tether_system_mass_kg": budget.total,
         "system_mass_ratio": budget.fraction,
         "cut_probability": flown.cut_probability,

@@ -13,7 +13,7 @@ from baretether.errors import MissionError
 
 def grid_values(mission: Mission) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The lengths [km], widths [cm] and thicknesses [µm] of the analysis (manual §0.6.2.1)."""
-    opt, t = mission.optimization, mission.tether
+    opt, t = mission.optimization, mission.tape
     values = {}
     for name, key in OPTIMIZATION_KEYS.items():
         grid = getattr(opt, key)

@@ -135,7 +135,7 @@ def optimize(
     def profiles_of(hc: int) -> list[tuple[DailyProfiles, float]]:
         if first_day:
             return [(daily_profiles(ctx, hc), math.nan)]
-        t = m.tether  # the mission's own tape's window, to self-consistency
+        t = m.tape  # the mission's own tape's window, to self-consistency
         own = TapeDesign(m, t.length_m, t.width_m, t.thickness_m)
         found = consistent_profiles(ctx, hc, own)
         return [(found.profiles, found.deorbit_times_days[-1])]
@@ -201,7 +201,7 @@ def _on_the_chosen_window(
     o = best.optimum
     point = best_point(points, best)
     chosen = TapeDesign(point, o["length_km"] * 1e3, o["width_cm"] * 1e-2, o["thickness_um"] * 1e-6)
-    hc = point.tether.hollow_cathodes
+    hc = point.tape.hollow_cathodes
     again = consistent_profiles(ctx, hc, chosen, start=best.profiles)
     times = again.deorbit_times_days
     t_chosen = times[-1]
@@ -266,7 +266,7 @@ def _evaluate(
     cut_rates: dict[Any, np.ndarray] = {}
     parts = []
     for done, (combo, point) in enumerate(points, start=1):
-        hc = point.tether.hollow_cathodes
+        hc = point.tape.hollow_cathodes
         if hc not in profiles:
             profiles[hc] = profiles_of(hc)
         tables = [design_table(point, ctx, prof, cut_rates) for prof, _ in profiles[hc]]
@@ -293,7 +293,7 @@ def _design_pi(part: DesignResult) -> float:
 def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
     """Optimal L/h^{2/3} (min of Π, log-averaged over widths) and the design meeting the risk;
     ``status`` says whether one was found (``"found"``) or not (``"failed"``, with ``error``)."""
-    rho, mass_kg = m.tether.conductor.density_kg_m3, m.satellite.mass_kg
+    rho, mass_kg = m.tape.conductor.density_kg_m3, m.satellite.mass_kg
     t = res.table
     out: dict[str, Any] = {"status": "found", "target_cut_probability": target}
     finite = np.isfinite(t["Pi"]) & (t["Pi"] > 0)

@@ -127,7 +127,7 @@ def daily_profiles(
     (:func:`baretether.physics.current.current_can_flow`, the kernel's rule;
     ``hollow_cathodes``, default the mission's)."""
     m = ctx.mission
-    cathodes = m.tether.hollow_cathodes if hollow_cathodes is None else hollow_cathodes
+    cathodes = m.tape.hollow_cathodes if hollow_cathodes is None else hollow_cathodes
     contactor = ctx.env.circuit.contactor._replace(hollow_cathodes=cathodes)
     circuit = ctx.env.circuit._replace(contactor=contactor)
     lwt = m.models.current == "lwt"
@@ -175,7 +175,7 @@ def daily_profiles(
         np.array(work_rows),
         np.array(n_rows),
         np.array(f_rows),
-        m.tether.conductor.conductivity_S_m,
+        m.tape.conductor.conductivity_S_m,
         glow[:, 0],
         glow[:, 1],
         np.where(glow[:, 2] > 0, glow[:, 2], 1.0),

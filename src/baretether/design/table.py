@@ -53,7 +53,7 @@ def design_table(
     years = np.array([decimal_year(t) for t in prof.times_s])
     rows: dict[str, list[float]] = {k: [] for k in TABLE_COLUMNS}
     incl = m.orbit.inclination_rad
-    t = m.tether
+    t = m.tape
     q = altitude_weights(H)  # Simpson's rule on the nodes: ∫ y dH = y · q
     f_tau = prof.f_tau
     for k_w, k_h in itertools.product(range(w.size), range(h.size)):
@@ -190,7 +190,7 @@ def seconds_per_metre(
     the profiles' ⟨½ρ C_D v_rel (v_rel·v)⟩ (zero for BETsMA's first-day estimate and without
     drag), 2wL/π the tape's frontal area (manual eq. 12). Infinite where nothing acts."""
     r = EARTH_RADIUS_M + prof.altitudes_m
-    lorentz = length_m * m.tether.conductor.conductivity_S_m * width_m * thickness_m * power_factor
+    lorentz = length_m * m.tape.conductor.conductivity_S_m * width_m * thickness_m * power_factor
     area = m.satellite.area_m2 + tether_frontal_area_m2(width_m, length_m)
     with np.errstate(divide="ignore"):
         return (

@@ -109,7 +109,9 @@ def betsma_export(folder: Path) -> str:
         "dr_dt_m_s": h["radial_speed_m_s"] if "radial_speed_m_s" in h else h["da_dt_m_s"],
         "T_i_eV": np.full(n, mission.models.ion_temperature_K * to_ev),
         "T_e_eV": np.full(n, mission.models.electron_temperature_K * to_ev),
-        "anodic_fraction": h.get("anodic_length_m", zeros) / mission.tether.length_m,
+        "anodic_fraction": h.get("anodic_length_m", zeros) / mission.tether.length_m
+        if mission.tether is not None
+        else zeros,
         "growth_rate_1_s": h.get("orbit_mean_growth_rate_1_s", zeros),
         # [12] the altitude: the satellite's, or for the averaged models the mean orbit's
         "altitude_km": h["altitude_km"] if "altitude_km" in h else h["mean_altitude_km"],

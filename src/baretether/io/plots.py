@@ -305,8 +305,16 @@ LIBRATION_COLUMNS = tuple(n for n in FIGURE_PANELS["libration"] if n != "contact
 """The rigid tether's own columns (a history with them draws ``libration``)."""
 
 
-def plot_types_of(history: dict) -> tuple[str, ...]:
-    """The plot types a run's history has columns for (``libration``: a rigid tether's)."""
+NATURAL_PLOT_TYPES = ("elements", "orbit", "environment")
+"""What a natural decay draws: no tape flies, so its current, power, masses and Γ are not the
+run's."""
+
+
+def plot_types_of(history: dict, summary: dict | None = None) -> tuple[str, ...]:
+    """The plot types a run's history has columns for (``libration``: a rigid tether's); a
+    natural decay's (its ``summary`` says so) only :data:`NATURAL_PLOT_TYPES`."""
+    if summary is not None and summary.get("run") == "natural decay":
+        return NATURAL_PLOT_TYPES
     rigid = all(name in history for name in LIBRATION_COLUMNS)
     return tuple(k for k in PLOT_TYPES if k != "libration" or rigid)
 

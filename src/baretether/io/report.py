@@ -108,7 +108,7 @@ def write_report(folder: Path) -> Path:
     history = folder / "history.csv"
     if history.exists() and (folder / "summary.json").exists():
         data = [(folder.name, read_history(folder), read_summary(folder))]
-        kinds = plot_types_of(data[0][1])
+        kinds = plot_types_of(data[0][1], data[0][2])
         # a figure drawn after the history was written is reused, not drawn again
         age = history.stat().st_mtime
         stale = [

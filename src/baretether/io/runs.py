@@ -27,12 +27,15 @@ if TYPE_CHECKING:
     from baretether.studies.study import Study
 
 
-def deorbit_record(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
-    """The summary a run folder holds: :func:`baretether.mission.summary.deorbit_summary` and
-    the versions of the packages behind the models."""
+def deorbit_record(
+    mission: Mission, result: DeorbitResult, tethered: bool = True
+) -> dict[str, Any]:
+    """The summary a run folder holds: :func:`baretether.mission.summary.deorbit_summary`
+    (``tethered`` False: the satellite's natural decay) and the versions of the packages behind
+    the models."""
     from baretether.mission.summary import deorbit_summary
 
-    summary = deorbit_summary(mission, result)
+    summary = deorbit_summary(mission, result, tethered=tethered)
     summary["versions"] = results.model_versions()
     return summary
 
@@ -68,7 +71,7 @@ def write_figures(
     from baretether.io.plots import plot_many, plot_types_of
 
     data = [(Path(folder).name, columns, results.jsonable(summary))]
-    drawable = [kind for kind in kinds if kind in plot_types_of(columns)]
+    drawable = [kind for kind in kinds if kind in plot_types_of(columns, summary)]
     report(f"drawing the run's figures: {', '.join(drawable)}")
     return plot_many(data, [(kind, Path(folder) / kind) for kind in drawable])
 

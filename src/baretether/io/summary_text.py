@@ -76,8 +76,11 @@ def deorbit_rows(summary: dict) -> list[tuple[str, str]]:
             f"{summary['tether_system_mass_kg']:.2f} kg "
             f"({100 * summary['tether_system_mass_ratio']:.2f} %)",
         ),
-        ("growth rate |Γ| (orbit mean, eq. 64)", growth_rate_text(summary["stability"])),
     ]
+    if "stability" in summary:  # a natural decay has none
+        rows.append(
+            ("growth rate |Γ| (orbit mean, eq. 64)", growth_rate_text(summary["stability"]))
+        )
     rows += attitude_rows(summary.get("attitude"))
     if alone:  # no tether: none of its rows
         tether_rows = ("cut", "conductive", "current", "voltage", "tether", "growth")

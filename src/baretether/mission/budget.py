@@ -21,7 +21,7 @@ def kit_mass_budget(
     mission: ``tape_kg`` (conductive, inert, insulation; default the mission's tape:
     :meth:`baretether.config.sections.Tether.tape_masses_kg`), the time with current flowing
     [s] (the hollow cathodes' xenon), the peak current [A] and voltage [V] (the power system)."""
-    t = mission.tether
+    t = mission.tape
     conductive, inert, insulation = tape_kg or (
         t.conductive_mass_kg,
         t.inert_mass_kg,

@@ -21,6 +21,7 @@ from datetime import timedelta
 import numpy as np
 
 from baretether.config import Mission, with_overrides
+from baretether.config.sections import Tether
 from baretether.constants import ATOMIC_MASS_KG, EARTH_RADIUS_M, SECONDS_PER_DAY
 from baretether.environment.atmosphere import AtmosphereModel
 from baretether.environment.debris import FluxModel, build_flux_model
@@ -45,6 +46,10 @@ from baretether.physics.current import (
 from baretether.physics.emission import Coating
 from baretether.physics.forces import tether_frontal_area_m2
 from baretether.physics.survival import CutRateTable, build_cut_rate_table
+
+NOMINAL_TAPE = Tether(length_km=1.0, width_cm=1.0, thickness_um=50.0)
+"""The kernel's tape inputs for a satellite-only mission's natural decay, which never reads them
+(no current flows, the tape adds no area and is never cut)."""
 
 NO_RATE_LOG = -690.0
 """ln ṅ_c of the natural decay's table (e^−690 ≈ 1e-300 per metre per year: no tape, no cut)."""
@@ -82,7 +87,9 @@ def flux_model_of(mission: Mission, drivers: SolarDrivers | None = None) -> Flux
 
 def tether_circuit_of(mission: Mission) -> TetherCircuit:
     """The current kernel's input for the mission's tether, circuit and current model."""
-    t, c = mission.tether, mission.circuit
+    # a satellite-only mission's natural decay: the kernel's tape inputs are never used (no
+    # current flows: duty 0, Lorentz off; no area), a nominal tape fills them
+    t, c = mission.tether or NOMINAL_TAPE, mission.circuit
     tape = Tape(t.bare_length_m, t.width_m, t.thickness_m, t.conductor.conductivity_S_m)
     element = Element(
         kind=c.element,
@@ -148,20 +155,21 @@ class MissionContext:
         """The context of ``mission``; ``natural``: of the same satellite without its tether
         (the tether carries no current and adds no area: its natural decay)."""
         m = mission
-        if not natural and (problem := m.tape_mass_problem()) is not None:
+        if not natural:
             from baretether.errors import MissionError, Problem
 
-            raise MissionError("mission", [Problem("satellite.mass_kg", problem)])
+            m.tape  # noqa: B018  # a satellite-only mission (no [tether]) flies none: says so
+            if (problem := m.tape_mass_problem()) is not None:
+                raise MissionError("mission", [Problem("satellite.mass_kg", problem)])
         start = m.start
         t0 = seconds_since_j2000(start)
-        tether_area = tether_frontal_area_m2(m.tether.width_m, m.tether.length_m)
-        if natural:
-            tether_area = 0.0
+        t = m.tether
+        tether_area = 0.0 if natural or t is None else tether_frontal_area_m2(t.width_m, t.length_m)
         p = pt.ForceParameters(
-            length_m=float(m.tether.length_m),
+            length_m=float(t.length_m) if t is not None else 0.0,
             mass_kg=float(m.satellite.mass_kg),
             drag_area_over_mass=(m.satellite.area_m2 + tether_area) / m.satellite.mass_kg,
-            upward=bool(m.tether.deployed_upward(m.orbit.prograde)),
+            upward=bool(t.deployed_upward(m.orbit.prograde)) if t is not None else True,
             magnetic=pt.MAGNETIC_IGRF if m.models.magnetic == "igrf" else pt.MAGNETIC_DIPOLE,
             igrf_degree=13,
             lorentz=not natural,
@@ -237,8 +245,8 @@ class MissionContext:
         new = build_cut_rate_table(
             self.flux,
             inclination_rad,
-            m.tether.width_m,
-            m.tether.thickness_m,
+            m.tape.width_m,
+            m.tape.thickness_m,
             np.arange(lo, hi + 1e-9, 10.0) * 1e3,
             new_years,
         )
@@ -299,7 +307,7 @@ class MissionContext:
         drag area. The cut-rate table (per metre, of the tape's width and thickness) stays; the
         satellite mass M_S (the dynamics' mass, the tape's excluded) does not change."""
         m = self.mission
-        t = m.tether
+        t = m.tape
         kept_length_m = max(float(kept_length_m), 0.0)
         if kept_length_m > t.insulated_length_m + MIN_BARE_LENGTH_M:
             changes = [f"tether.length_km={kept_length_m / 1e3!r}"]
@@ -323,7 +331,7 @@ class MissionContext:
         satellite down: without it a run would never re-enter). Returns the notes to show."""
         notes = []
         m = self.mission
-        if m.tether.below_final_altitude == "passive" and not self.natural:
+        if not self.natural and m.tape.below_final_altitude == "passive":
             self.current_off = True
             self.params = self.params._replace(lorentz=False)
             notes.append("below the final altitude the tape carries no current (passive)")
@@ -343,10 +351,9 @@ class MissionContext:
         whose coating is its emitter and does not fail this way: nothing happens) no current
         flows from then on. Returns the note to show."""
         day = (t - self.t0) / SECONDS_PER_DAY
-        cathodes = self.mission.tether.hollow_cathodes
-        if self.natural or self.current_off or cathodes == 0:
+        if self.natural or self.current_off or self.mission.tape.hollow_cathodes == 0:
             return f"an emitter failure drawn for day {day:.1f} changed nothing (none working)"
-        if cathodes == 2:
+        if self.mission.tape.hollow_cathodes == 2:
             self.mission = with_overrides(
                 self.mission, ["tether.hollow_cathodes=1"], source="a failed cathode"
             )

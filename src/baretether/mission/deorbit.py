@@ -47,7 +47,8 @@ def run_deorbit(
         if cuts or emitter_failures_days:
             raise ValueError("drawn cuts and failures go with the averaged integrators, not DROMO")
         result = run_dromo(mission, progress=progress, context=context)
-    result.columns.update(stability_columns(mission, result))
+    if mission.tether is not None:  # a satellite alone has no tape to librate
+        result.columns.update(stability_columns(mission, result))
     return result
 
 

@@ -17,7 +17,7 @@ def tether_rod(mission: Mission) -> RodInertia:
     (with its insulation film) on [0, L], the inert tape on [L, L + L_i], and at the far end the
     deployer (the manual's tip mass; its law in physics.masses does not depend on the current)
     plus ``attitude.tip_mass_kg``."""
-    t = mission.tether
+    t = mission.tape
     inert_kg = t.inert_mass_kg
     budget = kit_mass_budget(mission)
     far_end = t.length_m + t.inert_length_m
@@ -30,7 +30,10 @@ def tether_rod(mission: Mission) -> RodInertia:
 
 def attitude_parameters(mission: Mission, rod: RodInertia | None = None) -> AttitudeParameters:
     """The force kernel's :class:`AttitudeParameters` of the mission (the switch thresholds at
-    the initial orbit's mean motion)."""
+    the initial orbit's mean motion); a satellite-only mission (no tape): the vertical model's,
+    never read (nothing librates)."""
+    if mission.tether is None:
+        return AttitudeParameters(False, 0.0, 0.0, False, math.inf, math.inf)
     rod = rod or tether_rod(mission)
     a = mission.attitude
     switch = mission.models.attitude == "rigid" and a.control == "switch"

@@ -34,12 +34,17 @@ osculating e by ~1e-3 (J2 (R_E/a)² ≈ 9e-4 at 700 km), so below it ω follows 
 eccentricity vector (it wanders by ±180° from row to row and its unwrapping accumulates that)."""
 
 
-def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
+def deorbit_summary(
+    mission: Mission, result: DeorbitResult, tethered: bool = True
+) -> dict[str, Any]:
     """Key numbers of a run: times (to the final altitude, BETsMA's deorbit; to re-entry), cuts
     (expected and their probability), currents, voltages, orbit changes, masses, stability,
     lifetime and collisions. The orbit's changes and altitudes are BETsMA's, over the deorbit
     to the final altitude; currents, voltages and energies over the whole run (the kit sees
-    them all). Reads the result, changes nothing."""
+    them all). ``tethered`` False (always for a satellite-only mission): the satellite alone,
+    its natural decay: no tape to cut, no kit's mass, its own collision ledger. Reads the
+    result, changes nothing."""
+    tethered = tethered and mission.tether is not None
     c = result.columns
     first, last = 0, final_altitude_row(result)
 
@@ -73,8 +78,10 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
         "expected_cuts_to_reentry": result.expected_cuts_to_reentry,
         "cut_probability_to_reentry": cut_probability_of(result.expected_cuts_to_reentry),
         "satellite_mass_kg": mission.satellite.mass_kg,
-        "conductive_mass_kg": mission.tether.conductive_mass_kg,
-        "conductive_mass_ratio": mission.tether.conductive_mass_kg / mission.satellite.mass_kg,
+        "conductive_mass_kg": mission.tape.conductive_mass_kg if tethered else 0.0,
+        "conductive_mass_ratio": mission.tape.conductive_mass_kg / mission.satellite.mass_kg
+        if tethered
+        else 0.0,
         "max_current_A": float(np.nanmax(c["I_max_A"])),
         "mean_current_A": time_mean(c, "abs_I_av_A"),
         "max_voltage_V": float(np.nanmax(c["V_max_V"])),
@@ -106,7 +113,13 @@ def deorbit_summary(mission: Mission, result: DeorbitResult) -> dict[str, Any]:
     summary.update(circuit_totals(result))
     if mission.orbit.target_altitude_km is None:  # a reboost has no lifetime to judge
         summary["lifetime"] = lifetime_verdict(result)
-    summary["collisions"] = collision_ledger(mission, result)
+    summary["collisions"] = collision_ledger(mission, result, tethered=tethered)
+    if not tethered:  # no tape flies: nothing to cut, no kit (a 1 kg cubesat's file with a
+        # 4 kg tape read "m_c/M_s 337 %")
+        summary.update(expected_cuts=0.0, cut_probability=0.0, survival_probability=1.0)
+        summary.update(expected_cuts_to_reentry=0.0, cut_probability_to_reentry=0.0)
+        summary.update(tether_system_mass_kg=0.0, tether_system_mass_ratio=0.0)
+        return summary
     budget = budget_for(mission, result)
     summary["masses"] = budget.as_dict()
     summary["tether_system_mass_kg"] = budget.total
@@ -198,7 +211,7 @@ def collision_cross_section_m2(
     d = size_m
     area = (math.sqrt(mission.satellite.area_m2) + d) ** 2
     if tethered:
-        t = mission.tether
+        t = mission.tape
         length = t.length_m if length_m is None else length_m
         area += length * (d + 2.0 * t.width_m / math.pi)
     return area
@@ -208,7 +221,7 @@ def tether_length_history(
     mission: Mission, result: DeorbitResult, times_s: np.ndarray
 ) -> np.ndarray:
     """The conductive length [m] at ``times_s``: the mission's, then each cut's kept piece."""
-    length = np.full(times_s.shape, mission.tether.length_m)
+    length = np.full(times_s.shape, mission.tape.length_m)
     for cut in result.cuts:
         length[times_s >= cut["time_days"] * SECONDS_PER_DAY] = cut["kept_length_km"] * 1e3
     return length
@@ -247,7 +260,9 @@ def collision_ledger(
         ]
     )  # (time, size) [1/m²/yr]
     length = tether_length_history(mission, result, times) if tethered else np.zeros_like(times)
-    area = mission.satellite.area_m2 + tether_frontal_area_m2(mission.tether.width_m, length)
+    area = mission.satellite.area_m2 + (
+        tether_frontal_area_m2(mission.tape.width_m, length) if tethered else 0.0 * length
+    )
     elapsed_years = (times - times[0]) / (JULIAN_YEAR_DAYS * 86400.0)
     out = {"area_time_m2_yr": float(np.trapezoid(area, elapsed_years))}
     for k, (name, size) in enumerate(COLLISION_SIZES_M.items()):
@@ -313,7 +328,7 @@ def current_on_time_s(result: DeorbitResult) -> float:
 def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
     """The mission's mass budget with what the run saw: the time with current (a floating LWT
     spends no xenon), the peak current and voltage."""
-    on_time = current_on_time_s(result) if mission.tether.hollow_cathodes > 0 else 0.0
+    on_time = current_on_time_s(result) if mission.tape.hollow_cathodes > 0 else 0.0
     return kit_mass_budget(
         mission,
         current_on_time_s=on_time,
@@ -323,7 +338,7 @@ def budget_for(mission: Mission, result: DeorbitResult) -> MassBudget:
 
 
 def _mass_distribution(mission: Mission, budget: MassBudget) -> MassDistribution:
-    t = mission.tether
+    t = mission.tape
     return MassDistribution(
         satellite_kg=mission.satellite.mass_kg,
         tether_kg=budget.conductive_tether + budget.inert_tether,

@@ -202,12 +202,12 @@ def compliance_cases(mission: Mission, samples: int) -> list[Case]:
             )
             draws["deployment_failed"] = bool(failed)
             inputs["deployment_failed"] = int(failed)
-        if u.emitter_failure_rate_per_year > 0.0 and mission.tether.hollow_cathodes > 0:
+        if u.emitter_failure_rate_per_year > 0.0 and mission.tape.hollow_cathodes > 0:
             rng = stream(seed, case.index, "emitters")
             mean_days = JULIAN_YEAR_DAYS / u.emitter_failure_rate_per_year
             days = sorted(
                 round(float(rng.exponential(mean_days)), 6)
-                for _ in range(mission.tether.hollow_cathodes)
+                for _ in range(mission.tape.hollow_cathodes)
             )
             draws["emitter_failures_days"] = tuple(d for d in days if d < mission.numerics.max_days)
             inputs["first_emitter_failure_days"] = days[0]

@@ -93,7 +93,7 @@ def web_mission(data: Any, project: Path) -> Mission:
 
     if not isinstance(data, dict):
         raise MissionError("request", [Problem("", "the mission must be a JSON object")])
-    cleaned = _clean(data)
+    cleaned = _without_empty_tape(_clean(data))
     roots = allowed_file_roots(project)
     problems = []
     for dotted, _kind in file_fields(Mission):
@@ -122,6 +122,20 @@ def web_mission(data: Any, project: Path) -> Mission:
 def _joined(root: Path, given: str) -> str:
     """``given`` relative to ``root`` (an absolute path stays itself)."""
     return str(root / given)
+
+
+TAPE_DIMENSIONS = ("length_km", "width_cm", "thickness_um")
+"""The tape's required fields: a form's [tether] with none of them is no tape."""
+
+
+def _without_empty_tape(mission: dict) -> dict:
+    """The form always sends [tether] (its defaults filled in): with none of the tape's
+    dimensions given, the mission is the satellite alone (an uploaded file without [tether],
+    whose deorbit is its natural decay), not a tape missing its length."""
+    tether = mission.get("tether")
+    if isinstance(tether, dict) and not any(k in tether for k in TAPE_DIMENSIONS):
+        return {k: v for k, v in mission.items() if k != "tether"}
+    return mission
 
 
 def _clean(payload: dict) -> dict:
