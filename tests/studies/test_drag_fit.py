@@ -304,3 +304,37 @@ def test_a_mission_with_a_drag_history_flies_its_window(tmp_path) -> None:
     low, high = run.summary["reentry_time_days_interval"]
     assert low < run.summary.reentry_time_days < high
     assert run.summary["reentry_date_window"].startswith(run.summary["reentry_date"][:10])
+
+
+def test_without_its_own_solar_response_an_object_takes_the_populations() -> None:
+    """Arcs all at one activity cannot fit β: the prediction moves ln B from their level by
+    the population's β times the change of activity (studies.drag_law's definition), with that
+    β's σ in the variance; at the arcs' own activity it is their level, unchanged. An object
+    with its own β keeps it, held within its arcs' activity."""
+    from datetime import datetime
+
+    from baretether.studies.drag_law import (
+        POPULATION_SOLAR_EXPONENT,
+        POPULATION_SOLAR_SIGMA,
+        Arc,
+        best_law,
+        prediction,
+    )
+
+    def arc(k: int, x: float, ln_b: float) -> Arc:
+        day = datetime(2020, 1, 1) + timedelta(days=30 * k)
+        return Arc(day, day + timedelta(days=30), 400.0, 399.0, 1e3, math.exp(ln_b), x, 0.02)
+
+    flat, _ = best_law([arc(k, -0.7, math.log(0.01)) for k in range(4)])
+    assert not flat.fits_beta
+    level, sigma_level = prediction(flat, flat.x_level)
+    assert level == pytest.approx(math.log(0.01), abs=1e-9)
+    moved, sigma_moved = prediction(flat, flat.x_level + 0.5)
+    assert moved - level == pytest.approx(0.5 * POPULATION_SOLAR_EXPONENT, rel=1e-12)
+    assert sigma_moved**2 - sigma_level**2 == pytest.approx((0.5 * POPULATION_SOLAR_SIGMA) ** 2)
+    # its own β (0.6 here, from arcs across activity) is used, and not beyond its arcs
+    own, _ = best_law(
+        [arc(k, x, math.log(0.01) + 0.6 * x) for k, x in enumerate([-0.7, -0.4, 0.0])]
+    )
+    assert own.fits_beta and own.params[-1] == pytest.approx(0.6, rel=1e-9)
+    assert prediction(own, 0.5)[0] == pytest.approx(prediction(own, 0.0)[0], abs=1e-12)

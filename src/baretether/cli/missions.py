@@ -244,6 +244,15 @@ def print_drag_fit(fit: DragFit) -> None:
             "solar response β (d ln B / d ln F̄10.7)",
             f"{fit.solar_exponent:+.2f} ± {fit.solar_exponent_sigma:.2f}",
         )
+    else:
+        from baretether.studies.drag_law import POPULATION_SOLAR_EXPONENT as BETA
+        from baretether.studies.drag_law import POPULATION_SOLAR_SIGMA as BETA_SIGMA
+
+        table.add_row(
+            "solar response β (d ln B / d ln F̄10.7)",
+            f"{BETA:+.2f} ± {BETA_SIGMA:.2f}, the population's (the arcs span too little "
+            "activity to fit the object's own)",
+        )
     for when in fit.change_epochs:
         table.add_row("change of area from", when[:10])
     table.add_row(

@@ -33,7 +33,10 @@ Why β: an empirical thermosphere's error depends on solar activity; on the deve
 real re-entries (docs/validation.md) every object's B_k is 15–25 % lower over the 2019–2020
 minimum than over 2022–2023, so a constant B fitted on a quiet past under-predicts the decay
 of an active future. β is fitted per object from its own arcs, only where they span enough
-activity (the spread of x ≥ :data:`MIN_SOLAR_SPREAD`, three arcs or more); else β = 0.
+activity (the spread of x ≥ :data:`MIN_SOLAR_SPREAD`, three arcs or more); else the level
+is the arcs' own, and the prediction moves it by the population's β
+(:data:`baretether.studies.drag_law.POPULATION_SOLAR_EXPONENT`, estimated from the objects that
+fit their own).
 Sets more than one solar cycle (11 years) before the last one are left out: an arc across a
 cycle averages activity that one x cannot stand for, and the thermosphere cools secularly
 (not in NRLMSIS). Of the methods compared on the development set (one recent pair, one B for
@@ -54,10 +57,12 @@ must be plain, not one of many tries), with two arcs or more after it; the predi
 the last segment.
 
 **The prediction**: ln B_pred = c_last + β x_pred, x_pred over the natural decay from the last
-element set, held within the arcs' range of x (the law is not extrapolated beyond the activity
-it saw) (iterated twice: the future's activity sets B, B sets how long the future is); its
-variance gᵀ C g + s² (C the parameters' covariance, g = (1, x_pred): a new arc's own scatter
-and the fit's). The area is A = B M / C_D with C_D = 2.2 (the model's drag coefficient).
+element set, held within the arcs' range of x (the object's own law is not extrapolated beyond
+the activity it saw); without an own β, ln B_pred = c_last + β_pop (x_pred − x̄_last), x̄_last
+the last segment's arcs' activity (iterated: the future's activity sets B, B sets how long the
+future is); its variance gᵀ C g + s² (C the parameters' covariance, g = (1, x_pred): a new
+arc's own scatter and the fit's), plus (σ_pop Δx)² with the population's β. The area is
+A = B M / C_D with C_D = 2.2 (the model's drag coefficient).
 """
 
 from __future__ import annotations
@@ -130,7 +135,8 @@ class DragFit:
     interval_z: float
     """The 90 % quantile that goes with sigma_log (Student's t with the fit's dof, or 1.645)."""
     solar_exponent: float
-    """β: d ln B / d ln F̄10.7 (0 when not fitted)."""
+    """β: d ln B / d ln F̄10.7 of the object's own arcs (0 when they cannot fit it: the
+    prediction then takes the population's, studies.drag_law.POPULATION_SOLAR_EXPONENT)."""
     solar_exponent_sigma: float
     arc_sigma: float
     """s: the arc-to-arc scatter of ln B left by the model."""
@@ -422,7 +428,7 @@ def _predict(
         mission = with_final(arc_mission(base, last, PREDICTION_DAYS, b))
         result = _natural(mission)
         x_new = activity.weighted(last.epoch, result)
-        if abs(x_new - x) < 1e-3 or not law.fits_beta:
+        if abs(x_new - x) < 1e-3:
             break
         x = x_new
     assert result is not None
@@ -506,8 +512,8 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
     predicted: dict[str, Any] = {}
     if predict:
         b, sigma, predicted = _predict(base, last, law, arcs[-1].log_activity, activity)
-    else:
-        ln_b, sigma = prediction(law, arcs[-1].log_activity)
+    else:  # no future to move B to: B at the last arc's activity (its own arcs' level)
+        ln_b, sigma = prediction(law, arcs[-1].log_activity if law.fits_beta else law.x_level)
         b = math.exp(ln_b)
     fit = DragFit(
         history[0].catalogue_number,

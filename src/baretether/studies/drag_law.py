@@ -29,6 +29,15 @@ F107_REFERENCE_SFU = 150.0
 """x = 0 at this 81-day F10.7 [sfu] (a mid-cycle level; only moves where c is read)."""
 MIN_SOLAR_SPREAD = 0.1
 """β is fitted only when the arcs' x spread (max − min) is at least this (F̄ varies by 10 %)."""
+POPULATION_SOLAR_EXPONENT = 0.30
+POPULATION_SOLAR_SIGMA = 0.12
+"""β for an object whose own arcs cannot tell it (fewer than three, or all at one activity):
+the population's, and its σ for a new object. Estimated, not tuned: the 14 objects of the
+development set of real re-entries (tests/data/reentries/, 2019–2024) whose arcs fit their own
+β give 0.05–0.65, weighted mean 0.30 ± 0.04 with a between-object spread τ = 0.11 (Paule–Mandel);
+σ = √(τ² + 0.04²). It is a property of the thermosphere model in this pipeline (its density
+error follows solar activity: every object's B is lower at solar minimum), not of an object,
+so it carries to objects outside the set (docs/validation.md says what it changes there)."""
 OUTLIER_Z = 3.0
 """|standardised residual| beyond which two adjacent arcs of opposite sign flag their set."""
 MIN_JUDGING_DOF = 3
@@ -88,7 +97,10 @@ class Law:
     fits_beta: bool
     segments: np.ndarray
     x_range: tuple[float, float]
-    """The arcs' activity range: the law is not extrapolated beyond it."""
+    """The arcs' activity range: an object's own β is not extrapolated beyond it."""
+    x_level: float
+    """The activity the last segment's level c stands for without a β of the object's own
+    (its arcs' x, weighted as in the fit): the population's β moves B from there."""
     m2ll: float
     """−2 ln L of the arcs under the law (Gaussian in ln B, up to a constant)."""
 
@@ -134,10 +146,13 @@ def fit_law(arcs: list[Arc], segments: np.ndarray, fits_beta: bool) -> Law:
                 lo, hi = (mid, hi) if excess(mid) > 0.0 else (lo, mid)
             s = hi
     params, cov, resid, var, _ = _solve(arcs, segments, fits_beta, s)
-    x = [a.log_activity for a in arcs]
+    x = np.array([a.log_activity for a in arcs])
+    last = segments == segments.max()
+    x_level = float(np.sum(x[last] / var[last]) / np.sum(1.0 / var[last]))
     chi2 = float(np.sum(resid**2 / var))
     return Law(params, cov, resid / np.sqrt(var), chi2, s, dof, fits_beta, segments,
-                (min(x), max(x)), chi2 + float(np.sum(np.log(var))))  # fmt: skip
+                (float(x.min()), float(x.max())), x_level,
+                chi2 + float(np.sum(np.log(var))))  # fmt: skip
 
 
 def bad_sets(arcs: list[Arc], law: Law) -> list[tuple[int, float, float]]:
@@ -194,14 +209,21 @@ def best_law(arcs: list[Arc]) -> tuple[Law, list[str]]:
 
 
 def prediction(law: Law, x_pred: float) -> tuple[float, float]:
-    """(ln B, σ of ln B) of a new arc of the last segment at activity x_pred (held within
-    the activity the arcs saw: the law is not extrapolated)."""
+    """(ln B, σ of ln B) of a new arc of the last segment at activity x_pred. With the
+    object's own β, held within the activity its arcs saw (fitted from minimum to mid-cycle,
+    it over-corrects at the maximum, where B saturates); without one, the population's β
+    (:data:`POPULATION_SOLAR_EXPONENT`) from the activity of the last segment's arcs, its σ
+    in the variance."""
     g = np.zeros(law.params.size)
     g[int(law.segments.max())] = 1.0
+    shift = shift_var = 0.0
     if law.fits_beta:
         g[-1] = min(max(x_pred, law.x_range[0]), law.x_range[1])
-    mean = float(g @ law.params)
-    var = float(g @ law.cov @ g) + law.arc_sigma**2
+    else:
+        dx = x_pred - law.x_level
+        shift, shift_var = POPULATION_SOLAR_EXPONENT * dx, (POPULATION_SOLAR_SIGMA * dx) ** 2
+    mean = float(g @ law.params) + shift
+    var = float(g @ law.cov @ g) + law.arc_sigma**2 + shift_var
     return mean, math.sqrt(max(var, 0.0))
 
 
