@@ -263,7 +263,11 @@ def test_fit_drag_command_reports_a_history_without_decay(tmp_path) -> None:
 
 def test_fit_drag_prints_valid_toml_the_window_and_a_figure(tmp_path) -> None:
     """Issue 44, item 5: the printed [satellite] snippet parses (tomllib) with the area and its
-    σ; the table names the natural re-entry's window; --plot writes a PNG."""
+    σ; the table names the natural re-entry's window; --plot writes a PNG; --write-mission
+    writes a satellite-only mission whose `deorbit` is the fit's prediction: the same re-entry
+    time (the same model on the same state) and window."""
+    import json
+
     from typer.testing import CliRunner
 
     from baretether.cli import app
@@ -271,9 +275,22 @@ def test_fit_drag_prints_valid_toml_the_window_and_a_figure(tmp_path) -> None:
     path = tmp_path / "h.tle"
     path.write_text(tle_text(decaying_sets([0.0, 60.0, 120.0, 180.0])))
     figure = tmp_path / "fit.png"
-    result = CliRunner().invoke(app, ["fit-drag", str(path), "--mass-kg", "1450",
-                                 "--plot", str(figure)])  # fmt: skip
+    written = tmp_path / "alone.toml"
+    options = ["--mass-kg", "1450", "--plot", str(figure), "--write-mission", str(written)]
+    result = CliRunner().invoke(app, ["fit-drag", str(path), *options])
     assert result.exit_code == 0, result.output
+    flown = CliRunner().invoke(app, ["deorbit", str(written), "--out", str(tmp_path / "r")])
+    assert flown.exit_code == 0, flown.output
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["run"] == "natural decay"
+    import baretether as bt
+
+    fit = bt.fit_drag(path, mass_kg=1450)
+    predicted = fit.predicted_reentry
+    assert summary["reentry_time_days"] == pytest.approx(predicted["reentry_time_days"], rel=1e-9)
+    assert summary["reentry_time_days_interval"] == pytest.approx(
+        predicted["reentry_time_days_interval"], rel=1e-6
+    )
     snippet = result.stdout[result.stdout.index("[satellite]") :]
     import tomllib
 

@@ -191,6 +191,15 @@ def fit_drag_command(
             help="Also draw the history's mean altitude against the fitted decay (a PNG file).",
         ),
     ] = None,
+    write_mission: Annotated[
+        Path | None,
+        typer.Option(
+            "--write-mission",
+            help="Also write the prediction as a satellite-only mission file (the last set's "
+            "state, the fitted area and its σ): `baretether deorbit FILE` runs that natural "
+            "decay with its re-entry window.",
+        ),
+    ] = None,
 ) -> None:
     """Fit the satellite's ballistic coefficient C_D·A/M to its whole element-set history (the
     averaged model's natural decay reproducing every arc's decay of the mean semi-major axis),
@@ -214,6 +223,14 @@ def fit_drag_command(
         except OSError as exc:
             fail(f"--plot {plot}: {exc.strerror or exc}")
         err.print(f"figure: {escape(str(plot))}")
+    if write_mission is not None:
+        from baretether._fs import write_text_atomic
+
+        try:
+            write_text_atomic(write_mission, fit.natural_mission_toml)
+        except OSError as exc:
+            fail(f"--write-mission {write_mission}: {exc.strerror or exc}")
+        err.print(f"mission: {escape(str(write_mission))} (baretether deorbit runs its decay)")
     # plain text, never wrapped: the snippet is pasted into a mission file (valid TOML)
     sys.stdout.write(fit.snippet())
 

@@ -149,6 +149,11 @@ class DragFit:
     predicted_reentry: dict[str, Any] = field(default_factory=dict)
     """The natural decay from the last element set: days, date and 90 % interval."""
     drag_coefficient: float = DRAG_COEFFICIENT
+    natural_mission_toml: str = ""
+    """The prediction's mission as a satellite-only mission file (no [tether]: the last set's
+    state and epoch, the fitted area and its σ, the base's environment, stopped at re-entry):
+    ``baretether deorbit`` on it runs that natural decay with its window ("" without a
+    prediction)."""
 
     @property
     def area_m2(self) -> float:
@@ -532,10 +537,24 @@ def fit_drag(base: Mission, history: list[ElementSet], predict: bool = True) -> 
         float(base.satellite.mass_kg),
         predicted,
     )
-    if predict and predicted.get("reentry_time_days") is not None:
-        from baretether.mission.reentry_window import reentry_window
-
+    if predict:
         mission = with_final(arc_mission(base, last, PREDICTION_DAYS, b))
-        window = reentry_window(mission, predicted["reentry_time_days"], fit.area_sigma)
-        predicted.update(window)
+        fit = replace(fit, natural_mission_toml=satellite_only_toml(mission, fit.area_sigma))
+        if predicted.get("reentry_time_days") is not None:
+            from baretether.mission.reentry_window import reentry_window
+
+            window = reentry_window(mission, predicted["reentry_time_days"], fit.area_sigma)
+            predicted.update(window)
     return fit
+
+
+def satellite_only_toml(mission: Mission, area_sigma: float) -> str:
+    """``mission`` without its tether (the satellite alone) and with ``area_sigma`` as its
+    frontal_area_sigma, as mission-file TOML (the natural decay a drag fit predicts)."""
+    from baretether.config import mission_to_toml
+
+    data = mission_to_dict(mission)
+    for tape_only in ("tether", "optimization", "circuit", "coating", "masses", "other_systems"):
+        data.pop(tape_only, None)  # a satellite alone: no tape, circuit or kit
+    data["satellite"]["frontal_area_sigma"] = area_sigma
+    return mission_to_toml(mission_from_dict(data, source="drag fit"))
