@@ -183,6 +183,9 @@ times longer is estimated on its own seasons and solar cycle."""
 
 BAND_SAMPLINGS = 2
 """Samplings of each of the grid's other windows (from the chosen design's)."""
+BAND_ROTATIONS = 2
+"""PROFILE_ROTATION cycles a node in the grid's other windows (half of WINDOW_ROTATIONS: they
+set the far designs' rows, and their tables are most of a grid's cost)."""
 
 
 def _on_the_chosen_window(
@@ -196,7 +199,8 @@ def _on_the_chosen_window(
 ) -> tuple[list[DesignResult], dict[str, Any]]:
     """The chosen design's own window (from the first evaluation's profiles, to
     self-consistency) and the windows of :data:`WINDOW_FACTORS` that the grid's deorbit times
-    span, and the grid evaluated on them; returns the parts and what happened."""
+    span, the grid evaluated on them, and the design chosen on them estimated on its own
+    window (:func:`_on_its_own_window`); returns the parts and what happened."""
     best = min(parts, key=_design_pi)
     o = best.optimum
     point = best_point(points, best)
@@ -220,7 +224,8 @@ def _on_the_chosen_window(
         scaled = chosen._replace(width_m=chosen.width_m / f)
         # two samplings from the chosen window: the band's windows set the far designs' rows,
         # whose estimate is looser than the chosen design's anyway (docs/validation.md)
-        band = consistent_profiles(ctx, hc, scaled, start=again.profiles, samplings=BAND_SAMPLINGS)
+        band = consistent_profiles(ctx, hc, scaled, start=again.profiles,
+                                   samplings=BAND_SAMPLINGS, rotations=BAND_ROTATIONS)  # fmt: skip
         windows.append((band.profiles, band.deorbit_times_days[-1], band.window))
     info: dict[str, Any] = {
         "chosen_deorbit_times_days": times,
@@ -237,7 +242,49 @@ def _on_the_chosen_window(
 
     chosen_index = factors.index(1.0)
     parts = _evaluate(m, ctx, parsed, points, target, on_windows, progress, chosen_index)
+    best = min(parts, key=_design_pi)
+    if best.optimum.get("status") == "found":
+        info["chosen_own_window"] = _on_its_own_window(ctx, points, target, best)
     return parts, info
+
+
+OWN_WINDOW_KEYS = (
+    "length_km", "width_cm", "thickness_um", "deorbit_time_days", "cut_probability",
+    "expected_cuts", "conductive_mass_ratio", "system_mass_ratio", "energy_drawn_kWh",
+    "energy_harvested_kWh", "anodic_length_km",
+)  # fmt: skip
+"""The chosen design's numbers that its own window re-estimates."""
+
+
+def _on_its_own_window(
+    ctx: MissionContext,
+    points: list[tuple[tuple[Any, ...], Mission]],
+    target: float,
+    best: DesignResult,
+) -> dict[str, Any]:
+    """The chosen design (its L/h^{2/3}) estimated on its own window: the grid's windows are
+    those of references, and the chosen design's row read between two of them was off by up
+    to 12 % (Cryosat, docs/validation.md); its own window, sampled to consistency from the
+    grid's, gives its width for the target (Fig. 14 at the same L/h^{2/3}) and its numbers.
+    Updates ``best.optimum`` in place; returns what changed."""
+    o = best.optimum
+    point = best_point(points, best)
+    chosen = TapeDesign(point, o["length_km"] * 1e3, o["width_cm"] * 1e-2, o["thickness_um"] * 1e-6)
+    own = consistent_profiles(ctx, point.tape.hollow_cathodes, chosen, start=best.profiles)
+    res = DesignResult(design_table(point, ctx, own.profiles), {}, own.profiles,
+                       best.widths_cm, best.lengths_km, best.thicknesses_um)  # fmt: skip
+    again = _optimum(res, target, point, x_opt=o["optimal_L_over_h23"])
+    if again.get("status") != "found":  # the grid's reading stays
+        return {"used": False, "deorbit_times_days": own.deorbit_times_days}
+    before = {k: o[k] for k in ("width_cm", "deorbit_time_days")}
+    o.update({k: again[k] for k in OWN_WINDOW_KEYS})
+    o["design"] = again["design"]
+    return {
+        "used": True,
+        "converged": own.converged,
+        "deorbit_times_days": own.deorbit_times_days,
+        "between_windows": before,
+    }
 
 
 def best_point(points: list[tuple[tuple[Any, ...], Mission]], part: DesignResult) -> Mission:
@@ -290,9 +337,12 @@ def _design_pi(part: DesignResult) -> float:
     return float(o["expected_cuts"] * o["conductive_mass_ratio"])
 
 
-def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
+def _optimum(
+    res: DesignResult, target: float, m: Mission, x_opt: float | None = None
+) -> dict[str, Any]:
     """Optimal L/h^{2/3} (min of Π, log-averaged over widths) and the design meeting the risk;
-    ``status`` says whether one was found (``"found"``) or not (``"failed"``, with ``error``)."""
+    ``status`` says whether one was found (``"found"``) or not (``"failed"``, with ``error``).
+    ``x_opt``: the design at that L/h^{2/3} instead of the table's own optimum."""
     rho, mass_kg = m.tape.conductor.density_kg_m3, m.satellite.mass_kg
     t = res.table
     out: dict[str, Any] = {"status": "found", "target_cut_probability": target}
@@ -303,12 +353,11 @@ def _optimum(res: DesignResult, target: float, m: Mission) -> dict[str, Any]:
     x = np.unique(t["L_over_h23"][finite])
     mean_log = np.array([np.mean(np.log(t["Pi"][finite & (t["L_over_h23"] == v)])) for v in x])
     k = int(np.argmin(mean_log))
-    if 0 < k < x.size - 1:  # refine the minimum with a parabola through its neighbours (in log x)
-        lx = np.log(x[k - 1 : k + 2])
-        c = np.polyfit(lx, mean_log[k - 1 : k + 2], 2)
-        x_opt = float(np.exp(-c[1] / (2 * c[0]))) if c[0] > 0 else float(x[k])
-    else:
+    if x_opt is None:
         x_opt = float(x[k])
+        if 0 < k < x.size - 1:  # refine the minimum with a parabola through its neighbours
+            c = np.polyfit(np.log(x[k - 1 : k + 2]), mean_log[k - 1 : k + 2], 2)
+            x_opt = float(np.exp(-c[1] / (2 * c[0]))) if c[0] > 0 else x_opt
     out["optimal_L_over_h23"] = x_opt
     out["optimum_at_grid_edge"] = k in (0, x.size - 1)
     best = int(np.nanargmin(np.where(finite, t["Pi"], np.nan)))

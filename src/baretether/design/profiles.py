@@ -60,11 +60,12 @@ class DeorbitWindow(NamedTuple):
     altitudes_m: np.ndarray
     """(n_alt,) the nodes, H_f to H₀ [m]."""
     times_s: np.ndarray
-    """(n_alt, PROFILE_ROTATION) the sample times at each node [s since J2000]."""
+    """(n_alt, n_times) the sample times at each node [s since J2000] (PROFILE_ROTATION of
+    them on the first day; a multiple of it in a deorbit window)."""
     raan_rad: np.ndarray
-    """(n_alt, PROFILE_ROTATION) the ascending node Ω at each [rad]."""
+    """(n_alt, n_times) the ascending node Ω at each [rad]."""
     inclination_rad: np.ndarray
-    """(n_alt, PROFILE_ROTATION) the inclination at each [rad]."""
+    """(n_alt, n_times) the inclination at each [rad]."""
 
 
 @dataclass(frozen=True)

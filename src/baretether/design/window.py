@@ -21,7 +21,17 @@ Here (the "window" estimate):
   under the orbit is sampled as before), the orbit's plane turned by the node's drift
   ΔΩ(t) = ∫ dΩ/dt dt at each;
 - the profiles are sampled again from the new passage times until the reference's deorbit time
-  moves less than :data:`CONSISTENCY` (:func:`consistent_profiles`).
+  moves less than :data:`CONSISTENCY` (:func:`consistent_profiles`), each new window from a
+  blend of the fresh and the previous decay rates (:data:`RELAXATION`).
+
+Why :data:`WINDOW_ROTATIONS` and the blend: where the decay rate depends on *when* a band is
+passed, the plain iteration does not settle. On Cryosat's 92° orbit (docs/validation.md) the
+plane's local time drifts ≈ 1°/day and the electron density of a band follows it steeply, so a
+month's shift of a passage moves the band's rate by half; with 12 samples a node the chosen
+design's deorbit time jumped between 635 and 781 days from one sampling to the next (flown:
+665). With 48 samples a node and the half-and-half blend it settles within 657–704 days
+(0.99 of the flown at the stop), while the manual's example and CBERS 2, which settled before,
+settle as before (1.007 and 0.982 of the flown).
 """
 
 from __future__ import annotations
@@ -55,6 +65,12 @@ from baretether.mission.sampling import initial_plane
 CONSISTENCY = 0.01
 """The window is consistent when the reference's deorbit time moves less than 1 %."""
 MAX_ITERATIONS = 6
+WINDOW_ROTATIONS = 4
+"""Samples a node in a deorbit window: this many times PROFILE_ROTATION (each cycle of the
+Earth's rotation phases on its own days of the node's band: module doc)."""
+RELAXATION = 0.5
+"""The weight of the fresh decay rate in the next window's (module doc): half-and-half damps
+the period-two oscillation of a phase-sensitive window."""
 
 
 class TapeDesign(NamedTuple):
@@ -108,11 +124,12 @@ def start_window(ctx: MissionContext, altitudes_m: np.ndarray) -> DeorbitWindow:
 
 
 def passage_window(
-    ctx: MissionContext, prof: DailyProfiles, dt_dh: np.ndarray
+    ctx: MissionContext, prof: DailyProfiles, dt_dh: np.ndarray, rotations: int = WINDOW_ROTATIONS
 ) -> DeorbitWindow | None:
     """The window of a decay dt/dH [s/m] at the profiles' nodes (module doc), the plane's
-    inclination changed by the profiles' di/dH and its node drifting by J2 at that inclination;
-    None when it never descends (no current and no drag at a node)."""
+    inclination changed by the profiles' di/dH and its node drifting by J2 at that inclination,
+    ``rotations`` × PROFILE_ROTATION samples a node; None when it never descends (no current
+    and no drag at a node)."""
     if not np.all(np.isfinite(dt_dh)):
         return None
     H = prof.altitudes_m
@@ -134,14 +151,15 @@ def passage_window(
         ])  # fmt: skip
     raan = raan0 + from_top(rate * dt_dh)  # Ω when the node is passed
     half = 0.5 * (H[1] - H[0])
-    day_fraction = np.arange(PROFILE_ROTATION) / PROFILE_ROTATION
-    times = np.empty((H.size, PROFILE_ROTATION))
-    planes = np.empty((2, H.size, PROFILE_ROTATION))
+    samples = PROFILE_ROTATION * rotations
+    day_fraction = (np.arange(samples) % PROFILE_ROTATION) / PROFILE_ROTATION
+    times = np.empty((H.size, samples))
+    planes = np.empty((2, H.size, samples))
     for a, x in enumerate(H):
         start = float(np.interp(min(x + half, H[-1]), H, passage))
         end = float(np.interp(max(x - half, H[0]), H, passage))
         whole_days = math.floor((end - start) / SECONDS_PER_DAY)
-        offsets = np.floor(np.arange(PROFILE_ROTATION) * whole_days / PROFILE_ROTATION)
+        offsets = np.floor(np.arange(samples) * whole_days / samples)
         since = start + (offsets + day_fraction) * SECONDS_PER_DAY  # the rotation phases kept
         times[a] = ctx.t0 + since
         for k, angle in enumerate(
@@ -154,22 +172,27 @@ def passage_window(
 def consistent_profiles(
     ctx: MissionContext, hollow_cathodes: int, reference: TapeDesign,
     start: DailyProfiles | None = None, samplings: int = MAX_ITERATIONS,
+    rotations: int = WINDOW_ROTATIONS,
 ) -> ConsistentProfiles:  # fmt: skip
     """The profiles of the reference design's own deorbit window (module doc), from ``start``
     (default: the first day at the mission's nodes), sampled again until its deorbit time moves
-    less than :data:`CONSISTENCY` (at most ``samplings`` times)."""
+    less than :data:`CONSISTENCY` (at most ``samplings`` times), ``rotations`` ×
+    PROFILE_ROTATION samples a node."""
     if start is None:
         start = daily_profiles(ctx, hollow_cathodes, start_window(ctx, mission_nodes(ctx)))
     prof, window = start, None
     times = [_deorbit_days(prof, reference)]
-    for _ in range(samplings):
-        new = passage_window(ctx, prof, _dt_dh(prof, reference))
+    rate = _dt_dh(prof, reference)
+    for k in range(samplings):
+        new = passage_window(ctx, prof, rate, rotations)
         if new is None:  # the reference never descends on these profiles: they stay
             return ConsistentProfiles(prof, window, times, False)
         window, prof = new, daily_profiles(ctx, hollow_cathodes, new)
         times.append(_deorbit_days(prof, reference))
         if abs(times[-1] / times[-2] - 1.0) < CONSISTENCY:
             return ConsistentProfiles(prof, window, times, True)
+        fresh = _dt_dh(prof, reference)  # the start's rate is the first day's: not blended
+        rate = fresh if k == 0 else RELAXATION * fresh + (1.0 - RELAXATION) * rate
     return ConsistentProfiles(prof, window, times, False)
 
 

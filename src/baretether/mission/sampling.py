@@ -50,7 +50,8 @@ def orbit_samples(
     inclination_rad: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(times, r, v): PROFILE_ANOMALY points around the circular orbit at ``altitude_m`` at each
-    of the PROFILE_ROTATION ``times_s``, in the plane (Ω, i) given at each: its angular momentum
+    of the ``times_s`` (PROFILE_ROTATION of them, or a multiple in a deorbit window), in the
+    plane (Ω, i) given at each: its angular momentum
     h = √(μa) (sin i sin Ω, −sin i cos Ω, cos i)."""
     del ctx  # the plane is given: kept for the callers' symmetry with orbit_day_samples
     a = EARTH_RADIUS_M + altitude_m
