@@ -96,9 +96,10 @@ def test_harvested_energy_is_bounded_by_the_orbit_energy(resistor_grid) -> None:
 
 def test_a_supply_draws_energy() -> None:
     """A power-set supply (200 W) draws energy over the deorbit: at most its power times the
-    deorbit time, more than nothing."""
+    deorbit time, more than nothing (on the first day's profiles: the bound holds on any, and
+    the window's cost 30 s here)."""
     m = mission('circuit.element="power-supply"', "circuit.supply_power_W=200.0")
-    t = optimize(m, grids=["circuit.supply_power_W=100:200:100"]).table
+    t = optimize(m, grids=["circuit.supply_power_W=100:200:100"], estimate="first-day").table
     hours = t["deorbit_time_days"] * 24
     assert np.all(t["energy_drawn_kWh"] > 0)
     assert np.all(t["energy_drawn_kWh"] <= t["circuit.supply_power_W"] * hours / 1e3 * (1 + 1e-9))

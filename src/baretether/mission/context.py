@@ -156,9 +156,11 @@ class MissionContext:
         (the tether carries no current and adds no area: its natural decay)."""
         m = mission
         if not natural:
+            from baretether.config.mission import NO_TETHER
             from baretether.errors import MissionError, Problem
 
-            m.tape  # noqa: B018  # a satellite-only mission (no [tether]) flies none: says so
+            if m.tether is None:  # a satellite-only mission flies no tape
+                raise MissionError("mission", [Problem("tether", NO_TETHER)])
             if (problem := m.tape_mass_problem()) is not None:
                 raise MissionError("mission", [Problem("satellite.mass_kg", problem)])
         start = m.start
