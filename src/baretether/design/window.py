@@ -181,17 +181,18 @@ def consistent_profiles(
     if start is None:
         start = daily_profiles(ctx, hollow_cathodes, start_window(ctx, mission_nodes(ctx)))
     prof, window = start, None
-    times = [_deorbit_days(prof, reference)]
     rate = _dt_dh(prof, reference)
+    times = [_days(rate, prof)]
     for k in range(samplings):
         new = passage_window(ctx, prof, rate, rotations)
         if new is None:  # the reference never descends on these profiles: they stay
             return ConsistentProfiles(prof, window, times, False)
         window, prof = new, daily_profiles(ctx, hollow_cathodes, new)
-        times.append(_deorbit_days(prof, reference))
+        fresh = _dt_dh(prof, reference)
+        times.append(_days(fresh, prof))
         if abs(times[-1] / times[-2] - 1.0) < CONSISTENCY:
             return ConsistentProfiles(prof, window, times, True)
-        fresh = _dt_dh(prof, reference)  # the start's rate is the first day's: not blended
+        # the start's rate is the first day's: not blended
         rate = fresh if k == 0 else RELAXATION * fresh + (1.0 - RELAXATION) * rate
     return ConsistentProfiles(prof, window, times, False)
 
@@ -200,5 +201,6 @@ def _dt_dh(prof: DailyProfiles, d: TapeDesign) -> np.ndarray:
     return tape_seconds_per_metre(d.mission, prof, d.length_m, d.width_m, d.thickness_m)
 
 
-def _deorbit_days(prof: DailyProfiles, d: TapeDesign) -> float:
-    return float(altitude_integral(_dt_dh(prof, d), prof.altitudes_m)) / SECONDS_PER_DAY
+def _days(dt_dh: np.ndarray, prof: DailyProfiles) -> float:
+    """The deorbit time [days] of a decay dt/dH [s/m] on the profiles' nodes."""
+    return float(altitude_integral(dt_dh, prof.altitudes_m)) / SECONDS_PER_DAY

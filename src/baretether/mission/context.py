@@ -155,17 +155,15 @@ class MissionContext:
         """The context of ``mission``; ``natural``: of the same satellite without its tether
         (the tether carries no current and adds no area: its natural decay)."""
         m = mission
-        if not natural:
-            from baretether.config.mission import NO_TETHER
+        # the tape flown (a satellite-only mission: MissionError naming [tether]); none for a
+        # natural decay
+        t = m.tether if natural else m.tape
+        if not natural and (problem := m.tape_mass_problem()) is not None:
             from baretether.errors import MissionError, Problem
 
-            if m.tether is None:  # a satellite-only mission flies no tape
-                raise MissionError("mission", [Problem("tether", NO_TETHER)])
-            if (problem := m.tape_mass_problem()) is not None:
-                raise MissionError("mission", [Problem("satellite.mass_kg", problem)])
+            raise MissionError("mission", [Problem("satellite.mass_kg", problem)])
         start = m.start
         t0 = seconds_since_j2000(start)
-        t = m.tether
         tether_area = 0.0 if natural or t is None else tether_frontal_area_m2(t.width_m, t.length_m)
         p = pt.ForceParameters(
             length_m=float(t.length_m) if t is not None else 0.0,

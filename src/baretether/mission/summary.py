@@ -260,9 +260,10 @@ def collision_ledger(
         ]
     )  # (time, size) [1/m²/yr]
     length = tether_length_history(mission, result, times) if tethered else np.zeros_like(times)
-    area = mission.satellite.area_m2 + (
-        tether_frontal_area_m2(mission.tape.width_m, length) if tethered else 0.0 * length
+    tape_area = (
+        tether_frontal_area_m2(mission.tape.width_m, length) if tethered else np.zeros_like(length)
     )
+    area = mission.satellite.area_m2 + tape_area
     elapsed_years = (times - times[0]) / (JULIAN_YEAR_DAYS * 86400.0)
     out = {"area_time_m2_yr": float(np.trapezoid(area, elapsed_years))}
     for k, (name, size) in enumerate(COLLISION_SIZES_M.items()):
