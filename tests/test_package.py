@@ -33,6 +33,44 @@ def test_numba_cache_keyed_by_sources(tmp_path: Path) -> None:
     assert out[0] == str(tmp_path / "mine")
 
 
+def test_kernels_found_from_a_fresh_copy_of_the_sources(tmp_path: Path) -> None:
+    """Issue 40, item 4 (baretether/kernel_locator.py): a kernel compiled from one copy of the
+    sources is loaded, not compiled again, from another copy at another path with new
+    modification times (a fresh clone); numba's own locator filed it under a hash of the
+    absolute path (and, before 0.68, the file's mtime), so every clone recompiled. Checked
+    with numba's cache log (NUMBA_DEBUG_CACHE)."""
+    import shutil
+
+    source = Path(__file__).resolve().parents[1] / "src" / "baretether"
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    env |= {"BARETETHER_CACHE": str(tmp_path / "cache"), "NUMBA_DEBUG_CACHE": "1"}
+    code = "from baretether.environment.time import gmst_rad; print(gmst_rad(0.0))"
+    logs = []
+    for clone in ("first", "second"):
+        # shutil.copy: new modification times, as a checkout writes them
+        ignore = shutil.ignore_patterns("__pycache__", "data")
+        shutil.copytree(
+            source, tmp_path / clone / "baretether", copy_function=shutil.copy, ignore=ignore
+        )
+        shutil.copytree(source / "data", tmp_path / clone / "baretether" / "data")
+        run = subprocess.run(
+            [sys.executable, "-c", code],
+            env=env | {"PYTHONPATH": str(tmp_path / clone)},
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=tmp_path,
+        )
+        logs.append(run.stdout)
+    assert "data saved" in logs[0] and "gmst_rad" in logs[0]
+    assert "data loaded" in logs[1] and "data saved" not in logs[1], logs[1]
+    folders = {
+        p.parent.relative_to(tmp_path / "cache" / "numba").parts[1:]
+        for p in (tmp_path / "cache" / "numba").rglob("*gmst_rad*.nbi")
+    }
+    assert folders == {("baretether", "environment")}
+
+
 def test_import_has_no_side_effects(tmp_path: Path) -> None:
     """Issue 29: `import baretether` (and the API's names) neither hashes the sources, nor sets
     numba's folder, nor creates or deletes anything in the cache; importing the plots module
@@ -202,6 +240,7 @@ LAYERS = (
         "_fs",
         "user_files",
         "jit",
+        "kernel_locator",
         "numerics",
         "interrupts",
         "pools",

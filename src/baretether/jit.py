@@ -7,9 +7,12 @@
   change, so a stale kernel could run after an edit. An edit outside them (the CLI, the web
   page, the writers, the studies) keeps the compiled kernels. The folder lives in the user cache
   (``$BARETETHER_CACHE`` or ``~/.cache/baretether``, ``numba/<hash>``); an explicit
-  ``NUMBA_CACHE_DIR`` is respected. The folder is chosen when the first kernel is decorated
-  (importing this module does nothing); old folders are evicted with the rest of the cache,
-  least recently used first (:func:`baretether.cache.evict`), never at import.
+  ``NUMBA_CACHE_DIR`` is respected. Inside it a kernel is filed by its module's path in the
+  package and the hash of that file (:mod:`baretether.kernel_locator`), not by the absolute
+  path: a fresh clone of the same sources reuses the kernels. The folder is chosen when the
+  first kernel is decorated (importing this module does nothing); old folders are evicted
+  with the rest of the cache, least recently used first (:func:`baretether.cache.evict`),
+  never at import.
 - **fastmath.** Off by default; hot arithmetic kernels ask for :data:`SAFE_FASTMATH`
   (reassociation, contraction, reciprocals, signless zeros: last-bit changes only) and never for
   the no-NaN/no-infinity flags, so a NaN still propagates and ``math.isfinite`` still works.
@@ -205,11 +208,19 @@ def use_kernel_cache_folder() -> str | None:
                 pass  # an unwritable cache: numba falls back to its own default
         from numba.core import config
 
-        # numba reads the variable once, at its own import, which may have come first
+        # numba reads the variables once, at its own import, which may have come first
         config.CACHE_DIR = os.environ.get(  # type: ignore[attr-defined]
             "NUMBA_CACHE_DIR",
             config.CACHE_DIR,  # type: ignore[attr-defined]
         )
+        if not os.environ.get("NUMBA_CACHE_LOCATOR_CLASSES"):
+            from baretether.kernel_locator import LOCATOR_CLASSES
+
+            # the kernels filed by their path in the package: a fresh clone finds them
+            os.environ["NUMBA_CACHE_LOCATOR_CLASSES"] = LOCATOR_CLASSES
+        config.CACHE_LOCATOR_CLASSES = os.environ[  # type: ignore[attr-defined]
+            "NUMBA_CACHE_LOCATOR_CLASSES"
+        ]
     return os.environ.get("NUMBA_CACHE_DIR")
 
 
