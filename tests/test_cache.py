@@ -10,6 +10,13 @@ import pytest
 from baretether.cache import cache_dir, cache_key, cached_arrays, set_reporter
 
 
+@pytest.fixture(autouse=True)
+def _own_cache(tmp_path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each test of the cache in an empty folder of its own (the run's table cache persists
+    between runs, tests/conftest.py)."""
+    monkeypatch.setenv("BARETETHER_CACHE", str(tmp_path / "own-cache"))
+
+
 @pytest.fixture
 def messages():
     seen: list[str] = []
