@@ -99,12 +99,27 @@ def cached_arrays(
 
 
 @contextlib.contextmanager
-def building(entry: Path):
-    """Hold the build lock of a cache entry (module doc)."""
-    from filelock import FileLock
+def building(entry: Path, label: str | None = None):
+    """Hold the build lock of a cache entry (module doc); ``label``: a wait for another
+    process's build is named (it can take half a minute)."""
+    from filelock import FileLock, Timeout
 
-    with FileLock(str(entry.parent / f".{entry.name}.lock")):
+    lock = FileLock(str(entry.parent / f".{entry.name}.lock"))
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        if label:
+            report(f"waiting for the {label} cache: another process is building it")
+        lock.acquire()
+    try:
         yield
+    finally:
+        lock.release()
+
+
+def shared_entry_exists(kind: str, inputs: Mapping[str, Any]) -> bool:
+    """Whether the mapped entry of :func:`shared_arrays` (kind, inputs) is in the cache."""
+    return (cache_dir() / f"{cache_key(kind, inputs)}.mapped").is_dir()
 
 
 def _load_npz(path: Path) -> dict[str, np.ndarray] | None:
@@ -164,7 +179,7 @@ def shared_arrays(
         _in_use.add(folder)
         arrays = _load_mapped(folder)
         if arrays is None:
-            with building(folder):
+            with building(folder, label):
                 arrays = _load_mapped(folder)  # made by another process while this one waited
                 if arrays is None:
                     arrays = _make_mapped(folder, key, kind, inputs, build, label, convert)

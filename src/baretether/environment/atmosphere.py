@@ -32,6 +32,8 @@ fitted by least squares to the global, day-averaged MSIS profile for one solar a
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
@@ -39,7 +41,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from baretether.cache import shared_arrays
+from baretether.cache import shared_arrays, shared_entry_exists
 from baretether.constants import JULIAN_YEAR_DAYS
 from baretether.environment.solar import SolarDrivers
 from baretether.environment.time import seconds_since_j2000
@@ -250,10 +252,55 @@ def _ap_shape() -> np.ndarray:
     return shape
 
 
+TABLES_KIND = "atmosphere-model"
+
+
 def density_tables(progress: Callable[[float], None] | None = None) -> dict[str, np.ndarray]:
     """The cached tables (built on first use, about half a minute; never again; loaded once per
     process), float32 (ap_shape float64)."""
-    inputs = {
+
+    def in_use(stored: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        base = stored["base_half"].astype(np.float32) + stored["base_mean"].astype(np.float32)
+        return {
+            "base": np.ascontiguousarray(base),
+            "f_up": stored["f_up"].astype(np.float32),
+            "f_down": stored["f_down"].astype(np.float32),
+            "ap_pattern": stored["ap_pattern"].astype(np.float32),
+            "ap_shape": stored["ap_shape"].astype(float),
+        }
+
+    return shared_arrays(
+        TABLES_KIND,
+        _table_inputs(),
+        lambda: build_density_tables(progress),
+        label="atmosphere (NRLMSIS 2.1 density tables)",
+        convert=in_use,
+    )
+
+
+_background_build: subprocess.Popen[bytes] | None = None
+
+
+def build_tables_in_background() -> bool:
+    """Start building the density tables in a process of their own, unless they are cached or
+    this process already started one; returns whether it started. For a mission that needs them
+    only later (a run without drag descending to re-entry turns drag on below its final
+    altitude): the tables are then built on the second core while this process compiles its
+    kernels and flies, instead of after (issue 40, item 3). The cache's build lock makes a
+    process that needs them meanwhile wait for that build, named, and load it."""
+    global _background_build
+    if _background_build is not None or shared_entry_exists(TABLES_KIND, _table_inputs()):
+        return False
+    code = f"from {__name__} import density_tables; density_tables()"
+    _background_build = subprocess.Popen(
+        [sys.executable, "-c", code], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    return True
+
+
+def _table_inputs() -> dict[str, object]:
+    """What the tables are computed from (their cache key)."""
+    return {
         "version": MODEL_VERSION,
         "doy": DOY_NODES.tolist(),
         "lst": LST_STEP_H,
@@ -267,24 +314,6 @@ def density_tables(progress: Callable[[float], None] | None = None) -> dict[str,
         "ap_pattern": AP_PATTERN,
         "delta_f": DELTA_F,
     }
-
-    def in_use(stored: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        base = stored["base_half"].astype(np.float32) + stored["base_mean"].astype(np.float32)
-        return {
-            "base": np.ascontiguousarray(base),
-            "f_up": stored["f_up"].astype(np.float32),
-            "f_down": stored["f_down"].astype(np.float32),
-            "ap_pattern": stored["ap_pattern"].astype(np.float32),
-            "ap_shape": stored["ap_shape"].astype(float),
-        }
-
-    return shared_arrays(
-        "atmosphere-model",
-        inputs,
-        lambda: build_density_tables(progress),
-        label="atmosphere (NRLMSIS 2.1 density tables)",
-        convert=in_use,
-    )
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ import numpy as np
 from baretether.config import Mission, with_overrides
 from baretether.config.sections import Tether
 from baretether.constants import ATOMIC_MASS_KG, EARTH_RADIUS_M, SECONDS_PER_DAY
-from baretether.environment.atmosphere import AtmosphereModel
+from baretether.environment.atmosphere import AtmosphereModel, build_tables_in_background
 from baretether.environment.debris import FluxModel, build_flux_model
 from baretether.environment.ionosphere import IonosphereModel
 from baretether.environment.magnetic import Dipole, EccentricDipole, igrf_coefficients
@@ -200,8 +200,16 @@ class MissionContext:
             atmosphere=atmosphere,
             natural=natural,
         )
+        if not m.models.drag and ctx.descends_with_drag:
+            build_tables_in_background()  # for the descent, while the kernels compile
         ctx.extend_window(t0 + window_days * SECONDS_PER_DAY)
         return ctx
+
+    @property
+    def descends_with_drag(self) -> bool:
+        """Whether the run goes on below its final altitude to re-entry, where drag is on
+        (:meth:`begin_descent`): a falling run whose re-entry is below its final altitude."""
+        return not self.stop_rising and self.reentry_radius_m < self.final_radius_m
 
     # -- pieces ----------------------------------------------------------------------------------
 
