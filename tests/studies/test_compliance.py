@@ -362,3 +362,33 @@ def test_the_study_step_of_a_mission_with_its_own_step() -> None:
     study, notes = study_mission(small)
     assert study.numerics.step == 3600.0
     assert any("numerics.step = 3600 s caps" in note for note in notes)
+
+
+def test_a_natural_decay_is_shared_by_every_tape_of_the_same_sample(monkeypatch) -> None:
+    """A sample's natural decay does not depend on the tape (no current, no tether area): two
+    missions that differ in their tape only get one natural decay, computed once in the
+    process (a requirement search's candidates share their samples' decays), equal to the
+    natural decay of the mission with its tape (the row's numbers exactly)."""
+    from baretether.mission.summary import collision_ledger
+    from baretether.studies import compliance
+
+    monkeypatch.setattr(compliance, "_natural_rows", type(compliance._natural_rows)())
+    runs: list[object] = []
+    original = run_natural
+
+    def counted(m, *args, **kwargs):
+        runs.append(m)
+        return original(m, *args, **kwargs)
+
+    monkeypatch.setattr("baretether.mission.deorbit.run_natural", counted)
+    m = low_orbit()
+    shorter = low_orbit("tether.length_km=1.0", "tether.width_cm=2.0")
+    first = compliance.natural_decay_row(m)
+    assert compliance.natural_decay_row(shorter) == first and len(runs) == 1
+    assert runs[0].tether is None  # flown as the satellite alone
+    assert compliance.natural_decay_row(low_orbit("satellite.mass_kg=400.0")) != first
+    own = run_natural(m)
+    ledger = collision_ledger(m, own, tethered=False)
+    assert first["natural_reentry_time_days"] == own.reentry_time_days
+    assert first["natural_deorbit_time_days"] == own.deorbit_time_days
+    assert first["natural_expected_collisions_10cm"] == ledger["expected_collisions_10cm"]

@@ -38,6 +38,7 @@ are needed. The interval is the exact binomial one (not Wilson's): it never cove
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import replace
 from typing import Any
 
@@ -234,10 +235,8 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
     else:  # the tape stays stowed: the satellite's natural decay
         tethered = completed(run_natural(m))
         tethered.notes.insert(0, "the tape did not deploy (drawn): the natural decay")
-    natural = completed(run_natural(m))
     ledger = collision_ledger(m, tethered, tethered=deployed)
     flown_days = tethered.handover.get("time_days", float(tethered.columns["time_days"][-1]))
-    natural_ledger = collision_ledger(m, natural, tethered=False)
     first_cut = tethered.cuts[0] if tethered.cuts else None
     row: dict[str, Any] = {"case": case.index, **case.inputs}
     row.update(
@@ -254,14 +253,48 @@ def run_compliance_case(mission: Mission, case: Case, keep_history: bool = False
             "kept_length_km": tethered.cuts[-1]["kept_length_km"] if first_cut else None,
             "expected_collisions_1cm": ledger["expected_collisions_1cm"],
             "expected_collisions_10cm": ledger["expected_collisions_10cm"],
-            "natural_deorbit_time_days": natural.deorbit_time_days,
-            "natural_reentry_time_days": natural.reentry_time_days,
-            "natural_status": natural.status,
-            "natural_expected_collisions_1cm": natural_ledger["expected_collisions_1cm"],
-            "natural_expected_collisions_10cm": natural_ledger["expected_collisions_10cm"],
+            **natural_decay_row(m),
         }
     )
     return CaseOutcome(case, row, tethered.columns if keep_history else None)
+
+
+NATURAL_DECAYS_KEPT = 4096
+"""Natural decays a process remembers (:func:`natural_decay_row`; five numbers each)."""
+
+_natural_rows: OrderedDict[str, dict[str, Any]] = OrderedDict()
+
+
+def natural_decay_row(m: Mission) -> dict[str, Any]:
+    """A sample's natural decay (``natural_*`` of its row): the satellite alone in the sample's
+    environment, remembered in this process by the mission without its tether. The natural
+    decay does not depend on the tape (no current, no tether area: the same run, bit for bit,
+    as the tetherless mission's), so the candidates of a requirement search, whose samples
+    draw the same environments (same seed), share it: each candidate pays only its tethered
+    flights (the natural decay was ~80 % of a sample of the manual's example: 25 years of
+    decay from 800 km against 0.2 years tethered)."""
+    from baretether.mission.deorbit import run_natural
+    from baretether.mission.summary import collision_ledger
+
+    alone = m.model_copy(update={"tether": None})
+    key = alone.model_dump_json()
+    row = _natural_rows.get(key)
+    if row is None:
+        natural = completed(run_natural(alone))
+        ledger = collision_ledger(alone, natural, tethered=False)
+        row = {
+            "natural_deorbit_time_days": natural.deorbit_time_days,
+            "natural_reentry_time_days": natural.reentry_time_days,
+            "natural_status": natural.status,
+            "natural_expected_collisions_1cm": ledger["expected_collisions_1cm"],
+            "natural_expected_collisions_10cm": ledger["expected_collisions_10cm"],
+        }
+        _natural_rows[key] = row
+        while len(_natural_rows) > NATURAL_DECAYS_KEPT:
+            _natural_rows.popitem(last=False)
+    else:
+        _natural_rows.move_to_end(key)
+    return dict(row)
 
 
 def binomial_interval(successes: int, trials: int, confidence: float = CONFIDENCE):
