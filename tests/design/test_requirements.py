@@ -95,8 +95,18 @@ def test_a_rule_requirement_runs_the_sequential_compliance_study() -> None:
     compliance study is sequential (whole batches of 20, decided), the answer's interval's
     lower end is ≥ 0.9, and an independent compliance study of the chosen design (another
     seed, 20 samples) agrees: its own 90 % interval reaches above 0.9 (measured: 60 of 60
-    samples in time, then 40 of 40; 90 s on this machine with 40)."""
-    m = mission_from_toml(example_text("betsma_manual"), overrides=["optimization.parameters=[]"])
+    samples in time, 0.913–1.000, then the check's 20 of 20). From a 450 km circular orbit
+    (the natural decay each sample also flies takes ~1.4 years, not the 25 years from 800 km:
+    30 s on this machine instead of 77 s; the verdict's mechanism is the same)."""
+    low_orbit = [
+        "models.drag=true",
+        'numerics.integrator="averaged"',
+        "orbit.apogee_altitude_km=450.0",
+        "orbit.eccentricity=0.0",
+        "orbit.final_altitude_km=250.0",
+    ]
+    overrides = ["optimization.parameters=[]", *low_orbit]
+    m = mission_from_toml(example_text("betsma_manual"), overrides=overrides)
     run = api.optimize(m, require=["p_within_5_years>=0.9"])
     answer = run.optimum["requirement"]
     assert answer["status"] == "met"
