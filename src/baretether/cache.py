@@ -93,7 +93,7 @@ def cached_arrays(
     arrays = _load_npz(path)
     if arrays is not None:
         return arrays
-    with building(path):
+    with building(path, label):
         arrays = _load_npz(path)  # built by another process while this one waited
         return arrays if arrays is not None else _build_npz(path, kind, build, label, single)
 
